@@ -1,1 +1,25 @@
-"""dynamics."""
+"""How a robot moves: terrain, compliant ground contact (Numba), integration, the Simulator."""
+
+from biped.dynamics.contact import GroundContact
+from biped.dynamics.simulator import (
+    DEFAULT_CONTROL_PERIOD_S,
+    DEFAULT_DT_S,
+    Sensors,
+    SimulationDiverged,
+    Simulator,
+)
+from biped.dynamics.terrain import Terrain, flat, random_slopes, slope, steps
+
+__all__ = [
+    "DEFAULT_CONTROL_PERIOD_S",
+    "DEFAULT_DT_S",
+    "GroundContact",
+    "Sensors",
+    "SimulationDiverged",
+    "Simulator",
+    "Terrain",
+    "flat",
+    "random_slopes",
+    "slope",
+    "steps",
+]

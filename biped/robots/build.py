@@ -78,7 +78,9 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
         pin.SE3.Identity(),
         "base_pitch",
         body="body",
-        inertia=_inertia(spec.body_mass_kg, (0, 0, spec.body_com_above_hip_m), spec.body_inertia_kgm2 * I3),
+        inertia=_inertia(
+            spec.body_mass_kg, (0, 0, spec.body_com_above_hip_m), spec.body_inertia_kgm2 * I3
+        ),
     )
     contacts: list[ContactPoint] = []
     actuated: list[str] = []
@@ -92,7 +94,9 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
             f"{side}_hip",
             body=f"{side}_thigh",
             inertia=_inertia(
-                spec.thigh_mass_kg, (0, 0, -spec.thigh_com_below_hip_m), spec.thigh_inertia_kgm2 * I3
+                spec.thigh_mass_kg,
+                (0, 0, -spec.thigh_com_below_hip_m),
+                spec.thigh_inertia_kgm2 * I3,
             ),
         )
         knee = b.joint(
@@ -119,8 +123,12 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
         )
         z = -spec.sole_below_ankle_m
         b.frame(f"{side}_sole", ankle, (0.0, 0.0, z))
-        contacts.append(_contact(b, f"{side}_heel", side, ankle, (-spec.heel_behind_ankle_m, 0.0, z)))
-        contacts.append(_contact(b, f"{side}_toe", side, ankle, (spec.toe_ahead_of_ankle_m, 0.0, z)))
+        contacts.append(
+            _contact(b, f"{side}_heel", side, ankle, (-spec.heel_behind_ankle_m, 0.0, z))
+        )
+        contacts.append(
+            _contact(b, f"{side}_toe", side, ankle, (spec.toe_ahead_of_ankle_m, 0.0, z))
+        )
         actuated += [f"{side}_hip", f"{side}_knee", f"{side}_ankle"]
         limits += [spec.hip_torque_limit_nm, spec.knee_torque_limit_nm, spec.ankle_torque_limit_nm]
         stops.append(
@@ -145,7 +153,9 @@ def build_m2(spec: M2Spec) -> Robot:
         pin.SE3.Identity(),
         "root",
         body="body",
-        inertia=_inertia(spec.body_mass_kg, (0, 0, spec.body_com_above_hip_m), spec.body_inertia_kgm2),
+        inertia=_inertia(
+            spec.body_mass_kg, (0, 0, spec.body_com_above_hip_m), spec.body_inertia_kgm2
+        ),
     )
     contacts: list[ContactPoint] = []
     actuated: list[str] = []
@@ -185,7 +195,9 @@ def build_m2(spec: M2Spec) -> Robot:
             _translation(0.0, 0.0, -spec.thigh_length_m),
             f"{side}_knee",
             body=f"{side}_shin",
-            inertia=_inertia(spec.shin_mass_kg, (0, 0, -spec.shin_com_below_knee_m), spec.shin_inertia_kgm2),
+            inertia=_inertia(
+                spec.shin_mass_kg, (0, 0, -spec.shin_com_below_knee_m), spec.shin_inertia_kgm2
+            ),
         )
         ankle_pitch = b.joint(
             knee,

@@ -53,7 +53,9 @@ def parse_params(spec: RobotSpec, assignments: Iterable[str]) -> dict[str, objec
             else:
                 value = float(raw)
         except ValueError:
-            shape = "three comma-separated numbers" if isinstance(kinds[name], tuple) else "a number"
+            shape = (
+                "three comma-separated numbers" if isinstance(kinds[name], tuple) else "a number"
+            )
             raise ValueError(f"parameter {name}: {raw!r} is not {shape}") from None
         changes[name] = value
     return changes

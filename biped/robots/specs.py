@@ -20,7 +20,9 @@ Vec3 = tuple[float, float, float]
 def _check_positive(spec: object, name: str) -> None:
     value = getattr(spec, name)
     if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0.0:
-        raise ValueError(f"{type(spec).__name__}.{name} must be a positive finite number, got {value!r}")
+        raise ValueError(
+            f"{type(spec).__name__}.{name} must be a positive finite number, got {value!r}"
+        )
 
 
 def _check_non_negative(spec: object, name: str) -> None:
@@ -41,7 +43,9 @@ def _check_inertia(spec: object, name: str) -> None:
     """Principal moments must be positive and satisfy the triangle inequality."""
     value = getattr(spec, name)
     if len(value) != 3 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in value):
-        raise ValueError(f"{type(spec).__name__}.{name} must be three finite numbers, got {value!r}")
+        raise ValueError(
+            f"{type(spec).__name__}.{name} must be three finite numbers, got {value!r}"
+        )
     ixx, iyy, izz = value
     if min(value) <= 0.0:
         raise ValueError(f"{type(spec).__name__}.{name} must be positive, got {value!r}")
@@ -84,7 +88,7 @@ class SpringFlamingoSpec:
     sole_below_ankle_m: float = 0.04
     #: Lateral offset of each leg (+ left, - right); for drawing only, it has no planar effect.
     leg_lateral_offset_m: float = 0.12
-    #: Actuator torque limits (ours: the reference gives none; series elastic actuators of its size).
+    #: Actuator torque limits (ours: the reference gives none).
     hip_torque_limit_nm: float = 60.0
     knee_torque_limit_nm: float = 60.0
     ankle_torque_limit_nm: float = 30.0
@@ -94,7 +98,9 @@ class SpringFlamingoSpec:
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"SpringFlamingoSpec.name must be a non-empty string, got {self.name!r}")
+            raise ValueError(
+                f"SpringFlamingoSpec.name must be a non-empty string, got {self.name!r}"
+            )
         _validate_except(self, {"name", "leg_lateral_offset_m"})
         _check_finite(self, "leg_lateral_offset_m")
 
