@@ -12,14 +12,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass, fields
 
 Vec3 = tuple[float, float, float]
 
 
+def _is_number(value: object) -> bool:
+    """A real number (``True`` is an int to Python, but not a mass)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
 def _check_positive(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0.0:
+    if not _is_number(value) or not math.isfinite(value) or value <= 0.0:
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a positive finite number, got {value!r}"
         )
@@ -27,7 +33,7 @@ def _check_positive(spec: object, name: str) -> None:
 
 def _check_non_negative(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0.0:
+    if not _is_number(value) or not math.isfinite(value) or value < 0.0:
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a non-negative finite number, got {value!r}"
         )
@@ -35,16 +41,20 @@ def _check_non_negative(spec: object, name: str) -> None:
 
 def _check_finite(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not _is_number(value) or not math.isfinite(value):
         raise ValueError(f"{type(spec).__name__}.{name} must be a finite number, got {value!r}")
 
 
 def _check_inertia(spec: object, name: str) -> None:
     """Principal moments must be positive and satisfy the triangle inequality."""
     value = getattr(spec, name)
-    if len(value) != 3 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in value):
+    if (
+        not isinstance(value, tuple)
+        or len(value) != 3
+        or not all(_is_number(x) and math.isfinite(x) for x in value)
+    ):
         raise ValueError(
-            f"{type(spec).__name__}.{name} must be three finite numbers, got {value!r}"
+            f"{type(spec).__name__}.{name} must be a tuple of three finite numbers, got {value!r}"
         )
     ixx, iyy, izz = value
     if min(value) <= 0.0:
@@ -195,8 +205,9 @@ def _validate_except(spec: object, skip: set[str]) -> None:
         if f.name in skip:
             continue
         name = f.name
-        value = getattr(spec, name)
-        if isinstance(value, tuple):
+        # Dispatch on the declared kind (the default), not on the value given: a scalar given
+        # for an inertia triple must fail here, not pass as a "positive number".
+        if isinstance(f.default, tuple):
             _check_inertia(spec, name)
         elif name.endswith(("_kg", "_kgm2", "_length_m", "_nm", "_width_m")):
             _check_positive(spec, name)
