@@ -18,6 +18,7 @@ from biped.dynamics.contact import GroundContact
 from biped.dynamics.kinematics import TreeArrays
 from biped.dynamics.step_kernel import (
     ACTUATE,
+    DEEP_PENETRATION,
     INTEGRATE,
     NONFINITE_COMMAND,
     OK,
@@ -222,7 +223,9 @@ class Simulator:
         self._point_depth = self._x[s["depth"]]
         self._anchors = self._x[s["anchors"]].reshape(npt, 3)
         self._contact_flags = self._flags[f["contact"]]
-        self.reset(robot.neutral_configuration())
+        # Start at the neutral posture; on uneven terrain that may be in the ground, which is the
+        # caller's to fix with reset(), so a deep first penetration is not an error here.
+        self._reset_state(robot.neutral_configuration(), np.zeros(model.nv), None)
 
     # -- state -----------------------------------------------------------------------------------
 
@@ -273,18 +276,28 @@ class Simulator:
             norm = np.linalg.norm(q[3:7])
             if abs(norm - 1.0) > 1e-6:
                 raise ValueError(f"reset: the base quaternion q[3:7] must be unit, has norm {norm}")
+        status = self._reset_state(q, v, tau_applied_nm)
+        if status == DEEP_PENETRATION:
+            raise ValueError(
+                "reset: the posture puts a contact point deeper than max_penetration_m = "
+                f"{self.contact.max_penetration_m} m into the ground (depths "
+                f"{np.array2string(self._point_depth, precision=4)} m)"
+            )
+        self._check(status)
+        return self.sensors
+
+    def _reset_state(self, q: np.ndarray, v: np.ndarray, tau_applied_nm) -> int:
         self._x[:] = 0.0
         self._flags[:] = 0
         self._q[:] = q
         self._v[:] = v
         if tau_applied_nm is not None:
-            s = self.layout.state_slices()
-            self._x[s["tau_act"]] = tau_applied_nm
+            self._x[self.layout.state_slices()["tau_act"]] = tau_applied_nm
         self._step_count = 0
-        self._check(physics_kernel(PASSIVE, self._x, self._flags, self._fp, self._ip, self._ddq))
-        # The contact events of the initial state are not events.
+        status = physics_kernel(PASSIVE, self._x, self._flags, self._fp, self._ip, self._ddq)
+        # The contacts of the initial state are not touchdown events.
         self._events[:] = 0
-        return self.sensors
+        return status
 
     def step(self, tau_nm: np.ndarray, n_steps: int | None = None) -> Sensors:
         """Hold the torque command ``tau_nm`` (n_act,) for one control period (or ``n_steps``)."""

@@ -146,8 +146,5 @@ class Robot:
     def neutral_configuration(self) -> np.ndarray:
         """Straight legs, feet flat, soles at z = 0 (the hip at its straight-leg height)."""
         q = pin.neutral(self.model)
-        if self.planar:
-            q[1] = self.spec.hip_height_straight_m
-        else:
-            q[2] = self.spec.hip_height_straight_m
+        q[1 if self.planar else 2] = self.spec.neutral_base_height_m
         return q

@@ -120,6 +120,11 @@ class SpringFlamingoSpec:
         return self.thigh_length_m + self.shin_length_m + self.sole_below_ankle_m
 
     @property
+    def neutral_base_height_m(self) -> float:
+        """Base height in the neutral configuration: straight legs, soles on z = 0 (m)."""
+        return self.hip_height_straight_m
+
+    @property
     def foot_length_m(self) -> float:
         """Heel-to-toe length of the sole (m)."""
         return self.heel_behind_ankle_m + self.toe_ahead_of_ankle_m
@@ -189,6 +194,11 @@ class M2Spec:
             + self.ankle_roll_below_pitch_m
             + self.sole_below_ankle_m
         )
+
+    @property
+    def neutral_base_height_m(self) -> float:
+        """Base height in the neutral configuration: straight legs, soles on z = 0 (m)."""
+        return self.hip_height_straight_m
 
     @property
     def foot_length_m(self) -> float:

@@ -1,0 +1,82 @@
+"""Bad input gets a clear error; a diverging simulation raises and never returns NaN."""
+
+import numpy as np
+import pytest
+
+from biped.dynamics import SimulationDiverged, Simulator
+
+
+def test_control_period_must_be_whole_steps(spring_flamingo):
+    with pytest.raises(ValueError, match="whole number"):
+        Simulator(spring_flamingo, dt_s=3e-4, control_period_s=1e-3)
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan")])
+def test_bad_dt(spring_flamingo, dt):
+    with pytest.raises(ValueError, match="dt_s"):
+        Simulator(spring_flamingo, dt_s=dt)
+
+
+def test_bad_lag(spring_flamingo):
+    with pytest.raises(ValueError, match="actuator_lag_s"):
+        Simulator(spring_flamingo, actuator_lag_s=-0.1)
+
+
+def test_nan_state_is_refused(spring_flamingo):
+    sim = Simulator(spring_flamingo)
+    q = spring_flamingo.neutral_configuration()
+    q[3] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        sim.reset(q)
+
+
+def test_wrong_shapes_are_refused(spring_flamingo, m2):
+    sim = Simulator(spring_flamingo)
+    with pytest.raises(ValueError, match="shape"):
+        sim.reset(np.zeros(5))
+    with pytest.raises(ValueError, match="tau_nm must have shape"):
+        sim.step(np.zeros(3))
+    sim3 = Simulator(m2)
+    q = m2.neutral_configuration()
+    q[3:7] = [0.0, 0.0, 0.0, 2.0]
+    with pytest.raises(ValueError, match="quaternion"):
+        sim3.reset(q)
+
+
+def test_nan_torque_is_refused(spring_flamingo):
+    sim = Simulator(spring_flamingo)
+    with pytest.raises(ValueError, match="finite"):
+        sim.step(np.full(6, np.nan))
+
+
+def test_start_inside_the_ground_is_refused(spring_flamingo):
+    sim = Simulator(spring_flamingo)
+    q = spring_flamingo.neutral_configuration()
+    q[1] -= 0.2
+    with pytest.raises(ValueError, match="max_penetration_m"):
+        sim.reset(q)
+
+
+def test_divergence_raises_with_time_and_state(spring_flamingo):
+    sim = Simulator(spring_flamingo)
+    v = np.zeros(spring_flamingo.nv)
+    v[1] = -200.0  # slams into the ground: an absurd penetration within a step or two
+    sim.reset(spring_flamingo.neutral_configuration(), v)
+    with pytest.raises(SimulationDiverged) as info:
+        for _ in range(10):
+            sim.step(np.zeros(6))
+    assert info.value.t_s > 0.0
+    assert info.value.q.shape == (spring_flamingo.nq,)
+    assert "penetrat" in str(info.value)
+
+
+def test_never_returns_nan(spring_flamingo):
+    """A violent random torque sequence either stays finite or raises, never yields NaN."""
+    rng = np.random.default_rng(5)
+    sim = Simulator(spring_flamingo)
+    try:
+        for _ in range(2000):
+            sensors = sim.step(rng.normal(size=6) * 100.0)
+            assert np.all(np.isfinite(sensors.q)) and np.all(np.isfinite(sensors.v))
+    except SimulationDiverged as err:
+        assert np.all(np.isfinite(err.q)) or "finite" in err.reason

@@ -1,0 +1,189 @@
+"""Physics of the simulator: analytic solutions, conservation, and the straightforward twin."""
+
+import math
+
+import numpy as np
+import pytest
+
+from biped.dynamics import GroundContact, Simulator, flat, slope
+from biped.robots import GRAVITY_MPS2
+from biped.robots.block import BlockSpec, build_block
+
+from .twins import PinocchioStep
+
+G = GRAVITY_MPS2
+
+
+def test_free_fall_follows_z0_minus_half_g_t2(robot):
+    dt = 5e-4
+    sim = Simulator(robot, dt_s=dt)
+    q = robot.neutral_configuration()
+    iz = 1 if robot.planar else 2
+    q[iz] = 10.0
+    sim.reset(q)
+    zero = np.zeros(len(robot.actuated_joints))
+    for _ in range(500):
+        sim.step(zero)
+    t = sim.t_s
+    # Semi-implicit Euler gives z_n = z0 - g dt^2 n (n + 1) / 2 exactly: an O(dt) offset g t dt / 2.
+    assert sim.q[iz] == pytest.approx(10.0 - G * t**2 / 2 - G * t * dt / 2, abs=1e-9)
+    assert abs(sim.q[iz] - (10.0 - G * t**2 / 2)) <= G * t * dt / 2 + 1e-9
+    # Nothing but the base translates: the posture holds (no torques, no gravity torques in free fall).
+    np.testing.assert_allclose(sim.q[iz + 1 :] if robot.planar else sim.q[7:], 0.0, atol=1e-9)
+
+
+def energy_error(robot, dt):
+    """Relative energy excursion over 5 s without gravity, contact, stops or damping."""
+    sim = Simulator(robot, dt_s=dt, control_period_s=dt * 10, gravity=False, soft_stops=False)
+    rng = np.random.default_rng(7)
+    q = robot.neutral_configuration()
+    q[1 if robot.planar else 2] = 100.0  # far above the ground
+    v = rng.normal(size=robot.nv) * 0.5
+    sim.reset(q, v)
+    e0 = sim.kinetic_energy_j()
+    zero = np.zeros(len(robot.actuated_joints))
+    worst = 0.0
+    for _ in range(int(round(5.0 / sim.control_period_s))):
+        sim.step(zero)
+        worst = max(worst, abs(sim.kinetic_energy_j() - e0))
+    return worst / e0
+
+
+def test_energy_is_conserved_without_gravity_contact_or_damping(spring_flamingo):
+    # Semi-implicit (symplectic) Euler keeps energy within an O(dt) band with no secular drift:
+    # the band halves with the step, and at dt = 0.5 ms it stays below 1% over 5 s.
+    coarse = energy_error(spring_flamingo, 5e-4)
+    fine = energy_error(spring_flamingo, 2.5e-4)
+    assert coarse < 1e-2
+    assert 1.6 < coarse / fine < 2.5
+
+
+def test_energy_is_conserved_3d(m2):
+    assert energy_error(m2, 5e-4) < 1e-2
+
+
+@pytest.mark.parametrize("planar", [True, False])
+def test_block_settles_at_mg_over_nk(planar):
+    spec = BlockSpec(mass_kg=12.0, planar=planar)
+    block = build_block(spec)
+    contact = GroundContact()
+    sim = Simulator(block, contact=contact)
+    sim.reset(block.neutral_configuration())
+    for _ in range(2000):
+        sim.step(np.zeros(0))
+    n = len(block.contact_points)
+    expected = spec.mass_kg * G / (n * contact.normal_stiffness_n_per_m)
+    np.testing.assert_allclose(sim.point_depth_m, expected, rtol=1e-2)
+    assert sim.sensors.foot_force_n[:, 2].sum() == pytest.approx(spec.mass_kg * G, rel=1e-3)
+
+
+def hold_posture(robot, sim, q_ref):
+    """Joint PD on the actuated joints (ankle damping kept below the 1 ms hold's limit)."""
+    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
+    kp = np.array([300.0, 300.0, 100.0] * 2)
+    kd = np.array([5.0, 5.0, 0.5] * 2)
+    return kp * (q_ref[iq] - sim.sensors.q[iq]) - kd * sim.sensors.v[robot.actuated_v_index]
+
+
+def test_robot_settles_at_mg_over_nk(spring_flamingo):
+    # With a posture held, the four points share the weight; by linearity their mean depth is
+    # m g / (4 k) however the load divides between heels and toes.
+    contact = GroundContact()
+    sim = Simulator(spring_flamingo, contact=contact)
+    q_ref = spring_flamingo.neutral_configuration()
+    sim.reset(q_ref)
+    for _ in range(1500):
+        sim.step(hold_posture(spring_flamingo, sim, q_ref))
+    assert np.all(sim.point_in_contact == 1)
+    total_force = sim.sensors.foot_force_n[:, 2].sum()
+    assert total_force == pytest.approx(spring_flamingo.total_mass_kg * G, rel=1e-2)
+    mean_depth = sim.point_depth_m.mean()
+    expected = spring_flamingo.total_mass_kg * G / (4 * contact.normal_stiffness_n_per_m)
+    assert mean_depth == pytest.approx(expected, rel=1e-2)
+
+
+def slide_on_slope(angle_rad, mu, duration_s=1.0):
+    """Return the block's velocity along the slope against time, after a short settling."""
+    spec = BlockSpec(mass_kg=5.0, length_m=0.3, height_m=0.05)
+    block = build_block(spec)
+    sim = Simulator(block, terrain=slope(angle_rad), contact=GroundContact(friction_coefficient=mu))
+    q = block.neutral_configuration()
+    # Rest the block's bottom on the slope: rotate by -angle (positive pitch turns +x to -z).
+    q[2] = -angle_rad
+    q[1] = spec.height_m / 2 / math.cos(angle_rad)
+    sim.reset(q)
+    downhill = np.array([-math.cos(angle_rad), -math.sin(angle_rad)])
+    times, speeds = [], []
+    for _ in range(int(duration_s / sim.control_period_s)):
+        sim.step(np.zeros(0))
+        times.append(sim.t_s)
+        speeds.append(sim.v[:2] @ downhill)
+    return np.array(times), np.array(speeds)
+
+
+def test_block_sticks_when_tan_slope_below_mu():
+    t, speed = slide_on_slope(angle_rad=0.5, mu=0.7)  # tan 0.5 = 0.546 < 0.7
+    assert np.abs(speed[t > 0.2]).max() < 1e-3
+
+
+@pytest.mark.parametrize("angle_rad, mu", [(0.7, 0.7), (0.4, 0.2)])
+def test_block_slides_with_g_sin_minus_mu_cos(angle_rad, mu):
+    assert math.tan(angle_rad) > mu
+    t, speed = slide_on_slope(angle_rad, mu)
+    late = t > 0.3
+    acceleration = np.polyfit(t[late], speed[late], 1)[0]
+    expected = G * (math.sin(angle_rad) - mu * math.cos(angle_rad))
+    assert acceleration == pytest.approx(expected, rel=2e-2)
+
+
+def test_fast_path_equals_straightforward_pinocchio_step(robot):
+    """Kernel + aba against Pinocchio frames, Jacobians and the NumPy contact twin, step by step."""
+    rng = np.random.default_rng(11)
+    sim = Simulator(robot, control_period_s=5e-4)
+    twin = PinocchioStep(sim)
+    q = robot.neutral_configuration()
+    q[1 if robot.planar else 2] -= 0.002  # start in contact
+    v = rng.normal(size=robot.nv) * 0.05
+    sim.reset(q, v)
+    nv = robot.nv
+    for _ in range(400):
+        tau = rng.normal(size=len(robot.actuated_joints)) * 5.0
+        full = np.zeros(nv)
+        full[robot.actuated_v_index] = tau
+        q, v = twin.step(q, v, full)
+        sim.step(tau)
+        assert np.abs(sim.q - q).max() < 1e-9
+        assert np.abs(sim.v - v).max() < 1e-7
+    assert twin.flags.sum() > 0  # the comparison ran through contact
+
+
+def test_actuator_lag_is_first_order(spring_flamingo):
+    lag = 0.02
+    sim = Simulator(spring_flamingo, actuator_lag_s=lag, gravity=False, soft_stops=False)
+    q = spring_flamingo.neutral_configuration()
+    q[1] = 100.0
+    sim.reset(q)
+    tau = np.full(6, 1.0)
+    for _ in range(20):
+        sim.step(tau)
+    # After n steps of the exact discretisation the applied torque is 1 - exp(-t / T).
+    expected = 1.0 - math.exp(-sim.t_s / lag)
+    np.testing.assert_allclose(sim.sensors.tau_applied_nm, expected, rtol=1e-9)
+
+
+def test_torque_limits_clip_the_command(spring_flamingo):
+    sim = Simulator(spring_flamingo, gravity=False)
+    sim.step(np.full(6, 1e4))
+    np.testing.assert_allclose(sim.sensors.tau_applied_nm, spring_flamingo.torque_limit_nm)
+
+
+def test_touchdown_and_liftoff_events(spring_flamingo):
+    sim = Simulator(spring_flamingo, terrain=flat(0.0))
+    q = spring_flamingo.neutral_configuration()
+    q[1] += 0.01
+    sim.reset(q)
+    touchdowns = np.zeros(2, dtype=int)
+    for _ in range(200):
+        touchdowns += sim.step(np.zeros(6)).touchdowns
+    assert np.all(touchdowns >= 1)
+    assert np.all(sim.sensors.foot_contact == 1)

@@ -1,0 +1,87 @@
+"""Plain-NumPy twins of the Numba kernels, and a straightforward Pinocchio step to compare with."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+
+def terrain_twin(x_knots: np.ndarray, z_knots: np.ndarray, x: float) -> tuple[float, float, float]:
+    """Height and normal by np.interp, extrapolating the end segments."""
+    if x < x_knots[0]:
+        i = 0
+    elif x > x_knots[-1]:
+        i = len(x_knots) - 2
+    else:
+        i = min(np.searchsorted(x_knots, x, side="right") - 1, len(x_knots) - 2)
+    slope = (z_knots[i + 1] - z_knots[i]) / (x_knots[i + 1] - x_knots[i])
+    h = z_knots[i] + slope * (x - x_knots[i])
+    n = np.array([-slope, 1.0]) / np.hypot(slope, 1.0)
+    return h, n[0], n[1]
+
+
+def contact_twin(p, vel, height, nx, nz, params, anchor, in_contact):
+    """The contact law of ROBOTS.md written with vectors; returns (force, anchor, flag, depth)."""
+    kn, bn, kt, bt, mu, _ = params
+    n = np.array([nx, 0.0, nz])
+    depth = (height - p[2]) * nz
+    if depth <= 0.0:
+        return np.zeros(3), anchor.copy(), 0, depth
+    anchor = anchor.copy() if in_contact else p + depth * n
+    vn = vel @ n
+    fn = max(kn * depth - bn * vn, 0.0)
+    delta = p - anchor
+    delta_t = delta - (delta @ n) * n
+    vel_t = vel - vn * n
+    ft = -kt * delta_t - bt * vel_t
+    if np.linalg.norm(ft) > mu * fn:
+        ft = ft * (mu * fn / np.linalg.norm(ft))
+        anchor = p + depth * n + ft / kt
+    return fn * n + ft, anchor, 1, depth
+
+
+class PinocchioStep:
+    """Semi-implicit Euler written the straightforward way: Pinocchio frames and Jacobians."""
+
+    def __init__(self, sim) -> None:
+        self.sim = sim
+        self.model = sim.model
+        self.data = self.model.createData()
+        self.params = sim.contact.as_array()
+        n = len(sim.robot.contact_points)
+        self.anchors = np.zeros((n, 3))
+        self.flags = np.zeros(n, dtype=int)
+
+    def step(self, q, v, tau_act_full):
+        m, d, robot = self.model, self.data, self.sim.robot
+        pin.forwardKinematics(m, d, q, v)
+        pin.updateFramePlacements(m, d)
+        pin.computeJointJacobians(m, d, q)
+        tau = tau_act_full.copy()
+        for s in robot.soft_stops:
+            jid = m.getJointId(s.joint)
+            iq, iv = m.joints[jid].idx_q, m.joints[jid].idx_v
+            if q[iq] < s.lower_rad:
+                tau[iv] += max(
+                    s.stiffness_nm_per_rad * (s.lower_rad - q[iq]) - s.damping_nms_per_rad * v[iv],
+                    0.0,
+                )
+            elif q[iq] > s.upper_rad:
+                tau[iv] += min(
+                    s.stiffness_nm_per_rad * (s.upper_rad - q[iq]) - s.damping_nms_per_rad * v[iv],
+                    0.0,
+                )
+        terrain = self.sim.terrain
+        for i, c in enumerate(robot.contact_points):
+            p = d.oMf[c.frame_id].translation.copy()
+            vel = pin.getFrameVelocity(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED).linear
+            h, nx, nz = terrain_twin(terrain.x_m, terrain.z_m, p[0])
+            f, self.anchors[i], self.flags[i], _ = contact_twin(
+                p, vel, h, nx, nz, self.params, self.anchors[i], self.flags[i]
+            )
+            if self.flags[i]:
+                J = pin.getFrameJacobian(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]
+                tau += J.T @ f
+        a = pin.aba(m, d, q, v, tau)
+        v_next = v + self.sim.dt_s * a
+        return pin.integrate(m, q, v_next * self.sim.dt_s), v_next
