@@ -1,4 +1,4 @@
-"""A rigid block with contact points at its bottom corners: the simplest body to check contact with."""
+"""A rigid block with contact points at its bottom corners: the simplest body for contact checks."""
 
 from __future__ import annotations
 

@@ -28,7 +28,7 @@ def test_free_fall_follows_z0_minus_half_g_t2(robot):
     # Semi-implicit Euler gives z_n = z0 - g dt^2 n (n + 1) / 2 exactly: an O(dt) offset g t dt / 2.
     assert sim.q[iz] == pytest.approx(10.0 - G * t**2 / 2 - G * t * dt / 2, abs=1e-9)
     assert abs(sim.q[iz] - (10.0 - G * t**2 / 2)) <= G * t * dt / 2 + 1e-9
-    # Nothing but the base translates: the posture holds (no torques, no gravity torques in free fall).
+    # Nothing but the base translates: in free fall no joint feels a torque.
     np.testing.assert_allclose(sim.q[iz + 1 :] if robot.planar else sim.q[7:], 0.0, atol=1e-9)
 
 
