@@ -2,8 +2,8 @@
 
 Both writers walk the Pinocchio model (``model.joints``, ``model.parents``,
 ``model.jointPlacements``, ``model.inertias``, ``model.frames``); nothing is written by hand per
-robot. Numbers are written with 17 significant digits, so a round trip is exact up to the
-parsers' own arithmetic.
+robot. Numbers are written in Python's shortest round-trip form, so a round trip is exact up to
+the parsers' own arithmetic.
 
 URDF
     One link per Pinocchio joint, named after the joint's body frame (``body``, ``left_thigh``),
@@ -16,7 +16,10 @@ URDF
     Every operational frame (contact points, soles) becomes a massless link of the same name on a
     fixed joint ``{frame}_joint``; Pinocchio reads it back as a ``BODY`` frame at the same place.
     Revolute and prismatic joints carry ``<limit>`` with the model's effort, velocity and position
-    limits (no position limit is set: the knee stops are soft and live in the simulator).
+    limits; the last two are the largest double, Pinocchio's "no limit" (the knee stops are
+    soft and live in the simulator). URDF wants a ``<limit>`` on these joints, and a
+    ``continuous`` joint would load as a two-coordinate (cos, sin) joint, so a revolute
+    joint it is.
 
 MJCF
     One ``<body>`` per Pinocchio joint, with its ``<inertial>``. MuJoCo refuses moving bodies
@@ -30,7 +33,8 @@ MJCF
     ``integrator="Euler"`` and the model's gravity. No joint damping, armature, friction loss or
     limits, and the stick-figure geoms are ``contype="0" conaffinity="0"`` and weightless
     (``inertiafromgeom="false"``): MuJoCo adds nothing to the rigid-body dynamics. Operational
-    frames become ``<site>`` elements of the same name.
+    frames become ``<site>`` elements of the same name. ``floor=True`` adds a plane and small
+    colliding spheres at the contact points, for running MuJoCo's own contact model.
 """
 
 from __future__ import annotations

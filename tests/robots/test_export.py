@@ -1,5 +1,6 @@
 """URDF and MJCF exports: Pinocchio and MuJoCo load back the same robot, with the same dynamics."""
 
+import dataclasses
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -244,3 +245,40 @@ def test_standing_state_puts_the_soles_on_the_ground(any_robot, mujoco):
     mj_data.qpos[1 if any_robot.planar else 2] -= 0.001
     mujoco.mj_forward(mj_model, mj_data)
     assert mj_data.ncon == len(any_robot.contact_points)
+
+
+def _with_massless(robot, joint_names):
+    model = pin.Model(robot.model)
+    for name in joint_names:
+        model.inertias[model.getJointId(name)] = pin.Inertia.Zero()
+    return dataclasses.replace(robot, model=model)
+
+
+def test_a_massless_link_away_from_its_child_merges_with_the_joint_anchored(
+    spring_flamingo, mujoco
+):
+    """A massless shin: the knee moves into the foot body, anchored 0.42 m above the ankle."""
+    robot = _with_massless(spring_flamingo, ["left_knee"])
+    mj_model = mujoco_model(robot)
+    knee = mj_model.joint("left_knee")
+    assert mj_model.body(knee.bodyid[0]).name == "left_foot"
+    np.testing.assert_allclose(knee.pos, [0.0, 0.0, robot.spec.shin_length_m])
+    mj_data, smap = mujoco.MjData(mj_model), state_map(robot, mj_model)
+    model, data = robot.model, robot.model.createData()
+    rng = np.random.default_rng(10)
+    for _ in range(N_STATES):
+        q, v, tau = random_state(robot, rng)
+        mj_data.qfrc_applied[:] = smap.force_to_mujoco(q, tau)
+        set_state(mj_model, mj_data, smap, q, v)
+        a = pin.aba(model, data, q, v, tau)
+        assert_close(smap.acceleration_from_mujoco(q, v, mj_data.qacc), a, ENGINE_TOL)
+
+
+def test_a_massless_link_with_two_children_is_refused(spring_flamingo):
+    with pytest.raises(ValueError, match="'base_pitch' carries no mass"):
+        to_mjcf(_with_massless(spring_flamingo, ["base_pitch"]))
+
+
+def test_state_map_refuses_another_robots_model(spring_flamingo, m2, mujoco):
+    with pytest.raises(ValueError, match="nq, nv"):
+        state_map(spring_flamingo, mujoco_model(m2))
