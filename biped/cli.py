@@ -1,0 +1,207 @@
+"""The ``biped`` command.
+
+Sub-commands: ``info`` (a robot's parameters and model sizes), ``export`` (URDF or MJCF),
+``simulate`` (a short standing-then-collapsing run that reports what happened). Every robot
+command takes ``--param NAME=VALUE`` (repeatable) to vary the robot's parameters.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from biped.robots import Robot, build_robot, get_spec, parse_params, robot_names, vary
+
+
+def _robot_from_args(args: argparse.Namespace) -> Robot:
+    spec = get_spec(args.robot)
+    return build_robot(vary(spec, **parse_params(spec, args.param)))
+
+
+def _add_robot_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("robot", choices=robot_names(), help="which robot")
+    parser.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="change one parameter of the robot (repeatable), e.g. thigh_mass_kg=0.9; "
+        "inertias take three comma-separated numbers; `biped info ROBOT` lists the names",
+    )
+
+
+def robot_info(robot: Robot) -> dict:
+    """What ``biped info`` reports, as a JSON-ready dict."""
+    params = {}
+    for f in dataclasses.fields(robot.spec):
+        value = getattr(robot.spec, f.name)
+        params[f.name] = list(value) if isinstance(value, tuple) else value
+    return {
+        "robot": robot.name,
+        "planar": robot.planar,
+        "total_mass_kg": round(robot.total_mass_kg, 6),
+        "nq": robot.nq,
+        "nv": robot.nv,
+        "joints": list(robot.joint_names),
+        "actuated_joints": list(robot.actuated_joints),
+        "torque_limits_nm": dict(
+            zip(robot.actuated_joints, robot.torque_limit_nm.tolist(), strict=True)
+        ),
+        "contact_points": {
+            c.name: {
+                "foot": c.foot,
+                "joint": robot.model.names[c.joint_id],
+                "position_m": c.local_position_m.tolist(),
+            }
+            for c in robot.contact_points
+        },
+        "parameters": params,
+    }
+
+
+def _info(args: argparse.Namespace) -> int:
+    info = robot_info(_robot_from_args(args))
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    print(
+        f"{info['robot']}: {'planar' if info['planar'] else '3D'}, "
+        f"total mass {info['total_mass_kg']:.2f} kg, nq = {info['nq']}, nv = {info['nv']}"
+    )
+    print("joints:   " + ", ".join(info["joints"]))
+    print(
+        "torque limits (N m): "
+        + ", ".join(f"{k} {v:g}" for k, v in info["torque_limits_nm"].items())
+    )
+    print("contact points: " + ", ".join(info["contact_points"]))
+    print("parameters:")
+    for name, value in info["parameters"].items():
+        print(f"  {name} = {value}")
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from biped.robots.export import export
+
+    path = export(_robot_from_args(args), args.format, args.output)
+    print(f"wrote {args.format.upper()} of {args.robot} to {path}")
+    return 0
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from biped.dynamics import Simulator
+    from biped.dynamics.simulator import SimulationDiverged
+
+    robot = _robot_from_args(args)
+    if not args.duration > 0:
+        raise ValueError(f"--duration must be positive, got {args.duration}")
+    if not 0 <= args.hold <= args.duration:
+        raise ValueError(f"--hold must be between 0 and --duration, got {args.hold}")
+    print("compiling the physics kernels (cached after the first run)...", file=sys.stderr)
+    sim = Simulator(robot)
+    q_ref = robot.neutral_configuration()
+    sim.reset(q_ref)
+    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
+    kp = np.where(["ankle" in j for j in robot.actuated_joints], 100.0, 300.0)
+    kd = np.where(["ankle" in j for j in robot.actuated_joints], 0.5, 5.0)
+    iz = 1 if robot.planar else 2
+    s = sim.sensors
+    n_periods = int(round(args.duration / sim.control_period_s))
+    n_hold = int(round(args.hold / sim.control_period_s))
+    heights = np.empty(n_periods)
+    diverged = None
+    t0 = time.perf_counter()
+    try:
+        for i in range(n_periods):
+            tau = kp * (q_ref[iq] - s.q[iq]) - kd * s.v[robot.actuated_v_index]
+            sim.step(tau if i < n_hold else np.zeros_like(tau))
+            heights[i] = s.q[iz]
+    except SimulationDiverged as err:
+        diverged = str(err)
+        heights = heights[:i]
+    wall = time.perf_counter() - t0
+    report = {
+        "robot": robot.name,
+        "sim_s": round(sim.t_s, 6),
+        "wall_s": round(wall, 3),
+        "real_time_factor": round(sim.t_s / wall, 1) if wall > 0 else None,
+        "dt_s": sim.dt_s,
+        "hip_height_start_m": round(float(q_ref[iz]), 4),
+        "hip_height_end_of_hold_m": round(float(heights[max(min(n_hold, len(heights)) - 1, 0)]), 4),
+        "hip_height_end_m": round(float(heights[-1]), 4) if len(heights) else None,
+        "foot_force_n": s.foot_force_n[:, 2].round(1).tolist(),
+        "diverged": diverged,
+    }
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print(
+            f"{robot.name}: held its posture for {args.hold:g} s, then went limp; "
+            f"simulated {report['sim_s']:g} s in {report['wall_s']:g} s "
+            f"({report['real_time_factor']}x real time)"
+        )
+        print(
+            f"hip height {report['hip_height_start_m']} m at the start, "
+            f"{report['hip_height_end_of_hold_m']} m at the end of the hold, "
+            f"{report['hip_height_end_m']} m at the end"
+        )
+        if diverged:
+            print(f"stopped early: {diverged}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``biped`` command."""
+    parser = argparse.ArgumentParser(
+        prog="biped",
+        description="Simulated bipeds learn to walk: virtual model control + Q-learning (TW-RL).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    info = sub.add_parser("info", help="a robot's parameters, mass, nq, nv, joints, contacts")
+    _add_robot_arguments(info)
+    info.add_argument("--json", action="store_true", help="print one JSON object")
+    info.set_defaults(func=_info)
+
+    export = sub.add_parser("export", help="write the robot as URDF or MJCF")
+    _add_robot_arguments(export)
+    export.add_argument("--format", required=True, choices=("urdf", "mjcf"), help="file format")
+    export.add_argument("--output", "-o", required=True, help="path of the file to write")
+    export.set_defaults(func=_export)
+
+    simulate = sub.add_parser(
+        "simulate", help="stand under a posture PD, then go limp: a short physics run"
+    )
+    _add_robot_arguments(simulate)
+    simulate.add_argument("--duration", type=float, default=2.0, help="simulated seconds (s)")
+    simulate.add_argument(
+        "--hold",
+        type=float,
+        default=1.5,
+        help="seconds of posture hold before the torques go to zero (s)",
+    )
+    simulate.add_argument("--json", action="store_true", help="print one JSON object")
+    simulate.set_defaults(func=_simulate)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``biped`` command; bad input prints one clear line and exits with status 2."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except ValueError as err:
+        parser.exit(2, f"biped: error: {err}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
