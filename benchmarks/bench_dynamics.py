@@ -139,7 +139,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--repeats", type=int, default=5, help="timed repetitions (median)")
     parser.add_argument("--periods", type=int, default=1000, help="control periods per repetition")
     args = parser.parse_args(argv)
-    results = [bench(make_robot(name), args.repeats, args.periods) for name in ("spring-flamingo", "m2")]
+    results = [
+        bench(make_robot(name), args.repeats, args.periods) for name in ("spring-flamingo", "m2")
+    ]
     print(json.dumps({"benchmark": "dynamics", "results": results}, indent=2))
 
 

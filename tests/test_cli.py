@@ -61,7 +61,9 @@ def test_export_writes_a_loadable_file(capsys, tmp_path, fmt):
     path = tmp_path / f"robot.{fmt}"
     code, out, _ = run(capsys, "export", "spring-flamingo", "--format", fmt, "--output", str(path))
     assert code == 0 and path.exists()
-    model = pin.buildModelFromUrdf(str(path)) if fmt == "urdf" else pin.buildModelFromMJCF(str(path))
+    model = (
+        pin.buildModelFromUrdf(str(path)) if fmt == "urdf" else pin.buildModelFromMJCF(str(path))
+    )
     assert model.nv == 9
     assert sum(i.mass for i in model.inertias) == pytest.approx(14.2248, abs=1e-9)
 
