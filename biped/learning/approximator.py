@@ -72,8 +72,9 @@ class Approximator(abc.ABC):
     def update(self, state: ArrayLike, action: int, target: float, step_size: float) -> float:
         """Move Q(state, action) toward ``target`` and return ``target - Q`` before the move.
 
-        On a state whose features are not shared with other actions' updates, the estimate
-        moves by exactly ``step_size * (target - estimate)``.
+        The estimate at ``state`` moves by exactly ``step_size * (target - estimate)``, as long
+        as the state's active features are distinct (they always are, except in a hashed CMAC
+        where two tilings of this state collide, which moves it further).
         """
 
     @abc.abstractmethod
