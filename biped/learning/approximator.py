@@ -32,6 +32,8 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike
 
+from biped.learning.greedy import largest
+
 
 class Approximator(abc.ABC):
     """Q(s, a) over a box of continuous states and ``n_actions`` discrete actions.
@@ -96,7 +98,7 @@ class Approximator(abc.ABC):
 
     def max_value(self, state: ArrayLike) -> float:
         """Return max over actions of Q(state, a)."""
-        return float(self.values(state).max())
+        return largest(self.values(state))
 
     def copy(self) -> Approximator:
         """Return an independent copy, weights included."""

@@ -43,9 +43,7 @@ _HASH_BITS = 62
 @numba.njit(cache=True)
 def cmac_tiles(
     state: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    inv_width: np.ndarray,
+    box: np.ndarray,
     offsets: np.ndarray,
     n_tiles: np.ndarray,
     hash_table: np.ndarray,
@@ -54,6 +52,8 @@ def cmac_tiles(
 ) -> bool:
     """Write the active row of every tiling into ``tiles`` (shape (n_tilings,)).
 
+    ``box`` has shape (3, dim), its rows the lower corner, the upper corner and the inverse
+    tile width (one array rather than three: each argument costs a tenth of a microsecond).
     ``offsets`` (n_tilings, dim) are in tiles, in [0, 1); ``n_tiles`` (dim,) is the number of
     tiles per tiling along each dimension. With ``hash_size == 0`` the row is the dense index
     ``i * prod(n_tiles) + flat(coordinates)``; otherwise the XOR of ``hash_table[0, i]`` and
@@ -71,7 +71,7 @@ def cmac_tiles(
         index = 0
         key = hash_table[0, i] if hash_size > 0 else 0
         for k in range(dim):
-            u = (min(max(state[k], lower[k]), upper[k]) - lower[k]) * inv_width[k]
+            u = (min(max(state[k], box[0, k]), box[1, k]) - box[0, k]) * box[2, k]
             # n_tiles has room for the displaced last tile; the min only guards rounding.
             c = min(int(math.floor(u + offsets[i, k])), n_tiles[k] - 1)
             index = index * n_tiles[k] + c
@@ -84,9 +84,7 @@ def cmac_tiles(
 @numba.njit(cache=True)
 def cmac_values(
     state: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    inv_width: np.ndarray,
+    box: np.ndarray,
     offsets: np.ndarray,
     n_tiles: np.ndarray,
     hash_table: np.ndarray,
@@ -99,9 +97,7 @@ def cmac_values(
     Returns False if the state is not finite (see :func:`cmac_tiles`).
     """
     tiles = np.empty(offsets.shape[0], dtype=np.int64)
-    if not cmac_tiles(
-        state, lower, upper, inv_width, offsets, n_tiles, hash_table, hash_size, tiles
-    ):
+    if not cmac_tiles(state, box, offsets, n_tiles, hash_table, hash_size, tiles):
         return False
     out[:] = 0.0
     for i in range(tiles.shape[0]):
@@ -113,9 +109,7 @@ def cmac_values(
 @numba.njit(cache=True)
 def cmac_update(
     state: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    inv_width: np.ndarray,
+    box: np.ndarray,
     offsets: np.ndarray,
     n_tiles: np.ndarray,
     hash_table: np.ndarray,
@@ -132,9 +126,7 @@ def cmac_update(
     """
     n_tilings = offsets.shape[0]
     tiles = np.empty(n_tilings, dtype=np.int64)
-    if not cmac_tiles(
-        state, lower, upper, inv_width, offsets, n_tiles, hash_table, hash_size, tiles
-    ):
+    if not cmac_tiles(state, box, offsets, n_tiles, hash_table, hash_size, tiles):
         return np.nan
     estimate = 0.0
     for i in range(n_tilings):
@@ -205,9 +197,9 @@ class CMAC(Approximator):
         self.tile_width = per_dimension("tile_width", tile_width, self.dim, np.float64)
         if not np.all(np.isfinite(self.tile_width) & (self.tile_width > 0.0)):
             raise ValueError(f"tile_width must be positive and finite, got {self.tile_width}")
-        self._inv_width = 1.0 / self.tile_width
+        self._box = np.stack([self.lower, self.upper, 1.0 / self.tile_width])
         # The clipped state spans [0, span] tiles; a displaced tiling needs one tile more.
-        span = (self.upper - self.lower) * self._inv_width
+        span = (self.upper - self.lower) * self._box[2]
         self.n_tiles = np.ceil(span).astype(np.int64) + 1
         self.offsets = tiling_offsets(self.n_tilings, self.dim)
         self.hash_size = 0 if hash_size is None else check_positive_int("hash_size", hash_size)
@@ -215,6 +207,7 @@ class CMAC(Approximator):
         self.hash_table = self._make_hash_table(hash_table)
         n_rows = self.hash_size or self.n_tilings * int(np.prod(self.n_tiles))
         self._weights = np.empty((n_rows, self.n_actions))
+        self._arguments = (self._box, self.offsets, self.n_tiles, self.hash_table, self.hash_size)
         self.reset(initial_value)
 
     def _make_hash_table(self, hash_table: np.ndarray | None) -> np.ndarray:
@@ -241,17 +234,7 @@ class CMAC(Approximator):
         """Return shape (n_tilings,) int64: the row of :attr:`weights` each tiling activates."""
         state = self._check_state(state)
         tiles = np.empty(self.n_tilings, dtype=np.int64)
-        if not cmac_tiles(
-            state,
-            self.lower,
-            self.upper,
-            self._inv_width,
-            self.offsets,
-            self.n_tiles,
-            self.hash_table,
-            self.hash_size,
-            tiles,
-        ):
+        if not cmac_tiles(state, *self._arguments, tiles):
             raise self._refuse_state(state)
         return tiles
 
@@ -259,18 +242,7 @@ class CMAC(Approximator):
         """Return Q(state, a) for every action a, shape (n_actions,), a new array."""
         state = self._check_state(state)
         out = np.empty(self.n_actions)
-        if not cmac_values(
-            state,
-            self.lower,
-            self.upper,
-            self._inv_width,
-            self.offsets,
-            self.n_tiles,
-            self.hash_table,
-            self.hash_size,
-            self._weights,
-            out,
-        ):
+        if not cmac_values(state, *self._arguments, self._weights, out):
             raise self._refuse_state(state)
         return out
 
@@ -282,18 +254,7 @@ class CMAC(Approximator):
         check_target(target)
         check_step_size(step_size)
         error = cmac_update(
-            state,
-            self.lower,
-            self.upper,
-            self._inv_width,
-            self.offsets,
-            self.n_tiles,
-            self.hash_table,
-            self.hash_size,
-            self._weights,
-            action,
-            float(target),
-            float(step_size),
+            state, *self._arguments, self._weights, action, float(target), float(step_size)
         )
         if math.isnan(error):
             raise self._refuse_state(state)

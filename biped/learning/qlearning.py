@@ -25,10 +25,19 @@ from numpy.typing import ArrayLike
 
 from biped.learning.approximator import Approximator
 from biped.learning.factory import approximator_from_state_dict
+from biped.learning.greedy import best_and_ties, nth_best
 from biped.learning.io import load_npz, save_npz, with_prefix, without_prefix
 
 FILE_FORMAT = "biped.learning.QLearner/1"
 """The ``format`` entry of a saved learner; loading refuses any other."""
+
+
+def _uniform_index(rng: np.random.Generator, n: int) -> int:
+    """Return a uniform integer in [0, n) from one ``rng.random()``.
+
+    Ten times cheaper than ``rng.integers(n)``; the bias, below 2**-53 * n, is immaterial.
+    """
+    return min(int(rng.random() * n), n - 1)
 
 
 def _check_number(name: str, value: object, low: float, high: float, *, open_low: bool) -> None:
@@ -120,10 +129,10 @@ class QLearner:
         ``rng`` is drawn from only when there is a tie.
         """
         q = self.approximator.values(state)
-        best = np.flatnonzero(q == q.max())
-        if best.size == 1:
-            return int(best[0])
-        return int(best[rng.integers(best.size)])
+        best, ties = best_and_ties(q)
+        if ties == 1:
+            return best
+        return nth_best(q, _uniform_index(rng, ties))
 
     def act(self, state: ArrayLike, rng: np.random.Generator, epsilon: float | None = None) -> int:
         """Return an epsilon-greedy action in ``state``.
@@ -133,7 +142,7 @@ class QLearner:
         """
         epsilon = self.config.epsilon if epsilon is None else epsilon
         if epsilon > 0.0 and rng.random() < epsilon:
-            return int(rng.integers(self.n_actions))
+            return _uniform_index(rng, self.n_actions)
         return self.greedy(state, rng)
 
     def target(self, reward: float, next_state: ArrayLike, terminal: bool) -> float:

@@ -44,12 +44,8 @@ MIN_WIDTH_OVER_SPACING = 0.05
 @numba.njit(cache=True)
 def grbf_features(
     state: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    first_centre: np.ndarray,
-    spacing: np.ndarray,
+    grid: np.ndarray,
     n_centres: np.ndarray,
-    inv_width: np.ndarray,
     cutoff_widths: float,
     normalised: bool,
     index: np.ndarray,
@@ -57,9 +53,12 @@ def grbf_features(
 ) -> tuple[int, float]:
     """Write the active features into ``index`` (flat C-order centre) and ``phi`` (value).
 
-    ``index`` and ``phi`` must hold ``prod(n_centres)`` entries. Returns the number of active
+    ``grid`` has shape (5, dim), its rows the lower corner, the upper corner, the first centre,
+    the spacing of the centres and the inverse width (one array rather than five: each argument
+    costs a tenth of a microsecond). ``index`` and ``phi`` must hold ``prod(n_centres)``
+    entries. ``cutoff_widths`` may be inf (every centre is active). Returns the number of active
     features and the sum of their squares (after normalisation), or (-1, nan) if the state is
-    not finite. ``cutoff_widths`` may be inf (every centre is active).
+    not finite.
     """
     dim = state.shape[0]
     for k in range(dim):
@@ -70,18 +69,19 @@ def grbf_features(
     phi[0] = 1.0
     total = 1.0
     for k in range(dim):
-        x = min(max(state[k], lower[k]), upper[k])
+        x = min(max(state[k], grid[0, k]), grid[1, k])
+        first_centre, spacing, inv_width = grid[2, k], grid[3, k], grid[4, k]
         first = 0
         last = n_centres[k] - 1
-        if math.isfinite(cutoff_widths) and spacing[k] > 0.0:
-            reach = cutoff_widths / inv_width[k]
-            first = max(first, int(math.ceil((x - reach - first_centre[k]) / spacing[k])))
-            last = min(last, int(math.floor((x + reach - first_centre[k]) / spacing[k])))
+        if math.isfinite(cutoff_widths) and spacing > 0.0:
+            reach = cutoff_widths / inv_width
+            first = max(first, int(math.ceil((x - reach - first_centre) / spacing)))
+            last = min(last, int(math.floor((x + reach - first_centre) / spacing)))
         # Expand the outer product in place, from the back, one dimension at a time.
         n_here = last - first + 1
         sum_here = 0.0
         for j in range(n_here - 1, -1, -1):
-            z = (x - first_centre[k] - (first + j) * spacing[k]) * inv_width[k]
+            z = (x - first_centre - (first + j) * spacing) * inv_width
             g = math.exp(-0.5 * z * z)
             sum_here += g
             for m in range(count - 1, -1, -1):
@@ -99,29 +99,55 @@ def grbf_features(
 
 @numba.njit(cache=True)
 def grbf_values(
-    index: np.ndarray, phi: np.ndarray, count: int, weights: np.ndarray, out: np.ndarray
-) -> None:
-    """Write ``sum_m phi[m] * weights[index[m]]`` over the first ``count`` features to ``out``."""
+    state: np.ndarray,
+    grid: np.ndarray,
+    n_centres: np.ndarray,
+    cutoff_widths: float,
+    normalised: bool,
+    index: np.ndarray,
+    phi: np.ndarray,
+    weights: np.ndarray,
+    out: np.ndarray,
+) -> bool:
+    """Write ``sum_m phi[m] * weights[index[m]]`` over the active features into ``out``.
+
+    The arguments before ``weights`` are those of :func:`grbf_features` (``index`` and ``phi``
+    are scratch). Returns False if the state is not finite.
+    """
+    count, _ = grbf_features(state, grid, n_centres, cutoff_widths, normalised, index, phi)
+    if count < 0:
+        return False
     out[:] = 0.0
     for m in range(count):
         row = index[m]
         p = phi[m]
         for a in range(out.shape[0]):
             out[a] += p * weights[row, a]
+    return True
 
 
 @numba.njit(cache=True)
 def grbf_update(
+    state: np.ndarray,
+    grid: np.ndarray,
+    n_centres: np.ndarray,
+    cutoff_widths: float,
+    normalised: bool,
     index: np.ndarray,
     phi: np.ndarray,
-    count: int,
-    squares: float,
     weights: np.ndarray,
     action: int,
     target: float,
     step_size: float,
 ) -> float:
-    """Move Q toward ``target`` by ``step_size`` of the error (NLMS); return the error."""
+    """Move Q(state, action) toward ``target`` by ``step_size`` of the error (NLMS).
+
+    The arguments before ``weights`` are those of :func:`grbf_features`. Returns the error
+    before the update, or NaN (and changes nothing) if the state is not finite.
+    """
+    count, squares = grbf_features(state, grid, n_centres, cutoff_widths, normalised, index, phi)
+    if count < 0:
+        return np.nan
     estimate = 0.0
     for m in range(count):
         estimate += phi[m] * weights[index[m], action]
@@ -187,7 +213,9 @@ class GaussianRBF(Approximator):
                 f"widths must be finite and at least {MIN_WIDTH_OVER_SPACING} times the "
                 f"spacing {least / MIN_WIDTH_OVER_SPACING}, got {self.widths}"
             )
-        self._inv_width = 1.0 / self.widths
+        self._grid = np.stack(
+            [self.lower, self.upper, self._first_centre, self.spacing, 1.0 / self.widths]
+        )
         if not isinstance(normalised, (bool, np.bool_)):
             raise ValueError(f"normalised must be a bool, got {normalised!r}")
         self.normalised = bool(normalised)
@@ -200,6 +228,7 @@ class GaussianRBF(Approximator):
         self._index = np.empty(n_features, dtype=np.int64)
         self._phi = np.empty(n_features)
         self._weights = np.empty((n_features, self.n_actions))
+        self._arguments = self._kernel_arguments()
         self.reset(initial_value)
 
     @property
@@ -212,54 +241,39 @@ class GaussianRBF(Approximator):
         grid = np.meshgrid(*axes, indexing="ij")
         return np.stack([g.ravel() for g in grid], axis=1)
 
-    def _features(self, state: ArrayLike) -> tuple[int, float]:
-        state = self._check_state(state)
-        count, squares = grbf_features(
-            state,
-            self.lower,
-            self.upper,
-            self._first_centre,
-            self.spacing,
-            self.n_centres,
-            self._inv_width,
-            math.inf if self.cutoff_widths is None else self.cutoff_widths,
-            self.normalised,
-            self._index,
-            self._phi,
-        )
-        if count < 0:
-            raise self._refuse_state(state)
-        return count, squares
+    def _kernel_arguments(self) -> tuple:
+        cutoff = math.inf if self.cutoff_widths is None else self.cutoff_widths
+        return (self._grid, self.n_centres, cutoff, self.normalised, self._index, self._phi)
 
     def features(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Return the active features: their rows of :attr:`weights` and their values."""
-        count, _ = self._features(state)
+        state = self._check_state(state)
+        count, _ = grbf_features(state, *self._arguments)
+        if count < 0:
+            raise self._refuse_state(state)
         return self._index[:count].copy(), self._phi[:count].copy()
 
     def values(self, state: ArrayLike) -> np.ndarray:
         """Return Q(state, a) for every action a, shape (n_actions,), a new array."""
-        count, _ = self._features(state)
+        state = self._check_state(state)
         out = np.empty(self.n_actions)
-        grbf_values(self._index, self._phi, count, self._weights, out)
+        if not grbf_values(state, *self._arguments, self._weights, out):
+            raise self._refuse_state(state)
         return out
 
     def update(self, state: ArrayLike, action: int, target: float, step_size: float) -> float:
         """Move Q(state, action) by ``step_size * (target - Q)`` along the gradient; return the
         error."""
+        state = self._check_state(state)
         action = self._check_action(action)
         check_target(target)
         check_step_size(step_size)
-        count, squares = self._features(state)
-        return grbf_update(
-            self._index,
-            self._phi,
-            count,
-            squares,
-            self._weights,
-            action,
-            float(target),
-            float(step_size),
+        error = grbf_update(
+            state, *self._arguments, self._weights, action, float(target), float(step_size)
         )
+        if math.isnan(error):
+            raise self._refuse_state(state)
+        return error
 
     def reset(self, initial_value: float) -> None:
         """Set the weights so that Q = ``initial_value``.

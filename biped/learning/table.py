@@ -25,11 +25,11 @@ from biped.learning.approximator import (
 
 
 @numba.njit(cache=True)
-def table_cell(
-    state: np.ndarray, lower: np.ndarray, inv_width: np.ndarray, n_cells: np.ndarray
-) -> int:
+def table_cell(state: np.ndarray, box: np.ndarray, n_cells: np.ndarray) -> int:
     """Return the flat (C-order) index of the cell holding ``state``, or -1 if it is not finite.
 
+    ``box`` has shape (3, dim), its rows the lower corner, the upper corner and the inverse
+    cell width (one array rather than three: each argument costs a tenth of a microsecond).
     Coordinates are clipped to ``[0, n_cells[k] - 1]``, which clips the state to the box.
     """
     index = 0
@@ -38,9 +38,31 @@ def table_cell(
         if not math.isfinite(x):
             return -1
         # Clip in floating point before the cast, so that a huge state cannot overflow it.
-        u = min(max((x - lower[k]) * inv_width[k], 0.0), n_cells[k] - 1.0)
+        u = min(max((x - box[0, k]) * box[2, k], 0.0), n_cells[k] - 1.0)
         index = index * n_cells[k] + int(math.floor(u))
     return index
+
+
+@numba.njit(cache=True)
+def table_update(
+    state: np.ndarray,
+    box: np.ndarray,
+    n_cells: np.ndarray,
+    weights: np.ndarray,
+    action: int,
+    target: float,
+    step_size: float,
+) -> float:
+    """Move the cell's Q(state, action) by ``step_size`` of the error; return the error.
+
+    Returns NaN (and changes nothing) if the state is not finite.
+    """
+    cell = table_cell(state, box, n_cells)
+    if cell < 0:
+        return np.nan
+    error = target - weights[cell, action]
+    weights[cell, action] += step_size * error
+    return error
 
 
 class TableApproximator(Approximator):
@@ -73,14 +95,14 @@ class TableApproximator(Approximator):
         if np.any(self.n_cells < 1):
             raise ValueError(f"n_cells must be >= 1 in every dimension, got {self.n_cells}")
         self.cell_width = (self.upper - self.lower) / self.n_cells
-        self._inv_width = 1.0 / self.cell_width
+        self._box = np.stack([self.lower, self.upper, 1.0 / self.cell_width])
         self._weights = np.empty((int(np.prod(self.n_cells)), self.n_actions))
         self.reset(initial_value)
 
     def cell(self, state: ArrayLike) -> int:
         """Return the flat index of the cell (row of :attr:`weights`) that holds ``state``."""
         state = self._check_state(state)
-        index = table_cell(state, self.lower, self._inv_width, self.n_cells)
+        index = table_cell(state, self._box, self.n_cells)
         if index < 0:
             raise self._refuse_state(state)
         return index
@@ -94,10 +116,13 @@ class TableApproximator(Approximator):
         action = self._check_action(action)
         check_target(target)
         check_step_size(step_size)
-        row = self._weights[self.cell(state)]
-        error = target - row[action]
-        row[action] += step_size * error
-        return float(error)
+        state = self._check_state(state)
+        error = table_update(
+            state, self._box, self.n_cells, self._weights, action, float(target), float(step_size)
+        )
+        if math.isnan(error):
+            raise self._refuse_state(state)
+        return error
 
     def reset(self, initial_value: float) -> None:
         """Set every cell's value of every action to ``initial_value``."""

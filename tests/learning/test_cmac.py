@@ -194,7 +194,7 @@ def test_value_and_update_kernels_agree_with_their_twins(hash_size):
     cmac = make(hash_size=hash_size)
     rng = np.random.default_rng(8)
     weights = rng.normal(size=cmac.weights.shape)
-    args = (LOWER, UPPER, 1.0 / WIDTH, cmac.offsets, cmac.n_tiles, cmac.hash_table, cmac.hash_size)
+    args = cmac._arguments
     for state in states(rng, 50, margin=0.2):
         tiles = np.empty(8, dtype=np.int64)
         assert cmac_tiles(state, *args, tiles)

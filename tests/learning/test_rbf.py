@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped.learning.rbf import GaussianRBF, grbf_update, grbf_values
+from biped.learning.rbf import GaussianRBF, grbf_features, grbf_update, grbf_values
 from tests.learning.twins import grbf_dense_twin, grbf_update_twin
 
 LOWER = np.array([-1.0, 0.0, 2.0])
@@ -74,13 +74,14 @@ def test_value_and_update_kernels_agree_with_their_twins(normalised):
     weights = rng.normal(size=rbf.weights.shape)
     for state in rng.uniform(LOWER, UPPER, size=(30, 3)):
         phi = dense_features(rbf, state)
-        count, squares = rbf._features(state)
+        count, squares = grbf_features(state, *rbf._arguments)
+        assert count == np.count_nonzero(phi)
         out = np.empty(3)
-        grbf_values(rbf._index, rbf._phi, count, weights, out)
+        assert grbf_values(state, *rbf._arguments, weights, out)
         np.testing.assert_allclose(out, phi @ weights, rtol=1e-12)
         assert squares == pytest.approx(phi @ phi, rel=1e-12)
         expected, expected_error = grbf_update_twin(weights, phi, 2, 0.5, 0.3)
-        error = grbf_update(rbf._index, rbf._phi, count, squares, weights, 2, 0.5, 0.3)
+        error = grbf_update(state, *rbf._arguments, weights, 2, 0.5, 0.3)
         np.testing.assert_allclose(weights, expected, rtol=1e-12, atol=1e-15)
         assert error == pytest.approx(expected_error, rel=1e-12)
 

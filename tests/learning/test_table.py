@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped.learning.table import TableApproximator, table_cell
+from biped.learning.table import TableApproximator, table_cell, table_update
 from tests.learning.twins import table_cell_twin
 
 LOWER = np.array([-0.5, 0.0, 1.0])
@@ -19,8 +19,24 @@ def test_cell_kernel_agrees_with_its_twin_inside_and_outside_the_box():
     extent = UPPER - LOWER
     for state in rng.uniform(LOWER - extent, UPPER + extent, size=(500, 3)):
         expected = table_cell_twin(state, LOWER, UPPER, N_CELLS)
-        assert table_cell(state, LOWER, 1.0 / table.cell_width, N_CELLS) == expected
+        box = np.stack([LOWER, UPPER, N_CELLS / (UPPER - LOWER)])
+        assert table_cell(state, box, N_CELLS) == expected
         assert table.cell(state) == expected
+
+
+def test_update_kernel_agrees_with_its_twin():
+    table = TableApproximator(LOWER, UPPER, 3, n_cells=N_CELLS)
+    rng = np.random.default_rng(5)
+    weights = rng.normal(size=table.weights.shape)
+    for state in rng.uniform(LOWER - 0.5, UPPER + 0.5, size=(100, 3)):
+        cell = table_cell_twin(state, LOWER, UPPER, N_CELLS)
+        expected = weights.copy()
+        expected_error = 0.5 - weights[cell, 2]
+        expected[cell, 2] += 0.3 * expected_error
+        assert table_update(state, table._box, N_CELLS, weights, 2, 0.5, 0.3) == expected_error
+        np.testing.assert_array_equal(weights, expected)
+    nan_state = np.array([np.nan, 0.0, 1.5])
+    assert np.isnan(table_update(nan_state, table._box, N_CELLS, weights, 0, 1.0, 0.1))
 
 
 def test_faces_and_outside_states_fall_in_the_edge_cells():
