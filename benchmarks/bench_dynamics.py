@@ -4,11 +4,12 @@ For each robot standing with its feet loaded, prints JSON with:
 
 - ``us_per_step``: our step (fused Numba kernel + ``pin.aba``), timed over control periods;
 - ``floor_us_per_step``: one ``pin.aba`` plus one ``pin.integrate`` from Python, nothing else;
-- ``ratio``: the two divided (the issue's floor is 2.0, the goal 1.2);
+- ``ratio``: the two divided (the issue's floor is 2.0, the goal 1.2), the median over
+  alternating blocks so that the load of a shared machine falls on both alike;
 - where MuJoCo is installed, ``mujoco_us_per_step`` for the exported MJCF (same dt, Euler,
   sphere contacts at our contact points on a plane) and ``ratio_to_mujoco``.
 
-Run: ``python benchmarks/bench_dynamics.py [--repeats N]``.
+Run: ``python benchmarks/bench_dynamics.py [--blocks N] [--periods N]``.
 """
 
 from __future__ import annotations
@@ -23,13 +24,13 @@ import pinocchio as pin
 from biped.dynamics import DEFAULT_DT_S, Simulator
 from biped.robots import Robot, make_robot
 
-STEPS_PER_CALL = 10
+STEPS_PER_CALL = 2  # a 1 kHz controller at dt = 0.5 ms
 #: Posture-hold gains per joint kind: (kp N m/rad, kd N m s/rad); ankle damping stays below
 #: the zero-order-hold limit kd T / I < 2 of a light foot.
 GAINS = {
     "hip": (300.0, 5.0),
     "knee": (300.0, 5.0),
-    "ankle": (100.0, 0.5),
+    "ankle": (300.0, 0.5),
     "hip_yaw": (300.0, 3.0),
     "hip_roll": (500.0, 5.0),
     "hip_pitch": (500.0, 5.0),
@@ -43,31 +44,41 @@ def posture_gains(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
     return np.array([GAINS[k][0] for k in kinds]), np.array([GAINS[k][1] for k in kinds])
 
 
-def time_ours(robot: Robot, periods: int) -> tuple[float, int, np.ndarray, np.ndarray]:
-    """Median-free total: microseconds per physics step, and the contacts loaded at the end."""
-    sim = Simulator(robot, dt_s=DEFAULT_DT_S, control_period_s=DEFAULT_DT_S * STEPS_PER_CALL)
-    q_ref = robot.neutral_configuration()
-    sim.reset(q_ref)
-    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
-    iv = robot.actuated_v_index
-    kp, kd = posture_gains(robot)
-    s = sim.sensors
+class OurStanding:
+    """Our simulator standing under a posture hold; times only ``Simulator.step``."""
 
-    def hold() -> np.ndarray:
-        return kp * (q_ref[iq] - s.q[iq]) - kd * s.v[iv]
+    def __init__(self, robot: Robot) -> None:
+        self.robot = robot
+        self.sim = Simulator(
+            robot, dt_s=DEFAULT_DT_S, control_period_s=DEFAULT_DT_S * STEPS_PER_CALL
+        )
+        self.q_ref = robot.neutral_configuration()
+        self.sim.reset(self.q_ref)
+        self.iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
+        self.kp, self.kd = posture_gains(robot)
+        self.run(100)  # settle onto all contact points
 
-    for _ in range(100):  # settle
-        sim.step(hold())
-    elapsed = 0.0
-    for _ in range(periods):
-        tau = hold()
-        t0 = time.perf_counter()
-        sim.step(tau)
-        elapsed += time.perf_counter() - t0
-    return elapsed / (periods * STEPS_PER_CALL) * 1e6, int(sim.point_in_contact.sum()), sim.q, sim.v
+    def hold(self) -> np.ndarray:
+        s = self.sim.sensors
+        return (
+            self.kp * (self.q_ref[self.iq] - s.q[self.iq])
+            - self.kd * s.v[self.robot.actuated_v_index]
+        )
+
+    def run(self, periods: int) -> float:
+        """Microseconds per physics step over ``periods`` control periods."""
+        elapsed = 0.0
+        step = self.sim.step
+        for _ in range(periods):
+            tau = self.hold()
+            t0 = time.perf_counter()
+            step(tau)
+            elapsed += time.perf_counter() - t0
+        return elapsed / (periods * STEPS_PER_CALL) * 1e6
 
 
 def time_floor(robot: Robot, q: np.ndarray, v: np.ndarray, steps: int) -> float:
+    """Microseconds of one ``pin.aba`` plus one ``pin.integrate`` from Python."""
     model = robot.model
     data = model.createData()
     tau = np.zeros(model.nv)
@@ -80,67 +91,77 @@ def time_floor(robot: Robot, q: np.ndarray, v: np.ndarray, steps: int) -> float:
     return (time.perf_counter() - t0) / steps * 1e6
 
 
-def time_mujoco(robot: Robot, periods: int) -> float | None:
-    try:
+class MujocoStanding:
+    """MuJoCo stepping the exported MJCF (Euler, same dt) under the same posture hold."""
+
+    def __init__(self, robot: Robot, ours: OurStanding) -> None:
         import mujoco
-    except ImportError:
-        return None
-    from biped.robots.mujoco_compat import mujoco_model, standing_state
 
-    mj_model = mujoco_model(robot, dt_s=DEFAULT_DT_S, floor=True)
-    mj_data = mujoco.MjData(mj_model)
-    smap = standing_state(robot, mj_model, mj_data)
-    q_ref = robot.neutral_configuration()
-    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
-    iv = robot.actuated_v_index
-    kp, kd = posture_gains(robot)
-    step = mujoco.mj_step
-    elapsed = 0.0
-    for i in range(periods + 100):
-        q, v = smap.from_mujoco(mj_data.qpos, mj_data.qvel)
+        from biped.robots.mujoco_compat import mujoco_model, standing_state
+
+        self.mujoco = mujoco
+        self.ours = ours
+        self.model = mujoco_model(robot, dt_s=DEFAULT_DT_S, floor=True)
+        self.data = mujoco.MjData(self.model)
+        self.smap = standing_state(robot, self.model, self.data)
+        self.run(100)
+
+    def run(self, periods: int) -> float:
+        """Microseconds per ``mj_step`` over ``periods`` control periods."""
+        robot, ours = self.ours.robot, self.ours
+        step, model, data = self.mujoco.mj_step, self.model, self.data
         tau_v = np.zeros(robot.nv)
-        tau_v[iv] = kp * (q_ref[iq] - q[iq]) - kd * v[iv]
-        mj_data.ctrl[:] = smap.ctrl_of_tau(tau_v)
-        t0 = time.perf_counter()
-        for _ in range(STEPS_PER_CALL):
-            step(mj_model, mj_data)
-        if i >= 100:
+        elapsed = 0.0
+        for _ in range(periods):
+            q, v = self.smap.from_mujoco(data.qpos, data.qvel)
+            tau_v[robot.actuated_v_index] = ours.kp * (ours.q_ref[ours.iq] - q[ours.iq]) - (
+                ours.kd * v[robot.actuated_v_index]
+            )
+            data.ctrl[:] = self.smap.ctrl_of_tau(tau_v)
+            t0 = time.perf_counter()
+            for _ in range(STEPS_PER_CALL):
+                step(model, data)
             elapsed += time.perf_counter() - t0
-    return elapsed / (periods * STEPS_PER_CALL) * 1e6
+        return elapsed / (periods * STEPS_PER_CALL) * 1e6
 
 
-def bench(robot: Robot, repeats: int, periods: int) -> dict:
-    ours, floors, mujocos = [], [], []
-    loaded = 0
-    for _ in range(repeats):
-        us, loaded, q, v = time_ours(robot, periods)
-        ours.append(us)
-        floors.append(time_floor(robot, q, v, periods * STEPS_PER_CALL))
-        mj = time_mujoco(robot, periods)
+def bench(robot: Robot, blocks: int, periods: int) -> dict:
+    """Alternate short blocks of ours, the floor and MuJoCo, so machine load hits all alike."""
+    ours = OurStanding(robot)
+    try:
+        mj: MujocoStanding | None = MujocoStanding(robot, ours)
+    except ImportError:
+        mj = None
+    times: dict[str, list[float]] = {"ours": [], "floor": [], "mujoco": []}
+    for _ in range(blocks):
+        times["ours"].append(ours.run(periods))
+        times["floor"].append(time_floor(robot, ours.sim.q, ours.sim.v, periods * STEPS_PER_CALL))
         if mj is not None:
-            mujocos.append(mj)
+            times["mujoco"].append(mj.run(periods))
+    ratio = np.array(times["ours"]) / np.array(times["floor"])
     result = {
         "robot": robot.name,
         "dt_s": DEFAULT_DT_S,
-        "contact_points_loaded": loaded,
+        "contact_points_loaded": int(ours.sim.point_in_contact.sum()),
         "contact_points": len(robot.contact_points),
-        "us_per_step": round(float(np.median(ours)), 3),
-        "floor_us_per_step": round(float(np.median(floors)), 3),
+        "us_per_step": round(float(np.median(times["ours"])), 3),
+        "floor_us_per_step": round(float(np.median(times["floor"])), 3),
+        "ratio": round(float(np.median(ratio)), 3),
     }
-    result["ratio"] = round(result["us_per_step"] / result["floor_us_per_step"], 3)
-    if mujocos:
-        result["mujoco_us_per_step"] = round(float(np.median(mujocos)), 3)
-        result["ratio_to_mujoco"] = round(result["us_per_step"] / result["mujoco_us_per_step"], 3)
+    if mj is not None:
+        result["mujoco_us_per_step"] = round(float(np.median(times["mujoco"])), 3)
+        to_mj = np.array(times["ours"]) / np.array(times["mujoco"])
+        result["ratio_to_mujoco"] = round(float(np.median(to_mj)), 3)
     return result
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5, help="timed repetitions (median)")
-    parser.add_argument("--periods", type=int, default=1000, help="control periods per repetition")
+    parser.add_argument("--blocks", type=int, default=30, help="alternating timed blocks (median)")
+    parser.add_argument("--periods", type=int, default=500, help="control periods per block")
     args = parser.parse_args(argv)
     results = [
-        bench(make_robot(name), args.repeats, args.periods) for name in ("spring-flamingo", "m2")
+        bench(make_robot(name), args.blocks, args.periods) for name in ("spring-flamingo", "m2")
     ]
     print(json.dumps({"benchmark": "dynamics", "results": results}, indent=2))
 

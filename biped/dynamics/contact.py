@@ -74,72 +74,67 @@ class GroundContact:
 
 @numba.njit(cache=True)
 def contact_force(
-    p: np.ndarray,
-    vel: np.ndarray,
+    px: float,
+    py: float,
+    pz: float,
+    vx: float,
+    vy: float,
+    vz: float,
     height: float,
     nx: float,
     nz: float,
     params: np.ndarray,
-    anchor: np.ndarray,
-    force: np.ndarray,
+    ax: float,
+    ay: float,
+    az: float,
     in_contact: int,
-) -> tuple[int, float]:
-    """Ground reaction force on one point; updates ``anchor`` and writes ``force`` in place.
+):
+    """Ground reaction force on one point, and its anchor after this step.
 
     Parameters
     ----------
-    p, vel : numpy.ndarray
-        Shape (3,), world position (m) and velocity (m/s) of the point.
+    px, py, pz, vx, vy, vz : float
+        World position (m) and velocity (m/s) of the point.
     height, nx, nz : float
         Terrain height under the point (m) and unit normal (nx, 0, nz).
     params : numpy.ndarray
         (k_n, b_n, k_t, b_t, mu, max_penetration), see :class:`GroundContact`.
-    anchor : numpy.ndarray
-        Shape (3,), the touchdown anchor (m); read when in contact, rewritten.
-    force : numpy.ndarray
-        Shape (3,), output: the force on the point (N).
+    ax, ay, az : float
+        The touchdown anchor (m); read only when ``in_contact``.
     in_contact : int
         1 if the point was on the ground at the previous step.
 
     Returns
     -------
-    (in_contact, depth) : tuple of int and float
-        Contact flag after this step and the penetration depth (m, > 0 when in contact).
+    (in_contact, depth, fx, fy, fz, ax, ay, az)
+        Contact flag after this step, penetration depth (m, > 0 in contact), the force on the
+        point (N) and the anchor (m).
     """
-    depth = (height - p[2]) * nz
+    depth = (height - pz) * nz
     if depth <= 0.0:
-        force[0] = 0.0
-        force[1] = 0.0
-        force[2] = 0.0
-        return 0, depth
+        return 0, depth, 0.0, 0.0, 0.0, ax, ay, az
     if in_contact == 0:
         # Touchdown: the anchor is where the point meets the surface.
-        anchor[0] = p[0] + depth * nx
-        anchor[1] = p[1]
-        anchor[2] = p[2] + depth * nz
+        ax = px + depth * nx
+        ay = py
+        az = pz + depth * nz
     kn = params[0]
     bn = params[1]
     kt = params[2]
     bt = params[3]
     mu = params[4]
-    vn = vel[0] * nx + vel[2] * nz
+    vn = vx * nx + vz * nz
     fn = kn * depth - bn * vn
     if fn < 0.0:
         fn = 0.0
     # Tangential displacement from the anchor and tangential velocity.
-    dx = p[0] - anchor[0]
-    dy = p[1] - anchor[1]
-    dz = p[2] - anchor[2]
+    dx = px - ax
+    dy = py - ay
+    dz = pz - az
     dn = dx * nx + dz * nz
-    tx = dx - dn * nx
-    ty = dy
-    tz = dz - dn * nz
-    vtx = vel[0] - vn * nx
-    vty = vel[1]
-    vtz = vel[2] - vn * nz
-    fx = -kt * tx - bt * vtx
-    fy = -kt * ty - bt * vty
-    fz = -kt * tz - bt * vtz
+    fx = -kt * (dx - dn * nx) - bt * (vx - vn * nx)
+    fy = -kt * dy - bt * vy
+    fz = -kt * (dz - dn * nz) - bt * (vz - vn * nz)
     ft = math.sqrt(fx * fx + fy * fy + fz * fz)
     limit = mu * fn
     if ft > limit:
@@ -149,10 +144,7 @@ def contact_force(
         fy *= scale
         fz *= scale
         if kt > 0.0:
-            anchor[0] = p[0] + depth * nx + fx / kt
-            anchor[1] = p[1] + fy / kt
-            anchor[2] = p[2] + depth * nz + fz / kt
-    force[0] = fn * nx + fx
-    force[1] = fy
-    force[2] = fn * nz + fz
-    return 1, depth
+            ax = px + depth * nx + fx / kt
+            ay = py + fy / kt
+            az = pz + depth * nz + fz / kt
+    return 1, depth, fn * nx + fx, fy, fn * nz + fz, ax, ay, az

@@ -9,6 +9,13 @@ about as much as this whole module's work for a step).
 1-3 revolute about x, y, z, 4-6 prismatic along x, y, z. The free flyer follows Pinocchio: q holds
 the translation and the quaternion (x, y, z, w); v holds the linear and angular velocity of the
 base, both expressed in the base frame.
+
+Kernels take few, grouped, flat arrays (each array a Numba call receives costs tens of
+nanoseconds, and a reshape inside a kernel about a hundred, as much as the physics of a step):
+``joints`` holds rows of 4 ints (type, parent, idx_q, idx_v), row j at ``4 j``; ``placements``
+rows of 12 floats (rotation row-major, then translation) of each joint frame in its parent at
+q = 0, row j at ``12 j``; ``poses`` the same layout for the world placements the forward
+kinematics writes. :class:`TreeArrays` keeps them 2-D; pass ``.ravel()`` views.
 """
 
 from __future__ import annotations
@@ -27,246 +34,242 @@ _PRISMATIC = {"JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6}
 
 @dataclass(frozen=True)
 class TreeArrays:
-    """A Pinocchio model's tree as arrays (index 0 is the universe).
+    """A Pinocchio model's tree as two arrays (row 0 is the universe).
 
     Attributes
     ----------
-    joint_type : numpy.ndarray
-        Shape (nj,), int64 joint codes (see module docstring); -1 for the universe.
-    parent : numpy.ndarray
-        Shape (nj,), int64 parent joint.
-    idx_q, idx_v : numpy.ndarray
-        Shape (nj,), int64 first index of each joint in q and v.
-    placement_rotation : numpy.ndarray
-        Shape (nj, 3, 3), rotation of each joint frame in its parent's at q = 0.
-    placement_translation : numpy.ndarray
-        Shape (nj, 3), translation of each joint frame in its parent's (m).
+    joints : numpy.ndarray
+        Shape (nj, 4), int64 rows (joint code, parent, idx_q, idx_v); code -1 for the universe.
+    placements : numpy.ndarray
+        Shape (nj, 12), rows (R00 R01 R02 R10 ... R22, tx, ty, tz): each joint frame in its
+        parent's frame at q = 0 (m).
     """
 
-    joint_type: np.ndarray
-    parent: np.ndarray
-    idx_q: np.ndarray
-    idx_v: np.ndarray
-    placement_rotation: np.ndarray
-    placement_translation: np.ndarray
+    joints: np.ndarray
+    placements: np.ndarray
 
     @classmethod
     def from_model(cls, model: pin.Model) -> TreeArrays:
         """Flatten ``model``; only free-flyer, revolute and prismatic joints along axes."""
         nj = model.njoints
-        jtype = np.full(nj, -1, dtype=np.int64)
-        for j in range(1, nj):
+        joints = np.zeros((nj, 4), dtype=np.int64)
+        joints[0, 0] = -1
+        placements = np.zeros((nj, 12))
+        for j in range(nj):
+            placement = model.jointPlacements[j]
+            placements[j, :9] = placement.rotation.ravel()
+            placements[j, 9:] = placement.translation
+            if j == 0:
+                continue
             short = model.joints[j].shortname()
             if short == "JointModelFreeFlyer":
-                jtype[j] = FREE_FLYER
+                code = FREE_FLYER
             elif short in _REVOLUTE:
-                jtype[j] = _REVOLUTE[short]
+                code = _REVOLUTE[short]
             elif short in _PRISMATIC:
-                jtype[j] = _PRISMATIC[short]
+                code = _PRISMATIC[short]
             else:
                 raise ValueError(f"joint {model.names[j]!r} of type {short} is not supported")
-        return cls(
-            joint_type=jtype,
-            parent=np.array(model.parents, dtype=np.int64),
-            idx_q=np.array([max(model.joints[j].idx_q, 0) for j in range(nj)], dtype=np.int64),
-            idx_v=np.array([max(model.joints[j].idx_v, 0) for j in range(nj)], dtype=np.int64),
-            placement_rotation=np.array([m.rotation for m in model.jointPlacements]),
-            placement_translation=np.array([m.translation for m in model.jointPlacements]),
-        )
+            joints[j] = (code, model.parents[j], model.joints[j].idx_q, model.joints[j].idx_v)
+        return cls(joints=joints, placements=placements)
 
 
 @numba.njit(cache=True, inline="always")
-def _axis_rotation(axis: int, angle: float, out: np.ndarray) -> None:
-    """Rotation by ``angle`` about x (0), y (1) or z (2), written into ``out`` (3x3)."""
+def _axis_rotation(axis: int, angle: float, out: np.ndarray, o: int) -> None:
+    """Rotation by ``angle`` about x (0), y (1) or z (2), row-major into ``out[o : o + 9]``."""
     c = math.cos(angle)
     s = math.sin(angle)
-    out[:, :] = 0.0
+    for i in range(9):
+        out[o + i] = 0.0
     if axis == 0:
-        out[0, 0] = 1.0
-        out[1, 1] = c
-        out[1, 2] = -s
-        out[2, 1] = s
-        out[2, 2] = c
+        out[o + 0] = 1.0
+        out[o + 4] = c
+        out[o + 5] = -s
+        out[o + 7] = s
+        out[o + 8] = c
     elif axis == 1:
-        out[0, 0] = c
-        out[0, 2] = s
-        out[1, 1] = 1.0
-        out[2, 0] = -s
-        out[2, 2] = c
+        out[o + 0] = c
+        out[o + 2] = s
+        out[o + 4] = 1.0
+        out[o + 6] = -s
+        out[o + 8] = c
     else:
-        out[0, 0] = c
-        out[0, 1] = -s
-        out[1, 0] = s
-        out[1, 1] = c
-        out[2, 2] = 1.0
+        out[o + 0] = c
+        out[o + 1] = -s
+        out[o + 3] = s
+        out[o + 4] = c
+        out[o + 8] = 1.0
 
 
 @numba.njit(cache=True, inline="always")
-def quaternion_to_rotation(qx: float, qy: float, qz: float, qw: float, out: np.ndarray) -> None:
-    """Rotation matrix of the unit quaternion (x, y, z, w), into ``out`` (3x3)."""
-    out[0, 0] = 1.0 - 2.0 * (qy * qy + qz * qz)
-    out[0, 1] = 2.0 * (qx * qy - qz * qw)
-    out[0, 2] = 2.0 * (qx * qz + qy * qw)
-    out[1, 0] = 2.0 * (qx * qy + qz * qw)
-    out[1, 1] = 1.0 - 2.0 * (qx * qx + qz * qz)
-    out[1, 2] = 2.0 * (qy * qz - qx * qw)
-    out[2, 0] = 2.0 * (qx * qz - qy * qw)
-    out[2, 1] = 2.0 * (qy * qz + qx * qw)
-    out[2, 2] = 1.0 - 2.0 * (qx * qx + qy * qy)
+def quaternion_to_rotation(
+    qx: float, qy: float, qz: float, qw: float, out: np.ndarray, o: int
+) -> None:
+    """Rotation matrix of the unit quaternion (x, y, z, w), row-major into ``out[o : o + 9]``."""
+    out[o + 0] = 1.0 - 2.0 * (qy * qy + qz * qz)
+    out[o + 1] = 2.0 * (qx * qy - qz * qw)
+    out[o + 2] = 2.0 * (qx * qz + qy * qw)
+    out[o + 3] = 2.0 * (qx * qy + qz * qw)
+    out[o + 4] = 1.0 - 2.0 * (qx * qx + qz * qz)
+    out[o + 5] = 2.0 * (qy * qz - qx * qw)
+    out[o + 6] = 2.0 * (qx * qz - qy * qw)
+    out[o + 7] = 2.0 * (qy * qz + qx * qw)
+    out[o + 8] = 1.0 - 2.0 * (qx * qx + qy * qy)
 
 
 @numba.njit(cache=True)
 def forward_kinematics(
     q: np.ndarray,
-    joint_type: np.ndarray,
-    parent: np.ndarray,
-    idx_q: np.ndarray,
-    placement_rotation: np.ndarray,
-    placement_translation: np.ndarray,
-    oR: np.ndarray,
-    op: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    poses: np.ndarray,
+    scratch: np.ndarray,
 ) -> None:
-    """World placement of every joint frame: rotations ``oR`` (nj,3,3), origins ``op`` (nj,3)."""
-    nj = joint_type.shape[0]
-    oR[0, :, :] = 0.0
-    for i in range(3):
-        oR[0, i, i] = 1.0
-    op[0, :] = 0.0
-    Rj = np.empty((3, 3))
-    Rpre = np.empty((3, 3))
+    """World placement of every joint frame into ``poses`` (flat rows of 12).
+
+    ``scratch`` holds 18 floats: the joint frame before its motion, and the motion's rotation.
+    """
+    nj = joints.shape[0] // 4
+    for i in range(12):
+        poses[i] = 0.0
+    poses[0] = 1.0
+    poses[4] = 1.0
+    poses[8] = 1.0
     for j in range(1, nj):
-        par = parent[j]
-        # Frame of the joint before its motion: parent placement times the fixed placement.
+        par = 12 * joints[4 * j + 1]
+        pl = 12 * j
+        # The joint frame before its motion: parent pose times the fixed placement (scratch[0:9]).
         for r in range(3):
-            acc = op[par, r]
+            acc = poses[par + 9 + r]
             for c in range(3):
-                acc += oR[par, r, c] * placement_translation[j, c]
+                acc += poses[par + 3 * r + c] * placements[pl + 9 + c]
                 s = 0.0
                 for k in range(3):
-                    s += oR[par, r, k] * placement_rotation[j, k, c]
-                Rpre[r, c] = s
-            op[j, r] = acc
-        jt = joint_type[j]
-        iq = idx_q[j]
+                    s += poses[par + 3 * r + k] * placements[pl + 3 * k + c]
+                scratch[3 * r + c] = s
+            poses[pl + 9 + r] = acc
+        jt = joints[4 * j]
+        iq = joints[4 * j + 2]
         if jt >= 4:
             axis = jt - 4
             for r in range(3):
-                op[j, r] += Rpre[r, axis] * q[iq]
+                poses[pl + 9 + r] += scratch[3 * r + axis] * q[iq]
                 for c in range(3):
-                    oR[j, r, c] = Rpre[r, c]
+                    poses[pl + 3 * r + c] = scratch[3 * r + c]
             continue
         if jt == FREE_FLYER:
             for r in range(3):
-                op[j, r] += Rpre[r, 0] * q[iq] + Rpre[r, 1] * q[iq + 1] + Rpre[r, 2] * q[iq + 2]
-            quaternion_to_rotation(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6], Rj)
+                poses[pl + 9 + r] += (
+                    scratch[3 * r] * q[iq]
+                    + scratch[3 * r + 1] * q[iq + 1]
+                    + scratch[3 * r + 2] * q[iq + 2]
+                )
+            quaternion_to_rotation(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6], scratch, 9)
         else:
-            _axis_rotation(jt - 1, q[iq], Rj)
+            _axis_rotation(jt - 1, q[iq], scratch, 9)
         for r in range(3):
             for c in range(3):
                 s = 0.0
                 for k in range(3):
-                    s += Rpre[r, k] * Rj[k, c]
-                oR[j, r, c] = s
+                    s += scratch[3 * r + k] * scratch[9 + 3 * k + c]
+                poses[pl + 3 * r + c] = s
 
 
 @numba.njit(cache=True)
 def point_velocity(
     joint: int,
-    p: np.ndarray,
+    px: float,
+    py: float,
+    pz: float,
     v: np.ndarray,
-    joint_type: np.ndarray,
-    parent: np.ndarray,
-    idx_v: np.ndarray,
-    oR: np.ndarray,
-    op: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """World velocity ``out`` of the world point ``p`` fixed to ``joint``: the sum of J_k v_k."""
-    out[:] = 0.0
+    joints: np.ndarray,
+    poses: np.ndarray,
+) -> tuple[float, float, float]:
+    """World velocity of the world point (px, py, pz) fixed to ``joint``: the sum of J_k v_k."""
+    ox = 0.0
+    oy = 0.0
+    oz = 0.0
     j = joint
     while j > 0:
-        jt = joint_type[j]
-        iv = idx_v[j]
-        rx = p[0] - op[j, 0]
-        ry = p[1] - op[j, 1]
-        rz = p[2] - op[j, 2]
+        jt = joints[4 * j]
+        iv = joints[4 * j + 3]
+        P = 12 * j
+        rx = px - poses[P + 9]
+        ry = py - poses[P + 10]
+        rz = pz - poses[P + 11]
         if jt >= 4:
-            for r in range(3):
-                out[r] += oR[j, r, jt - 4] * v[iv]
-        elif jt == FREE_FLYER:
-            wx = 0.0
-            wy = 0.0
-            wz = 0.0
-            for r in range(3):
-                out[r] += oR[j, r, 0] * v[iv] + oR[j, r, 1] * v[iv + 1] + oR[j, r, 2] * v[iv + 2]
-            wx = oR[j, 0, 0] * v[iv + 3] + oR[j, 0, 1] * v[iv + 4] + oR[j, 0, 2] * v[iv + 5]
-            wy = oR[j, 1, 0] * v[iv + 3] + oR[j, 1, 1] * v[iv + 4] + oR[j, 1, 2] * v[iv + 5]
-            wz = oR[j, 2, 0] * v[iv + 3] + oR[j, 2, 1] * v[iv + 4] + oR[j, 2, 2] * v[iv + 5]
-            out[0] += wy * rz - wz * ry
-            out[1] += wz * rx - wx * rz
-            out[2] += wx * ry - wy * rx
+            a = P + jt - 4
+            ox += poses[a] * v[iv]
+            oy += poses[a + 3] * v[iv]
+            oz += poses[a + 6] * v[iv]
+            j = joints[4 * j + 1]
+            continue
+        if jt == FREE_FLYER:
+            for c in range(3):
+                ox += poses[P + c] * v[iv + c]
+                oy += poses[P + 3 + c] * v[iv + c]
+                oz += poses[P + 6 + c] * v[iv + c]
+            wx = poses[P] * v[iv + 3] + poses[P + 1] * v[iv + 4] + poses[P + 2] * v[iv + 5]
+            wy = poses[P + 3] * v[iv + 3] + poses[P + 4] * v[iv + 4] + poses[P + 5] * v[iv + 5]
+            wz = poses[P + 6] * v[iv + 3] + poses[P + 7] * v[iv + 4] + poses[P + 8] * v[iv + 5]
         else:
-            a = jt - 1
-            wx = oR[j, 0, a] * v[iv]
-            wy = oR[j, 1, a] * v[iv]
-            wz = oR[j, 2, a] * v[iv]
-            out[0] += wy * rz - wz * ry
-            out[1] += wz * rx - wx * rz
-            out[2] += wx * ry - wy * rx
-        j = parent[j]
+            a = P + jt - 1
+            wx = poses[a] * v[iv]
+            wy = poses[a + 3] * v[iv]
+            wz = poses[a + 6] * v[iv]
+        ox += wy * rz - wz * ry
+        oy += wz * rx - wx * rz
+        oz += wx * ry - wy * rx
+        j = joints[4 * j + 1]
+    return ox, oy, oz
 
 
 @numba.njit(cache=True)
 def add_point_force(
     joint: int,
-    p: np.ndarray,
-    f: np.ndarray,
-    joint_type: np.ndarray,
-    parent: np.ndarray,
-    idx_v: np.ndarray,
-    oR: np.ndarray,
-    op: np.ndarray,
+    px: float,
+    py: float,
+    pz: float,
+    fx: float,
+    fy: float,
+    fz: float,
+    joints: np.ndarray,
+    poses: np.ndarray,
     tau: np.ndarray,
 ) -> None:
     """Add J(p)^T f to ``tau``: the generalized force of world force ``f`` at ``p`` on ``joint``."""
     j = joint
     while j > 0:
-        jt = joint_type[j]
-        iv = idx_v[j]
-        rx = p[0] - op[j, 0]
-        ry = p[1] - op[j, 1]
-        rz = p[2] - op[j, 2]
-        mx = ry * f[2] - rz * f[1]
-        my = rz * f[0] - rx * f[2]
-        mz = rx * f[1] - ry * f[0]
+        jt = joints[4 * j]
+        iv = joints[4 * j + 3]
+        P = 12 * j
+        rx = px - poses[P + 9]
+        ry = py - poses[P + 10]
+        rz = pz - poses[P + 11]
+        mx = ry * fz - rz * fy
+        my = rz * fx - rx * fz
+        mz = rx * fy - ry * fx
         if jt >= 4:
-            a = jt - 4
-            tau[iv] += oR[j, 0, a] * f[0] + oR[j, 1, a] * f[1] + oR[j, 2, a] * f[2]
+            a = P + jt - 4
+            tau[iv] += poses[a] * fx + poses[a + 3] * fy + poses[a + 6] * fz
         elif jt == FREE_FLYER:
             for c in range(3):
-                tau[iv + c] += oR[j, 0, c] * f[0] + oR[j, 1, c] * f[1] + oR[j, 2, c] * f[2]
-                tau[iv + 3 + c] += oR[j, 0, c] * mx + oR[j, 1, c] * my + oR[j, 2, c] * mz
+                tau[iv + c] += poses[P + c] * fx + poses[P + 3 + c] * fy + poses[P + 6 + c] * fz
+                tau[iv + 3 + c] += poses[P + c] * mx + poses[P + 3 + c] * my + poses[P + 6 + c] * mz
         else:
-            a = jt - 1
-            tau[iv] += oR[j, 0, a] * mx + oR[j, 1, a] * my + oR[j, 2, a] * mz
-        j = parent[j]
+            a = P + jt - 1
+            tau[iv] += poses[a] * mx + poses[a + 3] * my + poses[a + 6] * mz
+        j = joints[4 * j + 1]
 
 
 @numba.njit(cache=True)
-def integrate(
-    q: np.ndarray,
-    v: np.ndarray,
-    dt: float,
-    joint_type: np.ndarray,
-    idx_q: np.ndarray,
-    idx_v: np.ndarray,
-) -> None:
+def integrate(q: np.ndarray, v: np.ndarray, dt: float, joints: np.ndarray) -> None:
     """q <- q (+) v dt in place, as ``pin.integrate``: exp on SE(3) for a free flyer."""
-    nj = joint_type.shape[0]
+    nj = joints.shape[0] // 4
     for j in range(1, nj):
-        iq = idx_q[j]
-        iv = idx_v[j]
-        if joint_type[j] != FREE_FLYER:
+        iq = joints[4 * j + 2]
+        iv = joints[4 * j + 3]
+        if joints[4 * j] != FREE_FLYER:
             q[iq] += v[iv] * dt
             continue
         # Body twist nu = v dt, M <- M exp6(nu): translation += R V(w) u, rotation <- R exp3(w).
@@ -302,11 +305,13 @@ def integrate(
         qy = q[iq + 4]
         qz = q[iq + 5]
         qw = q[iq + 6]
-        R = np.empty((3, 3))
-        quaternion_to_rotation(qx, qy, qz, qw, R)
-        q[iq] += R[0, 0] * px + R[0, 1] * py + R[0, 2] * pz
-        q[iq + 1] += R[1, 0] * px + R[1, 1] * py + R[1, 2] * pz
-        q[iq + 2] += R[2, 0] * px + R[2, 1] * py + R[2, 2] * pz
+        # Rotate the translation increment by R(q): p + 2 w (qv x p) + 2 qv x (qv x p).
+        tx = 2.0 * (qy * pz - qz * py)
+        ty = 2.0 * (qz * px - qx * pz)
+        tz = 2.0 * (qx * py - qy * px)
+        q[iq] += px + qw * tx + (qy * tz - qz * ty)
+        q[iq + 1] += py + qw * ty + (qz * tx - qx * tz)
+        q[iq + 2] += pz + qw * tz + (qx * ty - qy * tx)
         # Quaternion product q * dq, dq = (sin(th/2) w/th, cos(th/2)).
         dx = half_sinc * wx
         dy = half_sinc * wy

@@ -18,13 +18,22 @@ from biped.dynamics.contact import GroundContact
 from biped.dynamics.kinematics import TreeArrays
 from biped.dynamics.step_kernel import (
     ACTUATE,
+    ANCHOR,
+    APPLIED,
+    CMD,
     DEEP_PENETRATION,
+    DEPTH,
+    FORCE,
     INTEGRATE,
     NONFINITE_COMMAND,
     OK,
     PASSIVE,
+    POINT_COLUMNS,
+    POSITION,
     STATUS_MESSAGES,
+    TAU_TOTAL,
     KernelLayout,
+    actuate_kernel,
     physics_kernel,
 )
 from biped.dynamics.terrain import Terrain, flat
@@ -169,23 +178,17 @@ class Simulator:
         )
         stop_ids = [model.getJointId(s.joint) for s in stops]
         self._ip = self.layout.pack_ints(
-            tree.joint_type,
-            tree.parent,
-            tree.idx_q,
-            tree.idx_v,
-            [c.joint_id for c in robot.contact_points],
-            [0 if c.foot == "left" else 1 for c in robot.contact_points],
+            tree.joints,
+            [(c.joint_id, 0 if c.foot == "left" else 1) for c in robot.contact_points],
             robot.actuated_v_index,
-            [model.joints[j].idx_q for j in stop_ids],
-            [model.joints[j].idx_v for j in stop_ids],
+            [(model.joints[j].idx_q, model.joints[j].idx_v) for j in stop_ids],
         )
         lag_alpha = 1.0 if actuator_lag_s == 0.0 else -math.expm1(-self.dt_s / actuator_lag_s)
         self._fp = self.layout.pack_floats(
             self.dt_s,
             lag_alpha,
             self.contact.as_array(),
-            tree.placement_rotation,
-            tree.placement_translation,
+            tree.placements,
             np.array([c.local_position_m for c in robot.contact_points]),
             robot.torque_limit_nm,
             np.array(
@@ -194,34 +197,37 @@ class Simulator:
                     for s in stops
                 ]
             ).reshape(-1, 4),
-            self.terrain.x_m,
-            self.terrain.z_m,
+            self.terrain.knots,
         )
         s = self.layout.state_slices()
-        self._x = np.zeros(s["_size"].stop)
         f = self.layout.flag_slices()
+        self._x = np.zeros(s["_size"].stop)
         self._flags = np.zeros(f["_size"].stop, dtype=np.int64)
-        npt = self.layout.n_points
+        npt, na, nv = self.layout.n_points, self.layout.n_actuators, model.nv
         self._q = self._x[s["q"]]
         self._v = self._x[s["v"]]
-        self._tau_total = self._x[s["tau_total"]]
-        self._tau_cmd = self._x[s["tau_cmd"]]
+        tau = self._x[s["tau"]].reshape(2, nv)
+        actuators = self._x[s["actuators"]].reshape(2, na)
+        points = self._x[s["points"]].reshape(npt, POINT_COLUMNS)
+        self._tau_total = tau[TAU_TOTAL]
+        self._tau_cmd = actuators[CMD]
+        self._tau_applied = actuators[APPLIED]
+        self._anchors = points[:, ANCHOR : ANCHOR + 3]
+        self._point_depth = points[:, DEPTH]
         self._ddq = self.data.ddq
         self._step_count = 0
         self.sensors = Sensors(
             q=_read_only(self._q),
             v=_read_only(self._v),
-            tau_applied_nm=_read_only(self._x[s["tau_act"]]),
-            point_force_n=_read_only(self._x[s["point_force"]].reshape(npt, 3)),
-            point_position_m=_read_only(self._x[s["point_position"]].reshape(npt, 3)),
+            tau_applied_nm=_read_only(self._tau_applied),
+            point_force_n=_read_only(points[:, FORCE : FORCE + 3]),
+            point_position_m=_read_only(points[:, POSITION : POSITION + 3]),
             foot_force_n=_read_only(self._x[s["foot_force"]].reshape(2, 3)),
             foot_contact=_read_only(self._flags[f["foot_contact"]]),
             touchdowns=_read_only(self._flags[f["touchdowns"]]),
             liftoffs=_read_only(self._flags[f["liftoffs"]]),
         )
         self._events = self._flags[f["touchdowns"].start : f["liftoffs"].stop]
-        self._point_depth = self._x[s["depth"]]
-        self._anchors = self._x[s["anchors"]].reshape(npt, 3)
         self._contact_flags = self._flags[f["contact"]]
         # Start at the neutral posture; on uneven terrain that may be in the ground, which is the
         # caller's to fix with reset(), so a deep first penetration is not an error here.
@@ -292,7 +298,7 @@ class Simulator:
         self._q[:] = q
         self._v[:] = v
         if tau_applied_nm is not None:
-            self._x[self.layout.state_slices()["tau_act"]] = tau_applied_nm
+            self._tau_applied[:] = tau_applied_nm
         self._step_count = 0
         status = physics_kernel(PASSIVE, self._x, self._flags, self._fp, self._ip, self._ddq)
         # The contacts of the initial state are not touchdown events.
@@ -315,7 +321,7 @@ class Simulator:
         model, data = self.model, self.data
         x, flags, fp, ip, ddq = self._x, self._flags, self._fp, self._ip, self._ddq
         q, v, tau_total = self._q, self._v, self._tau_total
-        status = kernel(ACTUATE, x, flags, fp, ip, ddq)
+        status = actuate_kernel(x, fp, ip)
         if status != OK:
             self._check(status)
         aba(model, data, q, v, tau_total)

@@ -2,10 +2,10 @@
 
 A step of semi-implicit Euler is: generalized forces at (q, v) [actuators, soft stops, ground
 contact through J^T f], then ``a = aba(q, v, tau)`` in Pinocchio, then ``v += a dt`` and
-``q = q (+) v dt``. Calling a Numba function costs about 0.06 us per argument, so the simulator's
-arrays travel packed in five arrays whose layout :class:`KernelLayout` owns; the kernel unpacks
-them into named slices and calls the small pure kernels of :mod:`kinematics`, :mod:`contact` and
-:mod:`terrain`.
+``q = q (+) v dt``. Each argument of a Numba call, and each sub-array a kernel slices out, costs
+tens of nanoseconds, about what the physics of a whole step costs; so the simulator's arrays
+travel packed in five arrays, grouped into a few 2-D blocks whose layout :class:`KernelLayout`
+owns and the kernel unpacks once.
 
 Modes are bit flags: ``INTEGRATE`` (advance q, v with the ``ddq`` from aba), ``PASSIVE`` (soft
 stops and contact forces at the current state) and ``ACTUATE`` (actuator torques from the held
@@ -40,14 +40,19 @@ STATUS_MESSAGES = {
     NONFINITE_COMMAND: "the torque command is not finite",
 }
 
-# Header of the integer parameters: sizes.
-_NQ, _NV, _NJ, _NP, _NA, _NS, _NK = range(7)
-_HEADER = 7
+#: Columns of a row of the per-point state block.
+ANCHOR, FORCE, POSITION, VELOCITY, DEPTH = 0, 3, 6, 9, 12
+POINT_COLUMNS = 13
+#: Rows of the generalized-force block (2, nv), and of the actuator block (2, na).
+TAU_TOTAL, TAU_PASSIVE = 0, 1
+CMD, APPLIED = 0, 1
+
+_HEADER = 7  # nq, nv, nj, npt, na, ns, nk
 
 
 @dataclass(frozen=True)
 class KernelLayout:
-    """Sizes of the packed arrays; the order of their sections is fixed below and in the kernel."""
+    """Sizes of the packed arrays, and where each block of the state lies."""
 
     nq: int
     nv: int
@@ -57,36 +62,31 @@ class KernelLayout:
     n_stops: int
     n_knots: int
 
-    # float state: q, v, tau_total, tau_passive, tau_cmd, tau_act, anchors, forces, positions,
-    # velocities (3 per point), depth (1 per point), foot forces (2 x 3), oR, op (per joint)
     def state_slices(self) -> dict[str, slice]:
-        sizes = [
-            ("q", self.nq),
-            ("v", self.nv),
-            ("tau_total", self.nv),
-            ("tau_passive", self.nv),
-            ("tau_cmd", self.n_actuators),
-            ("tau_act", self.n_actuators),
-            ("anchors", 3 * self.n_points),
-            ("point_force", 3 * self.n_points),
-            ("point_position", 3 * self.n_points),
-            ("point_velocity", 3 * self.n_points),
-            ("depth", self.n_points),
-            ("foot_force", 6),
-            ("oR", 9 * self.n_joints),
-            ("op", 3 * self.n_joints),
-        ]
-        return _slices(sizes)
+        """Blocks of the float state: q, v, generalized forces (2, nv), actuators (2, na),
+        points (npt, 13), foot forces (2, 3), joint poses (nj, 12), scratch (2, 3, 3)."""
+        return _slices(
+            [
+                ("q", self.nq),
+                ("v", self.nv),
+                ("tau", 2 * self.nv),
+                ("actuators", 2 * self.n_actuators),
+                ("points", POINT_COLUMNS * self.n_points),
+                ("foot_force", 6),
+                ("poses", 12 * self.n_joints),
+                ("scratch", 18),
+            ]
+        )
 
-    # int state: per-point contact flag; per-foot contact flag, touchdown and lift-off counts
     def flag_slices(self) -> dict[str, slice]:
+        """Blocks of the int state: point contact flags; per foot contact, touchdowns, liftoffs."""
         return _slices(
             [("contact", self.n_points), ("foot_contact", 2), ("touchdowns", 2), ("liftoffs", 2)]
         )
 
-    def pack_ints(
-        self, joint_type, parent, idx_q, idx_v, point_joint, point_foot, act_v, stop_q, stop_v
-    ):
+    def pack_ints(self, joints, points, act_v, stops) -> np.ndarray:
+        """Header, joints (nj, 4), points (npt, 2: joint, foot), act_v (na,), stops (ns, 2),
+        all flattened row by row."""
         header = [
             self.nq,
             self.nv,
@@ -96,22 +96,13 @@ class KernelLayout:
             self.n_stops,
             self.n_knots,
         ]
-        parts = [
-            header,
-            joint_type,
-            parent,
-            idx_q,
-            idx_v,
-            point_joint,
-            point_foot,
-            act_v,
-            stop_q,
-            stop_v,
-        ]
+        parts = [header, joints, points, act_v, stops]
         return np.concatenate([np.asarray(p, dtype=np.int64).ravel() for p in parts])
 
-    def pack_floats(self, dt, lag_alpha, contact, R, t, local, limits, stops, xk, zk):
-        parts = [[dt, lag_alpha], contact, R, t, local, limits, stops, xk, zk]
+    def pack_floats(self, dt, lag_alpha, contact, placements, local, limits, stops, knots):
+        """dt, lag, contact (6), placements (nj, 12), local (npt, 3), limits (na,), stops (ns, 4),
+        terrain knots (2, nk: x then z), all flattened row by row."""
+        parts = [[dt, lag_alpha], contact, placements, local, limits, stops, knots]
         return np.concatenate([np.asarray(p, dtype=np.float64).ravel() for p in parts])
 
 
@@ -130,91 +121,58 @@ def physics_kernel(
     mode: int, x: np.ndarray, flags: np.ndarray, fp: np.ndarray, ip: np.ndarray, ddq: np.ndarray
 ) -> int:
     """Run the parts of a physics step named by ``mode``; return a status code (0 is OK)."""
-    nq = ip[_NQ]
-    nv = ip[_NV]
-    nj = ip[_NJ]
-    npt = ip[_NP]
-    na = ip[_NA]
-    ns = ip[_NS]
-    nk = ip[_NK]
+    nq, nv, nj, npt, na, ns, nk = ip[0], ip[1], ip[2], ip[3], ip[4], ip[5], ip[6]
+    # Flat 1-D blocks only: a slice costs tens of nanoseconds, a reshape about a hundred.
     o = _HEADER
-    joint_type = ip[o : o + nj]
-    o += nj
-    parent = ip[o : o + nj]
-    o += nj
-    idx_q = ip[o : o + nj]
-    o += nj
-    idx_v = ip[o : o + nj]
-    o += nj
-    point_joint = ip[o : o + npt]
-    o += npt
-    point_foot = ip[o : o + npt]
-    o += npt
+    joints = ip[o : o + 4 * nj]  # rows of (type, parent, idx_q, idx_v)
+    o += 4 * nj
+    point_ids = ip[o : o + 2 * npt]  # rows of (joint, foot)
+    o += 2 * npt
     act_v = ip[o : o + na]
     o += na
-    stop_q = ip[o : o + ns]
-    o += ns
-    stop_v = ip[o : o + ns]
+    stop_ids = ip[o : o + 2 * ns]  # rows of (idx_q, idx_v)
 
     dt = fp[0]
     lag_alpha = fp[1]
-    o = 2
-    contact = fp[o : o + 6]
-    o += 6
-    place_R = fp[o : o + 9 * nj].reshape((nj, 3, 3))
-    o += 9 * nj
-    place_t = fp[o : o + 3 * nj].reshape((nj, 3))
-    o += 3 * nj
-    local = fp[o : o + 3 * npt].reshape((npt, 3))
+    contact = fp[2:8]
+    o = 8
+    placements = fp[o : o + 12 * nj]
+    o += 12 * nj
+    local = fp[o : o + 3 * npt]
     o += 3 * npt
     limits = fp[o : o + na]
     o += na
-    stops = fp[o : o + 4 * ns].reshape((ns, 4))
+    stops = fp[o : o + 4 * ns]  # rows of (lower, upper, stiffness, damping)
     o += 4 * ns
-    xk = fp[o : o + nk]
-    o += nk
-    zk = fp[o : o + nk]
+    x_knots = fp[o : o + nk]
+    z_knots = fp[o + nk : o + 2 * nk]
 
-    o = 0
-    q = x[o : o + nq]
-    o += nq
+    q = x[0:nq]
+    o = nq
     v = x[o : o + nv]
     o += nv
     tau_total = x[o : o + nv]
-    o += nv
-    tau_passive = x[o : o + nv]
-    o += nv
-    tau_cmd = x[o : o + na]
-    o += na
-    tau_act = x[o : o + na]
-    o += na
-    anchors = x[o : o + 3 * npt].reshape((npt, 3))
-    o += 3 * npt
-    force = x[o : o + 3 * npt].reshape((npt, 3))
-    o += 3 * npt
-    pos = x[o : o + 3 * npt].reshape((npt, 3))
-    o += 3 * npt
-    vel = x[o : o + 3 * npt].reshape((npt, 3))
-    o += 3 * npt
-    depth = x[o : o + npt]
-    o += npt
-    foot_force = x[o : o + 6].reshape((2, 3))
+    passive = x[o + nv : o + 2 * nv]
+    o += 2 * nv
+    cmd = x[o : o + na]
+    applied = x[o + na : o + 2 * na]
+    o += 2 * na
+    pts = x[o : o + POINT_COLUMNS * npt]  # rows of POINT_COLUMNS
+    o += POINT_COLUMNS * npt
+    foot_force = x[o : o + 6]  # rows of 3
     o += 6
-    oR = x[o : o + 9 * nj].reshape((nj, 3, 3))
-    o += 9 * nj
-    op = x[o : o + 3 * nj].reshape((nj, 3))
-
-    in_contact = flags[0:npt]
-    foot_contact = flags[npt : npt + 2]
-    touchdowns = flags[npt + 2 : npt + 4]
-    liftoffs = flags[npt + 4 : npt + 6]
+    poses = x[o : o + 12 * nj]
+    o += 12 * nj
+    scratch = x[o : o + 18]
+    # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2)]
+    fc = npt
 
     if mode & INTEGRATE:
         for i in range(nv):
             if not math.isfinite(ddq[i]):
                 return NONFINITE_ACCELERATION
             v[i] += dt * ddq[i]
-        integrate(q, v, dt, joint_type, idx_q, idx_v)
+        integrate(q, v, dt, joints)
         for i in range(nq):
             if not math.isfinite(q[i]):
                 return NONFINITE_STATE
@@ -224,71 +182,130 @@ def physics_kernel(
 
     status = OK
     if mode & PASSIVE:
-        tau_passive[:] = 0.0
+        passive[:] = 0.0
         for s in range(ns):
-            qi = q[stop_q[s]]
-            qd = v[stop_v[s]]
-            lo = stops[s, 0]
-            hi = stops[s, 1]
-            if qi < lo:
-                t = stops[s, 2] * (lo - qi) - stops[s, 3] * qd
-                tau_passive[stop_v[s]] += max(t, 0.0)
-            elif qi > hi:
-                t = stops[s, 2] * (hi - qi) - stops[s, 3] * qd
-                tau_passive[stop_v[s]] += min(t, 0.0)
-        forward_kinematics(q, joint_type, parent, idx_q, place_R, place_t, oR, op)
-        foot_force[:, :] = 0.0
-        now_left = 0
-        now_right = 0
+            iq = stop_ids[2 * s]
+            iv = stop_ids[2 * s + 1]
+            lo = stops[4 * s]
+            hi = stops[4 * s + 1]
+            if q[iq] < lo:
+                t = stops[4 * s + 2] * (lo - q[iq]) - stops[4 * s + 3] * v[iv]
+                passive[iv] += max(t, 0.0)
+            elif q[iq] > hi:
+                t = stops[4 * s + 2] * (hi - q[iq]) - stops[4 * s + 3] * v[iv]
+                passive[iv] += min(t, 0.0)
+        forward_kinematics(q, joints, placements, poses, scratch)
+        foot_force[:] = 0.0
+        on_left = 0
+        on_right = 0
         for c in range(npt):
-            j = point_joint[c]
-            for r in range(3):
-                pos[c, r] = (
-                    op[j, r]
-                    + oR[j, r, 0] * local[c, 0]
-                    + oR[j, r, 1] * local[c, 1]
-                    + oR[j, r, 2] * local[c, 2]
-                )
-            point_velocity(j, pos[c], v, joint_type, parent, idx_v, oR, op, vel[c])
-            h, nx, nz = terrain_height_normal(xk, zk, pos[c, 0])
-            flag, d = contact_force(
-                pos[c], vel[c], h, nx, nz, contact, anchors[c], force[c], in_contact[c]
-            )
-            in_contact[c] = flag
-            depth[c] = d
-            if d > contact[5]:
+            j = point_ids[2 * c]
+            P = 12 * j
+            lx = local[3 * c]
+            ly = local[3 * c + 1]
+            lz = local[3 * c + 2]
+            px = poses[P + 9] + poses[P] * lx + poses[P + 1] * ly + poses[P + 2] * lz
+            py = poses[P + 10] + poses[P + 3] * lx + poses[P + 4] * ly + poses[P + 5] * lz
+            pz = poses[P + 11] + poses[P + 6] * lx + poses[P + 7] * ly + poses[P + 8] * lz
+            vx, vy, vz = point_velocity(j, px, py, pz, v, joints, poses)
+            h, nx, nz = terrain_height_normal(x_knots, z_knots, px)
+            r = POINT_COLUMNS * c
+            flag, depth, fx, fy, fz, ax, ay, az = contact_force(
+                px, py, pz, vx, vy, vz, h, nx, nz, contact,
+                pts[r + ANCHOR], pts[r + ANCHOR + 1], pts[r + ANCHOR + 2], flags[c],
+            )  # fmt: skip
+            flags[c] = flag
+            pts[r + ANCHOR] = ax
+            pts[r + ANCHOR + 1] = ay
+            pts[r + ANCHOR + 2] = az
+            pts[r + FORCE] = fx
+            pts[r + FORCE + 1] = fy
+            pts[r + FORCE + 2] = fz
+            pts[r + POSITION] = px
+            pts[r + POSITION + 1] = py
+            pts[r + POSITION + 2] = pz
+            pts[r + VELOCITY] = vx
+            pts[r + VELOCITY + 1] = vy
+            pts[r + VELOCITY + 2] = vz
+            pts[r + DEPTH] = depth
+            if depth > contact[5]:
                 status = DEEP_PENETRATION
             if flag:
-                add_point_force(j, pos[c], force[c], joint_type, parent, idx_v, oR, op, tau_passive)
-                foot = point_foot[c]
-                for r in range(3):
-                    foot_force[foot, r] += force[c, r]
+                add_point_force(j, px, py, pz, fx, fy, fz, joints, poses, passive)
+                foot = point_ids[2 * c + 1]
+                foot_force[3 * foot] += fx
+                foot_force[3 * foot + 1] += fy
+                foot_force[3 * foot + 2] += fz
                 if foot == 0:
-                    now_left = 1
+                    on_left = 1
                 else:
-                    now_right = 1
-        for foot, now in ((0, now_left), (1, now_right)):
-            if now and not foot_contact[foot]:
-                touchdowns[foot] += 1
-            elif foot_contact[foot] and not now:
-                liftoffs[foot] += 1
-            foot_contact[foot] = now
+                    on_right = 1
+        for foot in range(2):
+            now = on_left if foot == 0 else on_right
+            if now and not flags[fc + foot]:
+                flags[fc + 2 + foot] += 1
+            elif flags[fc + foot] and not now:
+                flags[fc + 4 + foot] += 1
+            flags[fc + foot] = now
 
-    if mode & ACTUATE:
-        for a in range(na):
-            cmd = tau_cmd[a]
-            if not math.isfinite(cmd):
-                return NONFINITE_COMMAND
-            lim = limits[a]
-            if cmd > lim:
-                cmd = lim
-            elif cmd < -lim:
-                cmd = -lim
-            tau_act[a] += lag_alpha * (cmd - tau_act[a])
-
+    if mode & ACTUATE and not apply_actuators(cmd, applied, limits, lag_alpha):
+        return NONFINITE_COMMAND
     if mode & (PASSIVE | ACTUATE):
-        for i in range(nv):
-            tau_total[i] = tau_passive[i]
-        for a in range(na):
-            tau_total[act_v[a]] += tau_act[a]
+        sum_torques(tau_total, passive, applied, act_v)
     return status
+
+
+@numba.njit(cache=True, inline="always")
+def apply_actuators(
+    cmd: np.ndarray, applied: np.ndarray, limits: np.ndarray, lag_alpha: float
+) -> bool:
+    """One physics step of the actuators: limit the command, then the first-order lag.
+
+    ``lag_alpha = 1 - exp(-dt / T)`` (1 without lag). False if a command is not finite.
+    """
+    for a in range(cmd.shape[0]):
+        command = cmd[a]
+        if not math.isfinite(command):
+            return False
+        lim = limits[a]
+        if command > lim:
+            command = lim
+        elif command < -lim:
+            command = -lim
+        applied[a] += lag_alpha * (command - applied[a])
+    return True
+
+
+@numba.njit(cache=True, inline="always")
+def sum_torques(
+    tau_total: np.ndarray, passive: np.ndarray, applied: np.ndarray, act_v: np.ndarray
+) -> None:
+    """tau_total = passive + S^T applied: the generalized force that goes to ``pin.aba``."""
+    for i in range(tau_total.shape[0]):
+        tau_total[i] = passive[i]
+    for a in range(act_v.shape[0]):
+        tau_total[act_v[a]] += applied[a]
+
+
+@numba.njit(cache=True)
+def actuate_kernel(x: np.ndarray, fp: np.ndarray, ip: np.ndarray) -> int:
+    """The ``ACTUATE`` mode alone, in a call that touches only what it needs.
+
+    It runs once per control period, when a new command arrives and the passive forces of the
+    current state are already known: three arguments and six slices instead of the full unpack.
+    """
+    nq, nv, nj, npt, na = ip[0], ip[1], ip[2], ip[3], ip[4]
+    o = _HEADER + 4 * nj + 2 * npt
+    act_v = ip[o : o + na]
+    o = 8 + 12 * nj + 3 * npt
+    limits = fp[o : o + na]
+    o = nq + nv
+    tau_total = x[o : o + nv]
+    passive = x[o + nv : o + 2 * nv]
+    o += 2 * nv
+    cmd = x[o : o + na]
+    applied = x[o + na : o + 2 * na]
+    if not apply_actuators(cmd, applied, limits, fp[1]):
+        return NONFINITE_COMMAND
+    sum_torques(tau_total, passive, applied, act_v)
+    return OK

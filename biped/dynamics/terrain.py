@@ -49,6 +49,11 @@ class Terrain:
         object.__setattr__(self, "x_m", x)
         object.__setattr__(self, "z_m", z)
 
+    @property
+    def knots(self) -> np.ndarray:
+        """Shape (2, n): the knots' x (row 0) and z (row 1), the layout the kernels take (m)."""
+        return np.vstack([self.x_m, self.z_m])
+
     def height_m(self, x_m: float) -> float:
         """Terrain height at ``x_m`` (m)."""
         return terrain_height_normal(self.x_m, self.z_m, float(x_m))[0]

@@ -24,9 +24,8 @@ def test_contact_law_matches_twin_sticking_and_slipping():
         vel = rng.normal(size=3)
         anchor = p + rng.normal(size=3) * 0.002
         in_contact = int(rng.integers(0, 2))
-        a1 = anchor.copy()
-        f1 = np.zeros(3)
-        flag1, d1 = contact_force(p, vel, 0.0, nx, nz, params, a1, f1, in_contact)
+        flag1, d1, *rest = contact_force(*p, *vel, 0.0, nx, nz, params, *anchor, in_contact)
+        f1, a1 = np.array(rest[:3]), np.array(rest[3:])
         f2, a2, flag2, d2 = contact_twin(p, vel, 0.0, nx, nz, params, anchor, in_contact)
         assert flag1 == flag2
         np.testing.assert_allclose(f1, f2, atol=1e-9)

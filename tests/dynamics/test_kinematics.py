@@ -27,21 +27,11 @@ def random_state(robot, rng):
 
 
 def numba_points(robot, q, v):
+    """Joint world poses from the Numba forward kinematics, as rotations and origins."""
     tree = TreeArrays.from_model(robot.model)
-    nj = robot.model.njoints
-    oR = np.zeros((nj, 3, 3))
-    op = np.zeros((nj, 3))
-    forward_kinematics(
-        q,
-        tree.joint_type,
-        tree.parent,
-        tree.idx_q,
-        tree.placement_rotation,
-        tree.placement_translation,
-        oR,
-        op,
-    )
-    return tree, oR, op
+    poses = np.zeros((robot.model.njoints, 12))
+    forward_kinematics(q, tree.joints.ravel(), tree.placements.ravel(), poses.ravel(), np.zeros(18))
+    return tree, poses, poses[:, :9].reshape(-1, 3, 3), poses[:, 9:]
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -50,7 +40,7 @@ def test_contact_points_match_pinocchio(robot, seed):
     m = robot.model
     d = m.createData()
     q, v = random_state(robot, rng)
-    tree, oR, op = numba_points(robot, q, v)
+    tree, poses, oR, op = numba_points(robot, q, v)
     pin.forwardKinematics(m, d, q, v)
     pin.updateFramePlacements(m, d)
     for j in range(1, m.njoints):
@@ -58,8 +48,7 @@ def test_contact_points_match_pinocchio(robot, seed):
         np.testing.assert_allclose(op[j], d.oMi[j].translation, atol=1e-12)
     for c in robot.contact_points:
         p = op[c.joint_id] + oR[c.joint_id] @ c.local_position_m
-        vel = np.zeros(3)
-        point_velocity(c.joint_id, p, v, tree.joint_type, tree.parent, tree.idx_v, oR, op, vel)
+        vel = np.array(point_velocity(c.joint_id, *p, v, tree.joints.ravel(), poses.ravel()))
         expected_v = pin.getFrameVelocity(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED).linear
         assert np.abs(p - d.oMf[c.frame_id].translation).max() <= 1e-10
         assert np.abs(vel - expected_v).max() <= 1e-10
@@ -71,14 +60,14 @@ def test_point_force_is_jacobian_transpose(robot, seed):
     m = robot.model
     d = m.createData()
     q, v = random_state(robot, rng)
-    tree, oR, op = numba_points(robot, q, v)
+    tree, poses, oR, op = numba_points(robot, q, v)
     pin.computeJointJacobians(m, d, q)
     pin.updateFramePlacements(m, d)
     for c in robot.contact_points:
         f = rng.normal(size=3) * 50.0
         p = op[c.joint_id] + oR[c.joint_id] @ c.local_position_m
         tau = np.zeros(m.nv)
-        add_point_force(c.joint_id, p, f, tree.joint_type, tree.parent, tree.idx_v, oR, op, tau)
+        add_point_force(c.joint_id, *p, *f, tree.joints.ravel(), poses.ravel(), tau)
         J = pin.getFrameJacobian(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]
         assert np.abs(tau - J.T @ f).max() <= 1e-10
 
@@ -90,7 +79,7 @@ def test_integrate_matches_pinocchio(robot, seed):
     tree = TreeArrays.from_model(robot.model)
     for dt in (1e-4, 0.3):  # the small-angle series and the closed form of exp on SE(3)
         mine = q.copy()
-        integrate(mine, v, dt, tree.joint_type, tree.idx_q, tree.idx_v)
+        integrate(mine, v, dt, tree.joints.ravel())
         np.testing.assert_allclose(mine, pin.integrate(robot.model, q, v * dt), atol=1e-12)
 
 
