@@ -39,6 +39,9 @@ from biped.learning.approximator import (
 
 _HASH_BITS = 62
 
+MAX_WEIGHTS = 2**28
+"""The most weights (2 GiB of float64) a CMAC allocates; beyond it, hash or widen the tiles."""
+
 
 @numba.njit(cache=True)
 def cmac_tiles(
@@ -203,9 +206,18 @@ class CMAC(Approximator):
         self.n_tiles = np.ceil(span).astype(np.int64) + 1
         self.offsets = tiling_offsets(self.n_tilings, self.dim)
         self.hash_size = 0 if hash_size is None else check_positive_int("hash_size", hash_size)
+        if isinstance(hash_seed, bool) or not isinstance(hash_seed, (int, np.integer)):
+            raise ValueError(f"hash_seed must be a non-negative integer, got {hash_seed!r}")
+        if hash_seed < 0:
+            raise ValueError(f"hash_seed must be a non-negative integer, got {hash_seed!r}")
         self.hash_seed = int(hash_seed)
         self.hash_table = self._make_hash_table(hash_table)
         n_rows = self.hash_size or self.n_tilings * int(np.prod(self.n_tiles))
+        if n_rows * self.n_actions > MAX_WEIGHTS:
+            raise ValueError(
+                f"{n_rows} tiles of {self.n_actions} actions exceed {MAX_WEIGHTS} weights: "
+                "widen tile_width or set hash_size"
+            )
         self._weights = np.empty((n_rows, self.n_actions))
         self._arguments = (self._box, self.offsets, self.n_tiles, self.hash_table, self.hash_size)
         self.reset(initial_value)

@@ -40,9 +40,13 @@ def _uniform_index(rng: np.random.Generator, n: int) -> int:
     return min(int(rng.random() * n), n - 1)
 
 
-def _check_number(name: str, value: object, low: float, high: float, *, open_low: bool) -> None:
+def _check_number(
+    name: str, value: object, low: float = -math.inf, high: float = math.inf, *, open_low: bool
+) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"QLearningConfig.{name} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"QLearningConfig.{name} must be finite, got {value!r}")
     inside = (low < value if open_low else low <= value) and value <= high
     if not (math.isfinite(value) and inside):
         bracket = "(" if open_low else "["
@@ -82,7 +86,10 @@ class QLearningConfig:
         _check_number("alpha", self.alpha, 0.0, 1.0, open_low=True)
         _check_number("gamma", self.gamma, 0.0, 1.0, open_low=False)
         _check_number("epsilon", self.epsilon, 0.0, 1.0, open_low=False)
-        _check_number("initial_value", self.initial_value, -math.inf, math.inf, open_low=True)
+        _check_number("initial_value", self.initial_value, open_low=True)
+        for field in dataclasses.fields(self):
+            # Stored as floats, so a config compares and prints the same after a reload.
+            object.__setattr__(self, field.name, float(getattr(self, field.name)))
 
 
 class QLearner:
@@ -140,7 +147,10 @@ class QLearner:
         ``epsilon`` overrides ``config.epsilon`` (0 to act greedily when evaluating). ``rng`` is
         drawn from once for the epsilon test when epsilon > 0, and as :meth:`greedy` says.
         """
-        epsilon = self.config.epsilon if epsilon is None else epsilon
+        if epsilon is None:
+            epsilon = self.config.epsilon
+        elif not 0.0 <= epsilon <= 1.0:
+            raise ValueError(f"epsilon must be in [0, 1], got {epsilon!r}")
         if epsilon > 0.0 and rng.random() < epsilon:
             return _uniform_index(rng, self.n_actions)
         return self.greedy(state, rng)

@@ -64,6 +64,10 @@ def grbf_features(
     for k in range(dim):
         if not math.isfinite(state[k]):
             return -1, np.nan
+    widest = 0
+    for k in range(dim):
+        widest = max(widest, n_centres[k])
+    g = np.empty(widest)
     count = 1
     index[0] = 0
     phi[0] = 1.0
@@ -77,16 +81,20 @@ def grbf_features(
             reach = cutoff_widths / inv_width
             first = max(first, int(math.ceil((x - reach - first_centre) / spacing)))
             last = min(last, int(math.floor((x + reach - first_centre) / spacing)))
-        # Expand the outer product in place, from the back, one dimension at a time.
         n_here = last - first + 1
         sum_here = 0.0
-        for j in range(n_here - 1, -1, -1):
+        for j in range(n_here):
             z = (x - first_centre - (first + j) * spacing) * inv_width
-            g = math.exp(-0.5 * z * z)
-            sum_here += g
-            for m in range(count - 1, -1, -1):
-                phi[j * count + m] = phi[m] * g
-                index[j * count + m] = index[m] * n_centres[k] + first + j
+            g[j] = math.exp(-0.5 * z * z)
+            sum_here += g[j]
+        # Expand the outer product in place: entry m becomes entries m * n_here + j. Going
+        # from the back, no entry is overwritten before it is read.
+        for m in range(count - 1, -1, -1):
+            p = phi[m]
+            row = index[m] * n_centres[k] + first
+            for j in range(n_here - 1, -1, -1):
+                phi[m * n_here + j] = p * g[j]
+                index[m * n_here + j] = row + j
         count *= n_here
         total *= sum_here
     scale = 1.0 / total if normalised else 1.0

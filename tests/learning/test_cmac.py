@@ -217,6 +217,8 @@ def test_value_and_update_kernels_agree_with_their_twins(hash_size):
         ({"hash_size": 0}, "hash_size"),
         ({"initial_value": np.nan}, "initial_value"),
         ({"hash_size": 10, "hash_table": np.zeros((2, 2), dtype=np.int64)}, "hash_table"),
+        ({"hash_size": 10, "hash_seed": -1}, "hash_seed"),
+        ({"tile_width": 1e-4}, "hash_size"),
     ],
 )
 def test_bad_parameters_raise_value_error_naming_the_field(options, field):

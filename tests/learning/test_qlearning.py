@@ -141,6 +141,8 @@ def test_epsilon_takes_uniform_random_actions():
     counts = np.bincount([agent.act([0.5], rng) for _ in range(4000)], minlength=4) / 4000
     np.testing.assert_allclose(counts, [0.125, 0.125, 0.125, 0.625], atol=0.03)
     assert all(agent.act([0.5], rng, epsilon=0.0) == 3 for _ in range(100))
+    with pytest.raises(ValueError, match="epsilon"):
+        agent.act([0.5], rng, epsilon=1.5)
 
 
 def test_two_runs_with_one_seed_are_bit_identical_and_another_seed_differs():
@@ -185,6 +187,7 @@ def test_the_config_is_frozen_and_accepts_its_edges():
     with pytest.raises(dataclasses.FrozenInstanceError):
         config.alpha = 0.5  # type: ignore[misc]
     assert QLearningConfig(gamma=0.0, epsilon=0.0).gamma == 0.0
+    assert type(QLearningConfig(alpha=1).alpha) is float
 
 
 def test_a_learner_resets_its_approximator_to_the_initial_value_unless_told_not_to():
