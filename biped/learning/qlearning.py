@@ -48,7 +48,7 @@ def _check_number(
     if not math.isfinite(value):
         raise ValueError(f"QLearningConfig.{name} must be finite, got {value!r}")
     inside = (low < value if open_low else low <= value) and value <= high
-    if not (math.isfinite(value) and inside):
+    if not inside:
         bracket = "(" if open_low else "["
         raise ValueError(
             f"QLearningConfig.{name} must be in {bracket}{low}, {high}], got {value!r}"

@@ -65,3 +65,8 @@ def grbf_update_twin(weights, phi, action, target, step_size):
     error = target - phi @ weights[:, action]
     weights[:, action] += step_size * error * phi / (phi @ phi)
     return weights, error
+
+
+def best_actions_twin(q) -> np.ndarray:
+    """Every index of the maximum, in order."""
+    return np.flatnonzero(q == np.max(q))
