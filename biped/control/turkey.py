@@ -1,0 +1,562 @@
+"""Turkey Walking: virtual model control of a planar biped, with two ways to control speed.
+
+Every tick the controller reads the sensors (q, v, the normal force on each heel and toe), steps
+the per-leg gait state machine and computes torques:
+
+- Height: a vertical virtual spring-damper between the ground and the hip, with the weight as
+  feed-forward, ``F_z = k_z (z_d - z) - b_z dz/dt + m g``.
+- Pitch: a rotational spring-damper on the body, ``M_y = k_p (p_d - p) - b_p dp/dt``.
+- Speed, mode ``"double-support"`` (the original): a horizontal damper
+  ``F_x = b_x (v_d - v)`` acts in double support; the swing always ends at the same place.
+- Speed, mode ``"placement"``: a :class:`~biped.control.placement.FootPlacementPolicy` chooses
+  the next swing at every touchdown; no horizontal damper.
+- In single support (both modes) the stance ankle runs the local speed control of
+  :mod:`biped.control.ankle`, and ``F_x`` is whatever that ankle torque implies
+  (:func:`~biped.control.planar_leg.horizontal_force_for_ankle_torque`).
+- In double support the wrench is shared between the legs by :mod:`biped.control.double_support`
+  with both ankles relieved (centre of pressure under the ankle).
+- The swing leg tracks :mod:`biped.control.swing`; its hip torque is taken off the stance hip so
+  that the body feels only the virtual pitch moment.
+
+The tick is plain float arithmetic on preallocated state: no Pinocchio call and no allocation
+beyond a few tuples.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from biped.control.ankle import AnkleControl
+from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
+from biped.control.double_support import split_wrench
+from biped.control.gait import GaitParameters, LegState, next_leg_state
+from biped.control.placement import (
+    FixedPlacement,
+    FootPlacementPolicy,
+    SwingParameters,
+    TouchdownState,
+)
+from biped.control.planar_leg import two_link_ik
+from biped.control.swing import SwingGains, ankle_target
+from biped.robots.build import GRAVITY_MPS2
+from biped.robots.robot import Robot
+from biped.robots.specs import SpringFlamingoSpec
+
+SPEED_MODES = ("double-support", "placement")
+
+#: Names of the parts of the body wrench, in the order of :attr:`TurkeyWalking.wrench_parts`.
+WRENCH_PART_NAMES = (
+    "height_spring",
+    "height_damper",
+    "weight_feedforward",
+    "pitch_spring",
+    "pitch_damper",
+    "speed_damper",
+    "ankle_implied_fx",
+)
+
+
+@dataclass(frozen=True)
+class TurkeyParameters:
+    """Gains and set points of Turkey Walking.
+
+    Attributes
+    ----------
+    desired_speed_mps : float
+        v_d (m/s).
+    hip_height_m : float
+        z_d, hip above the stance sole (m): the straight-leg 0.88 m minus a knee bend.
+    height : LinearSpringDamper
+        Vertical virtual spring-damper; its feed-forward is the weight (N).
+    pitch : RotationalSpringDamper
+        Body pitch virtual spring-damper.
+    pitch_desired_rad : float
+        p_d (rad).
+    speed_damper : LinearDamper
+        Horizontal damper of double support (mode ``"double-support"``).
+    ankle_gain_nms_per_m : float
+        B_a of the stance-ankle local control (N m per m/s).
+    cop_margin_m : float
+        Centre of pressure margin inside the sole (m).
+    toe_off_ankle_torque_nm : float
+        Push-off torque of the ankle in TOE_OFF, clipped to the foot (N m).
+    speed_mode : str
+        ``"double-support"`` or ``"placement"``.
+    gait : GaitParameters
+        State machine thresholds.
+    swing : SwingGains
+        Swing-leg PD and trajectory shape.
+    compensate_swing_hip : bool
+        Take the swing hip torque off the stance hip.
+    split_eps_m2 : float
+        Tie-break weight of the double-support split (m^2).
+    """
+
+    desired_speed_mps: float = 0.5
+    hip_height_m: float = 0.82
+    height: LinearSpringDamper = field(
+        default_factory=lambda: LinearSpringDamper(1500.0, 150.0, 140.0)
+    )
+    pitch: RotationalSpringDamper = field(
+        default_factory=lambda: RotationalSpringDamper(70.0, 12.0)
+    )
+    pitch_desired_rad: float = 0.0
+    speed_damper: LinearDamper = field(default_factory=lambda: LinearDamper(100.0))
+    ankle_gain_nms_per_m: float = 40.0
+    cop_margin_m: float = 0.02
+    toe_off_ankle_torque_nm: float = 10.0
+    speed_mode: str = "double-support"
+    gait: GaitParameters = field(default_factory=GaitParameters)
+    swing: SwingGains = field(default_factory=SwingGains)
+    compensate_swing_hip: bool = True
+    split_eps_m2: float = 1e-4
+
+    def __post_init__(self) -> None:
+        if self.speed_mode not in SPEED_MODES:
+            raise ValueError(
+                f"TurkeyParameters.speed_mode must be one of {SPEED_MODES}, got {self.speed_mode!r}"
+            )
+        for name in (
+            "desired_speed_mps",
+            "hip_height_m",
+            "pitch_desired_rad",
+            "toe_off_ankle_torque_nm",
+            "split_eps_m2",
+            "ankle_gain_nms_per_m",
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"TurkeyParameters.{name} must be finite, got {value!r}")
+        if not 0.3 < self.hip_height_m:
+            raise ValueError(
+                f"TurkeyParameters.hip_height_m must exceed 0.3 m, got {self.hip_height_m}"
+            )
+
+
+class TurkeyWalking:
+    """The Turkey Walking controller of a planar biped (Spring Flamingo's structure).
+
+    Parameters
+    ----------
+    robot : Robot
+        A planar robot built from a :class:`~biped.robots.specs.SpringFlamingoSpec`.
+    params : TurkeyParameters
+        Gains and set points.
+    placement : FootPlacementPolicy, optional
+        Chooses each swing; :class:`~biped.control.placement.FixedPlacement` by default.
+    control_period_s : float
+        The tick (s); the swing targets' rates are differenced over it.
+
+    Attributes
+    ----------
+    leg_state : list of int
+        :class:`LegState` of the left (0) and right (1) leg.
+    wrench : numpy.ndarray
+        Shape (3,), the body wrench (F_x N, F_z N, M_y N m) the stance legs were asked for.
+    wrench_parts : numpy.ndarray
+        Shape (7, 3), the contribution of each virtual component, rows in
+        :data:`WRENCH_PART_NAMES`; they sum to :attr:`wrench`.
+    touchdowns : list of TouchdownState
+        Every touchdown so far.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        params: TurkeyParameters | None = None,
+        placement: FootPlacementPolicy | None = None,
+        control_period_s: float = 1e-3,
+    ) -> None:
+        if not (robot.planar and isinstance(robot.spec, SpringFlamingoSpec)):
+            raise ValueError(
+                f"TurkeyWalking needs a planar Spring-Flamingo-like robot, got {robot.name!r}"
+            )
+        self.robot = robot
+        self.params = params if params is not None else TurkeyParameters()
+        self.placement = placement if placement is not None else FixedPlacement()
+        self.dt_s = float(control_period_s)
+        spec = robot.spec
+        self.l1 = spec.thigh_length_m
+        self.l2 = spec.shin_length_m
+        self.sole_m = spec.sole_below_ankle_m
+        self.heel_m = spec.heel_behind_ankle_m
+        self.toe_m = spec.toe_ahead_of_ankle_m
+        self.ankle = AnkleControl(
+            self.params.ankle_gain_nms_per_m,
+            spec.toe_ahead_of_ankle_m,
+            spec.heel_behind_ankle_m,
+            self.params.cop_margin_m,
+        )
+        self.mass_kg = robot.total_mass_kg
+        names = robot.actuated_joints
+        self._act = [
+            [names.index(f"{side}_{j}") for j in ("hip", "knee", "ankle")]
+            for side in ("left", "right")
+        ]
+        self._q_leg = [robot.joint_q_index(f"{side}_hip") for side in ("left", "right")]
+        self._heel = [robot.contact_points_of(side)[0] for side in ("left", "right")]
+        self._toe = [robot.contact_points_of(side)[1] for side in ("left", "right")]
+        for side, heel, toe in zip(("left", "right"), self._heel, self._toe, strict=False):
+            if not (
+                robot.contact_points[heel].name.endswith("heel")
+                and robot.contact_points[toe].name.endswith("toe")
+            ):
+                raise ValueError(f"robot {robot.name!r}: {side} foot needs heel and toe points")
+        self._limit = robot.torque_limit_nm.tolist()
+        self.tau_nm = np.zeros(len(names))
+        self.wrench = np.zeros(3)
+        self.wrench_parts = np.zeros((len(WRENCH_PART_NAMES), 3))
+        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        self.touchdowns: list[TouchdownState] = []
+        self.reset()
+
+    # -- episode ----------------------------------------------------------------------------------
+
+    def reset(
+        self, t_s: float = 0.0, first_swing: str = "right", q: np.ndarray | None = None
+    ) -> None:
+        """Start a walk at ``t_s``: the ``first_swing`` leg begins its swing, the other supports.
+
+        ``q`` (optional) gives the swing's start position; without it the first tick takes it.
+        """
+        if first_swing not in ("left", "right"):
+            raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
+        swing = 0 if first_swing == "left" else 1
+        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        self.leg_state[swing] = LegState.SWING
+        self._entered_s = [t_s, t_s]
+        self._left_support_s = [t_s, t_s]
+        self._support_since_s = [t_s, t_s]
+        self._last_stance_time_s = 0.5
+        self._last_touchdown = (t_s, None)
+        self._swing_start = [(0.0, -0.8), (0.0, -0.8)]
+        self._need_start = [False, False]
+        self._need_start[swing] = True
+        self.touchdowns = []
+        self.steps = 0
+        td = TouchdownState(
+            t_s=t_s,
+            hip_speed_mps=self.params.desired_speed_mps,
+            hip_height_m=self.params.hip_height_m,
+            landed_ankle_ahead_of_hip_m=0.0,
+            step_length_m=0.0,
+            last_stance_time_s=self._last_stance_time_s,
+            desired_speed_mps=self.params.desired_speed_mps,
+            step_mean_speed_mps=self.params.desired_speed_mps,
+        )
+        reset_policy = getattr(self.placement, "reset", None)
+        if reset_policy is not None:
+            reset_policy()
+        self.swing_params = self.placement.choose(td)
+        self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
+        self.wrench[:] = 0.0
+        self.wrench_parts[:] = 0.0
+
+    @property
+    def desired_speed_mps(self) -> float:
+        """v_d (m/s)."""
+        return self.params.desired_speed_mps
+
+    def set_desired_speed(self, speed_mps: float) -> None:
+        """Change v_d."""
+        from dataclasses import replace
+
+        self.params = replace(self.params, desired_speed_mps=float(speed_mps))
+
+    # -- the tick ---------------------------------------------------------------------------------
+
+    def __call__(self, t_s: float, sensors) -> np.ndarray:
+        """:meth:`control` from an object with ``q``, ``v`` and ``point_force_n``."""
+        return self.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
+
+    def control(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        """Joint torques (n_act,) from the sensors; the returned array is reused each tick.
+
+        Parameters
+        ----------
+        t_s : float
+            Time (s).
+        q, v : numpy.ndarray
+            Configuration (nq,) and velocity (nv,).
+        point_force_n : numpy.ndarray
+            Shape (n_points, 3): ground force on each contact point (N).
+        """
+        P = self.params
+        qs = q.tolist()
+        vs = v.tolist()
+        fz_points = point_force_n[:, 2].tolist()
+        pitch = qs[2]
+        pitch_rate = vs[2]
+        vx = vs[0]
+        vz = vs[1]
+        l1, l2 = self.l1, self.l2
+
+        # Leg geometry: hip relative to ankle (x_rel, z_rel), link angles, foot loads.
+        geo = []
+        for leg in (0, 1):
+            i = self._q_leg[leg]
+            hip, knee, ankle_angle = qs[i], qs[i + 1], qs[i + 2]
+            th1 = pitch + hip
+            th2 = th1 + knee
+            s1, c1 = l1 * math.sin(th1), l1 * math.cos(th1)
+            s2, c2 = l2 * math.sin(th2), l2 * math.cos(th2)
+            heel = fz_points[self._heel[leg]]
+            toe = fz_points[self._toe[leg]]
+            # Hip height above the lower end of the sole (heel or toe), so that a foot rolling
+            # onto its toe does not look like a sinking hip.
+            phi = th2 + ankle_angle
+            sp, cp = math.sin(phi), math.cos(phi)
+            z_heel = sp * self.heel_m - cp * self.sole_m
+            z_toe = -sp * self.toe_m - cp * self.sole_m
+            height = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
+            geo.append((hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height))
+
+        self._step_states(t_s, geo, vx, qs)
+
+        state = self.leg_state
+        support = [state[0] == LegState.SUPPORT, state[1] == LegState.SUPPORT]
+        tau = self.tau_nm
+        lim = self._limit
+        act = self._act
+        swing_hip_tau = 0.0
+
+        # Swing and toe-off legs: joint PD on the swing trajectory.
+        for leg in (0, 1):
+            if support[leg]:
+                continue
+            h, k, a = self._swing_torques(leg, t_s, geo[leg], qs, vs, pitch, pitch_rate)
+            ia = act[leg]
+            tau[ia[0]] = h
+            tau[ia[1]] = k
+            tau[ia[2]] = a
+            swing_hip_tau += h
+
+        n_support = support[0] + support[1]
+        if n_support == 0:
+            self.wrench[:] = 0.0
+            self.wrench_parts[:] = 0.0
+            return tau
+
+        # Body height above the stance sole(s) and the virtual components.
+        z_sum = 0.0
+        for leg in (0, 1):
+            if support[leg]:
+                g = geo[leg]
+                z_sum += g[9]
+        z = z_sum / n_support
+        hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
+        ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
+        fz = hs + hd + hf
+        my = ps + pd + pf
+        parts = self.wrench_parts
+        parts[0, 1] = hs
+        parts[1, 1] = hd
+        parts[2, 1] = hf
+        parts[3, 2] = ps
+        parts[4, 2] = pd + pf
+        if n_support == 2:
+            fx = (
+                P.speed_damper.force(vx, P.desired_speed_mps)
+                if P.speed_mode == SPEED_MODES[0]
+                else 0.0
+            )
+            parts[5, 0] = fx
+            parts[6, 0] = 0.0
+            self._double_support(geo, fx, fz, my, vx)
+        else:
+            leg = 0 if support[0] else 1
+            g = geo[leg]
+            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, g[8])
+            x_rel = g[3] + g[5]
+            z_rel = g[4] + g[6]
+            fx = (x_rel * fz - my - tau_a) / z_rel
+            parts[5, 0] = 0.0
+            parts[6, 0] = fx
+            ta, tk, th = self._leg_torques(g, fx, fz, my)
+            ia = act[leg]
+            if P.compensate_swing_hip:
+                th -= swing_hip_tau
+            tau[ia[0]] = _clip(th, lim[ia[0]])
+            tau[ia[1]] = _clip(tk, lim[ia[1]])
+            tau[ia[2]] = _clip(ta, lim[ia[2]])
+        w = self.wrench
+        w[0] = fx
+        w[1] = fz
+        w[2] = my
+        return tau
+
+    # -- pieces of the tick -----------------------------------------------------------------------
+
+    @staticmethod
+    def _leg_torques(g, fx: float, fz: float, my: float) -> tuple[float, float, float]:
+        """``J^T F`` of one stance leg (closed form of :mod:`biped.control.planar_leg`)."""
+        s1, c1, s2, c2 = g[3], g[4], g[5], g[6]
+        tau_a = -(c1 + c2) * fx + (s1 + s2) * fz - my
+        tau_k = -c1 * fx + s1 * fz - my
+        return tau_a, tau_k, -my
+
+    def _double_support(self, geo, fx: float, fz: float, my: float, vx: float) -> None:
+        gl, gr = geo
+        load = gl[8] + gr[8]
+        weight_left = 0.5 if load <= 1.0 else min(max(gl[8] / load, 0.0), 1.0)
+        # Ankle targets: the trailing ankle relieved; the leading ankle runs the local speed
+        # control when placement (not the double-support damper) controls speed.
+        tau_l = tau_r = 0.0
+        P = self.params
+        if P.speed_mode != SPEED_MODES[0]:
+            lead = 0 if gl[3] + gl[5] < gr[3] + gr[5] else 1
+            tau_lead = self.ankle.torque_nm(vx, P.desired_speed_mps, geo[lead][8])
+            if lead == 0:
+                tau_l = tau_lead
+            else:
+                tau_r = tau_lead
+        fxl, fzl, myl = split_wrench(
+            -(gl[4] + gl[6]),
+            gl[3] + gl[5],
+            -1.0,
+            -(gr[4] + gr[6]),
+            gr[3] + gr[5],
+            -1.0,
+            fx,
+            fz,
+            my,
+            weight_left,
+            tau_l,
+            tau_r,
+            P.split_eps_m2,
+        )
+        tau = self.tau_nm
+        lim = self._limit
+        for leg, (f0, f1, f2) in ((0, (fxl, fzl, myl)), (1, (fx - fxl, fz - fzl, my - myl))):
+            g = geo[leg]
+            ta, tk, th = self._leg_torques(g, f0, f1, f2)
+            ta = self.ankle.clip_nm(ta, g[8])
+            ia = self._act[leg]
+            tau[ia[0]] = _clip(th, lim[ia[0]])
+            tau[ia[1]] = _clip(tk, lim[ia[1]])
+            tau[ia[2]] = _clip(ta, lim[ia[2]])
+
+    def _swing_torques(self, leg, t_s, g, qs, vs, pitch, pitch_rate) -> tuple[float, float, float]:
+        P = self.params
+        G = P.swing
+        if self._need_start[leg]:
+            self._swing_start[leg] = (-(g[3] + g[5]), -(g[4] + g[6]))
+            self._need_start[leg] = False
+        x0, z0 = self._swing_start[leg]
+        sp = self._swing_of_leg[leg]
+        t = t_s - self._left_support_s[leg]
+        z_end = -(P.hip_height_m - self.sole_m) - G.end_below_sole_m
+        dt = self.dt_s
+        xa, za = ankle_target(
+            t,
+            sp.swing_time_s,
+            x0,
+            z0,
+            sp.end_ahead_of_hip_m,
+            z_end,
+            G.clearance_m,
+            G.extend_rate_mps,
+        )
+        xb, zb = ankle_target(
+            t + dt,
+            sp.swing_time_s,
+            x0,
+            z0,
+            sp.end_ahead_of_hip_m,
+            z_end,
+            G.clearance_m,
+            G.extend_rate_mps,
+        )
+        h0, k0, a0 = two_link_ik(xa, za, pitch, self.l1, self.l2)
+        h1, k1, a1 = two_link_ik(xb, zb, pitch + pitch_rate * dt, self.l1, self.l2)
+        i = self._q_leg[leg]
+        inv = 1.0 / dt
+        lim = self._limit
+        ia = self._act[leg]
+        th = G.hip_kp_nm_per_rad * (h0 - qs[i]) + G.hip_kd_nms_per_rad * ((h1 - h0) * inv - vs[i])
+        tk = G.knee_kp_nm_per_rad * (k0 - qs[i + 1]) + G.knee_kd_nms_per_rad * (
+            (k1 - k0) * inv - vs[i + 1]
+        )
+        if self.leg_state[leg] == LegState.TOE_OFF:
+            ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g[8])
+        else:
+            ta = G.ankle_kp_nm_per_rad * (a0 - qs[i + 2]) + G.ankle_kd_nms_per_rad * (
+                (a1 - a0) * inv - vs[i + 2]
+            )
+        return _clip(th, lim[ia[0]]), _clip(tk, lim[ia[1]]), _clip(ta, lim[ia[2]])
+
+    def _step_states(self, t_s: float, geo, vx: float, qs) -> None:
+        P = self.params
+        state = self.leg_state
+        old = (state[0], state[1])
+        for leg in (0, 1):
+            g = geo[leg]
+            other = old[1 - leg]
+            sp = self._swing_of_leg[leg]
+            new = next_leg_state(
+                P.gait,
+                old[leg],
+                t_s - self._entered_s[leg],
+                t_s - self._left_support_s[leg],
+                g[7],
+                g[8],
+                -(g[3] + g[5]),
+                other,
+                sp.swing_time_s,
+            )
+            if new == old[leg]:
+                continue
+            state[leg] = new
+            self._entered_s[leg] = t_s
+            if new == LegState.TOE_OFF:
+                self._left_support_s[leg] = t_s
+                self._last_stance_time_s = t_s - self._support_since_s[leg]
+                self._swing_of_leg[leg] = self.swing_params
+                self._need_start[leg] = True
+            elif new == LegState.SUPPORT:
+                self._support_since_s[leg] = t_s
+                self._touchdown(leg, t_s, geo, vx, qs[2], qs[0])
+
+    def _touchdown(self, leg: int, t_s: float, geo, vx: float, pitch: float, x_m: float) -> None:
+        g = geo[leg]
+        other = geo[1 - leg]
+        landed_x = -(g[3] + g[5])
+        other_x = -(other[3] + other[5])
+        t_last, x_last = self._last_touchdown
+        step_speed = vx if x_last is None or t_s <= t_last else (x_m - x_last) / (t_s - t_last)
+        # The trunk carries most of the mass; its centre sits above the hip, leaned by the pitch.
+        spec = self.robot.spec
+        com = spec.body_mass_kg * spec.body_com_above_hip_m * math.sin(pitch) / self.mass_kg
+        td = TouchdownState(
+            t_s=t_s,
+            hip_speed_mps=vx,
+            step_mean_speed_mps=step_speed,
+            hip_height_m=g[9],
+            landed_ankle_ahead_of_hip_m=landed_x,
+            step_length_m=landed_x - other_x,
+            last_stance_time_s=self._last_stance_time_s,
+            desired_speed_mps=self.params.desired_speed_mps,
+            com_ahead_of_hip_m=com,
+        )
+        self._last_touchdown = (t_s, x_m)
+        self.touchdowns.append(td)
+        self.steps += 1
+        self.swing_params = self.placement.choose(td)
+
+
+def _clip(x: float, limit: float) -> float:
+    return -limit if x < -limit else limit if x > limit else x
+
+
+__all__ = [
+    "GRAVITY_MPS2",
+    "SPEED_MODES",
+    "WRENCH_PART_NAMES",
+    "TurkeyParameters",
+    "TurkeyWalking",
+]

@@ -1,0 +1,357 @@
+"""Closed-loop walking: a controller and a simulator, tick by tick, until time is up or a fall.
+
+:func:`walk` runs one walk and returns a :class:`WalkResult`; :func:`start_state` is the standard
+start (legs parallel, feet flat, a forward speed); :func:`run_walk_command` is what the ``biped``
+command line calls.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from biped.control.planar_leg import two_link_ik
+from biped.control.presets import CONTROLLER_NAMES, make_controller
+from biped.dynamics.simulator import SimulationDiverged, Simulator
+from biped.dynamics.terrain import Terrain
+from biped.robots.robot import Robot
+
+#: The seed's fixed start: legs parallel, 0.4 m/s forward.
+START_SPEED_MPS = 0.4
+#: Hip height of the standard start (m): the controllers' set point.
+START_HIP_HEIGHT_M = 0.82
+
+
+class WalkingController(Protocol):
+    """What :func:`walk` needs of a controller."""
+
+    leg_state: list
+    steps: int
+
+    def reset(self, t_s: float = 0.0) -> None:
+        """Start a walk at time ``t_s``."""
+        ...
+
+    def control(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        """Torques of the actuated joints."""
+        ...
+
+
+@dataclass
+class WalkRecord:
+    """Time series of a walk, one row per control tick (every ``record_every``-th).
+
+    Attributes
+    ----------
+    t_s : numpy.ndarray
+        (n,) time (s).
+    q : numpy.ndarray
+        (n, nq) configuration.
+    hip_speed_mps, hip_height_m, pitch_rad : numpy.ndarray
+        (n,) horizontal hip velocity (m/s), hip height above z = 0 (m), body pitch (rad).
+    leg_state : numpy.ndarray
+        (n, 2) gait state of the left and right leg (:class:`~biped.control.gait.LegState`).
+    heel_force_n, toe_force_n : numpy.ndarray
+        (n, 2) normal force on the heel and toe of the left and right foot (N).
+    tau_nm : numpy.ndarray
+        (n, n_act) commanded torques (N m).
+    """
+
+    t_s: np.ndarray
+    q: np.ndarray
+    hip_speed_mps: np.ndarray
+    hip_height_m: np.ndarray
+    pitch_rad: np.ndarray
+    leg_state: np.ndarray
+    heel_force_n: np.ndarray
+    toe_force_n: np.ndarray
+    tau_nm: np.ndarray
+
+    @property
+    def foot_force_n(self) -> np.ndarray:
+        """(n, 2) normal force on the left and right foot (N)."""
+        return self.heel_force_n + self.toe_force_n
+
+
+@dataclass
+class WalkResult:
+    """The outcome of one walk.
+
+    Attributes
+    ----------
+    walked_s : float
+        Time walked before the end or the fall (s).
+    fell : bool
+        True if the walk ended in a fall.
+    fall_reason : str
+        Why it counts as a fall ("" if it did not fall).
+    distance_m : float
+        Forward distance of the hip (m).
+    mean_speed_mps : float
+        ``distance_m / walked_s`` (m/s).
+    steps : int
+        Touchdowns.
+    record : WalkRecord or None
+        Time series if asked for.
+    """
+
+    walked_s: float
+    fell: bool
+    fall_reason: str
+    distance_m: float
+    mean_speed_mps: float
+    steps: int
+    record: WalkRecord | None = field(default=None, repr=False)
+
+    def mean_speed_between(self, t0_s: float, t1_s: float) -> float:
+        """Mean hip speed over [t0_s, t1_s] (m/s), from the record (distance over time)."""
+        if self.record is None:
+            raise ValueError("mean_speed_between needs a walk run with record=True")
+        t = self.record.t_s
+        x = self.record.q[:, 0]
+        i0 = int(np.searchsorted(t, t0_s))
+        i1 = int(np.searchsorted(t, t1_s, side="right")) - 1
+        if i1 <= i0:
+            raise ValueError(f"no recorded interval between {t0_s} s and {t1_s} s")
+        return float((x[i1] - x[i0]) / (t[i1] - t[i0]))
+
+
+def start_state(
+    robot: Robot,
+    speed_mps: float = START_SPEED_MPS,
+    hip_height_m: float = START_HIP_HEIGHT_M,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The standard start: legs parallel, feet flat on z = 0, body upright, moving forward.
+
+    Returns
+    -------
+    q, v : numpy.ndarray
+        Configuration and velocity.
+    """
+    if not robot.planar:
+        raise ValueError(f"start_state is for planar robots; {robot.name!r} is not")
+    spec = robot.spec
+    reach = hip_height_m - spec.sole_below_ankle_m
+    if not 0.1 < reach < spec.thigh_length_m + spec.shin_length_m:
+        raise ValueError(f"hip_height_m = {hip_height_m} m is out of the legs' reach")
+    hip, knee, ankle = two_link_ik(0.0, -reach, 0.0, spec.thigh_length_m, spec.shin_length_m)
+    q = robot.neutral_configuration()
+    q[1] = hip_height_m
+    for side in ("left", "right"):
+        q[robot.joint_q_index(f"{side}_hip")] = hip
+        q[robot.joint_q_index(f"{side}_knee")] = knee
+        q[robot.joint_q_index(f"{side}_ankle")] = ankle
+    v = np.zeros(robot.nv)
+    v[0] = speed_mps
+    return q, v
+
+
+class _FallCheck:
+    """Body height, knees and trunk against the ground (planar robots; flat or known terrain)."""
+
+    def __init__(self, robot: Robot, terrain: Terrain, min_hip_height_m: float) -> None:
+        spec = robot.spec
+        self.l1 = spec.thigh_length_m
+        self.trunk_m = 2.0 * spec.body_com_above_hip_m
+        self.knee_q = [robot.joint_q_index(f"{s}_hip") for s in ("left", "right")]
+        self.terrain = terrain
+        self.min_hip_height_m = min_hip_height_m
+
+    def __call__(self, q: np.ndarray) -> str:
+        x, z, pitch = float(q[0]), float(q[1]), float(q[2])
+        ground = self.terrain.height_m(x)
+        if z - ground < self.min_hip_height_m:
+            return f"hip height {z - ground:.3f} m below {self.min_hip_height_m} m"
+        top_x = x + self.trunk_m * math.sin(pitch)
+        if z + self.trunk_m * math.cos(pitch) < self.terrain.height_m(top_x) + 0.05:
+            return "trunk on the ground"
+        for i in self.knee_q:
+            th1 = pitch + float(q[i])
+            kx = x - self.l1 * math.sin(th1)
+            kz = z - self.l1 * math.cos(th1)
+            if kz < self.terrain.height_m(kx) + 0.02:
+                return "knee on the ground"
+        return ""
+
+
+def walk(
+    robot: Robot,
+    controller: WalkingController,
+    duration_s: float,
+    q0: np.ndarray | None = None,
+    v0: np.ndarray | None = None,
+    terrain: Terrain | None = None,
+    dt_s: float = 5e-4,
+    control_period_s: float = 1e-3,
+    min_hip_height_m: float = 0.5,
+    record: bool = False,
+    record_every: int = 1,
+    simulator: Simulator | None = None,
+) -> WalkResult:
+    """Walk ``controller`` on ``robot`` for ``duration_s`` or until it falls.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    controller : WalkingController
+        For example :class:`~biped.control.turkey.TurkeyWalking`; it is reset at t = 0.
+    duration_s : float
+        Time to walk (s).
+    q0, v0 : numpy.ndarray, optional
+        Start state; :func:`start_state` by default.
+    terrain : Terrain, optional
+        Flat by default.
+    dt_s, control_period_s : float
+        Physics step and control period (s); the torque is held over each control period.
+    min_hip_height_m : float
+        A fall: the hip lower than this above the ground (m). A knee or the trunk on the ground,
+        or a diverging simulation, is a fall as well.
+    record : bool
+        Keep time series (:class:`WalkRecord`).
+    record_every : int
+        Keep every n-th tick.
+    simulator : Simulator, optional
+        Reuse this simulator (it is reset); ``dt_s``, ``control_period_s`` and ``terrain`` are
+        then its own.
+    """
+    if not (math.isfinite(duration_s) and duration_s > 0.0):
+        raise ValueError(f"duration_s must be positive, got {duration_s!r}")
+    if record_every < 1:
+        raise ValueError(f"record_every must be >= 1, got {record_every}")
+    sim = simulator
+    if sim is None:
+        sim = Simulator(robot, terrain=terrain, dt_s=dt_s, control_period_s=control_period_s)
+    if q0 is None or v0 is None:
+        q_start, v_start = start_state(robot)
+        q0 = q_start if q0 is None else q0
+        v0 = v_start if v0 is None else v0
+    sensors = sim.reset(q0, v0)
+    controller.reset(0.0)
+    fall_check = _FallCheck(robot, sim.terrain, min_hip_height_m)
+    period = sim.control_period_s
+    n_ticks = int(round(duration_s / period))
+    rec = _Recorder(robot, n_ticks, record_every) if record else None
+    x0 = float(sensors.q[0])
+    reason = ""
+    tick = 0
+    step = sim.step
+    control = controller.control
+    for tick in range(n_ticks):
+        t = tick * period
+        tau = control(t, sensors.q, sensors.v, sensors.point_force_n)
+        if rec is not None and tick % record_every == 0:
+            rec.add(t, sensors, controller.leg_state, tau)
+        try:
+            sensors = step(tau)
+        except SimulationDiverged as exc:
+            reason = f"simulation diverged: {exc.reason}"
+            break
+        if tick % 10 == 0:
+            reason = fall_check(sensors.q)
+            if reason:
+                break
+    else:
+        tick = n_ticks
+    walked = (tick + 1) * period if reason else n_ticks * period
+    walked = min(walked, n_ticks * period)
+    distance = float(sensors.q[0]) - x0
+    return WalkResult(
+        walked_s=walked,
+        fell=bool(reason),
+        fall_reason=reason,
+        distance_m=distance,
+        mean_speed_mps=distance / walked if walked > 0.0 else 0.0,
+        steps=int(controller.steps),
+        record=rec.finish() if rec is not None else None,
+    )
+
+
+class _Recorder:
+    def __init__(self, robot: Robot, n_ticks: int, every: int) -> None:
+        n = n_ticks // every + 1
+        self.n = 0
+        self.t = np.zeros(n)
+        self.q = np.zeros((n, robot.nq))
+        self.state = np.zeros((n, 2), dtype=np.int64)
+        self.heel = np.zeros((n, 2))
+        self.toe = np.zeros((n, 2))
+        self.tau = np.zeros((n, len(robot.actuated_joints)))
+        left = robot.contact_points_of("left")
+        right = robot.contact_points_of("right")
+        self.heel_idx = [left[0], right[0]]
+        self.toe_idx = [left[1], right[1]]
+
+    def add(self, t: float, sensors, leg_state, tau: np.ndarray) -> None:
+        i = self.n
+        self.t[i] = t
+        self.q[i] = sensors.q
+        self.state[i] = leg_state
+        fz = sensors.point_force_n[:, 2]
+        self.heel[i] = fz[self.heel_idx]
+        self.toe[i] = fz[self.toe_idx]
+        self.tau[i] = tau
+        self.n += 1
+
+    def finish(self) -> WalkRecord:
+        n = self.n
+        q = self.q[:n]
+        # Hip speed from positions: v is not recorded to keep the row small.
+        t = self.t[:n]
+        speed = np.gradient(q[:, 0], t) if n > 1 else np.zeros(n)
+        return WalkRecord(
+            t_s=t,
+            q=q,
+            hip_speed_mps=speed,
+            hip_height_m=q[:, 1].copy(),
+            pitch_rad=q[:, 2].copy(),
+            leg_state=self.state[:n],
+            heel_force_n=self.heel[:n],
+            toe_force_n=self.toe[:n],
+            tau_nm=self.tau[:n],
+        )
+
+
+def run_walk_command(
+    robot: Robot,
+    controller_name: str,
+    speed_mps: float,
+    duration_s: float,
+    plot_dir: str | None = None,
+) -> dict:
+    """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`).
+
+    Returns
+    -------
+    dict
+        ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps``, ``distance_m``, ``steps``,
+        ``desired_speed_mps``, ``controller``, and ``figures`` (paths) when ``plot_dir`` is given.
+    """
+    if controller_name not in CONTROLLER_NAMES:
+        raise ValueError(
+            f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {controller_name!r}"
+        )
+    controller = make_controller(robot, controller_name, speed_mps)
+    result = walk(robot, controller, duration_s, record=plot_dir is not None, record_every=5)
+    out = {
+        "controller": controller_name,
+        "desired_speed_mps": float(speed_mps),
+        "walked_s": result.walked_s,
+        "fell": result.fell,
+        "fall_reason": result.fall_reason,
+        "mean_speed_mps": result.mean_speed_mps,
+        "distance_m": result.distance_m,
+        "steps": result.steps,
+    }
+    if plot_dir is not None and result.record is not None:
+        from biped.viz.walk_plots import save_walk_figures
+
+        out["figures"] = save_walk_figures(
+            result.record, robot, plot_dir, title=f"{controller_name} at {speed_mps} m/s"
+        )
+    return out
