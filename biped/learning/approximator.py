@@ -49,6 +49,9 @@ class Approximator(abc.ABC):
     kind: ClassVar[str]
     """The name the factory knows this approximator by ("table", "cmac", "grbf")."""
 
+    _weights: np.ndarray
+    """Shape (n_features, n_actions): set by each subclass, changed only in place."""
+
     def __init__(self, lower: ArrayLike, upper: ArrayLike, n_actions: int) -> None:
         self.lower, self.upper = check_box(lower, upper)
         self.n_actions = check_positive_int("n_actions", n_actions)
@@ -130,7 +133,10 @@ class Approximator(abc.ABC):
 
     def _check_action(self, action: int) -> int:
         # The kernels do not check bounds: an action out of range must never reach them.
-        action = operator.index(action)
+        try:
+            action = operator.index(action)
+        except TypeError:
+            raise ValueError(f"action must be an integer, got {action!r}") from None
         if not 0 <= action < self.n_actions:
             raise ValueError(f"action must be in [0, {self.n_actions}), got {action}")
         return action

@@ -100,6 +100,7 @@ def test_reset_sets_every_value(approximator):
         (lambda a: a.values([0.1, np.nan, 0.3]), "finite"),
         (lambda a: a.update([0.1, 0.0, 0.3], 5, 1.0, 0.1), "action"),
         (lambda a: a.update([0.1, 0.0, 0.3], -1, 1.0, 0.1), "action"),
+        (lambda a: a.update([0.1, 0.0, 0.3], 1.0, 1.0, 0.1), "action"),
         (lambda a: a.update([0.1, 0.0, 0.3], 0, np.nan, 0.1), "target"),
         (lambda a: a.update([0.1, 0.0, 0.3], 0, 1.0, 0.0), "step_size"),
         (lambda a: a.update([0.1, 0.0, 0.3], 0, 1.0, 1.5), "step_size"),
