@@ -1,0 +1,75 @@
+"""Turkey Walking's tick, on hand-made sensor values: the wrench, its parts and J^T F."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped.control.gait import LegState
+from biped.control.planar_leg import stance_jacobian
+from biped.control.turkey import WRENCH_PART_NAMES, TurkeyParameters, TurkeyWalking
+from biped.robots import make_robot
+from biped.tasks.walking import start_state
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return make_robot("spring-flamingo")
+
+
+def _leg_wrench(robot, q, tau, side):
+    """The body wrench one leg's (hip, knee, ankle) torques make: F = J^-T tau."""
+    spec = robot.spec
+    i = robot.joint_q_index(f"{side}_hip")
+    J = stance_jacobian(q[2], q[i], q[i + 1], spec.thigh_length_m, spec.shin_length_m)
+    names = robot.actuated_joints
+    t = [tau[names.index(f"{side}_{j}")] for j in ("ankle", "knee", "hip")]
+    return np.linalg.solve(J.T, t)
+
+
+def _forces(robot, left_n, right_n):
+    f = np.zeros((len(robot.contact_points), 3))
+    for side, load in (("left", left_n), ("right", right_n)):
+        heel, toe = robot.contact_points_of(side)
+        f[heel, 2] = 0.6 * load
+        f[toe, 2] = 0.4 * load
+    return f
+
+
+def test_double_support_shares_sum_to_the_wrench(robot):
+    q, v = start_state(robot, speed_mps=0.3)
+    i = robot.joint_q_index("left_hip")
+    q[i : i + 3] += [-0.2, 0.1, 0.1]  # legs apart
+    q[i + 3 : i + 6] += [0.2, 0.05, -0.25]
+    q[1] -= 0.01
+    v[1] = 0.05
+    v[2] = -0.1
+    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5))
+    c.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+    c._entered_s = [0.0, 0.0]
+    tau = c.control(0.01, q, v, _forces(robot, 70.0, 70.0)).copy()
+    np.testing.assert_allclose(c.wrench_parts.sum(axis=0), c.wrench, atol=1e-12)
+    total = _leg_wrench(robot, q, tau, "left") + _leg_wrench(robot, q, tau, "right")
+    np.testing.assert_allclose(total, c.wrench, atol=1e-9)
+    assert c.wrench_parts[WRENCH_PART_NAMES.index("speed_damper"), 0] == pytest.approx(
+        100.0 * (0.5 - 0.3)
+    )
+    assert c.wrench_parts[WRENCH_PART_NAMES.index("weight_feedforward"), 1] == 140.0
+
+
+def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torque(robot):
+    q, v = start_state(robot, speed_mps=0.7)
+    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5))
+    c.reset(0.0, first_swing="right")
+    forces = _forces(robot, 140.0, 0.0)
+    tau = c.control(0.05, q, v, forces).copy()
+    assert c.leg_state == [LegState.SUPPORT, LegState.SWING]
+    np.testing.assert_allclose(c.wrench_parts.sum(axis=0), c.wrench, atol=1e-12)
+    names = robot.actuated_joints
+    ankle = tau[names.index("left_ankle")]
+    assert ankle == pytest.approx(c.ankle.torque_nm(0.7, 0.5, 140.0))
+    # The stance hip also carries the swing hip's reaction, so the body feels M_y alone.
+    swing_hip = tau[names.index("right_hip")]
+    stance = tau.copy()
+    stance[names.index("left_hip")] += swing_hip
+    np.testing.assert_allclose(_leg_wrench(robot, q, stance, "left"), c.wrench, atol=1e-9)
