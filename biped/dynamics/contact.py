@@ -46,7 +46,7 @@ class GroundContact:
     tangential_stiffness_n_per_m: float = 3.0e4
     tangential_damping_ns_per_m: float = 150.0
     friction_coefficient: float = 0.7
-    max_penetration_m: float = 0.05
+    max_penetration_m: float = 0.2
 
     def __post_init__(self) -> None:
         for f in fields(self):

@@ -39,6 +39,8 @@ from biped.dynamics.step_kernel import (
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
 
+_FOOT_CODES = {"left": 0, "right": 1, "body": 2}
+
 DEFAULT_DT_S = 5e-4
 DEFAULT_CONTROL_PERIOD_S = 1e-3
 
@@ -87,6 +89,8 @@ class Sensors:
         Shape (2,), 1 where a foot touches the ground.
     touchdowns, liftoffs : numpy.ndarray
         Shape (2,), touchdown and lift-off events of each foot during the last step.
+    body_contact : numpy.ndarray
+        Shape (1,), how many of the robot's body points (knees, trunk) touch the ground: a fall.
     """
 
     q: np.ndarray
@@ -98,6 +102,7 @@ class Sensors:
     foot_contact: np.ndarray
     touchdowns: np.ndarray
     liftoffs: np.ndarray
+    body_contact: np.ndarray
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -171,15 +176,18 @@ class Simulator:
             nq=model.nq,
             nv=model.nv,
             n_joints=model.njoints,
-            n_points=len(robot.contact_points),
+            n_points=len(robot.contact_points) + len(robot.body_points),
             n_actuators=len(robot.actuated_joints),
             n_stops=len(stops),
             n_knots=self.terrain.x_m.size,
         )
         stop_ids = [model.getJointId(s.joint) for s in stops]
+        # Foot points first, so that their indices are those of robot.contact_points.
+        points = robot.contact_points + robot.body_points
+        n_feet = len(robot.contact_points)
         self._ip = self.layout.pack_ints(
             tree.joints,
-            [(c.joint_id, 0 if c.foot == "left" else 1) for c in robot.contact_points],
+            [(c.joint_id, _FOOT_CODES[c.foot]) for c in points],
             robot.actuated_v_index,
             [(model.joints[j].idx_q, model.joints[j].idx_v) for j in stop_ids],
         )
@@ -189,7 +197,7 @@ class Simulator:
             lag_alpha,
             self.contact.as_array(),
             tree.placements,
-            np.array([c.local_position_m for c in robot.contact_points]),
+            np.array([c.local_position_m for c in points]),
             robot.torque_limit_nm,
             np.array(
                 [
@@ -212,23 +220,24 @@ class Simulator:
         self._tau_total = tau[TAU_TOTAL]
         self._tau_cmd = actuators[CMD]
         self._tau_applied = actuators[APPLIED]
-        self._anchors = points[:, ANCHOR : ANCHOR + 3]
-        self._point_depth = points[:, DEPTH]
+        self._anchors = points[:n_feet, ANCHOR : ANCHOR + 3]
+        self._point_depth = points[:n_feet, DEPTH]
         self._ddq = self.data.ddq
         self._step_count = 0
         self.sensors = Sensors(
             q=_read_only(self._q),
             v=_read_only(self._v),
             tau_applied_nm=_read_only(self._tau_applied),
-            point_force_n=_read_only(points[:, FORCE : FORCE + 3]),
-            point_position_m=_read_only(points[:, POSITION : POSITION + 3]),
+            point_force_n=_read_only(points[:n_feet, FORCE : FORCE + 3]),
+            point_position_m=_read_only(points[:n_feet, POSITION : POSITION + 3]),
             foot_force_n=_read_only(self._x[s["foot_force"]].reshape(2, 3)),
             foot_contact=_read_only(self._flags[f["foot_contact"]]),
             touchdowns=_read_only(self._flags[f["touchdowns"]]),
             liftoffs=_read_only(self._flags[f["liftoffs"]]),
+            body_contact=_read_only(self._flags[f["body_contact"]]),
         )
         self._events = self._flags[f["touchdowns"].start : f["liftoffs"].stop]
-        self._contact_flags = self._flags[f["contact"]]
+        self._contact_flags = self._flags[f["contact"]][:n_feet]
         # Start at the neutral posture; on uneven terrain that may be in the ground, which is the
         # caller's to fix with reset(), so a deep first penetration is not an error here.
         self._reset_state(robot.neutral_configuration(), np.zeros(model.nv), None)

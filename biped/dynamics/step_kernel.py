@@ -79,13 +79,21 @@ class KernelLayout:
         )
 
     def flag_slices(self) -> dict[str, slice]:
-        """Blocks of the int state: point contact flags; per foot contact, touchdowns, liftoffs."""
+        """Blocks of the int state: point contact flags; per foot contact, touchdowns, liftoffs;
+        the number of body (not foot) points on the ground."""
         return _slices(
-            [("contact", self.n_points), ("foot_contact", 2), ("touchdowns", 2), ("liftoffs", 2)]
+            [
+                ("contact", self.n_points),
+                ("foot_contact", 2),
+                ("touchdowns", 2),
+                ("liftoffs", 2),
+                ("body_contact", 1),
+            ]
         )
 
     def pack_ints(self, joints, points, act_v, stops) -> np.ndarray:
-        """Header, joints (nj, 4), points (npt, 2: joint, foot), act_v (na,), stops (ns, 2),
+        """Header, joints (nj, 4), points (npt, 2: joint, foot 0 left 1 right 2 body), act_v (na,),
+        stops (ns, 2),
         all flattened row by row."""
         header = [
             self.nq,
@@ -164,7 +172,7 @@ def physics_kernel(
     poses = x[o : o + 12 * nj]
     o += 12 * nj
     scratch = x[o : o + 18]
-    # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2)]
+    # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2), body_contact (1)]
     fc = npt
 
     if mode & INTEGRATE:
@@ -198,6 +206,7 @@ def physics_kernel(
         foot_force[:] = 0.0
         on_left = 0
         on_right = 0
+        on_body = 0
         for c in range(npt):
             j = point_ids[2 * c]
             P = 12 * j
@@ -233,6 +242,9 @@ def physics_kernel(
             if flag:
                 add_point_force(j, px, py, pz, fx, fy, fz, joints, poses, passive)
                 foot = point_ids[2 * c + 1]
+                if foot == 2:
+                    on_body += 1
+                    continue
                 foot_force[3 * foot] += fx
                 foot_force[3 * foot + 1] += fy
                 foot_force[3 * foot + 2] += fz
@@ -247,6 +259,7 @@ def physics_kernel(
             elif flags[fc + foot] and not now:
                 flags[fc + 4 + foot] += 1
             flags[fc + foot] = now
+        flags[fc + 6] = on_body
 
     if mode & ACTUATE and not apply_actuators(cmd, applied, limits, lag_alpha):
         return NONFINITE_COMMAND

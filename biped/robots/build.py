@@ -83,6 +83,7 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
         ),
     )
     contacts: list[ContactPoint] = []
+    body_points: list[ContactPoint] = []
     actuated: list[str] = []
     limits: list[float] = []
     stops: list[SoftStop] = []
@@ -131,16 +132,23 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
         )
         actuated += [f"{side}_hip", f"{side}_knee", f"{side}_ankle"]
         limits += [spec.hip_torque_limit_nm, spec.knee_torque_limit_nm, spec.ankle_torque_limit_nm]
+        # ROBOTS.md gives the stop at 0; the one at pi (the shin folded onto the thigh) is ours,
+        # so that a collapsed robot lies on the ground instead of folding through itself.
         stops.append(
             SoftStop(
                 f"{side}_knee",
                 0.0,
-                np.inf,
+                np.pi,
                 spec.knee_stop_stiffness_nm_per_rad,
                 spec.knee_stop_damping_nms_per_rad,
             )
         )
-    return _finish(b.model, spec, True, actuated, limits, contacts, stops)
+        # On the thigh's far end (the knee axis): the shin link stays free of frames.
+        body_points.append(
+            _contact(b, f"{side}_kneecap", "body", hip, (0.0, 0.0, -spec.thigh_length_m))
+        )
+    body_points += _trunk_points(b, trunk, spec.body_com_above_hip_m)
+    return _finish(b.model, spec, True, actuated, limits, contacts, stops, body_points)
 
 
 def build_m2(spec: M2Spec) -> Robot:
@@ -158,6 +166,7 @@ def build_m2(spec: M2Spec) -> Robot:
         ),
     )
     contacts: list[ContactPoint] = []
+    body_points: list[ContactPoint] = []
     actuated: list[str] = []
     limits: list[float] = []
     stops: list[SoftStop] = []
@@ -244,7 +253,20 @@ def build_m2(spec: M2Spec) -> Robot:
                 spec.knee_stop_damping_nms_per_rad,
             )
         )
-    return _finish(b.model, spec, False, actuated, limits, contacts, stops)
+        # On the thigh's far end (the knee axis): the shin link stays free of frames.
+        body_points.append(
+            _contact(b, f"{side}_kneecap", "body", pitch, (0.0, 0.0, -spec.thigh_length_m))
+        )
+    body_points += _trunk_points(b, root, spec.body_com_above_hip_m)
+    return _finish(b.model, spec, False, actuated, limits, contacts, stops, body_points)
+
+
+def _trunk_points(b: _TreeBuilder, trunk: int, com_above_hip_m: float) -> list[ContactPoint]:
+    """Points at the bottom (the hip axis) and the top of the trunk, for detecting falls."""
+    return [
+        _contact(b, "trunk_bottom", "body", trunk, (0.0, 0.0, 0.0)),
+        _contact(b, "trunk_top", "body", trunk, (0.0, 0.0, 2.0 * com_above_hip_m)),
+    ]
 
 
 def _finish(
@@ -255,6 +277,7 @@ def _finish(
     limits: list[float],
     contacts: list[ContactPoint],
     stops: list[SoftStop],
+    body_points: list[ContactPoint] = (),
 ) -> Robot:
     v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in actuated], dtype=np.int64)
     effort = np.zeros(model.nv)
@@ -269,6 +292,7 @@ def _finish(
         torque_limit_nm=np.array(limits, dtype=float),
         contact_points=tuple(contacts),
         soft_stops=tuple(stops),
+        body_points=tuple(body_points),
     )
 
 

@@ -42,7 +42,7 @@ class ContactPoint:
     name : str
         Also the name of a Pinocchio frame at the point.
     foot : str
-        ``"left"`` or ``"right"``.
+        ``"left"`` or ``"right"``; ``"body"`` for a point that is not on a foot.
     joint_id : int
         Pinocchio joint that carries the point.
     frame_id : int
@@ -80,6 +80,10 @@ class Robot:
         Points of the feet that touch the ground.
     soft_stops : tuple of SoftStop
         Joint stops.
+    body_points : tuple of ContactPoint
+        Points of other parts than the feet (knees, trunk) that touch the ground only in a fall;
+        the simulator gives them ground contact and reports when one touches. Their ``foot`` is
+        ``"body"``.
     """
 
     spec: RobotSpec
@@ -90,6 +94,7 @@ class Robot:
     torque_limit_nm: np.ndarray
     contact_points: tuple[ContactPoint, ...]
     soft_stops: tuple[SoftStop, ...]
+    body_points: tuple[ContactPoint, ...] = ()
 
     @property
     def name(self) -> str:

@@ -187,3 +187,22 @@ def test_touchdown_and_liftoff_events(spring_flamingo):
         touchdowns += sim.step(np.zeros(6)).touchdowns
     assert np.all(touchdowns >= 1)
     assert np.all(sim.sensors.foot_contact == 1)
+
+
+def test_a_limp_robot_falls_and_lies_on_its_body_points(spring_flamingo):
+    """Knees and trunk have ground contact: a collapse ends lying down, reported, not diverged."""
+    sim = Simulator(spring_flamingo)
+    q = spring_flamingo.neutral_configuration()
+    q[spring_flamingo.joint_q_index("left_knee")] = 0.3
+    q[spring_flamingo.joint_q_index("right_knee")] = 0.3
+    sim.reset(q)
+    touched_at = None
+    for _ in range(3000):
+        sensors = sim.step(np.zeros(6))
+        if touched_at is None and sensors.body_contact[0] > 0:
+            touched_at = sim.t_s
+    assert touched_at is not None and touched_at < 1.5
+    assert np.all(np.isfinite(sim.q))
+    # At rest on the ground, hip far below its standing 0.88 m, and nothing moves.
+    assert sim.q[1] < 0.5
+    assert np.abs(sim.v).max() < 0.05

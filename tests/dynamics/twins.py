@@ -48,7 +48,8 @@ class PinocchioStep:
         self.model = sim.model
         self.data = self.model.createData()
         self.params = sim.contact.as_array()
-        n = len(sim.robot.contact_points)
+        self.points = sim.robot.contact_points + sim.robot.body_points
+        n = len(self.points)
         self.anchors = np.zeros((n, 3))
         self.flags = np.zeros(n, dtype=int)
 
@@ -72,7 +73,7 @@ class PinocchioStep:
                     0.0,
                 )
         terrain = self.sim.terrain
-        for i, c in enumerate(robot.contact_points):
+        for i, c in enumerate(self.points):
             p = d.oMf[c.frame_id].translation.copy()
             vel = pin.getFrameVelocity(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED).linear
             h, nx, nz = terrain_twin(terrain.x_m, terrain.z_m, p[0])
