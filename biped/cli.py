@@ -156,6 +156,90 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print_report(report: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(report, indent=2))
+        return
+    for key, value in report.items():
+        print(f"{key}: {value}")
+
+
+def _walk(args: argparse.Namespace) -> int:
+    from biped.tasks.walking import run_walk_command
+
+    robot = _robot_from_args(args)
+    if not robot.planar:
+        raise ValueError(f"walk needs a planar robot (Turkey Walking); {robot.name!r} is 3D")
+    if not args.duration > 0:
+        raise ValueError(f"--duration must be positive, got {args.duration}")
+    t0 = time.perf_counter()
+    report = run_walk_command(robot, args.controller, args.speed, args.duration, args.plot)
+    report["wall_s"] = round(time.perf_counter() - t0, 3)
+    _print_report(report, args.json)
+    return 0
+
+
+def _check_vmc(args: argparse.Namespace) -> int:
+    from biped.tasks.vmc_check import check_vmc
+
+    if args.configurations < 1:
+        raise ValueError(f"--configurations must be at least 1, got {args.configurations}")
+    report = check_vmc(n_configurations=args.configurations, seed=args.seed)
+    _print_report(report, args.json)
+    return 0
+
+
+def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: float):
+    """A motion to animate: a walk for a planar robot, stand-then-go-limp for a 3D one.
+
+    Returns the times (n,), configurations (n, nq), and a title.
+    """
+    from biped.dynamics import Simulator
+
+    if robot.planar:
+        from biped.control.presets import make_controller
+        from biped.tasks.walking import walk
+
+        result = walk(
+            robot,
+            make_controller(robot, controller, speed_mps),
+            duration_s,
+            record=True,
+            record_every=10,
+        )
+        title = f"{controller} at {speed_mps:g} m/s"
+        return result.record.t_s, result.record.q, title
+    sim = Simulator(robot)
+    q_ref = robot.neutral_configuration()
+    sim.reset(q_ref)
+    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
+    ankle = np.array(["ankle" in j for j in robot.actuated_joints])
+    kp, kd = np.where(ankle, 100.0, 300.0), np.where(ankle, 0.5, 5.0)
+    s = sim.sensors
+    times, qs = [], []
+    for i in range(int(round(duration_s / sim.control_period_s))):
+        tau = kp * (q_ref[iq] - s.q[iq]) - kd * s.v[robot.actuated_v_index]
+        sim.step(tau if sim.t_s < duration_s / 2 else np.zeros_like(tau))
+        if i % 10 == 0:
+            times.append(sim.t_s)
+            qs.append(sim.q)
+    return np.array(times), np.array(qs), "stands, then goes limp"
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from biped.viz.animate import animate
+
+    robot = _robot_from_args(args)
+    if not args.duration > 0:
+        raise ValueError(f"--duration must be positive, got {args.duration}")
+    if not args.output.lower().endswith((".gif", ".mp4")):
+        raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
+    t, q, title = record_motion(robot, args.controller, args.speed, args.duration)
+    path = animate(robot, t, q, args.output, title=title)
+    print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``biped`` command."""
     parser = argparse.ArgumentParser(
@@ -188,6 +272,50 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument("--json", action="store_true", help="print one JSON object")
     simulate.set_defaults(func=_simulate)
+
+    from biped.control.presets import CONTROLLER_NAMES
+
+    walk = sub.add_parser("walk", help="Turkey Walking on flat ground with a speed controller")
+    _add_robot_arguments(walk)
+    walk.add_argument(
+        "--controller",
+        choices=CONTROLLER_NAMES,
+        default="double-support",
+        help="speed control: the original horizontal damper in double support, or foot "
+        "placement by a fixed swing, Raibert's rule or the capture point",
+    )
+    walk.add_argument("--speed", type=float, default=0.5, help="desired speed (m/s)")
+    walk.add_argument("--duration", type=float, default=20.0, help="simulated seconds (s)")
+    walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
+    walk.add_argument("--json", action="store_true", help="print one JSON object")
+    walk.set_defaults(func=_walk)
+
+    check = sub.add_parser(
+        "check-vmc",
+        help="the VMC transform (closed form vs Pinocchio) and the virtual-spring illusion",
+    )
+    check.add_argument(
+        "--configurations",
+        type=int,
+        default=1000,
+        help="random leg configurations for the transform check",
+    )
+    check.add_argument("--seed", type=int, default=0, help="seed of the configurations")
+    check.add_argument("--json", action="store_true", help="print one JSON object")
+    check.set_defaults(func=_check_vmc)
+
+    anim = sub.add_parser("animate", help="a stick-figure animation (GIF; MP4 where ffmpeg exists)")
+    _add_robot_arguments(anim)
+    anim.add_argument("--output", "-o", required=True, help="walk.gif or walk.mp4")
+    anim.add_argument(
+        "--controller",
+        choices=CONTROLLER_NAMES,
+        default="raibert",
+        help="planar robots walk with this controller",
+    )
+    anim.add_argument("--speed", type=float, default=0.7, help="desired speed (m/s)")
+    anim.add_argument("--duration", type=float, default=6.0, help="simulated seconds (s)")
+    anim.set_defaults(func=_animate)
     return parser
 
 

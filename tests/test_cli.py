@@ -77,3 +77,46 @@ def test_simulate_stands_then_collapses(capsys):
     assert report["hip_height_end_of_hold_m"] == pytest.approx(0.88, abs=0.005)
     # ...and limp afterwards it falls.
     assert report["hip_height_end_m"] < 0.6
+
+
+def test_walk_reports_a_walk(capsys):
+    code, out, _ = run(
+        capsys, "walk", "spring-flamingo", "--controller", "raibert", "--speed", "0.5",
+        "--duration", "4", "--json",
+    )  # fmt: skip
+    report = json.loads(out)
+    assert code == 0
+    assert not report["fell"] and report["walked_s"] == pytest.approx(4.0)
+    assert report["steps"] >= 4 and report["mean_speed_mps"] > 0.2
+
+
+def test_walk_refuses_a_3d_robot(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["walk", "m2"])
+    assert info.value.code == 2
+    assert "planar" in capsys.readouterr().err
+
+
+def test_check_vmc_reports_the_transform_error(capsys):
+    code, out, _ = run(capsys, "check-vmc", "--configurations", "50", "--json")
+    report = json.loads(out)
+    assert report["configurations"] == 50
+    assert report["jacobian_max_abs_error"] <= 1e-10
+
+
+@pytest.mark.parametrize("robot", ["spring-flamingo", "m2"])
+def test_animate_writes_a_gif(capsys, tmp_path, robot):
+    from PIL import Image
+
+    path = tmp_path / "walk.gif"
+    code, out, _ = run(capsys, "animate", robot, "--duration", "0.6", "-o", str(path))
+    assert code == 0
+    with Image.open(path) as gif:
+        assert gif.n_frames >= 10
+
+
+def test_animate_refuses_an_unknown_format(capsys, tmp_path):
+    with pytest.raises(SystemExit) as info:
+        main(["animate", "spring-flamingo", "--duration", "0.2", "-o", str(tmp_path / "a.avi")])
+    assert info.value.code == 2
+    assert ".gif or .mp4" in capsys.readouterr().err
