@@ -5,6 +5,11 @@ ankle torque turns the foot toe-down and the shin, by reaction, backwards). The 
 any torque: with normal force ``F_n`` the centre of pressure sits ``tau / F_n`` ahead of the ankle,
 and it must stay between the heel and the toe. So ``tau`` is clipped to
 ``[-F_n (heel - margin), F_n (toe - margin)]``.
+
+More exactly, the moments on a flat foot about its ankle balance when
+``tau + W_f x_f = d F_n + h F_x``: the sole lies ``h`` below the ankle, so the ground's horizontal
+force ``F_x`` has a lever too, and the foot's own weight ``W_f`` acts ``x_f`` ahead of the ankle.
+With ``h`` and ``W_f x_f`` given, the bounds shift by ``h F_x - W_f x_f``; both default to zero.
 """
 
 from __future__ import annotations
@@ -25,12 +30,18 @@ class AnkleControl:
         Where the sole ends (m).
     margin_m : float
         The centre of pressure stays this far inside the sole (m).
+    sole_below_ankle_m : float
+        h, the lever of the ground's horizontal force about the ankle (m).
+    foot_weight_moment_nm : float
+        W_f x_f, the moment of the foot's weight about the ankle, toe-down positive (N m).
     """
 
     gain_nms_per_m: float
     toe_ahead_of_ankle_m: float
     heel_behind_ankle_m: float
     margin_m: float = 0.02
+    sole_below_ankle_m: float = 0.0
+    foot_weight_moment_nm: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("gain_nms_per_m", "toe_ahead_of_ankle_m", "heel_behind_ankle_m", "margin_m"):
@@ -45,23 +56,42 @@ class AnkleControl:
                 f"(toe {self.toe_ahead_of_ankle_m} m, heel {self.heel_behind_ankle_m} m)"
             )
 
-    def limits_nm(self, normal_force_n: float) -> tuple[float, float]:
-        """(lowest, highest) ankle torque (N m) that keeps the centre of pressure on the sole."""
-        fn = normal_force_n if normal_force_n > 0.0 else 0.0
-        return (
-            -fn * (self.heel_behind_ankle_m - self.margin_m),
-            fn * (self.toe_ahead_of_ankle_m - self.margin_m),
-        )
+    def limits_nm(
+        self, normal_force_n: float, horizontal_force_n: float = 0.0
+    ) -> tuple[float, float]:
+        """(lowest, highest) ankle torque (N m) that keeps the centre of pressure on the sole.
 
-    def clip_nm(self, tau_nm: float, normal_force_n: float) -> float:
+        ``horizontal_force_n`` is the ground's horizontal force on the foot (N, + forward).
+        Without load there is no room: both bounds are 0.
+        """
+        if normal_force_n <= 0.0:
+            return 0.0, 0.0
+        fn = normal_force_n
+        shift = self.sole_below_ankle_m * horizontal_force_n - self.foot_weight_moment_nm
+        low = shift - fn * (self.heel_behind_ankle_m - self.margin_m)
+        high = shift + fn * (self.toe_ahead_of_ankle_m - self.margin_m)
+        # The shift may not turn the window inside out or away from zero.
+        return (low if low < 0.0 else 0.0), (high if high > 0.0 else 0.0)
+
+    def clip_nm(
+        self, tau_nm: float, normal_force_n: float, horizontal_force_n: float = 0.0
+    ) -> float:
         """``tau_nm`` clipped to :meth:`limits_nm`."""
-        low, high = self.limits_nm(normal_force_n)
+        low, high = self.limits_nm(normal_force_n, horizontal_force_n)
         if tau_nm < low:
             return low
         if tau_nm > high:
             return high
         return tau_nm
 
-    def torque_nm(self, v_mps: float, v_desired_mps: float, normal_force_n: float) -> float:
+    def torque_nm(
+        self,
+        v_mps: float,
+        v_desired_mps: float,
+        normal_force_n: float,
+        horizontal_force_n: float = 0.0,
+    ) -> float:
         """``B_a (v - v_d)``, clipped to the foot."""
-        return self.clip_nm(self.gain_nms_per_m * (v_mps - v_desired_mps), normal_force_n)
+        return self.clip_nm(
+            self.gain_nms_per_m * (v_mps - v_desired_mps), normal_force_n, horizontal_force_n
+        )

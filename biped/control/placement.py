@@ -166,7 +166,7 @@ class RaibertPlacement:
         integral_gain_m_per_mps: float = 0.0,
         integral_limit_mps: float = 5.0,
         min_end_m: float = -0.05,
-        max_end_m: float = 0.35,
+        max_end_m: float = 0.25,
     ) -> None:
         self.gain_s = gain_s
         self.stance_time_s = stance_time_s
@@ -220,7 +220,7 @@ class CapturePointPlacement:
         integral_gain_m_per_mps: float = 0.0,
         integral_limit_mps: float = 5.0,
         min_end_m: float = -0.05,
-        max_end_m: float = 0.35,
+        max_end_m: float = 0.25,
     ) -> None:
         self.gain_s = gain_s
         self.stance_time_s = stance_time_s

@@ -22,6 +22,9 @@ CONTROLLER_NAMES = ("double-support", "fixed", "raibert", "capture-point")
 
 #: Swing time of the presets (s).
 SWING_TIME_S = 0.35
+#: Integral gain of the placement presets (m per m/s, per step): this gait's neutral point is
+#: not the pendulum's, and summing each step's speed error finds it.
+PLACEMENT_INTEGRAL_GAIN_M_PER_MPS = 0.05
 #: Swing end of the original Turkey Walking and of the ``fixed`` policy (m ahead of the hip).
 FIXED_END_M = 0.12
 
@@ -31,9 +34,13 @@ def placement_policy(name: str) -> FootPlacementPolicy:
     if name in ("double-support", "fixed"):
         return FixedPlacement(FIXED_END_M, SWING_TIME_S)
     if name == "raibert":
-        return RaibertPlacement(swing_time_s=SWING_TIME_S)
+        return RaibertPlacement(
+            swing_time_s=SWING_TIME_S, integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
+        )
     if name == "capture-point":
-        return CapturePointPlacement(swing_time_s=SWING_TIME_S)
+        return CapturePointPlacement(
+            swing_time_s=SWING_TIME_S, integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
+        )
     raise ValueError(f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {name!r}")
 
 

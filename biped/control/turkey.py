@@ -93,6 +93,9 @@ class TurkeyParameters:
         Take the swing hip torque off the stance hip.
     split_eps_m2 : float
         Tie-break weight of the double-support split (m^2).
+    support_load_n : float
+        A SUPPORT leg takes part in the virtual wrench only while its foot carries more than
+        this (N).
     """
 
     desired_speed_mps: float = 0.5
@@ -113,6 +116,7 @@ class TurkeyParameters:
     swing: SwingGains = field(default_factory=SwingGains)
     compensate_swing_hip: bool = True
     split_eps_m2: float = 1e-4
+    support_load_n: float = 5.0
 
     def __post_init__(self) -> None:
         if self.speed_mode not in SPEED_MODES:
@@ -189,6 +193,8 @@ class TurkeyWalking:
             spec.toe_ahead_of_ankle_m,
             spec.heel_behind_ankle_m,
             self.params.cop_margin_m,
+            spec.sole_below_ankle_m,
+            spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
         )
         self.mass_kg = robot.total_mass_kg
         names = robot.actuated_joints
@@ -290,6 +296,7 @@ class TurkeyWalking:
         qs = q.tolist()
         vs = v.tolist()
         fz_points = point_force_n[:, 2].tolist()
+        fx_points = point_force_n[:, 0].tolist()
         pitch = qs[2]
         pitch_rate = vs[2]
         vx = vs[0]
@@ -314,12 +321,19 @@ class TurkeyWalking:
             z_heel = sp * self.heel_m - cp * self.sole_m
             z_toe = -sp * self.toe_m - cp * self.sole_m
             height = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
-            geo.append((hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height))
+            fx_foot = fx_points[self._heel[leg]] + fx_points[self._toe[leg]]
+            geo.append((hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height, fx_foot))
 
         self._step_states(t_s, geo, vx, qs)
 
         state = self.leg_state
-        support = [state[0] == LegState.SUPPORT, state[1] == LegState.SUPPORT]
+        # A supporting leg whose foot has bounced off the ground cannot push: the virtual wrench
+        # would only spin the light leg. It holds still (joint damping) until the foot is back.
+        unloaded = P.support_load_n
+        support = [
+            state[0] == LegState.SUPPORT and geo[0][8] > unloaded,
+            state[1] == LegState.SUPPORT and geo[1][8] > unloaded,
+        ]
         tau = self.tau_nm
         lim = self._limit
         act = self._act
@@ -329,7 +343,10 @@ class TurkeyWalking:
         for leg in (0, 1):
             if support[leg]:
                 continue
-            h, k, a = self._swing_torques(leg, t_s, geo[leg], qs, vs, pitch, pitch_rate)
+            if state[leg] == LegState.SUPPORT:
+                h, k, a = self._hold_torques(leg, vs)
+            else:
+                h, k, a = self._swing_torques(leg, t_s, geo[leg], qs, vs, pitch, pitch_rate)
             ia = act[leg]
             tau[ia[0]] = h
             tau[ia[1]] = k
@@ -371,7 +388,10 @@ class TurkeyWalking:
         else:
             leg = 0 if support[0] else 1
             g = geo[leg]
-            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, g[8])
+            # The foot's load lags the command by a tick; when the command drops (the hip above
+            # its set point), the smaller of the two keeps the centre of pressure on the sole.
+            load = g[8] if g[8] < fz else (fz if fz > 0.0 else 0.0)
+            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g[10])
             x_rel = g[3] + g[5]
             z_rel = g[4] + g[6]
             fx = (x_rel * fz - my - tau_a) / z_rel
@@ -410,7 +430,7 @@ class TurkeyWalking:
         P = self.params
         if P.speed_mode != SPEED_MODES[0]:
             lead = 0 if gl[3] + gl[5] < gr[3] + gr[5] else 1
-            tau_lead = self.ankle.torque_nm(vx, P.desired_speed_mps, geo[lead][8])
+            tau_lead = self.ankle.torque_nm(vx, P.desired_speed_mps, geo[lead][8], geo[lead][10])
             if lead == 0:
                 tau_l = tau_lead
             else:
@@ -435,11 +455,20 @@ class TurkeyWalking:
         for leg, (f0, f1, f2) in ((0, (fxl, fzl, myl)), (1, (fx - fxl, fz - fzl, my - myl))):
             g = geo[leg]
             ta, tk, th = self._leg_torques(g, f0, f1, f2)
-            ta = self.ankle.clip_nm(ta, g[8])
+            ta = self.ankle.clip_nm(ta, g[8], g[10])
             ia = self._act[leg]
             tau[ia[0]] = _clip(th, lim[ia[0]])
             tau[ia[1]] = _clip(tk, lim[ia[1]])
             tau[ia[2]] = _clip(ta, lim[ia[2]])
+
+    def _hold_torques(self, leg: int, vs) -> tuple[float, float, float]:
+        G = self.params.swing
+        i = self._q_leg[leg]
+        return (
+            -G.hip_kd_nms_per_rad * vs[i],
+            -G.knee_kd_nms_per_rad * vs[i + 1],
+            -G.ankle_kd_nms_per_rad * vs[i + 2],
+        )
 
     def _swing_torques(self, leg, t_s, g, qs, vs, pitch, pitch_rate) -> tuple[float, float, float]:
         P = self.params
