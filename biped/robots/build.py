@@ -132,21 +132,9 @@ def build_spring_flamingo(spec: SpringFlamingoSpec) -> Robot:
         )
         actuated += [f"{side}_hip", f"{side}_knee", f"{side}_ankle"]
         limits += [spec.hip_torque_limit_nm, spec.knee_torque_limit_nm, spec.ankle_torque_limit_nm]
-        # ROBOTS.md gives the stop at 0; the one at pi (the shin folded onto the thigh) is ours,
-        # so that a collapsed robot lies on the ground instead of folding through itself.
-        stops.append(
-            SoftStop(
-                f"{side}_knee",
-                0.0,
-                np.pi,
-                spec.knee_stop_stiffness_nm_per_rad,
-                spec.knee_stop_damping_nms_per_rad,
-            )
-        )
-        # On the thigh's far end (the knee axis): the shin link stays free of frames.
-        body_points.append(
-            _contact(b, f"{side}_kneecap", "body", hip, (0.0, 0.0, -spec.thigh_length_m))
-        )
+        stop, kneecap = _knee(b, side, spec, thigh=hip)
+        stops.append(stop)
+        body_points.append(kneecap)
     body_points += _trunk_points(b, trunk, spec.body_com_above_hip_m)
     return _finish(b.model, spec, True, actuated, limits, contacts, stops, body_points)
 
@@ -244,21 +232,29 @@ def build_m2(spec: M2Spec) -> Robot:
             spec.ankle_pitch_torque_limit_nm,
             spec.ankle_roll_torque_limit_nm,
         ]
-        stops.append(
-            SoftStop(
-                f"{side}_knee",
-                0.0,
-                np.pi,
-                spec.knee_stop_stiffness_nm_per_rad,
-                spec.knee_stop_damping_nms_per_rad,
-            )
-        )
-        # On the thigh's far end (the knee axis): the shin link stays free of frames.
-        body_points.append(
-            _contact(b, f"{side}_kneecap", "body", pitch, (0.0, 0.0, -spec.thigh_length_m))
-        )
+        stop, kneecap = _knee(b, side, spec, thigh=pitch)
+        stops.append(stop)
+        body_points.append(kneecap)
     body_points += _trunk_points(b, root, spec.body_com_above_hip_m)
     return _finish(b.model, spec, False, actuated, limits, contacts, stops, body_points)
+
+
+def _knee(b: _TreeBuilder, side: str, spec: RobotSpec, thigh: int) -> tuple[SoftStop, ContactPoint]:
+    """The knee's soft stops at 0 and pi, and a kneecap point on the thigh's far end.
+
+    ROBOTS.md gives the stop at 0 for Spring Flamingo, 0..pi for M2; the one at pi on Spring
+    Flamingo is ours, so that a collapsed robot lies on the ground instead of folding its shin
+    through its thigh. The kneecap sits on the thigh so that the shin link carries no frame.
+    """
+    stop = SoftStop(
+        f"{side}_knee",
+        0.0,
+        np.pi,
+        spec.knee_stop_stiffness_nm_per_rad,
+        spec.knee_stop_damping_nms_per_rad,
+    )
+    kneecap = _contact(b, f"{side}_kneecap", "body", thigh, (0.0, 0.0, -spec.thigh_length_m))
+    return stop, kneecap
 
 
 def _trunk_points(b: _TreeBuilder, trunk: int, com_above_hip_m: float) -> list[ContactPoint]:
