@@ -158,11 +158,6 @@ class TurkeyWalking:
     ----------
     leg_state : list of int
         :class:`LegState` of the left (0) and right (1) leg.
-    wrench : numpy.ndarray
-        Shape (3,), the body wrench (F_x N, F_z N, M_y N m) the stance legs were asked for.
-    wrench_parts : numpy.ndarray
-        Shape (7, 3), the contribution of each virtual component, rows in
-        :data:`WRENCH_PART_NAMES`; they sum to :attr:`wrench`.
     touchdowns : list of TouchdownState
         Every touchdown so far.
     """
@@ -213,8 +208,9 @@ class TurkeyWalking:
                 raise ValueError(f"robot {robot.name!r}: {side} foot needs heel and toe points")
         self._limit = robot.torque_limit_nm.tolist()
         self.tau_nm = np.zeros(len(names))
-        self.wrench = np.zeros(3)
-        self.wrench_parts = np.zeros((len(WRENCH_PART_NAMES), 3))
+        # Plain floats during the tick (cheaper than array element writes); arrays on demand.
+        self._wrench = (0.0, 0.0, 0.0)
+        self._parts = (0.0,) * 7
         self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
         self.touchdowns: list[TouchdownState] = []
         self.reset()
@@ -258,8 +254,8 @@ class TurkeyWalking:
             reset_policy()
         self.swing_params = self.placement.choose(td)
         self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
-        self.wrench[:] = 0.0
-        self.wrench_parts[:] = 0.0
+        self._wrench = (0.0, 0.0, 0.0)
+        self._parts = (0.0,) * 7
 
     @property
     def desired_speed_mps(self) -> float:
@@ -295,8 +291,7 @@ class TurkeyWalking:
         P = self.params
         qs = q.tolist()
         vs = v.tolist()
-        fz_points = point_force_n[:, 2].tolist()
-        fx_points = point_force_n[:, 0].tolist()
+        points = point_force_n.tolist()
         pitch = qs[2]
         pitch_rate = vs[2]
         vx = vs[0]
@@ -312,8 +307,10 @@ class TurkeyWalking:
             th2 = th1 + knee
             s1, c1 = l1 * math.sin(th1), l1 * math.cos(th1)
             s2, c2 = l2 * math.sin(th2), l2 * math.cos(th2)
-            heel = fz_points[self._heel[leg]]
-            toe = fz_points[self._toe[leg]]
+            heel_force = points[self._heel[leg]]
+            toe_force = points[self._toe[leg]]
+            heel = heel_force[2]
+            toe = toe_force[2]
             # Hip height above the lower end of the sole (heel or toe), so that a foot rolling
             # onto its toe does not look like a sinking hip.
             phi = th2 + ankle_angle
@@ -321,7 +318,7 @@ class TurkeyWalking:
             z_heel = sp * self.heel_m - cp * self.sole_m
             z_toe = -sp * self.toe_m - cp * self.sole_m
             height = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
-            fx_foot = fx_points[self._heel[leg]] + fx_points[self._toe[leg]]
+            fx_foot = heel_force[0] + toe_force[0]
             geo.append((hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height, fx_foot))
 
         self._step_states(t_s, geo, vx, qs)
@@ -355,8 +352,8 @@ class TurkeyWalking:
 
         n_support = support[0] + support[1]
         if n_support == 0:
-            self.wrench[:] = 0.0
-            self.wrench_parts[:] = 0.0
+            self._wrench = (0.0, 0.0, 0.0)
+            self._parts = (0.0,) * 7
             return tau
 
         # Body height above the stance sole(s) and the virtual components.
@@ -370,20 +367,13 @@ class TurkeyWalking:
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
         fz = hs + hd + hf
         my = ps + pd + pf
-        parts = self.wrench_parts
-        parts[0, 1] = hs
-        parts[1, 1] = hd
-        parts[2, 1] = hf
-        parts[3, 2] = ps
-        parts[4, 2] = pd + pf
         if n_support == 2:
             fx = (
                 P.speed_damper.force(vx, P.desired_speed_mps)
                 if P.speed_mode == SPEED_MODES[0]
                 else 0.0
             )
-            parts[5, 0] = fx
-            parts[6, 0] = 0.0
+            self._parts = (hs, hd, hf, ps, pd + pf, fx, 0.0)
             self._double_support(geo, fx, fz, my, vx)
         else:
             leg = 0 if support[0] else 1
@@ -395,8 +385,7 @@ class TurkeyWalking:
             x_rel = g[3] + g[5]
             z_rel = g[4] + g[6]
             fx = (x_rel * fz - my - tau_a) / z_rel
-            parts[5, 0] = 0.0
-            parts[6, 0] = fx
+            self._parts = (hs, hd, hf, ps, pd + pf, 0.0, fx)
             ta, tk, th = self._leg_torques(g, fx, fz, my)
             ia = act[leg]
             if P.compensate_swing_hip:
@@ -404,11 +393,30 @@ class TurkeyWalking:
             tau[ia[0]] = _clip(th, lim[ia[0]])
             tau[ia[1]] = _clip(tk, lim[ia[1]])
             tau[ia[2]] = _clip(ta, lim[ia[2]])
-        w = self.wrench
-        w[0] = fx
-        w[1] = fz
-        w[2] = my
+        self._wrench = (fx, fz, my)
         return tau
+
+    @property
+    def wrench(self) -> np.ndarray:
+        """(3,) the body wrench (F_x N, F_z N, M_y N m) the stance legs were last asked for."""
+        return np.array(self._wrench)
+
+    @property
+    def wrench_parts(self) -> np.ndarray:
+        """(7, 3) each virtual component's share of :attr:`wrench`, rows in
+        :data:`WRENCH_PART_NAMES` (force parts in F_x or F_z, moment parts in M_y)."""
+        hs, hd, hf, ps, pd, sx, ax = self._parts
+        return np.array(
+            [
+                [0.0, hs, 0.0],
+                [0.0, hd, 0.0],
+                [0.0, hf, 0.0],
+                [0.0, 0.0, ps],
+                [0.0, 0.0, pd],
+                [sx, 0.0, 0.0],
+                [ax, 0.0, 0.0],
+            ]
+        )
 
     # -- pieces of the tick -----------------------------------------------------------------------
 
