@@ -1,0 +1,56 @@
+"""The Gymnasium environment: the checker passes, seeds reproduce, a good policy walks."""
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+
+from biped.tasks.gym_env import ENV_ID, FootPlacementEnv  # noqa: E402
+
+
+def test_check_env_passes():
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(FootPlacementEnv(learn="both"), skip_render_check=True)
+
+
+def test_registered_id_makes_the_env():
+    env = gymnasium.make(f"biped.tasks.gym_env:{ENV_ID}")
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+
+
+def rollout(seed: int, n_steps: int = 12):
+    env = FootPlacementEnv(learn="both")
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    observations, rewards = [obs], []
+    for _ in range(n_steps):
+        obs, r, terminated, truncated, info = env.step(env.action_space.sample())
+        observations.append(obs)
+        rewards.append(r)
+        assert sum(info["reward_terms"].values()) == r
+        if terminated or truncated:
+            break
+    return np.array(observations), np.array(rewards)
+
+
+def test_seeded_random_rollout_is_reproducible():
+    a_obs, a_rew = rollout(3)
+    b_obs, b_rew = rollout(3)
+    assert np.array_equal(a_obs, b_obs) and np.array_equal(a_rew, b_rew)
+
+
+def test_a_sensible_fixed_placement_walks_and_a_bad_one_fails():
+    env = FootPlacementEnv()
+    env.reset(seed=0)
+    for _ in range(20):
+        obs, r, terminated, truncated, info = env.step(np.array([0.12, 0.35]))
+        assert not terminated and r == 0.0
+    assert info["steps"] == 20 and 0.2 < obs[0] < 1.3  # walking forward, step by step
+    env.reset(seed=0)
+    for _ in range(20):  # feet planted far behind the hip: it falls or runs away
+        *_, terminated, truncated, info = env.step(np.array([-0.05, 0.35]))
+        if terminated:
+            break
+    assert terminated and info["failure"]
