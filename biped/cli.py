@@ -36,6 +36,19 @@ def _add_robot_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _compile_note(quiet: bool = False) -> None:
+    """Say that the first run compiles, instead of sitting silent for several seconds."""
+    from biped.console import note
+    from biped.dynamics.simulator import kernels_compiled
+
+    if not kernels_compiled():
+        note(
+            "compiling the physics kernels with Numba (once: later runs load them from the "
+            "cache)...",
+            quiet,
+        )
+
+
 def robot_info(robot: Robot) -> dict:
     """What ``biped info`` reports, as a JSON-ready dict."""
     params = {}
@@ -103,7 +116,7 @@ def _simulate(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not 0 <= args.hold <= args.duration:
         raise ValueError(f"--hold must be between 0 and --duration, got {args.hold}")
-    print("compiling the physics kernels (cached after the first run)...", file=sys.stderr)
+    _compile_note()
     sim = Simulator(robot)
     q_ref = robot.neutral_configuration()
     sim.reset(q_ref)
@@ -170,6 +183,7 @@ def _walk(args: argparse.Namespace) -> int:
     robot = _robot_from_args(args)
     if not robot.planar:
         raise ValueError(f"walk needs a planar robot (Turkey Walking); {robot.name!r} is 3D")
+    _compile_note()
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     t0 = time.perf_counter()
@@ -234,6 +248,7 @@ def _animate(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not args.output.lower().endswith((".gif", ".mp4")):
         raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
+    _compile_note()
     t, q, title = record_motion(robot, args.controller, args.speed, args.duration)
     path = animate(robot, t, q, args.output, title=title)
     print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")

@@ -9,6 +9,7 @@ control period.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,18 @@ _FOOT_CODES = {"left": 0, "right": 1, "body": 2}
 
 DEFAULT_DT_S = 5e-4
 DEFAULT_CONTROL_PERIOD_S = 1e-3
+
+
+def kernels_compiled() -> bool:
+    """True when Numba's on-disk cache holds the physics kernel, so no compile is due.
+
+    The first run of a fresh install compiles the kernels (several seconds) and caches them;
+    commands use this to say so instead of sitting silent.
+    """
+    try:
+        return os.path.exists(physics_kernel._cache._cache_file._index_path)
+    except AttributeError:  # another Numba's internals: assume the worst, say it may compile
+        return False
 
 
 class SimulationDiverged(RuntimeError):
