@@ -330,20 +330,18 @@ class Simulator:
     def step(self, tau_nm: np.ndarray, n_steps: int | None = None) -> Sensors:
         """Hold the torque command ``tau_nm`` (n_act,) for one control period (or ``n_steps``)."""
         n = self.steps_per_control if n_steps is None else n_steps
-        try:
-            self._tau_cmd[:] = tau_nm
-        except (ValueError, TypeError):
-            raise ValueError(
-                f"tau_nm must have shape ({self.layout.n_actuators},) for the joints "
-                f"{', '.join(self.robot.actuated_joints)}; got {np.shape(tau_nm)}"
-            ) from None
-        self._events[:] = 0
+        if (
+            type(tau_nm) is not np.ndarray
+            or tau_nm.dtype != np.float64
+            or tau_nm.shape != self._tau_cmd.shape
+        ):
+            tau_nm = self._as_command(tau_nm)
         kernel = physics_kernel
         aba = pin.aba
         model, data = self.model, self.data
         x, flags, fp, ip, ddq = self._x, self._flags, self._fp, self._ip, self._ddq
         q, v, tau_total = self._q, self._v, self._tau_total
-        status = actuate_kernel(x, fp, ip)
+        status = actuate_kernel(tau_nm, x, flags, fp, ip)
         if status != OK:
             self._check(status)
         aba(model, data, q, v, tau_total)
@@ -360,6 +358,15 @@ class Simulator:
         if status != OK:
             self._check(status)
         return self.sensors
+
+    def _as_command(self, tau_nm) -> np.ndarray:
+        tau = np.asarray(tau_nm, dtype=np.float64)
+        if tau.shape != self._tau_cmd.shape:
+            raise ValueError(
+                f"tau_nm must have shape ({self.layout.n_actuators},) for the joints "
+                f"{', '.join(self.robot.actuated_joints)}; got {np.shape(tau_nm)}"
+            )
+        return np.ascontiguousarray(tau)
 
     def _check(self, status: int) -> None:
         if status == NONFINITE_COMMAND:

@@ -301,13 +301,17 @@ def sum_torques(
 
 
 @numba.njit(cache=True)
-def actuate_kernel(x: np.ndarray, fp: np.ndarray, ip: np.ndarray) -> int:
-    """The ``ACTUATE`` mode alone, in a call that touches only what it needs.
+def actuate_kernel(
+    command: np.ndarray, x: np.ndarray, flags: np.ndarray, fp: np.ndarray, ip: np.ndarray
+) -> int:
+    """A new control period: take the ``command``, clear the period's events, ``ACTUATE``.
 
-    It runs once per control period, when a new command arrives and the passive forces of the
-    current state are already known: three arguments and six slices instead of the full unpack.
+    It runs once per control period, when the passive forces of the current state are already
+    known, and touches only what it needs: six slices instead of the full unpack.
     """
     nq, nv, nj, npt, na = ip[0], ip[1], ip[2], ip[3], ip[4]
+    for i in range(4):  # touchdowns and lift-offs of both feet
+        flags[npt + 2 + i] = 0
     o = _HEADER + 4 * nj + 2 * npt
     act_v = ip[o : o + na]
     o = 8 + 12 * nj + 3 * npt
@@ -318,6 +322,7 @@ def actuate_kernel(x: np.ndarray, fp: np.ndarray, ip: np.ndarray) -> int:
     o += 2 * nv
     cmd = x[o : o + na]
     applied = x[o + na : o + 2 * na]
+    cmd[:] = command
     if not apply_actuators(cmd, applied, limits, fp[1]):
         return NONFINITE_COMMAND
     sum_torques(tau_total, passive, applied, act_v)
