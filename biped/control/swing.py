@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+import numba
+
 from biped.control.planar_leg import two_link_ik
 
 
@@ -60,6 +62,7 @@ class SwingGains:
                 )
 
 
+@numba.njit(cache=True)
 def minimum_jerk(s: float) -> float:
     """``10 s^3 - 15 s^4 + 6 s^5`` on [0, 1], clamped outside."""
     if s <= 0.0:
@@ -69,6 +72,7 @@ def minimum_jerk(s: float) -> float:
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
 
 
+@numba.njit(cache=True)
 def clearance_bump(s: float) -> float:
     """``16 s^2 (1 - s)^2``: 0 at both ends, 1 at mid-swing; 0 outside [0, 1]."""
     if s <= 0.0 or s >= 1.0:
@@ -76,6 +80,7 @@ def clearance_bump(s: float) -> float:
     return 16.0 * s * s * (1.0 - s) * (1.0 - s)
 
 
+@numba.njit(cache=True)
 def ankle_target(
     t_s: float,
     swing_time_s: float,

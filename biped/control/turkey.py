@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from biped.control import turkey_kernel as kernel
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench
@@ -153,6 +154,9 @@ class TurkeyWalking:
         Chooses each swing; :class:`~biped.control.placement.FixedPlacement` by default.
     control_period_s : float
         The tick (s); the swing targets' rates are differenced over it.
+    fast : bool
+        Run the tick as one Numba call (:mod:`biped.control.turkey_kernel`); False runs the
+        readable Python methods of this class, its reference twin.
 
     Attributes
     ----------
@@ -168,13 +172,14 @@ class TurkeyWalking:
         params: TurkeyParameters | None = None,
         placement: FootPlacementPolicy | None = None,
         control_period_s: float = 1e-3,
+        fast: bool = True,
     ) -> None:
         if not (robot.planar and isinstance(robot.spec, SpringFlamingoSpec)):
             raise ValueError(
                 f"TurkeyWalking needs a planar Spring-Flamingo-like robot, got {robot.name!r}"
             )
         self.robot = robot
-        self.params = params if params is not None else TurkeyParameters()
+        self._params = params if params is not None else TurkeyParameters()
         self.placement = placement if placement is not None else FixedPlacement()
         self.dt_s = float(control_period_s)
         spec = robot.spec
@@ -183,14 +188,6 @@ class TurkeyWalking:
         self.sole_m = spec.sole_below_ankle_m
         self.heel_m = spec.heel_behind_ankle_m
         self.toe_m = spec.toe_ahead_of_ankle_m
-        self.ankle = AnkleControl(
-            self.params.ankle_gain_nms_per_m,
-            spec.toe_ahead_of_ankle_m,
-            spec.heel_behind_ankle_m,
-            self.params.cop_margin_m,
-            spec.sole_below_ankle_m,
-            spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
-        )
         self.mass_kg = robot.total_mass_kg
         names = robot.actuated_joints
         self._act = [
@@ -211,8 +208,13 @@ class TurkeyWalking:
         # Plain floats during the tick (cheaper than array element writes); arrays on demand.
         self._wrench = (0.0, 0.0, 0.0)
         self._parts = (0.0,) * 7
-        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        self._state = [LegState.SUPPORT, LegState.SUPPORT]
         self.touchdowns: list[TouchdownState] = []
+        self.fast = bool(fast)
+        self.params = self._params  # builds the ankle control and the kernel's parameters
+        self._st = np.zeros(kernel.N_FLOAT_STATE)
+        self._ist = np.zeros(kernel.N_INT_STATE, dtype=np.int64)
+        self._out = np.zeros(kernel.N_OUT)
         self.reset()
 
     # -- episode ----------------------------------------------------------------------------------
@@ -227,8 +229,8 @@ class TurkeyWalking:
         if first_swing not in ("left", "right"):
             raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
         swing = 0 if first_swing == "left" else 1
-        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
-        self.leg_state[swing] = LegState.SWING
+        self._state = [LegState.SUPPORT, LegState.SUPPORT]
+        self._state[swing] = LegState.SWING
         self._entered_s = [t_s, t_s]
         self._left_support_s = [t_s, t_s]
         self._support_since_s = [t_s, t_s]
@@ -256,6 +258,38 @@ class TurkeyWalking:
         self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
         self._wrench = (0.0, 0.0, 0.0)
         self._parts = (0.0,) * 7
+        self._reset_kernel_state(t_s, swing)
+
+    @property
+    def leg_state(self) -> list[int]:
+        """:class:`LegState` of the left (0) and right (1) leg."""
+        if self.fast:
+            return [LegState(int(x)) for x in self._ist[kernel.J_STATE : kernel.J_STATE + 2]]
+        return self._state
+
+    @leg_state.setter
+    def leg_state(self, states) -> None:
+        self._state = [LegState(int(x)) for x in states]
+        self._ist[kernel.J_STATE : kernel.J_STATE + 2] = self._state
+
+    @property
+    def params(self) -> TurkeyParameters:
+        """Gains and set points; assigning new ones takes effect at the next tick."""
+        return self._params
+
+    @params.setter
+    def params(self, params: TurkeyParameters) -> None:
+        spec = self.robot.spec
+        self._params = params
+        self.ankle = AnkleControl(
+            params.ankle_gain_nms_per_m,
+            spec.toe_ahead_of_ankle_m,
+            spec.heel_behind_ankle_m,
+            params.cop_margin_m,
+            spec.sole_below_ankle_m,
+            spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
+        )
+        self._fp, self._ip = self._pack_parameters()
 
     @property
     def desired_speed_mps(self) -> float:
@@ -288,6 +322,8 @@ class TurkeyWalking:
         point_force_n : numpy.ndarray
             Shape (n_points, 3): ground force on each contact point (N).
         """
+        if self.fast:
+            return self._control_fast(t_s, q, v, point_force_n)
         P = self.params
         qs = q.tolist()
         vs = v.tolist()
@@ -323,7 +359,7 @@ class TurkeyWalking:
 
         self._step_states(t_s, geo, vx, qs)
 
-        state = self.leg_state
+        state = self._state
         # A supporting leg whose foot has bounced off the ground cannot push: the virtual wrench
         # would only spin the light leg. It holds still (joint damping) until the foot is back.
         unloaded = P.support_load_n
@@ -399,13 +435,15 @@ class TurkeyWalking:
     @property
     def wrench(self) -> np.ndarray:
         """(3,) the body wrench (F_x N, F_z N, M_y N m) the stance legs were last asked for."""
+        if self.fast:
+            return self._out[7:10].copy()
         return np.array(self._wrench)
 
     @property
     def wrench_parts(self) -> np.ndarray:
         """(7, 3) each virtual component's share of :attr:`wrench`, rows in
         :data:`WRENCH_PART_NAMES` (force parts in F_x or F_z, moment parts in M_y)."""
-        hs, hd, hf, ps, pd, sx, ax = self._parts
+        hs, hd, hf, ps, pd, sx, ax = self._out[:7].tolist() if self.fast else self._parts
         return np.array(
             [
                 [0.0, hs, 0.0],
@@ -519,7 +557,7 @@ class TurkeyWalking:
         tk = G.knee_kp_nm_per_rad * (k0 - qs[i + 1]) + G.knee_kd_nms_per_rad * (
             (k1 - k0) * inv - vs[i + 1]
         )
-        if self.leg_state[leg] == LegState.TOE_OFF:
+        if self._state[leg] == LegState.TOE_OFF:
             ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g[8])
         else:
             ta = G.ankle_kp_nm_per_rad * (a0 - qs[i + 2]) + G.ankle_kd_nms_per_rad * (
@@ -529,7 +567,7 @@ class TurkeyWalking:
 
     def _step_states(self, t_s: float, geo, vx: float, qs) -> None:
         P = self.params
-        state = self.leg_state
+        state = self._state
         old = (state[0], state[1])
         for leg in (0, 1):
             g = geo[leg]
@@ -562,8 +600,28 @@ class TurkeyWalking:
     def _touchdown(self, leg: int, t_s: float, geo, vx: float, pitch: float, x_m: float) -> None:
         g = geo[leg]
         other = geo[1 - leg]
-        landed_x = -(g[3] + g[5])
-        other_x = -(other[3] + other[5])
+        self._ask_policy(
+            t_s,
+            vx,
+            pitch,
+            x_m,
+            g[9],
+            -(g[3] + g[5]),
+            -(other[3] + other[5]),
+            self._last_stance_time_s,
+        )
+
+    def _ask_policy(
+        self,
+        t_s: float,
+        vx: float,
+        pitch: float,
+        x_m: float,
+        height_m: float,
+        landed_x: float,
+        other_x: float,
+        last_stance_time_s: float,
+    ) -> None:
         t_last, x_last = self._last_touchdown
         step_speed = vx if x_last is None or t_s <= t_last else (x_m - x_last) / (t_s - t_last)
         # The trunk carries most of the mass; its centre sits above the hip, leaned by the pitch.
@@ -573,10 +631,10 @@ class TurkeyWalking:
             t_s=t_s,
             hip_speed_mps=vx,
             step_mean_speed_mps=step_speed,
-            hip_height_m=g[9],
+            hip_height_m=height_m,
             landed_ankle_ahead_of_hip_m=landed_x,
             step_length_m=landed_x - other_x,
-            last_stance_time_s=self._last_stance_time_s,
+            last_stance_time_s=last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=com,
         )
@@ -584,6 +642,98 @@ class TurkeyWalking:
         self.touchdowns.append(td)
         self.steps += 1
         self.swing_params = self.placement.choose(td)
+        self._st[kernel.S_NEXT_END] = self.swing_params.end_ahead_of_hip_m
+        self._st[kernel.S_NEXT_T] = self.swing_params.swing_time_s
+
+    # -- the fast tick (biped.control.turkey_kernel) ---------------------------------------------
+
+    def _control_fast(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        st = self._st
+        landed = kernel.turkey_tick(
+            t_s, q, v, point_force_n, self._fp, self._ip, st, self._ist, self.tau_nm, self._out
+        )
+        if landed >= 0:
+            self._ask_policy(
+                t_s,
+                float(v[0]),
+                float(q[2]),
+                float(q[0]),
+                st[kernel.S_TD_HEIGHT],
+                st[kernel.S_TD_LANDED_X],
+                st[kernel.S_TD_OTHER_X],
+                st[kernel.S_LAST_STANCE],
+            )
+        return self.tau_nm
+
+    def _pack_parameters(self) -> tuple[np.ndarray, np.ndarray]:
+        P, G, S = self.params, self.params.swing, self.params.gait
+        fp = np.zeros(kernel.N_FLOAT_PARAMS)
+        a = self.ankle
+        fp[kernel.F_L1], fp[kernel.F_L2], fp[kernel.F_SOLE] = self.l1, self.l2, self.sole_m
+        fp[kernel.F_HEEL], fp[kernel.F_TOE], fp[kernel.F_MARGIN] = (
+            self.heel_m,
+            self.toe_m,
+            a.margin_m,
+        )
+        fp[kernel.F_FOOT_W] = a.foot_weight_moment_nm
+        fp[kernel.F_ZD], fp[kernel.F_KZ], fp[kernel.F_BZ] = (
+            P.hip_height_m,
+            P.height.stiffness_n_per_m,
+            P.height.damping_ns_per_m,
+        )
+        fp[kernel.F_FFZ], fp[kernel.F_KP], fp[kernel.F_BP] = (
+            P.height.feedforward_n,
+            P.pitch.stiffness_nm_per_rad,
+            P.pitch.damping_nms_per_rad,
+        )
+        fp[kernel.F_FFP], fp[kernel.F_PD] = P.pitch.feedforward_nm, P.pitch_desired_rad
+        fp[kernel.F_BX], fp[kernel.F_VD], fp[kernel.F_BA] = (
+            P.speed_damper.damping_ns_per_m,
+            P.desired_speed_mps,
+            a.gain_nms_per_m,
+        )
+        fp[kernel.F_TOE_OFF_TAU], fp[kernel.F_EPS] = P.toe_off_ankle_torque_nm, P.split_eps_m2
+        fp[kernel.F_SUPPORT_LOAD] = P.support_load_n
+        fp[kernel.F_DS_DAMPER] = 1.0 if P.speed_mode == SPEED_MODES[0] else 0.0
+        fp[kernel.F_COMPENSATE] = 1.0 if P.compensate_swing_hip else 0.0
+        fp[kernel.F_MIN_SUPPORT], fp[kernel.F_TOE_OFF_HEEL], fp[kernel.F_BEHIND] = (
+            S.min_support_time_s,
+            S.toe_off_heel_force_n,
+            S.behind_m,
+        )
+        fp[kernel.F_MAX_TOE_OFF], fp[kernel.F_LIFTOFF] = S.max_toe_off_time_s, S.liftoff_force_n
+        fp[kernel.F_MIN_SWING], fp[kernel.F_TD_HEEL] = S.min_swing_time_s, S.touchdown_heel_force_n
+        fp[kernel.F_HIP_KP], fp[kernel.F_HIP_KD] = G.hip_kp_nm_per_rad, G.hip_kd_nms_per_rad
+        fp[kernel.F_KNEE_KP], fp[kernel.F_KNEE_KD] = G.knee_kp_nm_per_rad, G.knee_kd_nms_per_rad
+        fp[kernel.F_ANK_KP], fp[kernel.F_ANK_KD] = G.ankle_kp_nm_per_rad, G.ankle_kd_nms_per_rad
+        fp[kernel.F_CLEARANCE], fp[kernel.F_END_BELOW] = G.clearance_m, G.end_below_sole_m
+        fp[kernel.F_EXTEND], fp[kernel.F_DT] = G.extend_rate_mps, self.dt_s
+        fp[kernel.F_LIMIT : kernel.F_LIMIT + len(self._limit)] = self._limit
+        ip = np.zeros(kernel.N_INT_PARAMS, dtype=np.int64)
+        ip[kernel.I_QHIP : kernel.I_QHIP + 2] = self._q_leg
+        ip[kernel.I_HEEL : kernel.I_HEEL + 2] = self._heel
+        ip[kernel.I_TOE : kernel.I_TOE + 2] = self._toe
+        ip[kernel.I_ACT : kernel.I_ACT + 6] = [j for leg in self._act for j in leg]
+        return fp, ip
+
+    def _reset_kernel_state(self, t_s: float, swing: int) -> None:
+        st, ist = self._st, self._ist
+        st[:] = 0.0
+        st[kernel.S_ENTERED : kernel.S_ENTERED + 2] = t_s
+        st[kernel.S_LEFT_SUPPORT : kernel.S_LEFT_SUPPORT + 2] = t_s
+        st[kernel.S_SUPPORT_SINCE : kernel.S_SUPPORT_SINCE + 2] = t_s
+        st[kernel.S_START_Z : kernel.S_START_Z + 2] = -0.8
+        st[kernel.S_END_X : kernel.S_END_X + 2] = self.swing_params.end_ahead_of_hip_m
+        st[kernel.S_SWING_T : kernel.S_SWING_T + 2] = self.swing_params.swing_time_s
+        st[kernel.S_NEXT_END] = self.swing_params.end_ahead_of_hip_m
+        st[kernel.S_NEXT_T] = self.swing_params.swing_time_s
+        st[kernel.S_LAST_STANCE] = self._last_stance_time_s
+        ist[:] = 0
+        ist[kernel.J_STATE + swing] = LegState.SWING
+        ist[kernel.J_NEED_START + swing] = 1
+        self._out[:] = 0.0
 
 
 def _clip(x: float, limit: float) -> float:

@@ -36,7 +36,8 @@ def _forces(robot, left_n, right_n):
     return f
 
 
-def test_double_support_shares_sum_to_the_wrench(robot):
+@pytest.mark.parametrize("fast", [False, True])
+def test_double_support_shares_sum_to_the_wrench(robot, fast):
     q, v = start_state(robot, speed_mps=0.3)
     i = robot.joint_q_index("left_hip")
     q[i : i + 3] += [-0.2, 0.1, 0.1]  # legs apart
@@ -44,9 +45,8 @@ def test_double_support_shares_sum_to_the_wrench(robot):
     q[1] -= 0.01
     v[1] = 0.05
     v[2] = -0.1
-    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5))
+    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5), fast=fast)
     c.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
-    c._entered_s = [0.0, 0.0]
     tau = c.control(0.01, q, v, _forces(robot, 70.0, 70.0)).copy()
     np.testing.assert_allclose(c.wrench_parts.sum(axis=0), c.wrench, atol=1e-12)
     total = _leg_wrench(robot, q, tau, "left") + _leg_wrench(robot, q, tau, "right")
@@ -57,9 +57,10 @@ def test_double_support_shares_sum_to_the_wrench(robot):
     assert c.wrench_parts[WRENCH_PART_NAMES.index("weight_feedforward"), 1] == 140.0
 
 
-def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torque(robot):
+@pytest.mark.parametrize("fast", [False, True])
+def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torque(robot, fast):
     q, v = start_state(robot, speed_mps=0.7)
-    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5))
+    c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5), fast=fast)
     c.reset(0.0, first_swing="right")
     forces = _forces(robot, 140.0, 0.0)
     tau = c.control(0.05, q, v, forces).copy()
@@ -73,3 +74,30 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torq
     stance = tau.copy()
     stance[names.index("left_hip")] += swing_hip
     np.testing.assert_allclose(_leg_wrench(robot, q, stance, "left"), c.wrench, atol=1e-9)
+
+
+@pytest.mark.parametrize(("name", "speed"), [("double-support", 0.5), ("capture-point", 0.9)])
+def test_numba_tick_is_the_python_tick(robot, name, speed):
+    """The one-call kernel and the readable Python methods give the same torques, bit for bit,
+    tick after tick of a closed-loop walk (the Python twin drives the simulator)."""
+    from biped.control.presets import make_controller
+    from biped.dynamics import Simulator
+
+    sim = Simulator(robot)
+    q, v = start_state(robot)
+    sensors = sim.reset(q, v)
+    python = make_controller(robot, name, speed)
+    python.fast = False
+    python.reset(0.0)
+    fast = make_controller(robot, name, speed)
+    fast.reset(0.0)
+    for tick in range(4000):
+        t = tick * 1e-3
+        tau = python.control(t, sensors.q, sensors.v, sensors.point_force_n).copy()
+        np.testing.assert_array_equal(
+            fast.control(t, sensors.q, sensors.v, sensors.point_force_n), tau
+        )
+        assert fast.leg_state == python.leg_state
+        sensors = sim.step(tau)
+    np.testing.assert_array_equal(fast.wrench_parts, python.wrench_parts)
+    assert fast.steps == python.steps >= 8

@@ -1,0 +1,328 @@
+"""One Turkey Walking tick in one Numba call: the fast twin of :class:`TurkeyWalking`'s Python tick.
+
+The arithmetic is that of :mod:`biped.control.turkey` line for line (the tests hold the two to
+1e-9 N m over a walk's recorded sensor readings); only the packing differs: parameters and state
+live in flat arrays whose slots are named below. The foot-placement policy stays in Python: the
+kernel reports a touchdown and the caller asks the policy, once per step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from biped.control.double_support import split_wrench
+from biped.control.planar_leg import two_link_ik
+from biped.control.swing import ankle_target
+
+# -- float parameters ---------------------------------------------------------------------------
+F_L1, F_L2, F_SOLE, F_HEEL, F_TOE, F_MARGIN, F_FOOT_W = range(7)
+F_ZD, F_KZ, F_BZ, F_FFZ, F_KP, F_BP, F_FFP, F_PD, F_BX, F_VD, F_BA = range(7, 18)
+F_TOE_OFF_TAU, F_EPS, F_SUPPORT_LOAD, F_DS_DAMPER, F_COMPENSATE = range(18, 23)
+F_MIN_SUPPORT, F_TOE_OFF_HEEL, F_BEHIND, F_MAX_TOE_OFF, F_LIFTOFF, F_MIN_SWING, F_TD_HEEL = range(
+    23, 30
+)
+F_HIP_KP, F_HIP_KD, F_KNEE_KP, F_KNEE_KD, F_ANK_KP, F_ANK_KD = range(30, 36)
+F_CLEARANCE, F_END_BELOW, F_EXTEND, F_DT = range(36, 40)
+F_LIMIT = 40  # six torque limits, actuated order
+N_FLOAT_PARAMS = 46
+
+# -- int parameters: q index of each hip, heel and toe point of each foot, actuator indices -------
+I_QHIP, I_HEEL, I_TOE, I_ACT = 0, 2, 4, 6  # I_ACT + 3 * leg + (0 hip, 1 knee, 2 ankle)
+N_INT_PARAMS = 12
+
+# -- float state (two slots per leg where paired) -----------------------------------------------
+S_ENTERED, S_LEFT_SUPPORT, S_SUPPORT_SINCE, S_START_X, S_START_Z, S_END_X, S_SWING_T = (
+    0,
+    2,
+    4,
+    6,
+    8,
+    10,
+    12,
+)
+S_NEXT_END, S_NEXT_T, S_LAST_STANCE, S_TD_LANDED_X, S_TD_OTHER_X, S_TD_HEIGHT = range(14, 20)
+N_FLOAT_STATE = 20
+
+# -- int state ----------------------------------------------------------------------------------
+J_STATE, J_NEED_START = 0, 2
+N_INT_STATE = 4
+
+# -- outputs: the seven wrench parts, then the wrench -------------------------------------------
+N_OUT = 10
+
+SUPPORT, TOE_OFF, SWING, LANDING = 0, 1, 2, 3
+
+
+@numba.njit(cache=True)
+def _clip(x: float, limit: float) -> float:
+    return -limit if x < -limit else limit if x > limit else x
+
+
+@numba.njit(cache=True)
+def _ankle_clip(fp: np.ndarray, tau: float, fn: float, fx: float) -> float:
+    """:meth:`AnkleControl.clip_nm`."""
+    if fn <= 0.0:
+        return 0.0
+    shift = fp[F_SOLE] * fx - fp[F_FOOT_W]
+    low = shift - fn * (fp[F_HEEL] - fp[F_MARGIN])
+    high = shift + fn * (fp[F_TOE] - fp[F_MARGIN])
+    low = low if low < 0.0 else 0.0
+    high = high if high > 0.0 else 0.0
+    return low if tau < low else high if tau > high else tau
+
+
+@numba.njit(cache=True)
+def _next_state(fp, state, t_state, t_swing, heel, load, ankle_ahead, other, swing_time) -> int:
+    """:func:`biped.control.gait.next_leg_state`."""
+    if state == SUPPORT:
+        if (
+            t_state >= fp[F_MIN_SUPPORT]
+            and other == SUPPORT
+            and heel < fp[F_TOE_OFF_HEEL]
+            and ankle_ahead < -fp[F_BEHIND]
+        ):
+            return TOE_OFF
+        return SUPPORT
+    if state == TOE_OFF:
+        if load < fp[F_LIFTOFF] or t_state >= fp[F_MAX_TOE_OFF]:
+            return SWING
+        return TOE_OFF
+    if t_swing >= fp[F_MIN_SWING] and heel > fp[F_TD_HEEL]:
+        return SUPPORT
+    if state == SWING and t_swing >= swing_time:
+        return LANDING
+    return state
+
+
+@numba.njit(cache=True)
+def turkey_tick(
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    pf: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    st: np.ndarray,
+    ist: np.ndarray,
+    tau: np.ndarray,
+    out: np.ndarray,
+) -> int:
+    """One tick: state machine and torques into ``tau``; returns the leg that landed, or -1."""
+    pitch = q[2]
+    rate = v[2]
+    vx = v[0]
+    vz = v[1]
+    l1 = fp[F_L1]
+    l2 = fp[F_L2]
+    geo = np.empty((2, 11))
+    for leg in range(2):
+        i = ip[I_QHIP + leg]
+        th1 = pitch + q[i]
+        th2 = th1 + q[i + 1]
+        s1 = l1 * math.sin(th1)
+        c1 = l1 * math.cos(th1)
+        s2 = l2 * math.sin(th2)
+        c2 = l2 * math.cos(th2)
+        hp = ip[I_HEEL + leg]
+        tp = ip[I_TOE + leg]
+        heel = pf[hp, 2]
+        toe = pf[tp, 2]
+        phi = th2 + q[i + 2]
+        sp = math.sin(phi)
+        cp = math.cos(phi)
+        z_heel = sp * fp[F_HEEL] - cp * fp[F_SOLE]
+        z_toe = -sp * fp[F_TOE] - cp * fp[F_SOLE]
+        geo[leg, 0] = q[i]
+        geo[leg, 3] = s1
+        geo[leg, 4] = c1
+        geo[leg, 5] = s2
+        geo[leg, 6] = c2
+        geo[leg, 7] = heel
+        geo[leg, 8] = heel + toe
+        geo[leg, 9] = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
+        geo[leg, 10] = pf[hp, 0] + pf[tp, 0]
+
+    # State machine.
+    landed = -1
+    old0 = ist[J_STATE]
+    old1 = ist[J_STATE + 1]
+    for leg in range(2):
+        old = old0 if leg == 0 else old1
+        other = old1 if leg == 0 else old0
+        new = _next_state(
+            fp,
+            old,
+            t - st[S_ENTERED + leg],
+            t - st[S_LEFT_SUPPORT + leg],
+            geo[leg, 7],
+            geo[leg, 8],
+            -(geo[leg, 3] + geo[leg, 5]),
+            other,
+            st[S_SWING_T + leg],
+        )
+        if new == old:
+            continue
+        ist[J_STATE + leg] = new
+        st[S_ENTERED + leg] = t
+        if new == TOE_OFF:
+            st[S_LEFT_SUPPORT + leg] = t
+            st[S_LAST_STANCE] = t - st[S_SUPPORT_SINCE + leg]
+            st[S_END_X + leg] = st[S_NEXT_END]
+            st[S_SWING_T + leg] = st[S_NEXT_T]
+            ist[J_NEED_START + leg] = 1
+        elif new == SUPPORT:
+            st[S_SUPPORT_SINCE + leg] = t
+            st[S_TD_LANDED_X] = -(geo[leg, 3] + geo[leg, 5])
+            st[S_TD_OTHER_X] = -(geo[1 - leg, 3] + geo[1 - leg, 5])
+            st[S_TD_HEIGHT] = geo[leg, 9]
+            landed = leg
+
+    support0 = ist[J_STATE] == SUPPORT and geo[0, 8] > fp[F_SUPPORT_LOAD]
+    support1 = ist[J_STATE + 1] == SUPPORT and geo[1, 8] > fp[F_SUPPORT_LOAD]
+    swing_hip = 0.0
+    dt = fp[F_DT]
+    inv = 1.0 / dt
+    for leg in range(2):
+        if support0 if leg == 0 else support1:
+            continue
+        i = ip[I_QHIP + leg]
+        ia = I_ACT + 3 * leg
+        if ist[J_STATE + leg] == SUPPORT:
+            h = -fp[F_HIP_KD] * v[i]
+            k = -fp[F_KNEE_KD] * v[i + 1]
+            a = -fp[F_ANK_KD] * v[i + 2]
+        else:
+            if ist[J_NEED_START + leg] == 1:
+                st[S_START_X + leg] = -(geo[leg, 3] + geo[leg, 5])
+                st[S_START_Z + leg] = -(geo[leg, 4] + geo[leg, 6])
+                ist[J_NEED_START + leg] = 0
+            x0 = st[S_START_X + leg]
+            z0 = st[S_START_Z + leg]
+            ts = t - st[S_LEFT_SUPPORT + leg]
+            z_end = -(fp[F_ZD] - fp[F_SOLE]) - fp[F_END_BELOW]
+            xa, za = ankle_target(
+                ts,
+                st[S_SWING_T + leg],
+                x0,
+                z0,
+                st[S_END_X + leg],
+                z_end,
+                fp[F_CLEARANCE],
+                fp[F_EXTEND],
+            )
+            xb, zb = ankle_target(
+                ts + dt,
+                st[S_SWING_T + leg],
+                x0,
+                z0,
+                st[S_END_X + leg],
+                z_end,
+                fp[F_CLEARANCE],
+                fp[F_EXTEND],
+            )
+            h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
+            h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)
+            h = fp[F_HIP_KP] * (h0 - q[i]) + fp[F_HIP_KD] * ((h1 - h0) * inv - v[i])
+            k = fp[F_KNEE_KP] * (k0 - q[i + 1]) + fp[F_KNEE_KD] * ((k1 - k0) * inv - v[i + 1])
+            if ist[J_STATE + leg] == TOE_OFF:
+                a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, 8], 0.0)
+            else:
+                a = fp[F_ANK_KP] * (a0 - q[i + 2]) + fp[F_ANK_KD] * ((a1 - a0) * inv - v[i + 2])
+            h = _clip(h, fp[F_LIMIT + ip[ia]])
+            k = _clip(k, fp[F_LIMIT + ip[ia + 1]])
+            a = _clip(a, fp[F_LIMIT + ip[ia + 2]])
+        tau[ip[ia]] = h
+        tau[ip[ia + 1]] = k
+        tau[ip[ia + 2]] = a
+        swing_hip += h
+
+    n_support = int(support0) + int(support1)
+    if n_support == 0:
+        out[:] = 0.0
+        return landed
+    z = 0.0
+    if support0:
+        z += geo[0, 9]
+    if support1:
+        z += geo[1, 9]
+    z /= n_support
+    hs = fp[F_KZ] * (fp[F_ZD] - z)
+    hd = fp[F_BZ] * (0.0 - vz)
+    hf = fp[F_FFZ]
+    ps = fp[F_KP] * (fp[F_PD] - pitch)
+    pd = fp[F_BP] * (0.0 - rate) + fp[F_FFP]
+    fz = hs + hd + hf
+    my = ps + pd
+    vd = fp[F_VD]
+    if n_support == 2:
+        fx = fp[F_BX] * (vd - vx) if fp[F_DS_DAMPER] > 0.0 else 0.0
+        out[5] = fx
+        out[6] = 0.0
+        load = geo[0, 8] + geo[1, 8]
+        wl = 0.5 if load <= 1.0 else min(max(geo[0, 8] / load, 0.0), 1.0)
+        tl = 0.0
+        tr = 0.0
+        if fp[F_DS_DAMPER] <= 0.0:
+            lead = 0 if geo[0, 3] + geo[0, 5] < geo[1, 3] + geo[1, 5] else 1
+            t_lead = _ankle_clip(fp, fp[F_BA] * (vx - vd), geo[lead, 8], geo[lead, 10])
+            if lead == 0:
+                tl = t_lead
+            else:
+                tr = t_lead
+        fxl, fzl, myl = split_wrench(
+            -(geo[0, 4] + geo[0, 6]),
+            geo[0, 3] + geo[0, 5],
+            -1.0,
+            -(geo[1, 4] + geo[1, 6]),
+            geo[1, 3] + geo[1, 5],
+            -1.0,
+            fx,
+            fz,
+            my,
+            wl,
+            tl,
+            tr,
+            fp[F_EPS],
+        )
+        for leg in range(2):
+            f0 = fxl if leg == 0 else fx - fxl
+            f1 = fzl if leg == 0 else fz - fzl
+            f2 = myl if leg == 0 else my - myl
+            ta = -(geo[leg, 4] + geo[leg, 6]) * f0 + (geo[leg, 3] + geo[leg, 5]) * f1 - f2
+            tk = -geo[leg, 4] * f0 + geo[leg, 3] * f1 - f2
+            ta = _ankle_clip(fp, ta, geo[leg, 8], geo[leg, 10])
+            ia = I_ACT + 3 * leg
+            tau[ip[ia]] = _clip(-f2, fp[F_LIMIT + ip[ia]])
+            tau[ip[ia + 1]] = _clip(tk, fp[F_LIMIT + ip[ia + 1]])
+            tau[ip[ia + 2]] = _clip(ta, fp[F_LIMIT + ip[ia + 2]])
+    else:
+        leg = 0 if support0 else 1
+        fn = geo[leg, 8]
+        load = fn if fn < fz else (fz if fz > 0.0 else 0.0)
+        ta = _ankle_clip(fp, fp[F_BA] * (vx - vd), load, geo[leg, 10])
+        x_rel = geo[leg, 3] + geo[leg, 5]
+        z_rel = geo[leg, 4] + geo[leg, 6]
+        fx = (x_rel * fz - my - ta) / z_rel
+        out[5] = 0.0
+        out[6] = fx
+        ta = -z_rel * fx + x_rel * fz - my
+        tk = -geo[leg, 4] * fx + geo[leg, 3] * fz - my
+        th = -my
+        if fp[F_COMPENSATE] > 0.0:
+            th -= swing_hip
+        ia = I_ACT + 3 * leg
+        tau[ip[ia]] = _clip(th, fp[F_LIMIT + ip[ia]])
+        tau[ip[ia + 1]] = _clip(tk, fp[F_LIMIT + ip[ia + 1]])
+        tau[ip[ia + 2]] = _clip(ta, fp[F_LIMIT + ip[ia + 2]])
+    out[0] = hs
+    out[1] = hd
+    out[2] = hf
+    out[3] = ps
+    out[4] = pd
+    out[7] = fx
+    out[8] = fz
+    out[9] = my
+    return landed
