@@ -273,6 +273,17 @@ class TurkeyWalking:
         self._ist[kernel.J_STATE : kernel.J_STATE + 2] = self._state
 
     @property
+    def swing_params(self) -> SwingParameters:
+        """The parameters the next swing will use (chosen at the last touchdown); assignable."""
+        return self._swing_params
+
+    @swing_params.setter
+    def swing_params(self, params: SwingParameters) -> None:
+        self._swing_params = params
+        self._st[kernel.S_NEXT_END] = params.end_ahead_of_hip_m
+        self._st[kernel.S_NEXT_T] = params.swing_time_s
+
+    @property
     def params(self) -> TurkeyParameters:
         """Gains and set points; assigning new ones takes effect at the next tick."""
         return self._params
@@ -642,8 +653,6 @@ class TurkeyWalking:
         self.touchdowns.append(td)
         self.steps += 1
         self.swing_params = self.placement.choose(td)
-        self._st[kernel.S_NEXT_END] = self.swing_params.end_ahead_of_hip_m
-        self._st[kernel.S_NEXT_T] = self.swing_params.swing_time_s
 
     # -- the fast tick (biped.control.turkey_kernel) ---------------------------------------------
 

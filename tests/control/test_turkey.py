@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from biped.control.gait import LegState
+from biped.control.placement import SwingParameters
 from biped.control.planar_leg import stance_jacobian
 from biped.control.turkey import WRENCH_PART_NAMES, TurkeyParameters, TurkeyWalking
 from biped.robots import make_robot
@@ -98,6 +99,9 @@ def test_numba_tick_is_the_python_tick(robot, name, speed):
             fast.control(t, sensors.q, sensors.v, sensors.point_force_n), tau
         )
         assert fast.leg_state == python.leg_state
+        if tick % 700 == 0:  # an outside choice of the next swing reaches both
+            swing = SwingParameters(0.10 + 0.01 * (tick % 3), 0.33)
+            python.swing_params = fast.swing_params = swing
         sensors = sim.step(tau)
     np.testing.assert_array_equal(fast.wrench_parts, python.wrench_parts)
     assert fast.steps == python.steps >= 8
