@@ -18,8 +18,9 @@ the per-leg gait state machine and computes torques:
 - The swing leg tracks :mod:`biped.control.swing`; its hip torque is taken off the stance hip so
   that the body feels only the virtual pitch moment.
 
-The tick is plain float arithmetic on preallocated state: no Pinocchio call and no allocation
-beyond a few tuples.
+The tick is plain float arithmetic on preallocated state, with no Pinocchio call. It runs in
+one Numba call (:mod:`biped.control.turkey_kernel`, about 2 us); the methods of this class are the
+same tick written to be read, and the tests hold the two bit for bit equal.
 """
 
 from __future__ import annotations
