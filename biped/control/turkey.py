@@ -14,7 +14,10 @@ the per-leg gait state machine and computes torques:
   :mod:`biped.control.ankle`, and ``F_x`` is whatever that ankle torque implies
   (:func:`~biped.control.planar_leg.horizontal_force_for_ankle_torque`).
 - In double support the wrench is shared between the legs by :mod:`biped.control.double_support`
-  with both ankles relieved (centre of pressure under the ankle).
+  with the trailing ankle relieved (centre of pressure under the ankle); the leading ankle is
+  relieved too in mode ``"double-support"`` and runs the local speed control in ``"placement"``.
+- A SUPPORT leg whose foot has bounced off the ground takes no part in the wrench (the torques
+  would only spin the light leg); it holds still under joint damping until the foot is back.
 - The swing leg tracks :mod:`biped.control.swing`; its hip torque is taken off the stance hip so
   that the body feels only the virtual pitch moment.
 
@@ -751,7 +754,6 @@ def _clip(x: float, limit: float) -> float:
 
 
 __all__ = [
-    "GRAVITY_MPS2",
     "SPEED_MODES",
     "WRENCH_PART_NAMES",
     "TurkeyParameters",
