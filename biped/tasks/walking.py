@@ -253,6 +253,9 @@ def walk(
             reason = f"simulation diverged: {exc.reason}"
             break
         if tick % 10 == 0:
+            if sensors.body_contact[0] > 0:
+                reason = "a knee or the trunk touched the ground"
+                break
             reason = fall_check(sensors.q)
             if reason:
                 break
