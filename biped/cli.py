@@ -1,7 +1,8 @@
 """The ``biped`` command.
 
 Sub-commands: ``info`` (a robot's parameters and model sizes), ``export`` (URDF or MJCF),
-``simulate`` (a short standing-then-collapsing run that reports what happened). Every robot
+``simulate`` (a short standing-then-collapsing run that reports what happened), ``learn``
+(TW-RL: learn foot placement from zero knowledge). Every robot
 command takes ``--param NAME=VALUE`` (repeatable) to vary the robot's parameters.
 """
 
@@ -255,6 +256,36 @@ def _animate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _learn(args: argparse.Namespace) -> int:
+    from biped.experiments.learn_command import run_learn_command
+
+    report = run_learn_command(
+        args.robot,
+        args.param,
+        approximator=args.approximator,
+        learn=args.learn,
+        ankle_control=not args.no_ankle_control,
+        random_start=args.random_start,
+        seed=args.seed,
+        max_trials=args.max_trials,
+        out_dir=args.out,
+    )
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    curve = ", ".join(f"{w:.1f}" for w in report["walk_s_per_trial"])
+    outcome = (
+        f"walked {report['config']['success_walk_s']:g} s without failure at trial "
+        f"{report['trials_to_success']}"
+        if report["success"]
+        else f"did not succeed in {report['trials']} trials"
+    )
+    print(f"{args.robot}: {outcome}")
+    print(f"walking time per trial (s): {curve}")
+    print(f"simulated {report['sim_s']:.1f} s in {report['wall_s']:.1f} s of wall time")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``biped`` command."""
     parser = argparse.ArgumentParser(
@@ -287,6 +318,26 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument("--json", action="store_true", help="print one JSON object")
     simulate.set_defaults(func=_simulate)
+
+    learn = sub.add_parser(
+        "learn", help="learn foot placement from zero knowledge (TW-RL): trials until 100 s"
+    )
+    _add_robot_arguments(learn)
+    learn.add_argument("--approximator", default="cmac", choices=("table", "cmac", "grbf"))
+    learn.add_argument(
+        "--learn", default="end-position", choices=("end-position", "swing-time", "both")
+    )
+    learn.add_argument(
+        "--no-ankle-control", action="store_true", help="switch the stance-ankle speed control off"
+    )
+    learn.add_argument(
+        "--random-start", action="store_true", help="one of six postures, random speed"
+    )
+    learn.add_argument("--seed", type=int, default=0, help="seeds the run's only generator")
+    learn.add_argument("--max-trials", type=int, default=None, help="give up after N trials")
+    learn.add_argument("--out", default=None, metavar="DIR", help="run directory (resumable)")
+    learn.add_argument("--json", action="store_true", help="print one JSON object")
+    learn.set_defaults(func=_learn)
 
     from biped.control.presets import CONTROLLER_NAMES
 

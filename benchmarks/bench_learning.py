@@ -1,0 +1,48 @@
+"""Speed of TW-RL learning, printed as JSON.
+
+- One fixed-start learning run of the default config to 100 s of walking (seed 0): its wall
+  seconds, the simulated seconds in it, and their ratio.
+- Microseconds per Q update for the table, the CMAC and the Gaussian RBF, as the runs configure
+  them, measured in the same process one after the other.
+
+Run: ``python benchmarks/bench_learning.py`` (one core; the first run compiles Numba kernels,
+which is done before anything is timed).
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+
+from biped.experiments.run import run_learning
+from biped.experiments.timing import q_update_us_by_approximator
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def main() -> None:
+    """Print the benchmark's JSON."""
+    config = TWRLConfig()
+    run_learning(config.replace(max_trials=1, success_walk_s=1.0), 0)  # compile, warm caches
+    started = time.perf_counter()
+    summary = run_learning(config, 0)
+    wall = time.perf_counter() - started
+    report = {
+        "learning_run": {
+            "config": "fixed start, ankle control, CMAC, end position (defaults), seed 0",
+            "success": summary["success"],
+            "trials": summary["trials"],
+            "wall_s": round(wall, 2),
+            "sim_s": round(summary["sim_s"], 1),
+            "sim_over_wall": round(summary["sim_s"] / wall, 1),
+            "q_updates": summary["q_updates"],
+        },
+        "q_update_us": q_update_us_by_approximator(config),
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+    }
+    print(json.dumps(report, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,110 @@
+"""A learning run's whole state in one .npz file: the agent, the generator, the trials so far.
+
+Written after every trial (atomically, through :func:`biped.learning.save_npz`), so a run that
+is interrupted resumes from its last trial and ends exactly as an uninterrupted run: the learner
+(weights, configuration, update count), the generator's ``bit_generator.state``, the per-trial
+records and the config are all there. The learner's arrays carry the prefix ``learner.``, so
+:meth:`biped.learning.QLearner.from_state_dict` reads them back unchanged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from biped.learning import QLearner, load_npz, save_npz
+from biped.learning.io import with_prefix, without_prefix
+from biped.tasks.twrl import Progress, TrialRecord
+from biped.tasks.twrl_config import TWRLConfig
+
+CHECKPOINT_FORMAT = "biped.experiments.checkpoint/1"
+
+_RECORD_FIELDS = [f.name for f in dataclasses.fields(TrialRecord)]
+
+
+def _generator_from_state(state: dict) -> np.random.Generator:
+    name = state.get("bit_generator")
+    bit_generator_class = getattr(np.random, str(name), None)
+    if bit_generator_class is None or not isinstance(bit_generator_class, type):
+        raise ValueError(f"checkpoint: unknown bit generator {name!r}")
+    bit_generator = bit_generator_class()
+    bit_generator.state = state
+    return np.random.Generator(bit_generator)
+
+
+def checkpoint_arrays(
+    progress: Progress, config: TWRLConfig, seed: int, wall_s: float
+) -> dict[str, np.ndarray]:
+    """Every array of a checkpoint (see the module)."""
+    arrays = with_prefix("learner", progress.learner.state_dict())
+    arrays["format"] = np.array(CHECKPOINT_FORMAT)
+    arrays["config"] = np.array(json.dumps(config.to_dict()))
+    arrays["seed"] = np.array(seed, dtype=np.int64)
+    arrays["rng_state"] = np.array(json.dumps(progress.rng.bit_generator.state))
+    arrays["trial"] = np.array(progress.trials, dtype=np.int64)
+    arrays["wall_s"] = np.array(wall_s, dtype=np.float64)
+    for name in _RECORD_FIELDS:
+        values = [getattr(r, name) for r in progress.records]
+        dtype = str if name in ("failure", "reason") else None
+        arrays[f"records.{name}"] = np.array(values, dtype=dtype)
+    return arrays
+
+
+def save_checkpoint(
+    path: str | os.PathLike[str],
+    progress: Progress,
+    config: TWRLConfig,
+    seed: int,
+    wall_s: float = 0.0,
+) -> Path:
+    """Write the checkpoint of ``progress`` to ``path``, atomically."""
+    return save_npz(path, checkpoint_arrays(progress, config, seed, wall_s))
+
+
+@dataclasses.dataclass
+class Checkpoint:
+    """What a checkpoint holds.
+
+    Attributes
+    ----------
+    progress : Progress
+        Learner, generator and records, ready to continue.
+    config : TWRLConfig
+        The run's configuration.
+    seed : int
+        The run's seed.
+    wall_s : float
+        Wall time spent on the run so far (s).
+    """
+
+    progress: Progress
+    config: TWRLConfig
+    seed: int
+    wall_s: float
+
+
+def _records(arrays: dict[str, np.ndarray], n: int) -> list[TrialRecord]:
+    columns = {name: arrays[f"records.{name}"].tolist() for name in _RECORD_FIELDS}
+    if any(len(column) != n for column in columns.values()):
+        raise ValueError("checkpoint: the records do not match the trial counter")
+    return [TrialRecord(**{name: columns[name][i] for name in _RECORD_FIELDS}) for i in range(n)]
+
+
+def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
+    """Read a checkpoint written by :func:`save_checkpoint`."""
+    arrays = load_npz(path)
+    if "format" not in arrays or str(arrays["format"]) != CHECKPOINT_FORMAT:
+        raise ValueError(f"{path}: not a checkpoint of format {CHECKPOINT_FORMAT!r}")
+    learner = QLearner.from_state_dict(without_prefix("learner", arrays))
+    rng = _generator_from_state(json.loads(str(arrays["rng_state"])))
+    records = _records(arrays, int(arrays["trial"]))
+    return Checkpoint(
+        progress=Progress(learner, rng, records),
+        config=TWRLConfig.from_dict(json.loads(str(arrays["config"]))),
+        seed=int(arrays["seed"]),
+        wall_s=float(arrays["wall_s"]),
+    )

@@ -1,0 +1,77 @@
+"""What ``biped learn`` runs; the learned controller that ``biped walk`` replays.
+
+:func:`run_learn_command` learns foot placement for one robot and one seed and reports the
+learning curve; :func:`learned_controller` turns a saved agent (a run's ``checkpoint.npz``) back
+into a Turkey Walking controller that places its feet greedily by the learned Q.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+from biped.control.turkey import TurkeyWalking
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.run import run_learning
+from biped.robots.robot import Robot
+from biped.tasks.twrl import action_set, controller_parameters, learned_placement, with_speed
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def run_learn_command(
+    robot_name: str,
+    robot_params: Sequence[str] = (),
+    approximator: str = "cmac",
+    learn: str = "end-position",
+    ankle_control: bool = True,
+    random_start: bool = False,
+    seed: int = 0,
+    max_trials: int | None = None,
+    out_dir: str | os.PathLike[str] | None = None,
+) -> dict:
+    """Learn foot placement from zero knowledge; return the report of ``biped learn``.
+
+    Returns
+    -------
+    dict
+        ``success``, ``trials_to_success`` (None on failure), ``trials``, ``walk_s_per_trial``
+        (the learning curve), ``sim_s``, ``wall_s``, ``seed``, ``out_dir`` and ``config``.
+    """
+    changes = {} if max_trials is None else {"max_trials": max_trials}
+    config = TWRLConfig(
+        robot=robot_name,
+        robot_params=tuple(robot_params),
+        approximator=approximator,
+        learn=learn,
+        ankle_control=ankle_control,
+        random_start=random_start,
+        **changes,
+    )
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    summary = run_learning(config, seed, out_dir)
+    keys = ("success", "trials_to_success", "trials", "walk_s_per_trial", "sim_s", "wall_s")
+    report = {key: summary[key] for key in keys}
+    report.update(seed=seed, out_dir=None if out_dir is None else str(out_dir))
+    report["config"] = summary["config"]
+    return report
+
+
+def learned_controller(
+    robot: Robot, agent_path: str | os.PathLike[str], speed_mps: float
+) -> TurkeyWalking:
+    """Turkey Walking whose feet go where the saved agent says, greedily, without learning.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot to walk (normally the one the agent learned on).
+    agent_path : path
+        A run's ``checkpoint.npz`` (what ``biped learn --out DIR`` writes).
+    speed_mps : float
+        The ankle control's desired speed v_d (m/s); the agent learned at its config's.
+    """
+    saved = load_checkpoint(agent_path)
+    params = with_speed(controller_parameters(saved.config, robot), speed_mps)
+    placement = learned_placement(saved.progress.learner, action_set(saved.config))
+    return TurkeyWalking(robot, params, placement)

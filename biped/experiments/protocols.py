@@ -1,0 +1,149 @@
+"""The seed's protocols and our extensions: named groups of configs, each run over many seeds.
+
+Every protocol is a list of (label, config) variants of one base config, run over the same seeds
+and written to ``root/PROTOCOL/LABEL/seed-NNN`` with a ``root/PROTOCOL/summary.json`` that the
+results page (:mod:`biped.experiments.report`) reads.
+
+=================  ==========================================================================
+protocol           variants
+=================  ==========================================================================
+``ankle``          fixed start, the stance-ankle local control on / off (the seed's Fig. 4)
+``random-start``   one of six start postures and a random initial speed (the seed's Fig. 5)
+``approximators``  table / CMAC / Gaussian RBF, fixed start
+``learn``          learn the end position / the swing time / both, fixed start
+``generality``     the same learning config on Spring Flamingo and on a biped with legs three
+                   times heavier and 15 % longer
+=================  ==========================================================================
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+
+from biped.experiments.files import write_json
+from biped.experiments.seeds import run_seeds
+from biped.robots.specs import SpringFlamingoSpec
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def heavy_legged_params() -> tuple[str, ...]:
+    """Spring Flamingo's legs three times heavier and 15 % longer (thigh and shin)."""
+    s = SpringFlamingoSpec()
+    return (
+        f"thigh_mass_kg={3.0 * s.thigh_mass_kg:.6g}",
+        f"shin_mass_kg={3.0 * s.shin_mass_kg:.6g}",
+        f"foot_mass_kg={3.0 * s.foot_mass_kg:.6g}",
+        f"thigh_length_m={1.15 * s.thigh_length_m:.6g}",
+        f"shin_length_m={1.15 * s.shin_length_m:.6g}",
+    )
+
+
+def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[str, TWRLConfig]]:
+    """The (label, config) variants of protocol ``name`` (see the module's table)."""
+    base = base if base is not None else TWRLConfig()
+    if name == "ankle":
+        return [
+            ("ankle control", base.replace(ankle_control=True)),
+            ("no ankle control", base.replace(ankle_control=False)),
+        ]
+    if name == "random-start":
+        return [("random start", base.replace(random_start=True))]
+    if name == "approximators":
+        return [(kind, base.replace(approximator=kind)) for kind in ("table", "cmac", "grbf")]
+    if name == "learn":
+        return [(mode, base.replace(learn=mode)) for mode in ("end-position", "swing-time", "both")]
+    if name == "generality":
+        return [
+            ("spring-flamingo", base),
+            ("heavy legs x3, 15 % longer", base.replace(robot_params=heavy_legged_params())),
+        ]
+    raise ValueError(f"protocol must be one of {', '.join(PROTOCOLS)}; got {name!r}")
+
+
+PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "generality")
+
+
+def quantile(values: Sequence[float], p: float) -> float:
+    """The ``p`` quantile, linear between order statistics; +inf (a failed run) stays +inf."""
+    ordered = sorted(values)
+    if not ordered:
+        return math.nan
+    x = p * (len(ordered) - 1)
+    i = math.floor(x)
+    j = min(i + 1, len(ordered) - 1)
+    low, high = ordered[i], ordered[j]
+    if math.isinf(low) or math.isinf(high):
+        return high if x > i else low
+    return low + (high - low) * (x - i)
+
+
+def trial_statistics(summaries: Sequence[dict]) -> dict:
+    """Median and quartiles of trials to success (a failed run counts as +inf), and more."""
+    trials = [s["trials_to_success"] if s["success"] else math.inf for s in summaries]
+    return {
+        "runs": len(summaries),
+        "successes": sum(1 for s in summaries if s["success"]),
+        "trials_median": quantile(trials, 0.5),
+        "trials_q1": quantile(trials, 0.25),
+        "trials_q3": quantile(trials, 0.75),
+        "trials_min": min(trials, default=math.nan),
+        "trials_max": max(trials, default=math.nan),
+        "wall_s_median": statistics.median(s["wall_s"] for s in summaries),
+        "sim_s_median": statistics.median(s["sim_s"] for s in summaries),
+    }
+
+
+def run_protocol(
+    name: str,
+    root: str | os.PathLike[str],
+    seeds: Sequence[int],
+    max_workers: int | None = None,
+    base: TWRLConfig | None = None,
+) -> dict:
+    """Run every variant of protocol ``name`` over ``seeds``; write and return its summary."""
+    out = Path(root) / name
+    result = {"protocol": name, "seeds": list(seeds), "variants": []}
+    for label, config in protocol_variants(name, base):
+        summaries = run_seeds(config, seeds, out / _slug(label), max_workers)
+        result["variants"].append(
+            {
+                "label": label,
+                "dir": _slug(label),
+                "config": config.to_dict(),
+                "statistics": trial_statistics(summaries),
+                "trials_to_success": [s["trials_to_success"] for s in summaries],
+                "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
+                "wall_s": [s["wall_s"] for s in summaries],
+            }
+        )
+        write_json(out / "summary.json", result)
+    return result
+
+
+def _slug(label: str) -> str:
+    return "".join(c if c.isalnum() else "-" for c in label.lower()).strip("-").replace("--", "-")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m biped.experiments.protocols RUNS_DIR [PROTOCOL ...] [--seeds N]``."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description="Run the seed's protocols over many seeds.")
+    parser.add_argument("runs_dir")
+    parser.add_argument("protocols", nargs="*", default=list(PROTOCOLS), choices=PROTOCOLS)
+    parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1")
+    parser.add_argument("--workers", type=int, default=None, help="processes (cpu count)")
+    args = parser.parse_args(argv)
+    for name in args.protocols:
+        result = run_protocol(name, args.runs_dir, range(args.seeds), args.workers)
+        for v in result["variants"]:
+            print(name, v["label"], v["statistics"], flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,118 @@
+"""One learning run on disk: a config and a seed, in a run directory that it can resume from.
+
+The run directory holds:
+
+- ``config.json``: the full resolved :class:`~biped.tasks.twrl_config.TWRLConfig` and the seed;
+- ``trials.csv``: one row per trial (trial, walk_s, steps, failure, reason, sim_s, posture,
+  start_speed_mps, distance_m);
+- ``checkpoint.npz``: the agent, the generator's state and the records, after every trial
+  (:mod:`biped.experiments.checkpoint`); it is also the agent that ``biped walk --controller
+  learned --agent PATH`` replays;
+- ``summary.json``: the outcome, written when the run ends.
+
+Every file is written atomically. Started again on a directory with a checkpoint, the run
+continues from it, and ends exactly as it would have without the interruption.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import time
+from pathlib import Path
+
+from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
+from biped.experiments.files import write_csv, write_json
+from biped.tasks.twrl import Progress, TrialRecord, WalkingTask, learn, new_progress
+from biped.tasks.twrl_config import TWRLConfig
+
+RECORD_COLUMNS = tuple(f.name for f in dataclasses.fields(TrialRecord))
+
+
+class _Interrupted(Exception):
+    """Raised by the trial hook to stop a run early (tests of resuming)."""
+
+
+def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) -> dict:
+    """The outcome of a run, JSON-ready."""
+    return {
+        "seed": seed,
+        "success": progress.succeeded,
+        "trials": progress.trials,
+        "trials_to_success": progress.trials if progress.succeeded else None,
+        "walk_s_per_trial": [r.walk_s for r in progress.records],
+        "failures": [r.failure for r in progress.records],
+        "sim_s": progress.sim_s,
+        "wall_s": wall_s,
+        "q_updates": progress.learner.n_updates,
+        "config": config.to_dict(),
+    }
+
+
+def _write_trials(path: Path, progress: Progress) -> None:
+    rows = [[getattr(r, name) for name in RECORD_COLUMNS] for r in progress.records]
+    write_csv(path, RECORD_COLUMNS, rows)
+
+
+def _resume(out: Path, config: TWRLConfig, seed: int) -> tuple[Progress, float]:
+    checkpoint = out / "checkpoint.npz"
+    if not checkpoint.exists():
+        return new_progress(config, seed), 0.0
+    saved = load_checkpoint(checkpoint)
+    if saved.config != config or saved.seed != seed:
+        raise ValueError(
+            f"{out}: its checkpoint is of another config or seed (seed {saved.seed}); "
+            "use another directory"
+        )
+    return saved.progress, saved.wall_s
+
+
+def run_learning(
+    config: TWRLConfig,
+    seed: int,
+    out_dir: str | os.PathLike[str] | None = None,
+    stop_after_trials: int | None = None,
+) -> dict:
+    """Learn with ``config`` from ``numpy.random.default_rng(seed)``; return the summary.
+
+    Parameters
+    ----------
+    config : TWRLConfig
+        The run.
+    seed : int
+        Seeds the run's only generator.
+    out_dir : path, optional
+        The run directory (created); a checkpoint there is resumed. Nothing is written if None.
+    stop_after_trials : int, optional
+        Stop (as an interruption would) once the run has this many trials; the summary then
+        has ``"interrupted": True`` and no ``summary.json`` is written.
+    """
+    started = time.perf_counter()
+    task = WalkingTask(config)
+    out = Path(out_dir) if out_dir is not None else None
+    progress, wall_before = new_progress(config, seed), 0.0
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        progress, wall_before = _resume(out, config, seed)
+        write_json(out / "config.json", {"seed": seed, "config": config.to_dict()})
+
+    def after_trial(p: Progress) -> None:
+        if out is not None:
+            wall = wall_before + time.perf_counter() - started
+            save_checkpoint(out / "checkpoint.npz", p, config, seed, wall)
+            _write_trials(out / "trials.csv", p)
+        if stop_after_trials is not None and p.trials >= stop_after_trials:
+            raise _Interrupted
+
+    interrupted = False
+    try:
+        if stop_after_trials is not None and progress.trials >= stop_after_trials:
+            raise _Interrupted
+        learn(task, progress, after_trial)
+    except _Interrupted:
+        interrupted = True
+    summary = summarise(progress, config, seed, wall_before + time.perf_counter() - started)
+    summary["interrupted"] = interrupted
+    if out is not None and not interrupted:
+        write_json(out / "summary.json", summary)
+    return summary

@@ -1,0 +1,101 @@
+"""When a learning trial fails: a fall, a speed out of the window, a body part on the ground.
+
+The checks read only the configuration and velocity (and, for a stall, the time since the last
+touchdown), so they cost a few float operations per call. Each returns a :class:`Failure` with
+a kind (one of :data:`~biped.tasks.observation.FAILURE_KINDS`, a term of the reward) and a
+reason a person reads.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped.dynamics.terrain import Terrain
+from biped.robots.robot import Robot
+
+#: The seed's window of the horizontal hip speed (m/s), open at both ends.
+SPEED_WINDOW_MPS = (-0.1, 1.3)
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Why a trial ended.
+
+    Attributes
+    ----------
+    kind : str
+        One of :data:`~biped.tasks.observation.FAILURE_KINDS`.
+    reason : str
+        In words, with the numbers.
+    """
+
+    kind: str
+    reason: str
+
+
+class FailureCheck:
+    """The failure tests of a planar Spring-Flamingo-like robot on a terrain.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (its spec gives the thigh length and trunk size).
+    terrain : Terrain
+        The ground.
+    min_hip_height_m : float
+        A fall: the hip lower than this above the ground (m).
+    speed_window_mps : tuple of float
+        The open interval the hip speed must stay in (m/s).
+    max_step_interval_s : float
+        A stall: no touchdown for this long (s); walking means stepping. ``inf`` disables it.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        terrain: Terrain,
+        min_hip_height_m: float = 0.5,
+        speed_window_mps: tuple[float, float] = SPEED_WINDOW_MPS,
+        max_step_interval_s: float = 2.0,
+    ) -> None:
+        spec = robot.spec
+        self.thigh_m = spec.thigh_length_m
+        self.trunk_m = 2.0 * spec.body_com_above_hip_m
+        self.hip_q = [robot.joint_q_index(f"{side}_hip") for side in ("left", "right")]
+        self.terrain = terrain
+        self.min_hip_height_m = float(min_hip_height_m)
+        self.low_mps, self.high_mps = (float(x) for x in speed_window_mps)
+        self.max_step_interval_s = float(max_step_interval_s)
+
+    def speed(self, v: np.ndarray) -> Failure | None:
+        """The hip speed outside the window."""
+        vx = float(v[0])
+        if self.low_mps < vx < self.high_mps:
+            return None
+        return Failure("speed", f"hip speed {vx:.3f} m/s outside ({self.low_mps}, {self.high_mps})")
+
+    def posture(self, q: np.ndarray) -> Failure | None:
+        """The hip too low, or the trunk or a knee on the ground."""
+        x, z, pitch = float(q[0]), float(q[1]), float(q[2])
+        above = z - self.terrain.height_m(x)
+        if above < self.min_hip_height_m:
+            return Failure("fall", f"hip height {above:.3f} m below {self.min_hip_height_m} m")
+        top_x = x + self.trunk_m * math.sin(pitch)
+        if z + self.trunk_m * math.cos(pitch) < self.terrain.height_m(top_x) + 0.05:
+            return Failure("body_contact", "trunk on the ground")
+        for i in self.hip_q:
+            th1 = pitch + float(q[i])
+            kx = x - self.thigh_m * math.sin(th1)
+            kz = z - self.thigh_m * math.cos(th1)
+            if kz < self.terrain.height_m(kx) + 0.02:
+                return Failure("body_contact", "knee on the ground")
+        return None
+
+    def stall(self, t_s: float, last_touchdown_s: float) -> Failure | None:
+        """No touchdown for longer than ``max_step_interval_s``."""
+        if t_s - last_touchdown_s <= self.max_step_interval_s:
+            return None
+        return Failure("stall", f"no step for {t_s - last_touchdown_s:.2f} s")

@@ -1,0 +1,88 @@
+"""A foot-placement policy that learns: Q-learning at every touchdown.
+
+:class:`LearnedPlacement` plugs into Turkey Walking through the
+:class:`~biped.control.placement.FootPlacementPolicy` interface. At each touchdown it sees the
+:class:`~biped.tasks.observation.Observation`, updates Q for the step that led there (reward 0:
+the walk went on), and picks the next swing from its :class:`~biped.tasks.actions.ActionSet`.
+When the trial fails, :meth:`LearnedPlacement.fail` makes the terminal update with reward -1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from biped.control.placement import SwingParameters, TouchdownState
+from biped.learning import QLearner
+from biped.tasks.actions import ActionSet
+from biped.tasks.observation import Observation, reward
+
+
+class LearnedPlacement:
+    """Choose each swing with a Q-learner; learn from every step unless ``learning`` is off.
+
+    Parameters
+    ----------
+    learner : QLearner
+        Its approximator's state is the 3-vector of :class:`Observation`.
+    actions : ActionSet
+        What each action index means.
+    rng : numpy.random.Generator
+        Breaks ties among equally valued actions (and draws epsilon's random actions).
+    learning : bool
+        Update Q (True), or only act greedily (False, for replaying a learned agent).
+
+    Attributes
+    ----------
+    decisions : int
+        Actions chosen since construction.
+    """
+
+    def __init__(
+        self,
+        learner: QLearner,
+        actions: ActionSet,
+        rng: np.random.Generator,
+        learning: bool = True,
+    ) -> None:
+        if learner.n_actions != actions.n_actions:
+            raise ValueError(
+                f"the learner has {learner.n_actions} actions, the action set {actions.n_actions}"
+            )
+        self.learner = learner
+        self.actions = actions
+        self.rng = rng
+        self.learning = bool(learning)
+        self.decisions = 0
+        self._previous: tuple[np.ndarray, int] | None = None
+        self._start: np.ndarray | None = None
+
+    def start_trial(self, observation: Observation) -> None:
+        """The state of the first decision of the next walk (the controller's is synthetic)."""
+        self._start = observation.vector()
+
+    def reset(self) -> None:
+        """A new walk: no step is waiting for its update."""
+        self._previous = None
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """Learn from the step that ended here, then pick the next swing."""
+        if self._start is not None:
+            s, self._start = self._start, None
+        else:
+            s = Observation.from_touchdown(state).vector()
+        if self.learning and self._previous is not None:
+            r, _ = reward(None)
+            self.learner.update(self._previous[0], self._previous[1], r, s, False)
+        epsilon = None if self.learning else 0.0
+        action = self.learner.act(s, self.rng, epsilon)
+        self._previous = (s, action)
+        self.decisions += 1
+        return self.actions.swing(action)
+
+    def fail(self, kind: str) -> float:
+        """The walk failed (``kind`` in FAILURE_KINDS): terminal update; return the reward."""
+        r, _ = reward(kind)
+        if self.learning and self._previous is not None:
+            self.learner.update(self._previous[0], self._previous[1], r, None, True)
+        self._previous = None
+        return r

@@ -1,0 +1,270 @@
+"""TW-RL: Turkey Walking whose foot placement is learned by Q-learning, trial after trial.
+
+:class:`WalkingTask` holds the robot, the simulator, the controller (Turkey Walking in
+placement mode, its set points scaled to the robot) and a :class:`LearnedPlacement`. A trial
+starts from the fixed start (legs parallel, 0.4 m/s) or a random one, walks until a failure
+(fall, speed out of the window, a body part on the ground, a stall) or until
+``success_walk_s``, and learns at every touchdown. :func:`learn` runs trials until one walks
+``success_walk_s`` without failure or ``max_trials`` is reached; its whole state between trials
+is a :class:`Progress` (the learner, the generator, the records), which is what a checkpoint
+holds.
+
+Every random draw (tie-breaks, start postures and speeds) comes from the run's one
+``numpy.random.Generator``, so a seed reproduces a run bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from biped.control.turkey import TurkeyParameters, TurkeyWalking
+from biped.dynamics.simulator import SimulationDiverged, Simulator
+from biped.learning import QLearner, QLearningConfig, make_approximator
+from biped.robots import make_robot
+from biped.robots.robot import Robot
+from biped.tasks.actions import ActionSet, make_action_set
+from biped.tasks.failure import Failure, FailureCheck
+from biped.tasks.learned import LearnedPlacement
+from biped.tasks.scaling import scaled_turkey_parameters
+from biped.tasks.starts import Start, posture_start, random_posture_start
+from biped.tasks.twrl_config import TWRLConfig
+
+#: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
+CHECK_EVERY_TICKS = 10
+
+
+@dataclass(frozen=True)
+class TrialRecord:
+    """One trial.
+
+    Attributes
+    ----------
+    trial : int
+        1-based.
+    walk_s : float
+        Time walked before the failure, or ``success_walk_s`` (s).
+    steps : int
+        Touchdowns.
+    failure : str
+        Kind of failure (:data:`~biped.tasks.observation.FAILURE_KINDS`), "" if none.
+    reason : str
+        The failure in words.
+    sim_s : float
+        Simulated time of the run so far, this trial included (s).
+    posture : int
+        Start posture index.
+    start_speed_mps : float
+        Initial speed (m/s).
+    distance_m : float
+        Forward distance of the hip (m).
+    """
+
+    trial: int
+    walk_s: float
+    steps: int
+    failure: str
+    reason: str
+    sim_s: float
+    posture: int
+    start_speed_mps: float
+    distance_m: float
+
+
+def controller_parameters(config: TWRLConfig, robot: Robot) -> TurkeyParameters:
+    """Turkey Walking in placement mode, the ankle on or off, scaled to ``robot``."""
+    gain = config.ankle_gain_nms_per_m if config.ankle_control else 0.0
+    base = TurkeyParameters(
+        desired_speed_mps=config.desired_speed_mps,
+        speed_mode="placement",
+        ankle_gain_nms_per_m=gain,
+    )
+    return scaled_turkey_parameters(robot, base)
+
+
+def action_set(config: TWRLConfig) -> ActionSet:
+    """The discrete actions of ``config``."""
+    return make_action_set(
+        config.learn,
+        config.end_range_m,
+        config.swing_time_range_s,
+        config.fixed_end_m,
+        config.fixed_swing_time_s,
+    )
+
+
+def approximator_options(config: TWRLConfig) -> dict:
+    """The keyword options of ``config.approximator``'s constructor."""
+    if config.approximator == "table":
+        return {"n_cells": list(config.table_cells)}
+    if config.approximator == "cmac":
+        return {"tile_width": list(config.cmac_tile_width), "n_tilings": config.cmac_tilings}
+    return {"n_centres": list(config.grbf_centres)}
+
+
+def new_learner(config: TWRLConfig) -> QLearner:
+    """A learner with zero knowledge: Q = 0 everywhere (optimistic, since rewards are <= 0)."""
+    q = make_approximator(
+        config.approximator,
+        config.state_lower,
+        config.state_upper,
+        action_set(config).n_actions,
+        **approximator_options(config),
+    )
+    return QLearner(q, QLearningConfig(config.alpha, config.gamma, config.epsilon, 0.0))
+
+
+@dataclass
+class Progress:
+    """The whole state of a learning run between two trials.
+
+    Attributes
+    ----------
+    learner : QLearner
+        The agent.
+    rng : numpy.random.Generator
+        The run's only source of randomness.
+    records : list of TrialRecord
+        The trials so far.
+    """
+
+    learner: QLearner
+    rng: np.random.Generator
+    records: list[TrialRecord] = field(default_factory=list)
+
+    @property
+    def trials(self) -> int:
+        """Trials run."""
+        return len(self.records)
+
+    @property
+    def sim_s(self) -> float:
+        """Simulated time so far (s)."""
+        return self.records[-1].sim_s if self.records else 0.0
+
+    @property
+    def succeeded(self) -> bool:
+        """The last trial walked without failure."""
+        return bool(self.records) and self.records[-1].failure == ""
+
+
+def new_progress(config: TWRLConfig, seed: int) -> Progress:
+    """A fresh run: a zero-knowledge learner and ``numpy.random.default_rng(seed)``."""
+    return Progress(new_learner(config), np.random.default_rng(seed))
+
+
+class WalkingTask:
+    """The walking task of one config: robot, simulator, controller and failure checks.
+
+    Parameters
+    ----------
+    config : TWRLConfig
+        The run's configuration.
+    """
+
+    def __init__(self, config: TWRLConfig) -> None:
+        self.config = config
+        self.robot = make_robot(config.robot, list(config.robot_params))
+        self.params = controller_parameters(config, self.robot)
+        self.actions = action_set(config)
+        self.sim = Simulator(self.robot)
+        self.check = FailureCheck(
+            self.robot,
+            self.sim.terrain,
+            min_hip_height_m=config.min_hip_height_m,
+            max_step_interval_s=config.max_step_interval_s,
+        )
+
+    def start(self, rng: np.random.Generator) -> Start:
+        """The next trial's start (draws from ``rng`` only for a random start)."""
+        c = self.config
+        if c.random_start:
+            return random_posture_start(
+                self.robot, rng, c.random_speed_range_mps, self.params.hip_height_m
+            )
+        return posture_start(self.robot, 0, c.start_speed_mps, self.params.hip_height_m)
+
+    def run_trial(self, progress: Progress) -> TrialRecord:
+        """Run and learn from one trial; append its record to ``progress`` and return it."""
+        start = self.start(progress.rng)
+        policy = LearnedPlacement(progress.learner, self.actions, progress.rng)
+        controller = TurkeyWalking(
+            self.robot, self.params, policy, control_period_s=self.sim.control_period_s
+        )
+        policy.start_trial(start.observation())
+        sensors = self.sim.reset(start.q, start.v)
+        controller.reset(0.0, first_swing=start.first_swing)
+        x0 = float(sensors.q[0])
+        walk_s, failure = self._walk(controller, sensors)
+        if failure is not None:
+            policy.fail(failure.kind)
+        record = TrialRecord(
+            trial=progress.trials + 1,
+            walk_s=walk_s,
+            steps=int(controller.steps),
+            failure=failure.kind if failure else "",
+            reason=failure.reason if failure else "",
+            sim_s=progress.sim_s + walk_s,
+            posture=start.posture,
+            start_speed_mps=start.speed_mps,
+            distance_m=float(self.sim.sensors.q[0]) - x0,
+        )
+        progress.records.append(record)
+        return record
+
+    def _walk(self, controller: TurkeyWalking, sensors) -> tuple[float, Failure | None]:
+        """Tick until a failure or ``success_walk_s``; return the time walked and the failure."""
+        period = self.sim.control_period_s
+        n_ticks = int(round(self.config.success_walk_s / period))
+        check = self.check
+        low, high = check.low_mps, check.high_mps
+        control, step = controller.control, self.sim.step
+        steps_seen, last_touchdown_s = 0, 0.0
+        for tick in range(n_ticks):
+            tau = control(tick * period, sensors.q, sensors.v, sensors.point_force_n)
+            t = (tick + 1) * period
+            try:
+                sensors = step(tau)
+            except SimulationDiverged as exc:
+                return t, Failure("fall", f"simulation diverged: {exc.reason}")
+            if not low < sensors.v[0] < high:
+                return t, check.speed(sensors.v)
+            if tick % CHECK_EVERY_TICKS == 0:
+                if controller.steps != steps_seen:
+                    steps_seen, last_touchdown_s = controller.steps, t
+                failure = check.posture(sensors.q) or check.stall(t, last_touchdown_s)
+                if failure is not None:
+                    return t, failure
+        return n_ticks * period, None
+
+
+def learn(
+    task: WalkingTask,
+    progress: Progress,
+    on_trial: Callable[[Progress], None] | None = None,
+) -> Progress:
+    """Run trials until one walks ``success_walk_s`` without failure, or ``max_trials``.
+
+    ``progress`` may come from a checkpoint: learning continues exactly where it stopped.
+    ``on_trial(progress)`` is called after every trial (to checkpoint, log or plot).
+    """
+    while not progress.succeeded and progress.trials < task.config.max_trials:
+        task.run_trial(progress)
+        if on_trial is not None:
+            on_trial(progress)
+    return progress
+
+
+def learned_placement(
+    learner: QLearner, actions: ActionSet, rng: np.random.Generator | None = None
+) -> LearnedPlacement:
+    """A policy that replays ``learner`` greedily without learning (ties broken by ``rng``)."""
+    rng = rng if rng is not None else np.random.default_rng(0)
+    return LearnedPlacement(learner, actions, rng, learning=False)
+
+
+def with_speed(params: TurkeyParameters, speed_mps: float) -> TurkeyParameters:
+    """``params`` with the desired speed ``speed_mps``."""
+    return replace(params, desired_speed_mps=float(speed_mps))

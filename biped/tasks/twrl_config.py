@@ -1,0 +1,213 @@
+"""Everything that defines a TW-RL learning run, in one frozen, validated, JSON-ready dataclass.
+
+A run is its :class:`TWRLConfig` and a seed; :meth:`TWRLConfig.to_dict` is what a run directory
+records, and :meth:`TWRLConfig.from_dict` rebuilds the same config from it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, fields
+
+from biped.learning import APPROXIMATORS
+from biped.tasks.actions import LEARN_MODES, grid
+
+_TUPLE_LENGTHS = {
+    "random_speed_range_mps": 2,
+    "end_range_m": 3,
+    "swing_time_range_s": 3,
+    "state_lower": 3,
+    "state_upper": 3,
+    "table_cells": 3,
+    "cmac_tile_width": 3,
+    "grbf_centres": 3,
+}
+
+
+@dataclass(frozen=True)
+class TWRLConfig:
+    """A TW-RL learning run. Bad values raise ValueError naming the field.
+
+    The state box and resolutions are in the state's order: hip speed (m/s), landed ankle ahead
+    of the hip (m), step length (m).
+
+    Attributes
+    ----------
+    robot : str
+        Registered robot name.
+    robot_params : tuple of str
+        ``NAME=VALUE`` changes of the robot's spec.
+    approximator : str
+        "table", "cmac" or "grbf".
+    learn : str
+        "end-position", "swing-time" or "both".
+    ankle_control : bool
+        The stance ankle's local speed control on (its gain) or off (gain 0).
+    ankle_gain_nms_per_m : float
+        B_a when on (N m per m/s).
+    desired_speed_mps : float
+        The ankle control's set point v_d (m/s).
+    random_start : bool
+        One of the six start postures and a random speed each trial, instead of the fixed start.
+    start_speed_mps : float
+        Initial speed of the fixed start (m/s).
+    random_speed_range_mps : tuple of float
+        (low, high) of the random start's uniform speed (m/s).
+    end_range_m : tuple of float
+        (low, high, step) of the learned swing end positions ahead of the hip (m).
+    swing_time_range_s : tuple of float
+        (low, high, step) of the learned swing times (s).
+    fixed_end_m, fixed_swing_time_s : float
+        The end position (m) and swing time (s) held when that parameter is not learned.
+    state_lower, state_upper : tuple of float
+        The approximators' state box.
+    table_cells : tuple of int
+        Cells per dimension of the table.
+    cmac_tile_width : tuple of float
+        Tile widths of the CMAC.
+    cmac_tilings : int
+        Number of CMAC tilings.
+    grbf_centres : tuple of int
+        Centres per dimension of the Gaussian RBF network (widths: the spacing).
+    alpha, gamma, epsilon : float
+        Q-learning step size, discount and exploration (see
+        :class:`~biped.learning.QLearningConfig`).
+    success_walk_s : float
+        A trial that walks this long without failure ends learning (s).
+    max_trials : int
+        Learning gives up after this many trials.
+    max_step_interval_s : float
+        No touchdown for this long is a failure ("stall"): standing still is not walking (s).
+    min_hip_height_m : float
+        The hip below this is a fall (m).
+    """
+
+    robot: str = "spring-flamingo"
+    robot_params: tuple[str, ...] = ()
+    approximator: str = "cmac"
+    learn: str = "end-position"
+    ankle_control: bool = True
+    ankle_gain_nms_per_m: float = 40.0
+    desired_speed_mps: float = 0.5
+    random_start: bool = False
+    start_speed_mps: float = 0.4
+    random_speed_range_mps: tuple[float, float] = (0.2, 0.6)
+    end_range_m: tuple[float, float, float] = (-0.05, 0.35, 0.02)
+    swing_time_range_s: tuple[float, float, float] = (0.25, 0.45, 0.02)
+    fixed_end_m: float = 0.12
+    fixed_swing_time_s: float = 0.35
+    state_lower: tuple[float, float, float] = (-0.1, -0.1, -0.1)
+    state_upper: tuple[float, float, float] = (1.3, 0.4, 0.7)
+    table_cells: tuple[int, int, int] = (7, 5, 5)
+    cmac_tile_width: tuple[float, float, float] = (0.4, 0.2, 0.3)
+    cmac_tilings: int = 8
+    grbf_centres: tuple[int, int, int] = (8, 6, 6)
+    alpha: float = 0.5
+    gamma: float = 0.9
+    epsilon: float = 0.0
+    success_walk_s: float = 100.0
+    max_trials: int = 200
+    max_step_interval_s: float = 2.0
+    min_hip_height_m: float = 0.5
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, list):
+                object.__setattr__(self, f.name, tuple(value))
+        _check_choices(self)
+        _check_numbers(self)
+        _check_ranges(self)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: tuples as lists."""
+        return {
+            f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
+            for f in fields(self)
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> TWRLConfig:
+        """The config of :meth:`to_dict`'s output; unknown keys are refused by name."""
+        names = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise ValueError(f"TWRLConfig has no field {', '.join(map(repr, unknown))}")
+        return cls(**data)
+
+    def replace(self, **changes: object) -> TWRLConfig:
+        """A copy with ``changes`` (validated)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _fail(name: str, rule: str, value: object) -> None:
+    raise ValueError(f"TWRLConfig.{name} {rule}, got {value!r}")
+
+
+def _is_number(x: object) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _check_choices(c: TWRLConfig) -> None:
+    if c.approximator not in APPROXIMATORS:
+        _fail("approximator", f"must be one of {', '.join(APPROXIMATORS)}", c.approximator)
+    if c.learn not in LEARN_MODES:
+        _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
+    for name in ("ankle_control", "random_start"):
+        if not isinstance(getattr(c, name), bool):
+            _fail(name, "must be true or false", getattr(c, name))
+    if not isinstance(c.robot, str) or not c.robot:
+        _fail("robot", "must be a robot name", c.robot)
+    if not all(isinstance(p, str) and "=" in p for p in c.robot_params):
+        _fail("robot_params", "must be NAME=VALUE strings", c.robot_params)
+
+
+def _check_numbers(c: TWRLConfig) -> None:
+    for name, length in _TUPLE_LENGTHS.items():
+        value = getattr(c, name)
+        if not (isinstance(value, tuple) and len(value) == length and all(map(_is_number, value))):
+            _fail(name, f"must be {length} finite numbers", value)
+    positive = (
+        "start_speed_mps",
+        "fixed_swing_time_s",
+        "alpha",
+        "success_walk_s",
+        "max_step_interval_s",
+        "min_hip_height_m",
+    )
+    for name in positive:
+        if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
+            _fail(name, "must be a positive number", getattr(c, name))
+    for name in ("ankle_gain_nms_per_m", "desired_speed_mps", "fixed_end_m"):
+        if not _is_number(getattr(c, name)):
+            _fail(name, "must be a finite number", getattr(c, name))
+    if c.ankle_gain_nms_per_m < 0.0:
+        _fail("ankle_gain_nms_per_m", "must be >= 0", c.ankle_gain_nms_per_m)
+    for name in ("gamma", "epsilon"):
+        if not (_is_number(getattr(c, name)) and 0.0 <= getattr(c, name) <= 1.0):
+            _fail(name, "must be in [0, 1]", getattr(c, name))
+    if c.alpha > 1.0:
+        _fail("alpha", "must be in (0, 1]", c.alpha)
+    for name in ("max_trials", "cmac_tilings"):
+        value = getattr(c, name)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            _fail(name, "must be a positive integer", value)
+
+
+def _check_ranges(c: TWRLConfig) -> None:
+    for name in ("table_cells", "grbf_centres"):
+        value = getattr(c, name)
+        if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in value):
+            _fail(name, "must be positive integers", value)
+    if not all(x > 0.0 for x in c.cmac_tile_width):
+        _fail("cmac_tile_width", "must be positive", c.cmac_tile_width)
+    if not all(lo < hi for lo, hi in zip(c.state_lower, c.state_upper, strict=True)):
+        _fail("state_upper", f"must exceed state_lower {c.state_lower} everywhere", c.state_upper)
+    low, high = c.random_speed_range_mps
+    if not low <= high:
+        _fail("random_speed_range_mps", "must be (low, high) with low <= high", (low, high))
+    grid("TWRLConfig.end_range_m", *c.end_range_m)
+    grid("TWRLConfig.swing_time_range_s", *c.swing_time_range_s)
+    if not c.swing_time_range_s[0] > 0.0:
+        _fail("swing_time_range_s", "must start above 0 s", c.swing_time_range_s)

@@ -1,0 +1,79 @@
+"""The protocols: their variants, their statistics, and (slow) the seed's figures over seeds."""
+
+import math
+import statistics
+
+import pytest
+
+from biped.experiments.protocols import (
+    PROTOCOLS,
+    heavy_legged_params,
+    protocol_variants,
+    quantile,
+    trial_statistics,
+)
+from biped.experiments.seeds import run_seeds
+from biped.robots import make_robot
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def test_every_protocol_has_its_variants():
+    for name in PROTOCOLS:
+        variants = protocol_variants(name)
+        assert len({label for label, _ in variants}) == len(variants) >= 1
+    ankle = dict(protocol_variants("ankle"))
+    assert ankle["ankle control"].ankle_control and not ankle["no ankle control"].ankle_control
+    assert {c.approximator for _, c in protocol_variants("approximators")} == {
+        "table",
+        "cmac",
+        "grbf",
+    }
+    with pytest.raises(ValueError, match="protocol"):
+        protocol_variants("stairs")
+
+
+def test_the_second_biped_has_heavier_longer_legs(spring_flamingo):
+    heavy = make_robot("spring-flamingo", list(heavy_legged_params()))
+    a, b = spring_flamingo.spec, heavy.spec
+    assert b.thigh_mass_kg == pytest.approx(3 * a.thigh_mass_kg, rel=1e-5)
+    assert b.shin_mass_kg == pytest.approx(3 * a.shin_mass_kg, rel=1e-5)
+    assert b.foot_mass_kg == pytest.approx(3 * a.foot_mass_kg, rel=1e-5)
+    assert b.thigh_length_m == pytest.approx(1.15 * a.thigh_length_m, rel=1e-5)
+    assert b.shin_length_m == pytest.approx(1.15 * a.shin_length_m, rel=1e-5)
+
+
+def test_statistics_count_a_failed_run_as_never():
+    runs = [
+        {"success": True, "trials_to_success": t, "wall_s": 1.0, "sim_s": 2.0} for t in (10, 20, 30)
+    ]
+    runs.append({"success": False, "trials_to_success": None, "wall_s": 1.0, "sim_s": 2.0})
+    s = trial_statistics(runs)
+    assert s["successes"] == 3 and s["runs"] == 4
+    assert s["trials_median"] == 25.0 and s["trials_q1"] == 17.5 and math.isinf(s["trials_max"])
+    assert quantile([1, 2, 3, 4, 5], 0.5) == statistics.median([1, 2, 3, 4, 5])
+
+
+def _trials(summaries):
+    return [s["trials_to_success"] if s["success"] else math.inf for s in summaries]
+
+
+@pytest.mark.slow
+def test_fixed_start_with_ankle_control_learns_within_the_seeds_figure():
+    """The seed: 100 s of walking in fewer than 30 trials. Ten seeds: median <= 30, all <= 60."""
+    trials = _trials(run_seeds(TWRLConfig(), range(10)))
+    assert statistics.median(trials) <= 30, trials
+    assert max(trials) <= 60, trials
+
+
+@pytest.mark.slow
+def test_random_start_learns_within_120_trials():
+    """The seed: six runs from random starts all reached 100 s within 120 trials. Ten here."""
+    trials = _trials(run_seeds(TWRLConfig(random_start=True), range(10)))
+    assert max(trials) <= 120, trials
+
+
+@pytest.mark.slow
+def test_the_same_learning_config_learns_on_a_heavy_legged_biped():
+    config = TWRLConfig(robot_params=heavy_legged_params())
+    trials = _trials(run_seeds(config, range(10)))
+    assert max(trials) <= config.max_trials, trials
