@@ -14,6 +14,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -244,15 +245,39 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
 def _animate(args: argparse.Namespace) -> int:
     from biped.viz.animate import animate
 
-    robot = _robot_from_args(args)
+    if (args.run_dir is None) == (args.robot is None):
+        raise ValueError("give either a run directory or --robot ROBOT, not both or neither")
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not args.output.lower().endswith((".gif", ".mp4")):
         raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
     _compile_note()
-    t, q, title = record_motion(robot, args.controller, args.speed, args.duration)
+    if args.run_dir is not None:
+        from biped.experiments.plots import walk_times
+        from biped.experiments.replay import record_trial
+
+        trial = args.trial if args.trial is not None else len(walk_times(Path(args.run_dir)))
+        robot, record, walk = record_trial(args.run_dir, trial, every=10)
+        keep = walk.t_s <= args.duration
+        t, q = walk.t_s[keep], walk.q[keep]
+        title = f"trial {trial} ({record.walk_s:.1f} s walked)"
+    else:
+        robot = _robot_from_args(args)
+        t, q, title = record_motion(robot, args.controller, args.speed, args.duration)
     path = animate(robot, t, q, args.output, title=title)
     print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from biped.experiments.plots import plot_runs
+
+    if args.trial is not None and args.trial < 1:
+        raise ValueError(f"--trial must be at least 1, got {args.trial}")
+    out = args.out if args.out is not None else str(Path(args.run_dir) / "figures")
+    _compile_note()
+    for path in plot_runs(args.run_dir, out, trial=args.trial, gait=not args.no_gait):
+        print(f"wrote {path}")
     return 0
 
 
@@ -370,18 +395,55 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--json", action="store_true", help="print one JSON object")
     check.set_defaults(func=_check_vmc)
 
-    anim = sub.add_parser("animate", help="a stick-figure animation (GIF; MP4 where ffmpeg exists)")
-    _add_robot_arguments(anim)
+    anim = sub.add_parser(
+        "animate",
+        help="a stick-figure animation (GIF; MP4 where ffmpeg exists) of a learning run's "
+        "trial, or of a robot walking",
+    )
+    anim.add_argument(
+        "run_dir", nargs="?", metavar="DIR", help="a run directory of `biped learn --out DIR`"
+    )
+    anim.add_argument("--robot", choices=robot_names(), help="animate this robot instead")
+    anim.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE",
+        help="with --robot: change one parameter of the robot (repeatable)",
+    )  # fmt: skip
+    anim.add_argument(
+        "--trial", type=int, default=None,
+        help="with DIR: which trial (1-based; default the last, for a successful run the walk "
+        "that succeeded)",
+    )  # fmt: skip
     anim.add_argument("--output", "-o", required=True, help="walk.gif or walk.mp4")
     anim.add_argument(
         "--controller",
         choices=CONTROLLER_NAMES,
         default="raibert",
-        help="planar robots walk with this controller",
+        help="with --robot: planar robots walk with this controller (3D ones stand, then go limp)",
     )
-    anim.add_argument("--speed", type=float, default=0.7, help="desired speed (m/s)")
-    anim.add_argument("--duration", type=float, default=6.0, help="simulated seconds (s)")
+    anim.add_argument("--speed", type=float, default=0.7, help="with --robot: desired speed (m/s)")
+    anim.add_argument(
+        "--duration", type=float, default=6.0,
+        help="simulated seconds to show (s); with DIR, the first seconds of the trial",
+    )  # fmt: skip
     anim.set_defaults(func=_animate)
+
+    plot = sub.add_parser(
+        "plot",
+        help="figures of learning runs: learning curves, the learned value map, a trial's gait",
+    )
+    plot.add_argument(
+        "run_dir", metavar="DIR",
+        help="a run directory (`biped learn --out DIR`) or a directory of runs (one per seed)",
+    )  # fmt: skip
+    plot.add_argument(
+        "--trial", type=int, default=None,
+        help="whose gait to draw (1-based; default the last trial); single runs only",
+    )  # fmt: skip
+    plot.add_argument("--no-gait", action="store_true", help="skip the gait (it re-runs the run)")
+    plot.add_argument(
+        "--out", default=None, help="where to write the figures (default DIR/figures)"
+    )
+    plot.set_defaults(func=_plot)
     return parser
 
 

@@ -109,7 +109,7 @@ def test_animate_writes_a_gif(capsys, tmp_path, robot):
     from PIL import Image
 
     path = tmp_path / "walk.gif"
-    code, out, _ = run(capsys, "animate", robot, "--duration", "0.6", "-o", str(path))
+    code, out, _ = run(capsys, "animate", "--robot", robot, "--duration", "0.6", "-o", str(path))
     assert code == 0
     with Image.open(path) as gif:
         assert gif.n_frames >= 10
@@ -117,6 +117,53 @@ def test_animate_writes_a_gif(capsys, tmp_path, robot):
 
 def test_animate_refuses_an_unknown_format(capsys, tmp_path):
     with pytest.raises(SystemExit) as info:
-        main(["animate", "spring-flamingo", "--duration", "0.2", "-o", str(tmp_path / "a.avi")])
+        main(["animate", "--robot", "spring-flamingo", "-o", str(tmp_path / "a.avi")])
     assert info.value.code == 2
     assert ".gif or .mp4" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """A run directory of three trials (learning from zero knowledge, not yet walking)."""
+    out = tmp_path_factory.mktemp("run")
+    assert main(["learn", "spring-flamingo", "--max-trials", "3", "--out", str(out), "--json"]) == 0
+    return out
+
+
+def test_plot_draws_curves_value_map_and_a_trials_gait(capsys, short_run, tmp_path):
+    from PIL import Image
+
+    code, out, _ = run(capsys, "plot", str(short_run), "--trial", "2", "--out", str(tmp_path))
+    assert code == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == [
+        "learning_curves.png", "trial_002_sticks.png", "trial_002_time_series.png",
+        "value_map.png",
+    ]  # fmt: skip
+    for name in names:
+        with Image.open(tmp_path / name) as image:
+            assert min(image.size) > 200
+
+
+def test_animate_a_runs_trial(capsys, short_run, tmp_path):
+    from PIL import Image
+
+    path = tmp_path / "trial.gif"
+    code, _, _ = run(capsys, "animate", str(short_run), "--trial", "1", "-o", str(path))
+    assert code == 0
+    with Image.open(path) as gif:
+        assert gif.n_frames >= 5
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["plot", "/nonexistent/run"], "is not a directory"),
+        (["animate", "-o", "a.gif"], "either a run directory or --robot"),
+    ],
+)
+def test_plot_and_animate_errors(capsys, argv, message):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert message in capsys.readouterr().err

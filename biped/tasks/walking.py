@@ -236,7 +236,7 @@ def walk(
     fall_check = _FallCheck(robot, sim.terrain, min_hip_height_m)
     period = sim.control_period_s
     n_ticks = int(round(duration_s / period))
-    rec = _Recorder(robot, n_ticks, record_every) if record else None
+    rec = WalkRecorder(robot, n_ticks, record_every) if record else None
     x0 = float(sensors.q[0])
     reason = ""
     tick = 0
@@ -275,7 +275,9 @@ def walk(
     )
 
 
-class _Recorder:
+class WalkRecorder:
+    """Collects a :class:`WalkRecord` tick by tick (rows preallocated for ``n_ticks // every``)."""
+
     def __init__(self, robot: Robot, n_ticks: int, every: int) -> None:
         n = n_ticks // every + 1
         self.n = 0

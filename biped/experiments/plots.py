@@ -1,0 +1,108 @@
+"""The figures of ``biped plot DIR``: learning curves, a trial's gait, the learned value map.
+
+``DIR`` is one run directory (it has ``trials.csv``) or any directory above run directories
+(a protocol's, with a run per seed): the learning curves then have one curve per seed, a panel
+per variant.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.replay import record_trial, run_config
+from biped.tasks.twrl import action_set
+from biped.viz.learning_curves import plot_learning_curves
+from biped.viz.value_map import plot_value_map
+
+#: Axis labels of the learner's state, in its order.
+STATE_LABELS = (
+    "hip speed v_hip_x+ (m/s)",
+    "landed ankle ahead of hip d_ha_x+ (m)",
+    "step length d_step+ (m)",
+)
+
+
+def find_runs(root: str | os.PathLike[str]) -> list[Path]:
+    """Run directories at or below ``root`` (those with a ``trials.csv``), sorted."""
+    root = Path(root)
+    if not root.is_dir():
+        raise ValueError(f"{root} is not a directory")
+    runs = sorted(p.parent for p in root.rglob("trials.csv"))
+    if not runs:
+        raise ValueError(f"{root} holds no run directory (no trials.csv below it)")
+    return runs
+
+
+def walk_times(run_dir: Path) -> list[float]:
+    """The walking time of each trial of a run (s)."""
+    with (run_dir / "trials.csv").open(newline="") as f:
+        return [float(row["walk_s"]) for row in csv.DictReader(f)]
+
+
+def plot_runs(
+    root: str | os.PathLike[str],
+    out_dir: str | os.PathLike[str],
+    trial: int | None = None,
+    gait: bool = True,
+) -> list[Path]:
+    """Draw the figures of ``root`` into ``out_dir``; return their paths.
+
+    Always the learning curves. For a single run also the value map of its agent and, if
+    ``gait``, the gait of trial ``trial`` (the last trial by default: for a successful run, the
+    walk that succeeded).
+    """
+    root = Path(root)
+    out = Path(out_dir)
+    runs = find_runs(root)
+    panels: dict[str, list[list[float]]] = {}
+    for run in runs:
+        label = str(run.parent.relative_to(root)) if run != root else run.name
+        panels.setdefault(label if label != "." else root.name, []).append(walk_times(run))
+    config, _ = run_config(runs[0])
+    written = [
+        plot_learning_curves(
+            list(panels.items()),
+            out / "learning_curves.png",
+            success_walk_s=config.success_walk_s,
+            title=f"walking time per trial ({len(runs)} run{'s' if len(runs) > 1 else ''})",
+        )
+    ]
+    if len(runs) == 1:
+        run = runs[0]
+        written.append(plot_agent_value_map(run, out / "value_map.png"))
+        if gait:
+            written += plot_trial_gait(run, out, trial)
+    return written
+
+
+def plot_agent_value_map(run_dir: Path, path: Path) -> Path:
+    """The value map of the run's final agent over hip speed and landed-ankle position."""
+    saved = load_checkpoint(run_dir / "checkpoint.npz")
+    config = saved.config
+    actions = action_set(config)
+    ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
+    return plot_value_map(
+        saved.progress.learner.values,
+        config.state_lower,
+        config.state_upper,
+        STATE_LABELS,
+        ends,
+        path,
+        title=f"learned Q after {saved.progress.trials} trials ({config.approximator})",
+    )
+
+
+def plot_trial_gait(run_dir: Path, out: Path, trial: int | None = None) -> list[Path]:
+    """Hip speed, height, pitch, gait states and foot forces of one trial, and a stick strip."""
+    from biped.viz.walk_plots import save_walk_figures
+
+    n = len(walk_times(run_dir))
+    trial = n if trial is None else trial
+    robot, record, walk = record_trial(run_dir, trial)
+    ending = f"failed: {record.reason}" if record.failure else "no failure"
+    title = f"trial {trial}: walked {record.walk_s:.1f} s, {ending}"
+    paths = save_walk_figures(walk, robot, str(out), title=title, stem=f"trial_{trial:03d}")
+    return [Path(p) for p in paths]
