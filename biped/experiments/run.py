@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
@@ -72,6 +73,7 @@ def run_learning(
     seed: int,
     out_dir: str | os.PathLike[str] | None = None,
     stop_after_trials: int | None = None,
+    on_trial: Callable[[Progress], None] | None = None,
 ) -> dict:
     """Learn with ``config`` from ``numpy.random.default_rng(seed)``; return the summary.
 
@@ -86,6 +88,8 @@ def run_learning(
     stop_after_trials : int, optional
         Stop (as an interruption would) once the run has this many trials; the summary then
         has ``"interrupted": True`` and no ``summary.json`` is written.
+    on_trial : callable, optional
+        Called with the progress after each trial, once it is saved (a progress line).
     """
     started = time.perf_counter()
     task = WalkingTask(config)
@@ -101,6 +105,8 @@ def run_learning(
             wall = wall_before + time.perf_counter() - started
             save_checkpoint(out / "checkpoint.npz", p, config, seed, wall)
             _write_trials(out / "trials.csv", p)
+        if on_trial is not None:
+            on_trial(p)
         if stop_after_trials is not None and p.trials >= stop_after_trials:
             raise _Interrupted
 
