@@ -281,33 +281,102 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _learn(args: argparse.Namespace) -> int:
-    from biped.experiments.learn_command import run_learn_command
+def _learn_config(args: argparse.Namespace):
+    """The run's config and seed: a config file (or the defaults), then the options given."""
+    from biped.experiments.config_file import read_config_file
+    from biped.experiments.replay import run_config
+    from biped.tasks.twrl_config import TWRLConfig
 
-    report = run_learn_command(
-        args.robot,
-        args.param,
-        approximator=args.approximator,
-        learn=args.learn,
-        ankle_control=not args.no_ankle_control,
-        random_start=args.random_start,
-        seed=args.seed,
-        max_trials=args.max_trials,
-        out_dir=args.out,
+    if args.resume is not None:
+        given = [flag for flag, value in _learn_overrides(args).items() if value is not None]
+        if args.config is not None or args.robot is not None or given:
+            raise ValueError("--resume DIR continues a run as it was: give no other settings")
+        return run_config(args.resume)
+    config, seed = read_config_file(args.config) if args.config else (TWRLConfig(), None)
+    changes = {k: v for k, v in _learn_overrides(args).items() if v is not None}
+    if args.robot is not None:
+        changes["robot"] = args.robot
+    elif args.config is None:
+        raise ValueError("give a ROBOT, a --config FILE, or --resume DIR")
+    if args.param:
+        changes["robot_params"] = tuple(config.robot_params) + tuple(args.param)
+    if "seed" in changes:
+        seed = changes.pop("seed")
+    if seed is None:
+        seed = 0
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"--seed must be a non-negative integer, got {seed!r}")
+    return config.replace(**changes), seed
+
+
+def _learn_overrides(args: argparse.Namespace) -> dict:
+    return {
+        "approximator": args.approximator,
+        "learn": args.learn,
+        "ankle_control": False if args.no_ankle_control else None,
+        "random_start": True if args.random_start else None,
+        "max_trials": args.max_trials,
+        "seed": args.seed,
+    }
+
+
+def _fresh_run_dir(config, seed: int) -> Path:
+    base = Path("runs") / f"{config.robot}_{config.approximator}_{config.learn}_seed{seed}"
+    path, n = base, 1
+    while path.exists():
+        n += 1
+        path = base.with_name(f"{base.name}-{n}")
+    return path
+
+
+def _learn(args: argparse.Namespace) -> int:
+    from biped.console import TrialProgress
+    from biped.experiments.plots import plot_runs
+    from biped.experiments.run import run_learning
+
+    config, seed = _learn_config(args)
+    make_robot_check = get_spec(config.robot)  # an unknown robot is refused before any work
+    vary(make_robot_check, **parse_params(make_robot_check, config.robot_params))
+    out = Path(args.resume or args.out or _fresh_run_dir(config, seed))
+    _compile_note(args.quiet)
+    label = f"{config.robot} {config.approximator} seed {seed}"
+    progress = TrialProgress(config.max_trials, config.success_walk_s, label, quiet=args.quiet)
+
+    def on_trial(p) -> None:
+        progress.update(p.trials, p.records[-1].walk_s)
+
+    try:
+        summary = run_learning(config, seed, out, on_trial=on_trial)
+    except KeyboardInterrupt:
+        progress.finish(
+            f"interrupted: every finished trial is saved in {out}; "
+            f"`biped learn --resume {out}` continues exactly where it stopped"
+        )
+        return 130
+    figures = plot_runs(out, out / "figures", gait=False)
+    goal = f"{config.success_walk_s:g} s"
+    outcome = (
+        f"walked {goal} without failure at trial {summary['trials_to_success']}"
+        if summary["success"]
+        else f"did not walk {goal} in {summary['trials']} trials"
     )
+    progress.finish(
+        f"{label}: {outcome}; simulated {summary['sim_s']:.0f} s in {summary['wall_s']:.1f} s; "
+        f"results in {out}"
+    )
+    report = {
+        key: summary[key]
+        for key in ("success", "trials_to_success", "trials", "walk_s_per_trial", "sim_s", "wall_s")
+    }
+    report.update(seed=seed, out_dir=str(out), figures=[str(f) for f in figures])
+    report["config"] = summary["config"]
     if args.json:
         print(json.dumps(report, indent=2))
-        return 0
-    curve = ", ".join(f"{w:.1f}" for w in report["walk_s_per_trial"])
-    outcome = (
-        f"walked {report['config']['success_walk_s']:g} s without failure at trial "
-        f"{report['trials_to_success']}"
-        if report["success"]
-        else f"did not succeed in {report['trials']} trials"
-    )
-    print(f"{args.robot}: {outcome}")
-    print(f"walking time per trial (s): {curve}")
-    print(f"simulated {report['sim_s']:.1f} s in {report['wall_s']:.1f} s of wall time")
+    else:
+        curve = ", ".join(f"{w:.1f}" for w in report["walk_s_per_trial"])
+        print(f"{config.robot}: {outcome}")
+        print(f"walking time per trial (s): {curve}")
+        print(f"run directory: {out} (figures in {out / 'figures'})")
     return 0
 
 
@@ -345,22 +414,49 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.set_defaults(func=_simulate)
 
     learn = sub.add_parser(
-        "learn", help="learn foot placement from zero knowledge (TW-RL): trials until 100 s"
+        "learn",
+        help="learn foot placement from zero knowledge (TW-RL): trials until 100 s of walking",
+        description="Q-learning of the swing foot's placement under Turkey Walking. Options "
+        "given here override a --config file; --resume continues an interrupted run.",
     )
-    _add_robot_arguments(learn)
-    learn.add_argument("--approximator", default="cmac", choices=("table", "cmac", "grbf"))
+    learn.add_argument("robot", nargs="?", choices=robot_names(), help="which robot")
     learn.add_argument(
-        "--learn", default="end-position", choices=("end-position", "swing-time", "both")
+        "--param", action="append", default=[], metavar="NAME=VALUE",
+        help="change one parameter of the robot (repeatable), e.g. thigh_mass_kg=0.9",
+    )  # fmt: skip
+    learn.add_argument(
+        "--config", metavar="FILE",
+        help="a TOML file of the run's settings (see examples/configs/)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--resume", metavar="DIR", help="continue the run saved in DIR exactly where it stopped"
     )
+    learn.add_argument(
+        "--approximator", default=None, choices=("table", "cmac", "grbf"),
+        help="Q function approximator (default cmac)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--learn", default=None, choices=("end-position", "swing-time", "both"),
+        help="what is learned: the swing end position (default), the swing time, or both",
+    )  # fmt: skip
     learn.add_argument(
         "--no-ankle-control", action="store_true", help="switch the stance-ankle speed control off"
     )
     learn.add_argument(
-        "--random-start", action="store_true", help="one of six postures, random speed"
+        "--random-start", action="store_true",
+        help="start each trial in one of six postures at a random speed",
+    )  # fmt: skip
+    learn.add_argument(
+        "--seed", type=int, default=None, help="seeds the run's only generator (default 0)"
     )
-    learn.add_argument("--seed", type=int, default=0, help="seeds the run's only generator")
-    learn.add_argument("--max-trials", type=int, default=None, help="give up after N trials")
-    learn.add_argument("--out", default=None, metavar="DIR", help="run directory (resumable)")
+    learn.add_argument(
+        "--max-trials", type=int, default=None, help="give up after N trials (default 200)"
+    )
+    learn.add_argument(
+        "--out", default=None, metavar="DIR",
+        help="run directory (default: a new one under runs/)",
+    )  # fmt: skip
+    learn.add_argument("--quiet", action="store_true", help="no progress line")
     learn.add_argument("--json", action="store_true", help="print one JSON object")
     learn.set_defaults(func=_learn)
 

@@ -167,3 +167,40 @@ def test_plot_and_animate_errors(capsys, argv, message):
         main(argv)
     assert info.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_learn_from_a_config_file_with_an_override(capsys, tmp_path):
+    config = tmp_path / "run.toml"
+    config.write_text('approximator = "table"\nmax_trials = 50\nseed = 4\n')
+    argv = ["learn", "--config", str(config), "--max-trials", "2", "--out", str(tmp_path / "r")]
+    code, out, _ = run(capsys, *argv, "--json", "--quiet")
+    report = json.loads(out)
+    assert code == 0
+    assert report["config"]["approximator"] == "table"  # from the file
+    assert report["trials"] == 2  # the option overrides the file
+    assert report["seed"] == 4
+    saved = json.loads((tmp_path / "r" / "config.json").read_text())
+    assert saved["config"] == report["config"]  # the resolved config is saved with the run
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('approximatr = "table"\n', "unknown key 'approximatr'"),
+        ("max_trials = 0\n", "max_trials"),
+    ],
+)
+def test_learn_refuses_a_bad_config_file(capsys, tmp_path, text, message):
+    config = tmp_path / "bad.toml"
+    config.write_text(text)
+    with pytest.raises(SystemExit) as info:
+        main(["learn", "--config", str(config)])
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and message in err and "Traceback" not in err
+
+
+def test_resume_takes_no_other_settings(capsys, short_run):
+    with pytest.raises(SystemExit) as info:
+        main(["learn", "--resume", str(short_run), "--seed", "3"])
+    assert info.value.code == 2
+    assert "--resume DIR continues a run as it was" in capsys.readouterr().err
