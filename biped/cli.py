@@ -188,8 +188,23 @@ def _walk(args: argparse.Namespace) -> int:
     _compile_note()
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration}")
+    controller = None
+    if args.controller == "learned":
+        from biped.experiments.learn_command import learned_controller
+
+        if args.agent is None:
+            raise ValueError("--controller learned needs --agent PATH (a run's checkpoint.npz)")
+        agent = Path(args.agent)
+        agent = agent / "checkpoint.npz" if agent.is_dir() else agent
+        if not agent.exists():
+            raise ValueError(f"--agent {args.agent}: no such checkpoint")
+        controller = learned_controller(robot, agent, args.speed)
+    elif args.agent is not None:
+        raise ValueError("--agent goes with --controller learned")
     t0 = time.perf_counter()
-    report = run_walk_command(robot, args.controller, args.speed, args.duration, args.plot)
+    report = run_walk_command(
+        robot, args.controller, args.speed, args.duration, args.plot, controller=controller
+    )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
     return 0
@@ -466,11 +481,15 @@ def build_parser() -> argparse.ArgumentParser:
     _add_robot_arguments(walk)
     walk.add_argument(
         "--controller",
-        choices=CONTROLLER_NAMES,
+        choices=(*CONTROLLER_NAMES, "learned"),
         default="double-support",
         help="speed control: the original horizontal damper in double support, or foot "
-        "placement by a fixed swing, Raibert's rule or the capture point",
+        "placement by a fixed swing, Raibert's rule, the capture point, or a learned agent",
     )
+    walk.add_argument(
+        "--agent", metavar="PATH",
+        help="with --controller learned: a run directory or its checkpoint.npz",
+    )  # fmt: skip
     walk.add_argument("--speed", type=float, default=0.5, help="desired speed (m/s)")
     walk.add_argument("--duration", type=float, default=20.0, help="simulated seconds (s)")
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")

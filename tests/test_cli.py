@@ -204,3 +204,27 @@ def test_resume_takes_no_other_settings(capsys, short_run):
         main(["learn", "--resume", str(short_run), "--seed", "3"])
     assert info.value.code == 2
     assert "--resume DIR continues a run as it was" in capsys.readouterr().err
+
+
+def test_walk_replays_a_learned_agent(capsys, short_run):
+    code, out, _ = run(
+        capsys, "walk", "spring-flamingo", "--controller", "learned", "--agent", str(short_run),
+        "--duration", "1", "--json",
+    )  # fmt: skip
+    report = json.loads(out)
+    assert code == 0 and report["controller"] == "learned" and report["walked_s"] > 0
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--controller", "learned"], "needs --agent PATH"),
+        (["--controller", "learned", "--agent", "/no/such/run"], "no such checkpoint"),
+        (["--controller", "raibert", "--agent", "x"], "--agent goes with --controller learned"),
+    ],
+)
+def test_walk_agent_errors(capsys, argv, message):
+    with pytest.raises(SystemExit) as info:
+        main(["walk", "spring-flamingo", *argv])
+    assert info.value.code == 2
+    assert message in capsys.readouterr().err

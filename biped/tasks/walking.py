@@ -328,8 +328,12 @@ def run_walk_command(
     speed_mps: float,
     duration_s: float,
     plot_dir: str | None = None,
+    controller: WalkingController | None = None,
 ) -> dict:
     """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`).
+
+    A ``controller`` given (a learned one, say) walks instead, reported under
+    ``controller_name``.
 
     Returns
     -------
@@ -337,11 +341,12 @@ def run_walk_command(
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps``, ``distance_m``, ``steps``,
         ``desired_speed_mps``, ``controller``, and ``figures`` (paths) when ``plot_dir`` is given.
     """
-    if controller_name not in CONTROLLER_NAMES:
-        raise ValueError(
-            f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {controller_name!r}"
-        )
-    controller = make_controller(robot, controller_name, speed_mps)
+    if controller is None:
+        if controller_name not in CONTROLLER_NAMES:
+            raise ValueError(
+                f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {controller_name!r}"
+            )
+        controller = make_controller(robot, controller_name, speed_mps)
     result = walk(robot, controller, duration_s, record=plot_dir is not None, record_every=5)
     out = {
         "controller": controller_name,
