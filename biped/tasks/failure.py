@@ -1,5 +1,8 @@
 """When a learning trial fails: a fall, a speed out of the window, a body part on the ground.
 
+A body part on the ground is seen twice: by the simulator's body contact points (knees, trunk
+top) and by geometry, which also covers a terrain the contact points might miss.
+
 The checks read only the configuration and velocity (and, for a stall, the time since the last
 touchdown), so they cost a few float operations per call. Each returns a :class:`Failure` with
 a kind (one of :data:`~biped.tasks.observation.FAILURE_KINDS`, a term of the reward) and a
@@ -76,6 +79,12 @@ class FailureCheck:
         if self.low_mps < vx < self.high_mps:
             return None
         return Failure("speed", f"hip speed {vx:.3f} m/s outside ({self.low_mps}, {self.high_mps})")
+
+    def body_contact(self, flags: np.ndarray) -> Failure | None:
+        """A body contact point (knee, trunk) touching the ground: the simulator's flag."""
+        if flags[0] > 0:
+            return Failure("body_contact", "a knee or the trunk touched the ground")
+        return None
 
     def posture(self, q: np.ndarray) -> Failure | None:
         """The hip too low, or the trunk or a knee on the ground."""

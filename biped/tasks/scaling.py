@@ -4,9 +4,11 @@
 height 0.82 m, a 140 N weight feed-forward). For a biped of the same structure with other masses
 and lengths, :func:`scaled_turkey_parameters` keeps what those numbers mean: the hip height the
 same fraction of the straight leg, the feed-forward the robot's weight, the height spring and
-damper the same natural frequency and damping ratio. The swing PD grows with the square root of the
-leg's inertia about the hip: the full ratio would keep its bandwidth, but the actuators (the
-spec's torque limits) are the same, and saturating them at every swing start tips the body.
+damper the same natural frequency and damping ratio. The swing PD grows with the fourth root
+of the leg's inertia about the hip: the full ratio would keep its bandwidth, but the actuators
+(the spec's torque limits) are the same, and saturating them at every swing start tips the
+body. On a biped with legs three times heavier and 15 % longer, the range of constant swing end
+positions that walk 15 s was widest at the exponent 1/4 (of 0, 1/4, 1/2 and 1 tried).
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ from biped.control.turkey import TurkeyParameters
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import SpringFlamingoSpec
+
+#: The swing PD gains scale with the leg inertia ratio to this power (see the module).
+SWING_GAIN_EXPONENT = 0.25
 
 _REFERENCE = SpringFlamingoSpec()
 #: Total mass of the reference Spring Flamingo (kg), from its spec.
@@ -66,7 +71,7 @@ def scaled_turkey_parameters(
     length_ratio = spec.hip_height_straight_m / _REFERENCE.hip_height_straight_m
     mass_ratio = robot.total_mass_kg / _REFERENCE_MASS_KG
     inertia_ratio = leg_inertia_about_hip_kgm2(spec) / leg_inertia_about_hip_kgm2(_REFERENCE)
-    swing_ratio = inertia_ratio**0.5
+    swing_ratio = inertia_ratio**SWING_GAIN_EXPONENT
     h = base.height
     height = LinearSpringDamper(
         h.stiffness_n_per_m * mass_ratio,

@@ -187,3 +187,8 @@ def test_config_round_trips_through_a_dict():
     assert TWRLConfig.from_dict(config.to_dict()) == config
     with pytest.raises(ValueError, match="colour"):
         TWRLConfig.from_dict({**config.to_dict(), "colour": "red"})
+
+
+def test_the_simulators_body_contact_flag_is_a_failure(check):
+    assert check.body_contact(np.array([0.0])) is None
+    assert check.body_contact(np.array([1.0])).kind == "body_contact"
