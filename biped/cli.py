@@ -171,6 +171,10 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The fastest walk a command may ask for (m/s); Turkey Walking tracks 0.1 to 1.6 m/s.
+MAX_SPEED_MPS = 2.0
+
+
 def _print_report(report: dict, as_json: bool) -> None:
     if as_json:
         print(json.dumps(report, indent=2))
@@ -185,9 +189,11 @@ def _walk(args: argparse.Namespace) -> int:
     robot = _robot_from_args(args)
     if not robot.planar:
         raise ValueError(f"walk needs a planar robot (Turkey Walking); {robot.name!r} is 3D")
-    _compile_note()
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration}")
+    if not 0.0 < args.speed <= MAX_SPEED_MPS:
+        raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
+    _compile_note()
     controller = None
     if args.controller == "learned":
         from biped.experiments.learn_command import learned_controller
@@ -266,6 +272,8 @@ def _animate(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not args.output.lower().endswith((".gif", ".mp4")):
         raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
+    if args.run_dir is None and not 0.0 < args.speed <= MAX_SPEED_MPS:
+        raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
     _compile_note()
     if args.run_dir is not None:
         from biped.experiments.plots import walk_times
@@ -563,7 +571,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``biped`` command; bad input prints one clear line and exits with status 2."""
+    """Run the ``biped`` command.
+
+    Bad input prints one clear line and exits with status 2; a file that cannot be read or
+    written, status 1; Ctrl-C, status 130. None of them prints a traceback.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
@@ -571,6 +583,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return func(args)
     except ValueError as err:
         parser.exit(2, f"biped: error: {err}\n")
+    except OSError as err:
+        if isinstance(err, BrokenPipeError):  # `biped ... | head`: the reader has gone
+            sys.stderr.close()
+            return 0
+        parser.exit(1, f"biped: error: {err}\n")
+    except KeyboardInterrupt:
+        parser.exit(130, "biped: interrupted\n")
     return 0
 
 

@@ -228,3 +228,18 @@ def test_walk_agent_errors(capsys, argv, message):
         main(["walk", "spring-flamingo", *argv])
     assert info.value.code == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, code, message",
+    [
+        (["walk", "spring-flamingo", "--speed", "50"], 2, "--speed must be in (0, 2]"),
+        (["walk", "spring-flamingo", "--speed", "nan"], 2, "--speed must be in"),
+        (["export", "m2", "--format", "urdf", "-o", "/no/such/dir/m2.urdf"], 1, "No such file"),
+    ],
+)
+def test_bad_values_and_unwritable_paths_exit_cleanly(capsys, argv, code, message):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    err = capsys.readouterr().err
+    assert info.value.code == code and message in err and "Traceback" not in err
