@@ -77,8 +77,13 @@ def _update_cost_lines(costs: dict[str, float]) -> list[str]:
     return lines
 
 
-def write_report(runs_dir: str | os.PathLike[str], docs_dir: str | os.PathLike[str]) -> Path:
-    """Write ``docs_dir/results.md`` and its figures from the runs under ``runs_dir``."""
+def write_report(
+    runs_dir: str | os.PathLike[str], docs_dir: str | os.PathLike[str], n_updates: int = 20000
+) -> Path:
+    """Write ``docs_dir/results.md`` and its figures from the runs under ``runs_dir``.
+
+    ``n_updates`` Q updates per approximator are timed for the table of their cost.
+    """
     runs, docs = Path(runs_dir), Path(docs_dir)
     (docs / "figures").mkdir(parents=True, exist_ok=True)
     lines = [
@@ -101,7 +106,11 @@ def write_report(runs_dir: str | os.PathLike[str], docs_dir: str | os.PathLike[s
         figure = _figure(protocol, summary, docs)
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += [f"![learning curves, {protocol}]({figure})", ""]
-    lines += ["## Cost of one Q update", "", *_update_cost_lines(q_update_us_by_approximator())]
+    lines += [
+        "## Cost of one Q update",
+        "",
+        *_update_cost_lines(q_update_us_by_approximator(n_updates=n_updates)),
+    ]
     lines += ["", f"Measured on {platform.machine()}, Python {platform.python_version()}.", ""]
     return write_text(docs / "results.md", "\n".join(lines))
 

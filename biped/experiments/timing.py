@@ -31,10 +31,12 @@ def q_update_us(config: TWRLConfig, n_updates: int = 20000, seed: int = 0) -> fl
     return 1e6 * best / n_updates
 
 
-def q_update_us_by_approximator(config: TWRLConfig | None = None) -> dict[str, float]:
+def q_update_us_by_approximator(
+    config: TWRLConfig | None = None, n_updates: int = 20000
+) -> dict[str, float]:
     """:func:`q_update_us` for "table", "cmac" and "grbf", measured one after the other."""
     config = config if config is not None else TWRLConfig()
     return {
-        kind: round(q_update_us(config.replace(approximator=kind)), 3)
+        kind: round(q_update_us(config.replace(approximator=kind), n_updates), 3)
         for kind in ("table", "cmac", "grbf")
     }

@@ -1,0 +1,41 @@
+"""The results page is made from protocol summaries: tables, figures, update costs."""
+
+from biped.experiments.files import write_json
+from biped.experiments.report import write_report
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def _variant(label, trials):
+    return {
+        "label": label,
+        "dir": label,
+        "config": TWRLConfig().to_dict(),
+        "statistics": {
+            "runs": len(trials),
+            "successes": sum(t is not None for t in trials),
+            "trials_median": 3.0,
+            "trials_q1": 2.0,
+            "trials_q3": float("inf"),
+            "trials_min": 2,
+            "trials_max": float("inf"),
+            "wall_s_median": 1.5,
+            "sim_s_median": 120.0,
+        },
+        "trials_to_success": trials,
+        "walk_s_per_trial": [[1.0, 100.0], [2.0, 3.0, 100.0], [1.0, 2.0]],
+        "wall_s": [1.0, 1.5, 2.0],
+    }
+
+
+def test_report_has_tables_figures_and_update_costs(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "ankle").mkdir(parents=True)
+    summary = {"protocol": "ankle", "seeds": [0, 1, 2], "variants": []}
+    summary["variants"] = [_variant("ankle control", [2, 3, None])]
+    write_json(runs / "ankle" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "| ankle control | 3 | 2 | 3.0 [2.0, never] | 2 | never |" in page
+    assert "100 s in fewer than 30 trials" in page
+    assert (tmp_path / "docs" / "figures" / "learning-ankle.png").stat().st_size > 1000
+    for kind in ("table", "cmac", "grbf"):
+        assert f"| {kind} |" in page
