@@ -16,6 +16,8 @@ from pathlib import Path
 from biped.experiments.files import read_json, write_text
 from biped.experiments.protocols import PROTOCOLS
 from biped.experiments.timing import q_update_us_by_approximator
+from biped.tasks.twrl import action_set
+from biped.tasks.twrl_config import TWRLConfig
 from biped.viz.learning_curves import plot_learning_curves
 
 #: What the seed reports for each protocol variant, where it reports something.
@@ -63,6 +65,54 @@ def _table(protocol: str, summary: dict) -> list[str]:
     return lines
 
 
+def _verdicts(runs: Path) -> list[str]:
+    """The issue's bars, each checked against the runs that exist."""
+    found = {}
+    for protocol in PROTOCOLS:
+        path = runs / protocol / "summary.json"
+        if path.exists():
+            for v in read_json(path)["variants"]:
+                found[(protocol, v["label"])] = v["statistics"]
+    bars = [
+        (
+            ("ankle", "ankle control"),
+            "fixed start, ankle control: median <= 30, every seed <= 60",
+            lambda s: s["trials_median"] <= 30 and s["trials_max"] <= 60,
+        ),
+        (
+            ("random-start", "random start"),
+            "random start: every seed within 120 trials",
+            lambda s: s["trials_max"] <= 120,
+        ),
+        (
+            ("generality", "heavy legs x3, 15 % longer"),
+            "the heavy-legged biped: every seed learns",
+            lambda s: s["successes"] == s["runs"],
+        ),
+    ]
+    lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
+    for key, text, test in bars:
+        if key in found:
+            s = found[key]
+            measured = (
+                f"median {_number(s['trials_median'], 1)}, worst {_number(s['trials_max'])}, "
+                f"{s['successes']}/{s['runs']} succeeded"
+            )
+            lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
+    return [*lines, ""]
+
+
+def _notes(summary: dict) -> list[str]:
+    lines = []
+    for v in summary["variants"]:
+        if all(t == 1 for t in v["trials_to_success"]):
+            lines.append(
+                f"*{v['label']}*: every run walked 100 s at its first trial, so there was nothing "
+                "to learn with this action set: every action of it walks."
+            )
+    return [*lines, ""] if lines else []
+
+
 def _figure(protocol: str, summary: dict, docs: Path) -> str:
     name = f"figures/learning-{protocol}.png"
     panels = [(v["label"], v["walk_s_per_trial"]) for v in summary["variants"]]
@@ -75,6 +125,50 @@ def _update_cost_lines(costs: dict[str, float]) -> list[str]:
     lines = ["| approximator | us per Q update |", "|---|---|"]
     lines += [f"| {kind} | {us:.2f} |" for kind, us in costs.items()]
     return lines
+
+
+def _config_lines() -> list[str]:
+    c = TWRLConfig()
+    n_end = len(action_set(c).end_positions_m)
+    return [
+        "## The learning configuration (the defaults of `TWRLConfig`)",
+        "",
+        f"- Actions: swing end position {c.end_range_m[0]}..{c.end_range_m[1]} m ahead of the "
+        f"hip at {c.end_range_m[2]} m ({n_end} actions), swing time {c.fixed_swing_time_s} s; "
+        f"learning the swing time: {c.swing_time_range_s[0]}..{c.swing_time_range_s[1]} s at "
+        f"{c.swing_time_range_s[2]} s with the end fixed at {c.fixed_end_m} m.",
+        f"- State box: hip speed {c.state_lower[0]}..{c.state_upper[0]} m/s, landed ankle ahead "
+        f"of the hip {c.state_lower[1]}..{c.state_upper[1]} m, step length "
+        f"{c.state_lower[2]}..{c.state_upper[2]} m.",
+        f"- CMAC: {c.cmac_tilings} tilings of tiles {tuple(c.cmac_tile_width)} wide; table: "
+        f"{tuple(c.table_cells)} cells; GRBF: {tuple(c.grbf_centres)} normalised Gaussians, "
+        "widths the spacing.",
+        f"- Q-learning: alpha {c.alpha}, gamma {c.gamma}, epsilon {c.epsilon}, Q = 0 at the start.",
+        f"- Ankle control B_a = {c.ankle_gain_nms_per_m} N m s/m toward {c.desired_speed_mps} m/s.",
+        "",
+        "These were tuned over seeds 0..5 or 0..7, one change at a time (action step 0.02, 0.04,",
+        "0.05 m; CMAC tiles from (0.4, 0.2, 0.3) to (1.2, 0.5, 0.8); gamma 0.8, 0.9, 0.95;",
+        "alpha 0.25, 0.5, 1; table 2x2x2 and 3x3x3 cells; GRBF 3x3x3 and 4x3x3 centres). Coarse",
+        "actions and wide tiles won: with optimistic zero values every untried action looks",
+        "best, so each action must fail somewhere before it is avoided, and wide features let one",
+        "failure teach a whole region of states.",
+        "",
+    ]
+
+
+def _bench_lines(runs: Path) -> list[str]:
+    path = runs / "bench_learning.json"
+    if not path.exists():
+        return []
+    text = path.read_text(encoding="utf-8").strip()
+    return [
+        "## Benchmark (`python benchmarks/bench_learning.py`)",
+        "",
+        "```json",
+        text,
+        "```",
+        "",
+    ]
 
 
 def write_report(
@@ -105,7 +199,9 @@ def write_report(
         summary = read_json(path)
         figure = _figure(protocol, summary, docs)
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
+        lines += _notes(summary)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
+    lines += _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [
         "## Cost of one Q update",
         "",
