@@ -151,7 +151,8 @@ def _config_lines() -> list[str]:
         "alpha 0.25, 0.5, 1; table 2x2x2 and 3x3x3 cells; GRBF 3x3x3 and 4x3x3 centres). Coarse",
         "actions and wide tiles won: with optimistic zero values every untried action looks",
         "best, so each action must fail somewhere before it is avoided, and wide features let one",
-        "failure teach a whole region of states.",
+        "failure teach a whole region of states. The tables' seeds 0..9 include the tuning",
+        "seeds.",
         "",
     ]
 
@@ -189,7 +190,8 @@ def write_report(
         "(-0.1, 1.3) m/s, a knee or the trunk on the ground, or no step for 2 s) and learning",
         "ends when a trial walks 100 s without failure. Q starts at 0 everywhere; epsilon is 0.",
         "A run that did not succeed within its trial limit counts as 'never' (+inf) in the",
-        "quartiles.",
+        "quartiles. Wall times in the tables are of runs two at a time on a 2-core machine",
+        "shared with other jobs; the benchmark below times one run alone.",
         "",
     ]
     for protocol in PROTOCOLS:
