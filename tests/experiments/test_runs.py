@@ -73,17 +73,17 @@ def test_the_number_of_workers_changes_nothing(tmp_path):
         run_seeds(config, [0], max_workers=0)
 
 
-def test_quick_learning_succeeds_and_the_agent_replays(tmp_path, spring_flamingo):
-    """From zero knowledge to 20 s of walking without failure, on the seed's fixed start."""
-    config = TWRLConfig(success_walk_s=20.0, max_trials=40)
+def test_learning_succeeds_from_zero_knowledge_and_the_agent_replays(tmp_path, spring_flamingo):
+    """The seed's criterion, 100 s of walking without failure, from the fixed start, seed 0."""
+    config = TWRLConfig(max_trials=30)
     summary = run_learning(config, 0, tmp_path)
     assert summary["success"], summary["walk_s_per_trial"]
-    assert summary["walk_s_per_trial"][-1] == 20.0
-    assert max(summary["walk_s_per_trial"][:-1]) < 20.0
+    assert summary["walk_s_per_trial"][-1] == 100.0
+    assert max(summary["walk_s_per_trial"][:-1]) < 100.0
     controller = learned_controller(spring_flamingo, tmp_path / "checkpoint.npz", 0.5)
-    result = walk(spring_flamingo, controller, 10.0)
+    result = walk(spring_flamingo, controller, 20.0)
     assert not result.fell, result.fall_reason
-    assert result.steps > 10
+    assert result.steps > 20
 
 
 def test_learn_command_reports_and_refuses_bad_values(tmp_path, capsys):
