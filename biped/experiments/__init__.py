@@ -1,1 +1,13 @@
-"""experiments."""
+"""The seed's protocols over many seeds, and their results on disk.
+
+- :mod:`biped.experiments.run`: one resumable learning run in a run directory.
+- :mod:`biped.experiments.checkpoint`: the agent, generator and records after every trial.
+- :mod:`biped.experiments.seeds`: many seeds in parallel processes, the same for any count.
+- :mod:`biped.experiments.protocols`: the seed's protocols (``python -m
+  biped.experiments.protocols RUNS_DIR``).
+- :mod:`biped.experiments.report`: ``docs/results.md`` from the runs (``python -m
+  biped.experiments.report RUNS_DIR``).
+- :mod:`biped.experiments.learn_command`: ``biped learn`` and the learned controller that
+  ``biped walk --controller learned`` replays.
+- :mod:`biped.experiments.timing`: the cost of a Q update.
+"""
