@@ -193,6 +193,9 @@ def write_report(
         "quartiles. Wall times in the tables are of runs two at a time on a 2-core machine",
         "shared with other jobs; the benchmark below times one run alone.",
         "",
+        f"The protocol summaries this page was made from are in `{runs.as_posix()}`; the runs",
+        "themselves come back, bit for bit, from `python -m biped.experiments.protocols DIR`.",
+        "",
     ]
     for protocol in PROTOCOLS:
         path = runs / protocol / "summary.json"
