@@ -12,6 +12,7 @@ import numpy as np
 
 from biped.control.planar_leg import two_link_ik
 from biped.robots.robot import Robot
+from biped.robots.specs import SpringFlamingoSpec
 from biped.tasks.observation import Observation
 from biped.tasks.walking import start_state
 
@@ -26,7 +27,7 @@ START_POSTURES_M = (
     (-0.10, 0.10),
 )
 
-_REFERENCE_LEG_M = 0.84
+_REFERENCE_LEG_M = SpringFlamingoSpec().thigh_length_m + SpringFlamingoSpec().shin_length_m
 
 
 @dataclass(frozen=True)
