@@ -103,6 +103,14 @@ class FailureCheck:
                 return Failure("body_contact", "knee on the ground")
         return None
 
+    def periodic(self, sensors, t_s: float, last_touchdown_s: float) -> Failure | None:
+        """The checks a walk runs every few ticks: body contact, posture, stall, in that order."""
+        return (
+            self.body_contact(sensors.body_contact)
+            or self.posture(sensors.q)
+            or self.stall(t_s, last_touchdown_s)
+        )
+
     def stall(self, t_s: float, last_touchdown_s: float) -> Failure | None:
         """No touchdown for longer than ``max_step_interval_s``."""
         if t_s - last_touchdown_s <= self.max_step_interval_s:

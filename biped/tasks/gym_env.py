@@ -150,7 +150,7 @@ class FootPlacementEnv(gymnasium.Env):
                 self._last_touchdown_s = t
                 return None, False
             if self._tick % CHECK_EVERY_TICKS == 0:
-                failure = check.posture(sensors.q) or check.stall(t, self._last_touchdown_s)
+                failure = check.periodic(sensors, t, self._last_touchdown_s)
                 if failure is not None:
                     return failure, False
         return None, True

@@ -234,11 +234,7 @@ class WalkingTask:
             if tick % CHECK_EVERY_TICKS == 0:
                 if controller.steps != steps_seen:
                     steps_seen, last_touchdown_s = controller.steps, t
-                failure = (
-                    check.body_contact(sensors.body_contact)
-                    or check.posture(sensors.q)
-                    or check.stall(t, last_touchdown_s)
-                )
+                failure = check.periodic(sensors, t, last_touchdown_s)
                 if failure is not None:
                     return t, failure
         return n_ticks * period, None
