@@ -36,9 +36,9 @@ def main() -> None:
         ax.axhline(config.success_walk_s, color="k", ls="--", lw=0.7)
         ax.set(xlabel="trial", ylabel="walking time (s)")
         ax.set_title(
-            f"Spring Flamingo learns foot placement from zero knowledge ({config.approximator}, "
-            f"seed 0): 100 s at trial {summary['trials_to_success']}",
-            fontsize=9,
+            f"Spring Flamingo learns foot placement ({config.approximator}, seed 0): "
+            f"100 s at trial {summary['trials_to_success']}",
+            fontsize=10,
         )
         ax.grid(alpha=0.3)
         fig.tight_layout()
