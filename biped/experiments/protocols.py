@@ -11,6 +11,7 @@ protocol           variants
 ``random-start``   one of six start postures and a random initial speed (the seed's Fig. 5)
 ``approximators``  table / CMAC / Gaussian RBF, fixed start
 ``learn``          learn the end position / the swing time / both, fixed start
+``resolution``     end positions every 0.04 m (11 actions) / every 0.02 m (21 actions)
 ``generality``     the same learning config on Spring Flamingo and on a biped with legs three
                    times heavier and 15 % longer
 =================  ==========================================================================
@@ -56,6 +57,12 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
         return [(kind, base.replace(approximator=kind)) for kind in ("table", "cmac", "grbf")]
     if name == "learn":
         return [(mode, base.replace(learn=mode)) for mode in ("end-position", "swing-time", "both")]
+    if name == "resolution":
+        low, high, _ = base.end_range_m
+        return [
+            (f"{step} m steps", base.replace(end_range_m=(low, high, step)))
+            for step in (0.04, 0.02)
+        ]
     if name == "generality":
         return [
             ("spring-flamingo", base),
@@ -64,7 +71,7 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
     raise ValueError(f"protocol must be one of {', '.join(PROTOCOLS)}; got {name!r}")
 
 
-PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "generality")
+PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "resolution", "generality")
 
 
 def quantile(values: Sequence[float], p: float) -> float:

@@ -32,6 +32,7 @@ TITLES = {
     "random-start": "Random start: one of six postures, a random initial speed (seed's Fig. 5)",
     "approximators": "Table, CMAC and Gaussian RBF, fixed start",
     "learn": "Learning the end position, the swing time, or both, fixed start",
+    "resolution": "The resolution of the action set: end positions every 0.04 m or 0.02 m",
     "generality": "The same learning config on a second biped: legs 3x heavier, 15 % longer",
 }
 
