@@ -40,7 +40,8 @@ STATUS_MESSAGES = {
     NONFINITE_COMMAND: "the torque command is not finite",
 }
 
-#: Columns of a row of the per-point state block.
+#: Columns of a row of the per-point state block (the velocity is kept for points in contact
+#: only: a point in the air needs none).
 ANCHOR, FORCE, POSITION, VELOCITY, DEPTH = 0, 3, 6, 9, 12
 POINT_COLUMNS = 13
 #: Rows of the generalized-force block (2, nv), and of the actuator block (2, na).
@@ -216,9 +217,21 @@ def physics_kernel(
             px = poses[P + 9] + poses[P] * lx + poses[P + 1] * ly + poses[P + 2] * lz
             py = poses[P + 10] + poses[P + 3] * lx + poses[P + 4] * ly + poses[P + 5] * lz
             pz = poses[P + 11] + poses[P + 6] * lx + poses[P + 7] * ly + poses[P + 8] * lz
-            vx, vy, vz = point_velocity(j, px, py, pz, v, joints, poses)
             h, nx, nz = terrain_height_normal(x_knots, z_knots, px)
             r = POINT_COLUMNS * c
+            pts[r + POSITION] = px
+            pts[r + POSITION + 1] = py
+            pts[r + POSITION + 2] = pz
+            if (h - pz) * nz <= 0.0:
+                # In the air (most body points, the swing foot): no force, so no need of the
+                # point's velocity, the costly part (a walk up the tree).
+                flags[c] = 0
+                pts[r + FORCE] = 0.0
+                pts[r + FORCE + 1] = 0.0
+                pts[r + FORCE + 2] = 0.0
+                pts[r + DEPTH] = (h - pz) * nz
+                continue
+            vx, vy, vz = point_velocity(j, px, py, pz, v, joints, poses)
             flag, depth, fx, fy, fz, ax, ay, az = contact_force(
                 px, py, pz, vx, vy, vz, h, nx, nz, contact,
                 pts[r + ANCHOR], pts[r + ANCHOR + 1], pts[r + ANCHOR + 2], flags[c],
@@ -230,9 +243,6 @@ def physics_kernel(
             pts[r + FORCE] = fx
             pts[r + FORCE + 1] = fy
             pts[r + FORCE + 2] = fz
-            pts[r + POSITION] = px
-            pts[r + POSITION + 1] = py
-            pts[r + POSITION + 2] = pz
             pts[r + VELOCITY] = vx
             pts[r + VELOCITY + 1] = vy
             pts[r + VELOCITY + 2] = vz
