@@ -13,9 +13,10 @@ until the heel finds the ground. Both legs in SUPPORT is double support.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from enum import IntEnum
+
+from biped.validation import check_non_negative_fields
 
 
 class LegState(IntEnum):
@@ -58,12 +59,7 @@ class GaitParameters:
     touchdown_heel_force_n: float = 15.0
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
-                raise ValueError(
-                    f"GaitParameters.{f.name} must be a non-negative finite number, got {value!r}"
-                )
+        check_non_negative_fields(self)
 
 
 def next_leg_state(

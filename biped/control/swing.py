@@ -11,12 +11,12 @@ two-link inverse kinematics with the foot level; a joint PD tracks them.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numba
 
 from biped.control.planar_leg import two_link_ik
+from biped.validation import check_non_negative_fields
 
 
 @dataclass(frozen=True)
@@ -54,12 +54,7 @@ class SwingGains:
     extend_rate_mps: float = 0.3
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
-                raise ValueError(
-                    f"SwingGains.{f.name} must be a non-negative finite number, got {value!r}"
-                )
+        check_non_negative_fields(self)
 
 
 @numba.njit(cache=True)

@@ -12,10 +12,12 @@ that force. When the point leaves the ground, its anchor is forgotten.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numba
 import numpy as np
+
+from biped.validation import check_non_negative_fields
 
 
 @dataclass(frozen=True)
@@ -49,14 +51,7 @@ class GroundContact:
     max_penetration_m: float = 0.2
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            positive = f.name in ("normal_stiffness_n_per_m", "max_penetration_m")
-            bad = not isinstance(value, (int, float)) or not math.isfinite(value)
-            bad = bad or value < 0.0 or (positive and value == 0.0)
-            if bad:
-                rule = "positive" if positive else "non-negative"
-                raise ValueError(f"GroundContact.{f.name} must be {rule} and finite, got {value!r}")
+        check_non_negative_fields(self, positive=("normal_stiffness_n_per_m", "max_penetration_m"))
 
     def as_array(self) -> np.ndarray:
         """(k_n, b_n, k_t, b_t, mu, max_penetration), the layout :func:`contact_force` takes."""
