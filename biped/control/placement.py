@@ -134,7 +134,37 @@ class _SpeedIntegral:
         return self.gain * self.total
 
 
-class RaibertPlacement:
+class _FeedbackPlacement:
+    """What Raibert's and the capture-point rule share: gains, limits, the summed speed error."""
+
+    def __init__(
+        self,
+        gain_s: float,
+        stance_time_s: float,
+        swing_time_s: float,
+        integral_gain_m_per_mps: float,
+        integral_limit_mps: float,
+        min_end_m: float,
+        max_end_m: float,
+    ) -> None:
+        self.gain_s = gain_s
+        self.stance_time_s = stance_time_s
+        self.swing_time_s = swing_time_s
+        self.min_end_m = min_end_m
+        self.max_end_m = max_end_m
+        self.integral = _SpeedIntegral(integral_gain_m_per_mps, integral_limit_mps)
+
+    def reset(self) -> None:
+        """Forget the summed speed error (a new walk)."""
+        self.integral.reset()
+
+    def _swing(self, x_m: float, state: TouchdownState) -> SwingParameters:
+        """The swing to ``x_m`` plus the summed-error term, clipped to the reach."""
+        x_m += self.integral.update(state)
+        return SwingParameters(_clip(x_m, self.min_end_m, self.max_end_m), self.swing_time_s)
+
+
+class RaibertPlacement(_FeedbackPlacement):
     """Raibert's rule: the foot ahead of the hip by ``v T_st / 2 + k (v - v_d)``.
 
     ``v T_st / 2`` is the neutral point (the hip passes over the foot at mid-stance, so the stance
@@ -168,27 +198,20 @@ class RaibertPlacement:
         min_end_m: float = -0.05,
         max_end_m: float = 0.25,
     ) -> None:
-        self.gain_s = gain_s
-        self.stance_time_s = stance_time_s
-        self.swing_time_s = swing_time_s
-        self.min_end_m = min_end_m
-        self.max_end_m = max_end_m
-        self.integral = _SpeedIntegral(integral_gain_m_per_mps, integral_limit_mps)
-
-    def reset(self) -> None:
-        """Forget the summed speed error (a new walk)."""
-        self.integral.reset()
+        super().__init__(
+            gain_s, stance_time_s, swing_time_s, integral_gain_m_per_mps, integral_limit_mps,
+            min_end_m, max_end_m,
+        )  # fmt: skip
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """Raibert's end position."""
         t_st = self.stance_time_s if self.stance_time_s > 0.0 else state.last_stance_time_s
         v = state.hip_speed_mps
         x = v * t_st / 2.0 + self.gain_s * (v - state.desired_speed_mps)
-        x += self.integral.update(state)
-        return SwingParameters(_clip(x, self.min_end_m, self.max_end_m), self.swing_time_s)
+        return self._swing(x, state)
 
 
-class CapturePointPlacement:
+class CapturePointPlacement(_FeedbackPlacement):
     """The capture point of the linear inverted pendulum, offset for steady walking.
 
     The capture point ``x + v sqrt(z0 / g)`` is where a foot stops the pendulum. To keep walking at
@@ -222,16 +245,10 @@ class CapturePointPlacement:
         min_end_m: float = -0.05,
         max_end_m: float = 0.25,
     ) -> None:
-        self.gain_s = gain_s
-        self.stance_time_s = stance_time_s
-        self.swing_time_s = swing_time_s
-        self.min_end_m = min_end_m
-        self.max_end_m = max_end_m
-        self.integral = _SpeedIntegral(integral_gain_m_per_mps, integral_limit_mps)
-
-    def reset(self) -> None:
-        """Forget the summed speed error (a new walk)."""
-        self.integral.reset()
+        super().__init__(
+            gain_s, stance_time_s, swing_time_s, integral_gain_m_per_mps, integral_limit_mps,
+            min_end_m, max_end_m,
+        )  # fmt: skip
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """End position at the offset capture point."""
@@ -240,5 +257,4 @@ class CapturePointPlacement:
         vd = state.desired_speed_mps
         offset = vd * tc * (1.0 - math.tanh(self.stance_time_s / (2.0 * tc)))
         x = state.com_ahead_of_hip_m + v * tc - offset + self.gain_s * (v - vd)
-        x += self.integral.update(state)
-        return SwingParameters(_clip(x, self.min_end_m, self.max_end_m), self.swing_time_s)
+        return self._swing(x, state)
