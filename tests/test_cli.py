@@ -243,3 +243,21 @@ def test_bad_values_and_unwritable_paths_exit_cleanly(capsys, argv, code, messag
         main(argv)
     err = capsys.readouterr().err
     assert info.value.code == code and message in err and "Traceback" not in err
+
+
+def test_animate_writes_an_mp4_where_ffmpeg_exists(capsys, tmp_path):
+    import shutil
+    import subprocess
+
+    if shutil.which("ffmpeg") is None:
+        pytest.skip("ffmpeg is not installed")
+    path = tmp_path / "walk.mp4"
+    code, _, _ = run(capsys, "animate", "--robot", "spring-flamingo", "--duration", "0.6",
+                     "-o", str(path))  # fmt: skip
+    assert code == 0
+    probe = subprocess.run(
+        ["ffprobe", "-v", "error", "-count_frames", "-show_entries", "stream=nb_read_frames",
+         "-of", "csv=p=0", str(path)],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert int(probe.stdout.strip()) >= 10
