@@ -9,8 +9,8 @@ space          components                                                       
 =============  ==================================================================  ==========
 observation    hip speed v_hip_x+, landed ankle ahead of the hip d_ha_x+,           m/s, m, m
                step length d_step+ (:data:`~biped.tasks.observation.STATE_NAMES`)
-action         swing end ahead of the hip, swing time (clipped to the config's     m, s
-               ranges; in a learn mode that fixes one of them, that one is held)
+action         what the config's learn mode varies, clipped to its range: the      m, s
+               swing end ahead of the hip, the swing time, or both (in that order)
 reward         0 while the walk goes on, -1 on a failure, with its named terms in   -
                ``info["reward_terms"]``
 =============  ==================================================================  ==========
@@ -40,6 +40,9 @@ from biped.tasks.twrl import CHECK_EVERY_TICKS, WalkingTask
 from biped.tasks.twrl_config import TWRLConfig
 
 ENV_ID = "biped/FootPlacement-v0"
+
+#: Bound of the observed hip speed (m/s): far outside the failure window of -0.1..1.3 m/s.
+MAX_SPEED_MPS = 10.0
 
 
 class _AgentPlacement:
@@ -76,10 +79,26 @@ class FootPlacementEnv(gymnasium.Env):
         self.config = base.replace(**changes) if changes else base
         self.task = WalkingTask(self.config)
         actions = self.task.actions
-        self._low = np.array([min(actions.end_positions_m), min(actions.swing_times_s)])
-        self._high = np.array([max(actions.end_positions_m), max(actions.swing_times_s)])
+        ranges = np.array(
+            [
+                [min(actions.end_positions_m), max(actions.end_positions_m)],
+                [min(actions.swing_times_s), max(actions.swing_times_s)],
+            ]
+        )
+        # The action holds only what the config's learn mode varies; the rest is held fixed.
+        self._learned = np.flatnonzero(ranges[:, 1] > ranges[:, 0])
+        if self._learned.size == 0:
+            raise ValueError(
+                "the config's action set is a single swing: there is nothing to choose"
+            )
+        self._fixed = ranges[:, 0].copy()
+        self._low, self._high = ranges[self._learned, 0], ranges[self._learned, 1]
         self.action_space = spaces.Box(self._low, self._high, dtype=np.float64)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(3,), dtype=np.float64)
+        # Bounds no observation can leave: the speed window's failure ends the episode long
+        # before 10 m/s, and a foot is never farther from the hip than the leg is long.
+        leg_m = self.task.robot.spec.thigh_length_m + self.task.robot.spec.shin_length_m
+        bound = np.array([MAX_SPEED_MPS, leg_m, 2.0 * leg_m])
+        self.observation_space = spaces.Box(-bound, bound, dtype=np.float64)
         self._controller: TurkeyWalking | None = None
 
     def reset(
@@ -96,9 +115,11 @@ class FootPlacementEnv(gymnasium.Env):
         return self._start.observation().vector(), info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """Walk one step with the swing ``action`` = (end ahead of hip m, swing time s)."""
-        a = np.clip(np.asarray(action, dtype=float).reshape(2), self._low, self._high)
-        swing = SwingParameters(float(a[0]), float(a[1]))
+        """Walk one step with the swing ``action`` (see the module's table)."""
+        a = np.asarray(action, dtype=float).reshape(self._learned.size)
+        params = self._fixed.copy()
+        params[self._learned] = np.clip(a, self._low, self._high)
+        swing = SwingParameters(float(params[0]), float(params[1]))
         if self._controller is None:
             self._policy = _AgentPlacement(swing)
             self._controller = TurkeyWalking(

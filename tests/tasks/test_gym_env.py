@@ -14,6 +14,12 @@ def test_check_env_passes():
     check_env(FootPlacementEnv(learn="both"), skip_render_check=True)
 
 
+def test_the_action_is_what_the_learn_mode_varies():
+    assert FootPlacementEnv(learn="both").action_space.shape == (2,)
+    swing_time = FootPlacementEnv(learn="swing-time").action_space
+    assert swing_time.shape == (1,) and swing_time.low[0] == pytest.approx(0.25)
+
+
 def test_registered_id_makes_the_env():
     env = gymnasium.make(f"biped.tasks.gym_env:{ENV_ID}")
     obs, _ = env.reset(seed=0)
@@ -27,6 +33,7 @@ def rollout(seed: int, n_steps: int = 12):
     observations, rewards = [obs], []
     for _ in range(n_steps):
         obs, r, terminated, truncated, info = env.step(env.action_space.sample())
+        assert env.observation_space.contains(obs)
         observations.append(obs)
         rewards.append(r)
         assert sum(info["reward_terms"].values()) == r
@@ -44,13 +51,14 @@ def test_seeded_random_rollout_is_reproducible():
 def test_a_sensible_fixed_placement_walks_and_a_bad_one_fails():
     env = FootPlacementEnv()
     env.reset(seed=0)
+    assert env.action_space.shape == (1,)  # the default learns the end position only
     for _ in range(20):
-        obs, r, terminated, truncated, info = env.step(np.array([0.12, 0.35]))
+        obs, r, terminated, truncated, info = env.step(np.array([0.12]))
         assert not terminated and r == 0.0
     assert info["steps"] == 20 and 0.2 < obs[0] < 1.3  # walking forward, step by step
     env.reset(seed=0)
     for _ in range(20):  # feet planted far behind the hip: it falls or runs away
-        *_, terminated, truncated, info = env.step(np.array([-0.05, 0.35]))
+        *_, terminated, truncated, info = env.step(np.array([-0.05]))
         if terminated:
             break
     assert terminated and info["failure"]
