@@ -6,13 +6,16 @@ Bad input gets a ``ValueError`` that names the class, the field and the rule.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Collection
 from dataclasses import fields
 
 
 def is_number(value: object) -> bool:
-    """A finite int or float (a bool is not a number here)."""
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite real number (``True`` is an int to Python, but not a mass or a gain)."""
+    return (
+        isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+    )
 
 
 def check_non_negative_fields(obj: object, positive: Collection[str] = ()) -> None:

@@ -9,7 +9,7 @@ through the same interface.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 from biped.robots.build import GRAVITY_MPS2
@@ -134,25 +134,24 @@ class _SpeedIntegral:
         return self.gain * self.total
 
 
+@dataclass(eq=False)
 class _FeedbackPlacement:
-    """What Raibert's and the capture-point rule share: gains, limits, the summed speed error."""
+    """What Raibert's and the capture-point rule share: gains, limits, the summed speed error.
 
-    def __init__(
-        self,
-        gain_s: float,
-        stance_time_s: float,
-        swing_time_s: float,
-        integral_gain_m_per_mps: float,
-        integral_limit_mps: float,
-        min_end_m: float,
-        max_end_m: float,
-    ) -> None:
-        self.gain_s = gain_s
-        self.stance_time_s = stance_time_s
-        self.swing_time_s = swing_time_s
-        self.min_end_m = min_end_m
-        self.max_end_m = max_end_m
-        self.integral = _SpeedIntegral(integral_gain_m_per_mps, integral_limit_mps)
+    Subclasses redeclare only the fields whose defaults differ.
+    """
+
+    gain_s: float
+    stance_time_s: float
+    swing_time_s: float = 0.35
+    integral_gain_m_per_mps: float = 0.0
+    integral_limit_mps: float = 5.0
+    min_end_m: float = -0.05
+    max_end_m: float = 0.25
+    integral: _SpeedIntegral = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.integral = _SpeedIntegral(self.integral_gain_m_per_mps, self.integral_limit_mps)
 
     def reset(self) -> None:
         """Forget the summed speed error (a new walk)."""
@@ -164,6 +163,7 @@ class _FeedbackPlacement:
         return SwingParameters(_clip(x_m, self.min_end_m, self.max_end_m), self.swing_time_s)
 
 
+@dataclass(eq=False)
 class RaibertPlacement(_FeedbackPlacement):
     """Raibert's rule: the foot ahead of the hip by ``v T_st / 2 + k (v - v_d)``.
 
@@ -188,20 +188,8 @@ class RaibertPlacement(_FeedbackPlacement):
         The end position is clipped to this range (m).
     """
 
-    def __init__(
-        self,
-        gain_s: float = 0.3,
-        stance_time_s: float = 0.2,
-        swing_time_s: float = 0.35,
-        integral_gain_m_per_mps: float = 0.0,
-        integral_limit_mps: float = 5.0,
-        min_end_m: float = -0.05,
-        max_end_m: float = 0.25,
-    ) -> None:
-        super().__init__(
-            gain_s, stance_time_s, swing_time_s, integral_gain_m_per_mps, integral_limit_mps,
-            min_end_m, max_end_m,
-        )  # fmt: skip
+    gain_s: float = 0.3
+    stance_time_s: float = 0.2
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """Raibert's end position."""
@@ -211,6 +199,7 @@ class RaibertPlacement(_FeedbackPlacement):
         return self._swing(x, state)
 
 
+@dataclass(eq=False)
 class CapturePointPlacement(_FeedbackPlacement):
     """The capture point of the linear inverted pendulum, offset for steady walking.
 
@@ -235,20 +224,8 @@ class CapturePointPlacement(_FeedbackPlacement):
         The end position is clipped to this range (m).
     """
 
-    def __init__(
-        self,
-        gain_s: float = 0.1,
-        stance_time_s: float = 0.5,
-        swing_time_s: float = 0.35,
-        integral_gain_m_per_mps: float = 0.0,
-        integral_limit_mps: float = 5.0,
-        min_end_m: float = -0.05,
-        max_end_m: float = 0.25,
-    ) -> None:
-        super().__init__(
-            gain_s, stance_time_s, swing_time_s, integral_gain_m_per_mps, integral_limit_mps,
-            min_end_m, max_end_m,
-        )  # fmt: skip
+    gain_s: float = 0.1
+    stance_time_s: float = 0.5
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """End position at the offset capture point."""

@@ -11,21 +11,16 @@ say so in their field documentation. Any field can be varied with :func:`datacla
 from __future__ import annotations
 
 import dataclasses
-import math
-import numbers
 from dataclasses import dataclass, fields
+
+from biped.validation import is_number
 
 Vec3 = tuple[float, float, float]
 
 
-def _is_number(value: object) -> bool:
-    """A real number (``True`` is an int to Python, but not a mass)."""
-    return isinstance(value, numbers.Real) and not isinstance(value, bool)
-
-
 def _check_positive(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not _is_number(value) or not math.isfinite(value) or value <= 0.0:
+    if not is_number(value) or value <= 0.0:
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a positive finite number, got {value!r}"
         )
@@ -33,7 +28,7 @@ def _check_positive(spec: object, name: str) -> None:
 
 def _check_non_negative(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not _is_number(value) or not math.isfinite(value) or value < 0.0:
+    if not is_number(value) or value < 0.0:
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a non-negative finite number, got {value!r}"
         )
@@ -41,7 +36,7 @@ def _check_non_negative(spec: object, name: str) -> None:
 
 def _check_finite(spec: object, name: str) -> None:
     value = getattr(spec, name)
-    if not _is_number(value) or not math.isfinite(value):
+    if not is_number(value):
         raise ValueError(f"{type(spec).__name__}.{name} must be a finite number, got {value!r}")
 
 
@@ -51,7 +46,7 @@ def _check_inertia(spec: object, name: str) -> None:
     if (
         not isinstance(value, tuple)
         or len(value) != 3
-        or not all(_is_number(x) and math.isfinite(x) for x in value)
+        or not all(is_number(x) for x in value)
     ):
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a tuple of three finite numbers, got {value!r}"
