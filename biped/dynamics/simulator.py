@@ -4,6 +4,12 @@ Per physics step: one call of the fused Numba kernel (:mod:`biped.dynamics.step_
 actuators, soft stops, ground contact, J^T f, integration) and one ``pin.aba``. Controllers read
 :class:`Sensors` and send joint torques with :meth:`Simulator.step`, which holds them for one
 control period.
+
+External forces (a push, a tug) are scheduled with :meth:`Simulator.add_external_force` or
+:meth:`Simulator.apply_push`: a constant world force on a named body, at its centre of mass or a
+given point, over a window of whole physics steps. A control period that no window touches runs
+the unchanged fast loop; one that a window touches runs step by step, filling the kernel's
+external-force slots before each physics step.
 """
 
 from __future__ import annotations
@@ -24,8 +30,13 @@ from biped.dynamics.step_kernel import (
     CMD,
     DEEP_PENETRATION,
     DEPTH,
+    EXTERNAL,
+    EXTERNAL_COLUMNS,
+    EXTERNAL_FORCE,
+    EXTERNAL_POINT,
     FORCE,
     INTEGRATE,
+    MAX_EXTERNAL_FORCES,
     NONFINITE_COMMAND,
     OK,
     PASSIVE,
@@ -116,6 +127,53 @@ class Sensors:
     touchdowns: np.ndarray
     liftoffs: np.ndarray
     body_contact: np.ndarray
+
+
+@dataclass(frozen=True)
+class ExternalForce:
+    """A constant world force on one body over a window of physics steps.
+
+    It acts on the physics steps ``start_step <= k < end_step``: the step from state k to state
+    k + 1 integrates it, so its impulse is ``force_n * (end_step - start_step) * dt``.
+
+    Attributes
+    ----------
+    body : str
+        The body frame's name.
+    joint_id : int
+        The joint the body moves with.
+    force_n : numpy.ndarray
+        Shape (3,), the force in world axes (N).
+    point_in_joint_m : numpy.ndarray
+        Shape (3,), where it acts, in the joint's frame (m).
+    start_step, end_step : int
+        The window, in physics steps since the last reset.
+    dt_s : float
+        The physics step (s).
+    """
+
+    body: str
+    joint_id: int
+    force_n: np.ndarray
+    point_in_joint_m: np.ndarray
+    start_step: int
+    end_step: int
+    dt_s: float
+
+    @property
+    def start_s(self) -> float:
+        """When it starts (s since the reset)."""
+        return self.start_step * self.dt_s
+
+    @property
+    def duration_s(self) -> float:
+        """How long it acts (s)."""
+        return (self.end_step - self.start_step) * self.dt_s
+
+    @property
+    def impulse_ns(self) -> np.ndarray:
+        """Shape (3,), the impulse it delivers (N s)."""
+        return self.force_n * self.duration_s
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -251,6 +309,12 @@ class Simulator:
         )
         self._events = self._flags[f["touchdowns"].start : f["liftoffs"].stop]
         self._contact_flags = self._flags[f["contact"]][:n_feet]
+        self._external_slots = self._x[s["external"]].reshape(MAX_EXTERNAL_FORCES, EXTERNAL_COLUMNS)
+        self._external_joints = self._flags[f["external_joint"]]
+        self._external: list[ExternalForce] = []
+        self._body_joints = {
+            frame.name: frame.parentJoint for frame in model.frames if frame.type == pin.BODY
+        }
         # Start at the neutral posture; on uneven terrain that may be in the ground, which is the
         # caller's to fix with reset(), so a deep first penetration is not an error here.
         self._reset_state(robot.neutral_configuration(), np.zeros(model.nv), None)
@@ -287,10 +351,23 @@ class Simulator:
         """Penetration depth of each contact point (m, negative above the ground)."""
         return self._point_depth.copy()
 
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Names of the bodies an external force may act on."""
+        return tuple(self._body_joints)
+
+    @property
+    def external_forces(self) -> tuple[ExternalForce, ...]:
+        """The external forces scheduled since the last reset that have not ended yet."""
+        return tuple(f for f in self._external if f.end_step > self._step_count)
+
     def reset(
         self, q: np.ndarray, v: np.ndarray | None = None, tau_applied_nm: np.ndarray | None = None
     ) -> Sensors:
-        """Put the robot at (q, v), with fresh contact anchors and time 0."""
+        """Put the robot at (q, v), with fresh contact anchors and time 0.
+
+        A reset starts a new run: external forces scheduled before it are dropped.
+        """
         q = np.asarray(q, dtype=float)
         v = np.zeros(self.model.nv) if v is None else np.asarray(v, dtype=float)
         if q.shape != (self.model.nq,) or v.shape != (self.model.nv,):
@@ -317,6 +394,7 @@ class Simulator:
     def _reset_state(self, q: np.ndarray, v: np.ndarray, tau_applied_nm) -> int:
         self._x[:] = 0.0
         self._flags[:] = 0
+        self._external = []
         self._q[:] = q
         self._v[:] = v
         if tau_applied_nm is not None:
@@ -336,6 +414,8 @@ class Simulator:
             or tau_nm.shape != self._tau_cmd.shape
         ):
             tau_nm = self._as_command(tau_nm)
+        if self._external and self._external_due(n):
+            return self._step_with_external(tau_nm, n)
         kernel = physics_kernel
         aba = pin.aba
         model, data = self.model, self.data
@@ -359,6 +439,154 @@ class Simulator:
             self._check(status)
         return self.sensors
 
+    # -- external forces --------------------------------------------------------------------------
+
+    def add_external_force(
+        self,
+        body: str,
+        force_n,
+        start_s: float,
+        duration_s: float,
+        point_m=None,
+    ) -> ExternalForce:
+        """The constant world force ``force_n`` on ``body`` from ``start_s`` for ``duration_s``.
+
+        Parameters
+        ----------
+        body : str
+            A body's name (:attr:`body_names`; the trunk is ``"body"``).
+        force_n : array_like
+            Shape (3,), the force in world axes (N). A planar robot moves in x-z: its y
+            component must be 0.
+        start_s : float
+            When it starts, in simulated seconds since the last reset (rounded to the nearest
+            physics step); not before now.
+        duration_s : float
+            How long it acts (s): a whole number (>= 1) of physics steps.
+        point_m : array_like, optional
+            Shape (3,), where it acts, in the body's frame (m); the body's centre of mass by
+            default (so a push on the trunk does not also twist it).
+
+        Returns
+        -------
+        ExternalForce
+            What was scheduled. It ends at the next :meth:`reset` at the latest.
+        """
+        joint_id = self._body_joint(body)
+        force = self._vector("force_n", force_n)
+        if self.robot.planar and force[1] != 0.0:
+            raise ValueError(
+                f"force_n[1] must be 0: the planar {self.robot.name!r} moves in x-z, got {force[1]}"
+            )
+        if not (isinstance(start_s, (int, float)) and math.isfinite(start_s)):
+            raise ValueError(f"start_s must be a finite time (s), got {start_s!r}")
+        start_step = int(round(start_s / self.dt_s))
+        if start_step < self._step_count:
+            raise ValueError(
+                f"start_s = {start_s} s is before now (t = {self.t_s:.6f} s); forces cannot act "
+                "in the past"
+            )
+        if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s)):
+            raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
+        n_steps = round(duration_s / self.dt_s)
+        if n_steps < 1 or abs(duration_s / self.dt_s - n_steps) > 1e-9 * max(n_steps, 1):
+            raise ValueError(
+                f"duration_s = {duration_s} s must be a whole number (>= 1) of physics steps of "
+                f"dt_s = {self.dt_s} s"
+            )
+        frame = self.model.frames[self.model.getFrameId(body, pin.BODY)]
+        if point_m is None:
+            point = self.model.inertias[joint_id].lever.copy()
+        else:
+            point = frame.placement.act(self._vector("point_m", point_m))
+        push = ExternalForce(
+            body, joint_id, force, np.array(point, dtype=float), start_step,
+            start_step + n_steps, self.dt_s,
+        )  # fmt: skip
+        overlapping = [f for f in self.external_forces if _overlap(f, push)]
+        if len(overlapping) >= MAX_EXTERNAL_FORCES:
+            raise ValueError(
+                f"at most {MAX_EXTERNAL_FORCES} external forces may act at one time; "
+                f"{len(overlapping)} already overlap this one"
+            )
+        self._external.append(push)
+        if start_step == self._step_count:
+            # The forces of the current state are computed already: add this one to them.
+            self._fill_slots([push])
+            status = physics_kernel(EXTERNAL, self._x, self._flags, self._fp, self._ip, self._ddq)
+            self._check(status)
+        return push
+
+    def apply_push(
+        self,
+        body: str,
+        impulse_ns,
+        start_s: float,
+        duration_s: float = 0.1,
+        point_m=None,
+    ) -> ExternalForce:
+        """A push: the impulse ``impulse_ns`` (3,), N s in world axes, spread evenly over
+        ``duration_s`` from ``start_s`` on ``body`` (see :meth:`add_external_force`)."""
+        impulse = self._vector("impulse_ns", impulse_ns)
+        if not (isinstance(duration_s, (int, float)) and duration_s > 0.0):
+            raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
+        n_steps = max(round(duration_s / self.dt_s), 1)
+        return self.add_external_force(
+            body, impulse / (n_steps * self.dt_s), start_s, duration_s, point_m
+        )
+
+    def _body_joint(self, body: str) -> int:
+        if body not in self._body_joints:
+            raise ValueError(
+                f"body must be one of {', '.join(self._body_joints)} of {self.robot.name!r}, "
+                f"got {body!r}"
+            )
+        return int(self._body_joints[body])
+
+    @staticmethod
+    def _vector(name: str, value) -> np.ndarray:
+        vector = np.array(value, dtype=float).reshape(-1)
+        if vector.shape != (3,) or not np.all(np.isfinite(vector)):
+            raise ValueError(f"{name} must be 3 finite numbers (world x, y, z), got {value!r}")
+        return vector
+
+    def _external_due(self, n: int) -> bool:
+        """Whether a force acts on a state the next ``n`` physics steps arrive at (k + 1 to
+        k + n); drops the forces that have ended."""
+        k = self._step_count
+        self._external = [f for f in self._external if f.end_step > k]
+        return any(f.start_step <= k + n and f.end_step > k + 1 for f in self._external)
+
+    def _fill_slots(self, forces: list[ExternalForce]) -> int:
+        """Put ``forces`` in the kernel's slots (the rest empty); EXTERNAL if there are any."""
+        self._external_joints[:] = 0
+        for i, f in enumerate(forces):
+            self._external_joints[i] = f.joint_id
+            self._external_slots[i, EXTERNAL_FORCE : EXTERNAL_FORCE + 3] = f.force_n
+            self._external_slots[i, EXTERNAL_POINT : EXTERNAL_POINT + 3] = f.point_in_joint_m
+        return EXTERNAL if forces else 0
+
+    def _step_with_external(self, tau_nm: np.ndarray, n: int) -> Sensors:
+        """:meth:`step` one physics step at a time, each with the forces acting on it."""
+        model, data = self.model, self.data
+        x, flags, fp, ip, ddq = self._x, self._flags, self._fp, self._ip, self._ddq
+        q, v, tau_total = self._q, self._v, self._tau_total
+        status = actuate_kernel(tau_nm, x, flags, fp, ip)
+        if status != OK:
+            self._check(status)
+        pin.aba(model, data, q, v, tau_total)
+        for i in range(n):
+            k = self._step_count + 1  # the state this physics step arrives at
+            acting = [f for f in self._external if f.start_step <= k < f.end_step]
+            mode = INTEGRATE | PASSIVE | (ACTUATE if i < n - 1 else 0) | self._fill_slots(acting)
+            status = physics_kernel(mode, x, flags, fp, ip, ddq)
+            self._step_count += 1
+            if status != OK:
+                self._check(status)
+            if i < n - 1:
+                pin.aba(model, data, q, v, tau_total)
+        return self.sensors
+
     def _as_command(self, tau_nm) -> np.ndarray:
         tau = np.asarray(tau_nm, dtype=np.float64)
         if tau.shape != self._tau_cmd.shape:
@@ -374,7 +602,7 @@ class Simulator:
         if status != OK:
             raise SimulationDiverged(STATUS_MESSAGES[status], self.t_s, self._q, self._v)
 
-    # -- energies (for checks; these call Pinocchio from Python) ----------------------------------
+    # -- energies and momentum (for checks; these call Pinocchio from Python) ---------------------
 
     def kinetic_energy_j(self) -> float:
         """Kinetic energy of the robot (J)."""
@@ -383,3 +611,12 @@ class Simulator:
     def potential_energy_j(self) -> float:
         """Gravitational potential energy of the robot (J), zero at z = 0."""
         return float(pin.computePotentialEnergy(self.model, self.data, self._q))
+
+    def linear_momentum_ns(self) -> np.ndarray:
+        """Total linear momentum of the robot, world axes (N s): m times the CoM velocity."""
+        pin.centerOfMass(self.model, self.data, self._q, self._v)
+        return self.robot.total_mass_kg * self.data.vcom[0].copy()
+
+
+def _overlap(a: ExternalForce, b: ExternalForce) -> bool:
+    return a.start_step < b.end_step and b.start_step < a.end_step

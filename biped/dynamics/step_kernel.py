@@ -8,8 +8,11 @@ travel packed in five arrays, grouped into a few 2-D blocks whose layout :class:
 owns and the kernel unpacks once.
 
 Modes are bit flags: ``INTEGRATE`` (advance q, v with the ``ddq`` from aba), ``PASSIVE`` (soft
-stops and contact forces at the current state) and ``ACTUATE`` (actuator torques from the held
-command, through the torque limit and the first-order lag), summed into ``tau_total``.
+stops and contact forces at the current state), ``ACTUATE`` (actuator torques from the held
+command, through the torque limit and the first-order lag) and ``EXTERNAL`` (the world forces in
+the external-force slots, J^T f at the current poses, added to the passive forces), summed into
+``tau_total``. ``EXTERNAL`` alone adds the slots' forces to the passive forces already computed at
+the current state (for a push that starts now).
 """
 
 from __future__ import annotations
@@ -27,6 +30,14 @@ from biped.dynamics.terrain import terrain_height_normal
 INTEGRATE = 1
 PASSIVE = 2
 ACTUATE = 4
+EXTERNAL = 8
+
+#: External forces that may act at one time (slots of the external-force blocks).
+MAX_EXTERNAL_FORCES = 4
+#: Columns of a row of the external-force block: the world force (N), then the point of
+#: application in its joint's frame (m).
+EXTERNAL_FORCE, EXTERNAL_POINT = 0, 3
+EXTERNAL_COLUMNS = 6
 
 OK = 0
 NONFINITE_ACCELERATION = 1
@@ -65,7 +76,8 @@ class KernelLayout:
 
     def state_slices(self) -> dict[str, slice]:
         """Blocks of the float state: q, v, generalized forces (2, nv), actuators (2, na),
-        points (npt, 13), foot forces (2, 3), joint poses (nj, 12), scratch (2, 3, 3)."""
+        points (npt, 13), foot forces (2, 3), joint poses (nj, 12), scratch (2, 3, 3), external
+        forces (MAX_EXTERNAL_FORCES, 6)."""
         return _slices(
             [
                 ("q", self.nq),
@@ -76,12 +88,14 @@ class KernelLayout:
                 ("foot_force", 6),
                 ("poses", 12 * self.n_joints),
                 ("scratch", 18),
+                ("external", EXTERNAL_COLUMNS * MAX_EXTERNAL_FORCES),
             ]
         )
 
     def flag_slices(self) -> dict[str, slice]:
         """Blocks of the int state: point contact flags; per foot contact, touchdowns, liftoffs;
-        the number of body (not foot) points on the ground."""
+        the number of body (not foot) points on the ground; the joint of each external-force
+        slot (0: the slot is empty)."""
         return _slices(
             [
                 ("contact", self.n_points),
@@ -89,6 +103,7 @@ class KernelLayout:
                 ("touchdowns", 2),
                 ("liftoffs", 2),
                 ("body_contact", 1),
+                ("external_joint", MAX_EXTERNAL_FORCES),
             ]
         )
 
@@ -173,7 +188,9 @@ def physics_kernel(
     poses = x[o : o + 12 * nj]
     o += 12 * nj
     scratch = x[o : o + 18]
-    # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2), body_contact (1)]
+    external = x[o + 18 : o + 18 + EXTERNAL_COLUMNS * MAX_EXTERNAL_FORCES]
+    # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2), body_contact (1),
+    # external_joint (MAX_EXTERNAL_FORCES)]
     fc = npt
 
     if mode & INTEGRATE:
@@ -271,11 +288,42 @@ def physics_kernel(
             flags[fc + foot] = now
         flags[fc + 6] = on_body
 
+    if mode & EXTERNAL:
+        slot_joints = flags[fc + 7 : fc + 7 + MAX_EXTERNAL_FORCES]
+        add_external_forces(external, slot_joints, joints, poses, passive)
+
     if mode & ACTUATE and not apply_actuators(cmd, applied, limits, lag_alpha):
         return NONFINITE_COMMAND
-    if mode & (PASSIVE | ACTUATE):
+    if mode & (PASSIVE | ACTUATE | EXTERNAL):
         sum_torques(tau_total, passive, applied, act_v)
     return status
+
+
+@numba.njit(cache=True)
+def add_external_forces(
+    external: np.ndarray,
+    slot_joints: np.ndarray,
+    joints: np.ndarray,
+    poses: np.ndarray,
+    tau: np.ndarray,
+) -> None:
+    """Add J(p)^T f of each filled slot to ``tau``, p its point at the current ``poses``."""
+    for s in range(slot_joints.shape[0]):
+        j = slot_joints[s]
+        if j <= 0:
+            continue
+        r = EXTERNAL_COLUMNS * s
+        P = 12 * j
+        lx = external[r + EXTERNAL_POINT]
+        ly = external[r + EXTERNAL_POINT + 1]
+        lz = external[r + EXTERNAL_POINT + 2]
+        px = poses[P + 9] + poses[P] * lx + poses[P + 1] * ly + poses[P + 2] * lz
+        py = poses[P + 10] + poses[P + 3] * lx + poses[P + 4] * ly + poses[P + 5] * lz
+        pz = poses[P + 11] + poses[P + 6] * lx + poses[P + 7] * ly + poses[P + 8] * lz
+        fx = external[r + EXTERNAL_FORCE]
+        fy = external[r + EXTERNAL_FORCE + 1]
+        fz = external[r + EXTERNAL_FORCE + 2]
+        add_point_force(j, px, py, pz, fx, fy, fz, joints, poses, tau)
 
 
 @numba.njit(cache=True, inline="always")

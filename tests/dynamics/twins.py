@@ -53,7 +53,9 @@ class PinocchioStep:
         self.anchors = np.zeros((n, 3))
         self.flags = np.zeros(n, dtype=int)
 
-    def step(self, q, v, tau_act_full):
+    def step(self, q, v, tau_act_full, external=()):
+        """One step from (q, v); ``external`` holds (joint, point in its frame, world force)
+        triples, given to ``pin.aba`` as spatial forces in the joints' frames."""
         m, d, robot = self.model, self.data, self.sim.robot
         pin.forwardKinematics(m, d, q, v)
         pin.updateFramePlacements(m, d)
@@ -83,6 +85,12 @@ class PinocchioStep:
             if self.flags[i]:
                 J = pin.getFrameJacobian(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]
                 tau += J.T @ f
-        a = pin.aba(m, d, q, v, tau)
+        fext = pin.StdVec_Force()
+        for _ in range(m.njoints):
+            fext.append(pin.Force.Zero())
+        for joint, point, force in external:
+            f_local = d.oMi[joint].rotation.T @ np.asarray(force, dtype=float)
+            fext[joint] = fext[joint] + pin.Force(f_local, np.cross(point, f_local))
+        a = pin.aba(m, d, q, v, tau, fext)
         v_next = v + self.sim.dt_s * a
         return pin.integrate(m, q, v_next * self.sim.dt_s), v_next
