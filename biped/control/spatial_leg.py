@@ -31,11 +31,30 @@ Read it: each joint carries minus the wrench's moment about its own axis. The hi
 the top, carries only ``-a_1 . (M + (P - H) x F)``; the ankle roll, at the bottom, the moment of
 the whole wrench about the ankle's roll axis. For the planar leg this reduces to
 ``tau_h = -M_y`` and the rows of :func:`biped.control.planar_leg.stance_torques`.
+
+The swing leg's inverse kinematics
+----------------------------------
+Given the ankle point's target ``d`` relative to the hip point (world axes), the body's rotation
+and the hip yaw angle, find hip roll, hip pitch, knee, ankle pitch, ankle roll with the sole
+level. In the hip yaw frame (rotation ``R_y = R_body Rz(yaw)``) the target is ``r = R_y^T d``
+and the world's up direction ``n = R_y^T e_z``. Everything below the hip roll joint lies in one
+plane (the leg's plane, normal to the pitch axes), and so does the ankle link: with the sole
+level, the ankle link points along ``n`` projected on that plane. So the plane contains ``r``::
+
+    hip roll        = atan2(r_y, -r_z)
+    m               = Rx(-roll) n = Ry(beta) Rx(ankle_roll) e_z
+    beta            = atan2(m_x, m_z)               the foot's pitch in the leg's plane
+    ankle roll      = atan2(-m_y, sqrt(m_x^2 + m_z^2))
+
+and the ankle pitch axis, ``a0`` up the ankle link, is the end of a planar two-link leg hanging
+from the hip pitch axis (``h0`` below the roll axis), solved as in ``planar_leg.two_link_ik``;
+the ankle pitch angle closes ``hip pitch + knee + ankle pitch = beta``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -49,6 +68,8 @@ _SHORTNAME_AXIS = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
 #: Placements read from a model are taken as exact when they differ from the closed form's
 #: assumptions (identity rotations, offsets along -z) by less than this.
 _GEOMETRY_TOL = 1e-12
+#: A swing target this close to the workspace's boundary (m) counts as reached.
+_REACH_TOL = 1e-12
 
 
 @numba.njit(cache=True)
@@ -204,6 +225,256 @@ def ankle_in_hip_into(
         out[r] = p[r] - hip[r]
 
 
+@numba.njit(cache=True)
+def _rpy_rotation(roll_rad: float, pitch_rad: float, yaw_rad: float) -> tuple:
+    """``Rz(yaw) Ry(pitch) Rx(roll)`` as a row-major 9-tuple (Pinocchio's ``rpyToMatrix``)."""
+    cr, sr = math.cos(roll_rad), math.sin(roll_rad)
+    cp, sp = math.cos(pitch_rad), math.sin(pitch_rad)
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    return (
+        cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+        -sp, cp * sr, cp * cr,
+    )  # fmt: skip
+
+
+@numba.njit(cache=True)
+def swing_ik_into(
+    target_m: np.ndarray,
+    body_rpy_rad: np.ndarray,
+    yaw_rad: float,
+    geometry: np.ndarray,
+    lengths_m: np.ndarray,
+    out: np.ndarray,
+) -> float:
+    """Joint angles (6,) that put the ankle at ``target_m`` with the sole level; closed form.
+
+    ``target_m`` (3,): the ankle point relative to the hip point, world axes (m).
+    ``body_rpy_rad`` (3,): the body's roll, pitch, yaw (``R = Rz Ry Rx``). ``yaw_rad``: the hip
+    yaw joint's angle. ``geometry``: as in :func:`stance_torques_into` (only the hip yaw
+    placement's rotation is read). ``lengths_m`` (4,): hip roll axis to hip pitch axis, thigh,
+    shin, ankle pitch axis to ankle roll axis. A target out of reach is pulled onto the
+    workspace's boundary (the knee straight, or folded at pi).
+
+    Returns
+    -------
+    float
+        The distance from the hip pitch axis to the ankle pitch axis that the target asks for
+        (m); the target is reached when it lies within ``[|L1 - L2|, L1 + L2]``.
+    """
+    h0, l1, l2, a0 = lengths_m[0], lengths_m[1], lengths_m[2], lengths_m[3]
+    R = _rpy_rotation(body_rpy_rad[0], body_rpy_rad[1], body_rpy_rad[2])
+    R, _ = _place(R, (0.0, 0.0, 0.0), geometry, 0)
+    R = _turn(R, 2, yaw_rad)
+    # The target and the world's up direction in the hip yaw frame: r = R^T d, n = R^T e_z.
+    d0, d1, d2 = target_m[0], target_m[1], target_m[2]
+    rx = R[0] * d0 + R[3] * d1 + R[6] * d2
+    ry = R[1] * d0 + R[4] * d1 + R[7] * d2
+    rz = R[2] * d0 + R[5] * d1 + R[8] * d2
+    nx, ny, nz = R[6], R[7], R[8]
+    # Hip roll: the leg's plane (the pitch axes are its normal) contains the target.
+    roll = math.atan2(ry, -rz)
+    c, s = math.cos(roll), math.sin(roll)
+    # Into the rolled frame, Rx(-roll): the target lands in its x-z plane.
+    tz = -s * ry + c * rz
+    mx, my, mz = nx, c * ny + s * nz, -s * ny + c * nz
+    # Level sole: Ry(beta) Rx(ankle_roll) e_z = m, beta the foot's pitch in the leg's plane.
+    beta = math.atan2(mx, mz)
+    ankle_roll = math.atan2(-my, math.sqrt(mx * mx + mz * mz))
+    # The ankle pitch axis sits a0 up the ankle link from the target; seen from the hip pitch
+    # axis (h0 below the roll axis) it is the two-link leg's end point (x, z).
+    x = rx + a0 * math.sin(beta)
+    z = tz + a0 * math.cos(beta) + h0
+    distance = math.sqrt(x * x + z * z)
+    cos_k = (x * x + z * z - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    cos_k = min(1.0, max(-1.0, cos_k))
+    knee = math.acos(cos_k)
+    # As planar_leg.two_link_ik: the thigh leads the hip-ankle line by the knee's opening.
+    gamma = math.atan2(-x, -z)
+    alpha = math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
+    hip_pitch = gamma - alpha
+    out[0] = yaw_rad
+    out[1] = roll
+    out[2] = hip_pitch
+    out[3] = knee
+    ankle_pitch = beta - hip_pitch - knee
+    # Into [-pi, pi]: the three pitch angles' sum is beta only modulo a turn.
+    out[4] = ankle_pitch - 2.0 * math.pi * round(ankle_pitch / (2.0 * math.pi))
+    out[5] = ankle_roll
+    return distance
+
+
+def _ik_lengths(robot: Robot, names: tuple[str, ...], geometry: np.ndarray) -> np.ndarray:
+    """Hip pitch drop, thigh, shin, ankle roll drop (m), checking the closed form's structure.
+
+    The swing IK's closed form needs the hip yaw and roll axes to meet (no offset between
+    them), and every joint below to hang straight down from the one above (identity rotations,
+    offsets along -z): M2's structure, as :func:`biped.robots.build.build_m2` builds it.
+    """
+    for k in range(1, 6):
+        rotation, translation = geometry[k, :3], geometry[k, 3]
+        straight = np.abs(rotation - np.eye(3)).max() <= _GEOMETRY_TOL
+        along_z = np.abs(translation[:2]).max() <= _GEOMETRY_TOL and (
+            translation[2] < 0.0 if k > 1 else abs(translation[2]) <= _GEOMETRY_TOL
+        )
+        if not (straight and along_z):
+            where = "at the hip yaw joint's origin" if k == 1 else "straight below its parent"
+            raise ValueError(
+                f"robot {robot.name!r}: joint {names[k]!r} is not {where} (placement "
+                f"{translation.tolist()}); SpatialLeg's swing IK needs M2's structure"
+            )
+    return np.array([-geometry[k, 3, 2] for k in (2, 3, 4, 5)])
+
+
+@numba.njit(cache=True)
+def ankle_torque_bounds_into(
+    normal_force_n: float,
+    ground_force_x_n: float,
+    ground_force_y_n: float,
+    ankle_roll_rad: float,
+    sole: np.ndarray,
+    margin_m: float,
+    out: np.ndarray,
+) -> None:
+    """Ankle pitch and roll torque intervals that keep the centre of pressure on the sole.
+
+    ``sole`` (5,): toe ahead of and heel behind the ankle point, half the width, the sole
+    below the ankle point, the ankle pitch axis above it (m). The ground's force on the foot,
+    foot axes: ``normal_force_n`` (N, along the sole's normal), ``ground_force_x_n`` and
+    ``ground_force_y_n`` (N, along the foot's x and y). Writes ``out`` (4,) = (pitch low, pitch
+    high, roll low, roll high), N m; all zero without load. See :class:`SoleRectangle`.
+    """
+    if normal_force_n <= 0.0:
+        for i in range(4):
+            out[i] = 0.0
+        return
+    toe, heel, half_width, depth, pitch_above = sole[0], sole[1], sole[2], sole[3], sole[4]
+    fn, fx, fy = normal_force_n, ground_force_x_n, ground_force_y_n
+    c6, s6 = math.cos(ankle_roll_rad), math.sin(ankle_roll_rad)
+    y_room = half_width - margin_m
+    out[2] = -y_room * fn - depth * fy
+    out[3] = y_room * fn - depth * fy
+    # tau_pitch = x_c g - y_c F_x sin(roll) + (d cos(roll) + a0) F_x, g = F_n cos + F_y sin;
+    # the interval holds for every y_c the roll interval allows.
+    g = fn * c6 + fy * s6
+    shift = (depth * c6 + pitch_above) * fx
+    spread = abs(fx * s6) * y_room
+    low = shift + g * (margin_m - heel) + spread
+    high = shift + g * (toe - margin_m) - spread
+    if g <= 0.0 or low > high:
+        # No pitch torque keeps the pressure on the sole for every allowed roll torque.
+        low = high = shift + 0.5 * g * (toe - heel)
+    out[0] = low
+    out[1] = high
+
+
+@dataclass(frozen=True)
+class AnkleTorqueBounds:
+    """The ankle torques (N m) that keep the centre of pressure on the sole.
+
+    Attributes
+    ----------
+    pitch_low_nm, pitch_high_nm : float
+        The ankle pitch joint's torque interval (positive presses the toe down).
+    roll_low_nm, roll_high_nm : float
+        The ankle roll joint's torque interval (positive presses the right edge down).
+    """
+
+    pitch_low_nm: float
+    pitch_high_nm: float
+    roll_low_nm: float
+    roll_high_nm: float
+
+
+@dataclass(frozen=True)
+class SoleRectangle:
+    """The sole as the centre of pressure sees it, and the ankle torques it allows.
+
+    A flat foot on the ground, with the ground's force ``f = (F_x, F_y, F_n)`` (foot axes) at
+    the centre of pressure ``c = (x_c, y_c, -d)`` (from the ankle point, ``d`` the sole's
+    depth). The foot and the ankle link are light, so the joint torques balance the ground's
+    moment: about the roll axis (the foot's x axis, through the ankle point), and about the
+    pitch axis (``a0`` up the ankle link, turned by the ankle roll angle ``r``)::
+
+        tau_roll  = -(y_c F_n + d F_y)
+        tau_pitch = x_c (F_n cos r + F_y sin r) - y_c F_x sin r + (d cos r + a0) F_x
+
+    With ``x_c`` and ``y_c`` kept ``margin_m`` inside the rectangle, the roll interval is exact;
+    the pitch interval is the one that holds for every ``y_c`` of it (exact when ``r = 0`` or
+    ``F_x = 0``). The foot's own weight is neglected (0.2 N m on M2).
+
+    Attributes
+    ----------
+    toe_ahead_of_ankle_m, heel_behind_ankle_m : float
+        Where the sole ends ahead of and behind the ankle point (m).
+    half_width_m : float
+        Half the sole's width (m); the ankle point is midway.
+    sole_below_ankle_m : float
+        ``d`` (m).
+    pitch_axis_above_ankle_m : float
+        ``a0``: the ankle pitch axis above the ankle roll axis (m).
+    """
+
+    toe_ahead_of_ankle_m: float
+    heel_behind_ankle_m: float
+    half_width_m: float
+    sole_below_ankle_m: float
+    pitch_axis_above_ankle_m: float
+
+    @classmethod
+    def from_spec(cls, spec) -> SoleRectangle:
+        """The sole of an :class:`~biped.robots.specs.M2Spec`."""
+        return cls(
+            spec.toe_ahead_of_ankle_m,
+            spec.heel_behind_ankle_m,
+            spec.foot_width_m / 2.0,
+            spec.sole_below_ankle_m,
+            spec.ankle_roll_below_pitch_m,
+        )
+
+    def as_array(self) -> np.ndarray:
+        """(toe, heel, half width, sole depth, pitch axis height), m: the kernel's ``sole``."""
+        return np.array(
+            [
+                self.toe_ahead_of_ankle_m,
+                self.heel_behind_ankle_m,
+                self.half_width_m,
+                self.sole_below_ankle_m,
+                self.pitch_axis_above_ankle_m,
+            ]
+        )
+
+    def ankle_torque_bounds(
+        self,
+        normal_force_n: float,
+        margin_m: float,
+        ground_force_x_n: float = 0.0,
+        ground_force_y_n: float = 0.0,
+        ankle_roll_rad: float = 0.0,
+    ) -> AnkleTorqueBounds:
+        """The pitch and roll torque intervals that keep the pressure ``margin_m`` inside.
+
+        Without load (``normal_force_n <= 0``) there is no room: all four bounds are 0.
+
+        Raises
+        ------
+        ValueError
+            If ``margin_m`` is not in ``[0, min(toe, heel, half width))`` or an input is not
+            finite.
+        """
+        room = min(self.toe_ahead_of_ankle_m, self.heel_behind_ankle_m, self.half_width_m)
+        if not (math.isfinite(margin_m) and 0.0 <= margin_m < room):
+            raise ValueError(f"margin_m must be in [0, {room}) m, got {margin_m!r}")
+        values = (normal_force_n, ground_force_x_n, ground_force_y_n, ankle_roll_rad)
+        names = ("normal_force_n", "ground_force_x_n", "ground_force_y_n", "ankle_roll_rad")
+        for name, value in zip(names, values, strict=True):
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value!r}")
+        out = np.empty(4)
+        ankle_torque_bounds_into(*map(float, values), self.as_array(), float(margin_m), out)
+        return AnkleTorqueBounds(*out.tolist())
+
+
 def _read_leg(robot: Robot, side: str) -> tuple[list[int], np.ndarray, np.ndarray, int, int]:
     """Joint ids, geometry (7, 4, 3), axes, the base's quaternion index and body frame id."""
     model = robot.model
@@ -261,6 +532,21 @@ class SpatialLeg:
         Shape (6,), int: where those joints sit in q, and in v (and in a full-size tau).
     foot_frame, sole_frame, body_frame : str
         Frame names: the foot (origin at the ankle point), the sole (below it), the body.
+    geometry : numpy.ndarray
+        Shape (7, 4, 3): the joints' placements and the body frame's (see
+        :func:`stance_torques_into`), read from the model.
+    axes : numpy.ndarray
+        Shape (6,), int: each joint's axis, 0 x, 1 y, 2 z.
+    quat_index : int
+        Where the base quaternion (x, y, z, w) starts in q.
+    lengths_m : numpy.ndarray
+        Shape (4,): hip roll axis to hip pitch axis, thigh, shin, ankle pitch axis to ankle
+        roll axis (m), for :func:`swing_ik_into`.
+    sole : SoleRectangle
+        The sole, from the robot's spec.
+
+    The ``*_into`` kernels take these arrays; a Numba-compiled controller calls them directly,
+    without the Python method's dispatch.
     """
 
     def __init__(self, robot: Robot, side: str) -> None:
@@ -282,7 +568,8 @@ class SpatialLeg:
         self.geometry = geometry
         self.axes = axes
         self.quat_index = int(quat_index)
-        self._tau = np.empty(6)
+        self.lengths_m = _ik_lengths(robot, self.joint_names, geometry)
+        self.sole = SoleRectangle.from_spec(robot.spec)
 
     def stance_torques(self, q: np.ndarray, wrench: np.ndarray) -> np.ndarray:
         """``tau = J_rel^T W`` (6,), N m, in :attr:`joint_names` order.
@@ -336,3 +623,72 @@ class SpatialLeg:
             out,
         )
         return out
+
+    def swing_ik(
+        self,
+        ankle_target_m: np.ndarray,
+        body_rpy_rad: np.ndarray,
+        yaw_rad: float = 0.0,
+        strict: bool = False,
+    ) -> np.ndarray:
+        """Joint angles (6,) that put the ankle at ``ankle_target_m`` with the sole level.
+
+        Parameters
+        ----------
+        ankle_target_m : numpy.ndarray
+            Shape (3,): the ankle point relative to the hip point, world-aligned axes (m), as
+            :meth:`ankle_in_hip` measures it.
+        body_rpy_rad : numpy.ndarray
+            Shape (3,): the body's roll, pitch and yaw (rad), ``R = Rz(yaw) Ry(pitch) Rx(roll)``.
+        yaw_rad : float
+            The hip yaw joint's angle, relative to the body (rad).
+        strict : bool
+            Raise on a target out of reach instead of clamping.
+
+        Returns
+        -------
+        numpy.ndarray
+            Angles in :attr:`joint_names` order: the sole's normal along world +z, the knee
+            bent the natural way (``0 <= knee <= pi``), the leg below the hip.
+
+        Raises
+        ------
+        ValueError
+            For inputs that are not finite 3-vectors; with ``strict``, for a target out of
+            reach. Without ``strict`` such a target is clamped: the leg points at it with the
+            knee straight (or fully folded), the sole still level. That is what a swing leg
+            asked to reach for the ground at the end of its swing should do, and a control
+            tick must not raise.
+        """
+        target = np.asarray(ankle_target_m, dtype=np.float64)
+        rpy = np.asarray(body_rpy_rad, dtype=np.float64)
+        for name, value in (("ankle_target_m", target), ("body_rpy_rad", rpy)):
+            if value.shape != (3,) or not np.isfinite(value).all():
+                raise ValueError(f"{name} must be 3 finite numbers, got {value!r}")
+        if not math.isfinite(yaw_rad):
+            raise ValueError(f"yaw_rad must be finite, got {yaw_rad!r}")
+        out = np.empty(6)
+        distance = swing_ik_into(target, rpy, float(yaw_rad), self.geometry, self.lengths_m, out)
+        if strict:
+            _, l1, l2, _ = self.lengths_m
+            low, high = abs(l1 - l2), l1 + l2
+            if not (low - _REACH_TOL <= distance <= high + _REACH_TOL):
+                raise ValueError(
+                    f"ankle_target_m = {target.tolist()} is out of reach of the {self.side} "
+                    f"leg: the hip pitch axis to ankle pitch axis distance must be within "
+                    f"[{low}, {high}] m, the target asks for {distance} m"
+                )
+        return out
+
+    def ankle_torque_bounds(
+        self,
+        normal_force_n: float,
+        margin_m: float,
+        ground_force_x_n: float = 0.0,
+        ground_force_y_n: float = 0.0,
+        ankle_roll_rad: float = 0.0,
+    ) -> AnkleTorqueBounds:
+        """:meth:`SoleRectangle.ankle_torque_bounds` of this leg's sole (:attr:`sole`)."""
+        return self.sole.ankle_torque_bounds(
+            normal_force_n, margin_m, ground_force_x_n, ground_force_y_n, ankle_roll_rad
+        )

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from biped.control.spatial_leg import SpatialLeg
+from biped.control.spatial_leg import LEG_JOINTS, SpatialLeg
 from biped.control.vmc import FrameVMC
 from biped.robots import build_robot, make_robot, vary
 from biped.robots.specs import M2Spec
@@ -30,8 +30,8 @@ def random_configuration(robot, rng: np.random.Generator) -> np.ndarray:
     quaternion = rng.normal(size=4)
     q[3:7] = quaternion / np.linalg.norm(quaternion)
     for side in ("left", "right"):
-        leg = SpatialLeg(robot, side)
-        q[leg.q_index] = rng.uniform(JOINT_RANGES_RAD[:, 0], JOINT_RANGES_RAD[:, 1])
+        index = [robot.joint_q_index(f"{side}_{joint}") for joint in LEG_JOINTS]
+        q[index] = rng.uniform(JOINT_RANGES_RAD[:, 0], JOINT_RANGES_RAD[:, 1])
     return q
 
 
@@ -215,3 +215,204 @@ def test_bad_construction(m2):
         SpatialLeg(m2, "middle")
     with pytest.raises(ValueError, match="planar"):
         SpatialLeg(make_robot("spring-flamingo"), "left")
+
+
+def _pose(robot, leg, body_rpy_rad, angles) -> np.ndarray:
+    q = robot.neutral_configuration()
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(*body_rpy_rad)).coeffs()
+    q[leg.q_index] = angles
+    return q
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_swing_ik_reaches_the_target_with_the_sole_level(m2, side):
+    """Pinocchio's forward kinematics of the IK's angles: the ankle on the target (1e-12), the
+    sole frame's z axis along world +z, the hip yaw as asked, the knee bent the natural way."""
+    leg = SpatialLeg(m2, side)
+    data = m2.model.createData()
+    hip, foot, sole = (m2.frame_id(f) for f in (f"{side}_hip_yaw", leg.foot_frame, leg.sole_frame))
+    rng = np.random.default_rng(16)
+    reached = 0
+    for _ in range(500):
+        target = rng.uniform([-0.4, -0.3, -0.88], [0.4, 0.3, -0.4])
+        rpy = rng.uniform([-0.4, -0.4, -np.pi], [0.4, 0.4, np.pi])
+        yaw = rng.uniform(-0.6, 0.6)
+        try:
+            angles = leg.swing_ik(target, rpy, yaw, strict=True)
+        except ValueError:
+            continue
+        reached += 1
+        pin.framesForwardKinematics(m2.model, data, _pose(m2, leg, rpy, angles))
+        ankle = data.oMf[foot].translation - data.oMf[hip].translation
+        np.testing.assert_allclose(ankle, target, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(data.oMf[sole].rotation[:, 2], [0, 0, 1], rtol=0, atol=1e-12)
+        assert angles[0] == yaw
+        assert 0.0 <= angles[3] <= np.pi
+    assert reached >= 400  # the box lies mostly inside the workspace: the test tested
+
+
+def test_swing_ik_inverts_ankle_in_hip(m2):
+    """From a pose with the sole level, IK of the measured ankle gives back the leg's angles."""
+    rng = np.random.default_rng(17)
+    data = m2.model.createData()
+    for side in ("left", "right"):
+        leg = SpatialLeg(m2, side)
+        sole = m2.frame_id(leg.sole_frame)
+        for _ in range(300):
+            angles = rng.uniform(
+                [-1.0, -0.5, -1.0, 0.05, -1.0, -0.5], [1.0, 0.5, 1.0, 2.0, 1.0, 0.5]
+            )
+            # Turn the body so that the sole is level: R_body = Rz(psi) R_sole_in_body^T.
+            pin.framesForwardKinematics(m2.model, data, _pose(m2, leg, np.zeros(3), angles))
+            sole_in_body = data.oMf[sole].rotation
+            body = pin.rpy.rpyToMatrix(0.0, 0.0, rng.uniform(-np.pi, np.pi)) @ sole_in_body.T
+            rpy = pin.rpy.matrixToRpy(body)
+            q = _pose(m2, leg, rpy, angles)
+            if leg.ankle_in_hip(q) @ body[:, 2] > -0.05:
+                continue  # the ankle above the hip: the other branch of the hip roll
+            np.testing.assert_allclose(
+                leg.swing_ik(leg.ankle_in_hip(q), rpy, angles[0], strict=True),
+                angles,
+                rtol=0.0,
+                atol=1e-9,
+            )
+
+
+def test_swing_ik_out_of_reach(m2):
+    """strict raises, naming the field; otherwise the leg points at the target, knee straight."""
+    leg = SpatialLeg(m2, "left")
+    data = m2.model.createData()
+    target, rpy = np.array([0.3, 0.2, -1.0]), np.array([0.1, -0.2, 0.3])
+    with pytest.raises(ValueError, match="ankle_target_m"):
+        leg.swing_ik(target, rpy, 0.2, strict=True)
+    angles = leg.swing_ik(target, rpy, 0.2)
+    assert angles[3] == 0.0
+    pin.framesForwardKinematics(m2.model, data, _pose(m2, leg, rpy, angles))
+    hip, ankle = (
+        data.oMf[m2.frame_id(f"left_{j}")].translation for j in ("hip_pitch", "ankle_pitch")
+    )
+    gap = target - (
+        data.oMf[m2.frame_id(leg.foot_frame)].translation
+        - data.oMf[m2.frame_id("left_hip_yaw")].translation
+    )
+    # The ankle link is placed as for the target, so the gap runs along the straight leg.
+    np.testing.assert_allclose(np.cross(gap, ankle - hip), np.zeros(3), atol=1e-12)
+    assert gap @ (ankle - hip) > 0.0
+    np.testing.assert_allclose(
+        data.oMf[m2.frame_id("left_sole")].rotation[:, 2], [0, 0, 1], atol=1e-12
+    )
+    with pytest.raises(ValueError, match="body_rpy_rad"):
+        leg.swing_ik(target, [0.0, np.nan, 0.0])
+    with pytest.raises(ValueError, match="ankle_target_m"):
+        leg.swing_ik([0.0, 0.0], rpy)
+
+
+def _ankle_torques_for_pressure(robot, leg, q, cop_m, force_n):
+    """rnea, no gravity: the ankle (pitch, roll) torques that hold the ground's force ``force_n``
+    (foot axes) acting at ``cop_m`` (foot frame): an independent statics of the foot."""
+    model = robot.model.copy()
+    model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    joint = model.frames[robot.frame_id(leg.foot_frame)].parentJoint
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    fext[joint] = pin.Force(force_n, np.cross(cop_m, force_n))
+    zero = np.zeros(model.nv)
+    hold = pin.rnea(model, data, q, zero, zero, fext)
+    return hold[leg.v_index[4]], hold[leg.v_index[5]]
+
+
+def test_cop_bounds_are_the_sole_corners(m2):
+    """A normal force on a corner of the sole (the robot's contact points) needs the extreme
+    ankle torques: the bounds are those of the corners, shrunk by the margin."""
+    rng = np.random.default_rng(18)
+    leg = SpatialLeg(m2, "right")
+    q = random_configuration(m2, rng)
+    q[leg.q_index[5]] = 0.0
+    fn = 180.0
+    for margin in (0.0, 0.01):
+        bounds = leg.ankle_torque_bounds(fn, margin)
+        for i in m2.contact_points_of("right"):
+            corner = m2.contact_points[i].local_position_m.copy()
+            corner[:2] -= margin * np.sign(corner[:2])
+            pitch, roll = _ankle_torques_for_pressure(m2, leg, q, corner, np.array([0, 0, fn]))
+            front = corner[0] > 0.0
+            left = corner[1] > 0.0
+            assert pitch == pytest.approx(bounds.pitch_high_nm if front else bounds.pitch_low_nm)
+            assert roll == pytest.approx(bounds.roll_low_nm if left else bounds.roll_high_nm)
+    assert leg.ankle_torque_bounds(-5.0, 0.01) == leg.ankle_torque_bounds(0.0, 0.0)
+    assert leg.ankle_torque_bounds(0.0, 0.0).pitch_high_nm == 0.0
+
+
+def test_cop_bounds_keep_the_pressure_on_the_sole(m2):
+    """Torques inside the bounds never need the pressure off the (margined) sole; with the
+    ankle roll at 0 the bounds are exact: inside them exactly when the pressure is inside."""
+    rng = np.random.default_rng(19)
+    leg = SpatialLeg(m2, "left")
+    sole, margin = leg.sole, 0.01
+    outside_seen = inside_seen = 0
+    for k in range(300):
+        q = random_configuration(m2, rng)
+        roll = 0.0 if k % 2 else rng.uniform(-0.5, 0.5)
+        q[leg.q_index[5]] = roll
+        fn = rng.uniform(20.0, 300.0)
+        fx, fy = rng.uniform(-0.7, 0.7, 2) * fn / np.sqrt(2.0)
+        x = rng.uniform(-1.5 * sole.heel_behind_ankle_m, 1.2 * sole.toe_ahead_of_ankle_m)
+        y = rng.uniform(-1.5, 1.5) * sole.half_width_m
+        cop = np.array([x, y, -sole.sole_below_ankle_m])
+        pitch, tau_roll = _ankle_torques_for_pressure(m2, leg, q, cop, np.array([fx, fy, fn]))
+        b = leg.ankle_torque_bounds(fn, margin, fx, fy, roll)
+        allowed = (b.pitch_low_nm - 1e-9 <= pitch <= b.pitch_high_nm + 1e-9) and (
+            b.roll_low_nm - 1e-9 <= tau_roll <= b.roll_high_nm + 1e-9
+        )
+        on_sole = (
+            -sole.heel_behind_ankle_m + margin <= x <= sole.toe_ahead_of_ankle_m - margin
+            and abs(y) <= sole.half_width_m - margin
+        )
+        if allowed:
+            assert on_sole
+        if roll == 0.0:
+            assert allowed == on_sole
+        inside_seen += on_sole
+        outside_seen += not on_sole
+    assert inside_seen > 50 and outside_seen > 50
+
+
+def test_cop_bounds_refuse_a_margin_wider_than_the_sole(m2):
+    leg = SpatialLeg(m2, "left")
+    with pytest.raises(ValueError, match="margin_m"):
+        leg.ankle_torque_bounds(100.0, leg.sole.half_width_m)
+    with pytest.raises(ValueError, match="normal_force_n"):
+        leg.ankle_torque_bounds(np.inf, 0.01)
+
+
+def test_cop_bounds_corners_land_on_the_sole_with_the_ankle_rolled(m2):
+    """Rolled ankle, sideways and fore-aft ground force: at each corner of the torque box the
+    pressure (solved from rnea's statics, affine in the pressure point) is on the margined sole,
+    and the box touches the sole's front and back edges: it is the largest such box."""
+    rng = np.random.default_rng(20)
+    leg = SpatialLeg(m2, "left")
+    sole, margin, depth = leg.sole, 0.01, leg.sole.sole_below_ankle_m
+    for _ in range(40):
+        q = random_configuration(m2, rng)
+        roll = rng.uniform(-0.5, 0.5)
+        q[leg.q_index[5]] = roll
+        fn = rng.uniform(20.0, 300.0)
+        force = np.array([*(rng.uniform(-0.5, 0.5, 2) * fn), fn])
+        b = leg.ankle_torque_bounds(fn, margin, force[0], force[1], roll)
+
+        def torques(x, y, q=q, force=force):
+            cop = np.array([x, y, -depth])
+            return np.array(_ankle_torques_for_pressure(m2, leg, q, cop, force))
+
+        t0 = torques(0.0, 0.0)
+        A = np.column_stack([torques(1.0, 0.0) - t0, torques(0.0, 1.0) - t0])
+        xs = []
+        for pitch in (b.pitch_low_nm, b.pitch_high_nm):
+            for tau_roll in (b.roll_low_nm, b.roll_high_nm):
+                x, y = np.linalg.solve(A, np.array([pitch, tau_roll]) - t0)
+                assert -sole.heel_behind_ankle_m + margin - 1e-9 <= x
+                assert x <= sole.toe_ahead_of_ankle_m - margin + 1e-9
+                assert abs(y) <= sole.half_width_m - margin + 1e-9
+                xs.append(x)
+        assert min(xs) == pytest.approx(-sole.heel_behind_ankle_m + margin, abs=1e-9)
+        assert max(xs) == pytest.approx(sole.toe_ahead_of_ankle_m - margin, abs=1e-9)
