@@ -55,6 +55,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -368,8 +370,7 @@ def ankle_torque_bounds_into(
     out[1] = high
 
 
-@dataclass(frozen=True)
-class AnkleTorqueBounds:
+class AnkleTorqueBounds(NamedTuple):
     """The ankle torques (N m) that keep the centre of pressure on the sole.
 
     Attributes
@@ -432,7 +433,8 @@ class SoleRectangle:
             spec.ankle_roll_below_pitch_m,
         )
 
-    def as_array(self) -> np.ndarray:
+    @cached_property
+    def array(self) -> np.ndarray:
         """(toe, heel, half width, sole depth, pitch axis height), m: the kernel's ``sole``."""
         return np.array(
             [
@@ -454,7 +456,9 @@ class SoleRectangle:
     ) -> AnkleTorqueBounds:
         """The pitch and roll torque intervals that keep the pressure ``margin_m`` inside.
 
-        Without load (``normal_force_n <= 0``) there is no room: all four bounds are 0.
+        ``normal_force_n``, ``ground_force_x_n``, ``ground_force_y_n``: the ground's force on
+        the foot (N, foot axes); ``ankle_roll_rad``: the ankle roll joint's angle. Without load
+        (``normal_force_n <= 0``) there is no room: all four bounds are 0.
 
         Raises
         ------
@@ -463,16 +467,19 @@ class SoleRectangle:
             finite.
         """
         room = min(self.toe_ahead_of_ankle_m, self.heel_behind_ankle_m, self.half_width_m)
-        if not (math.isfinite(margin_m) and 0.0 <= margin_m < room):
+        if not 0.0 <= margin_m < room:
             raise ValueError(f"margin_m must be in [0, {room}) m, got {margin_m!r}")
-        values = (normal_force_n, ground_force_x_n, ground_force_y_n, ankle_roll_rad)
-        names = ("normal_force_n", "ground_force_x_n", "ground_force_y_n", "ankle_roll_rad")
-        for name, value in zip(names, values, strict=True):
-            if not math.isfinite(value):
-                raise ValueError(f"{name} must be finite, got {value!r}")
         out = np.empty(4)
-        ankle_torque_bounds_into(*map(float, values), self.as_array(), float(margin_m), out)
-        return AnkleTorqueBounds(*out.tolist())
+        values = (normal_force_n, ground_force_x_n, ground_force_y_n, ankle_roll_rad)
+        ankle_torque_bounds_into(*map(float, values), self.array, float(margin_m), out)
+        bounds = AnkleTorqueBounds(*out.tolist())
+        if not math.isfinite(sum(bounds)):
+            # A non-finite input reaches the output; name it (the slow path only).
+            names = ("normal_force_n", "ground_force_x_n", "ground_force_y_n", "ankle_roll_rad")
+            for name, value in zip(names, values, strict=True):
+                if not math.isfinite(value):
+                    raise ValueError(f"{name} must be finite, got {value!r}")
+        return bounds
 
 
 def _read_leg(robot: Robot, side: str) -> tuple[list[int], np.ndarray, np.ndarray, int, int]:
@@ -663,12 +670,16 @@ class SpatialLeg:
         target = np.asarray(ankle_target_m, dtype=np.float64)
         rpy = np.asarray(body_rpy_rad, dtype=np.float64)
         for name, value in (("ankle_target_m", target), ("body_rpy_rad", rpy)):
-            if value.shape != (3,) or not np.isfinite(value).all():
-                raise ValueError(f"{name} must be 3 finite numbers, got {value!r}")
-        if not math.isfinite(yaw_rad):
-            raise ValueError(f"yaw_rad must be finite, got {yaw_rad!r}")
+            if value.shape != (3,):
+                raise ValueError(f"{name} must have shape (3,), got {value!r}")
         out = np.empty(6)
         distance = swing_ik_into(target, rpy, float(yaw_rad), self.geometry, self.lengths_m, out)
+        # Every input reaches the distance: a non-finite one makes it non-finite.
+        if not math.isfinite(distance):
+            for name, value in (("ankle_target_m", target), ("body_rpy_rad", rpy)):
+                if not np.isfinite(value).all():
+                    raise ValueError(f"{name} must be 3 finite numbers, got {value!r}")
+            raise ValueError(f"yaw_rad must be finite, got {yaw_rad!r}")
         if strict:
             _, l1, l2, _ = self.lengths_m
             low, high = abs(l1 - l2), l1 + l2
