@@ -4,7 +4,8 @@ Prints one JSON object: microseconds per call of ``SpatialLeg.stance_torques``,
 ``relative_jacobian``, ``ankle_in_hip``, ``swing_ik`` and ``ankle_torque_bounds`` (the Python
 methods, and the Numba kernels called directly, as a compiled controller would), beside one
 ``FrameVMC.torques`` call measured in the same run, and the ratios to it. Each figure is the
-best of ``--repeats`` loops over seeded random configurations.
+best of ``--repeats`` loops over seeded random configurations, and includes the loop's own cost
+(``loop_overhead_us``, reported).
 
 Run: ``python benchmarks/bench_spatial_leg.py [--calls 20000] [--repeats 5]``
 """
@@ -58,6 +59,8 @@ def main(argv: list[str] | None = None) -> dict:
     g, qi, ax, quat, lengths = leg.geometry, leg.q_index, leg.axes, leg.quat_index, leg.lengths_m
 
     timings = {
+        # The loop and the argument look-ups alone, included in every figure below.
+        "loop_overhead_us": lambda i: (qs[i % n], wrenches[i % n]),
         "frame_vmc_torques_us": lambda i: vmc.torques(qs[i % n], wrenches[i % n]),
         "stance_torques_us": lambda i: leg.stance_torques(qs[i % n], wrenches[i % n]),
         "stance_torques_kernel_us": lambda i: stance_torques_into(
@@ -78,7 +81,7 @@ def main(argv: list[str] | None = None) -> dict:
         out[name] = _best_us(call, calls, repeats)
     baseline = out["frame_vmc_torques_us"]
     for name in timings:
-        if name != "frame_vmc_torques_us":
+        if name not in ("frame_vmc_torques_us", "loop_overhead_us"):
             out[name.replace("_us", "_vs_frame_vmc")] = out[name] / baseline
     print(json.dumps(out, indent=2))
     return out
