@@ -2,7 +2,8 @@
 
 Sub-commands: ``info`` (a robot's parameters and model sizes), ``export`` (URDF or MJCF),
 ``simulate`` (a short standing-then-collapsing run that reports what happened), ``learn``
-(TW-RL: learn foot placement from zero knowledge). Every robot
+(TW-RL: learn foot placement from zero knowledge), ``evaluate`` (a learned agent or a
+baseline on held-out episodes), ``walk``, ``check-vmc``, ``animate``, ``plot``. Every robot
 command takes ``--param NAME=VALUE`` (repeatable) to vary the robot's parameters.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -403,6 +405,54 @@ def _learn(args: argparse.Namespace) -> int:
     return 0
 
 
+def _evaluate(args: argparse.Namespace) -> int:
+    from biped.experiments.evaluate_command import evaluate_target
+
+    changes = {k: v for k, v in _evaluate_overrides(args).items() if v is not None}
+    if args.param:
+        changes["robot_params"] = tuple(args.param)
+    if args.policy is None:
+        run_dir, robot = args.target, None
+        if not (Path(run_dir) / "config.json").exists():
+            hint = ""
+            if run_dir in robot_names():
+                hint = "; to evaluate a baseline, give --policy POLICY ROBOT"
+            raise ValueError(f"{run_dir} is not a run directory: it has no config.json{hint}")
+    else:
+        run_dir, robot = None, args.target
+        if robot not in robot_names():
+            raise ValueError(
+                f"--policy walks a ROBOT, one of {', '.join(robot_names())}; got {robot!r}"
+            )
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be a positive integer, got {args.workers}")
+    workers = args.workers if args.workers is not None else os.cpu_count() or 1
+    _compile_note(quiet=args.json)
+    report = evaluate_target(
+        run_dir, args.policy, robot, changes, args.episodes, args.seed, workers
+    )
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(
+        f"{report['policy']}: {report['successes']} of {report['episodes']} episodes walked "
+        f"{report['success_walk_s']:g} s (success rate {report['success_rate']:.2f}); "
+        f"mean {report['mean_walk_s']:.1f} s walked, {report['mean_speed_mps']:.3f} m/s"
+    )
+    print("walked per episode (s): " + ", ".join(f"{w:.1f}" for w in report["walk_s_per_episode"]))
+    print("failures: " + ", ".join(f"{k} {n}" for k, n in report["failures"].items()))
+    return 0
+
+
+def _evaluate_overrides(args: argparse.Namespace) -> dict:
+    """The config keys the options of ``biped evaluate`` change (None: keep the config's)."""
+    return {
+        "ankle_control": False if args.no_ankle_control else None,
+        "random_start": True if args.random_start else None,
+        "success_walk_s": args.success_s,
+    }
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``biped`` command."""
     parser = argparse.ArgumentParser(
@@ -482,6 +532,51 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument("--quiet", action="store_true", help="no progress line")
     learn.add_argument("--json", action="store_true", help="print one JSON object")
     learn.set_defaults(func=_learn)
+
+    evaluate = sub.add_parser(
+        "evaluate",
+        help="a learned agent, frozen, or a baseline on held-out episodes: how often it walks "
+        "100 s",
+        description="Walk a run directory's agent greedily (ties broken toward the middle of the "
+        "action set) or a baseline placement on episodes drawn from an evaluation seed that no "
+        "learning run uses. A run is evaluated under its own config; the options override it.",
+    )
+    evaluate.add_argument(
+        "target", metavar="RUN_DIR|ROBOT",
+        help="a run directory of `biped learn --out DIR`, or with --policy the robot to walk",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--policy", default=None, metavar="raibert|capture-point|constant:END_M|action:I",
+        help="evaluate a baseline instead of a learned agent: Raibert's rule, the capture "
+        "point, a constant swing end END_M (m ahead of the hip), or action I of the action set "
+        "held every step",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE",
+        help="change one parameter of the robot (repeatable)",
+    )  # fmt: skip
+    evaluate.add_argument("--episodes", type=int, default=20, help="held-out episodes (default 20)")
+    evaluate.add_argument(
+        "--seed", type=int, default=0,
+        help="the evaluation seed (default 0); its streams are disjoint from every learning seed's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--no-ankle-control", action="store_true", help="switch the stance-ankle speed control off"
+    )
+    evaluate.add_argument(
+        "--random-start", action="store_true",
+        help="start each episode in one of six postures at a random speed",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--success-s", type=float, default=None, metavar="S",
+        help="an episode that walks S seconds succeeds (default the config's, 100 s)",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--workers", type=int, default=None,
+        help="processes (default the cpu count); the result is the same for any number",
+    )  # fmt: skip
+    evaluate.add_argument("--json", action="store_true", help="print one JSON object")
+    evaluate.set_defaults(func=_evaluate)
 
     from biped.control.presets import CONTROLLER_NAMES
 

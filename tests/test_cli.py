@@ -261,3 +261,45 @@ def test_animate_writes_an_mp4_where_ffmpeg_exists(capsys, tmp_path):
         capture_output=True, text=True, check=True,
     )  # fmt: skip
     assert int(probe.stdout.strip()) >= 10
+
+
+def test_evaluate_a_run_under_its_own_config_or_an_override(capsys, short_run):
+    code, out, _ = run(capsys, "evaluate", str(short_run), "--episodes", "3", "--success-s", "2",
+                       "--json")  # fmt: skip
+    report = json.loads(out)
+    assert code == 0 and report["policy"] == "frozen greedy agent"
+    assert report["episodes"] == 3 and report["distinct_episodes"] == 1  # the fixed start
+    assert report["config"]["success_walk_s"] == 2.0 and not report["config"]["random_start"]
+    assert set(report) >= {"success_rate", "walk_s_per_episode", "mean_speed_mps", "failures"}
+    code, out, _ = run(capsys, "evaluate", str(short_run), "--episodes", "2", "--success-s", "1",
+                       "--random-start", "--workers", "1", "--json")  # fmt: skip
+    report = json.loads(out)
+    assert report["config"]["random_start"] and report["distinct_episodes"] == 2
+
+
+def test_evaluate_a_baseline(capsys):
+    code, out, _ = run(capsys, "evaluate", "--policy", "constant:0.11", "spring-flamingo",
+                       "--no-ankle-control", "--episodes", "1", "--success-s", "1")  # fmt: skip
+    assert code == 0 and "constant:0.11: 1 of 1 episodes walked 1 s" in out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["spring-flamingo"], "give --policy POLICY ROBOT"),
+        (["/no/such/run"], "not a run directory"),
+        (["--policy", "raibert", "/no/such/run"], "--policy walks a ROBOT"),
+        (["--policy", "ribert", "spring-flamingo"], "policy must be one of"),
+        (["--policy", "constant:x", "spring-flamingo"], "END_M in [-1, 1]"),
+        (["--policy", "raibert", "spring-flamingo", "--episodes", "0"], "episodes must be"),
+        (["--policy", "raibert", "spring-flamingo", "--seed", "-1"], "seed must be"),
+        (["--policy", "raibert", "spring-flamingo", "--success-s", "0"], "success_walk_s"),
+        (["--policy", "raibert", "spring-flamingo", "--workers", "0"], "--workers must be"),
+        (["--policy", "raibert", "m2", "--episodes", "1"], "planar"),
+    ],
+)
+def test_evaluate_errors(capsys, argv, message):
+    with pytest.raises(SystemExit) as info:
+        main(["evaluate", *argv])
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and message in err and "Traceback" not in err

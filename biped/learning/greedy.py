@@ -51,3 +51,23 @@ def largest(q: np.ndarray) -> float:
         if q[a] > top:
             top = q[a]
     return top
+
+
+@numba.njit(cache=True)
+def nearest_best(q: np.ndarray, tolerance: float, preferred: float) -> int:
+    """Return the index nearest ``preferred`` among those within ``tolerance`` of the maximum.
+
+    A deterministic tie-break: of the actions whose value is at least ``max(q) - tolerance``,
+    the one whose index is closest to ``preferred`` (a real number, e.g. the middle of the
+    action set); on equal distances, the lower index.
+    """
+    floor = largest(q) - tolerance
+    best = -1
+    best_distance = np.inf
+    for a in range(q.shape[0]):
+        if q[a] >= floor:
+            distance = abs(a - preferred)
+            if distance < best_distance:
+                best = a
+                best_distance = distance
+    return best

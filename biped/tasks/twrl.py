@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
 from biped.dynamics.simulator import SimulationDiverged, Simulator
 from biped.learning import QLearner, QLearningConfig, make_approximator
@@ -27,6 +28,7 @@ from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
 from biped.tasks.failure import Failure, FailureCheck
+from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
 from biped.tasks.scaling import scaled_turkey_parameters
 from biped.tasks.starts import Start, posture_start, random_posture_start
@@ -34,6 +36,31 @@ from biped.tasks.twrl_config import TWRLConfig
 
 #: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
 CHECK_EVERY_TICKS = 10
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One walk of a policy from a start, as :meth:`WalkingTask.run_episode` returns it.
+
+    Attributes
+    ----------
+    start : Start
+        Where it started.
+    walk_s : float
+        Time walked before the failure, or ``success_walk_s`` (s).
+    failure : Failure or None
+        Why it ended; None if it walked ``success_walk_s``.
+    steps : int
+        Touchdowns.
+    distance_m : float
+        Forward distance of the hip (m).
+    """
+
+    start: Start
+    walk_s: float
+    failure: Failure | None
+    steps: int
+    distance_m: float
 
 
 @dataclass(frozen=True)
@@ -188,31 +215,45 @@ class WalkingTask:
 
     def run_trial(self, progress: Progress) -> TrialRecord:
         """Run and learn from one trial; append its record to ``progress`` and return it."""
-        start = self.start(progress.rng)
         policy = LearnedPlacement(progress.learner, self.actions, progress.rng)
-        controller = TurkeyWalking(
-            self.robot, self.params, policy, control_period_s=self.sim.control_period_s
-        )
-        policy.start_trial(start.observation())
-        sensors = self.sim.reset(start.q, start.v)
-        controller.reset(0.0, first_swing=start.first_swing)
-        x0 = float(sensors.q[0])
-        walk_s, failure = self._walk(controller, sensors)
+        episode = self.run_episode(policy, progress.rng)
+        failure = episode.failure
         if failure is not None:
             policy.fail(failure.kind)
         record = TrialRecord(
             trial=progress.trials + 1,
-            walk_s=walk_s,
-            steps=int(controller.steps),
+            walk_s=episode.walk_s,
+            steps=episode.steps,
             failure=failure.kind if failure else "",
             reason=failure.reason if failure else "",
-            sim_s=progress.sim_s + walk_s,
-            posture=start.posture,
-            start_speed_mps=start.speed_mps,
-            distance_m=float(self.sim.sensors.q[0]) - x0,
+            sim_s=progress.sim_s + episode.walk_s,
+            posture=episode.start.posture,
+            start_speed_mps=episode.start.speed_mps,
+            distance_m=episode.distance_m,
         )
         progress.records.append(record)
         return record
+
+    def run_episode(self, policy: FootPlacementPolicy, rng: np.random.Generator) -> Episode:
+        """Draw a start from ``rng`` and walk ``policy`` until a failure or ``success_walk_s``.
+
+        The one walk that learning (:meth:`run_trial`) and the evaluation of a frozen policy
+        (:mod:`biped.tasks.evaluate`) share: the same start, controller and failure checks. A
+        policy with a ``start_trial(observation)`` method is told the start's state first.
+        """
+        start = self.start(rng)
+        controller = TurkeyWalking(
+            self.robot, self.params, policy, control_period_s=self.sim.control_period_s
+        )
+        start_trial = getattr(policy, "start_trial", None)
+        if start_trial is not None:
+            start_trial(start.observation())
+        sensors = self.sim.reset(start.q, start.v)
+        controller.reset(0.0, first_swing=start.first_swing)
+        x0 = float(sensors.q[0])
+        walk_s, failure = self._walk(controller, sensors)
+        distance_m = float(self.sim.sensors.q[0]) - x0
+        return Episode(start, walk_s, failure, int(controller.steps), distance_m)
 
     def _walk(self, controller: TurkeyWalking, sensors) -> tuple[float, Failure | None]:
         """Tick until a failure or ``success_walk_s``; return the time walked and the failure."""
@@ -257,12 +298,9 @@ def learn(
     return progress
 
 
-def learned_placement(
-    learner: QLearner, actions: ActionSet, rng: np.random.Generator | None = None
-) -> LearnedPlacement:
-    """A policy that replays ``learner`` greedily without learning (ties broken by ``rng``)."""
-    rng = rng if rng is not None else np.random.default_rng(0)
-    return LearnedPlacement(learner, actions, rng, learning=False)
+def learned_placement(learner: QLearner, actions: ActionSet) -> FrozenPolicy:
+    """The frozen greedy policy of ``learner``: no learning, ties broken deterministically."""
+    return FrozenPolicy(learner, actions)
 
 
 def with_speed(params: TurkeyParameters, speed_mps: float) -> TurkeyParameters:

@@ -70,3 +70,9 @@ def grbf_update_twin(weights, phi, action, target, step_size):
 def best_actions_twin(q) -> np.ndarray:
     """Every index of the maximum, in order."""
     return np.flatnonzero(q == np.max(q))
+
+
+def nearest_best_twin(q, tolerance, preferred) -> int:
+    """Sort the near-best indices by (distance to ``preferred``, index); take the first."""
+    near = np.flatnonzero(q >= np.max(q) - tolerance)
+    return int(min(near, key=lambda a: (abs(a - preferred), a)))

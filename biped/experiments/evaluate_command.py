@@ -1,0 +1,74 @@
+"""What ``biped evaluate`` runs: a run's frozen agent, or a baseline, on held-out episodes.
+
+A run directory is evaluated under its own config (``config.json``) with the agent of its
+``checkpoint.npz``, frozen (:class:`~biped.tasks.frozen.FrozenPolicy`); a baseline
+(:data:`~biped.tasks.evaluate.BASELINES`) under a config built from the defaults of
+:class:`~biped.tasks.twrl_config.TWRLConfig`. Either way ``changes`` (the command's options)
+override the config through :meth:`TWRLConfig.replace`, so any setting a config holds can be
+changed for the evaluation without touching how episodes are drawn.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.replay import run_config
+from biped.tasks.evaluate import evaluate
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def run_agent(run_dir: str | os.PathLike[str]):
+    """The config, seed and final learner of the run in ``run_dir``."""
+    config, seed = run_config(run_dir)
+    checkpoint = Path(run_dir) / "checkpoint.npz"
+    if not checkpoint.exists():
+        raise ValueError(f"{run_dir} has no checkpoint.npz: the run has no agent yet")
+    return config, seed, load_checkpoint(checkpoint).progress.learner
+
+
+def evaluate_target(
+    run_dir: str | os.PathLike[str] | None = None,
+    policy: str | None = None,
+    robot: str | None = None,
+    changes: Mapping[str, object] | None = None,
+    episodes: int = 20,
+    seed: int = 0,
+    workers: int = 1,
+) -> dict:
+    """Evaluate a run's frozen agent (``run_dir``) or a baseline (``policy`` on ``robot``).
+
+    Returns
+    -------
+    dict
+        :func:`~biped.tasks.evaluate.evaluate`'s result without the per-episode rows, plus
+        ``policy``, ``run_dir`` (or None), ``failure_per_episode``, ``config`` and ``wall_s``.
+    """
+    if (run_dir is None) == (policy is None):
+        raise ValueError("give a run directory, or --policy POLICY with a ROBOT; not both")
+    changes = dict(changes or {})
+    if run_dir is not None:
+        config, _, agent = run_agent(run_dir)
+        source = agent
+        name = "frozen greedy agent"
+    else:
+        if robot is None:
+            raise ValueError("--policy needs a ROBOT to walk")
+        config = TWRLConfig(robot=robot)
+        source = name = policy
+    params = changes.pop("robot_params", ())
+    config = config.replace(robot_params=tuple(config.robot_params) + tuple(params), **changes)
+    started = time.perf_counter()
+    result = evaluate(config, source, episodes=episodes, seed=seed, workers=workers)
+    rows = result.pop("rows")
+    result.update(
+        policy=name,
+        run_dir=None if run_dir is None else str(run_dir),
+        failure_per_episode=[r["failure"] for r in rows],
+        config=config.to_dict(),
+        wall_s=round(time.perf_counter() - started, 3),
+    )
+    return result

@@ -1,0 +1,197 @@
+"""A placement policy judged on held-out episodes: how often it walks the success time.
+
+:func:`evaluate` walks a policy (a learned agent, frozen, or a baseline) on ``episodes``
+episodes of a :class:`~biped.tasks.twrl_config.TWRLConfig`. Each episode is one
+:meth:`~biped.tasks.twrl.WalkingTask.run_episode`, the very walk a learning trial is (the same
+start drawing, controller and failure checks), that ends at a failure or after the config's
+``success_walk_s``; it walks without learning.
+
+The held-out streams, stated. A learning run of seed ``s`` draws everything from
+``numpy.random.default_rng(s)``, whose ``SeedSequence(s)`` has an empty spawn key. Episode
+``e`` of an evaluation of seed ``S`` draws everything (its start, and whatever else a config
+makes random) from its own ``SeedSequence(S, spawn_key=(EVALUATION_STREAM, e))``. NumPy pads
+the entropy of a sequence with a spawn key to its full pool (four 32-bit words) before
+appending the key, so for every seed below 2**128 the two kinds of sequence hash different
+words: learning and evaluation streams are disjoint, whatever the seeds, and the evaluation of
+seed ``S`` is the same set of episodes for every run and every baseline it is compared with.
+
+One generator per episode also makes the result independent of the number of worker
+processes. When an episode draws nothing from its generator (a fixed start on fixed ground,
+with policies that hold no generator), every episode is that same walk: it is walked once and
+counted ``episodes`` times, and the result says so (``distinct_episodes`` is 1).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+
+import numpy as np
+
+from biped.control.placement import FixedPlacement, FootPlacementPolicy
+from biped.control.presets import placement_policy
+from biped.learning import QLearner
+from biped.tasks.frozen import FrozenPolicy
+from biped.tasks.observation import FAILURE_KINDS
+from biped.tasks.twrl import Episode, WalkingTask, action_set
+from biped.tasks.twrl_config import TWRLConfig
+
+#: The first word of every evaluation episode's spawn key (see the module).
+EVALUATION_STREAM = 0xE7A1
+
+#: The baselines by name; ``constant:END_M`` holds the end position END_M (m) every step and
+#: ``action:I`` holds action I of the config's action set.
+BASELINES = ("raibert", "capture-point", "constant:END_M", "action:I")
+
+
+def episode_generator(seed: int, episode: int) -> np.random.Generator:
+    """The generator of evaluation episode ``episode`` of seed ``seed`` (see the module)."""
+    for name, value in (("seed", seed), ("episode", episode)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    sequence = np.random.SeedSequence(int(seed), spawn_key=(EVALUATION_STREAM, int(episode)))
+    return np.random.default_rng(sequence)
+
+
+def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
+    """The baseline ``name`` (one of :data:`BASELINES`) for the task of ``config``.
+
+    Raibert's rule and the capture point are the presets of ``biped walk`` with the config's
+    swing time; a constant end position keeps the config's swing time too.
+    """
+    if name in ("raibert", "capture-point"):
+        return replace(placement_policy(name), swing_time_s=config.fixed_swing_time_s)
+    kind, _, value = name.partition(":")
+    if kind == "constant":
+        try:
+            end_m = float(value)
+        except ValueError:
+            end_m = math.nan
+        if not (math.isfinite(end_m) and -1.0 <= end_m <= 1.0):
+            raise ValueError(
+                f"policy constant:END_M needs END_M in [-1, 1] m ahead of the hip, got {value!r}"
+            )
+        return FixedPlacement(end_m, config.fixed_swing_time_s)
+    if kind == "action":
+        actions = action_set(config)
+        if not (value.isdigit() and int(value) < actions.n_actions):
+            raise ValueError(
+                f"policy action:I needs I in 0..{actions.n_actions - 1}, got {value!r}"
+            )
+        swing = actions.swing(int(value))
+        return FixedPlacement(swing.end_ahead_of_hip_m, swing.swing_time_s)
+    raise ValueError(f"policy must be one of {', '.join(BASELINES)}; got {name!r}")
+
+
+def _policy(source: str | dict, task: WalkingTask) -> FootPlacementPolicy:
+    """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`."""
+    if isinstance(source, str):
+        return baseline_policy(source, task.config)
+    return FrozenPolicy(QLearner.from_state_dict(source), task.actions)
+
+
+def _episode_row(index: int, episode: Episode) -> dict:
+    failure = episode.failure
+    return {
+        "episode": index,
+        "walk_s": episode.walk_s,
+        "failure": failure.kind if failure else "",
+        "reason": failure.reason if failure else "",
+        "steps": episode.steps,
+        "distance_m": episode.distance_m,
+        "posture": episode.start.posture,
+        "start_speed_mps": episode.start.speed_mps,
+    }
+
+
+def _generator_state(rng: np.random.Generator) -> str:
+    return repr(rng.bit_generator.state)
+
+
+def _run_episodes(job: tuple[dict, str | dict, int, Sequence[int]]) -> list[tuple[dict, bool]]:
+    """Walk episodes ``indices`` of ``seed``; each row with whether it drew from its generator."""
+    config, source, seed, indices = job
+    task = WalkingTask(TWRLConfig.from_dict(config))
+    policy = _policy(source, task)
+    rows = []
+    for index in indices:
+        rng = episode_generator(seed, index)
+        before = _generator_state(rng)
+        episode = task.run_episode(policy, rng)
+        rows.append((_episode_row(index, episode), _generator_state(rng) != before))
+    return rows
+
+
+def evaluate(
+    config: TWRLConfig,
+    policy: str | QLearner,
+    episodes: int = 20,
+    seed: int = 0,
+    workers: int = 1,
+) -> dict:
+    """Walk ``policy`` on ``episodes`` held-out episodes of ``config``; return the result.
+
+    Parameters
+    ----------
+    config : TWRLConfig
+        The task: robot, controller, starts, failure checks, ``success_walk_s``.
+    policy : str or QLearner
+        A baseline's name (:data:`BASELINES`) or a learner, evaluated frozen
+        (:class:`~biped.tasks.frozen.FrozenPolicy`).
+    episodes : int
+        How many episodes.
+    seed : int
+        The evaluation seed (see the module for its streams).
+    workers : int
+        Processes; the result is the same for any number.
+
+    Returns
+    -------
+    dict
+        ``success_rate`` (the fraction of episodes that walk ``success_walk_s``),
+        ``walk_s_per_episode``, ``mean_walk_s``, ``mean_speed_mps`` (distance over time, all
+        episodes together), ``failures`` (counts by kind), ``distinct_episodes``, ``episodes``,
+        ``seed``, ``success_walk_s`` and ``rows`` (one dict per episode).
+    """
+    for name, value, low in (("episodes", episodes, 1), ("workers", workers, 1)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    episode_generator(seed, 0)  # validates the seed
+    source = policy.state_dict() if isinstance(policy, QLearner) else str(policy)
+    if isinstance(source, str):
+        baseline_policy(source, config)  # a bad name fails here, not in a worker
+    data = config.to_dict()
+    first, drew = _run_episodes((data, source, seed, [0]))[0]
+    if not drew:
+        rows = [{**first, "episode": i} for i in range(episodes)]
+        return _summary(config, seed, rows, distinct=1)
+    rest = list(range(1, episodes))
+    jobs = [(data, source, seed, rest[k::workers]) for k in range(workers) if rest[k::workers]]
+    if workers == 1 or len(jobs) <= 1:
+        done = [_run_episodes(job) for job in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=len(jobs)) as pool:
+            done = list(pool.map(_run_episodes, jobs))
+    rows = sorted([first, *(row for chunk in done for row, _ in chunk)], key=lambda r: r["episode"])
+    return _summary(config, seed, rows, distinct=episodes)
+
+
+def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> dict:
+    walk_s = [r["walk_s"] for r in rows]
+    successes = sum(1 for r in rows if r["failure"] == "")
+    total_s = sum(walk_s)
+    return {
+        "episodes": len(rows),
+        "seed": seed,
+        "success_walk_s": config.success_walk_s,
+        "success_rate": successes / len(rows),
+        "successes": successes,
+        "walk_s_per_episode": walk_s,
+        "mean_walk_s": total_s / len(rows),
+        "mean_speed_mps": sum(r["distance_m"] for r in rows) / total_s if total_s > 0 else 0.0,
+        "failures": {kind: sum(1 for r in rows if r["failure"] == kind) for kind in FAILURE_KINDS},
+        "distinct_episodes": distinct,
+        "rows": rows,
+    }

@@ -1,0 +1,155 @@
+"""Held-out evaluation: disjoint streams, determinism, the learning task's checks, baselines."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped.control.placement import FixedPlacement
+from biped.control.turkey import TurkeyWalking
+from biped.tasks.evaluate import EVALUATION_STREAM, baseline_policy, episode_generator, evaluate
+from biped.tasks.frozen import FrozenPolicy, frozen_action
+from biped.tasks.twrl import Progress, WalkingTask, new_learner
+from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.walking import walk
+
+#: Random starts fast enough that every posture takes its first step (the slowest starts of
+#: some postures fall back before any touchdown, whatever the placement).
+QUICK = TWRLConfig(random_start=True, random_speed_range_mps=(0.4, 0.6), success_walk_s=3.0)
+
+
+def _first_draws(rng: np.random.Generator) -> tuple[int, ...]:
+    return tuple(int(x) for x in rng.integers(0, 2**63, size=4))
+
+
+def test_evaluation_streams_are_disjoint_from_every_learning_stream():
+    learning = {_first_draws(np.random.default_rng(s)) for s in range(200)}
+    evaluation = {_first_draws(episode_generator(s, e)) for s in range(20) for e in range(50)}
+    assert len(evaluation) == 20 * 50  # every episode its own stream
+    assert not learning & evaluation
+    # Learning seeds a generator from SeedSequence(seed), whose spawn key is empty; evaluation
+    # from the same entropy with the spawn key (EVALUATION_STREAM, episode).
+    sequence = episode_generator(3, 4).bit_generator.seed_seq
+    assert (sequence.entropy, sequence.spawn_key) == (3, (EVALUATION_STREAM, 4))
+    assert np.random.default_rng(3).bit_generator.seed_seq.spawn_key == ()
+    with pytest.raises(ValueError, match="seed"):
+        episode_generator(-1, 0)
+
+
+def test_an_evaluation_is_bit_identical_twice_and_for_any_number_of_workers():
+    config = QUICK.replace(approximator="grbf")
+    learner = new_learner(config)
+    learner.update([0.4, 0.1, 0.2], 5, -1.0, None, True)  # a learner with a few opinions
+    learner.update([0.5, 0.0, 0.3], 4, -1.0, None, True)
+    serial = evaluate(config, learner, episodes=4, seed=7, workers=1)
+    again = evaluate(config, learner, episodes=4, seed=7, workers=1)
+    parallel = evaluate(config, learner, episodes=4, seed=7, workers=2)
+    assert serial == again == parallel
+    assert serial["distinct_episodes"] == 4
+    assert len({(r["posture"], r["start_speed_mps"]) for r in serial["rows"]}) == 4
+    other = evaluate(config, learner, episodes=4, seed=8, workers=1)
+    assert other["rows"][0]["start_speed_mps"] != serial["rows"][0]["start_speed_mps"]
+
+
+def test_episodes_that_draw_nothing_are_one_walk_counted_n_times():
+    fixed = TWRLConfig(success_walk_s=2.0)
+    result = evaluate(fixed, "raibert", episodes=5)
+    assert result["distinct_episodes"] == 1
+    assert result["walk_s_per_episode"] == [2.0] * 5 and result["success_rate"] == 1.0
+
+
+def _one_action_learner(config: TWRLConfig, action: int):
+    """A table learner whose every action but ``action`` is worth -1 in every cell."""
+    learner = new_learner(config)
+    lower, upper = np.array(config.state_lower), np.array(config.state_upper)
+    for corner in np.ndindex(*config.table_cells):
+        centre = lower + (np.array(corner) + 0.5) / np.array(config.table_cells) * (upper - lower)
+        for a in range(learner.n_actions):
+            if a != action:
+                learner.update(centre, a, -1.0, None, True)
+    return learner
+
+
+def test_a_frozen_agent_walks_the_learning_trial_and_fails_by_its_checks(spring_flamingo):
+    """Constant 0.15 m without the ankle control walks 5 s by walk()'s fall check alone, but its
+    speed leaves the learning window (-0.1, 1.3) m/s: learning, the frozen agent and the
+    constant all end there, at the same tick."""
+    config = TWRLConfig(approximator="table", alpha=1.0, ankle_control=False, success_walk_s=5.0)
+    learner = _one_action_learner(config, 5)
+    task = WalkingTask(config)
+    assert task.actions.swing(5).end_ahead_of_hip_m == 0.15
+    frozen = evaluate(config, learner, episodes=1)["rows"][0]
+    constant = evaluate(config, "action:5", episodes=1)["rows"][0]
+    trial = task.run_trial(Progress(learner, np.random.default_rng(0)))
+    assert frozen == constant
+    assert (trial.walk_s, trial.failure, trial.steps) == (
+        frozen["walk_s"],
+        frozen["failure"],
+        frozen["steps"],
+    )
+    assert trial.distance_m == frozen["distance_m"]
+    assert frozen["failure"] == "speed" and frozen["walk_s"] < 5.0
+    plain = walk(spring_flamingo, TurkeyWalking(spring_flamingo, task.params,
+                                                FixedPlacement(0.15, 0.35)), 5.0)  # fmt: skip
+    assert not plain.fell and plain.walked_s == 5.0
+
+
+def test_the_evaluation_applies_the_configs_failure_thresholds():
+    learner = new_learner(QUICK)
+    stalls = evaluate(QUICK.replace(max_step_interval_s=0.1), learner, episodes=2)
+    assert stalls["failures"]["stall"] == 2 and stalls["success_rate"] == 0.0
+    falls = evaluate(QUICK.replace(min_hip_height_m=0.9), learner, episodes=2)
+    assert falls["failures"]["fall"] == 2 and max(falls["walk_s_per_episode"]) < 0.02
+
+
+def test_the_frozen_tie_break_is_the_middle_of_the_action_set():
+    assert frozen_action(np.zeros(11)) == 5
+    assert frozen_action(np.zeros(4)) == 1  # indices 1 and 2 equally near 1.5: the lower
+    q = np.zeros(11)
+    q[3:8] = -0.5
+    assert frozen_action(q) == 2  # of 0..2 and 8..10, 2 and 8 are equally near 5
+    assert frozen_action(np.r_[-1.0, -0.2, -1.0]) == 1
+    with pytest.raises(ValueError, match="finite"):
+        frozen_action(np.array([0.0, np.nan]))
+    # A zero-knowledge agent, frozen, holds the middle action: the middle constant.
+    config = TWRLConfig(success_walk_s=2.0)
+    assert evaluate(config, new_learner(config), 1) == evaluate(config, "action:5", 1)
+    with pytest.raises(ValueError, match="actions"):
+        FrozenPolicy(new_learner(config), WalkingTask(config.replace(learn="both")).actions)
+
+
+def test_a_constant_far_behind_the_hip_never_walks():
+    result = evaluate(QUICK, "constant:-0.3", episodes=3)
+    assert result["success_rate"] == 0.0 and result["successes"] == 0
+    assert sum(result["failures"].values()) == 3 and max(result["walk_s_per_episode"]) < 3.0
+
+
+def test_raibert_with_the_ankle_control_walks_every_episode():
+    result = evaluate(QUICK, "raibert", episodes=3)
+    assert result["success_rate"] == 1.0, result["rows"]
+    assert result["walk_s_per_episode"] == [3.0] * 3
+    assert 0.3 < result["mean_speed_mps"] < 0.8
+
+
+@pytest.mark.parametrize(
+    "name, message",
+    [
+        ("raibert2", "policy must be one of"),
+        ("constant:far", "END_M in"),
+        ("constant:2", "END_M in"),
+        ("action:11", r"I in 0\.\.10"),
+        ("action:-1", r"I in 0\.\.10"),
+    ],
+)
+def test_bad_policies_are_refused_by_name(name, message):
+    with pytest.raises(ValueError, match=message):
+        baseline_policy(name, TWRLConfig())
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [({"episodes": 0}, "episodes"), ({"workers": 0}, "workers"), ({"seed": -2}, "seed")],
+)
+def test_bad_evaluation_settings_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        evaluate(QUICK, "raibert", **kwargs)
