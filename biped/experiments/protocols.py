@@ -25,8 +25,9 @@ import statistics
 from collections.abc import Sequence
 from pathlib import Path
 
+from biped.experiments.baselines import variant_baselines
 from biped.experiments.files import write_json
-from biped.experiments.seeds import run_seeds
+from biped.experiments.seeds import run_seeds, seed_dir
 from biped.robots.specs import SpringFlamingoSpec
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -88,8 +89,8 @@ def quantile(values: Sequence[float], p: float) -> float:
     return low + (high - low) * (x - i)
 
 
-def trial_statistics(summaries: Sequence[dict]) -> dict:
-    """Median and quartiles of trials to success (a failed run counts as +inf), and more."""
+def trial_quantiles(summaries: Sequence[dict]) -> dict:
+    """Runs, successes, median, quartiles and range of trials to success (a failure is +inf)."""
     trials = [s["trials_to_success"] if s["success"] else math.inf for s in summaries]
     return {
         "runs": len(summaries),
@@ -99,6 +100,13 @@ def trial_statistics(summaries: Sequence[dict]) -> dict:
         "trials_q3": quantile(trials, 0.75),
         "trials_min": min(trials, default=math.nan),
         "trials_max": max(trials, default=math.nan),
+    }
+
+
+def trial_statistics(summaries: Sequence[dict]) -> dict:
+    """:func:`trial_quantiles`, and the median wall and simulated seconds of the runs."""
+    return {
+        **trial_quantiles(summaries),
         "wall_s_median": statistics.median(s["wall_s"] for s in summaries),
         "sim_s_median": statistics.median(s["sim_s"] for s in summaries),
     }
@@ -110,23 +118,44 @@ def run_protocol(
     seeds: Sequence[int],
     max_workers: int | None = None,
     base: TWRLConfig | None = None,
+    episodes: int | None = 20,
+    evaluation_seed: int = 0,
 ) -> dict:
-    """Run every variant of protocol ``name`` over ``seeds``; write and return its summary."""
+    """Run every variant of protocol ``name`` over ``seeds``; write and return its summary.
+
+    With ``episodes`` (None: no evaluation), each variant's summary also holds ``held_out``,
+    its seeds' frozen agents on ``episodes`` held-out episodes of ``evaluation_seed``, and
+    ``baselines`` on the same episodes (:mod:`biped.experiments.baselines`), cached under
+    ``root/evaluations``.
+    """
     out = Path(root) / name
     result = {"protocol": name, "seeds": list(seeds), "variants": []}
     for label, config in protocol_variants(name, base):
         summaries = run_seeds(config, seeds, out / _slug(label), max_workers)
-        result["variants"].append(
-            {
-                "label": label,
-                "dir": _slug(label),
-                "config": config.to_dict(),
-                "statistics": trial_statistics(summaries),
-                "trials_to_success": [s["trials_to_success"] for s in summaries],
-                "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
-                "wall_s": [s["wall_s"] for s in summaries],
-            }
-        )
+        variant = {
+            "label": label,
+            "dir": _slug(label),
+            "config": config.to_dict(),
+            "statistics": trial_statistics(summaries),
+            "trials_to_success": [s["trials_to_success"] for s in summaries],
+            "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
+            "wall_s": [s["wall_s"] for s in summaries],
+        }
+        if episodes is not None:
+            run_dirs = [seed_dir(out / _slug(label), s) for s in seeds]
+            held_out, baselines = variant_baselines(
+                config, seeds, run_dirs, episodes, evaluation_seed, max_workers,
+                Path(root) / "evaluations",
+            )  # fmt: skip
+            drops = baselines["constant_dropping"]
+            drops["statistics"] = trial_quantiles(
+                [
+                    {"success": t is not None, "trials_to_success": t}
+                    for t in drops["trials_to_success"]
+                ]
+            )
+            variant.update(held_out=held_out, baselines=baselines)
+        result["variants"].append(variant)
         write_json(out / "summary.json", result)
     return result
 
@@ -144,9 +173,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("protocols", nargs="*", default=list(PROTOCOLS), choices=PROTOCOLS)
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1")
     parser.add_argument("--workers", type=int, default=None, help="processes (cpu count)")
+    parser.add_argument(
+        "--episodes", type=int, default=20, help="held-out episodes of each agent and baseline"
+    )
+    parser.add_argument("--evaluation-seed", type=int, default=0, help="their seed")
+    parser.add_argument(
+        "--no-evaluation", action="store_true", help="learning only: no held-out evaluation"
+    )
     args = parser.parse_args(argv)
+    episodes = None if args.no_evaluation else args.episodes
     for name in args.protocols:
-        result = run_protocol(name, args.runs_dir, range(args.seeds), args.workers)
+        result = run_protocol(
+            name, args.runs_dir, range(args.seeds), args.workers, None, episodes,
+            args.evaluation_seed,
+        )  # fmt: skip
         for v in result["variants"]:
             print(name, v["label"], v["statistics"], flush=True)
     return 0

@@ -66,6 +66,71 @@ def _table(protocol: str, summary: dict) -> list[str]:
     return lines
 
 
+_BASELINE_LINES = [
+    "Beside each learner, on the same held-out episodes (`biped evaluate`; episodes drawn from",
+    "`SeedSequence(S, spawn_key=(0xE7A1, episode))`, streams no learning run uses): each seed's",
+    "final agent frozen (greedy; ties, mostly untried actions still at Q = 0, broken toward the",
+    "middle of the action set); every action of the action set held constant every step (the",
+    "best of them, and how many walk every episode); Raibert's rule and the capture point (the",
+    "presets of `biped walk`). And *constant dropping*, a learner that learns nothing: seed s",
+    "tries the actions in the order `default_rng(s).permutation`, one per trial, each held every",
+    "step, drawing its starts from the same generator, and drops a constant when its trial",
+    "fails; it succeeds as TW-RL does, with one trial of 100 s without failure.",
+    "",
+]
+
+
+def _rate(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def _swing_label(constant: dict, learn: str) -> str:
+    end = f"{constant['end_ahead_of_hip_m']:g} m"
+    time = f"{constant['swing_time_s']:g} s"
+    return {"end-position": end, "swing-time": time}.get(learn, f"{end}, {time}")
+
+
+def _evaluation_table(summary: dict) -> list[str]:
+    """TW-RL's trials and its frozen agents' held-out success beside the baselines'."""
+    variants = [v for v in summary["variants"] if "held_out" in v]
+    if not variants:
+        return []
+    first = variants[0]["held_out"]
+    success_s = _number(variants[0]["config"]["success_walk_s"])
+    lines = [
+        f"Held out: every agent and baseline walks the same {first['episodes']} episodes of "
+        f"evaluation seed {first['seed']} (a success: {success_s} s without failure).",
+        "",
+        "| variant | TW-RL trials (median) | frozen TW-RL: held-out success, median [min, max] "
+        "| agents walking every episode | best constant (success) | constants walking every "
+        "episode | constant dropping: trials median [q1, q3] | Raibert | capture point |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for v in variants:
+        held, base = v["held_out"], v["baselines"]
+        rates = held["success_rate"]
+        best = base["best_constant"]
+        drop = base["constant_dropping"]["statistics"]
+        lines.append(
+            f"| {v['label']} | {_number(v['statistics']['trials_median'], 1)} "
+            f"| {_rate(held['success_rate_median'])} [{_rate(min(rates))}, {_rate(max(rates))}] "
+            f"| {sum(1 for r in rates if r == 1.0)}/{len(rates)} "
+            f"| {_swing_label(best, v['config']['learn'])} ({_rate(best['success_rate'])}) "
+            f"| {base['constants_walking_every_episode']}/{base['n_constants']} "
+            f"| {_number(drop['trials_median'], 1)} [{_number(drop['trials_q1'], 1)}, "
+            f"{_number(drop['trials_q3'], 1)}] "
+            f"| {_rate(base['raibert']['success_rate'])} "
+            f"| {_rate(base['capture_point']['success_rate'])} |"
+        )
+    if all(v["held_out"]["distinct_episodes"] == 1 for v in variants):
+        lines += [
+            "",
+            "From the fixed start nothing is random: every held-out episode is the same walk, so "
+            "each agent's and each constant's success is 0 or 1.",
+        ]
+    return [*lines, ""]
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -197,6 +262,7 @@ def write_report(
         f"The protocol summaries this page was made from are in `{runs.as_posix()}`; the runs",
         "themselves come back, bit for bit, from `python -m biped.experiments.protocols DIR`.",
         "",
+        *_BASELINE_LINES,
     ]
     for protocol in PROTOCOLS:
         path = runs / protocol / "summary.json"
@@ -206,6 +272,7 @@ def write_report(
         figure = _figure(protocol, summary, docs)
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += _notes(summary)
+        lines += _evaluation_table(summary)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
     lines += _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [

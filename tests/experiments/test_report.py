@@ -39,3 +39,32 @@ def test_report_has_tables_figures_and_update_costs(tmp_path):
     assert (tmp_path / "docs" / "figures" / "learning-ankle.png").stat().st_size > 1000
     for kind in ("table", "cmac", "grbf"):
         assert f"| {kind} |" in page
+
+
+def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "random-start").mkdir(parents=True)
+    variant = _variant("random start", [2, 3, None])
+    constant = {"end_ahead_of_hip_m": 0.11, "swing_time_s": 0.35, "success_rate": 0.9}
+    variant["held_out"] = {
+        "episodes": 20, "seed": 0, "distinct_episodes": 20,
+        "success_rate": [0.5, 1.0, 0.75], "success_rate_median": 0.75,
+    }  # fmt: skip
+    variant["baselines"] = {
+        "best_constant": constant,
+        "constants_walking_every_episode": 0,
+        "n_constants": 11,
+        "constant_dropping": {
+            "statistics": {"trials_median": 2.0, "trials_q1": 1.5, "trials_q3": float("inf")}
+        },
+        "raibert": {"success_rate": 0.95},
+        "capture_point": {"success_rate": 0.8},
+    }
+    summary = {"protocol": "random-start", "seeds": [0, 1, 2], "variants": [variant]}
+    write_json(runs / "random-start" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "the same 20 episodes of evaluation seed 0" in page
+    assert (
+        "| random start | 3.0 | 0.75 [0.50, 1.00] | 1/3 | 0.11 m (0.90) | 0/11 "
+        "| 2.0 [1.5, never] | 0.95 | 0.80 |" in page
+    )

@@ -1,0 +1,243 @@
+"""What a learner's numbers are compared with: baselines and frozen agents on held-out episodes.
+
+For one config (a protocol variant) and the seeds its learning runs used:
+
+- ``held_out``: each seed's final agent, frozen (:class:`~biped.tasks.frozen.FrozenPolicy`),
+  on the same held-out episodes (:func:`~biped.tasks.evaluate.evaluate`);
+- ``constants``: every action of the config's action set held every step, on the same episodes;
+  the best of them and how many walk every episode;
+- ``constant_dropping``: a learner that needs no learning. Its run of seed ``s`` draws a random
+  order of the actions (``numpy.random.default_rng(s).permutation``), then, from the same
+  generator, one start per trial as TW-RL does; trial ``k`` holds the next constant of the order
+  every step, and a constant is dropped when its trial fails. Its success criterion is TW-RL's:
+  one trial that walks ``success_walk_s``. With every constant dropped it has failed;
+- ``raibert`` and ``capture_point``: the analytic placements, on the same episodes.
+
+Every evaluation is written to a cache directory keyed by what determines it (the config, the
+policy or the agent's weights, the episodes and the evaluation seed), so protocols that share
+a variant (the default config is in five of them) evaluate it once.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from biped.control.placement import FixedPlacement
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.files import read_json, write_json
+from biped.tasks.evaluate import evaluate
+from biped.tasks.twrl import WalkingTask
+from biped.tasks.twrl_config import TWRLConfig
+
+#: What a summary keeps of an evaluation (the per-episode rows stay in the cache).
+EVALUATION_KEYS = (
+    "episodes",
+    "seed",
+    "success_rate",
+    "successes",
+    "walk_s_per_episode",
+    "mean_walk_s",
+    "mean_speed_mps",
+    "failures",
+    "distinct_episodes",
+)
+
+
+def constant_dropping(config: TWRLConfig, seed: int) -> dict:
+    """The constant-dropping baseline's run of ``seed`` (see the module).
+
+    Returns
+    -------
+    dict
+        ``success``, ``trials_to_success`` (None if every constant failed), ``trials``,
+        ``order`` (action indices in the order tried), ``final_action`` (the one that walked,
+        or None), ``walk_s_per_trial`` and ``sim_s``.
+    """
+    task = WalkingTask(config)
+    rng = np.random.default_rng(seed)
+    order = [int(a) for a in rng.permutation(task.actions.n_actions)]
+    walks: list[float] = []
+    final = None
+    for action in order[: config.max_trials]:
+        swing = task.actions.swing(action)
+        policy = FixedPlacement(swing.end_ahead_of_hip_m, swing.swing_time_s)
+        episode = task.run_episode(policy, rng)
+        walks.append(episode.walk_s)
+        if episode.failure is None:
+            final = action
+            break
+    return {
+        "seed": seed,
+        "success": final is not None,
+        "trials_to_success": len(walks) if final is not None else None,
+        "trials": len(walks),
+        "order": order,
+        "final_action": final,
+        "walk_s_per_trial": walks,
+        "sim_s": sum(walks),
+    }
+
+
+def _key(*parts: object) -> str:
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def _agent_digest(state: dict[str, np.ndarray]) -> str:
+    digest = hashlib.sha256()
+    for name in sorted(state):
+        digest.update(name.encode())
+        digest.update(np.ascontiguousarray(state[name]).tobytes())
+    return digest.hexdigest()[:20]
+
+
+def _job(job: tuple) -> dict:
+    """One cached piece of work.
+
+    ``(kind, cache, key, config, *arguments)``: kind "drop" with a seed (constant dropping),
+    "agent" with a checkpoint path, or "baseline" with a name, each of the last two followed by
+    the episodes and the evaluation seed.
+    """
+    kind, cache, key, config, *rest = job
+    path = Path(cache) / f"{key}.json" if cache is not None else None
+    if path is not None and path.exists():
+        return read_json(path)["result"]
+    config = TWRLConfig.from_dict(config)
+    if kind == "drop":
+        result = constant_dropping(config, rest[0])
+    else:
+        policy, episodes, seed = rest
+        if kind == "agent":
+            policy = load_checkpoint(policy).progress.learner
+        full = evaluate(config, policy, episodes=episodes, seed=seed)
+        result = {k: full[k] for k in EVALUATION_KEYS}
+    if path is not None:
+        write_json(path, {"job": [kind, key], "result": result})
+    return result
+
+
+def variant_baselines(
+    config: TWRLConfig,
+    seeds: Sequence[int],
+    run_dirs: Sequence[str | os.PathLike[str]],
+    episodes: int = 20,
+    evaluation_seed: int = 0,
+    max_workers: int | None = None,
+    cache_dir: str | os.PathLike[str] | None = None,
+) -> tuple[dict, dict]:
+    """The held-out evaluation of each seed's agent, and the baselines, of one config.
+
+    Parameters
+    ----------
+    config : TWRLConfig
+        The variant.
+    seeds, run_dirs : sequence
+        The learning runs (one directory with a ``checkpoint.npz`` per seed).
+    episodes, evaluation_seed : int
+        The held-out episodes (:func:`~biped.tasks.evaluate.evaluate`).
+    max_workers : int, optional
+        Processes (the cpu count by default); the results are the same for any number.
+    cache_dir : path, optional
+        Where each evaluation is cached (see the module).
+
+    Returns
+    -------
+    held_out, baselines : dict
+        See :func:`held_out_summary` and :func:`baseline_summary`.
+    """
+    data = config.to_dict()
+    cache = None if cache_dir is None else str(cache_dir)
+    if cache is not None:
+        Path(cache).mkdir(parents=True, exist_ok=True)
+    n_actions = WalkingTask(config).actions.n_actions
+    jobs = []
+    for run_dir in run_dirs:
+        path = Path(run_dir) / "checkpoint.npz"
+        digest = _agent_digest(load_checkpoint(path).progress.learner.state_dict())
+        key = _key("evaluate", data, digest, episodes, evaluation_seed)
+        jobs.append(("agent", cache, key, data, str(path), episodes, evaluation_seed))
+    names = [f"action:{a}" for a in range(n_actions)] + ["raibert", "capture-point"]
+    for name in names:
+        key = _key("evaluate", data, name, episodes, evaluation_seed)
+        jobs.append(("baseline", cache, key, data, name, episodes, evaluation_seed))
+    for seed in seeds:
+        jobs.append(("drop", cache, _key("drop", data, int(seed)), data, int(seed)))
+    workers = max_workers if max_workers is not None else os.cpu_count() or 1
+    if workers == 1:
+        results = [_job(job) for job in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(_job, jobs))
+    agents = results[: len(run_dirs)]
+    named = dict(zip(names, results[len(run_dirs) : len(run_dirs) + len(names)], strict=True))
+    drops = results[len(run_dirs) + len(names) :]
+    return held_out_summary(agents), baseline_summary(config, named, drops)
+
+
+def held_out_summary(agents: Sequence[dict]) -> dict:
+    """Per seed and over seeds: the frozen agents' held-out success rates and walks."""
+    rates = [a["success_rate"] for a in agents]
+    return {
+        "episodes": agents[0]["episodes"] if agents else 0,
+        "seed": agents[0]["seed"] if agents else None,
+        "distinct_episodes": agents[0]["distinct_episodes"] if agents else 0,
+        "success_rate": rates,
+        "success_rate_median": _median(rates),
+        "mean_walk_s": [a["mean_walk_s"] for a in agents],
+        "mean_speed_mps": [a["mean_speed_mps"] for a in agents],
+        "failures": [a["failures"] for a in agents],
+    }
+
+
+def baseline_summary(config: TWRLConfig, named: dict, drops: Sequence[dict]) -> dict:
+    """The constants, the best of them, constant dropping, Raibert and the capture point.
+
+    ``drops`` are :func:`constant_dropping`'s runs, one per seed.
+    """
+    actions = WalkingTask(config).actions
+    constants = []
+    for name, result in named.items():
+        if not name.startswith("action:"):
+            continue
+        swing = actions.swing(int(name.partition(":")[2]))
+        constants.append(
+            {
+                "action": int(name.partition(":")[2]),
+                "end_ahead_of_hip_m": swing.end_ahead_of_hip_m,
+                "swing_time_s": swing.swing_time_s,
+                **{k: result[k] for k in ("success_rate", "mean_walk_s", "mean_speed_mps")},
+            }
+        )
+    best = max(constants, key=lambda c: (c["success_rate"], c["mean_walk_s"], -c["action"]))
+    rates = {c["action"]: c["success_rate"] for c in constants}
+    finals = [d["final_action"] for d in drops]
+    return {
+        "constants": constants,
+        "best_constant": best,
+        "constants_walking_every_episode": sum(1 for c in constants if c["success_rate"] == 1.0),
+        "n_constants": len(constants),
+        "constant_dropping": {
+            "runs": len(drops),
+            "successes": sum(1 for d in drops if d["success"]),
+            "trials_to_success": [d["trials_to_success"] for d in drops],
+            "final_action": finals,
+            "final_constant_success_rate": [None if a is None else rates[a] for a in finals],
+        },
+        "raibert": named["raibert"],
+        "capture_point": named["capture-point"],
+    }
+
+
+def _median(values: Sequence[float]) -> float:
+    ordered = sorted(values)
+    if not ordered:
+        return math.nan
+    mid = len(ordered) // 2
+    return ordered[mid] if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2.0
