@@ -4,9 +4,12 @@
   seconds, the simulated seconds in it, and their ratio.
 - Microseconds per Q update for the table, the CMAC and the Gaussian RBF, as the runs configure
   them, measured in the same process one after the other.
+- ``biped evaluate`` of 20 held-out episodes of 100 s (Raibert's rule from random starts, so
+  that the episodes differ and nearly all walk the whole 100 s) on two worker processes:
+  ``evaluate_20_episodes_wall_s``, the simulated seconds and their ratio.
 
-Run: ``python benchmarks/bench_learning.py`` (one core; the first run compiles Numba kernels,
-which is done before anything is timed).
+Run: ``python benchmarks/bench_learning.py`` (one core, two for the evaluation; the first run
+compiles Numba kernels, which is done before anything is timed).
 """
 
 from __future__ import annotations
@@ -17,7 +20,28 @@ import time
 
 from biped.experiments.run import run_learning
 from biped.experiments.timing import q_update_us_by_approximator
+from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig
+
+#: Worker processes of the timed evaluation (the issue's bar: under a minute on 2 cores).
+EVALUATION_WORKERS = 2
+
+
+def evaluation_figures() -> dict:
+    """Time ``biped evaluate`` of 20 episodes of 100 s on :data:`EVALUATION_WORKERS` processes."""
+    config = TWRLConfig(random_start=True)
+    started = time.perf_counter()
+    result = evaluate(config, "raibert", episodes=20, seed=0, workers=EVALUATION_WORKERS)
+    wall = time.perf_counter() - started
+    sim_s = sum(result["walk_s_per_episode"])
+    return {
+        "wall_s": round(wall, 2),
+        "policy": "raibert, random start, evaluation seed 0",
+        "workers": EVALUATION_WORKERS,
+        "sim_s": round(sim_s, 1),
+        "sim_over_wall": round(sim_s / wall, 1),
+        "success_rate": result["success_rate"],
+    }
 
 
 def main() -> None:
@@ -27,6 +51,7 @@ def main() -> None:
     started = time.perf_counter()
     summary = run_learning(config, 0)
     wall = time.perf_counter() - started
+    evaluation = evaluation_figures()
     report = {
         "learning_run": {
             "config": "fixed start, ankle control, CMAC, end position (defaults), seed 0",
@@ -38,6 +63,8 @@ def main() -> None:
             "q_updates": summary["q_updates"],
         },
         "q_update_us": q_update_us_by_approximator(config),
+        "evaluation": evaluation,
+        "evaluate_20_episodes_wall_s": evaluation["wall_s"],
         "python": platform.python_version(),
         "machine": platform.machine(),
     }

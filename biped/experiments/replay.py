@@ -4,9 +4,10 @@ A run is reproducible bit for bit from its config and seed, so trial ``n`` of a 
 by learning again, silently, through trials 1 to n - 1, then recording trial n: no time series
 need be stored while learning. The last trial of a successful run is the walk that succeeded.
 
-(Replaying the final agent greedily is not the same walk: with optimistic initial values every
-untried action keeps the top value 0, and which of those a trial takes depends on the
-generator's ties, so a frozen greedy replay may try an action that learning never did.)
+(Replaying the final agent frozen, :class:`~biped.tasks.frozen.FrozenPolicy`, is not the same
+walk: with optimistic initial values every untried action keeps the top value 0; learning broke
+those ties with the run's generator, the frozen policy toward the middle of the action set, so
+it may try an action that learning never did. :mod:`biped.tasks.evaluate` judges it.)
 """
 
 from __future__ import annotations
