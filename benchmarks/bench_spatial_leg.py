@@ -1,7 +1,8 @@
 """Speed of M2's leg kernels (biped.control.spatial_leg) against the Pinocchio transform.
 
 Prints one JSON object: microseconds per call of ``SpatialLeg.stance_torques``,
-``relative_jacobian``, ``ankle_in_hip``, ``swing_ik`` and ``ankle_torque_bounds`` (the Python
+``relative_jacobian``, ``ankle_in_hip``, ``swing_ik``, ``ankle_torque_bounds`` and
+``LegPairSensing.sense`` (both legs' sensing and ``J_rel^T`` in one call) (the Python
 methods, and the Numba kernels called directly, as a compiled controller would), beside one
 ``FrameVMC.torques`` call measured in the same run, and the ratios to it. Each figure is the
 best of ``--repeats`` loops over seeded random configurations, and includes the loop's own cost
@@ -20,7 +21,12 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
-from biped.control.spatial_leg import SpatialLeg, stance_torques_into, swing_ik_into
+from biped.control.spatial_leg import (
+    LegPairSensing,
+    SpatialLeg,
+    stance_torques_into,
+    swing_ik_into,
+)
 from biped.control.vmc import FrameVMC
 from biped.robots import make_robot
 
@@ -55,6 +61,9 @@ def main(argv: list[str] | None = None) -> dict:
     targets = rng.uniform([-0.3, -0.1, -0.8], [0.3, 0.25, -0.6], (n, 3))
     rpys = rng.uniform(-0.2, 0.2, (n, 3))
     out6 = np.empty(6)
+    sensing = LegPairSensing(robot)
+    vs = rng.normal(size=(n, robot.nv))
+    forces = rng.uniform(0.0, 100.0, (len(robot.contact_points), 3))
     calls, repeats = args.calls, args.repeats
     g, qi, ax, quat, lengths = leg.geometry, leg.q_index, leg.axes, leg.quat_index, leg.lengths_m
 
@@ -73,6 +82,7 @@ def main(argv: list[str] | None = None) -> dict:
             targets[i % n], rpys[i % n], 0.1, g, lengths, out6
         ),
         "ankle_torque_bounds_us": lambda i: leg.ankle_torque_bounds(150.0, 0.01, 5.0, -3.0, 0.05),
+        "sense_both_legs_us": lambda i: sensing.sense(qs[i % n], vs[i % n], forces),
     }
     for call in timings.values():
         call(0)  # compile (or load from the cache) before timing

@@ -703,3 +703,231 @@ class SpatialLeg:
         return self.sole.ankle_torque_bounds(
             normal_force_n, margin_m, ground_force_x_n, ground_force_y_n, ankle_roll_rad
         )
+
+
+# -- the sensing of a 3D tick in one call ---------------------------------------------------
+
+#: The body's attitude and velocity, in the heading frame (world axes turned by the body's yaw).
+BODY_STATE_DTYPE = np.dtype(
+    [
+        ("roll_rad", np.float64),
+        ("pitch_rad", np.float64),
+        ("yaw_rad", np.float64),
+        ("forward_speed_mps", np.float64),
+        ("lateral_speed_mps", np.float64),
+        ("vertical_speed_mps", np.float64),
+        ("roll_rate_radps", np.float64),
+        ("pitch_rate_radps", np.float64),
+        ("yaw_rate_radps", np.float64),
+    ]
+)
+#: One leg's geometry and load: positions in the heading frame (m), forces (N).
+LEG_STATE_DTYPE = np.dtype(
+    [
+        ("ankle_ahead_of_body_m", np.float64),
+        ("ankle_left_of_body_m", np.float64),
+        ("ankle_above_body_m", np.float64),
+        ("ankle_ahead_of_hip_m", np.float64),
+        ("ankle_left_of_hip_m", np.float64),
+        ("ankle_above_hip_m", np.float64),
+        ("body_above_sole_m", np.float64),
+        ("foot_load_n", np.float64),
+        ("heel_load_n", np.float64),
+        ("ground_force_x_n", np.float64),
+        ("ground_force_y_n", np.float64),
+        ("ground_force_normal_n", np.float64),
+        ("ankle_roll_rad", np.float64),
+    ]
+)
+
+
+@numba.njit(cache=True)
+def sense_into(
+    q: np.ndarray,
+    v: np.ndarray,
+    point_force_n: np.ndarray,
+    q_index: np.ndarray,
+    quat_index: int,
+    geometry: np.ndarray,
+    axes: np.ndarray,
+    foot_points: np.ndarray,
+    heel_points: np.ndarray,
+    sole_below_ankle_m: float,
+    body: np.ndarray,
+    legs: np.ndarray,
+    rows: np.ndarray,
+) -> None:
+    """Everything a 3D Turkey Walking tick reads of its sensors, both legs, in one call.
+
+    Parameters
+    ----------
+    q, v : numpy.ndarray
+        Configuration (nq,) and velocity (nv,); the base velocity in the body frame, as
+        Pinocchio's free flyer has it (its linear part at the base origin).
+    point_force_n : numpy.ndarray
+        (n_points, 3) the ground's force on each contact point, world axes (N).
+    q_index, geometry : numpy.ndarray
+        (2, 6) and (2, 7, 4, 3): :attr:`SpatialLeg.q_index` and :attr:`SpatialLeg.geometry`
+        of the left and the right leg; ``quat_index`` and ``axes`` as in
+        :func:`stance_torques_into`.
+    foot_points, heel_points : numpy.ndarray
+        (2, k) and (2, m), int: each foot's contact points, and those of its heel.
+    sole_below_ankle_m : float
+        The sole below the ankle point (m).
+    body : numpy.ndarray
+        (1,) of :data:`BODY_STATE_DTYPE`, written.
+    legs : numpy.ndarray
+        (2,) of :data:`LEG_STATE_DTYPE`, written; the ground force in the foot's axes.
+    rows : numpy.ndarray
+        (2, 6, 6), written: each leg's ``J_rel^T`` (joint torques = ``rows @ W``).
+    """
+    R0 = _base_rotation(q, quat_index)
+    b = body[0]
+    b.roll_rad = math.atan2(R0[7], R0[8])
+    b.pitch_rad = math.asin(min(1.0, max(-1.0, -R0[6])))
+    b.yaw_rad = math.atan2(R0[3], R0[0])
+    cy, sy = math.cos(b.yaw_rad), math.sin(b.yaw_rad)
+    lin = _apply(R0, v[0], v[1], v[2])
+    ang = _apply(R0, v[3], v[4], v[5])
+    b.forward_speed_mps = cy * lin[0] + sy * lin[1]
+    b.lateral_speed_mps = -sy * lin[0] + cy * lin[1]
+    b.vertical_speed_mps = lin[2]
+    b.roll_rate_radps = cy * ang[0] + sy * ang[1]
+    b.pitch_rate_radps = -sy * ang[0] + cy * ang[1]
+    b.yaw_rate_radps = ang[2]
+    for leg in range(2):
+        g = geometry[leg]
+        R, p = _start(q, quat_index, g)
+        hip = p
+        for k in range(6):
+            R, p = _place(R, p, g, k)
+            if k == 0:
+                hip = p
+            a = axes[k]
+            rx, ry, rz = -p[0], -p[1], -p[2]
+            ax, ay, az = R[a], R[3 + a], R[6 + a]
+            rows[leg, k, 0] = ry * az - rz * ay
+            rows[leg, k, 1] = rz * ax - rx * az
+            rows[leg, k, 2] = rx * ay - ry * ax
+            rows[leg, k, 3] = -ax
+            rows[leg, k, 4] = -ay
+            rows[leg, k, 5] = -az
+            R = _turn(R, a, q[q_index[leg, k]])
+        s = legs[leg]
+        # p: the ankle point from P; R: the foot's rotation.
+        s.ankle_ahead_of_body_m = cy * p[0] + sy * p[1]
+        s.ankle_left_of_body_m = -sy * p[0] + cy * p[1]
+        s.ankle_above_body_m = p[2]
+        dx, dy = p[0] - hip[0], p[1] - hip[1]
+        s.ankle_ahead_of_hip_m = cy * dx + sy * dy
+        s.ankle_left_of_hip_m = -sy * dx + cy * dy
+        s.ankle_above_hip_m = p[2] - hip[2]
+        s.body_above_sole_m = sole_below_ankle_m * R[8] - p[2]
+        fx = fy = fz = 0.0
+        for i in foot_points[leg]:
+            fx += point_force_n[i, 0]
+            fy += point_force_n[i, 1]
+            fz += point_force_n[i, 2]
+        heel = 0.0
+        for i in heel_points[leg]:
+            heel += point_force_n[i, 2]
+        s.foot_load_n = fz
+        s.heel_load_n = heel
+        s.ground_force_x_n = R[0] * fx + R[3] * fy + R[6] * fz
+        s.ground_force_y_n = R[1] * fx + R[4] * fy + R[7] * fz
+        s.ground_force_normal_n = R[2] * fx + R[5] * fy + R[8] * fz
+        s.ankle_roll_rad = q[q_index[leg, 5]]
+
+
+@numba.njit(cache=True)
+def single_support_into(
+    rows: np.ndarray,
+    wrench: np.ndarray,
+    ankle_pitch_nm: float,
+    ankle_roll_nm: float,
+    tau_out: np.ndarray,
+) -> float:
+    """Single support: choose ``F_x, F_y`` so that the ankles carry the given torques.
+
+    A foot on the ground cannot take any ankle torque (its sole bounds them), so the tick
+    commands ``F_z`` and the moment ``M`` and lets the horizontal force follow from the two
+    ankle rows of ``J_rel^T``: ``rows[4] . W = ankle_pitch_nm`` and ``rows[5] . W =
+    ankle_roll_nm``, a 2x2 linear system in ``(F_x, F_y)``. Writes ``F_x, F_y`` into ``wrench``
+    (6,), the leg's six torques into ``tau_out`` (6,), and returns the system's determinant
+    (N m / N squared; near zero when the leg is stretched along the horizontal).
+    """
+    a, c = rows[4, 0], rows[4, 1]
+    d, e = rows[5, 0], rows[5, 1]
+    r4 = ankle_pitch_nm
+    r5 = ankle_roll_nm
+    for i in range(2, 6):
+        r4 -= rows[4, i] * wrench[i]
+        r5 -= rows[5, i] * wrench[i]
+    det = a * e - c * d
+    wrench[0] = (e * r4 - c * r5) / det
+    wrench[1] = (a * r5 - d * r4) / det
+    for k in range(6):
+        total = 0.0
+        for i in range(6):
+            total += rows[k, i] * wrench[i]
+        tau_out[k] = total
+    return det
+
+
+class LegPairSensing:
+    """Both legs of a 3D robot sensed in one Numba call (:func:`sense_into`).
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3D robot of M2's structure.
+
+    Attributes
+    ----------
+    legs : tuple of SpatialLeg
+        The left and the right leg.
+    body : numpy.ndarray
+        (1,) of :data:`BODY_STATE_DTYPE`: the last :meth:`sense` call's body state.
+    leg_state : numpy.ndarray
+        (2,) of :data:`LEG_STATE_DTYPE`, left then right.
+    rows : numpy.ndarray
+        (2, 6, 6): each leg's ``J_rel^T``.
+    """
+
+    def __init__(self, robot: Robot) -> None:
+        self.legs = (SpatialLeg(robot, "left"), SpatialLeg(robot, "right"))
+        self.q_index = np.stack([leg.q_index for leg in self.legs])
+        self.geometry = np.stack([leg.geometry for leg in self.legs])
+        self.axes = self.legs[0].axes
+        self.quat_index = self.legs[0].quat_index
+        feet = [robot.contact_points_of(side) for side in ("left", "right")]
+        heels = [[i for i in f if robot.contact_points[i].local_position_m[0] < 0.0] for f in feet]
+        if len({len(f) for f in feet}) != 1 or len({len(h) for h in heels}) != 1 or not heels[0]:
+            raise ValueError(f"robot {robot.name!r}: the feet's contact points do not pair up")
+        self.foot_points = np.array(feet, dtype=np.int64)
+        self.heel_points = np.array(heels, dtype=np.int64)
+        self.sole_below_ankle_m = float(robot.spec.sole_below_ankle_m)
+        self.body = np.zeros(1, dtype=BODY_STATE_DTYPE)
+        self.leg_state = np.zeros(2, dtype=LEG_STATE_DTYPE)
+        self.rows = np.zeros((2, 6, 6))
+
+    def sense(
+        self, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fill and return (:attr:`body`, :attr:`leg_state`, :attr:`rows`); reused each call."""
+        sense_into(
+            q,
+            v,
+            point_force_n,
+            self.q_index,
+            self.quat_index,
+            self.geometry,
+            self.axes,
+            self.foot_points,
+            self.heel_points,
+            self.sole_below_ankle_m,
+            self.body,
+            self.leg_state,
+            self.rows,
+        )
+        return self.body, self.leg_state, self.rows

@@ -6,7 +6,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from biped.control.spatial_leg import LEG_JOINTS, SpatialLeg
+from biped.control.spatial_leg import (
+    LEG_JOINTS,
+    LegPairSensing,
+    SpatialLeg,
+    single_support_into,
+)
 from biped.control.vmc import FrameVMC
 from biped.robots import build_robot, make_robot, vary
 from biped.robots.specs import M2Spec
@@ -61,11 +66,11 @@ def test_stance_transform_equals_frame_vmc(m2, side):
     for _ in range(1000):
         q = random_configuration(m2, rng)
         wrench = rng.uniform(-300.0, 300.0, 6)
-        reference = vmc.torques(q, wrench)
+        J = vmc.relative_jacobian(q)
+        reference = J.T @ wrench  # FrameVMC.torques(q, wrench), without a second Jacobian
         worst_tau = max(
             worst_tau, np.abs(leg.stance_torques(q, wrench) - reference[leg.v_index]).max()
         )
-        J = vmc.relative_jacobian(q)
         worst_jacobian = max(
             worst_jacobian, np.abs(leg.relative_jacobian(q) - J[:, leg.v_index]).max()
         )
@@ -416,3 +421,92 @@ def test_cop_bounds_corners_land_on_the_sole_with_the_ankle_rolled(m2):
                 xs.append(x)
         assert min(xs) == pytest.approx(-sole.heel_behind_ankle_m + margin, abs=1e-9)
         assert max(xs) == pytest.approx(sole.toe_ahead_of_ankle_m - margin, abs=1e-9)
+
+
+def test_sensing_both_legs_in_one_call_equals_pinocchio(m2):
+    """Every field of :func:`sense_into` against Pinocchio's frames, velocities and FrameVMC."""
+    sensing = LegPairSensing(m2)
+    model, data = m2.model, m2.model.createData()
+    body_frame = m2.frame_id("body")
+    vmcs = [FrameVMC(m2, "body", leg.foot_frame) for leg in sensing.legs]
+    rng = np.random.default_rng(21)
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    for _ in range(100):
+        q = random_configuration(m2, rng)
+        # Keep the pitch inside (-pi/2, pi/2), where roll-pitch-yaw is unique.
+        rpy = rng.uniform([-np.pi, -1.4, -np.pi], [np.pi, 1.4, np.pi])
+        q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(*rpy)).coeffs()
+        v = rng.normal(size=m2.nv)
+        forces = rng.uniform(-50.0, 200.0, (len(m2.contact_points), 3))
+        body, legs, rows = sensing.sense(q, v, forces)
+        pin.forwardKinematics(model, data, q, v)
+        pin.updateFramePlacements(model, data)
+        np.testing.assert_allclose(
+            [body["roll_rad"][0], body["pitch_rad"][0], body["yaw_rad"][0]], rpy, atol=1e-9
+        )
+        heading = pin.rpy.rpyToMatrix(0.0, 0.0, rpy[2]).T
+        twist = pin.getFrameVelocity(model, data, body_frame, world)
+        speeds = heading @ twist.linear
+        rates = heading @ twist.angular
+        for name, value in zip(
+            ("forward_speed_mps", "lateral_speed_mps", "vertical_speed_mps"), speeds, strict=True
+        ):
+            assert body[name][0] == pytest.approx(value, abs=1e-12)
+        for name, value in zip(
+            ("roll_rate_radps", "pitch_rate_radps", "yaw_rate_radps"), rates, strict=True
+        ):
+            assert body[name][0] == pytest.approx(value, abs=1e-12)
+        origin = data.oMf[body_frame].translation
+        for k, (leg, side) in enumerate(zip(sensing.legs, ("left", "right"), strict=True)):
+            s = legs[k]
+            foot = data.oMf[m2.frame_id(leg.foot_frame)]
+            hip = data.oMf[m2.frame_id(f"{side}_hip_yaw")].translation
+            from_body = heading @ (foot.translation - origin)
+            from_hip = heading @ (foot.translation - hip)
+            np.testing.assert_allclose(
+                [s["ankle_ahead_of_body_m"], s["ankle_left_of_body_m"], s["ankle_above_body_m"]],
+                from_body,
+                atol=1e-12,
+            )
+            np.testing.assert_allclose(
+                [s["ankle_ahead_of_hip_m"], s["ankle_left_of_hip_m"], s["ankle_above_hip_m"]],
+                from_hip,
+                atol=1e-12,
+            )
+            sole = data.oMf[m2.frame_id(leg.sole_frame)].translation
+            assert s["body_above_sole_m"] == pytest.approx(origin[2] - sole[2], abs=1e-12)
+            points = list(m2.contact_points_of(side))
+            heels = [i for i in points if "back" in m2.contact_points[i].name]
+            total = forces[points].sum(axis=0)
+            assert s["foot_load_n"] == pytest.approx(total[2], abs=1e-9)
+            assert s["heel_load_n"] == pytest.approx(forces[heels, 2].sum(), abs=1e-9)
+            np.testing.assert_allclose(
+                [s["ground_force_x_n"], s["ground_force_y_n"], s["ground_force_normal_n"]],
+                foot.rotation.T @ total,
+                atol=1e-9,
+            )
+            assert s["ankle_roll_rad"] == q[leg.q_index[5]]
+            np.testing.assert_allclose(
+                rows[k], vmcs[k].relative_jacobian(q)[:, leg.v_index].T, atol=1e-10
+            )
+
+
+def test_single_support_solves_the_ankle_rows(m2):
+    """F_x, F_y chosen so that the ankles carry the wanted torques; the rest of W unchanged,
+    and the leg's torques are J_rel^T of the completed wrench."""
+    leg = SpatialLeg(m2, "left")
+    rng = np.random.default_rng(22)
+    tau = np.empty(6)
+    for _ in range(200):
+        q = random_configuration(m2, rng)
+        rows = leg.relative_jacobian(q).T.copy()
+        wrench = rng.uniform(-200.0, 200.0, 6)
+        commanded = wrench.copy()
+        pitch, roll = rng.uniform(-20.0, 20.0, 2)
+        det = single_support_into(rows, wrench, pitch, roll, tau)
+        if abs(det) < 1e-3:
+            continue  # the leg stretched along the horizontal: no horizontal force does it
+        np.testing.assert_array_equal(wrench[2:], commanded[2:])
+        np.testing.assert_allclose(tau, leg.stance_torques(q, wrench), atol=1e-9)
+        assert tau[4] == pytest.approx(pitch, abs=1e-9)
+        assert tau[5] == pytest.approx(roll, abs=1e-9)
