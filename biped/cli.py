@@ -195,6 +195,7 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not 0.0 < args.speed <= MAX_SPEED_MPS:
         raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
+    _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     _compile_note()
     controller = None
     if args.controller == "learned":
@@ -211,11 +212,31 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError("--agent goes with --controller learned")
     t0 = time.perf_counter()
     report = run_walk_command(
-        robot, args.controller, args.speed, args.duration, args.plot, controller=controller
+        robot,
+        args.controller,
+        args.speed,
+        args.duration,
+        args.plot,
+        controller=controller,
+        terrain=args.terrain,
+        seed=args.seed,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
     return 0
+
+
+def _check_seed(seed: int) -> None:
+    if seed < 0:
+        raise ValueError(f"--seed must be a non-negative integer, got {seed}")
+
+
+def _terrain_of(text: str, seed: int):
+    """The terrain of ``--terrain`` (random slopes drawn from ``--seed``)."""
+    from biped.dynamics.terrain import parse_terrain_spec
+
+    _check_seed(seed)
+    return parse_terrain_spec(text, "--terrain").make(np.random.default_rng(seed))
 
 
 def _check_vmc(args: argparse.Namespace) -> int:
@@ -228,9 +249,10 @@ def _check_vmc(args: argparse.Namespace) -> int:
     return 0
 
 
-def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: float):
+def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: float, terrain=None):
     """A motion to animate: a walk for a planar robot, stand-then-go-limp for a 3D one.
 
+    ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`) is the ground; flat by default.
     Returns the times (n,), configurations (n, nq), and a title.
     """
     from biped.dynamics import Simulator
@@ -243,12 +265,13 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
             robot,
             make_controller(robot, controller, speed_mps),
             duration_s,
+            terrain=terrain,
             record=True,
             record_every=10,
         )
         title = f"{controller} at {speed_mps:g} m/s"
         return result.record.t_s, result.record.q, title
-    sim = Simulator(robot)
+    sim = Simulator(robot, terrain=terrain)
     q_ref = robot.neutral_configuration()
     sim.reset(q_ref)
     iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
@@ -276,6 +299,8 @@ def _animate(args: argparse.Namespace) -> int:
         raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
     if args.run_dir is None and not 0.0 < args.speed <= MAX_SPEED_MPS:
         raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
+    if args.run_dir is not None and args.terrain is not None:
+        raise ValueError("--terrain goes with --robot; a run's trial is shown on the run's terrain")
     _compile_note()
     if args.run_dir is not None:
         from biped.experiments.plots import walk_times
@@ -284,12 +309,13 @@ def _animate(args: argparse.Namespace) -> int:
         trial = args.trial if args.trial is not None else len(walk_times(Path(args.run_dir)))
         robot, record, walk = record_trial(args.run_dir, trial, every=10)
         keep = walk.t_s <= args.duration
-        t, q = walk.t_s[keep], walk.q[keep]
+        t, q, terrain = walk.t_s[keep], walk.q[keep], walk.terrain
         title = f"trial {trial} ({record.walk_s:.1f} s walked)"
     else:
         robot = _robot_from_args(args)
-        t, q, title = record_motion(robot, args.controller, args.speed, args.duration)
-    path = animate(robot, t, q, args.output, title=title)
+        terrain = _terrain_of(args.terrain or "flat", args.seed)
+        t, q, title = record_motion(robot, args.controller, args.speed, args.duration, terrain)
+    path = animate(robot, t, q, args.output, title=title, terrain=terrain)
     print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")
     return 0
 
@@ -341,6 +367,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "ankle_control": False if args.no_ankle_control else None,
         "random_start": True if args.random_start else None,
         "max_trials": args.max_trials,
+        "terrain": args.terrain,
         "seed": args.seed,
     }
 
@@ -453,6 +480,14 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
     }
 
 
+#: The ``--terrain`` forms, for the help of every command that takes it.
+TERRAIN_HELP = (
+    "the ground: flat (default), slope:RAD (uphill for RAD > 0, |RAD| <= 0.5, from x = 1 m), "
+    "stairs:RISE_M:TREAD_M (from x = 1 m; a negative rise steps down), or random-slopes:MAX_RAD "
+    "(1 m segments of random slope in [-MAX_RAD, MAX_RAD] from x = 2 m"
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``biped`` command."""
     parser = argparse.ArgumentParser(
@@ -519,6 +554,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--random-start", action="store_true",
         help="start each trial in one of six postures at a random speed",
     )  # fmt: skip
+    learn.add_argument(
+        "--terrain", default=None, metavar="SPEC", help=TERRAIN_HELP + "; drawn anew each trial)"
+    )
     learn.add_argument(
         "--seed", type=int, default=None, help="seeds the run's only generator (default 0)"
     )
@@ -595,6 +633,10 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     walk.add_argument("--speed", type=float, default=0.5, help="desired speed (m/s)")
     walk.add_argument("--duration", type=float, default=20.0, help="simulated seconds (s)")
+    walk.add_argument(
+        "--terrain", default="flat", metavar="SPEC", help=TERRAIN_HELP + ", drawn from --seed)"
+    )
+    walk.add_argument("--seed", type=int, default=0, help="seeds the random terrain (default 0)")
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
     walk.add_argument("--json", action="store_true", help="print one JSON object")
     walk.set_defaults(func=_walk)
@@ -639,6 +681,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --robot: planar robots walk with this controller (3D ones stand, then go limp)",
     )
     anim.add_argument("--speed", type=float, default=0.7, help="with --robot: desired speed (m/s)")
+    anim.add_argument(
+        "--terrain", default=None, metavar="SPEC",
+        help="with --robot: " + TERRAIN_HELP + ", drawn from --seed); with DIR the run's own",
+    )  # fmt: skip
+    anim.add_argument(
+        "--seed", type=int, default=0, help="with --robot: seeds the random terrain (default 0)"
+    )
     anim.add_argument(
         "--duration", type=float, default=6.0,
         help="simulated seconds to show (s); with DIR, the first seconds of the trial",

@@ -8,7 +8,15 @@ from biped.dynamics.simulator import (
     SimulationDiverged,
     Simulator,
 )
-from biped.dynamics.terrain import Terrain, flat, random_slopes, slope, steps
+from biped.dynamics.terrain import (
+    Terrain,
+    TerrainSpec,
+    flat,
+    parse_terrain_spec,
+    random_slopes,
+    slope,
+    steps,
+)
 
 __all__ = [
     "DEFAULT_CONTROL_PERIOD_S",
@@ -18,7 +26,9 @@ __all__ = [
     "SimulationDiverged",
     "Simulator",
     "Terrain",
+    "TerrainSpec",
     "flat",
+    "parse_terrain_spec",
     "random_slopes",
     "slope",
     "steps",

@@ -14,6 +14,7 @@ external-force slots before each physics step.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from dataclasses import dataclass
@@ -256,14 +257,15 @@ class Simulator:
         # Foot points first, so that their indices are those of robot.contact_points.
         points = robot.contact_points + robot.body_points
         n_feet = len(robot.contact_points)
-        self._ip = self.layout.pack_ints(
+        self._int_parts = (
             tree.joints,
             [(c.joint_id, _FOOT_CODES[c.foot]) for c in points],
             robot.actuated_v_index,
             [(model.joints[j].idx_q, model.joints[j].idx_v) for j in stop_ids],
         )
+        self._ip = self.layout.pack_ints(*self._int_parts)
         lag_alpha = 1.0 if actuator_lag_s == 0.0 else -math.expm1(-self.dt_s / actuator_lag_s)
-        self._fp = self.layout.pack_floats(
+        self._float_parts = (
             self.dt_s,
             lag_alpha,
             self.contact.as_array(),
@@ -276,8 +278,8 @@ class Simulator:
                     for s in stops
                 ]
             ).reshape(-1, 4),
-            self.terrain.knots,
         )
+        self._fp = self.layout.pack_floats(*self._float_parts, self.terrain.knots)
         s = self.layout.state_slices()
         f = self.layout.flag_slices()
         self._x = np.zeros(s["_size"].stop)
@@ -350,6 +352,15 @@ class Simulator:
     def point_depth_m(self) -> np.ndarray:
         """Penetration depth of each contact point (m, negative above the ground)."""
         return self._point_depth.copy()
+
+    def set_terrain(self, terrain: Terrain) -> None:
+        """Walk on ``terrain`` from the next :meth:`reset` on (a new ground for a new run)."""
+        if not isinstance(terrain, Terrain):
+            raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
+        self.terrain = terrain
+        self.layout = dataclasses.replace(self.layout, n_knots=terrain.x_m.size)
+        self._ip = self.layout.pack_ints(*self._int_parts)
+        self._fp = self.layout.pack_floats(*self._float_parts, terrain.knots)
 
     @property
     def body_names(self) -> tuple[str, ...]:

@@ -59,7 +59,7 @@ class _RecordingTask(WalkingTask):
             return super()._walk(controller, sensors)
         finally:
             del self.sim.step  # back to the class's method
-            self.record = recorder.finish()
+            self.record = recorder.finish(self.sim.terrain)
 
 
 def record_trial(

@@ -9,8 +9,11 @@ starts from the fixed start (legs parallel, 0.4 m/s) or a random one, walks unti
 is a :class:`Progress` (the learner, the generator, the records), which is what a checkpoint
 holds.
 
-Every random draw (tie-breaks, start postures and speeds) comes from the run's one
-``numpy.random.Generator``, so a seed reproduces a run bit for bit.
+Every random draw (tie-breaks, start postures and speeds, random terrains) comes from the run's
+one ``numpy.random.Generator``, so a seed reproduces a run bit for bit. A trial's start and
+surroundings are its :class:`~biped.tasks.conditions.TrialConditions`:
+:meth:`WalkingTask.conditions` draws them, :meth:`WalkingTask.begin` sets the simulator up in
+them; learning and the evaluation of a frozen policy share both.
 """
 
 from __future__ import annotations
@@ -22,11 +25,13 @@ import numpy as np
 
 from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
-from biped.dynamics.simulator import SimulationDiverged, Simulator
+from biped.dynamics.simulator import Sensors, SimulationDiverged, Simulator
+from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
+from biped.tasks.conditions import TrialConditions
 from biped.tasks.failure import Failure, FailureCheck
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
@@ -196,7 +201,10 @@ class WalkingTask:
         self.robot = make_robot(config.robot, list(config.robot_params))
         self.params = controller_parameters(config, self.robot)
         self.actions = action_set(config)
-        self.sim = Simulator(self.robot)
+        self.terrain_spec = parse_terrain_spec(config.terrain, "TWRLConfig.terrain")
+        # A fixed ground is built once; random slopes are drawn anew for every trial.
+        fixed_ground = None if self.terrain_spec.random else self.terrain_spec.make()
+        self.sim = Simulator(self.robot, terrain=fixed_ground)
         self.check = FailureCheck(
             self.robot,
             self.sim.terrain,
@@ -212,6 +220,22 @@ class WalkingTask:
                 self.robot, rng, c.random_speed_range_mps, self.params.hip_height_m
             )
         return posture_start(self.robot, 0, c.start_speed_mps, self.params.hip_height_m)
+
+    def conditions(self, rng: np.random.Generator) -> TrialConditions:
+        """The next trial's start and surroundings, drawn from ``rng`` in the order of
+        :mod:`biped.tasks.conditions` (nothing is drawn for what the config leaves fixed)."""
+        start = self.start(rng)
+        spec = self.terrain_spec
+        terrain = spec.make(rng) if spec.random else self.sim.terrain
+        return TrialConditions(start, terrain)
+
+    def begin(self, conditions: TrialConditions) -> Sensors:
+        """Put the simulator in ``conditions``: its ground, the start state; return the sensors."""
+        if conditions.terrain is not self.sim.terrain:
+            self.sim.set_terrain(conditions.terrain)
+            self.check.terrain = conditions.terrain
+        start = conditions.start
+        return self.sim.reset(start.q, start.v)
 
     def run_trial(self, progress: Progress) -> TrialRecord:
         """Run and learn from one trial; append its record to ``progress`` and return it."""
@@ -235,20 +259,22 @@ class WalkingTask:
         return record
 
     def run_episode(self, policy: FootPlacementPolicy, rng: np.random.Generator) -> Episode:
-        """Draw a start from ``rng`` and walk ``policy`` until a failure or ``success_walk_s``.
+        """Draw the conditions (start, terrain, ...) from ``rng`` and walk ``policy`` until a
+        failure or ``success_walk_s``.
 
         The one walk that learning (:meth:`run_trial`) and the evaluation of a frozen policy
-        (:mod:`biped.tasks.evaluate`) share: the same start, controller and failure checks. A
-        policy with a ``start_trial(observation)`` method is told the start's state first.
+        (:mod:`biped.tasks.evaluate`) share: the same conditions, controller and failure checks.
+        A policy with a ``start_trial(observation)`` method is told the start's state first.
         """
-        start = self.start(rng)
+        conditions = self.conditions(rng)
+        start = conditions.start
         controller = TurkeyWalking(
             self.robot, self.params, policy, control_period_s=self.sim.control_period_s
         )
         start_trial = getattr(policy, "start_trial", None)
         if start_trial is not None:
             start_trial(start.observation())
-        sensors = self.sim.reset(start.q, start.v)
+        sensors = self.begin(conditions)
         controller.reset(0.0, first_swing=start.first_swing)
         x0 = float(sensors.q[0])
         walk_s, failure = self._walk(controller, sensors)

@@ -10,6 +10,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
+from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
 from biped.tasks.actions import LEARN_MODES, grid
 
@@ -81,6 +82,10 @@ class TWRLConfig:
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
         The hip below this is a fall (m).
+    terrain : str
+        The ground of every trial: ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD`` (drawn anew
+        each trial from the run's generator) or ``stairs:RISE_M:TREAD_M`` (negative rise: down);
+        see :func:`~biped.dynamics.terrain.parse_terrain_spec`. Stored in its canonical text.
     """
 
     robot: str = "spring-flamingo"
@@ -110,12 +115,15 @@ class TWRLConfig:
     max_trials: int = 200
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
+    terrain: str = "flat"
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, list):
                 object.__setattr__(self, f.name, tuple(value))
+        spec = parse_terrain_spec(self.terrain, "TWRLConfig.terrain")
+        object.__setattr__(self, "terrain", spec.text)
         _check_choices(self)
         _check_numbers(self)
         _check_ranges(self)

@@ -16,7 +16,7 @@ import numpy as np
 from biped.control.planar_leg import two_link_ik
 from biped.control.presets import CONTROLLER_NAMES, make_controller
 from biped.dynamics.simulator import SimulationDiverged, Simulator
-from biped.dynamics.terrain import Terrain
+from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.robots.robot import Robot
 
 #: The seed's fixed start: legs parallel, 0.4 m/s forward.
@@ -60,6 +60,8 @@ class WalkRecord:
         (n, 2) normal force on the heel and toe of the left and right foot (N).
     tau_nm : numpy.ndarray
         (n, n_act) commanded torques (N m).
+    terrain : Terrain or None
+        The ground walked on (None: flat at z = 0).
     """
 
     t_s: np.ndarray
@@ -71,6 +73,7 @@ class WalkRecord:
     heel_force_n: np.ndarray
     toe_force_n: np.ndarray
     tau_nm: np.ndarray
+    terrain: Terrain | None = None
 
     @property
     def foot_force_n(self) -> np.ndarray:
@@ -271,7 +274,7 @@ def walk(
         distance_m=distance,
         mean_speed_mps=distance / walked if walked > 0.0 else 0.0,
         steps=int(controller.steps),
-        record=rec.finish() if rec is not None else None,
+        record=rec.finish(sim.terrain) if rec is not None else None,
     )
 
 
@@ -303,7 +306,8 @@ class WalkRecorder:
         self.tau[i] = tau
         self.n += 1
 
-    def finish(self) -> WalkRecord:
+    def finish(self, terrain: Terrain | None = None) -> WalkRecord:
+        """The record of the ticks added, on ``terrain``."""
         n = self.n
         q = self.q[:n]
         # Hip speed from positions: v is not recorded to keep the row small.
@@ -319,6 +323,7 @@ class WalkRecorder:
             heel_force_n=self.heel[:n],
             toe_force_n=self.toe[:n],
             tau_nm=self.tau[:n],
+            terrain=terrain,
         )
 
 
@@ -329,27 +334,37 @@ def run_walk_command(
     duration_s: float,
     plot_dir: str | None = None,
     controller: WalkingController | None = None,
+    terrain: str = "flat",
+    seed: int = 0,
 ) -> dict:
     """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`).
 
     A ``controller`` given (a learned one, say) walks instead, reported under
-    ``controller_name``.
+    ``controller_name``. ``terrain`` is a terrain spec
+    (:func:`~biped.dynamics.terrain.parse_terrain_spec`); random slopes are drawn from
+    ``numpy.random.default_rng(seed)``.
 
     Returns
     -------
     dict
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps``, ``distance_m``, ``steps``,
-        ``desired_speed_mps``, ``controller``, and ``figures`` (paths) when ``plot_dir`` is given.
+        ``desired_speed_mps``, ``controller``, ``terrain``, and ``figures`` (paths) when
+        ``plot_dir`` is given.
     """
+    spec = parse_terrain_spec(terrain, "terrain")
     if controller is None:
         if controller_name not in CONTROLLER_NAMES:
             raise ValueError(
                 f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {controller_name!r}"
             )
         controller = make_controller(robot, controller_name, speed_mps)
-    result = walk(robot, controller, duration_s, record=plot_dir is not None, record_every=5)
+    ground = spec.make(np.random.default_rng(seed))
+    result = walk(
+        robot, controller, duration_s, terrain=ground, record=plot_dir is not None, record_every=5
+    )
     out = {
         "controller": controller_name,
+        "terrain": spec.text,
         "desired_speed_mps": float(speed_mps),
         "walked_s": result.walked_s,
         "fell": result.fell,

@@ -148,10 +148,12 @@ def animate(
         k = indices[frame]
         lines = figure_points(robot, skeleton, data, q[k])
         base = q[k][0]
+        # The view rises and falls with the ground under the base (slopes, stairs).
+        floor = 0.0 if terrain is None else terrain.height_m(base)
         for ax, lines_art, (h, v, _) in zip(axes, artists, views, strict=True):
             centre = base if h == 0 else q[k][1]
             ax.set_xlim(centre - half_width, centre + half_width)
-            ax.set_ylim(-0.1, 1.5)
+            ax.set_ylim(floor - 0.1, floor + 1.5)
             for art, (p0, p1, color) in zip(lines_art, lines, strict=True):
                 art.set_data([p0[h], p1[h]], [p0[v], p1[v]])
                 art.set_color(color)

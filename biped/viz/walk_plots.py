@@ -123,5 +123,9 @@ def save_walk_figures(
 def _slice(record, mask: np.ndarray):
     from dataclasses import fields, replace
 
-    changes = {f.name: getattr(record, f.name)[mask] for f in fields(record)}
+    changes = {
+        f.name: getattr(record, f.name)[mask]
+        for f in fields(record)
+        if isinstance(getattr(record, f.name), np.ndarray)  # not the terrain
+    }
     return replace(record, **changes)

@@ -1,0 +1,71 @@
+"""The biped command's trial conditions: --terrain (and --pushes, --push, --speed-command)."""
+
+import json
+
+import pytest
+
+from biped.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_walk_on_random_slopes_reports_its_terrain_and_is_seeded(capsys):
+    argv = ["walk", "spring-flamingo", "--controller", "raibert", "--duration", "3", "--json"]
+    reports = []
+    for seed in ("1", "1", "2"):
+        code, out, _ = run(capsys, *argv, "--terrain", "random-slopes:0.1", "--seed", seed)
+        assert code == 0
+        reports.append(json.loads(out))
+    assert reports[0]["terrain"] == "random-slopes:0.1"
+    assert reports[0]["distance_m"] == reports[1]["distance_m"]
+    assert reports[0]["distance_m"] != reports[2]["distance_m"]
+
+
+def test_learn_takes_a_terrain_into_its_config(capsys, tmp_path):
+    config = tmp_path / "short.toml"
+    config.write_text("success_walk_s = 2.0\nmax_trials = 1\n")
+    code, out, _ = run(
+        capsys, "learn", "spring-flamingo", "--config", str(config), "--terrain",
+        "stairs:0.02:0.5", "--out", str(tmp_path / "r"), "--json", "--quiet",
+    )  # fmt: skip
+    assert code == 0
+    assert json.loads(out)["config"]["terrain"] == "stairs:0.02:0.5"
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["walk", "spring-flamingo", "--terrain", "hill"], "--terrain must be one of flat"),
+        (["walk", "spring-flamingo", "--terrain", "slope:0.1", "--seed", "-1"], "--seed must be"),
+        (["learn", "spring-flamingo", "--terrain", "slope:2"], "TWRLConfig.terrain 'slope:2'"),
+        (["animate", "--robot", "spring-flamingo", "-o", "a.gif", "--terrain", "x"], "--terrain"),
+        (["animate", "somerun", "-o", "a.gif", "--terrain", "flat"], "--terrain goes with --robot"),
+    ],
+)
+def test_bad_conditions_are_refused(capsys, argv, message):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and message in err and "Traceback" not in err
+
+
+def test_animate_draws_the_terrain_it_walked_on(capsys, tmp_path, monkeypatch):
+    import biped.viz.animate
+
+    seen = {}
+
+    def fake_animate(robot, t, q, path, title="", terrain=None):
+        seen.update(terrain=terrain, x_end=q[-1, 0])
+        return path
+
+    monkeypatch.setattr(biped.viz.animate, "animate", fake_animate)
+    code, _, _ = run(
+        capsys, "animate", "--robot", "spring-flamingo", "--terrain", "stairs:0.05:0.4",
+        "--duration", "0.3", "-o", str(tmp_path / "a.gif"),
+    )  # fmt: skip
+    assert code == 0
+    assert seen["terrain"].height_m(1.0 + 0.4 * 3.5) == pytest.approx(0.2)
