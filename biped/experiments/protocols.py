@@ -170,7 +170,8 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description="Run the seed's protocols over many seeds.")
     parser.add_argument("runs_dir")
-    parser.add_argument("protocols", nargs="*", default=list(PROTOCOLS), choices=PROTOCOLS)
+    # Checked below, not by argparse's choices, which refuse an empty list for nargs="*".
+    parser.add_argument("protocols", nargs="*", help=f"of {', '.join(PROTOCOLS)} (default: all)")
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1")
     parser.add_argument("--workers", type=int, default=None, help="processes (cpu count)")
     parser.add_argument(
@@ -181,8 +182,11 @@ def main(argv: list[str] | None = None) -> int:
         "--no-evaluation", action="store_true", help="learning only: no held-out evaluation"
     )
     args = parser.parse_args(argv)
+    unknown = [name for name in args.protocols if name not in PROTOCOLS]
+    if unknown:
+        parser.error(f"protocol must be one of {', '.join(PROTOCOLS)}; got {', '.join(unknown)}")
     episodes = None if args.no_evaluation else args.episodes
-    for name in args.protocols:
+    for name in args.protocols or PROTOCOLS:
         result = run_protocol(
             name, args.runs_dir, range(args.seeds), args.workers, None, episodes,
             args.evaluation_seed,

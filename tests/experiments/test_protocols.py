@@ -77,3 +77,11 @@ def test_the_same_learning_config_learns_on_a_heavy_legged_biped():
     config = TWRLConfig(robot_params=heavy_legged_params())
     trials = _trials(run_seeds(config, range(10)))
     assert max(trials) <= config.max_trials, trials
+
+
+def test_the_protocols_command_refuses_an_unknown_protocol(capsys):
+    from biped.experiments.protocols import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["runs", "stairs"])
+    assert info.value.code == 2 and "protocol must be one of ankle" in capsys.readouterr().err
