@@ -477,6 +477,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "ankle_control": False if args.no_ankle_control else None,
         "random_start": True if args.random_start else None,
         "success_walk_s": args.success_s,
+        "terrain": args.terrain,
     }
 
 
@@ -604,6 +605,11 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--random-start", action="store_true",
         help="start each episode in one of six postures at a random speed",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--terrain", default=None, metavar="SPEC",
+        help=TERRAIN_HELP + "; drawn for each episode from the evaluation seed); default the "
+        "config's",
     )  # fmt: skip
     evaluate.add_argument(
         "--success-s", type=float, default=None, metavar="S",

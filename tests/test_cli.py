@@ -281,6 +281,11 @@ def test_evaluate_a_baseline(capsys):
     code, out, _ = run(capsys, "evaluate", "--policy", "constant:0.11", "spring-flamingo",
                        "--no-ankle-control", "--episodes", "1", "--success-s", "1")  # fmt: skip
     assert code == 0 and "constant:0.11: 1 of 1 episodes walked 1 s" in out
+    code, out, _ = run(capsys, "evaluate", "--policy", "raibert", "spring-flamingo", "--terrain",
+                       "random-slopes:0.05", "--episodes", "2", "--success-s", "3", "--workers",
+                       "1", "--json")  # fmt: skip
+    report = json.loads(out)
+    assert report["config"]["terrain"] == "random-slopes:0.05" and report["distinct_episodes"] == 2
 
 
 @pytest.mark.parametrize(
@@ -296,6 +301,7 @@ def test_evaluate_a_baseline(capsys):
         (["--policy", "raibert", "spring-flamingo", "--success-s", "0"], "success_walk_s"),
         (["--policy", "raibert", "spring-flamingo", "--workers", "0"], "--workers must be"),
         (["--policy", "raibert", "m2", "--episodes", "1"], "planar"),
+        (["--policy", "raibert", "spring-flamingo", "--terrain", "hills"], "terrain"),
     ],
 )
 def test_evaluate_errors(capsys, argv, message):

@@ -51,6 +51,14 @@ def test_an_evaluation_is_bit_identical_twice_and_for_any_number_of_workers():
     assert other["rows"][0]["start_speed_mps"] != serial["rows"][0]["start_speed_mps"]
 
 
+def test_each_episode_draws_its_own_random_terrain_from_its_own_stream():
+    config = TWRLConfig(terrain="random-slopes:0.05", success_walk_s=4.0)
+    serial = evaluate(config, "raibert", episodes=3, seed=1, workers=1)
+    assert serial == evaluate(config, "raibert", episodes=3, seed=1, workers=2)
+    assert serial["distinct_episodes"] == 3  # the fixed start, on three terrains
+    assert len({r["distance_m"] for r in serial["rows"]}) == 3
+
+
 def test_episodes_that_draw_nothing_are_one_walk_counted_n_times():
     fixed = TWRLConfig(success_walk_s=2.0)
     result = evaluate(fixed, "raibert", episodes=5)
