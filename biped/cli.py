@@ -196,6 +196,7 @@ def _walk(args: argparse.Namespace) -> int:
     if not 0.0 < args.speed <= MAX_SPEED_MPS:
         raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
+    pushes = _pushes_of(args.push, robot)
     _compile_note()
     controller = None
     if args.controller == "learned":
@@ -220,6 +221,7 @@ def _walk(args: argparse.Namespace) -> int:
         controller=controller,
         terrain=args.terrain,
         seed=args.seed,
+        pushes=pushes,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
@@ -237,6 +239,18 @@ def _terrain_of(text: str, seed: int):
 
     _check_seed(seed)
     return parse_terrain_spec(text, "--terrain").make(np.random.default_rng(seed))
+
+
+def _pushes_of(texts: list[str], robot: Robot) -> list:
+    """The pushes of ``--push T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]`` (repeatable), in time order."""
+    from biped.tasks.conditions import parse_push
+
+    pushes = sorted((parse_push(text) for text in texts), key=lambda p: p.start_s)
+    if robot.planar and any(p.impulse_y_ns != 0.0 for p in pushes):
+        raise ValueError(
+            f"--push: {robot.name!r} is planar (x-z); a sideways IMPULSE_Y_NS needs a 3D robot"
+        )
+    return pushes
 
 
 def _check_vmc(args: argparse.Namespace) -> int:
@@ -368,6 +382,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "random_start": True if args.random_start else None,
         "max_trials": args.max_trials,
         "terrain": args.terrain,
+        "pushes_max_ns": args.pushes,
         "seed": args.seed,
     }
 
@@ -559,6 +574,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain", default=None, metavar="SPEC", help=TERRAIN_HELP + "; drawn anew each trial)"
     )
     learn.add_argument(
+        "--pushes", type=float, default=None, metavar="MAX_NS",
+        help="push the trunk during every trial, forward or backward, impulses uniform in "
+        "[-MAX_NS, MAX_NS] N s over 0.1 s, every 2 to 6 s (config push_interval_s); default none",
+    )  # fmt: skip
+    learn.add_argument(
         "--seed", type=int, default=None, help="seeds the run's only generator (default 0)"
     )
     learn.add_argument(
@@ -643,6 +663,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain", default="flat", metavar="SPEC", help=TERRAIN_HELP + ", drawn from --seed)"
     )
     walk.add_argument("--seed", type=int, default=0, help="seeds the random terrain (default 0)")
+    walk.add_argument(
+        "--push", action="append", default=[], metavar="T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]",
+        help="push the trunk at T_S s with an impulse of IMPULSE_X_NS N s forward (negative: "
+        "backward) and IMPULSE_Y_NS sideways (3D robots), over 0.1 s; repeatable",
+    )  # fmt: skip
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
     walk.add_argument("--json", action="store_true", help="print one JSON object")
     walk.set_defaults(func=_walk)

@@ -25,20 +25,36 @@ def test_walk_on_random_slopes_reports_its_terrain_and_is_seeded(capsys):
     assert reports[0]["distance_m"] != reports[2]["distance_m"]
 
 
-def test_learn_takes_a_terrain_into_its_config(capsys, tmp_path):
+def test_walk_reports_its_pushes_and_a_push_changes_the_walk(capsys):
+    argv = ["walk", "spring-flamingo", "--controller", "raibert", "--duration", "3", "--json"]
+    _, plain, _ = run(capsys, *argv)
+    code, out, _ = run(capsys, *argv, "--push", "2:-6", "--push", "1.5:4")
+    report = json.loads(out)
+    assert code == 0
+    assert [p["t_s"] for p in report["pushes"]] == [1.5, 2.0]
+    assert report["pushes"][1] == {"t_s": 2.0, "impulse_x_ns": -6.0, "impulse_y_ns": 0.0}
+    assert report["distance_m"] != json.loads(plain)["distance_m"]
+
+
+def test_learn_takes_a_terrain_and_pushes_into_its_config(capsys, tmp_path):
     config = tmp_path / "short.toml"
-    config.write_text("success_walk_s = 2.0\nmax_trials = 1\n")
+    config.write_text("success_walk_s = 2.0\nmax_trials = 1\npush_interval_s = [0.5, 1.0]\n")
     code, out, _ = run(
-        capsys, "learn", "spring-flamingo", "--config", str(config), "--terrain",
-        "stairs:0.02:0.5", "--out", str(tmp_path / "r"), "--json", "--quiet",
+        capsys, "learn", "spring-flamingo", "--config", str(config), "--pushes", "5",
+        "--terrain", "stairs:0.02:0.5", "--out", str(tmp_path / "r"), "--json", "--quiet",
     )  # fmt: skip
     assert code == 0
-    assert json.loads(out)["config"]["terrain"] == "stairs:0.02:0.5"
+    saved = json.loads(out)["config"]
+    assert saved["terrain"] == "stairs:0.02:0.5"
+    assert saved["pushes_max_ns"] == 5.0 and saved["push_interval_s"] == [0.5, 1.0]
 
 
 @pytest.mark.parametrize(
     "argv, message",
     [
+        (["walk", "spring-flamingo", "--push", "1"], "--push must be T_S:IMPULSE_X_NS"),
+        (["walk", "spring-flamingo", "--push", "1:2:3"], "IMPULSE_Y_NS needs a 3D robot"),
+        (["learn", "spring-flamingo", "--pushes", "-2"], "TWRLConfig.pushes_max_ns must be in"),
         (["walk", "spring-flamingo", "--terrain", "hill"], "--terrain must be one of flat"),
         (["walk", "spring-flamingo", "--terrain", "slope:0.1", "--seed", "-1"], "--seed must be"),
         (["learn", "spring-flamingo", "--terrain", "slope:2"], "TWRLConfig.terrain 'slope:2'"),

@@ -106,8 +106,9 @@ class FootPlacementEnv(gymnasium.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """A new walk from the task's start; the first action sets the first swing."""
         super().reset(seed=seed)
-        self._start = self.task.start(self.np_random)
-        self._sensors = self.task.sim.reset(self._start.q, self._start.v)
+        conditions = self.task.conditions(self.np_random)  # start, ground, pushes
+        self._start = conditions.start
+        self._sensors = self.task.begin(conditions)
         self._controller = None
         self._tick = 0
         self._last_touchdown_s = 0.0

@@ -31,7 +31,7 @@ from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
-from biped.tasks.conditions import TrialConditions
+from biped.tasks.conditions import TrialConditions, draw_pushes
 from biped.tasks.failure import Failure, FailureCheck
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
@@ -224,18 +224,24 @@ class WalkingTask:
     def conditions(self, rng: np.random.Generator) -> TrialConditions:
         """The next trial's start and surroundings, drawn from ``rng`` in the order of
         :mod:`biped.tasks.conditions` (nothing is drawn for what the config leaves fixed)."""
+        c = self.config
         start = self.start(rng)
         spec = self.terrain_spec
         terrain = spec.make(rng) if spec.random else self.sim.terrain
-        return TrialConditions(start, terrain)
+        pushes = draw_pushes(rng, c.pushes_max_ns, c.push_interval_s, c.success_walk_s)
+        return TrialConditions(start, terrain, pushes)
 
     def begin(self, conditions: TrialConditions) -> Sensors:
-        """Put the simulator in ``conditions``: its ground, the start state; return the sensors."""
+        """Put the simulator in ``conditions``: its ground, the start state, the pushes to come;
+        return the sensors."""
         if conditions.terrain is not self.sim.terrain:
             self.sim.set_terrain(conditions.terrain)
             self.check.terrain = conditions.terrain
         start = conditions.start
-        return self.sim.reset(start.q, start.v)
+        sensors = self.sim.reset(start.q, start.v)
+        for push in conditions.pushes:
+            push.apply(self.sim)
+        return sensors
 
     def run_trial(self, progress: Progress) -> TrialRecord:
         """Run and learn from one trial; append its record to ``progress`` and return it."""

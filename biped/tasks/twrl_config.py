@@ -13,9 +13,11 @@ from dataclasses import dataclass, fields
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
 from biped.tasks.actions import LEARN_MODES, grid
+from biped.tasks.conditions import MAX_PUSH_NS
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
+    "push_interval_s": 2,
     "end_range_m": 3,
     "swing_time_range_s": 3,
     "state_lower": 3,
@@ -86,6 +88,12 @@ class TWRLConfig:
         The ground of every trial: ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD`` (drawn anew
         each trial from the run's generator) or ``stairs:RISE_M:TREAD_M`` (negative rise: down);
         see :func:`~biped.dynamics.terrain.parse_terrain_spec`. Stored in its canonical text.
+    pushes_max_ns : float
+        Pushes on the trunk during every trial, forward or backward, of impulses uniform in
+        [-pushes_max_ns, pushes_max_ns] (N s), each over 0.1 s; 0 for none
+        (:func:`~biped.tasks.conditions.draw_pushes`).
+    push_interval_s : tuple of float
+        (low, high): the time to the first push, and between pushes, is uniform in it (s).
     """
 
     robot: str = "spring-flamingo"
@@ -116,6 +124,8 @@ class TWRLConfig:
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
     terrain: str = "flat"
+    pushes_max_ns: float = 0.0
+    push_interval_s: tuple[float, float] = (2.0, 6.0)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -187,7 +197,7 @@ def _check_numbers(c: TWRLConfig) -> None:
     for name in positive:
         if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
             _fail(name, "must be a positive number", getattr(c, name))
-    for name in ("ankle_gain_nms_per_m", "desired_speed_mps", "fixed_end_m"):
+    for name in ("ankle_gain_nms_per_m", "desired_speed_mps", "fixed_end_m", "pushes_max_ns"):
         if not _is_number(getattr(c, name)):
             _fail(name, "must be a finite number", getattr(c, name))
     if c.ankle_gain_nms_per_m < 0.0:
@@ -212,6 +222,11 @@ def _check_ranges(c: TWRLConfig) -> None:
         _fail("cmac_tile_width", "must be positive", c.cmac_tile_width)
     if not all(lo < hi for lo, hi in zip(c.state_lower, c.state_upper, strict=True)):
         _fail("state_upper", f"must exceed state_lower {c.state_lower} everywhere", c.state_upper)
+    if not 0.0 <= c.pushes_max_ns <= MAX_PUSH_NS:
+        _fail("pushes_max_ns", f"must be in [0, {MAX_PUSH_NS:g}] N s", c.pushes_max_ns)
+    low, high = c.push_interval_s
+    if not 0.0 < low <= high:
+        _fail("push_interval_s", "must be (low, high) with 0 < low <= high (s)", (low, high))
     low, high = c.random_speed_range_mps
     if not low <= high:
         _fail("random_speed_range_mps", "must be (low, high) with low <= high", (low, high))

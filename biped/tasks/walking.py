@@ -8,8 +8,9 @@ command line calls.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from biped.control.presets import CONTROLLER_NAMES, make_controller
 from biped.dynamics.simulator import SimulationDiverged, Simulator
 from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.robots.robot import Robot
+
+if TYPE_CHECKING:  # conditions stand on this module (through the starts)
+    from biped.tasks.conditions import Push
 
 #: The seed's fixed start: legs parallel, 0.4 m/s forward.
 START_SPEED_MPS = 0.4
@@ -195,6 +199,7 @@ def walk(
     record: bool = False,
     record_every: int = 1,
     simulator: Simulator | None = None,
+    pushes: Sequence[Push] = (),
 ) -> WalkResult:
     """Walk ``controller`` on ``robot`` for ``duration_s`` or until it falls.
 
@@ -222,6 +227,8 @@ def walk(
     simulator : Simulator, optional
         Reuse this simulator (it is reset); ``dt_s``, ``control_period_s`` and ``terrain`` are
         then its own.
+    pushes : sequence of Push
+        Pushes on the trunk during the walk (:class:`~biped.tasks.conditions.Push`).
     """
     if not (math.isfinite(duration_s) and duration_s > 0.0):
         raise ValueError(f"duration_s must be positive, got {duration_s!r}")
@@ -235,6 +242,8 @@ def walk(
         q0 = q_start if q0 is None else q0
         v0 = v_start if v0 is None else v0
     sensors = sim.reset(q0, v0)
+    for push in pushes:
+        push.apply(sim)
     controller.reset(0.0)
     fall_check = _FallCheck(robot, sim.terrain, min_hip_height_m)
     period = sim.control_period_s
@@ -336,20 +345,21 @@ def run_walk_command(
     controller: WalkingController | None = None,
     terrain: str = "flat",
     seed: int = 0,
+    pushes: Sequence[Push] = (),
 ) -> dict:
     """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`).
 
     A ``controller`` given (a learned one, say) walks instead, reported under
     ``controller_name``. ``terrain`` is a terrain spec
     (:func:`~biped.dynamics.terrain.parse_terrain_spec`); random slopes are drawn from
-    ``numpy.random.default_rng(seed)``.
+    ``numpy.random.default_rng(seed)``. ``pushes`` push the trunk during the walk.
 
     Returns
     -------
     dict
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps``, ``distance_m``, ``steps``,
-        ``desired_speed_mps``, ``controller``, ``terrain``, and ``figures`` (paths) when
-        ``plot_dir`` is given.
+        ``desired_speed_mps``, ``controller``, ``terrain``, ``pushes``, and ``figures`` (paths)
+        when ``plot_dir`` is given.
     """
     spec = parse_terrain_spec(terrain, "terrain")
     if controller is None:
@@ -360,11 +370,18 @@ def run_walk_command(
         controller = make_controller(robot, controller_name, speed_mps)
     ground = spec.make(np.random.default_rng(seed))
     result = walk(
-        robot, controller, duration_s, terrain=ground, record=plot_dir is not None, record_every=5
+        robot,
+        controller,
+        duration_s,
+        terrain=ground,
+        record=plot_dir is not None,
+        record_every=5,
+        pushes=pushes,
     )
     out = {
         "controller": controller_name,
         "terrain": spec.text,
+        "pushes": [push.to_dict() for push in pushes],
         "desired_speed_mps": float(speed_mps),
         "walked_s": result.walked_s,
         "fell": result.fell,

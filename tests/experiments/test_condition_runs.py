@@ -17,6 +17,7 @@ SHORT = TWRLConfig(success_walk_s=4.0, max_trials=4)
 #: Each new condition, in a short run.
 CONDITIONS = {
     "random slopes": SHORT.replace(terrain="random-slopes:0.1", ankle_control=False),
+    "pushes": SHORT.replace(pushes_max_ns=10.0, push_interval_s=(0.5, 1.5)),
 }
 
 
