@@ -4,6 +4,10 @@
   seconds, the simulated seconds in it, and their ratio.
 - Microseconds per Q update for the table, the CMAC and the Gaussian RBF, as the runs configure
   them, measured in the same process one after the other.
+- A learning run on random slopes (up to 0.1 rad, drawn anew each trial, no ankle control: the
+  issue's hard case), seed 0, at most :data:`SLOPES_MAX_TRIALS` trials: simulated seconds per
+  wall second against the floor of :data:`SLOPES_FLOOR_SIM_OVER_WALL`, and as a ratio to the
+  flat-ground run measured just before it in the same process.
 - ``biped evaluate`` of 20 held-out episodes of 100 s (Raibert's rule from random starts, so
   that the episodes differ and nearly all walk the whole 100 s) on two worker processes:
   ``evaluate_20_episodes_wall_s``, the simulated seconds and their ratio.
@@ -44,6 +48,35 @@ def evaluation_figures() -> dict:
     }
 
 
+#: The random-slopes run's bar: simulated seconds per wall second (issue 8).
+SLOPES_FLOOR_SIM_OVER_WALL = 25.0
+#: Trials of the timed random-slopes run (a bound on the benchmark's time, not a goal).
+SLOPES_MAX_TRIALS = 40
+
+
+def random_slopes_figures(flat_sim_over_wall: float) -> dict:
+    """Time a learning run on random slopes (see the module)."""
+    config = TWRLConfig(
+        terrain="random-slopes:0.1", ankle_control=False, max_trials=SLOPES_MAX_TRIALS
+    )
+    started = time.perf_counter()
+    summary = run_learning(config, 0)
+    wall = time.perf_counter() - started
+    ratio = summary["sim_s"] / wall
+    return {
+        "config": f"random slopes up to 0.1 rad, no ankle control, CMAC, seed 0, at most "
+        f"{SLOPES_MAX_TRIALS} trials",
+        "success": summary["success"],
+        "trials": summary["trials"],
+        "wall_s": round(wall, 2),
+        "sim_s": round(summary["sim_s"], 1),
+        "sim_over_wall": round(ratio, 1),
+        "floor_sim_over_wall": SLOPES_FLOOR_SIM_OVER_WALL,
+        "meets_floor": ratio >= SLOPES_FLOOR_SIM_OVER_WALL,
+        "sim_over_wall_vs_flat": round(ratio / flat_sim_over_wall, 3),
+    }
+
+
 def main() -> None:
     """Print the benchmark's JSON."""
     config = TWRLConfig()
@@ -51,6 +84,7 @@ def main() -> None:
     started = time.perf_counter()
     summary = run_learning(config, 0)
     wall = time.perf_counter() - started
+    slopes = random_slopes_figures(summary["sim_s"] / wall)
     evaluation = evaluation_figures()
     report = {
         "learning_run": {
@@ -62,6 +96,7 @@ def main() -> None:
             "sim_over_wall": round(summary["sim_s"] / wall, 1),
             "q_updates": summary["q_updates"],
         },
+        "random_slopes_learning_run": slopes,
         "q_update_us": q_update_us_by_approximator(config),
         "evaluation": evaluation,
         "evaluate_20_episodes_wall_s": evaluation["wall_s"],

@@ -383,8 +383,22 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "max_trials": args.max_trials,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
+        "speed_command_mps": _speed_range(args.speed_command),
+        "reward": args.reward,
         "seed": args.seed,
     }
+
+
+def _speed_range(text: str | None) -> tuple[float, float] | None:
+    """The (low, high) of ``--speed-command LOW:HIGH`` (m/s); None if not given."""
+    if text is None:
+        return None
+    parts = text.split(":")
+    try:
+        low, high = (float(x) for x in parts)
+    except ValueError:
+        raise ValueError(f"--speed-command must be LOW:HIGH in m/s, got {text!r}") from None
+    return (low, high)
 
 
 def _fresh_run_dir(config, seed: int) -> Path:
@@ -579,6 +593,17 @@ def build_parser() -> argparse.ArgumentParser:
         "[-MAX_NS, MAX_NS] N s over 0.1 s, every 2 to 6 s (config push_interval_s); default none",
     )  # fmt: skip
     learn.add_argument(
+        "--speed-command", default=None, metavar="LOW:HIGH",
+        help="command a speed uniform in [LOW, HIGH] m/s each trial, changed every 20 to 40 s "
+        "(config speed_command_interval_s): the controller's set point and a 4th state "
+        "component; default none (0 < LOW <= HIGH < 1.3)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--reward", default=None, choices=("seed", "speed"),
+        help="the seed's 0 / -1 (default), or with a speed-error term -w |v_step - v_d| per step "
+        "(config speed_error_weight_per_mps, default 1)",
+    )  # fmt: skip
+    learn.add_argument(
         "--seed", type=int, default=None, help="seeds the run's only generator (default 0)"
     )
     learn.add_argument(
@@ -657,7 +682,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--agent", metavar="PATH",
         help="with --controller learned: a run directory or its checkpoint.npz",
     )  # fmt: skip
-    walk.add_argument("--speed", type=float, default=0.5, help="desired speed (m/s)")
+    walk.add_argument(
+        "--speed", type=float, default=0.5,
+        help="desired speed (m/s); to an agent that learned with speed commands, the command",
+    )  # fmt: skip
     walk.add_argument("--duration", type=float, default=20.0, help="simulated seconds (s)")
     walk.add_argument(
         "--terrain", default="flat", metavar="SPEC", help=TERRAIN_HELP + ", drawn from --seed)"

@@ -34,6 +34,7 @@ def test_walk_reports_its_pushes_and_a_push_changes_the_walk(capsys):
     assert [p["t_s"] for p in report["pushes"]] == [1.5, 2.0]
     assert report["pushes"][1] == {"t_s": 2.0, "impulse_x_ns": -6.0, "impulse_y_ns": 0.0}
     assert report["distance_m"] != json.loads(plain)["distance_m"]
+    assert report["mean_speed_last_half_mps"] != report["mean_speed_mps"]
 
 
 def test_learn_takes_a_terrain_and_pushes_into_its_config(capsys, tmp_path):
@@ -41,11 +42,13 @@ def test_learn_takes_a_terrain_and_pushes_into_its_config(capsys, tmp_path):
     config.write_text("success_walk_s = 2.0\nmax_trials = 1\npush_interval_s = [0.5, 1.0]\n")
     code, out, _ = run(
         capsys, "learn", "spring-flamingo", "--config", str(config), "--pushes", "5",
-        "--terrain", "stairs:0.02:0.5", "--out", str(tmp_path / "r"), "--json", "--quiet",
+        "--terrain", "stairs:0.02:0.5", "--speed-command", "0.4:0.8", "--reward", "speed",
+        "--out", str(tmp_path / "r"), "--json", "--quiet",
     )  # fmt: skip
     assert code == 0
     saved = json.loads(out)["config"]
     assert saved["terrain"] == "stairs:0.02:0.5"
+    assert saved["speed_command_mps"] == [0.4, 0.8] and saved["reward"] == "speed"
     assert saved["pushes_max_ns"] == 5.0 and saved["push_interval_s"] == [0.5, 1.0]
 
 
@@ -55,6 +58,9 @@ def test_learn_takes_a_terrain_and_pushes_into_its_config(capsys, tmp_path):
         (["walk", "spring-flamingo", "--push", "1"], "--push must be T_S:IMPULSE_X_NS"),
         (["walk", "spring-flamingo", "--push", "1:2:3"], "IMPULSE_Y_NS needs a 3D robot"),
         (["learn", "spring-flamingo", "--pushes", "-2"], "TWRLConfig.pushes_max_ns must be in"),
+        (["learn", "spring-flamingo", "--speed-command", "0.3"], "must be LOW:HIGH"),
+        (["learn", "spring-flamingo", "--speed-command", "a:b"], "must be LOW:HIGH"),
+        (["learn", "spring-flamingo", "--speed-command", "0.9:0.3"], "speed_command_mps must be"),
         (["walk", "spring-flamingo", "--terrain", "hill"], "--terrain must be one of flat"),
         (["walk", "spring-flamingo", "--terrain", "slope:0.1", "--seed", "-1"], "--seed must be"),
         (["learn", "spring-flamingo", "--terrain", "slope:2"], "TWRLConfig.terrain 'slope:2'"),

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import record_trial, run_config
-from biped.tasks.twrl import action_set
+from biped.tasks.twrl import action_set, state_box
 from biped.viz.learning_curves import plot_learning_curves
 from biped.viz.value_map import plot_value_map
 
@@ -22,6 +22,7 @@ STATE_LABELS = (
     "hip speed v_hip_x+ (m/s)",
     "landed ankle ahead of hip d_ha_x+ (m)",
     "step length d_step+ (m)",
+    "commanded speed v_d (m/s)",  # with speed commands
 )
 
 
@@ -79,16 +80,18 @@ def plot_runs(
 
 
 def plot_agent_value_map(run_dir: Path, path: Path) -> Path:
-    """The value map of the run's final agent over hip speed and landed-ankle position."""
+    """The value map of the run's final agent over hip speed and landed-ankle position (with
+    speed commands, at the middle of the command's range)."""
     saved = load_checkpoint(run_dir / "checkpoint.npz")
     config = saved.config
     actions = action_set(config)
     ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
+    lower, upper = state_box(config)
     return plot_value_map(
         saved.progress.learner.values,
-        config.state_lower,
-        config.state_upper,
-        STATE_LABELS,
+        lower,
+        upper,
+        STATE_LABELS[: len(lower)],
         ends,
         path,
         title=f"learned Q after {saved.progress.trials} trials ({config.approximator})",

@@ -3,8 +3,9 @@
 Each trial of a learning run (and each episode of an evaluation) draws its conditions from one
 generator, in a fixed order: the start (:mod:`biped.tasks.starts`), then the terrain (only random
 slopes draw: a new ground every trial), then the pushes (:func:`draw_pushes`), then the speed
-command. A condition that a config leaves at its default draws nothing, so a default run's
-generator, and every number of it, are what they were before these conditions existed.
+commands (:func:`draw_speed_commands`). A condition that a config leaves at its default draws
+nothing, so a default run's generator, and every number of it, are what they were before these
+conditions existed.
 """
 
 from __future__ import annotations
@@ -117,6 +118,48 @@ def draw_pushes(
 
 
 @dataclass(frozen=True)
+class SpeedCommand:
+    """The commanded walking speed from a time on.
+
+    Attributes
+    ----------
+    t_s : float
+        From when (s of the walk).
+    speed_mps : float
+        The speed commanded (m/s).
+    """
+
+    t_s: float
+    speed_mps: float
+
+
+def draw_speed_commands(
+    rng: np.random.Generator,
+    speed_range_mps: tuple[float, float],
+    interval_s: tuple[float, float],
+    walk_s: float,
+) -> tuple[SpeedCommand, ...]:
+    """The speed commands of a walk of ``walk_s``, drawn from ``rng``; () when off.
+
+    The first command, at t = 0, is uniform in ``speed_range_mps``; it changes after a time
+    uniform in ``interval_s`` to a new command uniform in the range, and so on: per change the
+    interval, then the speed, until a change would come after the walk's end. An empty range
+    (speed commands off) draws nothing.
+    """
+    if not speed_range_mps:
+        return ()
+    low, high = speed_range_mps
+    commands = [SpeedCommand(0.0, float(rng.uniform(low, high)))]
+    t = 0.0
+    while True:
+        t += float(rng.uniform(*interval_s))
+        speed = float(rng.uniform(low, high))
+        if t >= walk_s:
+            return tuple(commands)
+        commands.append(SpeedCommand(t, speed))
+
+
+@dataclass(frozen=True)
 class TrialConditions:
     """One trial's start and surroundings.
 
@@ -128,8 +171,12 @@ class TrialConditions:
         The ground it walks on.
     pushes : tuple of Push
         The pushes on the trunk during the walk, in time order.
+    speed_commands : tuple of SpeedCommand
+        The commanded speeds, the first at t = 0, in time order; () without speed commands
+        (the controller's own desired speed holds).
     """
 
     start: Start
     terrain: Terrain
     pushes: tuple[Push, ...] = ()
+    speed_commands: tuple[SpeedCommand, ...] = ()

@@ -24,7 +24,7 @@ from biped.control.placement import SwingParameters, TouchdownState
 from biped.learning import QLearner
 from biped.learning.greedy import nearest_best
 from biped.tasks.actions import ActionSet
-from biped.tasks.observation import Observation
+from biped.tasks.observation import STATE_NAMES, Observation
 
 #: Actions whose Q value is within this of the best count as tied.
 TIE_TOLERANCE = 1e-9
@@ -49,6 +49,9 @@ class FrozenPolicy:
         The agent; it is read, never updated.
     actions : ActionSet
         What each action index means.
+    speed_command : bool, optional
+        The state holds the commanded speed as a fourth component; by default, when the
+        learner's states have four components (an agent that learned with speed commands).
 
     Attributes
     ----------
@@ -56,13 +59,18 @@ class FrozenPolicy:
         Actions chosen since construction.
     """
 
-    def __init__(self, learner: QLearner, actions: ActionSet) -> None:
+    def __init__(
+        self, learner: QLearner, actions: ActionSet, speed_command: bool | None = None
+    ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
                 f"the learner has {learner.n_actions} actions, the action set {actions.n_actions}"
             )
         self.learner = learner
         self.actions = actions
+        if speed_command is None:
+            speed_command = learner.approximator.dim == len(STATE_NAMES) + 1
+        self.speed_command = bool(speed_command)
         self.decisions = 0
         self._start: np.ndarray | None = None
 
@@ -75,6 +83,6 @@ class FrozenPolicy:
         if self._start is not None:
             s, self._start = self._start, None
         else:
-            s = Observation.from_touchdown(state).vector()
+            s = Observation.from_touchdown(state, self.speed_command).vector()
         self.decisions += 1
         return self.actions.swing(frozen_action(self.learner.values(s)))

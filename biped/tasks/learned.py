@@ -30,6 +30,11 @@ class LearnedPlacement:
         Breaks ties among equally valued actions (and draws epsilon's random actions).
     learning : bool
         Update Q (True), or only act greedily (False, for replaying a learned agent).
+    speed_command : bool
+        The state holds the commanded speed as a fourth component (speed commands).
+    speed_error_weight_per_mps : float, optional
+        Learn from the ``"speed"`` reward with this weight of its speed-error term; None (the
+        default) for the seed's 0 / -1 reward (:func:`~biped.tasks.observation.reward`).
 
     Attributes
     ----------
@@ -43,6 +48,8 @@ class LearnedPlacement:
         actions: ActionSet,
         rng: np.random.Generator,
         learning: bool = True,
+        speed_command: bool = False,
+        speed_error_weight_per_mps: float | None = None,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -52,6 +59,8 @@ class LearnedPlacement:
         self.actions = actions
         self.rng = rng
         self.learning = bool(learning)
+        self.speed_command = bool(speed_command)
+        self.speed_error_weight_per_mps = speed_error_weight_per_mps
         self.decisions = 0
         self._previous: tuple[np.ndarray, int] | None = None
         self._start: np.ndarray | None = None
@@ -69,15 +78,22 @@ class LearnedPlacement:
         if self._start is not None:
             s, self._start = self._start, None
         else:
-            s = Observation.from_touchdown(state).vector()
+            s = Observation.from_touchdown(state, self.speed_command).vector()
         if self.learning and self._previous is not None:
-            r, _ = reward(None)
+            r, _ = self.step_reward(state)
             self.learner.update(self._previous[0], self._previous[1], r, s, False)
         epsilon = None if self.learning else 0.0
         action = self.learner.act(s, self.rng, epsilon)
         self._previous = (s, action)
         self.decisions += 1
         return self.actions.swing(action)
+
+    def step_reward(self, state: TouchdownState) -> tuple[float, dict[str, float]]:
+        """The reward of the step that ended at the touchdown ``state``, and its terms."""
+        weight = self.speed_error_weight_per_mps
+        if weight is None:
+            return reward(None)
+        return reward(None, state.step_mean_speed_mps - state.desired_speed_mps, weight)
 
     def fail(self, kind: str) -> float:
         """The walk failed (``kind`` in FAILURE_KINDS): terminal update; return the reward."""

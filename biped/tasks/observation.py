@@ -10,21 +10,35 @@ index  name                              what                                   
 2      ``step_length_m``                 landed ankle ahead of the other ankle        m
 =====  ================================  ===========================================  ======
 
+With speed commands (``TWRLConfig.speed_command_mps``) the state has a fourth component:
+
+=====  ================================  ===========================================  ======
+3      ``desired_speed_mps``             the speed commanded at the touchdown         m/s
+=====  ================================  ===========================================  ======
+
 The reward is the seed's: 0 while the walk goes on (which means -0.1 < v_x < 1.3 m/s and nothing
 but a foot on the ground), -1 on a failure. It is returned with its named terms, one per kind of
-failure, which sum to it.
+failure, which sum to it. Its variant ``"speed"`` (``TWRLConfig.reward``) adds the named term
+``speed_error``: ``-w |v_step - v_d|`` for each step that ends in a touchdown, ``v_step`` the
+hip's mean speed over the step, ``v_d`` the command, ``w`` the config's
+``speed_error_weight_per_mps``; a failure's reward is the seed's -1 alone.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from biped.control.placement import TouchdownState
 
-#: Names of the state's components, in the order of :func:`state_vector`.
+#: Names of the state's components, in the order of :meth:`Observation.vector`.
 STATE_NAMES = ("hip_speed_mps", "landed_ankle_ahead_of_hip_m", "step_length_m")
+#: The name of the fourth component, with speed commands.
+COMMAND_STATE_NAME = "desired_speed_mps"
+#: The rewards a run may learn from: the seed's 0 / -1, or with the speed-error term.
+REWARDS = ("seed", "speed")
 
 #: Kinds of failure, each a term of the reward.
 FAILURE_KINDS = ("speed", "fall", "body_contact", "stall")
@@ -45,23 +59,34 @@ class Observation:
         d_ha_x+ (m).
     step_length_m : float
         d_step+ (m).
+    desired_speed_mps : float or None
+        The commanded speed (m/s) when the learner sees it (speed commands); None otherwise.
     """
 
     hip_speed_mps: float
     landed_ankle_ahead_of_hip_m: float
     step_length_m: float
+    desired_speed_mps: float | None = None
 
     @classmethod
-    def from_touchdown(cls, td: TouchdownState) -> Observation:
-        """The state of a touchdown the controller reports."""
-        return cls(td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m)
+    def from_touchdown(cls, td: TouchdownState, speed_command: bool = False) -> Observation:
+        """The state of a touchdown the controller reports (with its command if asked)."""
+        command = td.desired_speed_mps if speed_command else None
+        return cls(td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m, command)
 
     def vector(self) -> np.ndarray:
-        """Shape (3,), components in :data:`STATE_NAMES` order."""
-        return np.array([self.hip_speed_mps, self.landed_ankle_ahead_of_hip_m, self.step_length_m])
+        """Shape (3,), components in :data:`STATE_NAMES` order; (4,) with the command last."""
+        values = [self.hip_speed_mps, self.landed_ankle_ahead_of_hip_m, self.step_length_m]
+        if self.desired_speed_mps is not None:
+            values.append(self.desired_speed_mps)
+        return np.array(values)
 
 
-def reward(failure_kind: str | None) -> tuple[float, dict[str, float]]:
+def reward(
+    failure_kind: str | None,
+    speed_error_mps: float | None = None,
+    speed_error_weight_per_mps: float = 1.0,
+) -> tuple[float, dict[str, float]]:
     """The reward of one step and its named terms.
 
     Parameters
@@ -69,17 +94,29 @@ def reward(failure_kind: str | None) -> tuple[float, dict[str, float]]:
     failure_kind : str or None
         None if the step ended in a touchdown with the walk going on; otherwise one of
         :data:`FAILURE_KINDS`.
+    speed_error_mps : float, optional
+        For the ``"speed"`` reward: the step's mean hip speed minus the command (m/s). None
+        (the seed's reward): no speed term.
+    speed_error_weight_per_mps : float
+        ``w`` of the speed term (reward per m/s of error), >= 0.
 
     Returns
     -------
     reward : float
-        0 or -1.
+        0 or -1 (the seed's); minus ``w |speed_error_mps|`` with the speed term.
     terms : dict
-        One entry per failure kind; they sum to ``reward``.
+        One entry per failure kind, and ``speed_error`` when it is given; they sum to
+        ``reward``.
     """
     if failure_kind is not None and failure_kind not in FAILURE_KINDS:
         raise ValueError(
             f"failure_kind must be None or one of {FAILURE_KINDS}, got {failure_kind!r}"
         )
     terms = {kind: FAILURE_REWARD if kind == failure_kind else 0.0 for kind in FAILURE_KINDS}
+    if speed_error_mps is not None:
+        if not (math.isfinite(speed_error_weight_per_mps) and speed_error_weight_per_mps >= 0.0):
+            raise ValueError(
+                f"speed_error_weight_per_mps must be >= 0, got {speed_error_weight_per_mps!r}"
+            )
+        terms["speed_error"] = -speed_error_weight_per_mps * abs(float(speed_error_mps))
     return sum(terms.values()), terms

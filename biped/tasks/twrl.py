@@ -31,7 +31,7 @@ from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
-from biped.tasks.conditions import TrialConditions, draw_pushes
+from biped.tasks.conditions import TrialConditions, draw_pushes, draw_speed_commands
 from biped.tasks.failure import Failure, FailureCheck
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
@@ -127,21 +127,46 @@ def action_set(config: TWRLConfig) -> ActionSet:
     )
 
 
+#: The commanded speed's resolution in the state, with speed commands (see TWRLConfig).
+COMMAND_TABLE_CELLS = 3
+COMMAND_GRBF_CENTRES = 3
+#: The narrowest the command's dimension of the box and of a CMAC tile gets (m/s).
+MIN_COMMAND_WIDTH_MPS = 0.05
+
+
+def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
+    """The approximators' state box: the config's, and the command's range with commands."""
+    lower, upper = list(config.state_lower), list(config.state_upper)
+    if config.speed_command_mps:
+        low, high = config.speed_command_mps
+        if high - low < MIN_COMMAND_WIDTH_MPS:
+            low, high = low - MIN_COMMAND_WIDTH_MPS, high + MIN_COMMAND_WIDTH_MPS
+        lower.append(low)
+        upper.append(high)
+    return lower, upper
+
+
 def approximator_options(config: TWRLConfig) -> dict:
     """The keyword options of ``config.approximator``'s constructor."""
+    command = bool(config.speed_command_mps)
     if config.approximator == "table":
-        return {"n_cells": list(config.table_cells)}
+        return {"n_cells": list(config.table_cells) + [COMMAND_TABLE_CELLS] * command}
     if config.approximator == "cmac":
-        return {"tile_width": list(config.cmac_tile_width), "n_tilings": config.cmac_tilings}
-    return {"n_centres": list(config.grbf_centres)}
+        widths = list(config.cmac_tile_width)
+        if command:
+            low, high = state_box(config)[0][-1], state_box(config)[1][-1]
+            widths.append(max((high - low) / 2.0, MIN_COMMAND_WIDTH_MPS))
+        return {"tile_width": widths, "n_tilings": config.cmac_tilings}
+    return {"n_centres": list(config.grbf_centres) + [COMMAND_GRBF_CENTRES] * command}
 
 
 def new_learner(config: TWRLConfig) -> QLearner:
     """A learner with zero knowledge: Q = 0 everywhere (optimistic, since rewards are <= 0)."""
+    lower, upper = state_box(config)
     q = make_approximator(
         config.approximator,
-        config.state_lower,
-        config.state_upper,
+        lower,
+        upper,
         action_set(config).n_actions,
         **approximator_options(config),
     )
@@ -205,6 +230,7 @@ class WalkingTask:
         # A fixed ground is built once; random slopes are drawn anew for every trial.
         fixed_ground = None if self.terrain_spec.random else self.terrain_spec.make()
         self.sim = Simulator(self.robot, terrain=fixed_ground)
+        self._speed_changes: list[tuple[int, float]] = []
         self.check = FailureCheck(
             self.robot,
             self.sim.terrain,
@@ -229,7 +255,10 @@ class WalkingTask:
         spec = self.terrain_spec
         terrain = spec.make(rng) if spec.random else self.sim.terrain
         pushes = draw_pushes(rng, c.pushes_max_ns, c.push_interval_s, c.success_walk_s)
-        return TrialConditions(start, terrain, pushes)
+        commands = draw_speed_commands(
+            rng, c.speed_command_mps, c.speed_command_interval_s, c.success_walk_s
+        )
+        return TrialConditions(start, terrain, pushes, commands)
 
     def begin(self, conditions: TrialConditions) -> Sensors:
         """Put the simulator in ``conditions``: its ground, the start state, the pushes to come;
@@ -241,11 +270,24 @@ class WalkingTask:
         sensors = self.sim.reset(start.q, start.v)
         for push in conditions.pushes:
             push.apply(self.sim)
+        # The command at t = 0 is the controller's own; the changes come at control ticks.
+        period = self.sim.control_period_s
+        self._speed_changes = [
+            (int(round(c.t_s / period)), c.speed_mps) for c in conditions.speed_commands[1:]
+        ]
         return sensors
 
     def run_trial(self, progress: Progress) -> TrialRecord:
         """Run and learn from one trial; append its record to ``progress`` and return it."""
-        policy = LearnedPlacement(progress.learner, self.actions, progress.rng)
+        c = self.config
+        weight = c.speed_error_weight_per_mps if c.reward == "speed" else None
+        policy = LearnedPlacement(
+            progress.learner,
+            self.actions,
+            progress.rng,
+            speed_command=bool(c.speed_command_mps),
+            speed_error_weight_per_mps=weight,
+        )
         episode = self.run_episode(policy, progress.rng)
         failure = episode.failure
         if failure is not None:
@@ -274,12 +316,18 @@ class WalkingTask:
         """
         conditions = self.conditions(rng)
         start = conditions.start
+        observation = start.observation()
+        params = self.params
+        if conditions.speed_commands:
+            first = conditions.speed_commands[0].speed_mps
+            params = with_speed(params, first)
+            observation = replace(observation, desired_speed_mps=first)
         controller = TurkeyWalking(
-            self.robot, self.params, policy, control_period_s=self.sim.control_period_s
+            self.robot, params, policy, control_period_s=self.sim.control_period_s
         )
         start_trial = getattr(policy, "start_trial", None)
         if start_trial is not None:
-            start_trial(start.observation())
+            start_trial(observation)
         sensors = self.begin(conditions)
         controller.reset(0.0, first_swing=start.first_swing)
         x0 = float(sensors.q[0])
@@ -295,7 +343,12 @@ class WalkingTask:
         low, high = check.low_mps, check.high_mps
         control, step = controller.control, self.sim.step
         steps_seen, last_touchdown_s = 0, 0.0
+        changes = iter(self._speed_changes)
+        change_tick, change_mps = next(changes, (-1, 0.0))
         for tick in range(n_ticks):
+            if tick == change_tick:
+                controller.set_desired_speed(change_mps)
+                change_tick, change_mps = next(changes, (-1, 0.0))
             tau = control(tick * period, sensors.q, sensors.v, sensors.point_force_n)
             t = (tick + 1) * period
             try:

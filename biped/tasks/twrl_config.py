@@ -14,10 +14,13 @@ from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
 from biped.tasks.actions import LEARN_MODES, grid
 from biped.tasks.conditions import MAX_PUSH_NS
+from biped.tasks.failure import SPEED_WINDOW_MPS
+from biped.tasks.observation import REWARDS
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
     "push_interval_s": 2,
+    "speed_command_interval_s": 2,
     "end_range_m": 3,
     "swing_time_range_s": 3,
     "state_lower": 3,
@@ -94,6 +97,22 @@ class TWRLConfig:
         (:func:`~biped.tasks.conditions.draw_pushes`).
     push_interval_s : tuple of float
         (low, high): the time to the first push, and between pushes, is uniform in it (s).
+    speed_command_mps : tuple of float
+        () for none (the default: ``desired_speed_mps`` holds), or (low, high): every trial
+        commands a speed uniform in it (m/s), 0 < low <= high < 1.3, which the controller's
+        ``desired_speed_mps`` follows and the learner sees as a fourth state component
+        (its box is (low, high), 0.05 m/s wider each side when low = high; CMAC tiles half the
+        range wide, at least 0.05 m/s; 3 table cells; 3 GRBF centres).
+    speed_command_interval_s : tuple of float
+        (low, high): the command changes after a time uniform in it, and again as long after
+        (s); an interval longer than ``success_walk_s`` keeps one command per trial
+        (:func:`~biped.tasks.conditions.draw_speed_commands`).
+    reward : str
+        "seed" (0 while walking, -1 on a failure) or "speed" (adds the term ``speed_error``,
+        ``-speed_error_weight_per_mps |v_step - v_d|`` per step; see
+        :func:`~biped.tasks.observation.reward`).
+    speed_error_weight_per_mps : float
+        The weight of the speed-error term (reward per m/s), >= 0.
     """
 
     robot: str = "spring-flamingo"
@@ -126,6 +145,10 @@ class TWRLConfig:
     terrain: str = "flat"
     pushes_max_ns: float = 0.0
     push_interval_s: tuple[float, float] = (2.0, 6.0)
+    speed_command_mps: tuple[float, ...] = ()
+    speed_command_interval_s: tuple[float, float] = (20.0, 40.0)
+    reward: str = "seed"
+    speed_error_weight_per_mps: float = 1.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -170,6 +193,8 @@ def _is_number(x: object) -> bool:
 def _check_choices(c: TWRLConfig) -> None:
     if c.approximator not in APPROXIMATORS:
         _fail("approximator", f"must be one of {', '.join(APPROXIMATORS)}", c.approximator)
+    if c.reward not in REWARDS:
+        _fail("reward", f"must be one of {', '.join(REWARDS)}", c.reward)
     if c.learn not in LEARN_MODES:
         _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
     for name in ("ankle_control", "random_start"):
@@ -197,9 +222,29 @@ def _check_numbers(c: TWRLConfig) -> None:
     for name in positive:
         if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
             _fail(name, "must be a positive number", getattr(c, name))
-    for name in ("ankle_gain_nms_per_m", "desired_speed_mps", "fixed_end_m", "pushes_max_ns"):
+    finite = (
+        "ankle_gain_nms_per_m",
+        "desired_speed_mps",
+        "fixed_end_m",
+        "pushes_max_ns",
+        "speed_error_weight_per_mps",
+    )
+    for name in finite:
         if not _is_number(getattr(c, name)):
             _fail(name, "must be a finite number", getattr(c, name))
+    if c.speed_error_weight_per_mps < 0.0:
+        _fail("speed_error_weight_per_mps", "must be >= 0", c.speed_error_weight_per_mps)
+    command = c.speed_command_mps
+    if not (
+        isinstance(command, tuple) and len(command) in (0, 2) and all(map(_is_number, command))
+    ):
+        _fail("speed_command_mps", "must be [] (none) or [low, high] in m/s", command)
+    if command and not 0.0 < command[0] <= command[1] < SPEED_WINDOW_MPS[1]:
+        _fail(
+            "speed_command_mps",
+            f"must be (low, high) with 0 < low <= high < {SPEED_WINDOW_MPS[1]} m/s",
+            command,
+        )
     if c.ankle_gain_nms_per_m < 0.0:
         _fail("ankle_gain_nms_per_m", "must be >= 0", c.ankle_gain_nms_per_m)
     for name in ("gamma", "epsilon"):
@@ -224,9 +269,10 @@ def _check_ranges(c: TWRLConfig) -> None:
         _fail("state_upper", f"must exceed state_lower {c.state_lower} everywhere", c.state_upper)
     if not 0.0 <= c.pushes_max_ns <= MAX_PUSH_NS:
         _fail("pushes_max_ns", f"must be in [0, {MAX_PUSH_NS:g}] N s", c.pushes_max_ns)
-    low, high = c.push_interval_s
-    if not 0.0 < low <= high:
-        _fail("push_interval_s", "must be (low, high) with 0 < low <= high (s)", (low, high))
+    for name in ("push_interval_s", "speed_command_interval_s"):
+        low, high = getattr(c, name)
+        if not 0.0 < low <= high:
+            _fail(name, "must be (low, high) with 0 < low <= high (s)", (low, high))
     low, high = c.random_speed_range_mps
     if not low <= high:
         _fail("random_speed_range_mps", "must be (low, high) with low <= high", (low, high))

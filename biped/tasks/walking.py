@@ -103,6 +103,9 @@ class WalkResult:
         ``distance_m / walked_s`` (m/s).
     steps : int
         Touchdowns.
+    mean_speed_last_half_mps : float
+        Mean hip speed over the second half of the time walked (m/s): the steady speed, without
+        the start's transient.
     record : WalkRecord or None
         Time series if asked for.
     """
@@ -113,6 +116,7 @@ class WalkResult:
     distance_m: float
     mean_speed_mps: float
     steps: int
+    mean_speed_last_half_mps: float = 0.0
     record: WalkRecord | None = field(default=None, repr=False)
 
     def mean_speed_between(self, t0_s: float, t1_s: float) -> float:
@@ -250,6 +254,8 @@ def walk(
     n_ticks = int(round(duration_s / period))
     rec = WalkRecorder(robot, n_ticks, record_every) if record else None
     x0 = float(sensors.q[0])
+    hip_x = np.empty(n_ticks + 1)  # after each tick, for the mean speed of the last half
+    hip_x[0] = x0
     reason = ""
     tick = 0
     step = sim.step
@@ -264,6 +270,7 @@ def walk(
         except SimulationDiverged as exc:
             reason = f"simulation diverged: {exc.reason}"
             break
+        hip_x[tick + 1] = sensors.q[0]
         if tick % 10 == 0:
             if sensors.body_contact[0] > 0:
                 reason = "a knee or the trunk touched the ground"
@@ -276,6 +283,10 @@ def walk(
     walked = (tick + 1) * period if reason else n_ticks * period
     walked = min(walked, n_ticks * period)
     distance = float(sensors.q[0]) - x0
+    n_walked = int(round(walked / period))
+    half = n_walked // 2
+    last_half_s = (n_walked - half) * period
+    last_half = float(sensors.q[0] - hip_x[half]) / last_half_s if last_half_s > 0.0 else 0.0
     return WalkResult(
         walked_s=walked,
         fell=bool(reason),
@@ -283,6 +294,7 @@ def walk(
         distance_m=distance,
         mean_speed_mps=distance / walked if walked > 0.0 else 0.0,
         steps=int(controller.steps),
+        mean_speed_last_half_mps=last_half,
         record=rec.finish(sim.terrain) if rec is not None else None,
     )
 
@@ -357,7 +369,8 @@ def run_walk_command(
     Returns
     -------
     dict
-        ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps``, ``distance_m``, ``steps``,
+        ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps`` (over the whole walk),
+        ``mean_speed_last_half_mps`` (over its second half), ``distance_m``, ``steps``,
         ``desired_speed_mps``, ``controller``, ``terrain``, ``pushes``, and ``figures`` (paths)
         when ``plot_dir`` is given.
     """
@@ -387,6 +400,7 @@ def run_walk_command(
         "fell": result.fell,
         "fall_reason": result.fall_reason,
         "mean_speed_mps": result.mean_speed_mps,
+        "mean_speed_last_half_mps": result.mean_speed_last_half_mps,
         "distance_m": result.distance_m,
         "steps": result.steps,
     }

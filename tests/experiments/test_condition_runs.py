@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 
 from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.learn_command import learned_controller
 from biped.experiments.run import run_learning
 from biped.tasks.twrl import WalkingTask
 from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.walking import walk
 
 #: Short runs: few trials, a 4 s criterion.
 SHORT = TWRLConfig(success_walk_s=4.0, max_trials=4)
@@ -18,6 +20,9 @@ SHORT = TWRLConfig(success_walk_s=4.0, max_trials=4)
 CONDITIONS = {
     "random slopes": SHORT.replace(terrain="random-slopes:0.1", ankle_control=False),
     "pushes": SHORT.replace(pushes_max_ns=10.0, push_interval_s=(0.5, 1.5)),
+    "speed commands": SHORT.replace(
+        speed_command_mps=(0.3, 0.9), speed_command_interval_s=(1.0, 2.0), reward="speed"
+    ),
 }
 
 
@@ -69,3 +74,15 @@ def test_fixed_conditions_draw_nothing():
         conditions = task.conditions(rng)
         assert rng.bit_generator.state == before
         assert conditions.terrain is task.sim.terrain
+
+
+def test_an_agent_of_speed_commands_is_commanded_by_walk_speed(tmp_path, spring_flamingo):
+    """``biped walk --controller learned --speed V``: the frozen agent's state holds V."""
+    config = CONDITIONS["speed commands"].replace(max_trials=1)
+    run_learning(config, 0, tmp_path / "run")
+    controller = learned_controller(spring_flamingo, tmp_path / "run" / "checkpoint.npz", 0.7)
+    seen = []
+    values = controller.placement.learner.values
+    controller.placement.learner.values = lambda s: seen.append(s.copy()) or values(s)
+    walk(spring_flamingo, controller, 1.5)
+    assert seen and all(s.shape == (4,) and s[3] == 0.7 for s in seen)
