@@ -507,6 +507,8 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "random_start": True if args.random_start else None,
         "success_walk_s": args.success_s,
         "terrain": args.terrain,
+        "pushes_max_ns": args.pushes,
+        "speed_command_mps": _speed_range(args.speed_command),
     }
 
 
@@ -655,6 +657,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain", default=None, metavar="SPEC",
         help=TERRAIN_HELP + "; drawn for each episode from the evaluation seed); default the "
         "config's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--pushes", type=float, default=None, metavar="MAX_NS",
+        help="push the trunk during every episode, forward or backward, impulses uniform in "
+        "[-MAX_NS, MAX_NS] N s at random times drawn from the episode's stream; default the "
+        "config's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--speed-command", default=None, metavar="LOW:HIGH",
+        help="command a speed uniform in [LOW, HIGH] m/s each episode (changing within it), "
+        "drawn from the episode's stream; default the config's",
     )  # fmt: skip
     evaluate.add_argument(
         "--success-s", type=float, default=None, metavar="S",

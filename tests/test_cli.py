@@ -286,6 +286,12 @@ def test_evaluate_a_baseline(capsys):
                        "1", "--json")  # fmt: skip
     report = json.loads(out)
     assert report["config"]["terrain"] == "random-slopes:0.05" and report["distinct_episodes"] == 2
+    code, out, _ = run(capsys, "evaluate", "--policy", "raibert", "spring-flamingo", "--pushes",
+                       "5", "--speed-command", "0.4:0.6", "--episodes", "1", "--success-s", "2",
+                       "--json")  # fmt: skip
+    report = json.loads(out)
+    assert report["config"]["pushes_max_ns"] == 5.0
+    assert report["config"]["speed_command_mps"] == [0.4, 0.6]
 
 
 @pytest.mark.parametrize(
@@ -302,6 +308,8 @@ def test_evaluate_a_baseline(capsys):
         (["--policy", "raibert", "spring-flamingo", "--workers", "0"], "--workers must be"),
         (["--policy", "raibert", "m2", "--episodes", "1"], "planar"),
         (["--policy", "raibert", "spring-flamingo", "--terrain", "hills"], "terrain"),
+        (["--policy", "raibert", "spring-flamingo", "--pushes", "-1"], "pushes_max_ns"),
+        (["--policy", "raibert", "spring-flamingo", "--speed-command", "fast"], "--speed-command"),
     ],
 )
 def test_evaluate_errors(capsys, argv, message):

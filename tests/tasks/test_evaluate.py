@@ -57,6 +57,8 @@ def test_each_episode_draws_its_own_random_terrain_from_its_own_stream():
     assert serial == evaluate(config, "raibert", episodes=3, seed=1, workers=2)
     assert serial["distinct_episodes"] == 3  # the fixed start, on three terrains
     assert len({r["distance_m"] for r in serial["rows"]}) == 3
+    pushed = evaluate(TWRLConfig(pushes_max_ns=5.0, success_walk_s=3.0), "raibert", episodes=2)
+    assert pushed["distinct_episodes"] == 2  # each episode draws its own pushes
 
 
 def test_episodes_that_draw_nothing_are_one_walk_counted_n_times():
