@@ -7,7 +7,9 @@
 - A learning run on random slopes (up to 0.1 rad, drawn anew each trial, no ankle control: the
   issue's hard case), seed 0, at most :data:`SLOPES_MAX_TRIALS` trials: simulated seconds per
   wall second against the floor of :data:`SLOPES_FLOOR_SIM_OVER_WALL`, and as a ratio to the
-  flat-ground run measured just before it in the same process.
+  flat-ground run measured just before it in the same process. Its process CPU seconds are
+  printed too (``sim_over_cpu``): on a machine that other work shares, wall time overstates
+  the cost.
 - ``biped evaluate`` of 20 held-out episodes of 100 s (Raibert's rule from random starts, so
   that the episodes differ and nearly all walk the whole 100 s) on two worker processes:
   ``evaluate_20_episodes_wall_s``, the simulated seconds and their ratio.
@@ -59,9 +61,10 @@ def random_slopes_figures(flat_sim_over_wall: float) -> dict:
     config = TWRLConfig(
         terrain="random-slopes:0.1", ankle_control=False, max_trials=SLOPES_MAX_TRIALS
     )
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     summary = run_learning(config, 0)
     wall = time.perf_counter() - started
+    cpu = time.process_time() - cpu_started
     ratio = summary["sim_s"] / wall
     return {
         "config": f"random slopes up to 0.1 rad, no ankle control, CMAC, seed 0, at most "
@@ -74,6 +77,8 @@ def random_slopes_figures(flat_sim_over_wall: float) -> dict:
         "floor_sim_over_wall": SLOPES_FLOOR_SIM_OVER_WALL,
         "meets_floor": ratio >= SLOPES_FLOOR_SIM_OVER_WALL,
         "sim_over_wall_vs_flat": round(ratio / flat_sim_over_wall, 3),
+        "cpu_s": round(cpu, 2),
+        "sim_over_cpu": round(summary["sim_s"] / cpu, 1),
     }
 
 
