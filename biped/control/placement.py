@@ -39,6 +39,21 @@ class TouchdownState:
         Horizontal position of the centre of mass relative to the hip (m).
     step_mean_speed_mps : float
         Mean hip speed since the previous touchdown (m/s); the touchdown speed at the first one.
+    hip_lateral_speed_mps : float
+        Lateral hip velocity v_y, + left (m/s); 0 for planar robots. The frontal-plane fields
+        below are 0 for planar robots too, and their policies ignore them.
+    step_mean_lateral_speed_mps : float
+        Mean lateral hip speed since the previous touchdown (m/s): over a step the sway cancels,
+        and what is left is the drift.
+    com_left_of_hip_m : float
+        Lateral position of the centre of mass relative to the hip (body origin), + left (m).
+    landed_ankle_left_of_hip_m : float
+        Lateral position of the landed (now stance) ankle relative to the hip (m).
+    swing_hip_left_of_hip_m : float
+        Lateral position of the next swing leg's hip joint relative to the body origin (m):
+        + for a left swing, - for a right one; its sign says which leg swings next.
+    body_roll_rad, body_roll_rate_radps : float
+        Body roll (about +x, rad) and its rate (rad/s).
     """
 
     t_s: float
@@ -50,6 +65,13 @@ class TouchdownState:
     desired_speed_mps: float
     com_ahead_of_hip_m: float = 0.0
     step_mean_speed_mps: float = 0.0
+    hip_lateral_speed_mps: float = 0.0
+    step_mean_lateral_speed_mps: float = 0.0
+    com_left_of_hip_m: float = 0.0
+    landed_ankle_left_of_hip_m: float = 0.0
+    swing_hip_left_of_hip_m: float = 0.0
+    body_roll_rad: float = 0.0
+    body_roll_rate_radps: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -62,12 +84,20 @@ class SwingParameters:
         Horizontal end position of the swing ankle relative to the hip (m).
     swing_time_s : float
         Duration of the swing trajectory (s).
+    end_left_of_hip_m : float
+        Lateral end position of the swing ankle relative to the hip (the body origin, the middle
+        of the hip line), + left (m); planar robots ignore it.
     """
 
     end_ahead_of_hip_m: float
     swing_time_s: float
+    end_left_of_hip_m: float = 0.0
 
     def __post_init__(self) -> None:
+        if not math.isfinite(self.end_left_of_hip_m):
+            raise ValueError(
+                f"SwingParameters.end_left_of_hip_m must be finite, got {self.end_left_of_hip_m!r}"
+            )
         if not math.isfinite(self.end_ahead_of_hip_m):
             raise ValueError(
                 "SwingParameters.end_ahead_of_hip_m must be finite, "

@@ -1,0 +1,739 @@
+"""Turkey Walking of a 3D biped (M2's structure), the sagittal and the frontal plane decoupled.
+
+The same design as the planar :mod:`biped.control.turkey`, with the frontal plane added:
+
+- The per-leg gait state machine of :mod:`biped.control.gait`, the swing profile of
+  :mod:`biped.control.swing` (in x and z, and its minimum-jerk phase in y), the virtual
+  components of :mod:`biped.control.components`, the centre-of-pressure bound of
+  :mod:`biped.control.ankle` and the placement policies of :mod:`biped.control.placement` and
+  :mod:`biped.control.lateral_placement`.
+- Sagittal: height by a vertical spring-damper with the weight as feed-forward, body pitch by a
+  rotational spring-damper, speed by foot placement plus the stance ankle's pitch torque
+  ``B_a (v_x - v_d)``, bounded by the sole's length.
+- Frontal: body roll by a rotational spring-damper, the stance ankle's roll torque
+  ``-B_y v_y`` bounded by the sole's width, and the lateral swing placement.
+- Yaw: a rotational spring-damper about z; its moment reaches the ground mostly through the
+  stance hip's yaw joint.
+- The body wrench ``W = (F, M)`` (world axes, at the body origin) becomes stance-leg torques
+  through ``tau = J_rel^T W`` (:func:`biped.control.leg3d_kernel.stance_rows`, equal to
+  :class:`~biped.control.vmc.FrameVMC`). In single support the controller commands ``F_z`` and
+  ``M`` and the two ankle torques; ``F_x`` and ``F_y`` follow from the two ankle rows. In double
+  support the wrench is shared between the legs so that each ankle comes closest to its wanted
+  torques (:func:`split_wrench_spatial`).
+- The swing leg tracks its ankle trajectory (relative to the body origin, in the heading frame)
+  through :func:`~biped.control.leg3d_kernel.swing_ik` with the sole level and the foot's
+  heading held, by joint PD; its hip torques are taken off the stance leg's moment, so that the
+  body feels only the virtual components.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numba
+import numpy as np
+
+from biped.control.ankle import AnkleControl
+from biped.control.components import LinearSpringDamper, RotationalSpringDamper
+from biped.control.gait import GaitParameters, LegState, next_leg_state
+from biped.control.lateral_placement import FixedLateral, SpatialPlacement
+from biped.control.leg3d_kernel import (
+    P_ANKLE,
+    P_HIP,
+    P_SOLE,
+    euler_zyx,
+    leg_kinematics,
+    quaternion_matrix,
+    stance_rows,
+    swing_ik,
+)
+from biped.control.placement import (
+    FixedPlacement,
+    FootPlacementPolicy,
+    SwingParameters,
+    TouchdownState,
+)
+from biped.control.swing import ankle_target, minimum_jerk
+from biped.robots.build import GRAVITY_MPS2
+from biped.robots.robot import Robot
+from biped.robots.specs import M2Spec
+
+#: M2's weight (N), the height spring's feed-forward.
+M2_WEIGHT_N = 24.94 * GRAVITY_MPS2
+#: Joints of one leg, body to foot.
+LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class SwingGains3D:
+    """Joint PD gains of the 3D swing leg and the shape of its trajectory.
+
+    The foot is light about its roll axis (6e-4 kg m^2): with the 1 ms zero-order-hold period the
+    ankle roll damping must keep ``kd T / I`` well below 2.
+
+    Attributes
+    ----------
+    kp_nm_per_rad, kd_nms_per_rad : tuple of float
+        (6,) PD gains of hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll.
+    clearance_m : float
+        Height of the clearance bump at mid-swing (m).
+    end_below_sole_m : float
+        The trajectory ends this far below the standing sole height (m).
+    extend_rate_mps : float
+        After the phase, the ankle target descends at this rate until touchdown (m/s).
+    """
+
+    kp_nm_per_rad: tuple[float, ...] = (40.0, 600.0, 600.0, 300.0, 20.0, 4.0)
+    kd_nms_per_rad: tuple[float, ...] = (1.5, 30.0, 30.0, 12.0, 0.5, 0.15)
+    clearance_m: float = 0.06
+    end_below_sole_m: float = 0.01
+    extend_rate_mps: float = 0.3
+
+    def __post_init__(self) -> None:
+        for name in ("kp_nm_per_rad", "kd_nms_per_rad"):
+            gains = getattr(self, name)
+            if len(gains) != 6 or not all(math.isfinite(g) and g >= 0.0 for g in gains):
+                raise ValueError(
+                    f"SwingGains3D.{name} must be six non-negative finite numbers, got {gains!r}"
+                )
+        for name in ("clearance_m", "end_below_sole_m", "extend_rate_mps"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"SwingGains3D.{name} must be non-negative, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Turkey3DParameters:
+    """Gains and set points of 3D Turkey Walking.
+
+    Attributes
+    ----------
+    desired_speed_mps : float
+        v_d, forward (m/s).
+    hip_height_m : float
+        z_d, body origin above the stance sole (m): M2's straight-leg 0.966 m less a knee bend.
+    height : LinearSpringDamper
+        Vertical spring-damper; its feed-forward is the weight (N).
+    pitch, roll, yaw : RotationalSpringDamper
+        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4).
+    pitch_desired_rad, yaw_desired_rad : float
+        Set points (rad); the roll set point is 0.
+    ankle_pitch_gain_nms_per_m : float
+        B_a of the stance ankle's pitch torque ``B_a (v_x - v_d)`` (N m per m/s).
+    ankle_roll_gain_nms_per_m : float
+        B_y of the stance ankle's roll torque ``-B_y v_y`` (N m per m/s).
+    cop_margin_m : float
+        The centre of pressure stays this far inside the sole (m).
+    toe_off_ankle_torque_nm : float
+        Push-off torque of the ankle in TOE_OFF, clipped to the foot (N m).
+    gait : GaitParameters
+        State machine thresholds.
+    swing : SwingGains3D
+        Swing-leg PD and trajectory shape.
+    compensate_swing_hip : bool
+        Add the swing hip's moment on the body to the stance leg's.
+    split_eps : float
+        Tie-break weight of the double-support split (m^2).
+    support_load_n : float
+        A SUPPORT leg takes part in the wrench only while its foot carries more than this (N);
+        the other leg leaves SUPPORT only while this one carries more than that.
+    yaw_friction_m : float
+        A stance hip's yaw torque is clipped to this times its foot's load (N m per N): beyond
+        what friction holds about the vertical, the foot would spin on the ground.
+    velocity_filter_s : float
+        Time constant of the low-pass filter on the body velocity that the placement policy
+        sees (s): a heavy leg's touchdown jolts the body origin's velocity for a few ms.
+    ground_speed_matching : bool
+        After the swing phase, move the ankle target back at the body's speed, so that the foot
+        lands with little speed over the ground.
+    """
+
+    desired_speed_mps: float = 0.5
+    hip_height_m: float = 0.92
+    height: LinearSpringDamper = field(
+        default_factory=lambda: LinearSpringDamper(3000.0, 300.0, M2_WEIGHT_N)
+    )
+    pitch: RotationalSpringDamper = field(
+        default_factory=lambda: RotationalSpringDamper(150.0, 20.0)
+    )
+    roll: RotationalSpringDamper = field(
+        default_factory=lambda: RotationalSpringDamper(200.0, 20.0)
+    )
+    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(30.0, 4.0))
+    pitch_desired_rad: float = 0.0
+    yaw_desired_rad: float = 0.0
+    ankle_pitch_gain_nms_per_m: float = 60.0
+    ankle_roll_gain_nms_per_m: float = 0.0
+    cop_margin_m: float = 0.01
+    toe_off_ankle_torque_nm: float = 10.0
+    gait: GaitParameters = field(default_factory=GaitParameters)
+    swing: SwingGains3D = field(default_factory=SwingGains3D)
+    compensate_swing_hip: bool = True
+    split_eps: float = 1.0
+    support_load_n: float = 5.0
+    yaw_friction_m: float = 0.04
+    velocity_filter_s: float = 0.05
+    ground_speed_matching: bool = True
+
+    def __post_init__(self) -> None:
+        for name in (
+            "desired_speed_mps",
+            "pitch_desired_rad",
+            "yaw_desired_rad",
+            "toe_off_ankle_torque_nm",
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"Turkey3DParameters.{name} must be finite, got {value!r}")
+        for name in (
+            "ankle_pitch_gain_nms_per_m",
+            "ankle_roll_gain_nms_per_m",
+            "cop_margin_m",
+            "split_eps",
+            "support_load_n",
+            "velocity_filter_s",
+            "yaw_friction_m",
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"Turkey3DParameters.{name} must be non-negative, got {value!r}")
+        if not 0.5 < self.hip_height_m < 1.0:
+            raise ValueError(
+                f"Turkey3DParameters.hip_height_m must be in (0.5, 1.0) m, got {self.hip_height_m}"
+            )
+
+
+@numba.njit(cache=True)
+def split_wrench_spatial(
+    C_left: np.ndarray,
+    C_right: np.ndarray,
+    wrench: np.ndarray,
+    weight_left: float,
+    tau_left_nm: np.ndarray,
+    tau_right_nm: np.ndarray,
+    eps: float,
+) -> np.ndarray:
+    """The left leg's share ``W_L`` (6,) of the body wrench; ``W_R = W - W_L``.
+
+    ``C_*`` (2, 6) are the rows of ``J^T`` of each leg's two ankle joints. As in the planar
+    :func:`~biped.control.double_support.split_wrench`, the pair is chosen whose ankle torques
+    come closest to the wanted ``tau_*`` (2,), near the split ``w_L W`` only as a tie-break::
+
+        minimise  sum_i |C_i W_i - tau_i|^2 + eps sum_i |W_i - w_i W|^2   s.t.  W_L + W_R = W
+
+    With ``W_L = w_L W + d`` the optimum solves
+    ``(C_L^T C_L + C_R^T C_R + 2 eps I) d = -C_L^T e_L + C_R^T e_R``,
+    ``e_i = C_i (w_i W) - tau_i``.
+    """
+    wl = weight_left
+    wr = 1.0 - weight_left
+    el = wl * (C_left @ wrench) - tau_left_nm
+    er = wr * (C_right @ wrench) - tau_right_nm
+    A = C_left.T @ C_left + C_right.T @ C_right + 2.0 * eps * np.eye(6)
+    b = -(C_left.T @ el) + C_right.T @ er
+    return wl * wrench + np.linalg.solve(A, b)
+
+
+@numba.njit(cache=True)
+def _swing_targets(
+    traj_h: np.ndarray,
+    yaw: float,
+    R_b: np.ndarray,
+    side: float,
+    yaw_joint: float,
+    geom: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """Joint targets that put the ankle at ``traj_h`` (heading frame, from the body origin)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    target = np.empty(3)
+    target[0] = c * traj_h[0] - s * traj_h[1]
+    target[1] = s * traj_h[0] + c * traj_h[1]
+    target[2] = traj_h[2]
+    hip = np.empty(3)
+    for i in range(3):
+        hip[i] = R_b[i, 1] * side * geom[0]
+    swing_ik(target, hip, R_b, yaw_joint, geom, out)
+
+
+def _clip(x: float, limit: float) -> float:
+    return -limit if x < -limit else limit if x > limit else x
+
+
+class TurkeyWalking3D:
+    """The Turkey Walking controller of a 3D biped of M2's structure.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3D robot built from an :class:`~biped.robots.specs.M2Spec`.
+    params : Turkey3DParameters
+        Gains and set points.
+    placement : FootPlacementPolicy, optional
+        Chooses each swing in both planes; by default a fixed step under the hip.
+    control_period_s : float
+        The tick (s); the swing targets' rates are differenced over it.
+
+    Attributes
+    ----------
+    leg_state : list of int
+        :class:`LegState` of the left (0) and right (1) leg.
+    touchdowns : list of TouchdownState
+        Every touchdown so far.
+    steps : int
+        Touchdowns so far.
+    cop_m : numpy.ndarray
+        (2, 2) the centre of pressure each stance foot's last ankle torques demand, in the sole
+        frame (x forward, y left, from below the ankle; m); NaN for a leg not in stance.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        params: Turkey3DParameters | None = None,
+        placement: FootPlacementPolicy | None = None,
+        control_period_s: float = 1e-3,
+    ) -> None:
+        if robot.planar or not isinstance(robot.spec, M2Spec):
+            raise ValueError(f"TurkeyWalking3D needs a 3D M2-like robot, got {robot.name!r}")
+        spec = robot.spec
+        self.robot = robot
+        self.dt_s = float(control_period_s)
+        self.placement = (
+            placement
+            if placement is not None
+            else SpatialPlacement(FixedPlacement(0.1, 0.35), FixedLateral())
+        )
+        self.geom = np.array(
+            [
+                spec.hip_spacing_half_m,
+                spec.hip_pitch_below_roll_m,
+                spec.thigh_length_m,
+                spec.shin_length_m,
+                spec.ankle_roll_below_pitch_m,
+                spec.sole_below_ankle_m,
+            ]
+        )
+        self.mass_kg = robot.total_mass_kg
+        self.ankle_above_sole_m = spec.ankle_roll_below_pitch_m + spec.sole_below_ankle_m
+        names = robot.actuated_joints
+        self._act = [[names.index(f"{s}_{j}") for j in LEG_JOINTS] for s in SIDES]
+        self._q_leg = [robot.joint_q_index(f"{s}_hip_yaw") for s in SIDES]
+        self._v_leg = [robot.joint_v_index(f"{s}_hip_yaw") for s in SIDES]
+        self._points = [list(robot.contact_points_of(s)) for s in SIDES]
+        self._heel = [
+            [i for i in self._points[k] if "back" in robot.contact_points[i].name]
+            for k in range(2)
+        ]
+        self._limit = robot.torque_limit_nm.copy()
+        self.tau_nm = np.zeros(len(names))
+        self.wrench = np.zeros(6)
+        self.cop_m = np.full((2, 2), np.nan)
+        self._pts = np.zeros((2, 6, 3))
+        self._axes = np.zeros((2, 6, 3))
+        self._Rf = np.zeros((2, 3, 3))
+        self._rows = np.zeros((2, 6, 6))
+        self._R = np.zeros((3, 3))
+        self._ik0 = np.zeros(6)
+        self._ik1 = np.zeros(6)
+        self.params = params if params is not None else Turkey3DParameters()
+        self.reset()
+
+    # -- parameters ------------------------------------------------------------------------------
+
+    @property
+    def params(self) -> Turkey3DParameters:
+        """Gains and set points; assigning new ones takes effect at the next tick."""
+        return self._params
+
+    @params.setter
+    def params(self, params: Turkey3DParameters) -> None:
+        spec = self.robot.spec
+        self._params = params
+        self.ankle_pitch = AnkleControl(
+            params.ankle_pitch_gain_nms_per_m,
+            spec.toe_ahead_of_ankle_m,
+            spec.heel_behind_ankle_m,
+            params.cop_margin_m,
+            self.ankle_above_sole_m,
+            spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
+        )
+        half = 0.5 * spec.foot_width_m
+        self.ankle_roll = AnkleControl(
+            params.ankle_roll_gain_nms_per_m, half, half, params.cop_margin_m,
+            spec.sole_below_ankle_m,
+        )  # fmt: skip
+        self._kp = np.array(params.swing.kp_nm_per_rad)
+        self._kd = np.array(params.swing.kd_nms_per_rad)
+
+    @property
+    def desired_speed_mps(self) -> float:
+        """v_d (m/s)."""
+        return self.params.desired_speed_mps
+
+    def set_desired_speed(self, speed_mps: float) -> None:
+        """Change v_d."""
+        self.params = replace(self.params, desired_speed_mps=float(speed_mps))
+
+    # -- episode ---------------------------------------------------------------------------------
+
+    def reset(self, t_s: float = 0.0, first_swing: str = "right") -> None:
+        """Start a walk at ``t_s``: the ``first_swing`` leg begins its swing, the other supports."""
+        if first_swing not in SIDES:
+            raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
+        swing = SIDES.index(first_swing)
+        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        self.leg_state[swing] = LegState.SWING
+        self._entered_s = [t_s, t_s]
+        self._left_support_s = [t_s, t_s]
+        self._support_since_s = [t_s, t_s]
+        self._last_stance_time_s = 0.4
+        self._last_touchdown: tuple[float, float | None, float] = (t_s, None, 0.0)
+        self._swing_start = np.zeros((2, 3))
+        self._need_start = [False, False]
+        self._need_start[swing] = True
+        self.touchdowns: list[TouchdownState] = []
+        self.steps = 0
+        P = self.params
+        hip_y = (1.0 if swing == 0 else -1.0) * self.geom[0]
+        td = TouchdownState(
+            t_s=t_s,
+            hip_speed_mps=P.desired_speed_mps,
+            hip_height_m=P.hip_height_m,
+            landed_ankle_ahead_of_hip_m=0.0,
+            step_length_m=0.0,
+            last_stance_time_s=self._last_stance_time_s,
+            desired_speed_mps=P.desired_speed_mps,
+            step_mean_speed_mps=P.desired_speed_mps,
+            landed_ankle_left_of_hip_m=-hip_y,
+            swing_hip_left_of_hip_m=hip_y,
+        )
+        reset_policy = getattr(self.placement, "reset", None)
+        if reset_policy is not None:
+            reset_policy()
+        self.swing_params = self.placement.choose(td)
+        self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
+        self.wrench[:] = 0.0
+        self.cop_m[:] = np.nan
+        self._v_filt: list[float] | None = None
+
+    # -- the tick --------------------------------------------------------------------------------
+
+    def __call__(self, t_s: float, sensors) -> np.ndarray:
+        """:meth:`control` from an object with ``q``, ``v`` and ``point_force_n``."""
+        return self.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
+
+    def control(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        """Joint torques (n_act,) from the sensors; the returned array is reused each tick.
+
+        Parameters
+        ----------
+        t_s : float
+            Time (s).
+        q, v : numpy.ndarray
+            Configuration (nq,) and velocity (nv,); the base velocity is in the body frame, as
+            Pinocchio's free flyer has it.
+        point_force_n : numpy.ndarray
+            (n_points, 3) ground force on each contact point (N).
+        """
+        P = self.params
+        R = self._R
+        quaternion_matrix(q[3], q[4], q[5], q[6], R)
+        roll, pitch, yaw = euler_zyx(R)
+        lin = R @ v[0:3]
+        omega = R @ v[3:6]
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        vx = cy * lin[0] + sy * lin[1]
+        vy = -sy * lin[0] + cy * lin[1]
+        roll_rate = cy * omega[0] + sy * omega[1]
+        pitch_rate = -sy * omega[0] + cy * omega[1]
+        base = q[0:3]
+        if self._v_filt is None:
+            self._v_filt = [vx, vy]
+        else:
+            a = self.dt_s / (self.dt_s + P.velocity_filter_s)
+            self._v_filt[0] += a * (vx - self._v_filt[0])
+            self._v_filt[1] += a * (vy - self._v_filt[1])
+        geo = []
+        for leg in (0, 1):
+            i = self._q_leg[leg]
+            pts, axes, Rf = self._pts[leg], self._axes[leg], self._Rf[leg]
+            leg_kinematics(base, R, q[i : i + 6], 1.0 - 2.0 * leg, self.geom, pts, axes, Rf)
+            f = point_force_n[self._points[leg]].sum(axis=0)
+            heel = float(point_force_n[self._heel[leg], 2].sum())
+            d = pts[P_ANKLE] - base
+            geo.append(
+                (
+                    cy * d[0] + sy * d[1],  # 0 ankle ahead of the body origin (heading frame)
+                    -sy * d[0] + cy * d[1],  # 1 ankle left of the body origin
+                    d[2],  # 2 ankle above the body origin
+                    float(base[2] - pts[P_SOLE, 2]),  # 3 body origin above the sole
+                    heel,  # 4 heel load
+                    float(f[2]),  # 5 foot load
+                    f,  # 6 ground force on the foot (world)
+                )
+            )
+        vfx, vfy = self._v_filt
+        self._step_states(t_s, geo, vfx, vfy, roll, roll_rate, pitch, base)
+        state = self.leg_state
+        support = [
+            state[leg] == LegState.SUPPORT and geo[leg][5] > P.support_load_n for leg in (0, 1)
+        ]
+        tau = self.tau_nm
+        lim = self._limit
+        swing_moment = np.zeros(3)
+        for leg in (0, 1):
+            if support[leg]:
+                continue
+            iv = self._v_leg[leg]
+            ia = self._act[leg]
+            if state[leg] == LegState.SUPPORT:
+                t6 = -self._kd * v[iv : iv + 6]
+            else:
+                t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega, lin)
+            for j in range(6):
+                tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+            axes = self._axes[leg]
+            for j in range(3):
+                swing_moment += tau[ia[j]] * axes[j]
+        self.cop_m[:] = np.nan
+        n_support = support[0] + support[1]
+        if n_support == 0:
+            self.wrench[:] = 0.0
+            return tau
+        z = sum(geo[leg][3] for leg in (0, 1) if support[leg]) / n_support
+        fz = P.height.force(z, lin[2], P.hip_height_m)
+        m_roll = P.roll.moment(roll, roll_rate, 0.0)
+        m_pitch = P.pitch.moment(pitch, pitch_rate, P.pitch_desired_rad)
+        m_yaw = P.yaw.moment(yaw, omega[2], P.yaw_desired_rad)
+        W = self.wrench
+        W[2] = fz
+        W[3] = cy * m_roll - sy * m_pitch
+        W[4] = sy * m_roll + cy * m_pitch
+        W[5] = m_yaw
+        for leg in (0, 1):
+            if support[leg]:
+                stance_rows(base, self._pts[leg], self._axes[leg], self._rows[leg])
+        if n_support == 1:
+            leg = 0 if support[0] else 1
+            self._single_support(leg, geo[leg], W, vx, vy, swing_moment)
+        else:
+            self._double_support(geo, W, vx, vy)
+        return tau
+
+    # -- pieces of the tick ----------------------------------------------------------------------
+
+    def _ankle_targets(self, leg: int, g, load: float, vx: float, vy: float) -> tuple[float, float]:
+        """Wanted (pitch, roll) torques of a stance ankle: local speed control, foot-bounded."""
+        P = self.params
+        Rf = self._Rf[leg]
+        f = g[6]
+        fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
+        fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
+        tau_p = self.ankle_pitch.torque_nm(vx, P.desired_speed_mps, load, fx_foot)
+        tau_r = self.ankle_roll.torque_nm(0.0, vy, load, -fy_foot)
+        return tau_p, tau_r
+
+    def _record_cop(self, leg: int, g, tau_p: float, tau_r: float) -> None:
+        """The centre of pressure the ankle torques demand, in the sole frame."""
+        Rf = self._Rf[leg]
+        f = g[6]
+        fn = g[5]
+        if fn <= 0.0:
+            return
+        fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
+        fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
+        self.cop_m[leg, 0] = (
+            tau_p + self.ankle_pitch.foot_weight_moment_nm - self.ankle_above_sole_m * fx_foot
+        ) / fn
+        self.cop_m[leg, 1] = -(tau_r + self.robot.spec.sole_below_ankle_m * fy_foot) / fn
+
+    def _single_support(self, leg: int, g, W: np.ndarray, vx: float, vy: float, swing_moment):
+        P = self.params
+        rows = self._rows[leg]
+        Wl = W.copy()
+        if P.compensate_swing_hip:
+            Wl[3:6] += swing_moment
+        # The foot's load lags the command by a tick; when the command drops, the smaller of
+        # the two keeps the centre of pressure on the sole.
+        fz = W[2]
+        load = g[5] if g[5] < fz else (fz if fz > 0.0 else 0.0)
+        tau_p, tau_r = self._ankle_targets(leg, g, load, vx, vy)
+        # F_x, F_y from the two ankle rows: rows[4] . W = tau_p, rows[5] . W = tau_r.
+        a, b = rows[4, 0], rows[4, 1]
+        c, d = rows[5, 0], rows[5, 1]
+        r4 = tau_p - rows[4, 2] * fz - rows[4, 3:6] @ Wl[3:6]
+        r5 = tau_r - rows[5, 2] * fz - rows[5, 3:6] @ Wl[3:6]
+        det = a * d - b * c
+        Wl[0] = (d * r4 - b * r5) / det
+        Wl[1] = (a * r5 - c * r4) / det
+        W[0], W[1] = Wl[0], Wl[1]
+        t6 = rows @ Wl
+        t6[0] = _clip(t6[0], P.yaw_friction_m * g[5])
+        ia = self._act[leg]
+        tau, lim = self.tau_nm, self._limit
+        for j in range(6):
+            tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+        self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
+
+    def _double_support(self, geo, W: np.ndarray, vx: float, vy: float) -> None:
+        P = self.params
+        gl, gr = geo
+        load = gl[5] + gr[5]
+        weight_left = 0.5 if load <= 1.0 else min(max(gl[5] / load, 0.0), 1.0)
+        lead = 0 if gl[0] > gr[0] else 1
+        wanted = np.zeros((2, 2))
+        tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead][5], vx, vy)
+        wanted[lead, 0] = tau_p
+        # No horizontal damper: the net horizontal force is what the ankles imply.
+        rows_l, rows_r = self._rows[0], self._rows[1]
+        C_l = np.ascontiguousarray(rows_l[4:6])
+        C_r = np.ascontiguousarray(rows_r[4:6])
+        # Choose F_x, F_y of the whole so that the summed ankle torques are the wanted ones.
+        Wd = W.copy()
+        Wd[0] = Wd[1] = 0.0
+        Wl = split_wrench_spatial(C_l, C_r, Wd, weight_left, wanted[0], wanted[1], P.split_eps)
+        tau, lim = self.tau_nm, self._limit
+        for leg, Wi in ((0, Wl), (1, Wd - Wl)):
+            t6 = self._rows[leg] @ Wi
+            g = geo[leg]
+            tp, tr = t6[4], t6[5]
+            Rf = self._Rf[leg]
+            f = g[6]
+            fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
+            fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
+            t6[4] = self.ankle_pitch.clip_nm(tp, g[5], fx_foot)
+            t6[5] = self.ankle_roll.clip_nm(tr, g[5], -fy_foot)
+            t6[0] = _clip(t6[0], P.yaw_friction_m * g[5])
+            ia = self._act[leg]
+            for j in range(6):
+                tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+            self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
+
+    def _swing_torques(self, leg, t_s, g, q, v, R, yaw, omega, lin) -> np.ndarray:
+        P = self.params
+        G = P.swing
+        if self._need_start[leg]:
+            self._swing_start[leg] = (g[0], g[1], g[2])
+            self._need_start[leg] = False
+        x0, y0, z0 = self._swing_start[leg]
+        sp = self._swing_of_leg[leg]
+        t = t_s - self._left_support_s[leg]
+        T = sp.swing_time_s
+        dt = self.dt_s
+        z_end = -(P.hip_height_m - self.ankle_above_sole_m) - G.end_below_sole_m
+        side = 1.0 - 2.0 * leg
+        yaw_joint = P.yaw_desired_rad - yaw
+        traj = np.empty(3)
+        out = (self._ik0, self._ik1)
+        R_next = R + dt * np.array(
+            [
+                [0.0, -omega[2], omega[1]],
+                [omega[2], 0.0, -omega[0]],
+                [-omega[1], omega[0], 0.0],
+            ]
+        ) @ R
+        for k, (tk, Rk, yk) in enumerate(((t, R, yaw), (t + dt, R_next, yaw + omega[2] * dt))):
+            xa, za = ankle_target(
+                tk, T, x0, z0, sp.end_ahead_of_hip_m, z_end, G.clearance_m, G.extend_rate_mps
+            )
+            if P.ground_speed_matching and tk > T:
+                xa -= self._v_filt[0] * (tk - T)
+            traj[0] = xa
+            traj[1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
+            traj[2] = za
+            _swing_targets(traj, yk, Rk, side, P.yaw_desired_rad - yk, self.geom, out[k])
+        i = self._q_leg[leg]
+        iv = self._v_leg[leg]
+        q6 = q[i : i + 6]
+        v6 = v[iv : iv + 6]
+        t6 = self._kp * (out[0] - q6) + self._kd * ((out[1] - out[0]) / dt - v6)
+        t6[0] = self._kp[0] * (yaw_joint - q6[0]) - self._kd[0] * v6[0]
+        if self.leg_state[leg] == LegState.TOE_OFF:
+            t6[4] = self.ankle_pitch.clip_nm(P.toe_off_ankle_torque_nm, g[5])
+        return t6
+
+    def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
+        P = self.params
+        state = self.leg_state
+        old = (state[0], state[1])
+        for leg in (0, 1):
+            g = geo[leg]
+            sp = self._swing_of_leg[leg]
+            other = old[1 - leg]
+            if other == LegState.SUPPORT and geo[1 - leg][5] <= P.support_load_n:
+                other = LegState.LANDING  # landed, but bounced off: not yet a support
+            new = next_leg_state(
+                P.gait,
+                old[leg],
+                t_s - self._entered_s[leg],
+                t_s - self._left_support_s[leg],
+                g[4],
+                g[5],
+                g[0],
+                other,
+                sp.swing_time_s,
+            )
+            if new == old[leg]:
+                continue
+            state[leg] = LegState(new)
+            self._entered_s[leg] = t_s
+            if new == LegState.TOE_OFF:
+                self._left_support_s[leg] = t_s
+                self._last_stance_time_s = t_s - self._support_since_s[leg]
+                self._swing_of_leg[leg] = self.swing_params
+                self._need_start[leg] = True
+            elif new == LegState.SUPPORT:
+                self._support_since_s[leg] = t_s
+                self._touchdown(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base)
+
+    def _touchdown(self, leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
+        g = geo[leg]
+        other = geo[1 - leg]
+        x_m, y_m = float(base[0]), float(base[1])
+        t_last, x_last, y_last = self._last_touchdown
+        if x_last is None or t_s <= t_last:
+            step_speed, step_lateral = vx, 0.0
+        else:
+            step_speed = (x_m - x_last) / (t_s - t_last)
+            step_lateral = (y_m - y_last) / (t_s - t_last)
+        spec = self.robot.spec
+        lever = spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg
+        R = self._R
+        other_side = -1.0 if leg == 0 else 1.0
+        td = TouchdownState(
+            t_s=t_s,
+            hip_speed_mps=vx,
+            step_mean_speed_mps=step_speed,
+            hip_height_m=g[3],
+            landed_ankle_ahead_of_hip_m=g[0],
+            step_length_m=g[0] - other[0],
+            last_stance_time_s=self._last_stance_time_s,
+            desired_speed_mps=self.params.desired_speed_mps,
+            com_ahead_of_hip_m=lever * math.sin(pitch),
+            hip_lateral_speed_mps=vy,
+            step_mean_lateral_speed_mps=step_lateral,
+            com_left_of_hip_m=-lever * math.sin(roll) * math.cos(pitch),
+            landed_ankle_left_of_hip_m=g[1],
+            swing_hip_left_of_hip_m=other_side * self.geom[0] * R[1, 1],
+            body_roll_rad=roll,
+            body_roll_rate_radps=roll_rate,
+        )
+        self._last_touchdown = (t_s, x_m, y_m)
+        self.touchdowns.append(td)
+        self.steps += 1
+        self.swing_params = self.placement.choose(td)
+
+
+__all__ = [
+    "LEG_JOINTS",
+    "M2_WEIGHT_N",
+    "SwingGains3D",
+    "Turkey3DParameters",
+    "TurkeyWalking3D",
+    "split_wrench_spatial",
+]
