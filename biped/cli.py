@@ -189,8 +189,15 @@ def _walk(args: argparse.Namespace) -> int:
     from biped.tasks.walking import run_walk_command
 
     robot = _robot_from_args(args)
-    if not robot.planar:
-        raise ValueError(f"walk needs a planar robot (Turkey Walking); {robot.name!r} is 3D")
+    if args.controller is None:
+        args.controller = "double-support" if robot.planar else "raibert"
+    if not robot.planar and args.controller in ("double-support", "learned"):
+        raise ValueError(
+            f"--controller {args.controller} is for planar robots; {robot.name!r} is 3D: "
+            "give fixed, raibert, capture-point or m2-reference"
+        )
+    if robot.planar and args.controller == "m2-reference":
+        raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     if not 0.0 < args.speed <= MAX_SPEED_MPS:
@@ -264,42 +271,27 @@ def _check_vmc(args: argparse.Namespace) -> int:
 
 
 def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: float, terrain=None):
-    """A motion to animate: a walk for a planar robot, stand-then-go-limp for a 3D one.
+    """A motion to animate: ``robot`` walking under the named controller, until it falls.
 
     ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`) is the ground; flat by default.
     Returns the times (n,), configurations (n, nq), and a title.
     """
-    from biped.dynamics import Simulator
+    from biped.control.presets import make_controller, make_controller_3d
+    from biped.tasks.walking import walk
 
-    if robot.planar:
-        from biped.control.presets import make_controller
-        from biped.tasks.walking import walk
-
-        result = walk(
-            robot,
-            make_controller(robot, controller, speed_mps),
-            duration_s,
-            terrain=terrain,
-            record=True,
-            record_every=10,
-        )
-        title = f"{controller} at {speed_mps:g} m/s"
-        return result.record.t_s, result.record.q, title
-    sim = Simulator(robot, terrain=terrain)
-    q_ref = robot.neutral_configuration()
-    sim.reset(q_ref)
-    iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
-    ankle = np.array(["ankle" in j for j in robot.actuated_joints])
-    kp, kd = np.where(ankle, 100.0, 300.0), np.where(ankle, 0.5, 5.0)
-    s = sim.sensors
-    times, qs = [], []
-    for i in range(int(round(duration_s / sim.control_period_s))):
-        tau = kp * (q_ref[iq] - s.q[iq]) - kd * s.v[robot.actuated_v_index]
-        sim.step(tau if sim.t_s < duration_s / 2 else np.zeros_like(tau))
-        if i % 10 == 0:
-            times.append(sim.t_s)
-            qs.append(sim.q)
-    return np.array(times), np.array(qs), "stands, then goes limp"
+    make = make_controller if robot.planar else make_controller_3d
+    result = walk(
+        robot,
+        make(robot, controller, speed_mps),
+        duration_s,
+        terrain=terrain,
+        record=True,
+        record_every=10,
+    )
+    title = f"{controller} at {speed_mps:g} m/s"
+    if result.fell:
+        title += f" (fell at {result.walked_s:.1f} s)"
+    return result.record.t_s, result.record.q, title
 
 
 def _animate(args: argparse.Namespace) -> int:
@@ -680,16 +672,17 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(func=_evaluate)
 
-    from biped.control.presets import CONTROLLER_NAMES
+    from biped.control.presets import CONTROLLER_NAMES, CONTROLLER_NAMES_3D
 
     walk = sub.add_parser("walk", help="Turkey Walking on flat ground with a speed controller")
     _add_robot_arguments(walk)
     walk.add_argument(
         "--controller",
-        choices=(*CONTROLLER_NAMES, "learned"),
-        default="double-support",
-        help="speed control: the original horizontal damper in double support, or foot "
-        "placement by a fixed swing, Raibert's rule, the capture point, or a learned agent",
+        choices=(*CONTROLLER_NAMES, "m2-reference", "learned"),
+        default=None,
+        help="speed control: the original horizontal damper in double support (planar default), "
+        "or foot placement by a fixed swing, Raibert's rule (3D default), the capture point, a "
+        "learned agent (planar), or for 3D robots the reference M2 frontal rule",
     )
     walk.add_argument(
         "--agent", metavar="PATH",
@@ -748,9 +741,9 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument("--output", "-o", required=True, help="walk.gif or walk.mp4")
     anim.add_argument(
         "--controller",
-        choices=CONTROLLER_NAMES,
+        choices=tuple(dict.fromkeys((*CONTROLLER_NAMES, *CONTROLLER_NAMES_3D))),
         default="raibert",
-        help="with --robot: planar robots walk with this controller (3D ones stand, then go limp)",
+        help="with --robot: walk with this controller (m2-reference: 3D robots only)",
     )
     anim.add_argument("--speed", type=float, default=0.7, help="with --robot: desired speed (m/s)")
     anim.add_argument(

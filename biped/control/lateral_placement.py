@@ -134,7 +134,9 @@ class CapturePointLateral:
         b = self.half_width_m if self.half_width_m > 0.0 else abs(state.swing_hip_left_of_hip_m)
         side = _side(state)
         y = v_end / w + side * b * (1.0 - math.tanh(0.5 * wt)) + self.gain_s * v_end
-        return _clip_width(y + state.com_left_of_hip_m, state, self.min_outward_m, self.max_outward_m)
+        return _clip_width(
+            y + state.com_left_of_hip_m, state, self.min_outward_m, self.max_outward_m
+        )
 
 
 @dataclass(frozen=True)

@@ -2,13 +2,22 @@
 
 ``double-support`` is the original Turkey Walking (speed by a horizontal damper in double
 support, the same swing every step); ``fixed``, ``raibert`` and ``capture-point`` control speed by
-foot placement.
+foot placement. A 3D robot (M2) walks under :class:`~biped.control.turkey3d.TurkeyWalking3D` with
+the placements of :data:`CONTROLLER_NAMES_3D`, each a sagittal policy beside a lateral rule.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
 
+from biped.control.lateral_placement import (
+    CapturePointLateral,
+    FixedLateral,
+    M2ReferenceLateral,
+    PendulumCapturePoint,
+    RaibertLateral,
+    SpatialPlacement,
+)
 from biped.control.placement import (
     CapturePointPlacement,
     FixedPlacement,
@@ -16,9 +25,15 @@ from biped.control.placement import (
     RaibertPlacement,
 )
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
+from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
 from biped.robots.robot import Robot
 
 CONTROLLER_NAMES = ("double-support", "fixed", "raibert", "capture-point")
+#: The controllers of a 3D robot.
+CONTROLLER_NAMES_3D = ("fixed", "raibert", "capture-point", "m2-reference")
+#: Swing time of the 3D presets (s), and the stance time their rules assume (s).
+SWING_TIME_3D_S = 0.35
+STANCE_TIME_3D_S = 0.4
 
 #: Swing time of the presets (s).
 SWING_TIME_S = 0.35
@@ -59,5 +74,48 @@ def make_controller(
         robot,
         replace(base, desired_speed_mps=float(speed_mps), speed_mode=mode),
         policy,
+        control_period_s=control_period_s,
+    )
+
+
+def placement_policy_3d(name: str) -> SpatialPlacement:
+    """The two-plane placement of 3D preset ``name`` (one of :data:`CONTROLLER_NAMES_3D`)."""
+    if name == "fixed":
+        return SpatialPlacement(FixedPlacement(0.15, SWING_TIME_3D_S), FixedLateral())
+    raibert = RaibertPlacement(
+        gain_s=0.3,
+        stance_time_s=STANCE_TIME_3D_S,
+        swing_time_s=SWING_TIME_3D_S,
+        integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
+        min_end_m=-0.1,
+        max_end_m=0.4,
+    )
+    if name == "raibert":
+        return SpatialPlacement(raibert, RaibertLateral(gain_s=0.3))
+    if name == "capture-point":
+        return SpatialPlacement(
+            PendulumCapturePoint(stance_time_s=0.3, swing_time_s=SWING_TIME_3D_S),
+            CapturePointLateral(stance_time_s=0.3),
+        )
+    if name == "m2-reference":
+        return SpatialPlacement(raibert, M2ReferenceLateral())
+    raise ValueError(
+        f"controller must be one of {', '.join(CONTROLLER_NAMES_3D)} for a 3D robot; got {name!r}"
+    )
+
+
+def make_controller_3d(
+    robot: Robot,
+    name: str,
+    speed_mps: float,
+    params: Turkey3DParameters | None = None,
+    control_period_s: float = 1e-3,
+) -> TurkeyWalking3D:
+    """3D Turkey Walking with the placement of preset ``name`` at desired speed ``speed_mps``."""
+    base = params if params is not None else Turkey3DParameters()
+    return TurkeyWalking3D(
+        robot,
+        replace(base, desired_speed_mps=float(speed_mps)),
+        placement_policy_3d(name),
         control_period_s=control_period_s,
     )

@@ -40,7 +40,6 @@ from biped.control.gait import GaitParameters, LegState, next_leg_state
 from biped.control.lateral_placement import FixedLateral, SpatialPlacement
 from biped.control.leg3d_kernel import (
     P_ANKLE,
-    P_HIP,
     P_SOLE,
     euler_zyx,
     leg_kinematics,
@@ -117,7 +116,8 @@ class Turkey3DParameters:
     height : LinearSpringDamper
         Vertical spring-damper; its feed-forward is the weight (N).
     pitch, roll, yaw : RotationalSpringDamper
-        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4).
+        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4; the yaw here is
+        stiffer, 150/15: the heavy swing leg turns the body about z).
     pitch_desired_rad, yaw_desired_rad : float
         Set points (rad); the roll set point is 0.
     ankle_pitch_gain_nms_per_m : float
@@ -161,7 +161,7 @@ class Turkey3DParameters:
     roll: RotationalSpringDamper = field(
         default_factory=lambda: RotationalSpringDamper(200.0, 20.0)
     )
-    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(30.0, 4.0))
+    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(150.0, 15.0))
     pitch_desired_rad: float = 0.0
     yaw_desired_rad: float = 0.0
     ankle_pitch_gain_nms_per_m: float = 60.0
@@ -324,8 +324,7 @@ class TurkeyWalking3D:
         self._v_leg = [robot.joint_v_index(f"{s}_hip_yaw") for s in SIDES]
         self._points = [list(robot.contact_points_of(s)) for s in SIDES]
         self._heel = [
-            [i for i in self._points[k] if "back" in robot.contact_points[i].name]
-            for k in range(2)
+            [i for i in self._points[k] if "back" in robot.contact_points[i].name] for k in range(2)
         ]
         self._limit = robot.torque_limit_nm.copy()
         self.tau_nm = np.zeros(len(names))
@@ -630,13 +629,18 @@ class TurkeyWalking3D:
         yaw_joint = P.yaw_desired_rad - yaw
         traj = np.empty(3)
         out = (self._ik0, self._ik1)
-        R_next = R + dt * np.array(
-            [
-                [0.0, -omega[2], omega[1]],
-                [omega[2], 0.0, -omega[0]],
-                [-omega[1], omega[0], 0.0],
-            ]
-        ) @ R
+        R_next = (
+            R
+            + dt
+            * np.array(
+                [
+                    [0.0, -omega[2], omega[1]],
+                    [omega[2], 0.0, -omega[0]],
+                    [-omega[1], omega[0], 0.0],
+                ]
+            )
+            @ R
+        )
         for k, (tk, Rk, yk) in enumerate(((t, R, yaw), (t + dt, R_next, yaw + omega[2] * dt))):
             xa, za = ankle_target(
                 tk, T, x0, z0, sp.end_ahead_of_hip_m, z_end, G.clearance_m, G.extend_rate_mps

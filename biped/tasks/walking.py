@@ -15,10 +15,16 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from biped.control.planar_leg import two_link_ik
-from biped.control.presets import CONTROLLER_NAMES, make_controller
+from biped.control.presets import (
+    CONTROLLER_NAMES,
+    CONTROLLER_NAMES_3D,
+    make_controller,
+    make_controller_3d,
+)
 from biped.dynamics.simulator import SimulationDiverged, Simulator
 from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.robots.robot import Robot
+from biped.tasks.walking3d import FallCheck3D, frontal_measures, start_state_3d
 
 if TYPE_CHECKING:  # conditions stand on this module (through the starts)
     from biped.tasks.conditions import Push
@@ -27,6 +33,8 @@ if TYPE_CHECKING:  # conditions stand on this module (through the starts)
 START_SPEED_MPS = 0.4
 #: Hip height of the standard start (m): the controllers' set point.
 START_HIP_HEIGHT_M = 0.82
+#: Forward speed of the standard 3D start (m/s).
+START_SPEED_3D_MPS = 0.3
 
 
 class WalkingController(Protocol):
@@ -108,6 +116,9 @@ class WalkResult:
         the start's transient.
     record : WalkRecord or None
         Time series if asked for.
+    frontal : dict or None
+        3D robots: ``lateral_drift_m`` (|y| at the end), ``heading_change_rad``,
+        ``roll_rms_rad``, ``pitch_rms_rad`` (see :func:`~biped.tasks.walking3d.frontal_measures`).
     """
 
     walked_s: float
@@ -118,6 +129,7 @@ class WalkResult:
     steps: int
     mean_speed_last_half_mps: float = 0.0
     record: WalkRecord | None = field(default=None, repr=False)
+    frontal: dict | None = None
 
     def mean_speed_between(self, t0_s: float, t1_s: float) -> float:
         """Mean hip speed over [t0_s, t1_s] (m/s), from the record (distance over time)."""
@@ -242,14 +254,21 @@ def walk(
     if sim is None:
         sim = Simulator(robot, terrain=terrain, dt_s=dt_s, control_period_s=control_period_s)
     if q0 is None or v0 is None:
-        q_start, v_start = start_state(robot)
+        if robot.planar:
+            q_start, v_start = start_state(robot)
+        else:
+            q_start, v_start = start_state_3d(robot, START_SPEED_3D_MPS)
         q0 = q_start if q0 is None else q0
         v0 = v_start if v0 is None else v0
     sensors = sim.reset(q0, v0)
     for push in pushes:
         push.apply(sim)
     controller.reset(0.0)
-    fall_check = _FallCheck(robot, sim.terrain, min_hip_height_m)
+    if robot.planar:
+        fall_check = _FallCheck(robot, sim.terrain, min_hip_height_m)
+    else:
+        fall_check = FallCheck3D(sim.terrain, min_hip_height_m)
+    q_first = sensors.q.copy()
     period = sim.control_period_s
     n_ticks = int(round(duration_s / period))
     rec = WalkRecorder(robot, n_ticks, record_every) if record else None
@@ -296,6 +315,7 @@ def walk(
         steps=int(controller.steps),
         mean_speed_last_half_mps=last_half,
         record=rec.finish(sim.terrain) if rec is not None else None,
+        frontal=None if robot.planar else frontal_measures(q_first, sensors.q, fall_check),
     )
 
 
@@ -315,6 +335,11 @@ class WalkRecorder:
         right = robot.contact_points_of("right")
         self.heel_idx = [left[0], right[0]]
         self.toe_idx = [left[1], right[1]]
+        self.planar = robot.planar
+        if not robot.planar:  # four corners a foot: the back two are the heel, the front the toe
+            names = [c.name for c in robot.contact_points]
+            self.heel_idx = [[i for i in side if "back" in names[i]] for side in (left, right)]
+            self.toe_idx = [[i for i in side if "front" in names[i]] for side in (left, right)]
 
     def add(self, t: float, sensors, leg_state, tau: np.ndarray) -> None:
         i = self.n
@@ -322,8 +347,12 @@ class WalkRecorder:
         self.q[i] = sensors.q
         self.state[i] = leg_state
         fz = sensors.point_force_n[:, 2]
-        self.heel[i] = fz[self.heel_idx]
-        self.toe[i] = fz[self.toe_idx]
+        if self.planar:
+            self.heel[i] = fz[self.heel_idx]
+            self.toe[i] = fz[self.toe_idx]
+        else:
+            self.heel[i] = [fz[k].sum() for k in self.heel_idx]
+            self.toe[i] = [fz[k].sum() for k in self.toe_idx]
         self.tau[i] = tau
         self.n += 1
 
@@ -334,12 +363,18 @@ class WalkRecorder:
         # Hip speed from positions: v is not recorded to keep the row small.
         t = self.t[:n]
         speed = np.gradient(q[:, 0], t) if n > 1 else np.zeros(n)
+        if self.planar:
+            height, pitch = q[:, 1].copy(), q[:, 2].copy()
+        else:
+            height = q[:, 2].copy()
+            qx, qy, qz, qw = q[:, 3], q[:, 4], q[:, 5], q[:, 6]
+            pitch = np.arcsin(np.clip(2.0 * (qw * qy - qz * qx), -1.0, 1.0))
         return WalkRecord(
             t_s=t,
             q=q,
             hip_speed_mps=speed,
-            hip_height_m=q[:, 1].copy(),
-            pitch_rad=q[:, 2].copy(),
+            hip_height_m=height,
+            pitch_rad=pitch,
             leg_state=self.state[:n],
             heel_force_n=self.heel[:n],
             toe_force_n=self.toe[:n],
@@ -359,7 +394,8 @@ def run_walk_command(
     seed: int = 0,
     pushes: Sequence[Push] = (),
 ) -> dict:
-    """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`).
+    """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`, and
+    :data:`~biped.control.presets.CONTROLLER_NAMES_3D` for a 3D robot).
 
     A ``controller`` given (a learned one, say) walks instead, reported under
     ``controller_name``. ``terrain`` is a terrain spec
@@ -372,15 +408,21 @@ def run_walk_command(
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps`` (over the whole walk),
         ``mean_speed_last_half_mps`` (over its second half), ``distance_m``, ``steps``,
         ``desired_speed_mps``, ``controller``, ``terrain``, ``pushes``, and ``figures`` (paths)
-        when ``plot_dir`` is given.
+        when ``plot_dir`` is given; for 3D robots also ``lateral_drift_m``,
+        ``heading_change_rad``, ``roll_rms_rad``, ``pitch_rms_rad``.
     """
     spec = parse_terrain_spec(terrain, "terrain")
     if controller is None:
-        if controller_name not in CONTROLLER_NAMES:
+        names = CONTROLLER_NAMES if robot.planar else CONTROLLER_NAMES_3D
+        if controller_name not in names:
             raise ValueError(
-                f"controller must be one of {', '.join(CONTROLLER_NAMES)}; got {controller_name!r}"
+                f"controller must be one of {', '.join(names)} for {robot.name!r}; "
+                f"got {controller_name!r}"
             )
-        controller = make_controller(robot, controller_name, speed_mps)
+        if robot.planar:
+            controller = make_controller(robot, controller_name, speed_mps)
+        else:
+            controller = make_controller_3d(robot, controller_name, speed_mps)
     ground = spec.make(np.random.default_rng(seed))
     result = walk(
         robot,
@@ -404,6 +446,8 @@ def run_walk_command(
         "distance_m": result.distance_m,
         "steps": result.steps,
     }
+    if result.frontal is not None:
+        out.update(result.frontal)
     if plot_dir is not None and result.record is not None:
         from biped.viz.walk_plots import save_walk_figures
 

@@ -3,7 +3,8 @@
 The figure is read off the Pinocchio model, not drawn by hand per robot: a segment from every
 joint to its parent, the trunk from the base up to twice the height of its centre of mass, and
 each foot as the outline of its contact points. Planar robots are drawn from the side (x-z); 3D
-robots from the side and from the front (y-z). The view follows the base.
+robots in a matplotlib 3D view, with the ground grid and the track of the base. The view follows
+the base.
 """
 
 from __future__ import annotations
@@ -128,6 +129,10 @@ def animate(
 
     skeleton = Skeleton.of(robot)
     data = robot.model.createData()
+    if not robot.planar:
+        anim, fig = _animate_3d(robot, skeleton, data, t_s, q, indices, frame_times, title)
+        _save(anim, fig, path, suffix, fps)
+        return path
     views = (
         [(0, 2, "side (x-z)")] if robot.planar else [(0, 2, "side (x-z)"), (1, 2, "front (y-z)")]
     )
@@ -164,10 +169,54 @@ def animate(
         return [a for group in artists for a in group] + [ground_line, clock]
 
     anim = animation.FuncAnimation(fig, draw, frames=len(frame_times), blit=False)
+    _save(anim, fig, path, suffix, fps)
+    return path
+
+
+def _save(anim, fig, path: Path, suffix: str, fps: int) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = (
         animation.PillowWriter(fps=fps) if suffix == ".gif" else animation.FFMpegWriter(fps=fps)
     )
     anim.save(str(path), writer=writer, dpi=72)
     plt.close(fig)
-    return path
+
+
+def _animate_3d(robot, skeleton, data, t_s, q, indices, frame_times, title):
+    """A 3D view (matplotlib ``projection="3d"``) that follows the base."""
+    fig = plt.figure(figsize=(6, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    ax.set_title(title)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=15.0, azim=-60.0)
+    n_lines = len(figure_points(robot, skeleton, data, q[0]))
+    artists = [ax.plot([], [], [], lw=2.5, solid_capstyle="round")[0] for _ in range(n_lines)]
+    (track,) = ax.plot([], [], [], color="0.6", lw=1)
+    grid = [ax.plot([], [], [], color="0.85", lw=0.8)[0] for _ in range(14)]
+    clock = ax.text2D(0.02, 0.95, "", transform=ax.transAxes, va="top")
+    half = 0.6
+
+    def draw(frame: int):
+        k = indices[frame]
+        lines = figure_points(robot, skeleton, data, q[k])
+        bx, by = q[k][0], q[k][1]
+        ax.set_xlim(bx - half, bx + half)
+        ax.set_ylim(by - half, by + half)
+        ax.set_zlim(0.0, 1.2)
+        for art, (p0, p1, color) in zip(artists, lines, strict=True):
+            art.set_data_3d([p0[0], p1[0]], [p0[1], p1[1]], [p0[2], p1[2]])
+            art.set_color(color)
+        track.set_data_3d(q[: k + 1, 0], q[: k + 1, 1], np.zeros(k + 1))
+        ticks = np.arange(np.floor((bx - half) / 0.2) * 0.2, bx + half, 0.2)[:7]
+        for line, x in zip(grid[:7], ticks, strict=False):
+            line.set_data_3d([x, x], [by - half, by + half], [0.0, 0.0])
+        ticks = np.arange(np.floor((by - half) / 0.2) * 0.2, by + half, 0.2)[:7]
+        for line, y in zip(grid[7:], ticks, strict=False):
+            line.set_data_3d([bx - half, bx + half], [y, y], [0.0, 0.0])
+        clock.set_text(f"t = {t_s[k]:.2f} s")
+        return artists + [track, clock, *grid]
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(frame_times), blit=False)
+    return anim, fig
