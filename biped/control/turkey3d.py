@@ -671,12 +671,15 @@ class TurkeyWalking3D:
             other = old[1 - leg]
             if other == LegState.SUPPORT and geo[1 - leg][5] <= P.support_load_n:
                 other = LegState.LANDING  # landed, but bounced off: not yet a support
+            # A 3D foot may land on its toe or an edge: in the air, the whole foot's load is
+            # the touchdown signal; on the ground, the heel's is the toe-off signal.
+            heel = g[4] if old[leg] in (LegState.SUPPORT, LegState.TOE_OFF) else g[5]
             new = next_leg_state(
                 P.gait,
                 old[leg],
                 t_s - self._entered_s[leg],
                 t_s - self._left_support_s[leg],
-                g[4],
+                heel,
                 g[5],
                 g[0],
                 other,

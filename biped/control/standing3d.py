@@ -1,0 +1,146 @@
+"""Standing in double support under virtual springs, in 3D: the illusion of VMC about the roll axis.
+
+The 3D twin of :mod:`biped.control.standing`: spring-dampers hold the body origin at a point (x, y
+and height, the weight as feed-forward) and the body upright (roll, pitch, yaw). The wrench is
+shared between the two stance legs by
+:func:`~biped.control.turkey3d.split_wrench_spatial`, each ankle held near zero torque, and turned
+into torques by ``J^T`` (:func:`~biped.control.leg3d_kernel.stance_rows`). If the transform is
+right, the body rolls like a rigid body on a torsional spring: natural frequency
+``sqrt(k_eff / I)``, damping ratio ``b / (2 sqrt(k_eff I))``, with ``I`` the body's roll inertia
+about the body origin and ``k_eff = k - m_b g h_b`` (gravity on the body's centre, ``h_b`` above
+the origin, works against the spring).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from biped.control.components import LinearSpringDamper, RotationalSpringDamper
+from biped.control.leg3d_kernel import (
+    P_SOLE,
+    euler_zyx,
+    leg_kinematics,
+    quaternion_matrix,
+    stance_rows,
+)
+from biped.control.turkey3d import LEG_JOINTS, SIDES, split_wrench_spatial
+from biped.robots.robot import Robot
+from biped.robots.specs import M2Spec
+
+
+class Standing3D:
+    """Double-support VMC of a 3D biped of M2's structure.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3D M2-like robot.
+    height, horizontal : LinearSpringDamper
+        The vertical component (its feed-forward the weight) and the one that holds the body
+        origin over ``(x_desired_m, y_desired_m)`` (both horizontal axes).
+    roll, pitch, yaw : RotationalSpringDamper
+        Attitude components, set points 0.
+    hip_height_m, x_desired_m, y_desired_m : float
+        Set points (m).
+
+    Attributes
+    ----------
+    wrench : numpy.ndarray
+        (6,) the last body wrench (F, M), world axes, at the body origin.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        height: LinearSpringDamper,
+        horizontal: LinearSpringDamper,
+        roll: RotationalSpringDamper,
+        pitch: RotationalSpringDamper,
+        yaw: RotationalSpringDamper,
+        hip_height_m: float = 0.92,
+        x_desired_m: float = 0.0,
+        y_desired_m: float = 0.0,
+    ) -> None:
+        if robot.planar or not isinstance(robot.spec, M2Spec):
+            raise ValueError(f"Standing3D needs a 3D M2-like robot, got {robot.name!r}")
+        spec = robot.spec
+        self.robot = robot
+        self.height, self.horizontal = height, horizontal
+        self.roll, self.pitch, self.yaw = roll, pitch, yaw
+        self.hip_height_m = hip_height_m
+        self.x_desired_m, self.y_desired_m = x_desired_m, y_desired_m
+        self.geom = np.array(
+            [
+                spec.hip_spacing_half_m,
+                spec.hip_pitch_below_roll_m,
+                spec.thigh_length_m,
+                spec.shin_length_m,
+                spec.ankle_roll_below_pitch_m,
+                spec.sole_below_ankle_m,
+            ]
+        )
+        names = robot.actuated_joints
+        self._act = [[names.index(f"{s}_{j}") for j in LEG_JOINTS] for s in SIDES]
+        self._q_leg = [robot.joint_q_index(f"{s}_hip_yaw") for s in SIDES]
+        self._limit = robot.torque_limit_nm
+        self.tau_nm = np.zeros(len(names))
+        self.wrench = np.zeros(6)
+        self._pts = np.zeros((6, 3))
+        self._axes = np.zeros((6, 3))
+        self._Rf = np.zeros((3, 3))
+        self._rows = np.zeros((2, 6, 6))
+        self._R = np.zeros((3, 3))
+
+    def control(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        """Joint torques (n_act,) from the sensors."""
+        R = self._R
+        quaternion_matrix(q[3], q[4], q[5], q[6], R)
+        roll, pitch, yaw = euler_zyx(R)
+        lin = R @ v[0:3]
+        omega = R @ v[3:6]
+        base = q[0:3]
+        z = 0.0
+        for leg in (0, 1):
+            i = self._q_leg[leg]
+            leg_kinematics(
+                base, R, q[i : i + 6], 1.0 - 2.0 * leg, self.geom, self._pts, self._axes, self._Rf
+            )
+            stance_rows(base, self._pts, self._axes, self._rows[leg])
+            z += 0.5 * float(base[2] - self._pts[P_SOLE, 2])
+        W = self.wrench
+        W[0] = self.horizontal.force(float(base[0]), lin[0], self.x_desired_m)
+        W[1] = self.horizontal.force(float(base[1]), lin[1], self.y_desired_m)
+        W[2] = self.height.force(z, lin[2], self.hip_height_m)
+        W[3] = self.roll.moment(roll, omega[0], 0.0)
+        W[4] = self.pitch.moment(pitch, omega[1], 0.0)
+        W[5] = self.yaw.moment(yaw, omega[2], 0.0)
+        zero = np.zeros(2)
+        C_l = np.ascontiguousarray(self._rows[0, 4:6])
+        C_r = np.ascontiguousarray(self._rows[1, 4:6])
+        W_left = split_wrench_spatial(C_l, C_r, W, 0.5, zero, zero, 1e-3)
+        for leg, Wi in ((0, W_left), (1, W - W_left)):
+            t6 = self._rows[leg] @ Wi
+            for j, k in enumerate(self._act[leg]):
+                self.tau_nm[k] = t6[j]
+        np.clip(self.tau_nm, -self._limit, self._limit, out=self.tau_nm)
+        return self.tau_nm
+
+
+def roll_prediction(robot: Robot, roll: RotationalSpringDamper) -> tuple[float, float]:
+    """(natural frequency rad/s, damping ratio) of the body's roll on ``roll``, rigid body.
+
+    The body turns about the body origin (held by the horizontal and vertical springs): its roll
+    inertia there is ``I_xx + m_b h_b^2``, and gravity on its centre, ``h_b`` above, takes
+    ``m_b g h_b`` off the spring's stiffness.
+    """
+    spec = robot.spec
+    m, h = spec.body_mass_kg, spec.body_com_above_hip_m
+    inertia = spec.body_inertia_kgm2[0] + m * h * h
+    k_eff = roll.stiffness_nm_per_rad - m * 9.81 * h
+    if k_eff <= 0.0:
+        raise ValueError(f"roll stiffness {roll.stiffness_nm_per_rad} N m/rad cannot hold the body")
+    return math.sqrt(k_eff / inertia), roll.damping_nms_per_rad / (2.0 * math.sqrt(k_eff * inertia))
