@@ -4,9 +4,9 @@ The same design as the planar :mod:`biped.control.turkey`, with the frontal plan
 
 - The per-leg gait state machine of :mod:`biped.control.gait`, the swing profile of
   :mod:`biped.control.swing` (in x and z, and its minimum-jerk phase in y), the virtual
-  components of :mod:`biped.control.components`, the centre-of-pressure bound of
-  :mod:`biped.control.ankle` and the placement policies of :mod:`biped.control.placement` and
-  :mod:`biped.control.lateral_placement`.
+  components of :mod:`biped.control.components`, the sole-rectangle centre-of-pressure bound of
+  :mod:`biped.control.spatial_leg` and the placement policies of :mod:`biped.control.placement`
+  and :mod:`biped.control.lateral_placement`.
 - Sagittal: height by a vertical spring-damper with the weight as feed-forward, body pitch by a
   rotational spring-damper, speed by foot placement plus the stance ankle's pitch torque
   ``B_a (v_x - v_d)``, bounded by the sole's length.
@@ -34,7 +34,6 @@ from dataclasses import dataclass, field, replace
 import numba
 import numpy as np
 
-from biped.control.ankle import AnkleControl
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
 from biped.control.gait import GaitParameters, LegState, next_leg_state
 from biped.control.lateral_placement import FixedLateral, SpatialPlacement
@@ -53,6 +52,7 @@ from biped.control.placement import (
     SwingParameters,
     TouchdownState,
 )
+from biped.control.spatial_leg import SoleRectangle, ankle_torque_bounds_into
 from biped.control.swing import ankle_target, minimum_jerk
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
@@ -262,6 +262,10 @@ def _clip(x: float, limit: float) -> float:
     return -limit if x < -limit else limit if x > limit else x
 
 
+def _within(x: float, low: float, high: float) -> float:
+    return low if x < low else high if x > high else x
+
+
 class TurkeyWalking3D:
     """The Turkey Walking controller of a 3D biped of M2's structure.
 
@@ -337,6 +341,8 @@ class TurkeyWalking3D:
         self._R = np.zeros((3, 3))
         self._ik0 = np.zeros(6)
         self._ik1 = np.zeros(6)
+        self._sole = SoleRectangle.from_spec(spec).array
+        self._bounds = np.zeros(4)
         self.params = params if params is not None else Turkey3DParameters()
         self.reset()
 
@@ -349,21 +355,13 @@ class TurkeyWalking3D:
 
     @params.setter
     def params(self, params: Turkey3DParameters) -> None:
-        spec = self.robot.spec
+        room = min(self._sole[0], self._sole[1], self._sole[2])
+        if params.cop_margin_m >= room:
+            raise ValueError(
+                f"Turkey3DParameters.cop_margin_m = {params.cop_margin_m} m leaves no room on "
+                f"the sole (less than {room} m)"
+            )
         self._params = params
-        self.ankle_pitch = AnkleControl(
-            params.ankle_pitch_gain_nms_per_m,
-            spec.toe_ahead_of_ankle_m,
-            spec.heel_behind_ankle_m,
-            params.cop_margin_m,
-            self.ankle_above_sole_m,
-            spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
-        )
-        half = 0.5 * spec.foot_width_m
-        self.ankle_roll = AnkleControl(
-            params.ankle_roll_gain_nms_per_m, half, half, params.cop_margin_m,
-            spec.sole_below_ankle_m,
-        )  # fmt: skip
         self._kp = np.array(params.swing.kp_nm_per_rad)
         self._kd = np.array(params.swing.kd_nms_per_rad)
 
@@ -474,6 +472,7 @@ class TurkeyWalking3D:
                     heel,  # 4 heel load
                     float(f[2]),  # 5 foot load
                     f,  # 6 ground force on the foot (world)
+                    float(q[i + 5]),  # 7 ankle roll angle
                 )
             )
         vfx, vfy = self._v_filt
@@ -526,30 +525,48 @@ class TurkeyWalking3D:
 
     # -- pieces of the tick ----------------------------------------------------------------------
 
+    def _foot_forces(self, leg: int, g) -> tuple[float, float, float]:
+        """The ground's force on a foot in the foot's axes (x, y, normal), N."""
+        Rf = self._Rf[leg]
+        f = g[6]
+        return (
+            Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2],
+            Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2],
+            Rf[0, 2] * f[0] + Rf[1, 2] * f[1] + Rf[2, 2] * f[2],
+        )
+
+    def _sole_bounds(self, leg: int, g, load: float) -> np.ndarray:
+        """(pitch low, pitch high, roll low, roll high) ankle torques, N m, that keep the
+        centre of pressure on the sole with the margin
+        (:func:`~biped.control.spatial_leg.ankle_torque_bounds_into`)."""
+        fx, fy, _ = self._foot_forces(leg, g)
+        roll = g[7]
+        ankle_torque_bounds_into(
+            load, fx, fy, roll, self._sole, self.params.cop_margin_m, self._bounds
+        )
+        return self._bounds
+
     def _ankle_targets(self, leg: int, g, load: float, vx: float, vy: float) -> tuple[float, float]:
         """Wanted (pitch, roll) torques of a stance ankle: local speed control, foot-bounded."""
         P = self.params
-        Rf = self._Rf[leg]
-        f = g[6]
-        fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
-        fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
-        tau_p = self.ankle_pitch.torque_nm(vx, P.desired_speed_mps, load, fx_foot)
-        tau_r = self.ankle_roll.torque_nm(0.0, vy, load, -fy_foot)
+        b = self._sole_bounds(leg, g, load)
+        tau_p = _within(P.ankle_pitch_gain_nms_per_m * (vx - P.desired_speed_mps), b[0], b[1])
+        tau_r = _within(-P.ankle_roll_gain_nms_per_m * vy, b[2], b[3])
         return tau_p, tau_r
 
     def _record_cop(self, leg: int, g, tau_p: float, tau_r: float) -> None:
-        """The centre of pressure the ankle torques demand, in the sole frame."""
-        Rf = self._Rf[leg]
-        f = g[6]
+        """The centre of pressure the ankle torques demand, in the sole frame (the balance of
+        :class:`~biped.control.spatial_leg.SoleRectangle`, light foot)."""
+        fx, fy, _ = self._foot_forces(leg, g)
         fn = g[5]
         if fn <= 0.0:
             return
-        fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
-        fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
-        self.cop_m[leg, 0] = (
-            tau_p + self.ankle_pitch.foot_weight_moment_nm - self.ankle_above_sole_m * fx_foot
-        ) / fn
-        self.cop_m[leg, 1] = -(tau_r + self.robot.spec.sole_below_ankle_m * fy_foot) / fn
+        spec = self.robot.spec
+        c, s = math.cos(g[7]), math.sin(g[7])
+        y = -(tau_r + spec.sole_below_ankle_m * fy) / fn
+        lever = spec.sole_below_ankle_m * c + spec.ankle_roll_below_pitch_m
+        self.cop_m[leg, 0] = (tau_p + y * fx * s - lever * fx) / (fn * c + fy * s)
+        self.cop_m[leg, 1] = y
 
     def _single_support(self, leg: int, g, W: np.ndarray, vx: float, vy: float, swing_moment):
         P = self.params
@@ -600,13 +617,9 @@ class TurkeyWalking3D:
         for leg, Wi in ((0, Wl), (1, Wd - Wl)):
             t6 = self._rows[leg] @ Wi
             g = geo[leg]
-            tp, tr = t6[4], t6[5]
-            Rf = self._Rf[leg]
-            f = g[6]
-            fx_foot = Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2]
-            fy_foot = Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2]
-            t6[4] = self.ankle_pitch.clip_nm(tp, g[5], fx_foot)
-            t6[5] = self.ankle_roll.clip_nm(tr, g[5], -fy_foot)
+            b = self._sole_bounds(leg, g, g[5])
+            t6[4] = _within(t6[4], b[0], b[1])
+            t6[5] = _within(t6[5], b[2], b[3])
             t6[0] = _clip(t6[0], P.yaw_friction_m * g[5])
             ia = self._act[leg]
             for j in range(6):
@@ -658,7 +671,8 @@ class TurkeyWalking3D:
         t6 = self._kp * (out[0] - q6) + self._kd * ((out[1] - out[0]) / dt - v6)
         t6[0] = self._kp[0] * (yaw_joint - q6[0]) - self._kd[0] * v6[0]
         if self.leg_state[leg] == LegState.TOE_OFF:
-            t6[4] = self.ankle_pitch.clip_nm(P.toe_off_ankle_torque_nm, g[5])
+            b = self._sole_bounds(leg, g, g[5])
+            t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
 
     def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:

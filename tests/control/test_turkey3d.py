@@ -1,0 +1,185 @@
+"""3D Turkey Walking: the double-support split, the single-support tick, and its placements."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from biped.control.gait import LegState
+from biped.control.lateral_placement import (
+    CapturePointLateral,
+    FixedLateral,
+    M2ReferenceLateral,
+    PendulumCapturePoint,
+    RaibertLateral,
+    SpatialPlacement,
+)
+from biped.control.leg3d_kernel import stance_rows
+from biped.control.placement import FixedPlacement, TouchdownState
+from biped.control.presets import CONTROLLER_NAMES_3D, make_controller_3d
+from biped.control.turkey3d import (
+    LEG_JOINTS,
+    Turkey3DParameters,
+    TurkeyWalking3D,
+    split_wrench_spatial,
+)
+from biped.robots import make_robot
+from biped.robots.build import GRAVITY_MPS2
+from biped.tasks.walking import walk
+from biped.tasks.walking3d import start_state_3d
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return make_robot("m2")
+
+
+def test_split_shares_sum_to_the_wrench_and_meet_the_ankle_targets():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        C_l, C_r = rng.normal(size=(2, 6)), rng.normal(size=(2, 6))
+        W = rng.normal(scale=50.0, size=6)
+        tau_l, tau_r = rng.normal(size=2), rng.normal(size=2)
+        W_l = split_wrench_spatial(C_l, C_r, W, 0.3, tau_l, tau_r, 1e-9)
+        W_r = W - W_l
+        # Four ankle targets, six free components: met exactly as the tie-break vanishes.
+        np.testing.assert_allclose(C_l @ W_l, tau_l, atol=1e-5)
+        np.testing.assert_allclose(C_r @ W_r, tau_r, atol=1e-5)
+        # A heavy tie-break keeps the weighted split.
+        W_l = split_wrench_spatial(C_l, C_r, W, 0.3, tau_l, tau_r, 1e9)
+        np.testing.assert_allclose(W_l, 0.3 * W, atol=1e-5)
+
+
+def _forces(robot, left_n: float, right_n: float) -> np.ndarray:
+    f = np.zeros((len(robot.contact_points), 3))
+    for side, load in (("left", left_n), ("right", right_n)):
+        for i in robot.contact_points_of(side):
+            f[i, 2] = 0.25 * load
+    return f
+
+
+def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_torques(robot):
+    q, v = start_state_3d(robot, speed_mps=0.7, sway_mps=0.1)
+    v[4] = 0.2  # some pitch rate, and roll and yaw rates
+    v[3] = -0.1
+    v[5] = 0.05
+    c = TurkeyWalking3D(robot, Turkey3DParameters(desired_speed_mps=0.5))
+    c.reset(0.0, first_swing="right")
+    tau = c.control(0.05, q, v, _forces(robot, 240.0, 0.0)).copy()
+    assert c.leg_state == [LegState.SUPPORT, LegState.SWING]
+    names = robot.actuated_joints
+    right = [names.index(f"right_{j}") for j in ("hip_yaw", "hip_roll", "hip_pitch")]
+    rows = np.empty((6, 6))
+    stance_rows(q[:3].copy(), c._pts[0], c._axes[0], rows)
+    stance = tau[[names.index(f"left_{j}") for j in LEG_JOINTS]]
+    # The stance leg's torques put W on the body, plus the swing hip's moment to cancel.
+    swing_moment = sum(tau[k] * c._axes[1][j] for j, k in enumerate(right))
+    wrench = np.linalg.solve(rows, stance)
+    expected = c.wrench.copy()
+    expected[3:] += swing_moment
+    ankle_pitch, ankle_roll = stance[4], stance[5]
+    # The stance hip yaw may be bounded by friction; here it is not.
+    assert abs(stance[0]) < c.params.yaw_friction_m * 240.0
+    np.testing.assert_allclose(wrench, expected, atol=1e-9)
+    # Ankles: B_a (v - v_d) in pitch (v 0.7 > 0.5: press the toe), 0 in roll (B_y = 0).
+    assert ankle_pitch == pytest.approx(c.params.ankle_pitch_gain_nms_per_m * 0.2, abs=1e-9)
+    assert ankle_roll == pytest.approx(0.0, abs=1e-9)
+    # Soles on z = 0 at the start's set-point height: the height spring gives the weight.
+    assert c.wrench[2] == pytest.approx(c.params.height.feedforward_n, abs=1e-6)
+
+
+def _periodic_touchdown(b_m: float, z0_m: float, stance_s: float) -> TouchdownState:
+    """The left foot lands on the frontal pendulum's periodic orbit of half width b."""
+    w = math.sqrt(GRAVITY_MPS2 / z0_m)
+    return TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=0.5,
+        hip_height_m=z0_m,
+        landed_ankle_ahead_of_hip_m=0.0,
+        step_length_m=0.2,
+        last_stance_time_s=stance_s,
+        desired_speed_mps=0.5,
+        hip_lateral_speed_mps=b_m * w * math.tanh(0.5 * w * stance_s),
+        landed_ankle_left_of_hip_m=b_m,
+        swing_hip_left_of_hip_m=-0.092,
+    )
+
+
+def test_lateral_capture_point_keeps_the_periodic_gait():
+    """On the periodic orbit the rule returns the orbit's next foot: -b from the body."""
+    for b, T in ((0.092, 0.4), (0.12, 0.3), (0.08, 0.5)):
+        state = _periodic_touchdown(b, 0.9, T)
+        rule = CapturePointLateral(stance_time_s=T, half_width_m=b)
+        assert rule.end_left_of_hip_m(state) == pytest.approx(-b, abs=1e-12)
+
+
+def test_lateral_rules_move_the_foot_where_the_body_goes():
+    state = _periodic_touchdown(0.092, 0.9, 0.4)
+    assert FixedLateral().end_left_of_hip_m(state) == -0.092
+    from dataclasses import replace
+
+    drifting = replace(state, step_mean_lateral_speed_mps=-0.1)
+    assert RaibertLateral(gain_s=0.3).end_left_of_hip_m(drifting) == pytest.approx(-0.122)
+    rule = M2ReferenceLateral(leg_length_m=0.85)
+    moving = replace(state, hip_lateral_speed_mps=-0.2, landed_ankle_left_of_hip_m=0.0)
+    expected = -0.092 + 0.85 * math.sin(0.359 * -0.2)
+    assert rule.end_left_of_hip_m(moving) == pytest.approx(expected, abs=1e-12)
+    # A foot is never placed across the body: the band keeps it outward.
+    wild = replace(drifting, step_mean_lateral_speed_mps=2.0)
+    assert RaibertLateral(gain_s=0.3).end_left_of_hip_m(wild) == pytest.approx(-0.03)
+
+
+def test_pendulum_capture_point_keeps_the_periodic_sagittal_gait():
+    """The sagittal orbit of speed v at touchdown: the foot at half the step, v/w tanh(wT/2)."""
+    z0, T, v = 0.9, 0.4, 0.5
+    w = math.sqrt(GRAVITY_MPS2 / z0)
+    half_step = v / w * math.tanh(0.5 * w * T)
+    state = TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=v,
+        hip_height_m=z0,
+        landed_ankle_ahead_of_hip_m=half_step,
+        step_length_m=2.0 * half_step,
+        last_stance_time_s=T,
+        desired_speed_mps=v,
+    )
+    swing = PendulumCapturePoint(stance_time_s=T).choose(state)
+    assert swing.end_ahead_of_hip_m == pytest.approx(half_step, abs=1e-12)
+
+
+def test_spatial_placement_combines_the_planes():
+    policy = SpatialPlacement(FixedPlacement(0.2, 0.3), FixedLateral(0.01))
+    swing = policy.choose(_periodic_touchdown(0.092, 0.9, 0.4))
+    assert (swing.end_ahead_of_hip_m, swing.swing_time_s) == (0.2, 0.3)
+    assert swing.end_left_of_hip_m == pytest.approx(-0.102)
+
+
+@pytest.mark.parametrize("name", CONTROLLER_NAMES_3D)
+def test_centre_of_pressure_stays_on_the_sole_on_every_tick(robot, name):
+    """The ankle torques of every stance foot demand a centre of pressure on its sole.
+
+    (Within the sole, not always within its margin: the bound keeps zero ankle torque allowed,
+    and with a large horizontal ground force zero torque itself moves the centre of pressure.)
+    """
+    c = make_controller_3d(robot, name, 0.5)
+    spec = robot.spec
+    seen = []
+    control = c.control
+
+    def checked(t_s, q, v, f):
+        tau = control(t_s, q, v, f)
+        for leg in (0, 1):
+            x, y = c.cop_m[leg]
+            if not math.isnan(x):
+                seen.append((x, y))
+        return tau
+
+    c.control = checked
+    walk(robot, c, 1.5)
+    cop = np.array(seen)
+    assert len(cop) > 500
+    assert cop[:, 0].min() >= -spec.heel_behind_ankle_m
+    assert cop[:, 0].max() <= spec.toe_ahead_of_ankle_m
+    assert np.abs(cop[:, 1]).max() <= 0.5 * spec.foot_width_m
