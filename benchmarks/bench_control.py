@@ -1,6 +1,6 @@
 """Speed of the control half: the controller tick, and closed-loop walking against physics alone.
 
-Prints JSON:
+Prints one JSON object per robot (Spring Flamingo, then M2), each with ``robot`` and:
 
 - ``controller_us_per_tick``: sensors to torques (state machine, virtual components, closed-form
   VMC, swing IK), replayed over the sensor readings of a real walk;
@@ -8,6 +8,9 @@ Prints JSON:
   1 kHz, physics at 2 kHz);
 - ``physics_only_real_time_factor``: the same run's torques replayed open loop, physics alone;
 - ``physics_us_per_control_period`` beside ``controller_us_per_tick``.
+
+M2 does not walk for long yet (see ``docs/turkey-walking-3d.md``): its figures are measured over
+the ticks it walked (``walked_s``), however short.
 
 Run: ``python benchmarks/bench_control.py [--duration 20] [--controller raibert] [--speed 0.7]``
 """
@@ -20,13 +23,14 @@ import time
 
 import numpy as np
 
-from biped.control.presets import make_controller
+from biped.control.presets import make_controller, make_controller_3d
 from biped.dynamics import Simulator
 from biped.robots import make_robot
-from biped.tasks.walking import start_state, walk
+from biped.tasks.walking import START_SPEED_3D_MPS, start_state, walk
+from biped.tasks.walking3d import start_state_3d
 
 
-def main(argv: list[str] | None = None) -> dict:
+def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="walk length (s)")
     parser.add_argument("--controller", default="raibert")
@@ -34,26 +38,39 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
 
-    robot = make_robot("spring-flamingo")
-    make = lambda: make_controller(robot, args.controller, args.speed)  # noqa: E731
+    results = [
+        measure("spring-flamingo", args.controller, args.speed, args.duration, args.repeats),
+        measure("m2", args.controller, args.speed, args.duration, args.repeats),
+    ]
+    for out in results:
+        print(json.dumps(out, indent=2))
+    return results
+
+
+def measure(name: str, controller_name: str, speed: float, duration: float, repeats: int) -> dict:
+    """The figures of one robot (the module docstring's keys)."""
+    robot = make_robot(name)
+    factory = make_controller if robot.planar else make_controller_3d
+    make = lambda: factory(robot, controller_name, speed)  # noqa: E731
     walk(robot, make(), 1.0)  # compile the Numba kernels
 
     # Closed loop.
     closed = []
-    for _ in range(args.repeats):
+    for _ in range(repeats):
         t0 = time.perf_counter()
-        result = walk(robot, make(), args.duration)
+        result = walk(robot, make(), duration)
         closed.append(time.perf_counter() - t0)
-    if result.fell:
+    if result.fell and robot.planar:
         raise RuntimeError(f"the benchmark walk fell: {result.fall_reason}")
+    walked = result.walked_s
 
     # Record the sensors and torques of one walk, to replay each half alone.
     sim = Simulator(robot)
-    q, v = start_state(robot)
+    q, v = start_state(robot) if robot.planar else start_state_3d(robot, START_SPEED_3D_MPS)
     sensors = sim.reset(q, v)
     controller = make()
     controller.reset(0.0)
-    n = int(round(args.duration / sim.control_period_s))
+    n = int(round(walked / sim.control_period_s)) - 20  # stop short of the fall
     qs = np.zeros((n, robot.nq))
     vs = np.zeros((n, robot.nv))
     fs = np.zeros((n,) + sensors.point_force_n.shape)
@@ -64,7 +81,7 @@ def main(argv: list[str] | None = None) -> dict:
         sensors = sim.step(taus[i])
 
     ctrl = []
-    for _ in range(args.repeats):
+    for _ in range(repeats):
         controller = make()
         controller.reset(0.0)
         control = controller.control
@@ -74,7 +91,7 @@ def main(argv: list[str] | None = None) -> dict:
         ctrl.append(time.perf_counter() - t0)
 
     phys = []
-    for _ in range(args.repeats):
+    for _ in range(repeats):
         sim.reset(q, v)
         step = sim.step
         t0 = time.perf_counter()
@@ -82,19 +99,20 @@ def main(argv: list[str] | None = None) -> dict:
             step(taus[i])
         phys.append(time.perf_counter() - t0)
 
-    out = {
-        "controller": args.controller,
-        "desired_speed_mps": args.speed,
-        "walk_duration_s": args.duration,
+    return {
+        "robot": name,
+        "controller": controller_name,
+        "desired_speed_mps": speed,
+        "walk_duration_s": duration,
+        "walked_s": walked,
+        "fell": result.fell,
         "mean_speed_mps": result.mean_speed_mps,
         "controller_us_per_tick": 1e6 * min(ctrl) / n,
         "physics_us_per_control_period": 1e6 * min(phys) / n,
         "physics_steps_per_control_period": sim.steps_per_control,
-        "real_time_factor": args.duration / min(closed),
-        "physics_only_real_time_factor": args.duration / min(phys),
+        "real_time_factor": walked / min(closed),
+        "physics_only_real_time_factor": n * sim.control_period_s / min(phys),
     }
-    print(json.dumps(out, indent=2))
-    return out
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from biped.cli import main
@@ -90,11 +91,40 @@ def test_walk_reports_a_walk(capsys):
     assert report["steps"] >= 4 and report["mean_speed_mps"] > 0.2
 
 
-def test_walk_refuses_a_3d_robot(capsys):
+def test_walk_refuses_a_planar_controller_for_a_3d_robot(capsys):
     with pytest.raises(SystemExit) as info:
-        main(["walk", "m2"])
+        main(["walk", "m2", "--controller", "double-support"])
     assert info.value.code == 2
     assert "planar" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "push", ["1", "1:2:3:4", "x:1", "-1:2", "1:2:nan"], ids=lambda p: f"push={p}"
+)
+def test_walk_refuses_a_malformed_push(capsys, push):
+    with pytest.raises(SystemExit) as info:
+        main(["walk", "m2", "--push", push])
+    assert info.value.code == 2
+    assert "--push" in capsys.readouterr().err
+
+
+def test_walk_refuses_a_lateral_push_on_a_planar_robot(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["walk", "spring-flamingo", "--push", "1:2:3"])
+    assert info.value.code == 2
+    assert "lateral" in capsys.readouterr().err
+
+
+def test_walk_m2_reports_the_frontal_measures(capsys):
+    code, out, _ = run(
+        capsys, "walk", "m2", "--controller", "raibert", "--duration", "0.6", "--json"
+    )
+    report = json.loads(out)
+    assert code == 0 and report["controller"] == "raibert"
+    for key in ("lateral_drift_m", "heading_change_rad", "roll_rms_rad", "pitch_rms_rad"):
+        assert np.isfinite(report[key])
+    assert report["walked_s"] == pytest.approx(0.6)
+    assert report["lateral_drift_m"] == pytest.approx(abs(report["lateral_drift_m"]))
 
 
 def test_check_vmc_reports_the_transform_error(capsys):

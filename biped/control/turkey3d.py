@@ -63,6 +63,9 @@ M2_WEIGHT_N = 24.94 * GRAVITY_MPS2
 #: Joints of one leg, body to foot.
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 SIDES = ("left", "right")
+#: The swing hip joints whose torque the stance leg takes over (yaw, pitch; not roll: measured,
+#: taking over the swing hip's roll torque cancels the frontal pendulum's push on the body).
+COMPENSATED_SWING_JOINTS = (0, 2)
 
 
 @dataclass(frozen=True)
@@ -116,8 +119,8 @@ class Turkey3DParameters:
     height : LinearSpringDamper
         Vertical spring-damper; its feed-forward is the weight (N).
     pitch, roll, yaw : RotationalSpringDamper
-        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4; the yaw here is
-        stiffer, 150/15: the heavy swing leg turns the body about z).
+        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4; the pitch here is
+        150/20).
     pitch_desired_rad, yaw_desired_rad : float
         Set points (rad); the roll set point is 0.
     ankle_pitch_gain_nms_per_m : float
@@ -133,7 +136,8 @@ class Turkey3DParameters:
     swing : SwingGains3D
         Swing-leg PD and trajectory shape.
     compensate_swing_hip : bool
-        Add the swing hip's moment on the body to the stance leg's.
+        Add the swing hip's yaw and pitch moments on the body to the stance leg's
+        (:data:`COMPENSATED_SWING_JOINTS`).
     split_eps : float
         Tie-break weight of the double-support split (m^2).
     support_load_n : float
@@ -161,7 +165,7 @@ class Turkey3DParameters:
     roll: RotationalSpringDamper = field(
         default_factory=lambda: RotationalSpringDamper(200.0, 20.0)
     )
-    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(150.0, 15.0))
+    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(30.0, 4.0))
     pitch_desired_rad: float = 0.0
     yaw_desired_rad: float = 0.0
     ankle_pitch_gain_nms_per_m: float = 60.0
@@ -173,7 +177,7 @@ class Turkey3DParameters:
     compensate_swing_hip: bool = True
     split_eps: float = 1.0
     support_load_n: float = 5.0
-    yaw_friction_m: float = 0.04
+    yaw_friction_m: float = 0.02
     velocity_filter_s: float = 0.05
     ground_speed_matching: bool = True
 
@@ -496,7 +500,7 @@ class TurkeyWalking3D:
             for j in range(6):
                 tau[ia[j]] = _clip(t6[j], lim[ia[j]])
             axes = self._axes[leg]
-            for j in range(3):
+            for j in COMPENSATED_SWING_JOINTS:
                 swing_moment += tau[ia[j]] * axes[j]
         self.cop_m[:] = np.nan
         n_support = support[0] + support[1]

@@ -20,6 +20,7 @@ from biped.control.leg3d_kernel import stance_rows
 from biped.control.placement import FixedPlacement, TouchdownState
 from biped.control.presets import CONTROLLER_NAMES_3D, make_controller_3d
 from biped.control.turkey3d import (
+    COMPENSATED_SWING_JOINTS,
     LEG_JOINTS,
     Turkey3DParameters,
     TurkeyWalking3D,
@@ -65,7 +66,7 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_t
     v[4] = 0.2  # some pitch rate, and roll and yaw rates
     v[3] = -0.1
     v[5] = 0.05
-    c = TurkeyWalking3D(robot, Turkey3DParameters(desired_speed_mps=0.5))
+    c = TurkeyWalking3D(robot, Turkey3DParameters(desired_speed_mps=0.5, yaw_friction_m=1.0))
     c.reset(0.0, first_swing="right")
     tau = c.control(0.05, q, v, _forces(robot, 240.0, 0.0)).copy()
     assert c.leg_state == [LegState.SUPPORT, LegState.SWING]
@@ -75,7 +76,7 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_t
     stance_rows(q[:3].copy(), c._pts[0], c._axes[0], rows)
     stance = tau[[names.index(f"left_{j}") for j in LEG_JOINTS]]
     # The stance leg's torques put W on the body, plus the swing hip's moment to cancel.
-    swing_moment = sum(tau[k] * c._axes[1][j] for j, k in enumerate(right))
+    swing_moment = sum(tau[right[j]] * c._axes[1][j] for j in COMPENSATED_SWING_JOINTS)
     wrench = np.linalg.solve(rows, stance)
     expected = c.wrench.copy()
     expected[3:] += swing_moment
