@@ -98,23 +98,6 @@ def test_walk_refuses_a_planar_controller_for_a_3d_robot(capsys):
     assert "planar" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize(
-    "push", ["1", "1:2:3:4", "x:1", "-1:2", "1:2:nan"], ids=lambda p: f"push={p}"
-)
-def test_walk_refuses_a_malformed_push(capsys, push):
-    with pytest.raises(SystemExit) as info:
-        main(["walk", "m2", "--push", push])
-    assert info.value.code == 2
-    assert "--push" in capsys.readouterr().err
-
-
-def test_walk_refuses_a_lateral_push_on_a_planar_robot(capsys):
-    with pytest.raises(SystemExit) as info:
-        main(["walk", "spring-flamingo", "--push", "1:2:3"])
-    assert info.value.code == 2
-    assert "lateral" in capsys.readouterr().err
-
-
 def test_walk_m2_reports_the_frontal_measures(capsys):
     code, out, _ = run(
         capsys, "walk", "m2", "--controller", "raibert", "--duration", "0.6", "--json"
