@@ -86,3 +86,17 @@ def test_an_agent_of_speed_commands_is_commanded_by_walk_speed(tmp_path, spring_
     controller.placement.learner.values = lambda s: seen.append(s.copy()) or values(s)
     walk(spring_flamingo, controller, 1.5)
     assert seen and all(s.shape == (4,) and s[3] == 0.7 for s in seen)
+
+
+def test_the_conditions_round_trip_through_toml(tmp_path):
+    from biped.experiments.config_file import config_to_toml, read_config_file
+
+    config = TWRLConfig(
+        terrain="stairs:-0.03:0.5", pushes_max_ns=7.5, push_interval_s=(1.0, 3.0),
+        speed_command_mps=(0.4, 0.8), speed_command_interval_s=(10.0, 12.0), reward="speed",
+        speed_error_weight_per_mps=0.5,
+    )  # fmt: skip
+    path = tmp_path / "run.toml"
+    for c in (config, TWRLConfig()):
+        path.write_text(config_to_toml(c, seed=3))
+        assert read_config_file(path) == (c, 3)

@@ -62,3 +62,15 @@ def test_a_sensible_fixed_placement_walks_and_a_bad_one_fails():
         if terminated:
             break
     assert terminated and info["failure"]
+
+
+def test_terrain_and_pushes_reach_the_env_and_speed_commands_are_refused():
+    env = FootPlacementEnv(terrain="random-slopes:0.1", pushes_max_ns=5.0)
+    env.reset(seed=1)
+    first = env.task.sim.terrain
+    assert len(env.task.sim.external_forces) > 0  # the episode's pushes are scheduled
+    env.reset(seed=2)
+    assert env.task.sim.terrain is not first  # a new ground each episode
+    for changes in ({"speed_command_mps": (0.3, 0.9)}, {"reward": "speed"}):
+        with pytest.raises(ValueError, match="seed's three state numbers"):
+            FootPlacementEnv(**changes)
