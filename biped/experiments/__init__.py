@@ -5,6 +5,9 @@
 - :mod:`biped.experiments.seeds`: many seeds in parallel processes, the same for any count.
 - :mod:`biped.experiments.protocols`: the seed's protocols (``python -m
   biped.experiments.protocols RUNS_DIR``).
+- :mod:`biped.experiments.baselines`: frozen agents and baselines on held-out episodes, per
+  protocol variant.
+- :mod:`biped.experiments.evaluate_command`: ``biped evaluate``.
 - :mod:`biped.experiments.report`: ``docs/results.md`` from the runs (``python -m
   biped.experiments.report RUNS_DIR``).
 - :mod:`biped.experiments.learn_command`: ``biped learn`` and the learned controller that

@@ -10,4 +10,6 @@
 - :mod:`biped.tasks.scaling`: Turkey Walking's set points scaled to another biped.
 - :mod:`biped.tasks.twrl_config` and :mod:`biped.tasks.twrl`: a learning run's config, its
   trials and the learning loop.
+- :mod:`biped.tasks.frozen`: a learned agent frozen, its ties broken deterministically.
+- :mod:`biped.tasks.evaluate`: a policy on held-out episodes from streams learning never uses.
 """
