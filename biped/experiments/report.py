@@ -75,7 +75,9 @@ _BASELINE_LINES = [
     "presets of `biped walk`). And *constant dropping*, a learner that learns nothing: seed s",
     "tries the actions in the order `default_rng(s).permutation`, one per trial, each held every",
     "step, drawing its starts from the same generator, and drops a constant when its trial",
-    "fails; it succeeds as TW-RL does, with one trial of 100 s without failure.",
+    "fails; it succeeds as TW-RL does, with one trial of 100 s without failure. A protocol",
+    "whose summary holds no such evaluation (run before it existed, or with `--no-evaluation`)",
+    "shows none.",
     "",
 ]
 
@@ -280,7 +282,16 @@ def write_report(
         "",
         *_update_cost_lines(q_update_us_by_approximator(n_updates=n_updates)),
     ]
-    lines += ["", f"Measured on {platform.machine()}, Python {platform.python_version()}.", ""]
+    load = (
+        f", load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+        if hasattr(os, "getloadavg")
+        else ""
+    )
+    lines += [
+        "",
+        f"Measured on {platform.machine()}, Python {platform.python_version()}{load}.",
+        "",
+    ]
     return write_text(docs / "results.md", "\n".join(lines))
 
 
