@@ -14,6 +14,8 @@ The lateral rules (``y`` is measured from the body origin, the middle of the hip
   cancels).
 - :class:`CapturePointLateral`: the linear inverted pendulum predicted to the end of the stance,
   the foot at its capture point less the offset of a periodic gait of step width ``2 b``.
+- :class:`InstantaneousCapturePoint` (both planes): the foot follows the body's capture point
+  during the whole swing, asked again at every tick.
 - :class:`M2ReferenceLateral`: the rule of IHMC's M2 controller, a swing-leg roll angle from the
   lateral velocity (0.359 rad per m/s) and the stance foot's lateral offset, turned into a foot
   position.
@@ -228,6 +230,61 @@ class PendulumCapturePoint:
         x = state.com_ahead_of_hip_m + v_end / w - offset + self.gain_s * (v_end - vd)
         x = self.min_end_m if x < self.min_end_m else self.max_end_m if x > self.max_end_m else x
         return SwingParameters(x, self.swing_time_s)
+
+
+@dataclass(frozen=True)
+class InstantaneousCapturePoint:
+    """Both planes at once: the swing foot follows the body's instantaneous capture point.
+
+    Asked at a touchdown (:meth:`choose`) and again at every tick of the swing (:meth:`update`,
+    with the current state in a :class:`~biped.control.placement.TouchdownState`), it puts the
+    swing ankle, relative to the hip, at the capture point ``v / w`` of each plane less the
+    offset of a periodic gait of stance time ``T``::
+
+        x_end = v_x / w - v_d / w (1 - tanh(w T / 2)) + k (v_x - v_d)
+        y_end = v_y / w + side b (1 - tanh(w T / 2))
+
+    (the sagittal line is :class:`PendulumCapturePoint`'s at ``T = 0`` of prediction; the
+    lateral one is :class:`CapturePointLateral`'s). Followed to the end of the swing, the foot
+    lands at the capture point of the body as it is then, not as it was at the last touchdown.
+
+    Attributes
+    ----------
+    stance_time_s, swing_time_s : float
+        T of the offsets, and the swing time (s).
+    gain_s : float
+        k (m per m/s).
+    half_width_m : float
+        b (m).
+    min_end_m, max_end_m : float
+        The sagittal end is clipped to this range (m).
+    min_outward_m, max_outward_m : float
+        The lateral width band, as in :class:`RaibertLateral` (m).
+    """
+
+    stance_time_s: float = 0.3
+    swing_time_s: float = 0.35
+    gain_s: float = 0.1
+    half_width_m: float = 0.14
+    min_end_m: float = -0.1
+    max_end_m: float = 0.45
+    min_outward_m: float = 0.03
+    max_outward_m: float = 0.35
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """The swing to the capture point of the state at the touchdown."""
+        return self.update(state)
+
+    def update(self, state: TouchdownState) -> SwingParameters:
+        """The swing to the capture point of the state now."""
+        w = math.sqrt(GRAVITY_MPS2 / max(state.hip_height_m, 0.1))
+        shrink = 1.0 - math.tanh(0.5 * w * self.stance_time_s)
+        vx, vd = state.hip_speed_mps, state.desired_speed_mps
+        x = vx / w - vd / w * shrink + self.gain_s * (vx - vd)
+        x = self.min_end_m if x < self.min_end_m else self.max_end_m if x > self.max_end_m else x
+        y = state.hip_lateral_speed_mps / w + _side(state) * self.half_width_m * shrink
+        y = _clip_width(y, state, self.min_outward_m, self.max_outward_m)
+        return SwingParameters(x, self.swing_time_s, y)
 
 
 class SpatialPlacement:

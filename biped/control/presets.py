@@ -11,10 +11,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 from biped.control.lateral_placement import (
-    CapturePointLateral,
     FixedLateral,
+    InstantaneousCapturePoint,
     M2ReferenceLateral,
-    PendulumCapturePoint,
     RaibertLateral,
     SpatialPlacement,
 )
@@ -78,7 +77,7 @@ def make_controller(
     )
 
 
-def placement_policy_3d(name: str) -> SpatialPlacement:
+def placement_policy_3d(name: str) -> SpatialPlacement | InstantaneousCapturePoint:
     """The two-plane placement of 3D preset ``name`` (one of :data:`CONTROLLER_NAMES_3D`)."""
     if name == "fixed":
         return SpatialPlacement(FixedPlacement(0.15, SWING_TIME_3D_S), FixedLateral())
@@ -93,10 +92,7 @@ def placement_policy_3d(name: str) -> SpatialPlacement:
     if name == "raibert":
         return SpatialPlacement(raibert, RaibertLateral(gain_s=0.3))
     if name == "capture-point":
-        return SpatialPlacement(
-            PendulumCapturePoint(stance_time_s=0.3, swing_time_s=SWING_TIME_3D_S),
-            CapturePointLateral(stance_time_s=0.3),
-        )
+        return InstantaneousCapturePoint(swing_time_s=SWING_TIME_3D_S)
     if name == "m2-reference":
         return SpatialPlacement(raibert, M2ReferenceLateral())
     raise ValueError(

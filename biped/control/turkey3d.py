@@ -119,8 +119,8 @@ class Turkey3DParameters:
     height : LinearSpringDamper
         Vertical spring-damper; its feed-forward is the weight (N).
     pitch, roll, yaw : RotationalSpringDamper
-        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4; the pitch here is
-        150/20).
+        Body attitude spring-dampers (IHMC's M2: 100/20, 200/20, 30/4; here pitch 150/20 and
+        yaw 60/8, which held the heading best of those tried).
     pitch_desired_rad, yaw_desired_rad : float
         Set points (rad); the roll set point is 0.
     ankle_pitch_gain_nms_per_m : float
@@ -165,7 +165,7 @@ class Turkey3DParameters:
     roll: RotationalSpringDamper = field(
         default_factory=lambda: RotationalSpringDamper(200.0, 20.0)
     )
-    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(30.0, 4.0))
+    yaw: RotationalSpringDamper = field(default_factory=lambda: RotationalSpringDamper(60.0, 8.0))
     pitch_desired_rad: float = 0.0
     yaw_desired_rad: float = 0.0
     ankle_pitch_gain_nms_per_m: float = 60.0
@@ -177,7 +177,7 @@ class Turkey3DParameters:
     compensate_swing_hip: bool = True
     split_eps: float = 1.0
     support_load_n: float = 5.0
-    yaw_friction_m: float = 0.02
+    yaw_friction_m: float = 0.03
     velocity_filter_s: float = 0.05
     ground_speed_matching: bool = True
 
@@ -481,6 +481,9 @@ class TurkeyWalking3D:
             )
         vfx, vfy = self._v_filt
         self._step_states(t_s, geo, vfx, vfy, roll, roll_rate, pitch, base)
+        update = getattr(self.placement, "update", None)
+        if update is not None:
+            self._update_swings(update, t_s, geo, vfx, vfy, roll, roll_rate, pitch)
         state = self.leg_state
         support = [
             state[leg] == LegState.SUPPORT and geo[leg][5] > P.support_load_n for leg in (0, 1)
@@ -678,6 +681,38 @@ class TurkeyWalking3D:
             b = self._sole_bounds(leg, g, g[5])
             t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
+
+    def _update_swings(self, update, t_s, geo, vx, vy, roll, roll_rate, pitch) -> None:
+        """Ask a policy with an ``update`` method again for each leg in the air."""
+        for leg in (0, 1):
+            if self.leg_state[leg] == LegState.SUPPORT:
+                continue
+            other = geo[1 - leg]
+            state = self._state_now(t_s, other, geo[leg], vx, vy, roll, roll_rate, pitch)
+            state = replace(
+                state, swing_hip_left_of_hip_m=(1.0 - 2.0 * leg) * self.geom[0] * self._R[1, 1]
+            )
+            self._swing_of_leg[leg] = update(state)
+
+    def _state_now(self, t_s, stance, swing, vx, vy, roll, roll_rate, pitch) -> TouchdownState:
+        """The policy's view of now, with ``stance`` the leg on the ground."""
+        spec = self.robot.spec
+        lever = spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg
+        return TouchdownState(
+            t_s=t_s,
+            hip_speed_mps=vx,
+            hip_height_m=stance[3],
+            landed_ankle_ahead_of_hip_m=stance[0],
+            step_length_m=stance[0] - swing[0],
+            last_stance_time_s=self._last_stance_time_s,
+            desired_speed_mps=self.params.desired_speed_mps,
+            com_ahead_of_hip_m=lever * math.sin(pitch),
+            hip_lateral_speed_mps=vy,
+            com_left_of_hip_m=-lever * math.sin(roll) * math.cos(pitch),
+            landed_ankle_left_of_hip_m=stance[1],
+            body_roll_rad=roll,
+            body_roll_rate_radps=roll_rate,
+        )
 
     def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
         P = self.params

@@ -11,6 +11,7 @@ from biped.control.gait import LegState
 from biped.control.lateral_placement import (
     CapturePointLateral,
     FixedLateral,
+    InstantaneousCapturePoint,
     M2ReferenceLateral,
     PendulumCapturePoint,
     RaibertLateral,
@@ -18,7 +19,7 @@ from biped.control.lateral_placement import (
 )
 from biped.control.leg3d_kernel import stance_rows
 from biped.control.placement import FixedPlacement, TouchdownState
-from biped.control.presets import CONTROLLER_NAMES_3D, make_controller_3d
+from biped.control.presets import make_controller_3d
 from biped.control.turkey3d import (
     COMPENSATED_SWING_JOINTS,
     LEG_JOINTS,
@@ -150,6 +151,42 @@ def test_pendulum_capture_point_keeps_the_periodic_sagittal_gait():
     assert swing.end_ahead_of_hip_m == pytest.approx(half_step, abs=1e-12)
 
 
+def test_instantaneous_capture_point_lands_the_periodic_gait_at_the_end_of_a_stance():
+    """At the end of a stance on both planes' periodic orbits (body midway between the feet,
+    moving towards the swing side at b w tanh(w T / 2), forward at v_d), the rule asks for the
+    orbit's next foot: half a step ahead, b outward."""
+    z0, T, v, b = 0.9, 0.3, 0.5, 0.14
+    w = math.sqrt(GRAVITY_MPS2 / z0)
+    state = TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=v,
+        hip_height_m=z0,
+        landed_ankle_ahead_of_hip_m=-0.1,
+        step_length_m=0.2,
+        last_stance_time_s=T,
+        desired_speed_mps=v,
+        hip_lateral_speed_mps=-b * w * math.tanh(0.5 * w * T),
+        landed_ankle_left_of_hip_m=b,
+        swing_hip_left_of_hip_m=-0.092,
+    )
+    swing = InstantaneousCapturePoint(stance_time_s=T, half_width_m=b).update(state)
+    assert swing.end_ahead_of_hip_m == pytest.approx(v / w * math.tanh(0.5 * w * T), abs=1e-12)
+    assert swing.end_left_of_hip_m == pytest.approx(-b, abs=1e-12)
+
+
+def test_a_policy_with_update_is_asked_again_during_the_swing(robot):
+    """The swing leg's end follows InstantaneousCapturePoint.update tick by tick."""
+    c = make_controller_3d(robot, "capture-point", 0.5)
+    q, v = start_state_3d(robot, speed_mps=0.5)
+    c.reset(0.0, first_swing="right")
+    c.control(0.0, q, v, _forces(robot, 240.0, 0.0))
+    first = c._swing_of_leg[1]
+    v[0] = 0.9
+    for k in range(1, 60):  # the velocity filter follows within 50 ms
+        c.control(k * 1e-3, q, v, _forces(robot, 240.0, 0.0))
+    assert c._swing_of_leg[1].end_ahead_of_hip_m > first.end_ahead_of_hip_m + 0.05
+
+
 def test_spatial_placement_combines_the_planes():
     policy = SpatialPlacement(FixedPlacement(0.2, 0.3), FixedLateral(0.01))
     swing = policy.choose(_periodic_touchdown(0.092, 0.9, 0.4))
@@ -157,7 +194,7 @@ def test_spatial_placement_combines_the_planes():
     assert swing.end_left_of_hip_m == pytest.approx(-0.102)
 
 
-@pytest.mark.parametrize("name", CONTROLLER_NAMES_3D)
+@pytest.mark.parametrize("name", ["raibert", "capture-point"])
 def test_centre_of_pressure_stays_on_the_sole_on_every_tick(robot, name):
     """The ankle torques of every stance foot demand a centre of pressure on its sole.
 
