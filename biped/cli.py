@@ -13,6 +13,7 @@ import argparse
 import dataclasses
 import json
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -26,6 +27,46 @@ from biped.robots import Robot, build_robot, get_spec, parse_params, robot_names
 def _robot_from_args(args: argparse.Namespace) -> Robot:
     spec = get_spec(args.robot)
     return build_robot(vary(spec, **parse_params(spec, args.param)))
+
+
+#: The most random configurations ``check-vmc`` may draw, and episodes ``evaluate`` may walk.
+MAX_COUNT = 1_000_000
+
+
+def _check_speed(value: float, name: str = "--speed") -> None:
+    if not 0.0 < value <= MAX_SPEED_MPS:  # nan fails too
+        raise ValueError(f"{name} must be in (0, {MAX_SPEED_MPS:g}] m/s, got {value}")
+
+
+def _check_count(value: int | None, name: str, high: int | None = None) -> None:
+    if value is not None and (value < 1 or (high is not None and value > high)):
+        bound = f"between 1 and {high}" if high is not None else "at least 1"
+        raise ValueError(f"{name} must be {bound}, got {value}")
+
+
+def check_options(args: argparse.Namespace) -> None:
+    """The range checks the commands share, on whichever of these options a command has.
+
+    Run by :func:`main` before any work, so a bad number is refused before anything is
+    simulated or written. A new option with a range belongs here too.
+    """
+    from biped.validation import check_duration_s, check_seed
+
+    given = vars(args)
+    for name in ("duration", "success_s"):
+        if given.get(name) is not None:
+            check_duration_s(given[name], "--" + name.replace("_", "-"))
+    if given.get("hold") is not None and not (0.0 <= args.hold <= args.duration):  # nan fails
+        raise ValueError(f"--hold must be between 0 and --duration, got {args.hold}")
+    if given.get("speed") is not None:
+        _check_speed(args.speed)
+    if given.get("seed") is not None:
+        check_seed(args.seed, "--seed")
+    _check_count(given.get("trial"), "--trial")
+    _check_count(given.get("max_trials"), "--max-trials")
+    _check_count(given.get("workers"), "--workers")
+    _check_count(given.get("configurations"), "--configurations", MAX_COUNT)
+    _check_count(given.get("episodes"), "--episodes", MAX_COUNT)
 
 
 def _add_robot_arguments(parser: argparse.ArgumentParser) -> None:
@@ -103,9 +144,19 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The file name endings of each export format.
+EXPORT_SUFFIXES = {"urdf": (".urdf",), "mjcf": (".xml", ".mjcf")}
+
+
 def _export(args: argparse.Namespace) -> int:
     from biped.robots.export import export
 
+    suffixes = EXPORT_SUFFIXES[args.format]
+    if not args.output.lower().endswith(suffixes):
+        raise ValueError(
+            f"--output {args.output!r}: a {args.format.upper()} file must end in "
+            f"{' or '.join(suffixes)}"
+        )
     path = export(_robot_from_args(args), args.format, args.output)
     print(f"wrote {args.format.upper()} of {args.robot} to {path}")
     return 0
@@ -113,13 +164,8 @@ def _export(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     from biped.dynamics import Simulator
-    from biped.dynamics.simulator import SimulationDiverged
 
     robot = _robot_from_args(args)
-    if not args.duration > 0:
-        raise ValueError(f"--duration must be positive, got {args.duration}")
-    if not 0 <= args.hold <= args.duration:
-        raise ValueError(f"--hold must be between 0 and --duration, got {args.hold}")
     _compile_note()
     sim = Simulator(robot)
     q_ref = robot.neutral_configuration()
@@ -132,16 +178,13 @@ def _simulate(args: argparse.Namespace) -> int:
     n_periods = int(round(args.duration / sim.control_period_s))
     n_hold = int(round(args.hold / sim.control_period_s))
     heights = np.empty(n_periods)
-    diverged = None
     t0 = time.perf_counter()
-    try:
-        for i in range(n_periods):
-            tau = kp * (q_ref[iq] - s.q[iq]) - kd * s.v[robot.actuated_v_index]
-            sim.step(tau if i < n_hold else np.zeros_like(tau))
-            heights[i] = s.q[iz]
-    except SimulationDiverged as err:
-        diverged = str(err)
-        heights = heights[:i]
+    # A divergence raises SimulationDiverged (time, state, reason): main() reports it; there is
+    # no posture or height to report after it.
+    for i in range(n_periods):
+        tau = kp * (q_ref[iq] - s.q[iq]) - kd * s.v[robot.actuated_v_index]
+        sim.step(tau if i < n_hold else np.zeros_like(tau))
+        heights[i] = s.q[iz]
     wall = time.perf_counter() - t0
     report = {
         "robot": robot.name,
@@ -153,7 +196,6 @@ def _simulate(args: argparse.Namespace) -> int:
         "hip_height_end_of_hold_m": round(float(heights[max(min(n_hold, len(heights)) - 1, 0)]), 4),
         "hip_height_end_m": round(float(heights[-1]), 4) if len(heights) else None,
         "foot_force_n": s.foot_force_n[:, 2].round(1).tolist(),
-        "diverged": diverged,
     }
     if args.json:
         print(json.dumps(report, indent=2))
@@ -168,8 +210,6 @@ def _simulate(args: argparse.Namespace) -> int:
             f"{report['hip_height_end_of_hold_m']} m at the end of the hold, "
             f"{report['hip_height_end_m']} m at the end"
         )
-        if diverged:
-            print(f"stopped early: {diverged}")
     return 0
 
 
@@ -198,24 +238,12 @@ def _walk(args: argparse.Namespace) -> int:
         )
     if robot.planar and args.controller == "m2-reference":
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
-    if not args.duration > 0:
-        raise ValueError(f"--duration must be positive, got {args.duration}")
-    if not 0.0 < args.speed <= MAX_SPEED_MPS:
-        raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     pushes = _pushes_of(args.push, robot)
     _compile_note()
     controller = None
     if args.controller == "learned":
-        from biped.experiments.learn_command import learned_controller
-
-        if args.agent is None:
-            raise ValueError("--controller learned needs --agent PATH (a run's checkpoint.npz)")
-        agent = Path(args.agent)
-        agent = agent / "checkpoint.npz" if agent.is_dir() else agent
-        if not agent.exists():
-            raise ValueError(f"--agent {args.agent}: no such checkpoint")
-        controller = learned_controller(robot, agent, args.speed)
+        robot, controller = _learned_walker(args, robot)
     elif args.agent is not None:
         raise ValueError("--agent goes with --controller learned")
     t0 = time.perf_counter()
@@ -233,6 +261,43 @@ def _walk(args: argparse.Namespace) -> int:
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
     return 0
+
+
+def _learned_walker(args: argparse.Namespace, robot: Robot):
+    """The robot and controller of ``walk --controller learned --agent PATH``.
+
+    The agent learned on its run's robot: without ``--param`` that robot walks (its parameters
+    come from the checkpoint); with ``--param`` the given robot walks, and a note says how it
+    differs from the agent's.
+    """
+    from biped.console import note
+    from biped.experiments.checkpoint import load_checkpoint
+    from biped.experiments.learn_command import learned_controller
+    from biped.robots import make_robot
+
+    if args.agent is None:
+        raise ValueError("--controller learned needs --agent PATH (a run's checkpoint.npz)")
+    agent = Path(args.agent)
+    agent = agent / "checkpoint.npz" if agent.is_dir() else agent
+    if not agent.exists():
+        raise ValueError(f"--agent {args.agent}: no such checkpoint")
+    saved = load_checkpoint(agent)
+    learned = saved.config
+    if learned.robot != robot.name:
+        raise ValueError(
+            f"--agent {args.agent}: the agent learned on {learned.robot!r}, not {robot.name!r}"
+        )
+    if not args.param:
+        if learned.robot_params:
+            robot = make_robot(learned.robot, learned.robot_params)
+            note(f"walking the agent's robot: {', '.join(learned.robot_params)} (from {agent})")
+    elif sorted(args.param) != sorted(learned.robot_params):
+        note(
+            f"note: the agent learned on {learned.robot} with "
+            f"{', '.join(learned.robot_params) or 'the default parameters'}; "
+            f"walking it with {', '.join(args.param)}"
+        )
+    return robot, learned_controller(robot, saved, args.speed)
 
 
 def _check_seed(seed: int) -> None:
@@ -263,8 +328,6 @@ def _pushes_of(texts: list[str], robot: Robot) -> list:
 def _check_vmc(args: argparse.Namespace) -> int:
     from biped.tasks.vmc_check import check_vmc
 
-    if args.configurations < 1:
-        raise ValueError(f"--configurations must be at least 1, got {args.configurations}")
     report = check_vmc(n_configurations=args.configurations, seed=args.seed)
     _print_report(report, args.json)
     return 0
@@ -275,6 +338,11 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
 
     ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`) is the ground; flat by default.
     Returns the times (n,), configurations (n, nq), and a title.
+
+    Raises
+    ------
+    SimulationDiverged
+        If the simulation diverges: a divergence is not a motion to show.
     """
     from biped.control.presets import make_controller, make_controller_3d
     from biped.tasks.walking import walk
@@ -288,6 +356,8 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
         record=True,
         record_every=10,
     )
+    if result.divergence is not None:
+        raise result.divergence
     title = f"{controller} at {speed_mps:g} m/s"
     if result.fell:
         title += f" (fell at {result.walked_s:.1f} s)"
@@ -299,24 +369,27 @@ def _animate(args: argparse.Namespace) -> int:
 
     if (args.run_dir is None) == (args.robot is None):
         raise ValueError("give either a run directory or --robot ROBOT, not both or neither")
-    if not args.duration > 0:
-        raise ValueError(f"--duration must be positive, got {args.duration}")
     if not args.output.lower().endswith((".gif", ".mp4")):
         raise ValueError(f"animation path must end in .gif or .mp4, got {args.output!r}")
-    if args.run_dir is None and not 0.0 < args.speed <= MAX_SPEED_MPS:
-        raise ValueError(f"--speed must be in (0, {MAX_SPEED_MPS:g}] m/s, got {args.speed}")
+    if args.run_dir is not None and args.param:
+        raise ValueError("--param goes with --robot; a run directory has its own robot")
     if args.run_dir is not None and args.terrain is not None:
         raise ValueError("--terrain goes with --robot; a run's trial is shown on the run's terrain")
     _compile_note()
     if args.run_dir is not None:
         from biped.experiments.plots import walk_times
-        from biped.experiments.replay import record_trial
+        from biped.experiments.replay import record_trial, run_config
 
+        run_config(args.run_dir)  # not a run directory: refused by name, before anything else
         trial = args.trial if args.trial is not None else len(walk_times(Path(args.run_dir)))
         robot, record, walk = record_trial(args.run_dir, trial, every=10)
         keep = walk.t_s <= args.duration
         t, q, terrain = walk.t_s[keep], walk.q[keep], walk.terrain
         title = f"trial {trial} ({record.walk_s:.1f} s walked)"
+        if record.reason.startswith("simulation diverged"):
+            from biped.console import note
+
+            note(f"trial {trial} ended in a {record.reason} (at {record.walk_s:.4f} s)")
     else:
         robot = _robot_from_args(args)
         terrain = _terrain_of(args.terrain or "flat", args.seed)
@@ -329,8 +402,6 @@ def _animate(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from biped.experiments.plots import plot_runs
 
-    if args.trial is not None and args.trial < 1:
-        raise ValueError(f"--trial must be at least 1, got {args.trial}")
     out = args.out if args.out is not None else str(Path(args.run_dir) / "figures")
     _compile_note()
     for path in plot_runs(args.run_dir, out, trial=args.trial, gait=not args.no_gait):
@@ -343,10 +414,11 @@ def _learn_config(args: argparse.Namespace):
     from biped.experiments.config_file import read_config_file
     from biped.experiments.replay import run_config
     from biped.tasks.twrl_config import TWRLConfig
+    from biped.validation import check_seed
 
     if args.resume is not None:
         given = [flag for flag, value in _learn_overrides(args).items() if value is not None]
-        if args.config is not None or args.robot is not None or given:
+        if args.config is not None or args.robot is not None or given or args.param:
             raise ValueError("--resume DIR continues a run as it was: give no other settings")
         return run_config(args.resume)
     config, seed = read_config_file(args.config) if args.config else (TWRLConfig(), None)
@@ -356,14 +428,29 @@ def _learn_config(args: argparse.Namespace):
     elif args.config is None:
         raise ValueError("give a ROBOT, a --config FILE, or --resume DIR")
     if args.param:
-        changes["robot_params"] = tuple(config.robot_params) + tuple(args.param)
+        changes["robot_params"] = _merge_params(config.robot_params, args.param)
     if "seed" in changes:
         seed = changes.pop("seed")
-    if seed is None:
-        seed = 0
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ValueError(f"--seed must be a non-negative integer, got {seed!r}")
+    seed = check_seed(0 if seed is None else seed, "--seed")
     return config.replace(**changes), seed
+
+
+def _merge_params(from_file: Sequence[str], given: Sequence[str]) -> tuple[str, ...]:
+    """A config file's ``robot_params`` with the ``--param`` options given, which win by name.
+
+    Raises
+    ------
+    ValueError
+        If ``--param`` names one parameter twice.
+    """
+    seen: set[str] = set()
+    for text in given:
+        name = text.partition("=")[0].strip()
+        if name in seen:
+            raise ValueError(f"--param {name} is given twice; give each parameter once")
+        seen.add(name)
+    kept = [p for p in from_file if p.partition("=")[0].strip() not in seen]
+    return (*kept, *given)
 
 
 def _learn_overrides(args: argparse.Namespace) -> dict:
@@ -393,34 +480,47 @@ def _speed_range(text: str | None) -> tuple[float, float] | None:
     return (low, high)
 
 
-def _fresh_run_dir(config, seed: int) -> Path:
-    base = Path("runs") / f"{config.robot}_{config.approximator}_{config.learn}_seed{seed}"
-    path, n = base, 1
-    while path.exists():
-        n += 1
-        path = base.with_name(f"{base.name}-{n}")
-    return path
+def _run_in_a_free_dir(args: argparse.Namespace, config, seed: int, on_trial, where: dict):
+    """Run in ``--resume`` / ``--out`` DIR, or the first default directory that may be used.
+
+    Returns the directory and the summary; ``where["out"]`` is the directory being tried.
+    """
+    from biped.experiments.run import run_learning
+    from biped.experiments.run_dir import RunDirRefused, default_run_dirs
+
+    if args.resume or args.out:
+        out = where["out"] = Path(args.resume or args.out)
+        return out, run_learning(config, seed, out, on_trial=on_trial)
+    refusals = []
+    for out in default_run_dirs(config, seed):
+        where["out"] = out
+        try:
+            return out, run_learning(config, seed, out, on_trial=on_trial)
+        except RunDirRefused as refused:  # raised before anything is written: try the next
+            refusals.append(str(refused))
+    raise ValueError(f"no free run directory; the last refusal: {refusals[-1]}; give --out DIR")
 
 
 def _learn(args: argparse.Namespace) -> int:
     from biped.console import TrialProgress
     from biped.experiments.plots import plot_runs
-    from biped.experiments.run import run_learning
+    from biped.robots import get_spec, parse_params, vary
 
     config, seed = _learn_config(args)
-    make_robot_check = get_spec(config.robot)  # an unknown robot is refused before any work
-    vary(make_robot_check, **parse_params(make_robot_check, config.robot_params))
-    out = Path(args.resume or args.out or _fresh_run_dir(config, seed))
+    robot_check = get_spec(config.robot)  # an unknown robot is refused before any work
+    vary(robot_check, **parse_params(robot_check, config.robot_params))
     _compile_note(args.quiet)
     label = f"{config.robot} {config.approximator} seed {seed}"
     progress = TrialProgress(config.max_trials, config.success_walk_s, label, quiet=args.quiet)
+    where = {"out": None}
 
     def on_trial(p) -> None:
         progress.update(p.trials, p.records[-1].walk_s)
 
     try:
-        summary = run_learning(config, seed, out, on_trial=on_trial)
+        out, summary = _run_in_a_free_dir(args, config, seed, on_trial, where)
     except KeyboardInterrupt:
+        out = where["out"]
         progress.finish(
             f"interrupted: every finished trial is saved in {out}; "
             f"`biped learn --resume {out}` continues exactly where it stopped"
@@ -433,6 +533,12 @@ def _learn(args: argparse.Namespace) -> int:
         if summary["success"]
         else f"did not walk {goal} in {summary['trials']} trials"
     )
+    diverged = summary["diverged_trials"]
+    if diverged:
+        outcome += (
+            f" ({len(diverged)} of them ended in a simulation divergence, the first "
+            f"trial {diverged[0]}: see the reason column of {out / 'trials.csv'})"
+        )
     progress.finish(
         f"{label}: {outcome}; simulated {summary['sim_s']:.0f} s in {summary['wall_s']:.1f} s; "
         f"results in {out}"
@@ -442,6 +548,7 @@ def _learn(args: argparse.Namespace) -> int:
         for key in ("success", "trials_to_success", "trials", "walk_s_per_trial", "sim_s", "wall_s")
     }
     report.update(seed=seed, out_dir=str(out), figures=[str(f) for f in figures])
+    report["diverged_trials"] = diverged
     report["config"] = summary["config"]
     if args.json:
         print(json.dumps(report, indent=2))
@@ -605,7 +712,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     learn.add_argument(
         "--out", default=None, metavar="DIR",
-        help="run directory (default: a new one under runs/)",
+        help="run directory: new, empty, or a run of this config and seed (resumed); default "
+        "runs/ROBOT_APPROXIMATOR_LEARN_seedN, plus a hash of the config if it differs from the "
+        "defaults",
     )  # fmt: skip
     learn.add_argument("--quiet", action="store_true", help="no progress line")
     learn.add_argument("--json", action="store_true", help="print one JSON object")
@@ -779,26 +888,53 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _fail(code: int, message: str) -> None:
+    print(f"biped: {message}", file=sys.stderr, flush=True)
+    raise SystemExit(code)
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # a SIGTERM (``kill``) stops a run as Ctrl-C does: saved, resumable
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``biped`` command.
 
-    Bad input prints one clear line and exits with status 2; a file that cannot be read or
-    written, status 1; Ctrl-C, status 130. None of them prints a traceback.
+    Bad input prints one clear line and exits with status 2, and so does a simulation that
+    diverges (its time, reason and state); a file that cannot be read or written, status 1;
+    Ctrl-C or SIGTERM, status 130, at any moment, start-up included. None of them prints a
+    traceback.
     """
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    func: Callable[[argparse.Namespace], int] = args.func
     try:
+        previous = signal.signal(signal.SIGTERM, _interrupt)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        previous = None
+    try:
+        parser = build_parser()  # imports the robots (Pinocchio), inside the try
+        args = parser.parse_args(argv)
+        check_options(args)
+        func: Callable[[argparse.Namespace], int] = args.func
         return func(args)
     except ValueError as err:
-        parser.exit(2, f"biped: error: {err}\n")
+        _fail(2, f"error: {err}")
     except OSError as err:
         if isinstance(err, BrokenPipeError):  # `biped ... | head`: the reader has gone
             sys.stderr.close()
             return 0
-        parser.exit(1, f"biped: error: {err}\n")
+        _fail(1, f"error: {err}")
+    except MemoryError:
+        _fail(1, "error: not enough memory for what was asked")
     except KeyboardInterrupt:
-        parser.exit(130, "biped: interrupted\n")
+        _fail(130, "interrupted")
+    except RuntimeError as err:
+        from biped.dynamics.simulator import SimulationDiverged
+
+        if not isinstance(err, SimulationDiverged):
+            raise
+        _fail(2, f"error: {err}")
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return 0
 
 

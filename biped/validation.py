@@ -34,3 +34,53 @@ def check_non_negative_fields(obj: object, positive: Collection[str] = ()) -> No
             raise ValueError(
                 f"{type(obj).__name__}.{f.name} must be {rule} finite number, got {value!r}"
             )
+
+
+#: Seeds are stored as int64 (checkpoints, NumPy); 2**63 and above cannot be saved.
+MAX_SEED = 2**63 - 1
+
+#: The longest simulated time a command or a run may ask for (s): an hour of walking is
+#: 3.6 million control periods, and every longer figure has been a typo.
+MAX_DURATION_S = 3600.0
+
+
+def check_seed(value: object, name: str = "seed") -> int:
+    """``value`` as a seed: an integer in [0, 2**63 - 1] (what a checkpoint's int64 holds).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the allowed range.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    if value > MAX_SEED:
+        raise ValueError(f"{name} must be at most 2**63 - 1 = {MAX_SEED}, got {value}")
+    return int(value)
+
+
+def check_duration_s(value: object, name: str, max_s: float = MAX_DURATION_S) -> float:
+    """``value`` as a duration: a finite number in (0, ``max_s``] seconds.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the allowed range (inf and nan included).
+    """
+    if not is_number(value) or not 0.0 < value <= max_s:  # type: ignore[operator]
+        raise ValueError(f"{name} must be in (0, {max_s:g}] s, got {value!r}")
+    return float(value)  # type: ignore[arg-type]
+
+
+def check_in_range(value: object, name: str, low: float, high: float, unit: str = "") -> float:
+    """``value`` as a finite number in [low, high] (``unit`` for the message).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the allowed range.
+    """
+    if not is_number(value) or not low <= value <= high:  # type: ignore[operator]
+        suffix = f" {unit}" if unit else ""
+        raise ValueError(f"{name} must be in [{low:g}, {high:g}]{suffix}, got {value!r}")
+    return float(value)  # type: ignore[arg-type]

@@ -32,7 +32,7 @@ def test_param_changes_the_robot(capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["info", "m2", "--param", "thigh_mass_kg=-1"], "thigh_mass_kg must be a positive"),
+        (["info", "m2", "--param", "thigh_mass_kg=-1"], "thigh_mass_kg must be in [0.001, 100] kg"),
         (["info", "m2", "--param", "wing_span_m=1"], "no parameter 'wing_span_m'"),
         (["info", "m2", "--param", "thigh_mass_kg=heavy"], "is not a number"),
         (["info", "m2", "--param", "thigh_mass_kg"], "NAME=VALUE"),

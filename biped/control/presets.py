@@ -34,6 +34,10 @@ CONTROLLER_NAMES_3D = ("fixed", "raibert", "capture-point", "m2-reference")
 SWING_TIME_3D_S = 0.35
 STANCE_TIME_3D_S = 0.4
 
+#: The fastest walk a command or a config may ask for (m/s); Turkey Walking tracks 0.1 to
+#: 1.6 m/s.
+MAX_SPEED_MPS = 2.0
+
 #: Swing time of the presets (s).
 SWING_TIME_S = 0.35
 #: Integral gain of the placement presets (m per m/s, per step): this gait's neutral point is

@@ -57,6 +57,10 @@ _FOOT_CODES = {"left": 0, "right": 1, "body": 2}
 DEFAULT_DT_S = 5e-4
 DEFAULT_CONTROL_PERIOD_S = 1e-3
 
+#: A speed no part of these robots reaches while walking, falling or bouncing (m/s or rad/s):
+#: beyond it the integration itself has blown up, whatever contact it ran into.
+BLOW_UP_SPEED = 100.0
+
 
 def kernels_compiled() -> bool:
     """True when Numba's on-disk cache holds the physics kernel, so no compile is due.
@@ -81,14 +85,21 @@ class SimulationDiverged(RuntimeError):
         The state then.
     reason : str
         What was detected.
+    kind : str
+        ``"penetration"`` (a contact point went deeper than the ground model allows, at speeds
+        a robot may have) or ``"blow-up"`` (the integration diverged: non-finite numbers, or
+        speeds above :data:`BLOW_UP_SPEED`, wherever the robot was).
     """
 
-    def __init__(self, reason: str, t_s: float, q: np.ndarray, v: np.ndarray) -> None:
+    def __init__(
+        self, reason: str, t_s: float, q: np.ndarray, v: np.ndarray, kind: str = "blow-up"
+    ) -> None:
         super().__init__(
             f"simulation diverged at t = {t_s:.6f} s: {reason}; "
-            f"q = {np.array2string(q, precision=4)}"
+            f"q = {np.array2string(q, precision=4, max_line_width=1_000_000)}"
         )
         self.reason = reason
+        self.kind = kind
         self.t_s = t_s
         self.q = q.copy()
         self.v = v.copy()
@@ -295,6 +306,7 @@ class Simulator:
         self._tau_applied = actuators[APPLIED]
         self._anchors = points[:n_feet, ANCHOR : ANCHOR + 3]
         self._point_depth = points[:n_feet, DEPTH]
+        self._all_depths = points[:, DEPTH]
         self._ddq = self.data.ddq
         self._step_count = 0
         self.sensors = Sensors(
@@ -417,8 +429,24 @@ class Simulator:
         return status
 
     def step(self, tau_nm: np.ndarray, n_steps: int | None = None) -> Sensors:
-        """Hold the torque command ``tau_nm`` (n_act,) for one control period (or ``n_steps``)."""
-        n = self.steps_per_control if n_steps is None else n_steps
+        """Hold the torque command ``tau_nm`` (n_act,) for one control period (or ``n_steps``).
+
+        Raises
+        ------
+        ValueError
+            If ``tau_nm`` has the wrong shape or is not finite, or ``n_steps`` is not a whole
+            number >= 1.
+        SimulationDiverged
+            If the state leaves the physically meaningful range (see its ``kind``).
+        """
+        if n_steps is None:
+            n = self.steps_per_control
+        elif isinstance(n_steps, (int, np.integer)) and not isinstance(n_steps, bool) and (
+            n_steps >= 1
+        ):
+            n = int(n_steps)
+        else:
+            raise ValueError(f"n_steps must be a whole number >= 1, got {n_steps!r}")
         if (
             type(tau_nm) is not np.ndarray
             or tau_nm.dtype != np.float64
@@ -611,7 +639,34 @@ class Simulator:
         if status == NONFINITE_COMMAND:
             raise ValueError(f"tau_nm must be finite, got {self._tau_cmd}")
         if status != OK:
-            raise SimulationDiverged(STATUS_MESSAGES[status], self.t_s, self._q, self._v)
+            kind, reason = self._divergence(status)
+            raise SimulationDiverged(reason, self.t_s, self._q, self._v, kind)
+
+    def _divergence(self, status: int) -> tuple[str, str]:
+        """The kind and a reason that fits: penetration at sane speeds, or a blow-up."""
+        height = float(self._q[1 if self.robot.planar else 2])
+        speed = float(np.max(np.abs(self._v))) if self._v.size else 0.0
+        finite = math.isfinite(height) and math.isfinite(speed)
+        side = "above" if height >= 0.0 else "below"
+        where = f"the base {abs(height):.3g} m {side} z = 0" if finite else "the state not finite"
+        if status == DEEP_PENETRATION and finite and speed <= BLOW_UP_SPEED:
+            depth = float(np.max(self._all_depths))
+            return "penetration", (
+                f"penetration: a contact point went {depth:.3g} m into the ground, deeper than "
+                f"max_penetration_m = {self.contact.max_penetration_m} m (speeds up to "
+                f"{speed:.3g} m/s or rad/s, {where}): the ground cannot hold this robot up"
+            )
+        what = (
+            "the state blew up and drove a contact point deeper than max_penetration_m into "
+            "the ground"
+            if status == DEEP_PENETRATION
+            else STATUS_MESSAGES[status]
+        )
+        size = f"speeds up to {speed:.3g} m/s or rad/s, " if finite else ""
+        return "blow-up", (
+            f"blow-up: {what} ({size}{where}): the integration is unstable, typically a "
+            "robot too light or too stiff for the time step dt_s"
+        )
 
     # -- energies and momentum (for checks; these call Pinocchio from Python) ---------------------
 

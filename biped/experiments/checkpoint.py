@@ -20,6 +20,7 @@ from biped.learning import QLearner, load_npz, save_npz
 from biped.learning.io import with_prefix, without_prefix
 from biped.tasks.twrl import Progress, TrialRecord
 from biped.tasks.twrl_config import TWRLConfig
+from biped.validation import check_seed
 
 CHECKPOINT_FORMAT = "biped.experiments.checkpoint/1"
 
@@ -27,9 +28,14 @@ _RECORD_FIELDS = [f.name for f in dataclasses.fields(TrialRecord)]
 
 
 def _generator_from_state(state: dict) -> np.random.Generator:
+    if not isinstance(state, dict):
+        raise ValueError(f"checkpoint: the generator's state is not a mapping: {state!r:.60}")
     name = state.get("bit_generator")
     bit_generator_class = getattr(np.random, str(name), None)
-    if bit_generator_class is None or not isinstance(bit_generator_class, type):
+    if not (
+        isinstance(bit_generator_class, type)
+        and issubclass(bit_generator_class, np.random.BitGenerator)
+    ):
         raise ValueError(f"checkpoint: unknown bit generator {name!r}")
     bit_generator = bit_generator_class()
     bit_generator.state = state
@@ -95,16 +101,30 @@ def _records(arrays: dict[str, np.ndarray], n: int) -> list[TrialRecord]:
 
 
 def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
-    """Read a checkpoint written by :func:`save_checkpoint`."""
+    """Read a checkpoint written by :func:`save_checkpoint`.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, if it is not a complete checkpoint of this format (empty, truncated,
+        another program's .npz, arrays that do not fit together). Nothing is unpickled.
+    OSError
+        If the file cannot be read at all.
+    """
     arrays = load_npz(path)
     if "format" not in arrays or str(arrays["format"]) != CHECKPOINT_FORMAT:
         raise ValueError(f"{path}: not a checkpoint of format {CHECKPOINT_FORMAT!r}")
-    learner = QLearner.from_state_dict(without_prefix("learner", arrays))
-    rng = _generator_from_state(json.loads(str(arrays["rng_state"])))
-    records = _records(arrays, int(arrays["trial"]))
+    try:
+        learner = QLearner.from_state_dict(without_prefix("learner", arrays))
+        rng = _generator_from_state(json.loads(str(arrays["rng_state"])))
+        records = _records(arrays, int(arrays["trial"]))
+        config = TWRLConfig.from_dict(json.loads(str(arrays["config"])))
+        seed = check_seed(int(arrays["seed"]), "seed")
+        wall_s = float(arrays["wall_s"])
+    except KeyError as err:
+        raise ValueError(f"{path}: not a complete checkpoint: no array {err}") from None
+    except (TypeError, ValueError, IndexError, AttributeError, OverflowError) as err:
+        raise ValueError(f"{path}: not a valid checkpoint: {err}") from None
     return Checkpoint(
-        progress=Progress(learner, rng, records),
-        config=TWRLConfig.from_dict(json.loads(str(arrays["config"]))),
-        seed=int(arrays["seed"]),
-        wall_s=float(arrays["wall_s"]),
+        progress=Progress(learner, rng, records), config=config, seed=seed, wall_s=wall_s
     )

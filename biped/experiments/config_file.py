@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 from biped.tasks.twrl_config import TWRLConfig
+from biped.validation import check_seed
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -45,13 +46,15 @@ def read_config_file(path: str | os.PathLike[str]) -> tuple[TWRLConfig, int | No
             data = tomllib.load(f)
     except FileNotFoundError:
         raise ValueError(f"config file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as err:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
         raise ValueError(f"config file {path} is not valid TOML: {err}") from None
     return config_from_mapping(data, source=str(path))
 
 
 def config_from_mapping(data: dict, source: str = "config") -> tuple[TWRLConfig, int | None]:
     """The config and seed of an already parsed mapping (see :func:`read_config_file`)."""
+    if not isinstance(data, dict):
+        raise ValueError(f"{source}: a config is a table of keys, got {type(data).__name__}")
     names = {f.name for f in dataclasses.fields(TWRLConfig)}
     unknown = sorted(set(data) - names - set(EXTRA_KEYS))
     if unknown:
@@ -60,10 +63,10 @@ def config_from_mapping(data: dict, source: str = "config") -> tuple[TWRLConfig,
             f"known keys: {', '.join(sorted(names | set(EXTRA_KEYS)))}"
         )
     fields = {k: v for k, v in data.items() if k in names}
-    seed = data.get("seed")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
-        raise ValueError(f"{source}: seed must be a non-negative integer, got {seed!r}")
     try:
+        seed = data.get("seed")
+        if seed is not None:
+            seed = check_seed(seed)
         return TWRLConfig(**fields), seed
     except (TypeError, ValueError) as err:
         raise ValueError(f"{source}: {err}") from None

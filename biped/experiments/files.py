@@ -9,25 +9,16 @@ import csv
 import io
 import json
 import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+
+from biped.atomic import write_atomically
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` to ``path`` atomically; return the path."""
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as file:
-            file.write(text)
-            file.flush()
-            os.fsync(file.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+    data = text.encode("utf-8")
+    return write_atomically(path, lambda file: file.write(data))
 
 
 def write_json(path: str | os.PathLike[str], data: object) -> Path:
@@ -36,8 +27,19 @@ def write_json(path: str | os.PathLike[str], data: object) -> Path:
 
 
 def read_json(path: str | os.PathLike[str]) -> object:
-    """Read a JSON file."""
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+    """Read a JSON file.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, if it is not UTF-8 JSON (empty, truncated, binary).
+    OSError
+        If it cannot be read (missing, a directory, no permission).
+    """
+    try:
+        return json.loads(Path(path).read_bytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: not a JSON file ({err})") from None
 
 
 def write_csv(

@@ -11,11 +11,12 @@ import os
 from collections.abc import Sequence
 
 from biped.control.turkey import TurkeyWalking
-from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.checkpoint import Checkpoint, load_checkpoint
 from biped.experiments.run import run_learning
 from biped.robots.robot import Robot
 from biped.tasks.twrl import action_set, controller_parameters, learned_placement, with_speed
 from biped.tasks.twrl_config import TWRLConfig
+from biped.validation import check_seed
 
 
 def run_learn_command(
@@ -47,8 +48,7 @@ def run_learn_command(
         random_start=random_start,
         **changes,
     )
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    check_seed(seed)
     summary = run_learning(config, seed, out_dir)
     keys = ("success", "trials_to_success", "trials", "walk_s_per_trial", "sim_s", "wall_s")
     report = {key: summary[key] for key in keys}
@@ -58,7 +58,7 @@ def run_learn_command(
 
 
 def learned_controller(
-    robot: Robot, agent_path: str | os.PathLike[str], speed_mps: float
+    robot: Robot, agent: str | os.PathLike[str] | Checkpoint, speed_mps: float
 ) -> TurkeyWalking:
     """Turkey Walking whose feet go where the saved agent says, greedily, without learning.
 
@@ -66,12 +66,12 @@ def learned_controller(
     ----------
     robot : Robot
         The robot to walk (normally the one the agent learned on).
-    agent_path : path
-        A run's ``checkpoint.npz`` (what ``biped learn --out DIR`` writes).
+    agent : path or Checkpoint
+        A run's ``checkpoint.npz`` (what ``biped learn --out DIR`` writes), or one loaded.
     speed_mps : float
         The ankle control's desired speed v_d (m/s); the agent learned at its config's.
     """
-    saved = load_checkpoint(agent_path)
+    saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
     placement = learned_placement(saved.progress.learner, action_set(saved.config))
     return TurkeyWalking(robot, params, placement)

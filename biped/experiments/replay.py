@@ -21,15 +21,34 @@ from biped.robots.robot import Robot
 from biped.tasks.twrl import TrialRecord, WalkingTask, new_progress
 from biped.tasks.twrl_config import TWRLConfig
 from biped.tasks.walking import WalkRecord, WalkRecorder
+from biped.validation import check_seed
 
 
 def run_config(run_dir: str | os.PathLike[str]) -> tuple[TWRLConfig, int]:
-    """The config and seed a run directory was made with (its ``config.json``)."""
+    """The config and seed a run directory was made with (its ``config.json``).
+
+    Raises
+    ------
+    ValueError
+        If there is no ``config.json``, or it is not the JSON object ``{"seed": ..., "config":
+        {...}}`` of a valid config (the message names the file).
+    """
     path = Path(run_dir) / "config.json"
-    if not path.exists():
+    if not path.is_file():
         raise ValueError(f"{run_dir} is not a run directory: it has no config.json")
-    data = read_json(path)
-    return TWRLConfig.from_dict(data["config"]), int(data["seed"])
+    return parse_run_config(read_json(path), path)
+
+
+def parse_run_config(data: object, source: str | os.PathLike[str]) -> tuple[TWRLConfig, int]:
+    """The config and seed of a ``config.json``'s parsed content (``source`` names the file)."""
+    if not isinstance(data, dict) or not isinstance(data.get("config"), dict):
+        raise ValueError(
+            f"{source}: not a run's config.json (an object with 'seed' and 'config' expected)"
+        )
+    try:
+        return TWRLConfig.from_dict(data["config"]), check_seed(data.get("seed"), "seed")
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"{source}: {err}") from None
 
 
 class _RecordingTask(WalkingTask):

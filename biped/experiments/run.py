@@ -11,7 +11,9 @@ The run directory holds:
 - ``summary.json``: the outcome, written when the run ends.
 
 Every file is written atomically. Started again on a directory with a checkpoint, the run
-continues from it, and ends exactly as it would have without the interruption.
+continues from it, and ends exactly as it would have without the interruption. A run writes
+only into a new or empty directory or one of its own config and seed, and holds the directory's
+lock while it runs (:mod:`biped.experiments.run_dir`).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
+from biped.experiments.run_dir import claim_run_dir
 from biped.tasks.twrl import Progress, TrialRecord, WalkingTask, learn, new_progress
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -43,6 +46,11 @@ def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) 
         "trials_to_success": progress.trials if progress.succeeded else None,
         "walk_s_per_trial": [r.walk_s for r in progress.records],
         "failures": [r.failure for r in progress.records],
+        "diverged_trials": [
+            i + 1
+            for i, r in enumerate(progress.records)
+            if r.reason.startswith("simulation diverged")
+        ],
         "sim_s": progress.sim_s,
         "wall_s": wall_s,
         "q_updates": progress.learner.n_updates,
@@ -85,18 +93,32 @@ def run_learning(
         Seeds the run's only generator.
     out_dir : path, optional
         The run directory (created); a checkpoint there is resumed. Nothing is written if None.
+        A directory that is in use, or holds anything but a run of this config and seed, is
+        refused with :class:`~biped.experiments.run_dir.RunDirRefused` before anything is
+        written.
     stop_after_trials : int, optional
         Stop (as an interruption would) once the run has this many trials; the summary then
         has ``"interrupted": True`` and no ``summary.json`` is written.
     on_trial : callable, optional
         Called with the progress after each trial, once it is saved (a progress line).
     """
+    if out_dir is None:
+        return _run(config, seed, None, stop_after_trials, on_trial)
+    with claim_run_dir(out_dir, config, seed) as out:
+        return _run(config, seed, out, stop_after_trials, on_trial)
+
+
+def _run(
+    config: TWRLConfig,
+    seed: int,
+    out: Path | None,
+    stop_after_trials: int | None,
+    on_trial: Callable[[Progress], None] | None,
+) -> dict:
     started = time.perf_counter()
     task = WalkingTask(config)
-    out = Path(out_dir) if out_dir is not None else None
     progress, wall_before = new_progress(config, seed), 0.0
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
         progress, wall_before = _resume(out, config, seed)
         write_json(out / "config.json", {"seed": seed, "config": config.to_dict()})
 

@@ -169,6 +169,26 @@ def check_box(lower: ArrayLike, upper: ArrayLike) -> tuple[np.ndarray, np.ndarra
     return lower_arr, upper_arr
 
 
+MAX_WEIGHTS = 2**28
+"""The most weights (2 GiB of float64) any approximator allocates: a larger one is a typo."""
+
+
+def check_weight_count(what: str, n_features: int, n_actions: int, remedy: str) -> None:
+    """Refuse ``n_features * n_actions`` weights above :data:`MAX_WEIGHTS`, before allocating.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` gives the features, the memory they would take, and ``remedy``.
+    """
+    n = int(n_features) * int(n_actions)
+    if n > MAX_WEIGHTS:
+        raise ValueError(
+            f"{what}: {n_features} features of {n_actions} actions are {n} weights "
+            f"({8 * n / 2**30:.3g} GiB), more than the {MAX_WEIGHTS} (2 GiB) allowed; {remedy}"
+        )
+
+
 def check_positive_int(name: str, value: object) -> int:
     """Return ``value`` as an int >= 1, or raise a ValueError naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:

@@ -29,18 +29,18 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from biped.learning.approximator import (
+    MAX_WEIGHTS,
     Approximator,
     check_finite,
     check_positive_int,
     check_step_size,
     check_target,
+    check_weight_count,
     per_dimension,
 )
 
 _HASH_BITS = 62
 
-MAX_WEIGHTS = 2**28
-"""The most weights (2 GiB of float64) a CMAC allocates; beyond it, hash or widen the tiles."""
 
 
 @numba.njit(cache=True)
@@ -203,6 +203,11 @@ class CMAC(Approximator):
         self._box = np.stack([self.lower, self.upper, 1.0 / self.tile_width])
         # The clipped state spans [0, span] tiles; a displaced tiling needs one tile more.
         span = (self.upper - self.lower) * self._box[2]
+        if not np.all(span < MAX_WEIGHTS):
+            raise ValueError(
+                f"tile_width {self.tile_width} makes more than {MAX_WEIGHTS} tiles along a "
+                "dimension: widen the tiles"
+            )
         self.n_tiles = np.ceil(span).astype(np.int64) + 1
         self.offsets = tiling_offsets(self.n_tilings, self.dim)
         self.hash_size = 0 if hash_size is None else check_positive_int("hash_size", hash_size)
@@ -212,12 +217,8 @@ class CMAC(Approximator):
             raise ValueError(f"hash_seed must be a non-negative integer, got {hash_seed!r}")
         self.hash_seed = int(hash_seed)
         self.hash_table = self._make_hash_table(hash_table)
-        n_rows = self.hash_size or self.n_tilings * int(np.prod(self.n_tiles))
-        if n_rows * self.n_actions > MAX_WEIGHTS:
-            raise ValueError(
-                f"{n_rows} tiles of {self.n_actions} actions exceed {MAX_WEIGHTS} weights: "
-                "widen tile_width or set hash_size"
-            )
+        n_rows = self.hash_size or self.n_tilings * math.prod(int(n) for n in self.n_tiles)
+        check_weight_count("tile_width", n_rows, self.n_actions, "widen the tiles or set hash_size")
         self._weights = np.empty((n_rows, self.n_actions))
         self._arguments = (self._box, self.offsets, self.n_tiles, self.hash_table, self.hash_size)
         self.reset(initial_value)

@@ -34,6 +34,7 @@ from biped.learning.approximator import (
     check_finite,
     check_step_size,
     check_target,
+    check_weight_count,
     per_dimension,
 )
 
@@ -208,6 +209,8 @@ class GaussianRBF(Approximator):
         self.n_centres = per_dimension("n_centres", n_centres, self.dim, np.int64)
         if np.any(self.n_centres < 1):
             raise ValueError(f"n_centres must be >= 1 in every dimension, got {self.n_centres}")
+        n_features = math.prod(int(n) for n in self.n_centres)
+        check_weight_count("n_centres", n_features, self.n_actions, "use fewer centres")
         extent = self.upper - self.lower
         several = self.n_centres > 1
         self.spacing = np.where(several, extent / np.maximum(self.n_centres - 1, 1), 0.0)
@@ -232,7 +235,6 @@ class GaussianRBF(Approximator):
             if cutoff_widths <= 0.0:
                 raise ValueError(f"cutoff_widths must be positive, got {cutoff_widths}")
         self.cutoff_widths = cutoff_widths
-        n_features = int(np.prod(self.n_centres))
         self._index = np.empty(n_features, dtype=np.int64)
         self._phi = np.empty(n_features)
         self._weights = np.empty((n_features, self.n_actions))

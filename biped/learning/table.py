@@ -20,6 +20,7 @@ from biped.learning.approximator import (
     check_finite,
     check_step_size,
     check_target,
+    check_weight_count,
     per_dimension,
 )
 
@@ -94,9 +95,11 @@ class TableApproximator(Approximator):
         self.n_cells = per_dimension("n_cells", n_cells, self.dim, np.int64)
         if np.any(self.n_cells < 1):
             raise ValueError(f"n_cells must be >= 1 in every dimension, got {self.n_cells}")
+        n_rows = math.prod(int(n) for n in self.n_cells)
+        check_weight_count("n_cells", n_rows, self.n_actions, "use fewer cells")
         self.cell_width = (self.upper - self.lower) / self.n_cells
         self._box = np.stack([self.lower, self.upper, 1.0 / self.cell_width])
-        self._weights = np.empty((int(np.prod(self.n_cells)), self.n_actions))
+        self._weights = np.empty((n_rows, self.n_actions))
         self.reset(initial_value)
 
     def cell(self, state: ArrayLike) -> int:

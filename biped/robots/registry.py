@@ -34,6 +34,12 @@ def parse_params(spec: RobotSpec, assignments: Iterable[str]) -> dict[str, objec
     """Parse ``NAME=VALUE`` strings into typed changes for ``spec``.
 
     A scalar field takes one number; an inertia field takes three, comma-separated.
+
+    Raises
+    ------
+    ValueError
+        For text not of the form ``NAME=VALUE``, an unknown name, a name given twice (which of
+        the two was meant is not for us to guess), or a value that is not a number (or three).
     """
     kinds = {f.name: getattr(spec, f.name) for f in dataclasses.fields(spec)}
     changes: dict[str, object] = {}
@@ -45,6 +51,8 @@ def parse_params(spec: RobotSpec, assignments: Iterable[str]) -> dict[str, objec
         if name not in kinds or name == "name":
             known = ", ".join(sorted(k for k in kinds if k != "name"))
             raise ValueError(f"{type(spec).__name__} has no parameter {name!r}; known: {known}")
+        if name in changes:
+            raise ValueError(f"parameter {name} is given twice; give each parameter once")
         try:
             if isinstance(kinds[name], tuple):
                 value: object = tuple(float(x) for x in raw.split(","))

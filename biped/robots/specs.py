@@ -17,6 +17,11 @@ from biped.validation import is_number
 
 Vec3 = tuple[float, float, float]
 
+#: How far a trunk's mass may lie from its centre of mass (m), for the inertia check.
+BODY_EXTENT_M = 1.0
+#: The same for M2's gimbal and ankle link, joints' housings of a few centimetres (m).
+SMALL_LINK_EXTENT_M = 0.1
+
 
 def _check_positive(spec: object, name: str) -> None:
     value = getattr(spec, name)
@@ -70,6 +75,22 @@ class SpringFlamingoSpec:
     The model moves in the x-z plane. The base is prismatic x, prismatic z and revolute pitch
     about y, located at the hip axis. Inertias are about the y axis through each link's centre of
     mass; the two off-plane moments do not enter planar dynamics and are set equal to it.
+
+    Physical ranges (a value outside raises ``ValueError`` naming the field and the range):
+
+    - masses: the body 0.5 to 500 kg, every other link 1 g to 100 kg;
+    - ``thigh_length_m``, ``shin_length_m``: 0.05 to 2 m;
+    - centres of mass inside their links: ``0 < thigh_com_below_hip_m <= thigh_length_m``,
+      ``0 < shin_com_below_knee_m <= shin_length_m``, ``foot_com_ahead_of_ankle_m <=
+      toe_ahead_of_ankle_m``, ``foot_com_below_ankle_m <= sole_below_ankle_m``;
+      ``body_com_above_hip_m`` in (0, 1] m;
+    - foot offsets (heel, toe, sole, the foot's centre of mass): (0, 0.5] m;
+      ``leg_lateral_offset_m``: -1 to 1 m;
+    - inertias positive and fitting their link: the radius of gyration sqrt(I / m) between
+      1/1000 of the link's extent and the extent, which is the thigh's or the shin's length, the
+      foot's length (heel to toe), and 1 m for the body;
+    - torque limits (0, 10^4] N m; knee stop stiffness 0 to 10^6 N m/rad, damping 0 to 10^4
+      N m s/rad.
     """
 
     name: str = "spring-flamingo"
@@ -106,8 +127,16 @@ class SpringFlamingoSpec:
             raise ValueError(
                 f"SpringFlamingoSpec.name must be a non-empty string, got {self.name!r}"
             )
-        _validate_except(self, {"name", "leg_lateral_offset_m"})
-        _check_finite(self, "leg_lateral_offset_m")
+        _validate_except(self, {"name"})
+        _check_links(
+            self,
+            {
+                "body": (BODY_EXTENT_M, "the body's extent"),
+                "thigh": (self.thigh_length_m, "thigh_length_m"),
+                "shin": (self.shin_length_m, "shin_length_m"),
+                "foot": (self.foot_length_m, "foot_length_m"),
+            },
+        )
 
     @property
     def hip_height_straight_m(self) -> float:
@@ -132,6 +161,23 @@ class M2Spec:
     Per leg, from body to foot: hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch
     (y), ankle roll (x). The free-flyer base is located at the middle of the hip line. Inertias are
     principal moments (xx, yy, zz) about each link's centre of mass.
+
+    Physical ranges (a value outside raises ``ValueError`` naming the field and the range):
+
+    - masses: the body 0.5 to 500 kg, every other link 1 g to 100 kg;
+    - ``thigh_length_m``, ``shin_length_m``: 0.05 to 2 m;
+    - centres of mass inside their links: ``0 < thigh_com_below_hip_m <= thigh_length_m``,
+      ``0 < thigh_com_lateral_m <= thigh_length_m / 4``, ``0 < shin_com_below_knee_m <=
+      shin_length_m``, ``foot_com_ahead_of_ankle_m <= toe_ahead_of_ankle_m``,
+      ``foot_com_below_ankle_m <= sole_below_ankle_m``; ``body_com_above_hip_m`` in (0, 1] m;
+    - the other offsets (hip spacing, gimbal and ankle link offsets, foot dimensions):
+      (0, 0.5] m;
+    - inertias: three positive principal moments that obey the triangle inequality
+      I_a + I_b >= I_c, each fitting its link: the radius of gyration sqrt(I / m) between 1/1000
+      of the link's extent and the extent, which is the thigh's or the shin's length, the foot's
+      length, 1 m for the body and 0.1 m for the gimbal and the ankle link;
+    - torque limits (0, 10^4] N m; knee stop stiffness 0 to 10^6 N m/rad, damping 0 to 10^4
+      N m s/rad.
     """
 
     name: str = "m2"
@@ -178,6 +224,18 @@ class M2Spec:
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"M2Spec.name must be a non-empty string, got {self.name!r}")
         _validate_except(self, {"name"})
+        _check_within(self, "thigh_com_lateral_m", "thigh_length_m", 0.25)
+        _check_links(
+            self,
+            {
+                "body": (BODY_EXTENT_M, "the body's extent"),
+                "gimbal": (SMALL_LINK_EXTENT_M, "a small link's extent"),
+                "thigh": (self.thigh_length_m, "thigh_length_m"),
+                "shin": (self.shin_length_m, "shin_length_m"),
+                "ankle_link": (SMALL_LINK_EXTENT_M, "a small link's extent"),
+                "foot": (self.foot_length_m, "foot_length_m"),
+            },
+        )
 
     @property
     def hip_height_straight_m(self) -> float:
@@ -204,26 +262,101 @@ class M2Spec:
 RobotSpec = SpringFlamingoSpec | M2Spec
 
 
+#: Allowed ranges (low, high) of the fields, by name or by the end of the name, first match wins.
+#: They bound bipeds of the two robots' kind (a person's size or smaller), not the two robots:
+#: a value outside is a typo or a unit slip (mm for m, g for kg), which the simulator would
+#: otherwise turn into a stiff, diverging or meaningless model. ``None`` as low means "> 0".
+_RANGES: tuple[tuple[str, float | None, float, str], ...] = (
+    ("body_mass_kg", 0.5, 500.0, "kg"),
+    ("_mass_kg", 1e-3, 100.0, "kg"),
+    ("_length_m", 0.05, 2.0, "m"),
+    ("body_com_above_hip_m", None, 1.0, "m"),
+    ("_com_below_hip_m", None, 2.0, "m"),
+    ("_com_below_knee_m", None, 2.0, "m"),
+    ("leg_lateral_offset_m", -1.0, 1.0, "m"),
+    ("_m", None, 0.5, "m"),
+    ("_torque_limit_nm", None, 1e4, "N m"),
+    ("_stiffness_nm_per_rad", 0.0, 1e6, "N m/rad"),
+    ("_damping_nms_per_rad", 0.0, 1e4, "N m s/rad"),
+    ("_lag_s", 0.0, 1.0, "s"),
+)
+
+#: A rigid link's radius of gyration sqrt(I / m) lies between this fraction of its extent and
+#: the extent itself (no mass farther from the centre of mass than the link reaches).
+_MIN_GYRATION_FRACTION = 1e-3
+
+
+def _range_of(name: str) -> tuple[float | None, float, str]:
+    for key, low, high, unit in _RANGES:
+        if name == key or (key.startswith("_") and name.endswith(key)):
+            return low, high, unit
+    raise AssertionError(f"no range for {name}")  # every numeric field has one
+
+
+def _check_range(spec: object, name: str) -> None:
+    low, high, unit = _range_of(name)
+    value = getattr(spec, name)
+    if low is None:
+        _check_positive(spec, name)
+        ok, text = value <= high, f"(0, {high:g}] {unit}"
+    else:
+        _check_finite(spec, name)
+        ok, text = low <= value <= high, f"[{low:g}, {high:g}] {unit}"
+    if not ok:
+        raise ValueError(f"{type(spec).__name__}.{name} must be in {text}, got {value!r}")
+
+
+def _check_within(spec: object, name: str, limit_name: str, fraction: float = 1.0) -> None:
+    """``name`` (a centre of mass offset) at most ``fraction`` of ``limit_name`` (its link)."""
+    value, limit = getattr(spec, name), getattr(spec, limit_name)
+    if value > fraction * limit:
+        share = "" if fraction == 1.0 else f"{fraction:g} of "
+        raise ValueError(
+            f"{type(spec).__name__}.{name} = {value!r} m puts the centre of mass outside its "
+            f"link: it must be at most {share}{limit_name} = {limit!r} m"
+        )
+
+
+def _check_gyration(spec: object, link: str, extent_m: float, extent_name: str) -> None:
+    """The link's inertia fits its mass and size: r/1000 <= sqrt(I / m) <= r, r its extent."""
+    mass = getattr(spec, f"{link}_mass_kg")
+    inertia = getattr(spec, f"{link}_inertia_kgm2")
+    moments = inertia if isinstance(inertia, tuple) else (inertia,)
+    low = mass * (_MIN_GYRATION_FRACTION * extent_m) ** 2
+    high = mass * extent_m**2
+    for moment in moments:
+        if not low <= moment <= high:
+            raise ValueError(
+                f"{type(spec).__name__}.{link}_inertia_kgm2 = {inertia!r} does not fit a link of "
+                f"{link}_mass_kg = {mass!r} kg reaching {extent_name} = {extent_m:.4g} m from its "
+                f"centre of mass: each moment must be in [{low:.3g}, {high:.3g}] kg m^2 "
+                f"(m r^2 / 10^6 to m r^2)"
+            )
+
+
 def _validate_except(spec: object, skip: set[str]) -> None:
-    """Validate every field not in ``skip`` by the convention its name and type carry."""
+    """Validate every field not in ``skip``: its kind (by name and type), then its range."""
     for f in fields(spec):  # type: ignore[arg-type]
         if f.name in skip:
             continue
-        name = f.name
         # Dispatch on the declared kind (the default), not on the value given: a scalar given
         # for an inertia triple must fail here, not pass as a "positive number".
         if isinstance(f.default, tuple):
-            _check_inertia(spec, name)
-        elif name.endswith(("_kg", "_kgm2", "_length_m", "_nm", "_width_m")):
-            _check_positive(spec, name)
-        elif name.endswith(("_per_rad", "_lag_s")):
-            _check_non_negative(spec, name)
-        elif name.endswith("_m"):
-            # Offsets and distances: physical distances here are all positive (directions are fixed
-            # by the builder), so zero or negative is a typo.
-            _check_positive(spec, name)
+            _check_inertia(spec, f.name)
+        elif f.name.endswith("_kgm2"):
+            _check_positive(spec, f.name)
         else:
-            _check_finite(spec, name)
+            _check_range(spec, f.name)
+
+
+def _check_links(spec: RobotSpec, extents_m: dict[str, tuple[float, str]]) -> None:
+    """Centres of mass inside their links, inertias that fit each link's mass and extent."""
+    _check_within(spec, "thigh_com_below_hip_m", "thigh_length_m")
+    _check_within(spec, "shin_com_below_knee_m", "shin_length_m")
+    _check_within(spec, "foot_com_ahead_of_ankle_m", "toe_ahead_of_ankle_m")
+    _check_within(spec, "foot_com_below_ankle_m", "sole_below_ankle_m")
+    for link, (extent_m, extent_name) in extents_m.items():
+        _check_gyration(spec, link, extent_m, extent_name)
 
 
 def vary(spec: RobotSpec, **changes: float) -> RobotSpec:

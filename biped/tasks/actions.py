@@ -15,6 +15,10 @@ from biped.control.placement import SwingParameters
 
 LEARN_MODES = ("end-position", "swing-time", "both")
 
+#: The most values one action grid may have: the seed's grids have 6 and 11, and a learner
+#: visits each action at least once, so a thousand is already far beyond any useful run.
+MAX_GRID_POINTS = 1000
+
 
 def grid(name: str, low: float, high: float, step: float) -> tuple[float, ...]:
     """``low, low + step, ..., high`` (``high`` included when it is on the grid), rounded to 1e-9.
@@ -22,13 +26,20 @@ def grid(name: str, low: float, high: float, step: float) -> tuple[float, ...]:
     Raises
     ------
     ValueError
-        If the range is empty or the step not positive (the message names ``name``).
+        If the range is empty, the step not positive, or the grid has more than
+        :data:`MAX_GRID_POINTS` values (the message names ``name``).
     """
     if not all(math.isfinite(x) for x in (low, high, step)):
         raise ValueError(f"{name}: low, high and step must be finite, got {low}, {high}, {step}")
     if step <= 0.0 or high < low:
         raise ValueError(f"{name}: need step > 0 and high >= low, got {low}..{high} by {step}")
-    n = int(math.floor((high - low) / step + 1e-9)) + 1
+    span = (high - low) / step
+    if not span < MAX_GRID_POINTS:
+        raise ValueError(
+            f"{name}: {low}..{high} by {step} has more than {MAX_GRID_POINTS} values; "
+            "use a larger step"
+        )
+    n = int(math.floor(span + 1e-9)) + 1
     return tuple(round(low + i * step, 9) for i in range(n))
 
 

@@ -106,6 +106,7 @@ class FootPlacementEnv(gymnasium.Env):
         bound = np.array([MAX_SPEED_MPS, leg_m, 2.0 * leg_m])
         self.observation_space = spaces.Box(-bound, bound, dtype=np.float64)
         self._controller: TurkeyWalking | None = None
+        self._needs_reset = True
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -118,12 +119,35 @@ class FootPlacementEnv(gymnasium.Env):
         self._controller = None
         self._tick = 0
         self._last_touchdown_s = 0.0
+        self._needs_reset = False
         info = {"posture": self._start.posture, "start_speed_mps": self._start.speed_mps}
         return self._start.observation().vector(), info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """Walk one step with the swing ``action`` (see the module's table)."""
-        a = np.asarray(action, dtype=float).reshape(self._learned.size)
+        """Walk one step with the swing ``action`` (see the module's table).
+
+        Raises
+        ------
+        gymnasium.error.ResetNeeded
+            Before the first :meth:`reset`, and after an episode ended (terminated or
+            truncated) until the next one.
+        ValueError
+            If the action is not ``action_space.shape`` finite numbers.
+        """
+        if self._needs_reset:
+            raise gymnasium.error.ResetNeeded(
+                "call reset() before step(): no episode is running (not started, or ended)"
+            )
+        try:
+            a = np.asarray(action, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be numbers, got {action!r}") from None
+        if a.size != self._learned.size or not np.all(np.isfinite(a)):
+            raise ValueError(
+                f"action must be {self._learned.size} finite number(s) of shape "
+                f"{self.action_space.shape}, got {np.array2string(a)} of shape {a.shape}"
+            )
+        a = a.reshape(self._learned.size)
         params = self._fixed.copy()
         params[self._learned] = np.clip(a, self._low, self._high)
         swing = SwingParameters(float(params[0]), float(params[1]))
@@ -153,6 +177,7 @@ class FootPlacementEnv(gymnasium.Env):
             "steps": self._controller.steps,
             "failure": failure.reason if failure else "",
         }
+        self._needs_reset = failure is not None or truncated
         return obs, r, failure is not None, truncated, info
 
     def _walk_to_touchdown(self) -> tuple[Failure | None, bool]:

@@ -10,12 +10,15 @@ import dataclasses
 import math
 from dataclasses import dataclass, fields
 
+from biped.control.presets import MAX_SPEED_MPS
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
-from biped.tasks.actions import LEARN_MODES, grid
+from biped.learning.approximator import check_weight_count
+from biped.tasks.actions import LEARN_MODES, grid, make_action_set
 from biped.tasks.conditions import MAX_PUSH_NS
 from biped.tasks.failure import SPEED_WINDOW_MPS
 from biped.tasks.observation import REWARDS
+from biped.validation import MAX_DURATION_S
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
@@ -160,6 +163,7 @@ class TWRLConfig:
         _check_choices(self)
         _check_numbers(self)
         _check_ranges(self)
+        _check_size(self)
 
     def to_dict(self) -> dict:
         """JSON-ready: tuples as lists."""
@@ -202,7 +206,9 @@ def _check_choices(c: TWRLConfig) -> None:
             _fail(name, "must be true or false", getattr(c, name))
     if not isinstance(c.robot, str) or not c.robot:
         _fail("robot", "must be a robot name", c.robot)
-    if not all(isinstance(p, str) and "=" in p for p in c.robot_params):
+    if not isinstance(c.robot_params, tuple) or not all(
+        isinstance(p, str) and "=" in p for p in c.robot_params
+    ):
         _fail("robot_params", "must be NAME=VALUE strings", c.robot_params)
 
 
@@ -252,6 +258,13 @@ def _check_numbers(c: TWRLConfig) -> None:
             _fail(name, "must be in [0, 1]", getattr(c, name))
     if c.alpha > 1.0:
         _fail("alpha", "must be in (0, 1]", c.alpha)
+    # The same ranges as the command line's (walk --speed, --duration).
+    for name in ("desired_speed_mps", "start_speed_mps"):
+        if not 0.0 < getattr(c, name) <= MAX_SPEED_MPS:
+            _fail(name, f"must be in (0, {MAX_SPEED_MPS:g}] m/s", getattr(c, name))
+    for name in ("success_walk_s", "max_step_interval_s"):
+        if not getattr(c, name) <= MAX_DURATION_S:
+            _fail(name, f"must be at most {MAX_DURATION_S:g} s", getattr(c, name))
     for name in ("max_trials", "cmac_tilings"):
         value = getattr(c, name)
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
@@ -274,9 +287,32 @@ def _check_ranges(c: TWRLConfig) -> None:
         if not 0.0 < low <= high:
             _fail(name, "must be (low, high) with 0 < low <= high (s)", (low, high))
     low, high = c.random_speed_range_mps
-    if not low <= high:
-        _fail("random_speed_range_mps", "must be (low, high) with low <= high", (low, high))
+    if not 0.0 <= low <= high <= MAX_SPEED_MPS:
+        _fail(
+            "random_speed_range_mps",
+            f"must be (low, high) with 0 <= low <= high <= {MAX_SPEED_MPS:g} m/s",
+            (low, high),
+        )
     grid("TWRLConfig.end_range_m", *c.end_range_m)
     grid("TWRLConfig.swing_time_range_s", *c.swing_time_range_s)
     if not c.swing_time_range_s[0] > 0.0:
         _fail("swing_time_range_s", "must start above 0 s", c.swing_time_range_s)
+
+
+def _check_size(c: TWRLConfig) -> None:
+    """Refuse an approximator too large to allocate (memory bound), before anything runs."""
+    actions = make_action_set(
+        c.learn, c.end_range_m, c.swing_time_range_s, c.fixed_end_m, c.fixed_swing_time_s
+    )
+    if c.approximator == "table":
+        what, n_features, remedy = "table_cells", math.prod(c.table_cells), "use fewer cells"
+    elif c.approximator == "grbf":
+        what, n_features, remedy = "grbf_centres", math.prod(c.grbf_centres), "use fewer centres"
+    else:
+        box = zip(c.state_lower, c.state_upper, c.cmac_tile_width, strict=True)
+        tiles = math.prod(math.ceil(min((hi - lo) / w, 2.0**62)) + 1 for lo, hi, w in box)
+        what, n_features, remedy = "cmac_tile_width", c.cmac_tilings * tiles, "widen the tiles"
+    try:
+        check_weight_count(what, n_features, actions.n_actions, remedy)
+    except ValueError as err:
+        raise ValueError(f"TWRLConfig.{err}") from None

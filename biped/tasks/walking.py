@@ -118,7 +118,12 @@ class WalkResult:
         Time series if asked for.
     frontal : dict or None
         3D robots: ``lateral_drift_m`` (|y| at the end), ``heading_change_rad``,
-        ``roll_rms_rad``, ``pitch_rms_rad`` (see :func:`~biped.tasks.walking3d.frontal_measures`).
+        ``roll_rms_rad``, ``pitch_rms_rad`` (see :func:`~biped.tasks.walking3d.frontal_measures`);
+        None after a divergence.
+    divergence : SimulationDiverged or None
+        The simulator's error (time, state, reason) if the walk ended because the simulation
+        diverged; it counts as a fall, and ``distance_m`` is then the distance at the last
+        tick before it (the state after a divergence means nothing).
     """
 
     walked_s: float
@@ -130,6 +135,7 @@ class WalkResult:
     mean_speed_last_half_mps: float = 0.0
     record: WalkRecord | None = field(default=None, repr=False)
     frontal: dict | None = None
+    divergence: SimulationDiverged | None = field(default=None, repr=False)
 
     def mean_speed_between(self, t0_s: float, t1_s: float) -> float:
         """Mean hip speed over [t0_s, t1_s] (m/s), from the record (distance over time)."""
@@ -276,6 +282,7 @@ def walk(
     hip_x = np.empty(n_ticks + 1)  # after each tick, for the mean speed of the last half
     hip_x[0] = x0
     reason = ""
+    divergence = None
     tick = 0
     step = sim.step
     control = controller.control
@@ -288,6 +295,7 @@ def walk(
             sensors = step(tau)
         except SimulationDiverged as exc:
             reason = f"simulation diverged: {exc.reason}"
+            divergence = exc
             break
         hip_x[tick + 1] = sensors.q[0]
         if tick % 10 == 0:
@@ -301,11 +309,14 @@ def walk(
         tick = n_ticks
     walked = (tick + 1) * period if reason else n_ticks * period
     walked = min(walked, n_ticks * period)
-    distance = float(sensors.q[0]) - x0
+    # After a divergence the simulator's state means nothing: the walk ends where the last
+    # good tick left it.
+    x_end = float(hip_x[tick]) if divergence is not None else float(sensors.q[0])
+    distance = x_end - x0
     n_walked = int(round(walked / period))
     half = n_walked // 2
     last_half_s = (n_walked - half) * period
-    last_half = float(sensors.q[0] - hip_x[half]) / last_half_s if last_half_s > 0.0 else 0.0
+    last_half = float(x_end - hip_x[half]) / last_half_s if last_half_s > 0.0 else 0.0
     return WalkResult(
         walked_s=walked,
         fell=bool(reason),
@@ -315,7 +326,12 @@ def walk(
         steps=int(controller.steps),
         mean_speed_last_half_mps=last_half,
         record=rec.finish(sim.terrain) if rec is not None else None,
-        frontal=None if robot.planar else frontal_measures(q_first, sensors.q, fall_check),
+        frontal=(
+            None
+            if robot.planar or divergence is not None
+            else frontal_measures(q_first, sensors.q, fall_check)
+        ),
+        divergence=divergence,
     )
 
 
@@ -410,6 +426,11 @@ def run_walk_command(
         ``desired_speed_mps``, ``controller``, ``terrain``, ``pushes``, and ``figures`` (paths)
         when ``plot_dir`` is given; for 3D robots also ``lateral_drift_m``,
         ``heading_change_rad``, ``roll_rms_rad``, ``pitch_rms_rad``.
+
+    Raises
+    ------
+    SimulationDiverged
+        If the simulation diverged: that is no walking result (no speed or distance to report).
     """
     spec = parse_terrain_spec(terrain, "terrain")
     if controller is None:
@@ -433,6 +454,8 @@ def run_walk_command(
         record_every=5,
         pushes=pushes,
     )
+    if result.divergence is not None:
+        raise result.divergence
     out = {
         "controller": controller_name,
         "terrain": spec.text,

@@ -59,8 +59,10 @@ def test_a_resumed_run_ends_exactly_as_an_uninterrupted_one(tmp_path):
 
 def test_a_checkpoint_of_another_config_is_refused(tmp_path):
     run_learning(SHORT, 1, tmp_path, stop_after_trials=1)
-    with pytest.raises(ValueError, match="another config or seed"):
+    with pytest.raises(ValueError, match=r"a run of another config \(alpha differ"):
         run_learning(SHORT.replace(alpha=0.3), 1, tmp_path)
+    with pytest.raises(ValueError, match=r"a run of another seed \(1\)"):
+        run_learning(SHORT, 2, tmp_path)
 
 
 def test_the_number_of_workers_changes_nothing(tmp_path):
@@ -101,4 +103,4 @@ def test_learn_command_reports_and_refuses_bad_values(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["learn", "spring-flamingo", "--max-trials", "0"])
     assert exit_info.value.code == 2
-    assert "max_trials" in capsys.readouterr().err
+    assert "--max-trials must be at least 1, got 0" in capsys.readouterr().err

@@ -1,0 +1,23 @@
+"""``python -m biped`` and the ``biped`` script: the command, with a Ctrl-C at start-up caught.
+
+Loading the command takes seconds (NumPy, Pinocchio, Numba's cached kernels); a Ctrl-C while it
+loads ends it with status 130 and one line, like a Ctrl-C at any later moment.
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def main() -> int:
+    """Load and run :func:`biped.cli.main`."""
+    try:
+        from biped.cli import main as run_command
+    except KeyboardInterrupt:
+        print("biped: interrupted", file=sys.stderr)
+        return 130
+    return run_command()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
