@@ -45,9 +45,7 @@ def write_atomically(path: str | os.PathLike[str], write: Callable[[BinaryIO], N
 
 def is_temporary(path: Path, names: Iterable[str]) -> bool:
     """True if ``path`` is a temporary of :func:`write_atomically` for one of ``names``."""
-    return path.name.endswith(".tmp") and any(
-        path.name.startswith(f".{name}.") for name in names
-    )
+    return path.name.endswith(".tmp") and any(path.name.startswith(f".{name}.") for name in names)
 
 
 def remove_stale_temporaries(folder: Path, names: Iterable[str]) -> list[Path]:

@@ -13,9 +13,7 @@ from dataclasses import fields
 
 def is_number(value: object) -> bool:
     """A finite real number (``True`` is an int to Python, but not a mass or a gain)."""
-    return (
-        isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
-    )
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def check_non_negative_fields(obj: object, positive: Collection[str] = ()) -> None:

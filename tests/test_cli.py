@@ -317,7 +317,7 @@ def test_evaluate_a_baseline(capsys):
         (["--policy", "constant:x", "spring-flamingo"], "END_M in [-1, 1]"),
         (["--policy", "raibert", "spring-flamingo", "--episodes", "0"], "episodes must be"),
         (["--policy", "raibert", "spring-flamingo", "--seed", "-1"], "seed must be"),
-        (["--policy", "raibert", "spring-flamingo", "--success-s", "0"], "success_walk_s"),
+        (["--policy", "raibert", "spring-flamingo", "--success-s", "0"], "--success-s"),
         (["--policy", "raibert", "spring-flamingo", "--workers", "0"], "--workers must be"),
         (["--policy", "raibert", "m2", "--episodes", "1"], "planar"),
         (["--policy", "raibert", "spring-flamingo", "--terrain", "hills"], "terrain"),
@@ -330,3 +330,49 @@ def test_evaluate_errors(capsys, argv, message):
         main(["evaluate", *argv])
     err = capsys.readouterr().err
     assert info.value.code == 2 and message in err and "Traceback" not in err
+
+
+def test_ctrl_c_during_start_up_is_a_clean_interruption():
+    """SIGINT while the heavy modules load (Pinocchio, Numba): exit 130, no traceback.
+
+    ``python -m biped`` is what the ``biped`` script runs (``biped.__main__``).
+    """
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "biped", "simulate", "m2", "--duration", "30"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    time.sleep(0.3)  # inside the imports: the command itself needs several seconds more
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "biped: interrupted" in err
+
+
+def test_walk_replays_an_agent_on_the_robot_it_learned_on(capsys, tmp_path):
+    """The run's robot parameters come with its agent; other ones given are walked, with a note."""
+    out = tmp_path / "heavy"
+    argv = ["learn", "spring-flamingo", "--param", "thigh_mass_kg=0.9", "--max-trials", "1",
+            "--out", str(out), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    walk = ["walk", "spring-flamingo", "--controller", "learned", "--agent", str(out),
+            "--duration", "0.5", "--json"]  # fmt: skip
+    code, _, err = run(capsys, *walk)
+    assert code == 0 and "walking the agent's robot: thigh_mass_kg=0.9" in err
+    code, _, err = run(capsys, *walk, "--param", "thigh_mass_kg=0.5")
+    assert code == 0 and "the agent learned on spring-flamingo with thigh_mass_kg=0.9" in err
+
+
+def test_a_param_given_overrides_the_config_files_by_name(capsys, tmp_path):
+    config = tmp_path / "run.toml"
+    config.write_text('robot_params = ["thigh_mass_kg=0.9", "shin_mass_kg=0.4"]\nmax_trials = 1\n')
+    argv = ["learn", "spring-flamingo", "--config", str(config), "--param", "thigh_mass_kg=0.7",
+            "--out", str(tmp_path / "r"), "--json", "--quiet"]  # fmt: skip
+    code, out, _ = run(capsys, *argv)
+    assert code == 0
+    assert json.loads(out)["config"]["robot_params"] == ["shin_mass_kg=0.4", "thigh_mass_kg=0.7"]

@@ -51,15 +51,20 @@ from biped.dynamics.step_kernel import (
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
+from biped.validation import is_number
 
 _FOOT_CODES = {"left": 0, "right": 1, "body": 2}
 
 DEFAULT_DT_S = 5e-4
 DEFAULT_CONTROL_PERIOD_S = 1e-3
 
-#: A speed no part of these robots reaches while walking, falling or bouncing (m/s or rad/s):
-#: beyond it the integration itself has blown up, whatever contact it ran into.
-BLOW_UP_SPEED = 100.0
+#: The most physics steps in one control period: a million steps per command is a typo in dt_s.
+MAX_STEPS_PER_CONTROL = 1_000_000
+
+#: A speed no part of these robots reaches while walking, falling, or even thrown at the
+#: ground (m/s or rad/s): beyond it the integration itself has blown up, whatever contact it
+#: then ran into. Blow-ups pass it by orders of magnitude within a few steps.
+BLOW_UP_SPEED = 1000.0
 
 
 def kernels_compiled() -> bool:
@@ -228,17 +233,22 @@ class Simulator:
         gravity: bool = True,
         soft_stops: bool = True,
     ) -> None:
-        if not (isinstance(dt_s, (int, float)) and math.isfinite(dt_s) and dt_s > 0.0):
+        if not (is_number(dt_s) and dt_s > 0.0):
             raise ValueError(f"dt_s must be a positive finite number, got {dt_s!r}")
-        if not (math.isfinite(control_period_s) and control_period_s > 0.0):
+        if not (is_number(control_period_s) and control_period_s > 0.0):
             raise ValueError(f"control_period_s must be positive, got {control_period_s!r}")
         ratio = control_period_s / dt_s
+        if not ratio <= MAX_STEPS_PER_CONTROL:
+            raise ValueError(
+                f"control_period_s / dt_s = {ratio:.6g} physics steps per control period; at most "
+                f"{MAX_STEPS_PER_CONTROL} are allowed (dt_s = {dt_s} s is far too small)"
+            )
         if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
             raise ValueError(
                 f"control_period_s = {control_period_s} s is not a whole number of physics steps "
                 f"of dt_s = {dt_s} s (ratio {ratio:.6g})"
             )
-        if not (math.isfinite(actuator_lag_s) and actuator_lag_s >= 0.0):
+        if not (is_number(actuator_lag_s) and actuator_lag_s >= 0.0):
             raise ValueError(f"actuator_lag_s must be non-negative, got {actuator_lag_s!r}")
         self.robot = robot
         self.terrain = terrain if terrain is not None else flat()
@@ -391,8 +401,11 @@ class Simulator:
 
         A reset starts a new run: external forces scheduled before it are dropped.
         """
-        q = np.asarray(q, dtype=float)
-        v = np.zeros(self.model.nv) if v is None else np.asarray(v, dtype=float)
+        try:
+            q = np.asarray(q, dtype=float)
+            v = np.zeros(self.model.nv) if v is None else np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"reset needs q and v as arrays of numbers, got {q!r}") from None
         if q.shape != (self.model.nq,) or v.shape != (self.model.nv,):
             raise ValueError(
                 f"reset needs q of shape ({self.model.nq},) and v of shape ({self.model.nv},), "
@@ -435,18 +448,22 @@ class Simulator:
         ------
         ValueError
             If ``tau_nm`` has the wrong shape or is not finite, or ``n_steps`` is not a whole
-            number >= 1.
+            number in [1, :data:`MAX_STEPS_PER_CONTROL`].
         SimulationDiverged
             If the state leaves the physically meaningful range (see its ``kind``).
         """
         if n_steps is None:
             n = self.steps_per_control
-        elif isinstance(n_steps, (int, np.integer)) and not isinstance(n_steps, bool) and (
-            n_steps >= 1
+        elif (
+            isinstance(n_steps, (int, np.integer))
+            and not isinstance(n_steps, bool)
+            and 1 <= n_steps <= MAX_STEPS_PER_CONTROL
         ):
             n = int(n_steps)
         else:
-            raise ValueError(f"n_steps must be a whole number >= 1, got {n_steps!r}")
+            raise ValueError(
+                f"n_steps must be a whole number in [1, {MAX_STEPS_PER_CONTROL}], got {n_steps!r}"
+            )
         if (
             type(tau_nm) is not np.ndarray
             or tau_nm.dtype != np.float64
@@ -627,7 +644,10 @@ class Simulator:
         return self.sensors
 
     def _as_command(self, tau_nm) -> np.ndarray:
-        tau = np.asarray(tau_nm, dtype=np.float64)
+        try:
+            tau = np.asarray(tau_nm, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"tau_nm must be an array of numbers, got {tau_nm!r}") from None
         if tau.shape != self._tau_cmd.shape:
             raise ValueError(
                 f"tau_nm must have shape ({self.layout.n_actuators},) for the joints "

@@ -8,6 +8,7 @@ per variant.
 from __future__ import annotations
 
 import csv
+import math
 import os
 from pathlib import Path
 
@@ -38,9 +39,22 @@ def find_runs(root: str | os.PathLike[str]) -> list[Path]:
 
 
 def walk_times(run_dir: Path) -> list[float]:
-    """The walking time of each trial of a run (s)."""
-    with (run_dir / "trials.csv").open(newline="") as f:
-        return [float(row["walk_s"]) for row in csv.DictReader(f)]
+    """The walking time of each trial of a run (s).
+
+    Raises
+    ------
+    ValueError
+        Naming the file, if ``trials.csv`` is not a table with a ``walk_s`` column of numbers.
+    """
+    path = run_dir / "trials.csv"
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            times = [float(row["walk_s"]) for row in csv.DictReader(f)]
+    except (KeyError, ValueError, TypeError, csv.Error) as err:
+        raise ValueError(f"{path}: not a run's trials.csv ({type(err).__name__}: {err})") from None
+    if not all(math.isfinite(t) and t >= 0.0 for t in times):
+        raise ValueError(f"{path}: walk_s holds a negative or non-finite time")
+    return times
 
 
 def plot_runs(

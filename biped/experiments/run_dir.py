@@ -96,9 +96,7 @@ def _lock(path: Path) -> int:
 
 def _check_contents(path: Path, config: TWRLConfig, seed: int) -> None:
     """Refuse a directory that is neither empty nor a run of ``config`` and ``seed``."""
-    entries = [
-        p for p in path.iterdir() if p.name != LOCK_NAME and not is_temporary(p, RUN_FILES)
-    ]
+    entries = [p for p in path.iterdir() if p.name != LOCK_NAME and not is_temporary(p, RUN_FILES)]
     if not entries:
         return
     saved_path = path / "config.json"

@@ -42,7 +42,6 @@ from biped.learning.approximator import (
 _HASH_BITS = 62
 
 
-
 @numba.njit(cache=True)
 def cmac_tiles(
     state: np.ndarray,

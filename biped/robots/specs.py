@@ -48,11 +48,7 @@ def _check_finite(spec: object, name: str) -> None:
 def _check_inertia(spec: object, name: str) -> None:
     """Principal moments must be positive and satisfy the triangle inequality."""
     value = getattr(spec, name)
-    if (
-        not isinstance(value, tuple)
-        or len(value) != 3
-        or not all(is_number(x) for x in value)
-    ):
+    if not isinstance(value, tuple) or len(value) != 3 or not all(is_number(x) for x in value):
         raise ValueError(
             f"{type(spec).__name__}.{name} must be a tuple of three finite numbers, got {value!r}"
         )

@@ -80,3 +80,43 @@ def test_never_returns_nan(spring_flamingo):
             assert np.all(np.isfinite(sensors.q)) and np.all(np.isfinite(sensors.v))
     except SimulationDiverged as err:
         assert np.all(np.isfinite(err.q)) or "finite" in err.reason
+
+
+def test_a_slam_into_the_ground_is_penetration_and_an_unstable_robot_a_blow_up(spring_flamingo):
+    """The reason fits: a fast impact at sane speeds is penetration; a robot too light for the
+    time step blows up (speeds of 1e10 and more), which is not the ground's fault."""
+    from biped.robots import make_robot
+
+    sim = Simulator(spring_flamingo)
+    v = np.zeros(spring_flamingo.nv)
+    v[1] = -200.0
+    sim.reset(spring_flamingo.neutral_configuration(), v)
+    with pytest.raises(SimulationDiverged) as slam:
+        for _ in range(10):
+            sim.step(np.zeros(6))
+    assert slam.value.kind == "penetration" and slam.value.reason.startswith("penetration")
+    light = make_robot("spring-flamingo", ["foot_mass_kg=0.001", "foot_inertia_kgm2=1e-7"])
+    sim = Simulator(light)
+    with pytest.raises(SimulationDiverged) as blow_up:
+        for _ in range(100):
+            sim.step(np.zeros(6))
+    assert blow_up.value.kind == "blow-up" and "blew up" in blow_up.value.reason
+    assert blow_up.value.t_s < 0.05
+    assert "penetration:" not in str(blow_up.value)
+
+
+@pytest.mark.parametrize("n_steps", [0, -1, 2.5, True, 10**7])
+def test_a_step_count_that_is_not_a_whole_positive_number_is_refused(spring_flamingo, n_steps):
+    sim = Simulator(spring_flamingo)
+    with pytest.raises(ValueError, match="n_steps"):
+        sim.step(np.zeros(6), n_steps)
+    assert sim.t_s == 0.0  # nothing was simulated
+    sim.step(np.zeros(6), 3)
+    assert sim.t_s == pytest.approx(3 * sim.dt_s)
+
+
+def test_absurd_time_steps_are_refused(spring_flamingo):
+    with pytest.raises(ValueError, match="physics steps per control period"):
+        Simulator(spring_flamingo, dt_s=1e-300)
+    with pytest.raises(ValueError, match="control_period_s"):
+        Simulator(spring_flamingo, control_period_s="1e-3")

@@ -74,3 +74,21 @@ def test_terrain_and_pushes_reach_the_env_and_speed_commands_are_refused():
     for changes in ({"speed_command_mps": (0.3, 0.9)}, {"reward": "speed"}):
         with pytest.raises(ValueError, match="seed's three state numbers"):
             FootPlacementEnv(**changes)
+
+
+def test_stepping_without_a_running_episode_or_with_a_bad_action_is_refused():
+    """Before reset, after the episode ended, or with an action of the wrong size: refused."""
+    env = FootPlacementEnv(learn="both")
+    with pytest.raises(gymnasium.error.ResetNeeded):
+        env.step(np.array([0.12, 0.35]))
+    env.reset(seed=0)
+    for bad in (np.array([0.12]), np.zeros(3), np.array([np.nan, 0.35]), "fast"):
+        with pytest.raises(ValueError, match="action must be"):
+            env.step(bad)
+    terminated = truncated = False
+    while not (terminated or truncated):
+        *_, terminated, truncated, _ = env.step(np.array([-0.05, 0.25]))  # falls soon
+    with pytest.raises(gymnasium.error.ResetNeeded):
+        env.step(np.array([0.12, 0.35]))
+    env.reset(seed=1)
+    env.step(np.array([0.12, 0.35]))  # a new episode runs again
