@@ -39,6 +39,9 @@ def _a_different_value(name: str, value):
         "gamma": 0.8,
         "epsilon": 0.1,
         "alpha": 0.4,
+        "terrain": "slope:0.1",
+        "pushes_max_ns": 5.0,
+        "push_interval_s": (2.0, 5.0),
     }
     if name in special:
         return special[name]
@@ -46,6 +49,8 @@ def _a_different_value(name: str, value):
         return not value
     if isinstance(value, int):
         return value + 1
+    if isinstance(value, tuple):
+        return tuple(round(x * 0.9, 6) for x in value)
     return round(value * 0.9, 6)
 
 
