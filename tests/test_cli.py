@@ -376,3 +376,16 @@ def test_a_param_given_overrides_the_config_files_by_name(capsys, tmp_path):
     code, out, _ = run(capsys, *argv)
     assert code == 0
     assert json.loads(out)["config"]["robot_params"] == ["shin_mass_kg=0.4", "thigh_mass_kg=0.7"]
+
+
+def test_learn_reports_trials_that_diverged_as_divergences(capsys, tmp_path):
+    """A robot whose simulation blows up: every trial is a divergence, and the report says so."""
+    argv = ["learn", "spring-flamingo", "--param", "foot_mass_kg=0.001",
+            "--param", "foot_inertia_kgm2=1e-7", "--max-trials", "2",
+            "--out", str(tmp_path / "r"), "--json"]  # fmt: skip
+    code, out, err = run(capsys, *argv)
+    report = json.loads(out)
+    assert code == 0 and report["diverged_trials"] == [1, 2]
+    assert "2 of them ended in a simulation divergence" in err
+    trials = (tmp_path / "r" / "trials.csv").read_text()
+    assert trials.count("simulation diverged") == 2 and "blow-up" in trials

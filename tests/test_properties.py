@@ -167,3 +167,24 @@ def test_the_simulators_inputs_fail_only_with_value_errors_or_divergence(
             pass
         else:
             assert np.all(np.isfinite(sim.q)) and np.all(np.isfinite(sim.v))
+
+
+@PROFILE
+@given(
+    st.sampled_from(["spring-flamingo", "m2"]),
+    st.one_of(st.sampled_from(["body", "left_thigh", "right_foot"]), st.text(max_size=6)),
+    st.one_of(arrays, st.lists(st.floats(min_value=-1e3, max_value=1e3), min_size=3, max_size=3)),
+    st.one_of(numbers, st.text(max_size=3)),
+    st.one_of(numbers, st.sampled_from([0.1, 0.0005, 1e-3]), st.text(max_size=3)),
+)
+def test_external_forces_fail_only_with_value_errors_or_divergence(
+    simulators, name, body, force_n, start_s, duration_s
+):
+    sim = simulators[name]
+    sim.reset(sim.robot.neutral_configuration())
+    try:
+        sim.add_external_force(body, force_n, start_s, duration_s)
+        for _ in range(3):
+            sim.step(np.zeros(len(sim.robot.actuated_joints)))
+    except (ValueError, SimulationDiverged):
+        pass

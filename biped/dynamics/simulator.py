@@ -28,6 +28,7 @@ from biped.dynamics.step_kernel import (
     ACTUATE,
     ANCHOR,
     APPLIED,
+    BLOW_UP_SPEED,
     CMD,
     DEEP_PENETRATION,
     DEPTH,
@@ -61,10 +62,6 @@ DEFAULT_CONTROL_PERIOD_S = 1e-3
 #: The most physics steps in one control period: a million steps per command is a typo in dt_s.
 MAX_STEPS_PER_CONTROL = 1_000_000
 
-#: A speed no part of these robots reaches while walking, falling, or even thrown at the
-#: ground (m/s or rad/s): beyond it the integration itself has blown up, whatever contact it
-#: then ran into. Blow-ups pass it by orders of magnitude within a few steps.
-BLOW_UP_SPEED = 1000.0
 
 
 def kernels_compiled() -> bool:

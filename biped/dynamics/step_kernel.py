@@ -44,11 +44,18 @@ NONFINITE_ACCELERATION = 1
 NONFINITE_STATE = 2
 DEEP_PENETRATION = 3
 NONFINITE_COMMAND = 4
+RUNAWAY_SPEED = 5
+#: A speed no part of these robots reaches while walking, falling, or even thrown at the
+#: ground (m/s or rad/s): beyond it the integration itself has blown up (blow-ups pass it by
+#: orders of magnitude within a step or two), and the state is refused before it turns into
+#: inf, or drives a point into the ground to be blamed on the contact.
+BLOW_UP_SPEED = 1000.0
 STATUS_MESSAGES = {
     NONFINITE_ACCELERATION: "the acceleration from aba is not finite",
     NONFINITE_STATE: "the state is not finite",
     DEEP_PENETRATION: "a contact point penetrated deeper than max_penetration_m",
     NONFINITE_COMMAND: "the torque command is not finite",
+    RUNAWAY_SPEED: f"the state blew up: a speed passed {BLOW_UP_SPEED:g} m/s or rad/s",
 }
 
 #: Columns of a row of the per-point state block (the velocity is kept for points in contact
@@ -205,6 +212,8 @@ def physics_kernel(
         for i in range(nv):
             if not math.isfinite(v[i]):
                 return NONFINITE_STATE
+            if abs(v[i]) > BLOW_UP_SPEED:
+                return RUNAWAY_SPEED
 
     status = OK
     if mode & PASSIVE:

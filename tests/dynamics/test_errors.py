@@ -84,7 +84,8 @@ def test_never_returns_nan(spring_flamingo):
 
 def test_a_slam_into_the_ground_is_penetration_and_an_unstable_robot_a_blow_up(spring_flamingo):
     """The reason fits: a fast impact at sane speeds is penetration; a robot too light for the
-    time step blows up (speeds of 1e10 and more), which is not the ground's fault."""
+    time step blows up (speeds past 1000 m/s or rad/s within ms), which is not the ground's
+    fault."""
     from biped.robots import make_robot
 
     sim = Simulator(spring_flamingo)
@@ -103,6 +104,7 @@ def test_a_slam_into_the_ground_is_penetration_and_an_unstable_robot_a_blow_up(s
     assert blow_up.value.kind == "blow-up" and "blew up" in blow_up.value.reason
     assert blow_up.value.t_s < 0.05
     assert "penetration:" not in str(blow_up.value)
+    assert "above z = 0" in blow_up.value.reason  # it blew up in the air, not in the ground
 
 
 @pytest.mark.parametrize("n_steps", [0, -1, 2.5, True, 10**7])
