@@ -42,6 +42,8 @@ def _a_different_value(name: str, value):
         "terrain": "slope:0.1",
         "pushes_max_ns": 5.0,
         "push_interval_s": (2.0, 5.0),
+        "speed_command_mps": (0.3, 0.9),
+        "reward": "speed",
     }
     if name in special:
         return special[name]
@@ -49,8 +51,10 @@ def _a_different_value(name: str, value):
         return not value
     if isinstance(value, int):
         return value + 1
-    if isinstance(value, tuple):
+    if isinstance(value, tuple) and value:
         return tuple(round(x * 0.9, 6) for x in value)
+    if not isinstance(value, float):
+        pytest.fail(f"give the new field {name} a non-default value in _a_different_value")
     return round(value * 0.9, 6)
 
 
