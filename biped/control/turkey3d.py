@@ -85,6 +85,10 @@ class SwingGains3D:
         The trajectory ends this far below the standing sole height (m).
     extend_rate_mps : float
         After the phase, the ankle target descends at this rate until touchdown (m/s).
+    landing_gain_scale : float
+        The PD gains are scaled by this in LANDING, while the leg reaches for the ground: a
+        compliant leg meets the ground more softly than a stiff one (a 6.4 kg leg landing under
+        the full gains reached two body weights).
     """
 
     kp_nm_per_rad: tuple[float, ...] = (40.0, 600.0, 600.0, 300.0, 20.0, 4.0)
@@ -92,6 +96,7 @@ class SwingGains3D:
     clearance_m: float = 0.06
     end_below_sole_m: float = 0.01
     extend_rate_mps: float = 0.3
+    landing_gain_scale: float = 0.25
 
     def __post_init__(self) -> None:
         for name in ("kp_nm_per_rad", "kd_nms_per_rad"):
@@ -100,7 +105,7 @@ class SwingGains3D:
                 raise ValueError(
                     f"SwingGains3D.{name} must be six non-negative finite numbers, got {gains!r}"
                 )
-        for name in ("clearance_m", "end_below_sole_m", "extend_rate_mps"):
+        for name in ("clearance_m", "end_below_sole_m", "extend_rate_mps", "landing_gain_scale"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"SwingGains3D.{name} must be non-negative, got {value!r}")
@@ -675,8 +680,11 @@ class TurkeyWalking3D:
         iv = self._v_leg[leg]
         q6 = q[i : i + 6]
         v6 = v[iv : iv + 6]
-        t6 = self._kp * (out[0] - q6) + self._kd * ((out[1] - out[0]) / dt - v6)
-        t6[0] = self._kp[0] * (yaw_joint - q6[0]) - self._kd[0] * v6[0]
+        kp, kd = self._kp, self._kd
+        if self.leg_state[leg] == LegState.LANDING:
+            kp, kd = kp * G.landing_gain_scale, kd * G.landing_gain_scale
+        t6 = kp * (out[0] - q6) + kd * ((out[1] - out[0]) / dt - v6)
+        t6[0] = kp[0] * (yaw_joint - q6[0]) - kd[0] * v6[0]
         if self.leg_state[leg] == LegState.TOE_OFF:
             b = self._sole_bounds(leg, g, g[5])
             t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])
