@@ -91,6 +91,10 @@ def main() -> None:
     wall = time.perf_counter() - started
     slopes = random_slopes_figures(summary["sim_s"] / wall)
     evaluation = evaluation_figures()
+    # Against the single-process learning run of the same run: about 2 when two cores are free.
+    evaluation["sim_over_wall_vs_learning_run"] = round(
+        evaluation["sim_over_wall"] * wall / summary["sim_s"], 2
+    )
     report = {
         "learning_run": {
             "config": "fixed start, ankle control, CMAC, end position (defaults), seed 0",
