@@ -428,29 +428,13 @@ def _learn_config(args: argparse.Namespace):
     elif args.config is None:
         raise ValueError("give a ROBOT, a --config FILE, or --resume DIR")
     if args.param:
-        changes["robot_params"] = _merge_params(config.robot_params, args.param)
+        from biped.robots.registry import merge_params
+
+        changes["robot_params"] = merge_params(config.robot_params, args.param)
     if "seed" in changes:
         seed = changes.pop("seed")
     seed = check_seed(0 if seed is None else seed, "--seed")
     return config.replace(**changes), seed
-
-
-def _merge_params(from_file: Sequence[str], given: Sequence[str]) -> tuple[str, ...]:
-    """A config file's ``robot_params`` with the ``--param`` options given, which win by name.
-
-    Raises
-    ------
-    ValueError
-        If ``--param`` names one parameter twice.
-    """
-    seen: set[str] = set()
-    for text in given:
-        name = text.partition("=")[0].strip()
-        if name in seen:
-            raise ValueError(f"--param {name} is given twice; give each parameter once")
-        seen.add(name)
-    kept = [p for p in from_file if p.partition("=")[0].strip() not in seen]
-    return (*kept, *given)
 
 
 def _learn_overrides(args: argparse.Namespace) -> dict:
@@ -596,6 +580,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     )
     print("walked per episode (s): " + ", ".join(f"{w:.1f}" for w in report["walk_s_per_episode"]))
     print("failures: " + ", ".join(f"{k} {n}" for k, n in report["failures"].items()))
+    if report["diverged_episodes"]:
+        print(
+            f"{len(report['diverged_episodes'])} episode(s) ended in a simulation divergence "
+            f"(counted as falls): {', '.join(map(str, report['diverged_episodes']))}"
+        )
     return 0
 
 

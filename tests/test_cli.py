@@ -389,3 +389,20 @@ def test_learn_reports_trials_that_diverged_as_divergences(capsys, tmp_path):
     assert "2 of them ended in a simulation divergence" in err
     trials = (tmp_path / "r" / "trials.csv").read_text()
     assert trials.count("simulation diverged") == 2 and "blow-up" in trials
+
+
+def test_evaluate_reports_episodes_that_diverged(capsys):
+    code, out, _ = run(capsys, "evaluate", "--policy", "raibert", "spring-flamingo",
+                       "--param", "foot_mass_kg=0.001", "--param", "foot_inertia_kgm2=1e-7",
+                       "--episodes", "2", "--success-s", "1", "--workers", "1")  # fmt: skip
+    assert code == 0 and "2 episode(s) ended in a simulation divergence" in out
+
+
+def test_evaluate_overrides_a_runs_parameter_by_name(capsys, tmp_path):
+    out = tmp_path / "heavy"
+    assert main(["learn", "spring-flamingo", "--param", "thigh_mass_kg=0.9", "--max-trials", "1",
+                 "--out", str(out), "--quiet"]) == 0  # fmt: skip
+    capsys.readouterr()
+    code, text, _ = run(capsys, "evaluate", str(out), "--param", "thigh_mass_kg=0.7",
+                        "--episodes", "1", "--success-s", "1", "--json")  # fmt: skip
+    assert code == 0 and json.loads(text)["config"]["robot_params"] == ["thigh_mass_kg=0.7"]

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import run_config
+from biped.robots.registry import merge_params
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -60,7 +61,8 @@ def evaluate_target(
         config = TWRLConfig(robot=robot)
         source = name = policy
     params = changes.pop("robot_params", ())
-    config = config.replace(robot_params=tuple(config.robot_params) + tuple(params), **changes)
+    # The options' parameters override the run's by name (a run's robot, varied).
+    config = config.replace(robot_params=merge_params(config.robot_params, params), **changes)
     started = time.perf_counter()
     result = evaluate(config, source, episodes=episodes, seed=seed, workers=workers)
     rows = result.pop("rows")

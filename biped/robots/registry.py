@@ -69,6 +69,25 @@ def parse_params(spec: RobotSpec, assignments: Iterable[str]) -> dict[str, objec
     return changes
 
 
+def merge_params(base: Iterable[str], overrides: Iterable[str]) -> tuple[str, ...]:
+    """``NAME=VALUE`` changes ``base`` with ``overrides``, which win by name (in their order).
+
+    Raises
+    ------
+    ValueError
+        If ``overrides`` names one parameter twice (which one was meant is not for us to guess).
+    """
+    overrides = tuple(overrides)
+    seen: set[str] = set()
+    for text in overrides:
+        name = text.partition("=")[0].strip()
+        if name in seen:
+            raise ValueError(f"parameter {name} is given twice; give each parameter once")
+        seen.add(name)
+    kept = tuple(p for p in base if p.partition("=")[0].strip() not in seen)
+    return (*kept, *overrides)
+
+
 def make_robot(name: str, params: Iterable[str] = ()) -> Robot:
     """Build robot ``name`` with ``NAME=VALUE`` parameter overrides."""
     spec = get_spec(name)

@@ -152,7 +152,8 @@ def evaluate(
     dict
         ``success_rate`` (the fraction of episodes that walk ``success_walk_s``),
         ``walk_s_per_episode``, ``mean_walk_s``, ``mean_speed_mps`` (distance over time, all
-        episodes together), ``failures`` (counts by kind), ``distinct_episodes``, ``episodes``,
+        episodes together), ``failures`` (counts by kind), ``diverged_episodes`` (those whose
+        simulation diverged, counted as falls), ``distinct_episodes``, ``episodes``,
         ``seed``, ``success_walk_s`` and ``rows`` (one dict per episode).
     """
     for name, value, low in (("episodes", episodes, 1), ("workers", workers, 1)):
@@ -192,6 +193,9 @@ def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> 
         "mean_walk_s": total_s / len(rows),
         "mean_speed_mps": sum(r["distance_m"] for r in rows) / total_s if total_s > 0 else 0.0,
         "failures": {kind: sum(1 for r in rows if r["failure"] == kind) for kind in FAILURE_KINDS},
+        "diverged_episodes": [
+            r["episode"] for r in rows if r["reason"].startswith("simulation diverged")
+        ],
         "distinct_episodes": distinct,
         "rows": rows,
     }

@@ -59,3 +59,11 @@ def test_a_parsed_but_invalid_value_is_refused_by_the_spec():
         make_robot("m2", ["thigh_mass_kg=-1"])
     with pytest.raises(ValueError, match="shin_length_m"):
         make_robot("spring-flamingo", ["shin_length_m=nan"])
+
+
+def test_merged_parameters_override_by_name_and_refuse_a_name_twice():
+    from biped.robots.registry import merge_params
+
+    assert merge_params(["a_m=1", "b_kg=2"], ["a_m = 3"]) == ("b_kg=2", "a_m = 3")
+    with pytest.raises(ValueError, match="b_kg is given twice"):
+        merge_params([], ["b_kg=1", "b_kg=2"])
