@@ -3,7 +3,8 @@
 Sub-commands: ``info`` (a robot's parameters and model sizes), ``export`` (URDF or MJCF),
 ``simulate`` (a short standing-then-collapsing run that reports what happened), ``learn``
 (TW-RL: learn foot placement from zero knowledge), ``evaluate`` (a learned agent or a
-baseline on held-out episodes), ``walk``, ``check-vmc``, ``animate``, ``plot``. Every robot
+baseline on held-out episodes), ``sweep`` (many runs, on a Dask cluster or a process pool),
+``report`` (the results page), ``walk``, ``check-vmc``, ``animate``, ``plot``. Every robot
 command takes ``--param NAME=VALUE`` (repeatable) to vary the robot's parameters.
 """
 
@@ -600,6 +601,83 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
     }
 
 
+def _sweep_specs(args: argparse.Namespace) -> list:
+    """The sweeps of ``biped sweep``: a sweep file's, or the named protocols'."""
+    from biped.experiments.protocols import PROTOCOLS
+    from biped.experiments.sweep_spec import DEFAULT_SEEDS, protocol_spec, read_sweep_spec
+
+    if (args.spec is None) == (not args.protocol):
+        raise ValueError("give a SPEC.toml sweep file or --protocol NAME, not both or neither")
+    if args.seeds is not None and args.seeds < 1:
+        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
+    if args.episodes is not None and args.episodes < 0:
+        raise ValueError(f"--episodes must be a non-negative integer, got {args.episodes}")
+    if args.evaluation_seed is not None and args.evaluation_seed < 0:
+        raise ValueError(f"--evaluation-seed must be non-negative, got {args.evaluation_seed}")
+    if args.spec is not None:
+        spec = read_sweep_spec(args.spec)
+        changes = {}
+        if args.seeds is not None:
+            changes["seeds"] = tuple(range(args.seeds))
+        if args.episodes is not None:
+            changes["episodes"] = args.episodes or None
+        if args.evaluation_seed is not None:
+            changes["evaluation_seed"] = args.evaluation_seed
+        return [dataclasses.replace(spec, **changes)]
+    names = [n for name in args.protocol for n in (PROTOCOLS if name == "all" else (name,))]
+    episodes = 20 if args.episodes is None else args.episodes or None
+    seeds = range(args.seeds if args.seeds is not None else DEFAULT_SEEDS)
+    return [
+        protocol_spec(name, seeds, episodes, args.evaluation_seed or 0)
+        for name in dict.fromkeys(names)
+    ]
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from biped.experiments.sweep import SweepProgress, run_sweep
+
+    specs = _sweep_specs(args)
+    progress = SweepProgress(quiet=args.quiet)
+    _compile_note(args.quiet)
+    try:
+        outcome = run_sweep(specs, args.out, args.workers, args.scheduler, args.retries, progress)
+    except KeyboardInterrupt:
+        progress.finish(
+            f"interrupted: every finished run and trial is saved under {args.out}; the same "
+            "command resumes where it stopped"
+        )
+        return 130
+    done = f"{outcome.counts.done} of {outcome.counts.total} tasks done"
+    progress.finish(f"sweep: {done}; summaries under {args.out}")
+    for name, summary in outcome.summaries.items():
+        for v in summary["variants"]:
+            s = v["statistics"]
+            print(
+                f"{name} / {v['label']}: {s['successes']} of {s['runs']} runs learned; "
+                f"trials to success median {s['trials_median']:g} (worst {s['trials_max']:g}); "
+                f"{Path(args.out) / name / 'summary.json'}"
+            )
+    if outcome.errors:
+        for key, error in outcome.errors.items():
+            print(f"failed: {key}: {error}", file=sys.stderr)
+        print(
+            f"biped: {len(outcome.errors)} tasks failed after their retries; run the same command "
+            "again to resume them",
+            file=sys.stderr,
+        )
+        return 1
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from biped.experiments.report import write_report
+
+    if not Path(args.runs_dir).is_dir():
+        raise ValueError(f"{args.runs_dir} is not a directory of runs (`biped sweep --out DIR`)")
+    print(f"wrote {write_report(args.runs_dir, args.docs)}")
+    return 0
+
+
 #: The ``--terrain`` forms, for the help of every command that takes it.
 TERRAIN_HELP = (
     "the ground: flat (default), slope:RAD (uphill for RAD > 0, |RAD| <= 0.5, from x = 1 m), "
@@ -769,6 +847,61 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(func=_evaluate)
+
+    sweep = sub.add_parser(
+        "sweep",
+        help="many learning runs (variants x seeds) as tasks on this machine or a Dask cluster; "
+        "resumes where it stopped",
+        description="Run a sweep file's variants (a protocol or a grid over config keys) over "
+        "its seeds, or the named protocols, each (variant, seed) a task in its own run "
+        "directory, then write OUT/NAME/summary.json. Run again, it skips finished runs, resumes "
+        "cut-short ones from their checkpoints and reads finished evaluations from their cache.",
+    )
+    sweep.add_argument(
+        "spec", nargs="?", metavar="SPEC.toml",
+        help="a sweep file: base config, variants (protocol or [grid]), seeds (docs/results.md)",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--protocol", action="append", default=[], metavar="NAME",
+        help="run a named protocol instead (repeatable; 'all' for every protocol of the results "
+        "page)",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--seeds", type=int, default=None, help="seeds 0..N-1 (default 10, or the sweep file's)"
+    )
+    sweep.add_argument(
+        "--episodes", type=int, default=None,
+        help="held-out episodes of each agent and baseline (default 20, or the file's; 0: none)",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--evaluation-seed", type=int, default=None, help="the held-out episodes' seed (default 0)"
+    )
+    sweep.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS",
+        help="a running Dask scheduler, tcp://HOST:PORT (`dask scheduler`, `dask worker ADDRESS`; "
+        "OUT must be on a filesystem every worker sees); default a local cluster",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--workers", type=int, default=None,
+        help="worker processes on this machine (default the cpu count; 1 runs in this process); "
+        "without Dask installed, a process pool",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--retries", type=int, default=2,
+        help="resubmissions of a failed task (its worker died, or it raised), at most (default 2)",
+    )  # fmt: skip
+    sweep.add_argument("--out", default="runs", metavar="DIR", help="where it goes (default runs)")
+    sweep.add_argument("--quiet", action="store_true", help="no progress line")
+    sweep.set_defaults(func=_sweep)
+
+    report = sub.add_parser(
+        "report", help="the results page (results.md and its figures) from a sweep's summaries"
+    )
+    report.add_argument("runs_dir", metavar="DIR", help="a `biped sweep --out DIR` directory")
+    report.add_argument(
+        "--docs", default="docs", help="where results.md and figures/ go (default docs)"
+    )
+    report.set_defaults(func=_report)
 
     from biped.control.presets import CONTROLLER_NAMES, CONTROLLER_NAMES_3D
 

@@ -98,12 +98,11 @@ def _agent_digest(state: dict[str, np.ndarray]) -> str:
     return digest.hexdigest()[:20]
 
 
-def _job(job: tuple) -> dict:
-    """One cached piece of work.
+def run_job(job: tuple) -> dict:
+    """One cached piece of work: an evaluation or a constant-dropping run.
 
-    ``(kind, cache, key, config, *arguments)``: kind "drop" with a seed (constant dropping),
-    "agent" with a checkpoint path, or "baseline" with a name, each of the last two followed by
-    the episodes and the evaluation seed.
+    ``(kind, cache, key, config, *arguments)`` as :func:`agent_job`, :func:`baseline_job` and
+    :func:`drop_job` make them; a result already in the cache is read, not recomputed.
     """
     kind, cache, key, config, *rest = job
     path = Path(cache) / f"{key}.json" if cache is not None else None
@@ -121,6 +120,42 @@ def _job(job: tuple) -> dict:
     if path is not None:
         write_json(path, {"job": [kind, key], "result": result})
     return result
+
+
+def agent_job(
+    config: TWRLConfig,
+    run_dir: str | os.PathLike[str],
+    episodes: int,
+    evaluation_seed: int,
+    cache: str | None,
+) -> tuple:
+    """The held-out evaluation of the agent in ``run_dir`` (its ``checkpoint.npz``), as a job."""
+    data = config.to_dict()
+    path = Path(run_dir) / "checkpoint.npz"
+    digest = _agent_digest(load_checkpoint(path).progress.learner.state_dict())
+    key = _key("evaluate", data, digest, episodes, evaluation_seed)
+    return ("agent", cache, key, data, str(path), episodes, evaluation_seed)
+
+
+def baseline_names(config: TWRLConfig) -> list[str]:
+    """The baselines beside a config: every action held constant, Raibert, the capture point."""
+    n_actions = WalkingTask(config).actions.n_actions
+    return [f"action:{a}" for a in range(n_actions)] + ["raibert", "capture-point"]
+
+
+def baseline_job(
+    config: TWRLConfig, name: str, episodes: int, evaluation_seed: int, cache: str | None
+) -> tuple:
+    """The held-out evaluation of the baseline ``name`` (of :func:`baseline_names`), as a job."""
+    data = config.to_dict()
+    key = _key("evaluate", data, name, episodes, evaluation_seed)
+    return ("baseline", cache, key, data, name, episodes, evaluation_seed)
+
+
+def drop_job(config: TWRLConfig, seed: int, cache: str | None) -> tuple:
+    """Constant dropping's run of ``seed``, as a job."""
+    data = config.to_dict()
+    return ("drop", cache, _key("drop", data, int(seed)), data, int(seed))
 
 
 def variant_baselines(
@@ -152,29 +187,19 @@ def variant_baselines(
     held_out, baselines : dict
         See :func:`held_out_summary` and :func:`baseline_summary`.
     """
-    data = config.to_dict()
     cache = None if cache_dir is None else str(cache_dir)
     if cache is not None:
         Path(cache).mkdir(parents=True, exist_ok=True)
-    n_actions = WalkingTask(config).actions.n_actions
-    jobs = []
-    for run_dir in run_dirs:
-        path = Path(run_dir) / "checkpoint.npz"
-        digest = _agent_digest(load_checkpoint(path).progress.learner.state_dict())
-        key = _key("evaluate", data, digest, episodes, evaluation_seed)
-        jobs.append(("agent", cache, key, data, str(path), episodes, evaluation_seed))
-    names = [f"action:{a}" for a in range(n_actions)] + ["raibert", "capture-point"]
-    for name in names:
-        key = _key("evaluate", data, name, episodes, evaluation_seed)
-        jobs.append(("baseline", cache, key, data, name, episodes, evaluation_seed))
-    for seed in seeds:
-        jobs.append(("drop", cache, _key("drop", data, int(seed)), data, int(seed)))
+    jobs = [agent_job(config, d, episodes, evaluation_seed, cache) for d in run_dirs]
+    names = baseline_names(config)
+    jobs += [baseline_job(config, name, episodes, evaluation_seed, cache) for name in names]
+    jobs += [drop_job(config, seed, cache) for seed in seeds]
     workers = max_workers if max_workers is not None else os.cpu_count() or 1
     if workers == 1:
-        results = [_job(job) for job in jobs]
+        results = [run_job(job) for job in jobs]
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_job, jobs))
+            results = list(pool.map(run_job, jobs))
     agents = results[: len(run_dirs)]
     named = dict(zip(names, results[len(run_dirs) : len(run_dirs) + len(names)], strict=True))
     drops = results[len(run_dirs) + len(names) :]

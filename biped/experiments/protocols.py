@@ -132,32 +132,47 @@ def run_protocol(
     result = {"protocol": name, "seeds": list(seeds), "variants": []}
     for label, config in protocol_variants(name, base):
         summaries = run_seeds(config, seeds, out / _slug(label), max_workers)
-        variant = {
-            "label": label,
-            "dir": _slug(label),
-            "config": config.to_dict(),
-            "statistics": trial_statistics(summaries),
-            "trials_to_success": [s["trials_to_success"] for s in summaries],
-            "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
-            "wall_s": [s["wall_s"] for s in summaries],
-        }
+        evaluation = None
         if episodes is not None:
             run_dirs = [seed_dir(out / _slug(label), s) for s in seeds]
-            held_out, baselines = variant_baselines(
+            evaluation = variant_baselines(
                 config, seeds, run_dirs, episodes, evaluation_seed, max_workers,
                 Path(root) / "evaluations",
             )  # fmt: skip
-            drops = baselines["constant_dropping"]
-            drops["statistics"] = trial_quantiles(
-                [
-                    {"success": t is not None, "trials_to_success": t}
-                    for t in drops["trials_to_success"]
-                ]
-            )
-            variant.update(held_out=held_out, baselines=baselines)
-        result["variants"].append(variant)
+        result["variants"].append(variant_summary(label, config, summaries, evaluation))
         write_json(out / "summary.json", result)
     return result
+
+
+def variant_summary(
+    label: str,
+    config: TWRLConfig,
+    summaries: Sequence[dict],
+    evaluation: tuple[dict, dict] | None = None,
+) -> dict:
+    """One variant of a protocol summary: its runs' statistics and curves, and its evaluation.
+
+    ``summaries`` are its runs' (:func:`~biped.experiments.run.run_learning`), in seed order;
+    ``evaluation`` is what :func:`~biped.experiments.baselines.variant_baselines` returns for
+    them (``held_out`` and ``baselines``), or None.
+    """
+    variant = {
+        "label": label,
+        "dir": _slug(label),
+        "config": config.to_dict(),
+        "statistics": trial_statistics(summaries),
+        "trials_to_success": [s["trials_to_success"] for s in summaries],
+        "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
+        "wall_s": [s["wall_s"] for s in summaries],
+    }
+    if evaluation is not None:
+        held_out, baselines = evaluation
+        drops = baselines["constant_dropping"]
+        drops["statistics"] = trial_quantiles(
+            [{"success": t is not None, "trials_to_success": t} for t in drops["trials_to_success"]]
+        )
+        variant.update(held_out=held_out, baselines=baselines)
+    return variant
 
 
 def _slug(label: str) -> str:
@@ -165,10 +180,18 @@ def _slug(label: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m biped.experiments.protocols RUNS_DIR [PROTOCOL ...] [--seeds N]``."""
+    """``python -m biped.experiments.protocols RUNS_DIR [PROTOCOL ...] [--seeds N]``.
+
+    The older spelling of ``biped sweep --protocol NAME --out RUNS_DIR`` (which it runs).
+    """
     import argparse
 
-    parser = argparse.ArgumentParser(description="Run the seed's protocols over many seeds.")
+    from biped.experiments.sweep import run_sweep
+    from biped.experiments.sweep_spec import protocol_spec
+
+    parser = argparse.ArgumentParser(
+        description="Run the seed's protocols over many seeds (as `biped sweep --protocol`)."
+    )
     parser.add_argument("runs_dir")
     # Checked below, not by argparse's choices, which refuse an empty list for nargs="*".
     parser.add_argument("protocols", nargs="*", help=f"of {', '.join(PROTOCOLS)} (default: all)")
@@ -186,14 +209,15 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         parser.error(f"protocol must be one of {', '.join(PROTOCOLS)}; got {', '.join(unknown)}")
     episodes = None if args.no_evaluation else args.episodes
-    for name in args.protocols or PROTOCOLS:
-        result = run_protocol(
-            name, args.runs_dir, range(args.seeds), args.workers, None, episodes,
-            args.evaluation_seed,
-        )  # fmt: skip
+    specs = [
+        protocol_spec(name, range(args.seeds), episodes, args.evaluation_seed)
+        for name in args.protocols or PROTOCOLS
+    ]
+    outcome = run_sweep(specs, args.runs_dir, args.workers)
+    for name, result in outcome.summaries.items():
         for v in result["variants"]:
             print(name, v["label"], v["statistics"], flush=True)
-    return 0
+    return 1 if outcome.errors else 0
 
 
 if __name__ == "__main__":
