@@ -859,7 +859,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sweep.add_argument(
         "spec", nargs="?", metavar="SPEC.toml",
-        help="a sweep file: base config, variants (protocol or [grid]), seeds (docs/results.md)",
+        help="a sweep file: base config, variants (protocol or [grid]), seeds (examples/sweeps/)",
     )  # fmt: skip
     sweep.add_argument(
         "--protocol", action="append", default=[], metavar="NAME",

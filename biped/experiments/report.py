@@ -67,6 +67,29 @@ def _table(protocol: str, summary: dict) -> list[str]:
     return lines
 
 
+_REGENERATE_LINES = [
+    "To regenerate the runs and this page:",
+    "",
+    "```bash",
+    "biped sweep --protocol all --out runs/results    # seeds 0..9; --seeds N for more",
+    "biped report runs/results --docs docs",
+    "```",
+    "",
+    "Each (variant, seed) is a task in its own run directory, on a local Dask cluster of one",
+    "worker per core (`--workers N`), or on a running Dask scheduler (`--scheduler",
+    "tcp://HOST:8786`, after `dask scheduler` and `dask worker tcp://HOST:8786` on each machine;",
+    "the output directory must be on a filesystem every worker sees); without Dask installed, a",
+    "process pool. Interrupted, or with a worker lost, the same command resumes: finished runs",
+    "are skipped, runs cut short continue from their checkpoints, finished evaluations are read",
+    "from their cache, and the summaries come out bit for bit as from an uninterrupted serial",
+    "run, wall times apart. `python -m biped.experiments.protocols DIR` is the older spelling",
+    "of the first command. The page is made from the summaries alone: those in",
+    "`docs/results-data` are each `runs/results/NAME/summary.json`, copied to",
+    "`docs/results-data/NAME/`, and `biped report docs/results-data --docs docs` wrote it.",
+    "",
+]
+
+
 _BASELINE_LINES = [
     "Beside each learner, on the same held-out episodes (`biped evaluate`; episodes drawn from",
     "`SeedSequence(S, spawn_key=(0xE7A1, episode))`, streams no learning run uses): each seed's",
@@ -265,6 +288,7 @@ def write_report(
         f"The protocol summaries this page was made from are in `{runs.as_posix()}`; the runs",
         "themselves come back, bit for bit, from `biped sweep --protocol all --out DIR`.",
         "",
+        *_REGENERATE_LINES,
         *_BASELINE_LINES,
     ]
     for protocol in PROTOCOLS:

@@ -16,5 +16,5 @@ def test_the_pages_fixed_start_run_of_seed_0_reproduces_bit_for_bit():
     summary = run_learning(config, 0)
     assert summary["walk_s_per_trial"] == variant["walk_s_per_trial"][0], (
         "the code no longer gives the runs of docs/results.md: run "
-        "`python -m biped.experiments.protocols DIR` and `python -m biped.experiments.report DIR`"
+        "`biped sweep --protocol all --out DIR` and `biped report DIR` (docs/results.md says how)"
     )

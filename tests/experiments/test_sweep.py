@@ -10,7 +10,6 @@ import pytest
 from biped import cli
 from biped.experiments.executors import TaskCounts, run_tasks
 from biped.experiments.files import read_json, write_json
-from biped.experiments.protocols import run_protocol
 from biped.experiments.run import run_learning
 from biped.experiments.sweep import SweepProgress, SweepTask, run_sweep, run_sweep_task
 from biped.experiments.sweep_spec import protocol_spec, read_sweep_spec, spec_from_mapping
@@ -94,9 +93,11 @@ def test_a_missing_or_broken_sweep_file_is_refused(tmp_path):
         read_sweep_spec(_spec_file(tmp_path, 'base = "nowhere.toml"\n[grid]\nalpha = [0.5]\n'))
 
 
-def test_the_serial_sweep_writes_the_protocols_summaries_and_resumes_without_redoing(tmp_path):
+def test_the_serial_sweep_writes_the_protocols_summaries_and_resumes_without_redoing(
+    tmp_path, ankle_reference
+):
     """The sweep's tasks against run_protocol, the path the results page was made by."""
-    reference = run_protocol("ankle", tmp_path / "ref", [0, 1], 1, base=SHORT, episodes=2)
+    reference, reference_root = ankle_reference
     spec = protocol_spec("ankle", [0, 1], episodes=2, base=SHORT)
     out = tmp_path / "sweep"
     # An interrupted sweep: one run cut short after 2 trials, one finished (marked, to see that
@@ -115,7 +116,7 @@ def test_the_serial_sweep_writes_the_protocols_summaries_and_resumes_without_red
     )
     files = run_files(out)
     assert files["ankle/no-ankle-control/seed-000"][0].pop("marker") == "finished before"
-    assert files == run_files(tmp_path / "ref")
+    assert files == run_files(reference_root)
     # Run again, it computes nothing: every run is finished and every evaluation cached.
     task = SweepTask(
         "learn",
@@ -221,3 +222,16 @@ def test_the_sweep_command_runs_a_grid_file_and_the_report_reads_a_protocol(tmp_
     assert cli.main(["report", str(out), "--docs", str(tmp_path / "docs")]) == 0
     page = (tmp_path / "docs" / "results.md").read_text()
     assert "| ankle_control=false | 2 |" in page and "biped sweep --protocol" in page
+
+
+def test_the_example_sweep_files_read():
+    examples = sorted((Path(__file__).parents[2] / "examples" / "sweeps").glob("*.toml"))
+    assert len(examples) >= 2
+    specs = {path.stem: read_sweep_spec(path) for path in examples}
+    gains = specs["ankle_gain"]
+    assert gains.name == "ankle-gain" and len(gains.variants) == 6 and len(gains.seeds) == 10
+    assert {c.cmac_tilings for _, _, c in gains.variants} == {4, 8}
+    assert all(c.ankle_control and c.approximator == "cmac" for _, _, c in gains.variants)
+    start = specs["random_start"]
+    assert start.name == "random-start" and len(start.seeds) == 30
+    assert [c.max_trials for _, _, c in start.variants] == [150]

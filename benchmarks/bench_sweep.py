@@ -1,0 +1,117 @@
+"""Speed of ``biped sweep`` on Dask distributed, printed as JSON.
+
+Eight learning runs (seeds 0..7 of the default fixed-start config, learning only), each into a
+fresh output directory, three ways measured one after the other in one process:
+
+- a Dask ``LocalCluster`` of 1 worker and of 2 workers (single-threaded worker processes,
+  started and warmed up, by importing the package and loading the compiled kernels, before the
+  clock starts; their start-up is reported apart, as ``dask_startup_s``);
+- a process pool of 2 workers (forked from this warm process), the fallback without Dask.
+
+``speedup`` is the 1-worker time over the 2-worker time (the issue's bar: at least 1.7 on 2
+idle cores); ``dask_overhead_ms_per_task`` is (2-worker Dask time - 2-worker pool time) / 8 in
+milliseconds. The summaries of the three ways are checked to be equal (wall times apart).
+
+Run: ``python benchmarks/bench_sweep.py`` on an idle machine (``--quick``: 8 short runs, to check
+that it works; its figures mean little). Needs the ``sweep`` extra.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+from biped.experiments.run import run_learning
+from biped.experiments.sweep import run_sweep
+from biped.experiments.sweep_spec import SweepSpec
+from biped.tasks.twrl_config import TWRLConfig
+
+#: The learning runs of the benchmark.
+RUNS = 8
+
+
+def _warm_up() -> str:
+    """On a worker: import the package and load (or compile) the physics kernels."""
+    run_learning(TWRLConfig(max_trials=1, success_walk_s=1.0), 0)
+    return str(os.getpid())
+
+
+def _without_wall(summary: dict) -> list:
+    return [(v["label"], v["walk_s_per_trial"]) for v in summary["variants"]]
+
+
+def _time_dask(spec: SweepSpec, root: Path, workers: int) -> tuple[float, float, dict]:
+    """(start-up s, sweep s, summary) of the sweep on a warm LocalCluster of ``workers``."""
+    from distributed import Client, LocalCluster
+
+    started = time.perf_counter()
+    with (
+        LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        client.wait_for_workers(workers)
+        client.run(_warm_up)
+        startup = time.perf_counter() - started
+        started = time.perf_counter()
+        outcome = run_sweep([spec], root, scheduler=cluster.scheduler_address)
+        wall = time.perf_counter() - started
+    if outcome.errors:
+        raise RuntimeError(f"the Dask sweep failed: {outcome.errors}")
+    return startup, wall, outcome.summaries[spec.name]
+
+
+def _time_pool(spec: SweepSpec, root: Path, workers: int) -> tuple[float, dict]:
+    started = time.perf_counter()
+    outcome = run_sweep([spec], root, workers=workers, backend="pool")
+    wall = time.perf_counter() - started
+    if outcome.errors:
+        raise RuntimeError(f"the pool sweep failed: {outcome.errors}")
+    return wall, outcome.summaries[spec.name]
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Print the benchmark's JSON."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="short runs: check that it works")
+    args = parser.parse_args(argv)
+    config = TWRLConfig()
+    if args.quick:
+        config = config.replace(ankle_control=False, success_walk_s=5.0, max_trials=6)
+    spec = SweepSpec("bench", (("default", "default", config),), tuple(range(RUNS)), None)
+    _warm_up()
+    with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
+        root = Path(tmp)
+        startup_1, dask_1_s, summary_1 = _time_dask(spec, root / "dask-1", 1)
+        startup_2, dask_2_s, summary_2 = _time_dask(spec, root / "dask-2", 2)
+        pool_2_s, summary_pool = _time_pool(spec, root / "pool-2", 2)
+    same = _without_wall(summary_1) == _without_wall(summary_2) == _without_wall(summary_pool)
+    report = {
+        "runs": RUNS,
+        "config": "quick: no ankle control, 5 s to succeed, 6 trials at most"
+        if args.quick
+        else "fixed start, ankle control, CMAC, end position (defaults), seeds 0..7",
+        "dask_1_worker_s": round(dask_1_s, 2),
+        "dask_2_workers_s": round(dask_2_s, 2),
+        "pool_2_workers_s": round(pool_2_s, 2),
+        "speedup": round(dask_1_s / dask_2_s, 2),
+        "speedup_bar": 1.7,
+        "dask_overhead_ms_per_task": round(1000.0 * (dask_2_s - pool_2_s) / RUNS, 1),
+        "dask_startup_s": {"1_worker": round(startup_1, 2), "2_workers": round(startup_2, 2)},
+        "results_identical": same,
+        "cpu_count": os.cpu_count(),
+        "load_average_1min": round(os.getloadavg()[0], 2),
+        "machine": platform.machine(),
+        "python": platform.python_version(),
+    }
+    print(json.dumps(report, indent=2))
+
+
+if __name__ == "__main__":
+    main()
