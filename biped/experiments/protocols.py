@@ -149,16 +149,18 @@ def variant_summary(
     config: TWRLConfig,
     summaries: Sequence[dict],
     evaluation: tuple[dict, dict] | None = None,
+    folder: str | None = None,
 ) -> dict:
     """One variant of a protocol summary: its runs' statistics and curves, and its evaluation.
 
     ``summaries`` are its runs' (:func:`~biped.experiments.run.run_learning`), in seed order;
     ``evaluation`` is what :func:`~biped.experiments.baselines.variant_baselines` returns for
-    them (``held_out`` and ``baselines``), or None.
+    them (``held_out`` and ``baselines``), or None; ``folder`` is the runs' directory (by
+    default the label's slug).
     """
     variant = {
         "label": label,
-        "dir": _slug(label),
+        "dir": folder if folder is not None else _slug(label),
         "config": config.to_dict(),
         "statistics": trial_statistics(summaries),
         "trials_to_success": [s["trials_to_success"] for s in summaries],

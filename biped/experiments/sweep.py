@@ -172,7 +172,8 @@ def sweep_summary(spec: SweepSpec, out: str | os.PathLike[str], results: dict) -
                 baseline_summary(config, named, [r["drop"] for r in learned]),
             )
         summaries = [r["summary"] for r in learned]
-        summary["variants"].append(variant_summary(label, config, summaries, evaluation))
+        variant = variant_summary(label, config, summaries, evaluation, folder)
+        summary["variants"].append(variant)
     return summary
 
 

@@ -40,7 +40,8 @@ def test_a_grid_is_every_combination_in_the_files_order_over_the_base(tmp_path):
         "ankle_gain_nms_per_m=40.0, fixed_end_m=-0.1",
         "ankle_gain_nms_per_m=40.0, fixed_end_m=0.1",
     ]
-    assert len({folder for _, folder, _ in spec.variants}) == 4  # -0.1 and 0.1 kept apart
+    folders = [folder for _, folder, _ in spec.variants]
+    assert len(set(folders)) == 4  # -0.1 and 0.1 kept apart
     configs = [c for _, _, c in spec.variants]
     assert all(c.max_trials == 7 for c in configs)
     assert [(c.ankle_gain_nms_per_m, c.fixed_end_m) for c in configs] == [
@@ -218,6 +219,9 @@ def test_the_sweep_command_runs_a_grid_file_and_the_report_reads_a_protocol(tmp_
     summary = read_json(out / "ankle" / "summary.json")
     assert [v["label"] for v in summary["variants"]] == ["ankle_control=false"]
     assert summary["variants"][0]["statistics"]["runs"] == 2
+    for seed in (0, 1):
+        run = out / "ankle" / summary["variants"][0]["dir"] / f"seed-{seed:03d}"
+        assert read_json(run / "summary.json")["seed"] == seed
     assert "ankle / ankle_control=false: " in capsys.readouterr().out
     assert cli.main(["report", str(out), "--docs", str(tmp_path / "docs")]) == 0
     page = (tmp_path / "docs" / "results.md").read_text()
