@@ -32,6 +32,8 @@ def _robot_from_args(args: argparse.Namespace) -> Robot:
 
 #: The most random configurations ``check-vmc`` may draw, and episodes ``evaluate`` may walk.
 MAX_COUNT = 1_000_000
+#: The most resubmissions ``sweep`` may make of a failed task.
+MAX_RETRIES = 100
 
 
 def _check_speed(value: float, name: str = "--speed") -> None:
@@ -68,6 +70,11 @@ def check_options(args: argparse.Namespace) -> None:
     _check_count(given.get("workers"), "--workers")
     _check_count(given.get("configurations"), "--configurations", MAX_COUNT)
     _check_count(given.get("episodes"), "--episodes", MAX_COUNT)
+    _check_count(given.get("seeds"), "--seeds", MAX_COUNT)
+    if given.get("evaluation_seed") is not None:
+        check_seed(args.evaluation_seed, "--evaluation-seed")
+    if given.get("retries") is not None and not 0 <= args.retries <= MAX_RETRIES:
+        raise ValueError(f"--retries must be between 0 and {MAX_RETRIES}, got {args.retries}")
 
 
 def _add_robot_arguments(parser: argparse.ArgumentParser) -> None:
@@ -608,24 +615,20 @@ def _sweep_specs(args: argparse.Namespace) -> list:
 
     if (args.spec is None) == (not args.protocol):
         raise ValueError("give a SPEC.toml sweep file or --protocol NAME, not both or neither")
-    if args.seeds is not None and args.seeds < 1:
-        raise ValueError(f"--seeds must be a positive integer, got {args.seeds}")
-    if args.episodes is not None and args.episodes < 0:
-        raise ValueError(f"--episodes must be a non-negative integer, got {args.episodes}")
-    if args.evaluation_seed is not None and args.evaluation_seed < 0:
-        raise ValueError(f"--evaluation-seed must be non-negative, got {args.evaluation_seed}")
+    if args.no_evaluation and args.episodes is not None:
+        raise ValueError("--episodes goes without --no-evaluation")
     if args.spec is not None:
         spec = read_sweep_spec(args.spec)
         changes = {}
         if args.seeds is not None:
             changes["seeds"] = tuple(range(args.seeds))
-        if args.episodes is not None:
-            changes["episodes"] = args.episodes or None
+        if args.episodes is not None or args.no_evaluation:
+            changes["episodes"] = args.episodes
         if args.evaluation_seed is not None:
             changes["evaluation_seed"] = args.evaluation_seed
         return [dataclasses.replace(spec, **changes)]
     names = [n for name in args.protocol for n in (PROTOCOLS if name == "all" else (name,))]
-    episodes = 20 if args.episodes is None else args.episodes or None
+    episodes = None if args.no_evaluation else args.episodes if args.episodes is not None else 20
     seeds = range(args.seeds if args.seeds is not None else DEFAULT_SEEDS)
     return [
         protocol_spec(name, seeds, episodes, args.evaluation_seed or 0)
@@ -871,7 +874,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sweep.add_argument(
         "--episodes", type=int, default=None,
-        help="held-out episodes of each agent and baseline (default 20, or the file's; 0: none)",
+        help="held-out episodes of each agent and baseline (default 20, or the file's)",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--no-evaluation", action="store_true",
+        help="learning only: no held-out evaluation of the agents, no baselines",
     )  # fmt: skip
     sweep.add_argument(
         "--evaluation-seed", type=int, default=None, help="the held-out episodes' seed (default 0)"

@@ -242,6 +242,24 @@ TABLE = [
      ["thigh_length_m"]),
     (["evaluate", "--policy", "raibert", SF, "--param", "thigh_mass_kg=1", "--param",
       "thigh_mass_kg=2"], 2, ["thigh_mass_kg", "twice"]),
+    # -- sweep (refused before any run starts)
+    (["sweep", "--out", "{tmp}/sweep"], 2, ["SPEC.toml", "--protocol"]),
+    (["sweep", "{tmp}/nan.toml", "--protocol", "ankle"], 2, ["not both"]),
+    (["sweep", "--protocol", "stairs", "--out", "{tmp}/sweep"], 2, ["protocol must be one of"]),
+    (["sweep", "{tmp}/none.toml", "--out", "{tmp}/sweep"], 2, ["none.toml", "does not exist"]),
+    (["sweep", "{tmp}/binary.toml", "--out", "{tmp}/sweep"], 2, ["binary.toml", "not valid TOML"]),
+    (["sweep", "{tmp}/nan.toml", "--out", "{tmp}/sweep"], 2, ["nan.toml", "'alpha'"]),
+    (["sweep", "--protocol", "ankle", "--seeds", "0"], 2, ["--seeds"]),
+    (["sweep", "--protocol", "ankle", "--seeds", str(10**9)], 2, ["--seeds"]),
+    (["sweep", "--protocol", "ankle", "--episodes", "0"], 2, ["--episodes"]),
+    (["sweep", "--protocol", "ankle", "--episodes", "3", "--no-evaluation"], 2, ["--episodes"]),
+    (["sweep", "--protocol", "ankle", "--evaluation-seed", str(2**63)], 2, ["--evaluation-seed"]),
+    (["sweep", "--protocol", "ankle", "--retries", "-1"], 2, ["--retries"]),
+    (["sweep", "--protocol", "ankle", "--workers", "0"], 2, ["--workers"]),
+    (["sweep", "--protocol", "ankle", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1",
+      "--out", "{tmp}/sweep"], 2, ["--workers", "--scheduler"]),
+    # -- report
+    (["report", "{tmp}/nowhere"], 2, ["nowhere", "not a directory of runs"]),
     # -- no command at all
     ([], 2, ["COMMAND"]),
     (["fly"], 2, ["'fly'"]),
@@ -359,3 +377,4 @@ def test_refused_directories_and_files_are_left_as_they_were(bad_files, capsys):
         main(["learn", SF, "--out", str(ok), "--max-trials", "1", "--seed", "5"])
     assert {p.name: p.read_bytes() for p in ok.iterdir() if p.is_file()} == before
     assert not (bad_files / "never").exists()  # refused options write no run directory
+    assert not (bad_files / "sweep").exists()  # a refused sweep writes no output directory

@@ -100,11 +100,24 @@ def run_tasks(
     backend : {"serial", "pool", "dask"}, optional
         Force one (default: as the module says).
     """
-    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
-        raise ValueError(f"--retries must be a non-negative integer, got {retries!r}")
     keys = [key for key, _ in tasks]
     if len(set(keys)) != len(keys):
         raise ValueError("task keys must be distinct")
+    backend = choose_backend(workers, scheduler, retries, backend)
+    runner = {"serial": _run_serial, "pool": _run_pool, "dask": _run_dask}[backend]
+    report = on_progress if on_progress is not None else (lambda counts, key, result: None)
+    return runner(function, list(tasks), workers, scheduler, retries, report)
+
+
+def choose_backend(
+    workers: int | None = None,
+    scheduler: str | None = None,
+    retries: int = 2,
+    backend: str | None = None,
+) -> str:
+    """The backend :func:`run_tasks` uses for these arguments; a bad one is a ``ValueError``."""
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ValueError(f"--retries must be a non-negative integer, got {retries!r}")
     if scheduler is not None and workers is not None:
         raise ValueError("--workers goes without --scheduler: the scheduler has its workers")
     if backend is None:
@@ -114,13 +127,11 @@ def run_tasks(
             backend = "serial"
         else:
             backend = "dask" if dask_available() else "pool"
+    if backend not in ("serial", "pool", "dask"):
+        raise ValueError(f"backend must be serial, pool or dask, got {backend!r}")
     if backend == "dask" and not dask_available():
         raise ValueError("Dask distributed is not installed: pip install 'biped[sweep]'")
-    runner = {"serial": _run_serial, "pool": _run_pool, "dask": _run_dask}.get(backend)
-    if runner is None:
-        raise ValueError(f"backend must be serial, pool or dask, got {backend!r}")
-    report = on_progress if on_progress is not None else (lambda counts, key, result: None)
-    return runner(function, list(tasks), workers, scheduler, retries, report)
+    return backend
 
 
 class _Book:

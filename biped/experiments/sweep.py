@@ -37,7 +37,7 @@ from biped.experiments.baselines import (
     held_out_summary,
     run_job,
 )
-from biped.experiments.executors import TaskCounts, run_tasks
+from biped.experiments.executors import TaskCounts, choose_backend, run_tasks
 from biped.experiments.files import read_json, write_json
 from biped.experiments.protocols import variant_summary
 from biped.experiments.run import run_learning
@@ -220,8 +220,9 @@ def run_sweep(
     names = [spec.name for spec in specs]
     if len(set(names)) != len(names):
         raise ValueError(f"the sweeps' names must be distinct, got {names}")
-    (Path(out) / "evaluations").mkdir(parents=True, exist_ok=True)
+    backend = choose_backend(workers, scheduler, retries, backend)  # refused before any write
     tasks = sweep_tasks(specs, out)
+    (Path(out) / "evaluations").mkdir(parents=True, exist_ok=True)
     outcome = run_tasks(run_sweep_task, tasks, workers, scheduler, retries, on_progress, backend)
     summaries = {}
     for spec in specs:

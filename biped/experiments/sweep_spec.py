@@ -36,6 +36,7 @@ from pathlib import Path
 from biped.experiments.config_file import _toml_value, config_from_mapping, read_config_file
 from biped.experiments.protocols import _slug, protocol_variants
 from biped.tasks.twrl_config import TWRLConfig
+from biped.validation import check_seed
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -48,6 +49,8 @@ SPEC_KEYS = ("name", "seeds", "episodes", "evaluation_seed", "base", "protocol",
 DEFAULT_EPISODES = 20
 #: Seeds 0..N-1 when a sweep file gives none (as the results page).
 DEFAULT_SEEDS = 10
+#: The most seeds a sweep's count may ask for (a list may name larger seeds).
+MAX_SEEDS = 1_000_000
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,7 +106,7 @@ def read_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
             data = tomllib.load(f)
     except FileNotFoundError:
         raise ValueError(f"sweep file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as err:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
         raise ValueError(f"sweep file {path} is not valid TOML: {err}") from None
     return spec_from_mapping(data, source=str(path), stem=path.stem, folder=path.parent)
 
@@ -162,11 +165,11 @@ def _checked(spec: SweepSpec, source: str) -> SweepSpec:
         )
     if spec.episodes is not None:
         _check_int(spec.episodes, f"{source}: episodes", 1)
-    _check_int(spec.evaluation_seed, f"{source}: evaluation_seed", 0)
+    check_seed(spec.evaluation_seed, f"{source}: evaluation_seed")
     if not spec.seeds:
         raise ValueError(f"{source}: seeds must not be empty")
     for seed in spec.seeds:
-        _check_int(seed, f"{source}: every seed", 0)
+        check_seed(seed, f"{source}: every seed")
     if len(set(spec.seeds)) != len(spec.seeds):
         raise ValueError(f"{source}: seeds must be distinct, got {list(spec.seeds)}")
     return spec
@@ -176,6 +179,8 @@ def _seeds(value: object, source: str) -> tuple[int, ...]:
     if isinstance(value, list):
         return tuple(value)
     _check_int(value, f"{source}: seeds (a count, or a list of seeds)", 1)
+    if value > MAX_SEEDS:
+        raise ValueError(f"{source}: seeds must be at most {MAX_SEEDS} runs, got {value}")
     return tuple(range(value))
 
 

@@ -195,9 +195,9 @@ def test_the_progress_line_counts_tasks_and_estimates_the_time_left():
         (["sweep"], "give a SPEC.toml sweep file or --protocol NAME"),
         (["sweep", "x.toml", "--protocol", "ankle"], "not both or neither"),
         (["sweep", "--protocol", "stairs"], "protocol must be one of ankle"),
-        (["sweep", "--protocol", "ankle", "--seeds", "0"], "--seeds must be a positive"),
+        (["sweep", "--protocol", "ankle", "--seeds", "0"], "--seeds must be between 1"),
         (["sweep", "--protocol", "ankle", "--workers", "2", "--scheduler", "tcp://h:1"], "goes"),
-        (["sweep", "--protocol", "ankle", "--workers", "0"], "--workers must be a positive"),
+        (["sweep", "--protocol", "ankle", "--workers", "0"], "--workers must be"),
         (["report", "no-such-dir"], "not a directory of runs"),
     ],
 )
