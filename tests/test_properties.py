@@ -21,8 +21,13 @@ from biped.robots import M2Spec, SpringFlamingoSpec, parse_params, vary
 from biped.tasks.twrl_config import TWRLConfig
 
 FIELDS = [f.name for f in dataclasses.fields(TWRLConfig)]
+# Derandomized: the same examples every run, so a test that passes today passes in CI (a new
+# failure is found by raising max_examples or changing the strategies, on purpose).
 PROFILE = settings(
-    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
 )
 
 numbers = st.one_of(

@@ -52,7 +52,7 @@ from biped.dynamics.step_kernel import (
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
-from biped.validation import is_number
+from biped.validation import MAX_DURATION_S, is_number
 
 _FOOT_CODES = {"left": 0, "right": 1, "body": 2}
 
@@ -531,16 +531,21 @@ class Simulator:
             raise ValueError(
                 f"force_n[1] must be 0: the planar {self.robot.name!r} moves in x-z, got {force[1]}"
             )
-        if not (isinstance(start_s, (int, float)) and math.isfinite(start_s)):
-            raise ValueError(f"start_s must be a finite time (s), got {start_s!r}")
+        if not (is_number(start_s) and abs(start_s) <= MAX_DURATION_S):
+            raise ValueError(
+                f"start_s must be a finite time in [0, {MAX_DURATION_S:g}] s, got {start_s!r}"
+            )
         start_step = int(round(start_s / self.dt_s))
         if start_step < self._step_count:
             raise ValueError(
                 f"start_s = {start_s} s is before now (t = {self.t_s:.6f} s); forces cannot act "
                 "in the past"
             )
-        if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s)):
-            raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
+        if not (is_number(duration_s) and duration_s <= MAX_DURATION_S):
+            raise ValueError(
+                f"duration_s must be a finite time of at most {MAX_DURATION_S:g} s, "
+                f"got {duration_s!r}"
+            )
         n_steps = round(duration_s / self.dt_s)
         if n_steps < 1 or abs(duration_s / self.dt_s - n_steps) > 1e-9 * max(n_steps, 1):
             raise ValueError(
@@ -598,7 +603,10 @@ class Simulator:
 
     @staticmethod
     def _vector(name: str, value) -> np.ndarray:
-        vector = np.array(value, dtype=float).reshape(-1)
+        try:
+            vector = np.array(value, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            vector = np.full(1, np.nan)  # refused just below, with the same message
         if vector.shape != (3,) or not np.all(np.isfinite(vector)):
             raise ValueError(f"{name} must be 3 finite numbers (world x, y, z), got {value!r}")
         return vector
