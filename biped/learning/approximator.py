@@ -10,6 +10,10 @@ purpose, so that the learner (``qlearning.QLearner``) can use any of them:
 - :meth:`Approximator.update` -- move Q(s, a) toward a target by a fraction ``step_size`` of the
   error, and return that error;
 - :meth:`Approximator.reset` -- set the weights so that Q is (about) one value everywhere;
+- :meth:`Approximator.update_direction` -- the weight change of a unit update at a state, what
+  an eligibility trace of Q(lambda) accumulates (:mod:`biped.learning.traces`);
+- :meth:`Approximator.weight_ceiling` -- the largest weight that keeps Q at or below a value,
+  how the learner keeps Q within the returns the rewards allow;
 - :meth:`Approximator.state_dict` / :meth:`Approximator.from_state_dict` -- every array needed to
   rebuild the approximator bit for bit (this is what goes into an .npz file).
 
@@ -83,6 +87,41 @@ class Approximator(abc.ABC):
         """
 
     @abc.abstractmethod
+    def update_direction(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Return the rows of :attr:`weights` a state activates and their coefficients g.
+
+        Adding ``step_size * error * g`` to ``weights[rows, a]`` is what :meth:`update` does
+        (up to rounding): it moves Q(state, a) by ``step_size * error``. Shapes (n,) and (n,).
+        """
+
+    @abc.abstractmethod
+    def weight_ceiling(self, max_value: float) -> float:
+        """Return the largest weight such that all weights at or below it keep Q <= max_value.
+
+        ``max_value`` may be +inf (no ceiling, returned as is). Raises ValueError if no weight
+        bound implies ``Q <= max_value`` for this approximator.
+        """
+
+    def clip_weights(
+        self, ceiling: float, rows: np.ndarray | None = None, action: int | None = None
+    ) -> None:
+        """Lower every weight above ``ceiling`` to it (only ``weights[rows, action]`` if given)."""
+        if rows is None:
+            np.minimum(self._weights, ceiling, out=self._weights)
+            return
+        column = self._weights[:, self.check_action(action)]
+        column[rows] = np.minimum(column[rows], ceiling)
+
+    def add_to_weights(self, change: np.ndarray, scale: float) -> None:
+        """Add ``scale * change`` to the weights (``change`` of their shape): a traced update."""
+        if change.shape != self._weights.shape:
+            raise ValueError(
+                f"change must have the weights' shape {self._weights.shape}, got {change.shape}"
+            )
+        check_target(scale)
+        self._weights += scale * change
+
+    @abc.abstractmethod
     def reset(self, initial_value: float) -> None:
         """Set the weights so that Q(s, a) = ``initial_value`` everywhere (or about, see kind)."""
 
@@ -97,7 +136,7 @@ class Approximator(abc.ABC):
 
     def value(self, state: ArrayLike, action: int) -> float:
         """Return Q(state, action)."""
-        return float(self.values(state)[self._check_action(action)])
+        return float(self.values(state)[self.check_action(action)])
 
     def max_value(self, state: ArrayLike) -> float:
         """Return max over actions of Q(state, a)."""
@@ -131,7 +170,7 @@ class Approximator(abc.ABC):
             raise ValueError(f"state must have shape ({self.dim},), got shape {state.shape}")
         return state
 
-    def _check_action(self, action: int) -> int:
+    def check_action(self, action: int) -> int:
         # The kernels do not check bounds: an action out of range must never reach them.
         try:
             action = operator.index(action)

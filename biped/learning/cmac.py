@@ -262,7 +262,7 @@ class CMAC(Approximator):
         """Move Q(state, action) by ``step_size * (target - Q)``, spread evenly over the
         active tiles (step size divided by the number of tilings); return the error."""
         state = self._check_state(state)
-        action = self._check_action(action)
+        action = self.check_action(action)
         check_target(target)
         check_step_size(step_size)
         error = cmac_update(
@@ -271,6 +271,14 @@ class CMAC(Approximator):
         if math.isnan(error):
             raise self._refuse_state(state)
         return error
+
+    def update_direction(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The active tiles, each with coefficient ``1 / n_tilings`` (the divided step size)."""
+        return self.active_tiles(state), np.full(self.n_tilings, 1.0 / self.n_tilings)
+
+    def weight_ceiling(self, max_value: float) -> float:
+        """Q is the sum of ``n_tilings`` weights: each at most ``max_value / n_tilings``."""
+        return float(max_value) / self.n_tilings
 
     def reset(self, initial_value: float) -> None:
         """Set every weight to ``initial_value / n_tilings``, so Q = initial_value everywhere."""

@@ -7,6 +7,14 @@ at random, with an optional epsilon of uniformly random actions. When every rewa
 (the walking task: 0 while walking, -1 on failure), the default initial value 0 is optimistic:
 untried actions look best, and the learner explores without any epsilon.
 
+With ``trace_decay`` (lambda) above 0 the learner is Watkins' Q(lambda): every pair visited since
+the last exploratory action shares each TD error through replacing eligibility traces
+(:mod:`biped.learning.traces`), so a failure is felt at once by the steps that led to it, not
+one step further back per trial. Lambda = 0 is the one-step rule above, computed exactly as
+before (no traces are kept). With ``max_value`` finite, the weights are clipped after every update
+so that Q never exceeds it: an approximator that generalises (CMAC, Gaussians) otherwise lifts the
+value of a neighbouring state above any return the rewards allow (see :meth:`QLearner.update`).
+
 Randomness comes only from the ``numpy.random.Generator`` passed to :meth:`QLearner.act`; the
 learner holds none, so a seed reproduces a run bit for bit.
 """
@@ -25,8 +33,9 @@ from numpy.typing import ArrayLike
 
 from biped.learning.approximator import Approximator
 from biped.learning.factory import approximator_from_state_dict
-from biped.learning.greedy import best_and_ties, nth_best
+from biped.learning.greedy import best_and_ties, largest, nth_best
 from biped.learning.io import load_npz, save_npz, with_prefix, without_prefix
+from biped.learning.traces import ReplacingTraces
 
 FILE_FORMAT = "biped.learning.QLearner/1"
 """The ``format`` entry of a saved learner; loading refuses any other."""
@@ -75,18 +84,35 @@ class QLearningConfig:
     initial_value
         Q(s, a) everywhere before learning, finite. 0 is optimistic when rewards are <= 0; it
         should be at least the best achievable return to be optimistic.
+    trace_decay
+        Lambda in [0, 1] of Watkins' Q(lambda): traces decay by gamma * lambda per step and are
+        cut by an exploratory action. 0 (default) is one-step Q-learning.
+    max_value
+        An upper bound on every return, or +inf (default: none). When the rewards bound the
+        returns (all rewards <= 0 means every return <= 0), the weights are clipped after each
+        update so that Q stays at or below it. At least ``initial_value``.
     """
 
     alpha: float = 0.1
     gamma: float = 0.9
     epsilon: float = 0.0
     initial_value: float = 0.0
+    trace_decay: float = 0.0
+    max_value: float = math.inf
 
     def __post_init__(self) -> None:
         _check_number("alpha", self.alpha, 0.0, 1.0, open_low=True)
         _check_number("gamma", self.gamma, 0.0, 1.0, open_low=False)
         _check_number("epsilon", self.epsilon, 0.0, 1.0, open_low=False)
         _check_number("initial_value", self.initial_value, open_low=True)
+        _check_number("trace_decay", self.trace_decay, 0.0, 1.0, open_low=False)
+        if self.max_value != math.inf:
+            _check_number("max_value", self.max_value, open_low=True)
+        if not self.max_value >= self.initial_value:
+            raise ValueError(
+                f"QLearningConfig.max_value must be at least initial_value "
+                f"{self.initial_value!r}, got {self.max_value!r}"
+            )
         for field in dataclasses.fields(self):
             # Stored as floats, so a config compares and prints the same after a reload.
             object.__setattr__(self, field.name, float(getattr(self, field.name)))
@@ -118,6 +144,8 @@ class QLearner:
         self.approximator = approximator
         self.config = QLearningConfig() if config is None else config
         self.n_updates = 0
+        self._ceiling = approximator.weight_ceiling(self.config.max_value)
+        self._traces: ReplacingTraces | None = None
         if reset:
             approximator.reset(self.config.initial_value)
 
@@ -171,15 +199,62 @@ class QLearner:
     ) -> float:
         """Learn from one transition (s, a, r, s'); return the TD error before the update.
 
-        ``next_state`` is not read when ``terminal`` (it may be None).
+        ``next_state`` is not read when ``terminal`` (it may be None). Transitions of one
+        episode must come in order; a terminal one ends the episode (see :meth:`end_episode`).
+
+        With a finite ``max_value``, the weights the update raised are then lowered to the
+        approximator's :meth:`~biped.learning.approximator.Approximator.weight_ceiling`. Why it
+        is needed: a CMAC update at s toward a target above Q(s, a) raises every tile of s,
+        also those a neighbour s2 shares with s. If s's other tiles were low (a failure there)
+        and s2's own tiles are at 0, Q(s2, a) rises above 0, although no return can. Clipping
+        projects the weights back onto those of a Q within the bound; the estimate at s then
+        moves by less than ``alpha`` of the error when a weight is at the ceiling.
         """
         target = self.target(reward, next_state, terminal)
-        error = self.approximator.update(state, action, target, self.config.alpha)
+        if self.config.trace_decay == 0.0:
+            error = self.approximator.update(state, action, target, self.config.alpha)
+            if self._ceiling != math.inf:
+                rows, _ = self.approximator.update_direction(state)
+                self.approximator.clip_weights(self._ceiling, rows, action)
+        else:
+            error = self._traced_update(state, action, target)
+        if terminal:
+            self.end_episode()
         self.n_updates += 1
         return error
 
+    def _traced_update(self, state: ArrayLike, action: int, target: float) -> float:
+        """Watkins' Q(lambda) with replacing traces: decay or cut, visit, move every traced
+        weight by alpha times the TD error."""
+        q = self.approximator.values(state)
+        action = self.approximator.check_action(action)
+        if self._traces is None:
+            self._traces = ReplacingTraces(self.approximator.weights.shape)
+        # The action was chosen by the Q of now (no update since): greedy if it ties the best.
+        if q[action] == largest(q):
+            self._traces.decay(self.config.gamma * self.config.trace_decay)
+        else:
+            self._traces.clear()
+        rows, coefficients = self.approximator.update_direction(state)
+        self._traces.visit(rows, action, coefficients)
+        error = float(target) - float(q[action])
+        self.approximator.add_to_weights(self._traces.e, self.config.alpha * error)
+        if self._ceiling != math.inf:
+            self.approximator.clip_weights(self._ceiling)
+        return error
+
+    def end_episode(self) -> None:
+        """Cut the eligibility traces: the next update starts a new episode.
+
+        A terminal update does this itself; call it when an episode ends otherwise (a time
+        limit, a success). One-step learning (``trace_decay`` 0) keeps no traces.
+        """
+        if self._traces is not None:
+            self._traces.clear()
+
     def state_dict(self) -> dict[str, np.ndarray]:
-        """Every array needed to rebuild this learner exactly."""
+        """Every array needed to rebuild this learner exactly, between episodes (the traces,
+        zero there, are not saved)."""
         state = {"format": np.array(FILE_FORMAT), "n_updates": np.array(self.n_updates)}
         config = {
             f.name: np.array(getattr(self.config, f.name), dtype=np.float64)

@@ -275,7 +275,7 @@ class GaussianRBF(Approximator):
         """Move Q(state, action) by ``step_size * (target - Q)`` along the gradient; return the
         error."""
         state = self._check_state(state)
-        action = self._check_action(action)
+        action = self.check_action(action)
         check_target(target)
         check_step_size(step_size)
         error = grbf_update(
@@ -284,6 +284,27 @@ class GaussianRBF(Approximator):
         if math.isnan(error):
             raise self._refuse_state(state)
         return error
+
+    def update_direction(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The active features, coefficients ``phi / |phi|^2`` (normalised least mean squares)."""
+        state = self._check_state(state)
+        count, squares = grbf_features(state, *self._arguments)
+        if count < 0:
+            raise self._refuse_state(state)
+        return self._index[:count].copy(), self._phi[:count] / squares
+
+    def weight_ceiling(self, max_value: float) -> float:
+        """Normalised, Q is a weighted mean of weights: the ceiling is ``max_value``.
+
+        Unnormalised, Q is a sum of weights times positive features of no fixed sum: only the
+        ceilings 0 (weights <= 0 keep Q <= 0) and +inf can be kept.
+        """
+        max_value = float(max_value)
+        if self.normalised or max_value in (0.0, math.inf):
+            return max_value
+        raise ValueError(
+            f"max_value must be 0 or inf for an unnormalised GaussianRBF, got {max_value!r}"
+        )
 
     def reset(self, initial_value: float) -> None:
         """Set the weights so that Q = ``initial_value``.

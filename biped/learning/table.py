@@ -116,7 +116,7 @@ class TableApproximator(Approximator):
 
     def update(self, state: ArrayLike, action: int, target: float, step_size: float) -> float:
         """Move the cell's Q(state, action) by ``step_size * (target - Q)``; return the error."""
-        action = self._check_action(action)
+        action = self.check_action(action)
         check_target(target)
         check_step_size(step_size)
         state = self._check_state(state)
@@ -126,6 +126,14 @@ class TableApproximator(Approximator):
         if math.isnan(error):
             raise self._refuse_state(state)
         return error
+
+    def update_direction(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The state's one cell, coefficient 1 (see :meth:`Approximator.update_direction`)."""
+        return np.array([self.cell(state)], dtype=np.int64), np.ones(1)
+
+    def weight_ceiling(self, max_value: float) -> float:
+        """A cell's weight is its Q: the ceiling is ``max_value``."""
+        return float(max_value)
 
     def reset(self, initial_value: float) -> None:
         """Set every cell's value of every action to ``initial_value``."""
