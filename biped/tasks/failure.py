@@ -3,6 +3,13 @@
 A body part on the ground is seen twice: by the simulator's body contact points (knees, trunk
 top) and by geometry, which also covers a terrain the contact points might miss.
 
+The speed a failure tests is the hip's *mean* horizontal speed over the last
+``averaging_s`` (:class:`MeanSpeed`, 0.1 s in learning), not its instantaneous velocity: when a
+swing foot strikes the ground, the hip's velocity jumps for a few milliseconds (measured on Spring
+Flamingo: +0.46 m/s to -0.18 m/s in 1 ms, back within 3 ms), while the body's speed hardly
+changes. Over 0.1 s such a spike moves the mean by about 0.01 m/s; a genuine fall backwards or a
+run away still leaves the window, about 50 ms later than the instantaneous speed would.
+
 The checks read only the configuration and velocity (and, for a stall, the time since the last
 touchdown), so they cost a few float operations per call. Each returns a :class:`Failure` with
 a kind (one of :data:`~biped.tasks.observation.FAILURE_KINDS`, a term of the reward) and a
@@ -73,12 +80,14 @@ class FailureCheck:
         self.low_mps, self.high_mps = (float(x) for x in speed_window_mps)
         self.max_step_interval_s = float(max_step_interval_s)
 
-    def speed(self, v: np.ndarray) -> Failure | None:
-        """The hip speed outside the window."""
-        vx = float(v[0])
+    def speed(self, speed_mps: float) -> Failure | None:
+        """The hip speed (its mean over the last ticks, :class:`MeanSpeed`) outside the window."""
+        vx = float(speed_mps)
         if self.low_mps < vx < self.high_mps:
             return None
-        return Failure("speed", f"hip speed {vx:.3f} m/s outside ({self.low_mps}, {self.high_mps})")
+        return Failure(
+            "speed", f"mean hip speed {vx:.3f} m/s outside ({self.low_mps}, {self.high_mps})"
+        )
 
     def body_contact(self, flags: np.ndarray) -> Failure | None:
         """A body contact point (knee, trunk) touching the ground: the simulator's flag."""
@@ -116,3 +125,43 @@ class FailureCheck:
         if t_s - last_touchdown_s <= self.max_step_interval_s:
             return None
         return Failure("stall", f"no step for {t_s - last_touchdown_s:.2f} s")
+
+
+class MeanSpeed:
+    """The mean horizontal hip speed over the last ``averaging_s``, updated every control tick.
+
+    The mean is the distance the hip moved over the window divided by its duration, from a ring
+    of the last positions. Before a walk has lasted a window, the positions before its start are
+    taken as those of a hip that moved at the start speed.
+
+    Parameters
+    ----------
+    averaging_s : float
+        The window (s), at least one control period.
+    period_s : float
+        The control period (s): one position is kept per period.
+    """
+
+    def __init__(self, averaging_s: float, period_s: float) -> None:
+        if not (math.isfinite(averaging_s) and averaging_s >= period_s > 0.0):
+            raise ValueError(
+                f"averaging_s must be at least the control period {period_s} s, got {averaging_s!r}"
+            )
+        self.n = int(round(averaging_s / period_s))
+        self.window_s = self.n * period_s
+        self._x = np.zeros(self.n)
+        self._i = 0
+
+    def reset(self, x_m: float, speed_mps: float) -> None:
+        """A new walk from hip position ``x_m`` (m) at ``speed_mps`` (m/s)."""
+        back = np.arange(self.n - 1, -1, -1) * (self.window_s / self.n)
+        self._x[:] = x_m - speed_mps * back
+        self._i = 0
+
+    def update(self, x_m: float) -> float:
+        """Record the hip position of this tick (m); return the mean speed over the window."""
+        i = self._i
+        mean = (x_m - self._x[i]) / self.window_s
+        self._x[i] = x_m
+        self._i = i + 1 if i + 1 < self.n else 0
+        return mean

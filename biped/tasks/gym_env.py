@@ -197,8 +197,9 @@ class FootPlacementEnv(gymnasium.Env):
             except SimulationDiverged as exc:
                 return Failure("fall", f"simulation diverged: {exc.reason}"), False
             self._sensors = sensors
-            if not check.low_mps < sensors.v[0] < check.high_mps:
-                return check.speed(sensors.v), False
+            speed = self.task.mean_speed.update(sensors.q[0])
+            if not check.low_mps < speed < check.high_mps:
+                return check.speed(speed), False
             if self._controller.steps != steps_before:
                 self._last_touchdown_s = t
                 return None, False

@@ -5,6 +5,15 @@
 :class:`~biped.tasks.observation.Observation`, updates Q for the step that led there (reward 0:
 the walk went on), and picks the next swing from its :class:`~biped.tasks.actions.ActionSet`.
 When the trial fails, :meth:`LearnedPlacement.fail` makes the terminal update with reward -1.
+
+A trial that fails before its first touchdown teaches nothing: its first action is not blamed.
+Until the first swing lands, the walk is the start's (posture and speed), not the learner's:
+measured on Spring Flamingo, a start 0.2 m ahead of the hip at 0.2 m/s rolls back out of the
+speed window before touchdown whatever end position the swing aims at. Blaming the first action
+there would lower the value of an action for a failure it could not prevent, at a state (the
+start's) that the walk never passes through again. The trial still counts (the robot spent it),
+and its record shows it: no steps. Redrawing the start instead would hide such trials, and a
+fixed start cannot be redrawn.
 """
 
 from __future__ import annotations
@@ -35,6 +44,8 @@ class LearnedPlacement:
     speed_error_weight_per_mps : float, optional
         Learn from the ``"speed"`` reward with this weight of its speed-error term; None (the
         default) for the seed's 0 / -1 reward (:func:`~biped.tasks.observation.reward`).
+    visited : list, optional
+        The state of every touchdown is appended to it (not the start's synthetic state).
 
     Attributes
     ----------
@@ -50,6 +61,7 @@ class LearnedPlacement:
         learning: bool = True,
         speed_command: bool = False,
         speed_error_weight_per_mps: float | None = None,
+        visited: list[np.ndarray] | None = None,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -62,12 +74,16 @@ class LearnedPlacement:
         self.speed_command = bool(speed_command)
         self.speed_error_weight_per_mps = speed_error_weight_per_mps
         self.decisions = 0
+        self.visited = visited
         self._previous: tuple[np.ndarray, int] | None = None
         self._start: np.ndarray | None = None
+        self._landed = False
 
     def start_trial(self, observation: Observation) -> None:
         """The state of the first decision of the next walk (the controller's is synthetic)."""
         self._start = observation.vector()
+        self._landed = False
+        self.learner.end_episode()
 
     def reset(self) -> None:
         """A new walk: no step is waiting for its update."""
@@ -79,6 +95,9 @@ class LearnedPlacement:
             s, self._start = self._start, None
         else:
             s = Observation.from_touchdown(state, self.speed_command).vector()
+            self._landed = True
+            if self.visited is not None:
+                self.visited.append(s)
         if self.learning and self._previous is not None:
             r, _ = self.step_reward(state)
             self.learner.update(self._previous[0], self._previous[1], r, s, False)
@@ -96,9 +115,13 @@ class LearnedPlacement:
         return reward(None, state.step_mean_speed_mps - state.desired_speed_mps, weight)
 
     def fail(self, kind: str) -> float:
-        """The walk failed (``kind`` in FAILURE_KINDS): terminal update; return the reward."""
+        """The walk failed (``kind`` in FAILURE_KINDS): terminal update; return the reward.
+
+        Before the first touchdown nothing is updated (see the module).
+        """
         r, _ = reward(kind)
-        if self.learning and self._previous is not None:
+        if self.learning and self._previous is not None and self._landed:
             self.learner.update(self._previous[0], self._previous[1], r, None, True)
         self._previous = None
+        self.learner.end_episode()
         return r

@@ -18,13 +18,16 @@ from biped.tasks.walking import start_state
 
 #: (left, right) ankle ahead of the hip (m) of the six start postures; the first is the fixed
 #: start (legs parallel). Relative to the legs' length 0.84 m of Spring Flamingo; scaled with it.
+#: The robot is symmetric and the leg behind swings first, so a posture and its mirror image
+#: (left and right swapped) are one trial: the six are distinct as (stance ankle ahead of the
+#: hip, step length) pairs, with step lengths 0, 0.1, 0.2 and 0.3 m.
 START_POSTURES_M = (
     (0.0, 0.0),
     (0.10, -0.10),
     (0.15, -0.05),
     (0.05, -0.15),
     (0.20, -0.10),
-    (-0.10, 0.10),
+    (0.05, -0.05),
 )
 
 _REFERENCE_LEG_M = SpringFlamingoSpec().thigh_length_m + SpringFlamingoSpec().shin_length_m

@@ -32,7 +32,7 @@ from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
 from biped.tasks.conditions import TrialConditions, draw_pushes, draw_speed_commands
-from biped.tasks.failure import Failure, FailureCheck
+from biped.tasks.failure import Failure, FailureCheck, MeanSpeed
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
 from biped.tasks.scaling import scaled_turkey_parameters
@@ -170,7 +170,18 @@ def new_learner(config: TWRLConfig) -> QLearner:
         action_set(config).n_actions,
         **approximator_options(config),
     )
-    return QLearner(q, QLearningConfig(config.alpha, config.gamma, config.epsilon, 0.0))
+    # Every reward is 0 or less (0 or -1, or the speed reward's -w |v - v_d|), so no return
+    # exceeds 0: the ceiling keeps Q there (see QLearner.update for how generalisation would
+    # otherwise lift it above).
+    learning = QLearningConfig(
+        config.alpha,
+        config.gamma,
+        config.epsilon,
+        initial_value=0.0,
+        trace_decay=config.trace_decay,
+        max_value=0.0,
+    )
+    return QLearner(q, learning)
 
 
 @dataclass
@@ -237,6 +248,7 @@ class WalkingTask:
             min_hip_height_m=config.min_hip_height_m,
             max_step_interval_s=config.max_step_interval_s,
         )
+        self.mean_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
 
     def start(self, rng: np.random.Generator) -> Start:
         """The next trial's start (draws from ``rng`` only for a random start)."""
@@ -268,6 +280,7 @@ class WalkingTask:
             self.check.terrain = conditions.terrain
         start = conditions.start
         sensors = self.sim.reset(start.q, start.v)
+        self.mean_speed.reset(float(sensors.q[0]), start.speed_mps)
         for push in conditions.pushes:
             push.apply(self.sim)
         # The command at t = 0 is the controller's own; the changes come at control ticks.
@@ -341,7 +354,7 @@ class WalkingTask:
         n_ticks = int(round(self.config.success_walk_s / period))
         check = self.check
         low, high = check.low_mps, check.high_mps
-        control, step = controller.control, self.sim.step
+        control, step, mean_speed = controller.control, self.sim.step, self.mean_speed.update
         steps_seen, last_touchdown_s = 0, 0.0
         changes = iter(self._speed_changes)
         change_tick, change_mps = next(changes, (-1, 0.0))
@@ -355,8 +368,9 @@ class WalkingTask:
                 sensors = step(tau)
             except SimulationDiverged as exc:
                 return t, Failure("fall", f"simulation diverged: {exc.reason}")
-            if not low < sensors.v[0] < high:
-                return t, check.speed(sensors.v)
+            speed = mean_speed(sensors.q[0])
+            if not low < speed < high:
+                return t, check.speed(speed)
             if tick % CHECK_EVERY_TICKS == 0:
                 if controller.steps != steps_seen:
                     steps_seen, last_touchdown_s = controller.steps, t

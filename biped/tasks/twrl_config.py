@@ -82,6 +82,8 @@ class TWRLConfig:
     alpha, gamma, epsilon : float
         Q-learning step size, discount and exploration (see
         :class:`~biped.learning.QLearningConfig`).
+    trace_decay : float
+        Lambda of Watkins' Q(lambda), in [0, 1]; 0 is one-step Q-learning.
     success_walk_s : float
         A trial that walks this long without failure ends learning (s).
     max_trials : int
@@ -90,6 +92,9 @@ class TWRLConfig:
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
         The hip below this is a fall (m).
+    speed_averaging_s : float
+        The speed a failure tests is the hip's mean over this long (s), so that the
+        millisecond jump of the hip's velocity at a foot strike is no failure.
     terrain : str
         The ground of every trial: ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD`` (drawn anew
         each trial from the run's generator) or ``stairs:RISE_M:TREAD_M`` (negative rise: down);
@@ -141,10 +146,12 @@ class TWRLConfig:
     alpha: float = 0.5
     gamma: float = 0.9
     epsilon: float = 0.0
+    trace_decay: float = 0.0
     success_walk_s: float = 100.0
     max_trials: int = 200
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
+    speed_averaging_s: float = 0.1
     terrain: str = "flat"
     pushes_max_ns: float = 0.0
     push_interval_s: tuple[float, float] = (2.0, 6.0)
@@ -224,6 +231,7 @@ def _check_numbers(c: TWRLConfig) -> None:
         "success_walk_s",
         "max_step_interval_s",
         "min_hip_height_m",
+        "speed_averaging_s",
     )
     for name in positive:
         if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
@@ -253,7 +261,7 @@ def _check_numbers(c: TWRLConfig) -> None:
         )
     if c.ankle_gain_nms_per_m < 0.0:
         _fail("ankle_gain_nms_per_m", "must be >= 0", c.ankle_gain_nms_per_m)
-    for name in ("gamma", "epsilon"):
+    for name in ("gamma", "epsilon", "trace_decay"):
         if not (_is_number(getattr(c, name)) and 0.0 <= getattr(c, name) <= 1.0):
             _fail(name, "must be in [0, 1]", getattr(c, name))
     if c.alpha > 1.0:
@@ -265,6 +273,8 @@ def _check_numbers(c: TWRLConfig) -> None:
     for name in ("success_walk_s", "max_step_interval_s"):
         if not getattr(c, name) <= MAX_DURATION_S:
             _fail(name, f"must be at most {MAX_DURATION_S:g} s", getattr(c, name))
+    if not 0.001 <= c.speed_averaging_s <= 1.0:
+        _fail("speed_averaging_s", "must be in [0.001, 1] s", c.speed_averaging_s)
     for name in ("max_trials", "cmac_tilings"):
         value = getattr(c, name)
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:

@@ -5,18 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from biped.control.placement import TouchdownState
+from biped.control.placement import FixedPlacement, TouchdownState
+from biped.control.turkey import TurkeyWalking
 from biped.dynamics.terrain import flat
 from biped.learning import QLearner, make_approximator
 from biped.robots import make_robot
 from biped.robots.build import GRAVITY_MPS2
 from biped.tasks.actions import LEARN_MODES, make_action_set
-from biped.tasks.failure import FailureCheck
+from biped.tasks.failure import FailureCheck, MeanSpeed
 from biped.tasks.learned import LearnedPlacement
 from biped.tasks.observation import FAILURE_KINDS, STATE_NAMES, Observation, reward
 from biped.tasks.scaling import scaled_turkey_parameters
 from biped.tasks.starts import START_POSTURES_M, posture_start, random_posture_start
-from biped.tasks.twrl import controller_parameters
+from biped.tasks.twrl import Progress, WalkingTask, controller_parameters, new_learner
 from biped.tasks.twrl_config import TWRLConfig
 
 
@@ -48,7 +49,7 @@ def check(spring_flamingo):
 def test_the_start_is_no_failure(spring_flamingo, check):
     start = posture_start(spring_flamingo, 0, 0.4, 0.82)
     assert check.posture(start.q) is None
-    assert check.speed(start.v) is None
+    assert check.speed(start.v[0]) is None
     assert check.stall(1.9, 0.0) is None
 
 
@@ -58,10 +59,8 @@ def test_failures_are_detected_by_kind(spring_flamingo, check):
     low[1] = 0.45
     assert check.posture(low).kind == "fall"
     for vx in (-0.1, 1.3, 2.0, -1.0):
-        v = start.v.copy()
-        v[0] = vx
-        assert check.speed(v).kind == "speed"
-    assert check.speed(np.array([1.29, 0, 0])) is None
+        assert check.speed(vx).kind == "speed"
+    assert check.speed(1.29) is None
     assert check.stall(2.5, 0.0).kind == "stall"
 
 
@@ -124,17 +123,34 @@ def test_start_postures_stand_on_flat_feet(spring_flamingo):
         assert obs.step_length_m == pytest.approx(obs.landed_ankle_ahead_of_hip_m - behind)
 
 
-def test_learned_placement_learns_minus_one_on_failure():
+def _table_policy():
     q = make_approximator("table", [-1, -1, -1], [1, 1, 1], 3, n_cells=2)
     learner = QLearner(q)
     actions = make_action_set("end-position", (0.0, 0.2, 0.1), (0.3, 0.3, 0.1), 0.1, 0.3)
-    policy = LearnedPlacement(learner, actions, np.random.default_rng(0))
+    return learner, actions, LearnedPlacement(learner, actions, np.random.default_rng(0))
+
+
+def test_learned_placement_learns_minus_one_on_failure():
+    learner, actions, policy = _table_policy()
     policy.reset()
     policy.start_trial(Observation(0.4, 0.0, 0.0))
     swing = policy.choose(TouchdownState(0.0, 0.5, 0.8, 0.0, 0.0, 0.5, 0.5))
     assert swing.end_ahead_of_hip_m in actions.end_positions_m
+    landed = TouchdownState(0.4, -0.5, 0.8, 0.1, 0.3, 0.5, 0.5)
+    policy.choose(landed)  # the first step landed: reward 0 for the start's action
     assert policy.fail("fall") == -1.0
-    assert learner.values([0.4, 0.0, 0.0]).min() == pytest.approx(-learner.config.alpha)
+    assert learner.values([-0.5, 0.1, 0.3]).min() == pytest.approx(-learner.config.alpha)
+    assert learner.values([0.4, 0.0, 0.0]).min() == 0.0
+
+
+def test_a_start_that_fails_before_any_touchdown_blames_no_action():
+    learner, _, policy = _table_policy()
+    policy.reset()
+    policy.start_trial(Observation(0.2, 0.2, 0.3))
+    policy.choose(TouchdownState(0.0, 0.5, 0.8, 0.0, 0.0, 0.5, 0.5))  # the start's decision
+    assert policy.fail("speed") == -1.0
+    assert not learner.approximator.weights.any()
+    assert learner.n_updates == 0
 
 
 def test_controller_set_points_scale_with_the_robot(spring_flamingo):
@@ -192,3 +208,92 @@ def test_config_round_trips_through_a_dict():
 def test_the_simulators_body_contact_flag_is_a_failure(check):
     assert check.body_contact(np.array([0.0])) is None
     assert check.body_contact(np.array([1.0])).kind == "body_contact"
+
+
+def test_the_mean_speed_is_the_distance_over_the_window():
+    mean = MeanSpeed(0.1, 1e-3)
+    mean.reset(2.0, 0.4)
+    x = 2.0
+    for _ in range(250):
+        x += 0.7e-3  # 0.7 m/s from the first tick on
+        speed = mean.update(x)
+    assert speed == pytest.approx(0.7, rel=1e-9)
+    mean.reset(0.0, 0.4)
+    # Half a window in: half of it at the start speed, half at 0.7 m/s.
+    assert [mean.update(0.7e-3 * (k + 1)) for k in range(50)][-1] == pytest.approx(0.55)
+
+
+def test_a_one_millisecond_foot_strike_spike_is_no_speed_failure(check):
+    """At a foot strike the hip's velocity jumps by -0.34 m/s for 1 ms: no failure."""
+    mean = MeanSpeed(0.1, 1e-3)
+    mean.reset(0.0, 0.2)
+    x, speeds = 0.0, []
+    for tick in range(300):
+        v = 0.2 - (0.34 if tick == 150 else 0.0)  # the spike takes v to -0.14 m/s
+        x += v * 1e-3
+        speeds.append(mean.update(x))
+        assert check.speed(speeds[-1]) is None
+    assert min(speeds) == pytest.approx(0.2 - 0.34 * 1e-3 / 0.1)
+    for _ in range(80):  # rolling back at -0.2 m/s: the mean passes -0.1 m/s after 75 ms
+        x -= 0.2e-3
+        speeds.append(mean.update(x))
+    assert check.speed(speeds[-6]) is None and check.speed(speeds[-1]).kind == "speed"
+
+
+def _learner_preferring(task: WalkingTask, end_m: float) -> QLearner:
+    """A learner of ``task`` whose greedy action everywhere is the end position ``end_m``."""
+    learner = new_learner(task.config)
+    best = task.actions.end_positions_m.index(end_m)
+    state = np.array(task.config.state_lower) + 0.5 * (
+        np.array(task.config.state_upper) - np.array(task.config.state_lower)
+    )
+    for a in range(task.actions.n_actions):
+        if a != best:
+            learner.approximator.update(state, a, -1.0, 1.0)
+    return learner
+
+
+def test_a_foot_strike_does_not_end_a_walk_as_a_speed_failure():
+    """Posture 1 at 0.2 m/s, the swing aimed 0.35 m ahead: the foot strike at 0.29 s jumps the
+    hip's velocity to -0.18 m/s for a millisecond; the walk goes on to its touchdown."""
+    config = TWRLConfig(random_start=True, random_speed_range_mps=(0.2, 0.2), max_trials=1)
+    task = WalkingTask(config)
+    seed = next(s for s in range(100) if task.start(np.random.default_rng(s)).posture == 1)
+    progress = Progress(_learner_preferring(task, 0.35), np.random.default_rng(seed))
+    record = task.run_trial(progress)
+    assert record.posture == 1
+    assert record.steps >= 1 and record.walk_s > 0.3, record
+
+
+def test_the_six_start_postures_are_six_distinct_trials(spring_flamingo):
+    task = WalkingTask(TWRLConfig(random_start=True))
+    observations = {
+        tuple(posture_start(spring_flamingo, p, 0.4, 0.82).observation().vector())
+        for p in range(len(START_POSTURES_M))
+    }
+    assert len(observations) == len(START_POSTURES_M) == 6
+    ends = []
+    for posture in range(len(START_POSTURES_M)):
+        start = posture_start(spring_flamingo, posture, 0.4, task.params.hip_height_m)
+        controller = TurkeyWalking(spring_flamingo, task.params, FixedPlacement(0.11, 0.35))
+        sensors = task.sim.reset(start.q, start.v)
+        controller.reset(0.0, first_swing=start.first_swing)
+        for tick in range(300):
+            tau = controller.control(tick * 1e-3, sensors.q, sensors.v, sensors.point_force_n)
+            sensors = task.sim.step(tau)
+        ends.append(sensors.q[:3].copy())
+    gaps = [np.abs(a - b).max() for i, a in enumerate(ends) for b in ends[i + 1 :]]
+    assert min(gaps) > 1e-3  # no two postures walk alike (mirror images would: gap 0)
+
+
+def test_the_walking_learner_never_values_a_state_above_0():
+    """Rewards are 0 or -1, so no return exceeds 0. With the CMAC's wide tiles, a failure at
+    0.2 m/s and then a step at 0.6 m/s toward the target 0 used to lift Q at 1.25 m/s to
+    +0.008 (it shares the tiles of 0.6 m/s that 0.2 m/s does not); learning runs reached +0.15."""
+    learner = new_learner(TWRLConfig())
+    assert learner.config.max_value == 0.0
+    learner.update([0.2, 0.1, 0.2], 0, -1.0, None, True)
+    learner.update([0.6, 0.1, 0.2], 0, 0.0, [0.6, 0.1, 0.3], False)
+    speeds = np.linspace(-0.1, 1.3, 29)
+    q = np.array([learner.values([v, 0.1, 0.2])[0] for v in speeds])
+    assert q.max() <= 0.0 and q.min() < -0.3
