@@ -456,6 +456,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "pushes_max_ns": args.pushes,
         "speed_command_mps": _speed_range(args.speed_command),
         "reward": args.reward,
+        "trace_decay": args.trace_decay,
         "seed": args.seed,
     }
 
@@ -780,6 +781,11 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument(
         "--max-trials", type=int, default=None, help="give up after N trials (default 200)"
     )
+    learn.add_argument(
+        "--trace-decay", type=float, default=None, metavar="LAMBDA",
+        help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0: one-step "
+        "Q-learning)",
+    )  # fmt: skip
     learn.add_argument(
         "--out", default=None, metavar="DIR",
         help="run directory: new, empty, or a run of this config and seed (resumed); default "

@@ -3,8 +3,9 @@
 Written after every trial (atomically, through :func:`biped.learning.save_npz`), so a run that
 is interrupted resumes from its last trial and ends exactly as an uninterrupted run: the learner
 (weights, configuration, update count), the generator's ``bit_generator.state``, the per-trial
-records and the config are all there. The learner's arrays carry the prefix ``learner.``, so
-:meth:`biped.learning.QLearner.from_state_dict` reads them back unchanged.
+records, the touchdown states visited and the config are all there. The learner's arrays carry
+the prefix ``learner.``, so :meth:`biped.learning.QLearner.from_state_dict` reads them back
+unchanged.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ def checkpoint_arrays(
     arrays["rng_state"] = np.array(json.dumps(progress.rng.bit_generator.state))
     arrays["trial"] = np.array(progress.trials, dtype=np.int64)
     arrays["wall_s"] = np.array(wall_s, dtype=np.float64)
+    arrays["touchdown_states"] = progress.visited_states()
     for name in _RECORD_FIELDS:
         values = [getattr(r, name) for r in progress.records]
         dtype = str if name in ("failure", "reason") else None
@@ -118,6 +120,7 @@ def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
         learner = QLearner.from_state_dict(without_prefix("learner", arrays))
         rng = _generator_from_state(json.loads(str(arrays["rng_state"])))
         records = _records(arrays, int(arrays["trial"]))
+        visited = list(arrays["touchdown_states"]) if "touchdown_states" in arrays else []
         config = TWRLConfig.from_dict(json.loads(str(arrays["config"])))
         seed = check_seed(int(arrays["seed"]), "seed")
         wall_s = float(arrays["wall_s"])
@@ -126,5 +129,8 @@ def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
     except (TypeError, ValueError, IndexError, AttributeError, OverflowError) as err:
         raise ValueError(f"{path}: not a valid checkpoint: {err}") from None
     return Checkpoint(
-        progress=Progress(learner, rng, records), config=config, seed=seed, wall_s=wall_s
+        progress=Progress(learner, rng, records, visited),
+        config=config,
+        seed=seed,
+        wall_s=wall_s,
     )

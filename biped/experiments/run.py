@@ -19,6 +19,7 @@ lock while it runs (:mod:`biped.experiments.run_dir`).
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import time
 from collections.abc import Callable
@@ -27,7 +28,8 @@ from pathlib import Path
 from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
 from biped.experiments.run_dir import claim_run_dir
-from biped.tasks.twrl import Progress, TrialRecord, WalkingTask, learn, new_progress
+from biped.experiments.state_use import placement_slope
+from biped.tasks.twrl import Progress, TrialRecord, WalkingTask, action_set, learn, new_progress
 from biped.tasks.twrl_config import TWRLConfig
 
 RECORD_COLUMNS = tuple(f.name for f in dataclasses.fields(TrialRecord))
@@ -35,6 +37,21 @@ RECORD_COLUMNS = tuple(f.name for f in dataclasses.fields(TrialRecord))
 
 class _Interrupted(Exception):
     """Raised by the trial hook to stop a run early (tests of resuming)."""
+
+
+def state_use(progress: Progress, config: TWRLConfig) -> dict:
+    """Does the final agent use its state? Over the touchdown states the run visited: the
+    highest value (no return exceeds 0) and the slope of the greedy end position against the
+    hip speed (:func:`~biped.experiments.state_use.placement_slope`; NaN as None)."""
+    visited = progress.visited_states()
+    learner = progress.learner
+    q_max = max((float(learner.values(s).max()) for s in visited), default=None)
+    fit = placement_slope(learner.values, action_set(config), visited)
+    return {
+        "touchdowns": len(visited),
+        "q_max_visited": q_max,
+        "greedy_slope_s": None if math.isnan(fit.slope_s) else fit.slope_s,
+    }
 
 
 def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) -> dict:
@@ -54,6 +71,7 @@ def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) 
         "sim_s": progress.sim_s,
         "wall_s": wall_s,
         "q_updates": progress.learner.n_updates,
+        **state_use(progress, config),
         "config": config.to_dict(),
     }
 

@@ -35,6 +35,7 @@ from biped.tasks.conditions import TrialConditions, draw_pushes, draw_speed_comm
 from biped.tasks.failure import Failure, FailureCheck, MeanSpeed
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
+from biped.tasks.observation import STATE_NAMES
 from biped.tasks.scaling import scaled_turkey_parameters
 from biped.tasks.starts import Start, posture_start, random_posture_start
 from biped.tasks.twrl_config import TWRLConfig
@@ -196,11 +197,15 @@ class Progress:
         The run's only source of randomness.
     records : list of TrialRecord
         The trials so far.
+    touchdown_states : list of numpy.ndarray
+        The learner's state at every touchdown so far (the starts' synthetic states not
+        included), shape (3,) each (4 with speed commands): the states it visited.
     """
 
     learner: QLearner
     rng: np.random.Generator
     records: list[TrialRecord] = field(default_factory=list)
+    touchdown_states: list[np.ndarray] = field(default_factory=list)
 
     @property
     def trials(self) -> int:
@@ -211,6 +216,12 @@ class Progress:
     def sim_s(self) -> float:
         """Simulated time so far (s)."""
         return self.records[-1].sim_s if self.records else 0.0
+
+    def visited_states(self) -> np.ndarray:
+        """:attr:`touchdown_states` as one array, shape (n, 3) (or (n, 4))."""
+        if not self.touchdown_states:
+            return np.zeros((0, len(STATE_NAMES)))
+        return np.array(self.touchdown_states, dtype=np.float64)
 
     @property
     def succeeded(self) -> bool:
@@ -300,6 +311,7 @@ class WalkingTask:
             progress.rng,
             speed_command=bool(c.speed_command_mps),
             speed_error_weight_per_mps=weight,
+            visited=progress.touchdown_states,
         )
         episode = self.run_episode(policy, progress.rng)
         failure = episode.failure

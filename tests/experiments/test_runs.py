@@ -104,3 +104,20 @@ def test_learn_command_reports_and_refuses_bad_values(tmp_path, capsys):
         main(["learn", "spring-flamingo", "--max-trials", "0"])
     assert exit_info.value.code == 2
     assert "--max-trials must be at least 1, got 0" in capsys.readouterr().err
+
+
+def test_learn_takes_the_trace_decay_from_the_command_line(tmp_path, capsys):
+    argv = ["learn", "spring-flamingo", "--trace-decay", "0.7", "--max-trials", "2", "--quiet"]
+    assert main([*argv, "--json", "--out", str(tmp_path)]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["config"]["trace_decay"] == 0.7
+    saved = load_checkpoint(tmp_path / "checkpoint.npz")
+    assert saved.progress.learner.config.trace_decay == 0.7
+    assert saved.progress.learner.config.max_value == 0.0
+    with pytest.raises(SystemExit) as exit_info:
+        main(["learn", "spring-flamingo", "--trace-decay", "1.5"])
+    assert exit_info.value.code == 2
+    assert "trace_decay" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["learn", "--help"])
+    assert "--trace-decay" in capsys.readouterr().out
