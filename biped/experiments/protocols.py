@@ -166,6 +166,8 @@ def variant_summary(
         "trials_to_success": [s["trials_to_success"] for s in summaries],
         "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
         "wall_s": [s["wall_s"] for s in summaries],
+        "greedy_slope_s": [s.get("greedy_slope_s") for s in summaries],
+        "q_max_visited": [s.get("q_max_visited") for s in summaries],
     }
     if evaluation is not None:
         held_out, baselines = evaluation

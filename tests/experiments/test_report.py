@@ -24,6 +24,8 @@ def _variant(label, trials):
         "trials_to_success": trials,
         "walk_s_per_trial": [[1.0, 100.0], [2.0, 3.0, 100.0], [1.0, 2.0]],
         "wall_s": [1.0, 1.5, 2.0],
+        "greedy_slope_s": [0.1, -0.05, None],
+        "q_max_visited": [0.0, -0.25, None],
     }
 
 
@@ -36,6 +38,7 @@ def test_report_has_tables_figures_and_update_costs(tmp_path):
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "| ankle control | 3 | 2 | 3.0 [2.0, never] | 2 | never |" in page
     assert "100 s in fewer than 30 trials" in page
+    assert "| ankle | ankle control | +0.025 (1 of 2 > 0) | 0.000 |" in page
     assert (tmp_path / "docs" / "figures" / "learning-ankle.png").stat().st_size > 1000
     for kind in ("table", "cmac", "grbf"):
         assert f"| {kind} |" in page
