@@ -15,6 +15,12 @@ protocol           variants
 ``generality``     the same learning config on Spring Flamingo and on a biped with legs three
                    times heavier and 15 % longer
 =================  ==========================================================================
+
+And two studies of what makes the learner use its state (:data:`STUDIES`, run by name, not by
+default): one change at a time from one-step Q-learning (:data:`STATE_USE_CHANGES`: lambda,
+epsilon, the CMAC's tile width along the hip speed, the action step), each over the seeds, at
+most 100 trials a run; ``state-use-no-ankle`` from the fixed start without the ankle control,
+``state-use-random`` from random starts with it.
 """
 
 from __future__ import annotations
@@ -69,10 +75,32 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
             ("spring-flamingo", base),
             ("heavy legs x3, 15 % longer", base.replace(robot_params=heavy_legged_params())),
         ]
-    raise ValueError(f"protocol must be one of {', '.join(PROTOCOLS)}; got {name!r}")
+    if name in STUDIES:
+        study = base.replace(trace_decay=0.0, epsilon=0.0, max_trials=100, **STUDIES[name])
+        return [(label, study.replace(**changes)) for label, changes in STATE_USE_CHANGES]
+    known = ", ".join((*PROTOCOLS, *STUDIES))
+    raise ValueError(f"protocol must be one of {known}; got {name!r}")
 
 
 PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "resolution", "generality")
+
+#: The studies of what makes the learner use its state: the base of each.
+STUDIES = {
+    "state-use-no-ankle": {"ankle_control": False},
+    "state-use-random": {"random_start": True},
+}
+
+#: One change at a time from one-step Q-learning (lambda 0, epsilon 0, the default tiles and
+#: actions): the variants of every study.
+STATE_USE_CHANGES = (
+    ("Q(0)", {}),
+    ("lambda 0.5", {"trace_decay": 0.5}),
+    ("lambda 0.9", {"trace_decay": 0.9}),
+    ("epsilon 0.05", {"epsilon": 0.05}),
+    ("speed tiles 0.4 m/s", {"cmac_tile_width": (0.4, 0.5, 0.8)}),
+    ("0.02 m actions", {"end_range_m": (-0.05, 0.35, 0.02)}),
+    ("lambda 0.9, speed tiles 0.4 m/s", {"trace_decay": 0.9, "cmac_tile_width": (0.4, 0.5, 0.8)}),
+)
 
 
 def quantile(values: Sequence[float], p: float) -> float:
@@ -198,7 +226,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("runs_dir")
     # Checked below, not by argparse's choices, which refuse an empty list for nargs="*".
-    parser.add_argument("protocols", nargs="*", help=f"of {', '.join(PROTOCOLS)} (default: all)")
+    parser.add_argument(
+        "protocols",
+        nargs="*",
+        help=f"of {', '.join(PROTOCOLS)} (default: all), or a study: {', '.join(STUDIES)}",
+    )
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1")
     parser.add_argument("--workers", type=int, default=None, help="processes (cpu count)")
     parser.add_argument(
@@ -209,9 +241,10 @@ def main(argv: list[str] | None = None) -> int:
         "--no-evaluation", action="store_true", help="learning only: no held-out evaluation"
     )
     args = parser.parse_args(argv)
-    unknown = [name for name in args.protocols if name not in PROTOCOLS]
+    unknown = [name for name in args.protocols if name not in (*PROTOCOLS, *STUDIES)]
     if unknown:
-        parser.error(f"protocol must be one of {', '.join(PROTOCOLS)}; got {', '.join(unknown)}")
+        known = ", ".join((*PROTOCOLS, *STUDIES))
+        parser.error(f"protocol must be one of {known}; got {', '.join(unknown)}")
     episodes = None if args.no_evaluation else args.episodes
     specs = [
         protocol_spec(name, range(args.seeds), episodes, args.evaluation_seed)

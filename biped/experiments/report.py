@@ -16,7 +16,7 @@ import statistics
 from pathlib import Path
 
 from biped.experiments.files import read_json, write_text
-from biped.experiments.protocols import PROTOCOLS
+from biped.experiments.protocols import PROTOCOLS, STUDIES
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.twrl import action_set
 from biped.tasks.twrl_config import TWRLConfig
@@ -36,6 +36,10 @@ TITLES = {
     "learn": "Learning the end position, the swing time, or both, fixed start",
     "resolution": "The resolution of the action set: end positions every 0.04 m or 0.02 m",
     "generality": "The same learning config on a second biped: legs 3x heavier, 15 % longer",
+    "state-use-no-ankle": "What makes the learner use its state: one change at a time from Q(0), "
+    "fixed start, no ankle control, at most 100 trials",
+    "state-use-random": "What makes the learner use its state: one change at a time from Q(0), "
+    "random start, ankle control, at most 100 trials",
 }
 
 
@@ -335,7 +339,7 @@ def write_report(
         *_BASELINE_LINES,
     ]
     summaries = {}
-    for protocol in PROTOCOLS:
+    for protocol in (*PROTOCOLS, *STUDIES):
         path = runs / protocol / "summary.json"
         if not path.exists():
             continue

@@ -85,3 +85,16 @@ def test_the_protocols_command_refuses_an_unknown_protocol(capsys):
     with pytest.raises(SystemExit) as info:
         main(["runs", "stairs"])
     assert info.value.code == 2 and "protocol must be one of ankle" in capsys.readouterr().err
+
+
+def test_the_state_use_studies_change_one_thing_at_a_time_from_q_0():
+    from biped.experiments.protocols import STATE_USE_CHANGES, STUDIES
+
+    for name in STUDIES:
+        variants = dict(protocol_variants(name))
+        base = variants["Q(0)"]
+        assert base.trace_decay == 0.0 and base.epsilon == 0.0 and base.max_trials == 100
+        assert base.ankle_control == (name != "state-use-no-ankle")
+        assert base.random_start == (name == "state-use-random")
+        for label, changes in STATE_USE_CHANGES:
+            assert variants[label] == base.replace(**changes)
