@@ -783,8 +783,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     learn.add_argument(
         "--trace-decay", type=float, default=None, metavar="LAMBDA",
-        help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0: one-step "
-        "Q-learning)",
+        help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0.5; 0 is "
+        "one-step Q-learning)",
     )  # fmt: skip
     learn.add_argument(
         "--out", default=None, metavar="DIR",

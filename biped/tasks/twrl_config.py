@@ -83,7 +83,9 @@ class TWRLConfig:
         Q-learning step size, discount and exploration (see
         :class:`~biped.learning.QLearningConfig`).
     trace_decay : float
-        Lambda of Watkins' Q(lambda), in [0, 1]; 0 is one-step Q-learning.
+        Lambda of Watkins' Q(lambda), in [0, 1]; 0 is one-step Q-learning. The default 0.5
+        won over ten seeds on both flat protocols (the study ``state-use-*`` of
+        :mod:`biped.experiments.protocols`).
     success_walk_s : float
         A trial that walks this long without failure ends learning (s).
     max_trials : int
@@ -146,7 +148,7 @@ class TWRLConfig:
     alpha: float = 0.5
     gamma: float = 0.9
     epsilon: float = 0.0
-    trace_decay: float = 0.0
+    trace_decay: float = 0.5
     success_walk_s: float = 100.0
     max_trials: int = 200
     max_step_interval_s: float = 2.0
