@@ -16,11 +16,12 @@ protocol           variants
                    times heavier and 15 % longer
 =================  ==========================================================================
 
-And two studies of what makes the learner use its state (:data:`STUDIES`, run by name, not by
-default): one change at a time from one-step Q-learning (:data:`STATE_USE_CHANGES`: lambda,
+And three studies of what makes the learner use its state (:data:`STUDIES`, run by name, not
+by default): one change at a time from one-step Q-learning (:data:`STATE_USE_CHANGES`: lambda,
 epsilon, the CMAC's tile width along the hip speed, the action step), each over the seeds, at
 most 100 trials a run; ``state-use-no-ankle`` from the fixed start without the ankle control,
-``state-use-random`` from random starts with it.
+``state-use-random`` from random starts with it, ``state-use-slopes`` (the lambdas and the tiles
+only) from the fixed start without the ankle control on random slopes of up to 0.1 rad.
 """
 
 from __future__ import annotations
@@ -77,7 +78,9 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
         ]
     if name in STUDIES:
         study = base.replace(trace_decay=0.0, epsilon=0.0, max_trials=100, **STUDIES[name])
-        return [(label, study.replace(**changes)) for label, changes in STATE_USE_CHANGES]
+        labels = STUDY_LABELS.get(name, [label for label, _ in STATE_USE_CHANGES])
+        changes = dict(STATE_USE_CHANGES)
+        return [(label, study.replace(**changes[label])) for label in labels]
     known = ", ".join((*PROTOCOLS, *STUDIES))
     raise ValueError(f"protocol must be one of {known}; got {name!r}")
 
@@ -88,6 +91,12 @@ PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "resolution", "g
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
+    "state-use-slopes": {"ankle_control": False, "terrain": "random-slopes:0.1"},
+}
+
+#: The variants of a study that runs only some of :data:`STATE_USE_CHANGES` (the others: all).
+STUDY_LABELS = {
+    "state-use-slopes": ["Q(0)", "lambda 0.5", "lambda 0.9", "speed tiles 0.4 m/s"],
 }
 
 #: One change at a time from one-step Q-learning (lambda 0, epsilon 0, the default tiles and

@@ -40,6 +40,8 @@ TITLES = {
     "fixed start, no ankle control, at most 100 trials",
     "state-use-random": "What makes the learner use its state: one change at a time from Q(0), "
     "random start, ankle control, at most 100 trials",
+    "state-use-slopes": "What makes the learner use its state: random slopes up to 0.1 rad, "
+    "fixed start, no ankle control, at most 100 trials",
 }
 
 
