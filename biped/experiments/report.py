@@ -17,6 +17,7 @@ from pathlib import Path
 
 from biped.experiments.files import read_json, write_text
 from biped.experiments.protocols import PROTOCOLS, STUDIES
+from biped.experiments.state_use import FLAT_SLOPE_S
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.twrl import action_set
 from biped.tasks.twrl_config import TWRLConfig
@@ -205,7 +206,7 @@ def _slope_text(slopes: list) -> str:
     measured = [x for x in slopes if x is not None]
     if not measured:
         return "-"
-    rising = sum(1 for x in measured if x > 0.0)
+    rising = sum(1 for x in measured if x > FLAT_SLOPE_S)
     return f"{statistics.median(measured):+.3f} ({rising} of {len(measured)} > 0)"
 
 

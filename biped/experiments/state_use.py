@@ -25,6 +25,9 @@ from biped.tasks.actions import ActionSet
 #: Action values within this of the best are tied (far above round-off, far below one update).
 TIE_TOLERANCE = 1e-9
 
+#: Slopes within this of 0 (s) are round-off of a fit to an almost constant placement.
+FLAT_SLOPE_S = 1e-9
+
 #: The state component that is the hip speed (m/s).
 HIP_SPEED_INDEX = 0
 
@@ -88,6 +91,8 @@ def placement_slope(
     span = (float(speed.min()), float(speed.max()))
     if span[1] - span[0] <= 0.0:
         return PlacementSlope(np.nan, float(end.mean()), len(end), span)
+    if np.all(end == end[0]):  # a constant: exactly 0, not the round-off of the fit
+        return PlacementSlope(0.0, float(end[0]), len(end), span)
     centred = speed - speed.mean()
     slope = float(centred @ (end - end.mean()) / (centred @ centred))
     return PlacementSlope(slope, float(end.mean() - slope * speed.mean()), len(end), span)

@@ -40,7 +40,8 @@ def test_a_synthetic_agent_of_known_slope_is_measured_exactly():
 def test_a_constant_or_an_untrained_agent_has_slope_0():
     states = np.stack([np.linspace(0.2, 1.0, 9), np.zeros(9), np.zeros(9)], axis=1)
     untrained = QLearner(make_approximator("cmac", [-0.1] * 3, [1.3, 0.4, 0.7], 11))
-    assert placement_slope(untrained.values, ACTIONS, states).slope_s == 0.0
+    fit = placement_slope(untrained.values, ACTIONS, states)
+    assert fit.slope_s == 0.0 and fit.intercept_m == pytest.approx(ENDS.mean())
     ends = greedy_end_positions(untrained.values, ACTIONS, states)
     np.testing.assert_allclose(ends, ENDS.mean())  # every action tied: their mean
 
