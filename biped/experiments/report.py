@@ -240,6 +240,31 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
     ]
 
 
+#: A config key the runs made since issue 8's honest-learning fixes record (and older runs lack).
+CURRENT_CONFIG_KEY = "speed_averaging_s"
+
+
+def _stale_note(protocol: str, summary: dict) -> list[str]:
+    """A warning under a table whose runs were made by the learning code before the fixes."""
+    if all(CURRENT_CONFIG_KEY in v["config"] for v in summary["variants"]):
+        return []
+    return [
+        "**Stale:** these runs were made by the learning code before issue 8's fixes (Q kept "
+        "at or below 0, no blame before the first touchdown, the failure's speed the mean over "
+        "0.1 s, six distinct start postures, lambda 0.5 by default); today's code learns "
+        f"differently. `python -m biped.experiments.protocols DIR {protocol}` reruns them.",
+        "",
+    ]
+
+
+def _no_evaluation_note(protocol: str) -> list[str]:
+    return [
+        "No held-out evaluation or baselines in these runs (they were run with "
+        f"`--no-evaluation`); `python -m biped.experiments.protocols DIR {protocol}` adds them.",
+        "",
+    ]
+
+
 def _notes(summary: dict) -> list[str]:
     lines = []
     for v in summary["variants"]:
@@ -349,8 +374,8 @@ def write_report(
         summary = summaries[protocol] = read_json(path)
         figure = _figure(protocol, summary, docs)
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
-        lines += _notes(summary)
-        lines += _evaluation_table(summary)
+        lines += _stale_note(protocol, summary) + _notes(summary)
+        lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
     lines += _state_use(summaries) + _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [

@@ -42,6 +42,18 @@ def test_report_has_tables_figures_and_update_costs(tmp_path):
     assert (tmp_path / "docs" / "figures" / "learning-ankle.png").stat().st_size > 1000
     for kind in ("table", "cmac", "grbf"):
         assert f"| {kind} |" in page
+    assert "Stale" not in page
+
+
+def test_report_flags_runs_made_before_the_honest_learning_fixes(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "learn").mkdir(parents=True)
+    old = _variant("end-position", [2, 3, None])
+    del old["config"]["speed_averaging_s"]  # what a run of the older code recorded
+    write_json(runs / "learn" / "summary.json", {"protocol": "learn", "variants": [old]})
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "**Stale:**" in page and "protocols DIR learn" in page
+    assert "No held-out evaluation" in page
 
 
 def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
