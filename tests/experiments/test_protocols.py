@@ -94,7 +94,7 @@ def test_the_state_use_studies_change_one_thing_at_a_time_from_q_0():
         variants = dict(protocol_variants(name))
         base = variants["Q(0)"]
         assert base.trace_decay == 0.0 and base.epsilon == 0.0 and base.max_trials == 100
-        assert base.ankle_control == (name != "state-use-no-ankle")
+        assert base.ankle_control == (name == "state-use-random")
         assert base.random_start == (name == "state-use-random")
         assert base.terrain == ("random-slopes:0.1" if name == "state-use-slopes" else "flat")
         for label, changes in STATE_USE_CHANGES:

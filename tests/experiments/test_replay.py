@@ -12,7 +12,8 @@ from biped.tasks.twrl_config import TWRLConfig
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    run_learning(TWRLConfig(max_trials=4), seed=3, out_dir=out)
+    # Four short failed trials (this seed walks 100 s at its fifth).
+    run_learning(TWRLConfig(max_trials=4, ankle_control=False), seed=3, out_dir=out)
     return out
 
 
