@@ -47,7 +47,10 @@ def main() -> None:
 
         robot, record, walk = record_trial(run, len(times), every=5)
         keep = (walk.t_s >= 10.0) & (walk.t_s <= 13.0)
-        sub = type(walk)(**{k: getattr(walk, k)[keep] for k in walk.__dataclass_fields__})
+        def cut(value):  # the time series are cut to the window, the rest (the ground) kept
+            return value[keep] if getattr(value, "shape", ())[:1] == keep.shape else value
+
+        sub = type(walk)(**{k: cut(getattr(walk, k)) for k in walk.__dataclass_fields__})
         fig = plot_stick_strip(sub, robot, n_frames=9, title="the learned walk, 10 s to 13 s")
         fig.set_size_inches(11, 3.0)
         fig.savefig(FIGURES / "readme_walk_strip.png", dpi=80)
