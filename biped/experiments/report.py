@@ -259,8 +259,9 @@ def _stale_note(protocol: str, summary: dict) -> list[str]:
 
 def _no_evaluation_note(protocol: str) -> list[str]:
     return [
-        "No held-out evaluation or baselines in these runs (they were run with "
-        f"`--no-evaluation`); `python -m biped.experiments.protocols DIR {protocol}` adds them.",
+        "No held-out evaluation or baselines in these runs; "
+        f"`python -m biped.experiments.protocols DIR {protocol}` (without `--no-evaluation`) "
+        "adds them.",
         "",
     ]
 
