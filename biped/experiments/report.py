@@ -252,7 +252,7 @@ def _stale_note(protocol: str, summary: dict) -> list[str]:
         "**Stale:** these runs were made by the learning code before issue 8's fixes (Q kept "
         "at or below 0, no blame before the first touchdown, the failure's speed the mean over "
         "0.1 s, six distinct start postures, lambda 0.5 by default); today's code learns "
-        f"differently. `python -m biped.experiments.protocols DIR {protocol}` reruns them.",
+        f"differently. `biped sweep --protocol {protocol} --out DIR` reruns them.",
         "",
     ]
 
@@ -260,8 +260,7 @@ def _stale_note(protocol: str, summary: dict) -> list[str]:
 def _no_evaluation_note(protocol: str) -> list[str]:
     return [
         "No held-out evaluation or baselines in these runs; "
-        f"`python -m biped.experiments.protocols DIR {protocol}` (without `--no-evaluation`) "
-        "adds them.",
+        f"`biped sweep --protocol {protocol} --out DIR` (without `--no-evaluation`) adds them.",
         "",
     ]
 

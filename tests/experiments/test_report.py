@@ -52,7 +52,7 @@ def test_report_flags_runs_made_before_the_honest_learning_fixes(tmp_path):
     del old["config"]["speed_averaging_s"]  # what a run of the older code recorded
     write_json(runs / "learn" / "summary.json", {"protocol": "learn", "variants": [old]})
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
-    assert "**Stale:**" in page and "protocols DIR learn" in page
+    assert "**Stale:**" in page and "--protocol learn --out DIR" in page
     assert "No held-out evaluation" in page
 
 
