@@ -260,6 +260,15 @@ class InstantaneousCapturePoint:
         The sagittal end is clipped to this range (m).
     min_outward_m, max_outward_m : float
         The lateral width band, as in :class:`RaibertLateral` (m).
+    min_separation_m : float
+        The swing ankle lands at least this far outward of the stance ankle (m): two soles
+        closer than their width collide, and a foot that crosses the other's path trips it.
+    line_time_constant_s : float
+        When positive, the lateral capture point is taken of the velocity relative to
+        ``-lateral_offset_m / line_time_constant_s`` (at most ``max_line_speed_mps``), which
+        brings the body back to the walking line in about that time; 0 ignores the line.
+    max_line_speed_mps : float
+        Bound of that lateral velocity command (m/s).
     """
 
     stance_time_s: float = 0.3
@@ -270,6 +279,9 @@ class InstantaneousCapturePoint:
     max_end_m: float = 0.45
     min_outward_m: float = 0.03
     max_outward_m: float = 0.35
+    min_separation_m: float = 0.0
+    line_time_constant_s: float = 0.0
+    max_line_speed_mps: float = 0.1
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """The swing to the capture point of the state at the touchdown."""
@@ -282,8 +294,16 @@ class InstantaneousCapturePoint:
         vx, vd = state.hip_speed_mps, state.desired_speed_mps
         x = vx / w - vd / w * shrink + self.gain_s * (vx - vd)
         x = self.min_end_m if x < self.min_end_m else self.max_end_m if x > self.max_end_m else x
-        y = state.hip_lateral_speed_mps / w + _side(state) * self.half_width_m * shrink
+        vy = state.hip_lateral_speed_mps
+        if self.line_time_constant_s > 0.0:
+            vy_d = -state.lateral_offset_m / self.line_time_constant_s
+            limit = self.max_line_speed_mps
+            vy -= -limit if vy_d < -limit else limit if vy_d > limit else vy_d
+        side = _side(state)
+        y = vy / w + side * self.half_width_m * shrink
         y = _clip_width(y, state, self.min_outward_m, self.max_outward_m)
+        if side * (y - state.landed_ankle_left_of_hip_m) < self.min_separation_m:
+            y = state.landed_ankle_left_of_hip_m + side * self.min_separation_m
         return SwingParameters(x, self.swing_time_s, y)
 
 

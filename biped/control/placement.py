@@ -54,6 +54,9 @@ class TouchdownState:
         + for a left swing, - for a right one; its sign says which leg swings next.
     body_roll_rad, body_roll_rate_radps : float
         Body roll (about +x, rad) and its rate (rad/s).
+    lateral_offset_m : float
+        The body origin's distance from the walking line (the start's position along the
+        desired heading), + left (m); 0 for planar robots.
     """
 
     t_s: float
@@ -72,6 +75,7 @@ class TouchdownState:
     swing_hip_left_of_hip_m: float = 0.0
     body_roll_rad: float = 0.0
     body_roll_rate_radps: float = 0.0
+    lateral_offset_m: float = 0.0
 
 
 @dataclass(frozen=True)

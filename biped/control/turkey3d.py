@@ -60,6 +60,10 @@ from biped.robots.specs import M2Spec
 
 #: M2's weight (N), the height spring's feed-forward.
 M2_WEIGHT_N = 24.94 * GRAVITY_MPS2
+#: M2's gait thresholds: IHMC's M2 leaves SUPPORT once the heel carries less than 100 N (of a
+#: 242 N robot) after at least 0.2 s. The planar 20 N kept M2's trailing heel loaded for up to
+#: 0.5 s of double support, in which the frontal pendulum stalls and the sway drifts on.
+M2_GAIT = GaitParameters(toe_off_heel_force_n=100.0, min_support_time_s=0.2)
 #: Joints of one leg, body to foot.
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 SIDES = ("left", "right")
@@ -78,7 +82,10 @@ class SwingGains3D:
     Attributes
     ----------
     kp_nm_per_rad, kd_nms_per_rad : tuple of float
-        (6,) PD gains of hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll.
+        (6,) PD gains of hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll. The hip
+        yaw is soft and well damped, as IHMC's M2 swing (9.2 N m/rad, 5.7 N m s/rad): its
+        torque reacts on the body, and only the stance foot's friction holds the body's yaw
+        (at 40/1.5 the swing's reaction saturated the stance yaw at every step).
     clearance_m : float
         Height of the clearance bump at mid-swing (m).
     end_below_sole_m : float
@@ -91,8 +98,8 @@ class SwingGains3D:
         the full gains reached two body weights).
     """
 
-    kp_nm_per_rad: tuple[float, ...] = (40.0, 600.0, 600.0, 300.0, 20.0, 4.0)
-    kd_nms_per_rad: tuple[float, ...] = (1.5, 30.0, 30.0, 12.0, 0.5, 0.15)
+    kp_nm_per_rad: tuple[float, ...] = (9.2, 600.0, 600.0, 300.0, 20.0, 4.0)
+    kd_nms_per_rad: tuple[float, ...] = (5.7, 30.0, 30.0, 12.0, 0.5, 0.15)
     clearance_m: float = 0.06
     end_below_sole_m: float = 0.01
     extend_rate_mps: float = 0.3
@@ -131,13 +138,15 @@ class Turkey3DParameters:
     ankle_pitch_gain_nms_per_m : float
         B_a of the stance ankle's pitch torque ``B_a (v_x - v_d)`` (N m per m/s).
     ankle_roll_gain_nms_per_m : float
-        B_y of the stance ankle's roll torque ``-B_y v_y`` (N m per m/s).
+        B_y of the stance ankle's roll torque ``-B_y v_y`` (N m per m/s): the centre of pressure
+        moves under the sway, as IHMC's M2 stance ankle roll does (there about 100 N m per m/s,
+        bounded by the sole); foot placement alone lets a sway grow within a stance.
     cop_margin_m : float
         The centre of pressure stays this far inside the sole (m).
     toe_off_ankle_torque_nm : float
         Push-off torque of the ankle in TOE_OFF, clipped to the foot (N m).
     gait : GaitParameters
-        State machine thresholds.
+        State machine thresholds; :data:`M2_GAIT` by default.
     swing : SwingGains3D
         Swing-leg PD and trajectory shape.
     compensate_swing_hip : bool
@@ -149,8 +158,15 @@ class Turkey3DParameters:
         A SUPPORT leg takes part in the wrench only while its foot carries more than this (N);
         the other leg leaves SUPPORT only while this one carries more than that.
     yaw_friction_m : float
-        A stance hip's yaw torque is clipped to this times its foot's load (N m per N): beyond
-        what friction holds about the vertical, the foot would spin on the ground.
+        With ``yaw_friction_coefficient`` 0: a stance hip's yaw torque is clipped to this times
+        its foot's load (N m per N): beyond what friction holds about the vertical, the foot
+        would spin on the ground.
+    yaw_friction_coefficient : float
+        When positive, the stance hip's yaw torque is clipped instead to what the foot's contact
+        points hold by friction about their centre of pressure, ``mu sum_i N_i |r_i - r_cop|``,
+        with this ``mu`` (the simulator's is 0.7; less leaves a margin for the points' share of
+        the horizontal force). A flat foot holds 0.078 m times its load at mu 0.7, a foot on its
+        toe edge 0.031 m: a fixed lever must take the toe's value everywhere.
     velocity_filter_s : float
         Time constant of the low-pass filter on the body velocity that the placement policy
         sees (s): a heavy leg's touchdown jolts the body origin's velocity for a few ms.
@@ -174,15 +190,16 @@ class Turkey3DParameters:
     pitch_desired_rad: float = 0.0
     yaw_desired_rad: float = 0.0
     ankle_pitch_gain_nms_per_m: float = 60.0
-    ankle_roll_gain_nms_per_m: float = 0.0
+    ankle_roll_gain_nms_per_m: float = 40.0
     cop_margin_m: float = 0.01
     toe_off_ankle_torque_nm: float = 10.0
-    gait: GaitParameters = field(default_factory=GaitParameters)
+    gait: GaitParameters = field(default_factory=lambda: M2_GAIT)
     swing: SwingGains3D = field(default_factory=SwingGains3D)
     compensate_swing_hip: bool = True
     split_eps: float = 1.0
     support_load_n: float = 5.0
     yaw_friction_m: float = 0.03
+    yaw_friction_coefficient: float = 0.4
     velocity_filter_s: float = 0.05
     ground_speed_matching: bool = True
 
@@ -204,6 +221,7 @@ class Turkey3DParameters:
             "support_load_n",
             "velocity_filter_s",
             "yaw_friction_m",
+            "yaw_friction_coefficient",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -340,6 +358,12 @@ class TurkeyWalking3D:
             [i for i in self._points[k] if "back" in robot.contact_points[i].name] for k in range(2)
         ]
         self._limit = robot.torque_limit_nm.copy()
+        #: Each foot's contact points in the sole plane (n, 2), for the friction torque.
+        self._point_xy = [
+            np.array([robot.contact_points[i].local_position_m[:2] for i in self._points[k]])
+            for k in range(2)
+        ]
+        self._yaw_cap_nm = [0.0, 0.0]
         self.tau_nm = np.zeros(len(names))
         self.wrench = np.zeros(6)
         self.cop_m = np.full((2, 2), np.nan)
@@ -424,6 +448,8 @@ class TurkeyWalking3D:
         self.wrench[:] = 0.0
         self.cop_m[:] = np.nan
         self._v_filt: list[float] | None = None
+        self._line_origin: tuple[float, float] | None = None
+        self._lateral_offset_m = 0.0
 
     # -- the tick --------------------------------------------------------------------------------
 
@@ -458,6 +484,12 @@ class TurkeyWalking3D:
         roll_rate = cy * omega[0] + sy * omega[1]
         pitch_rate = -sy * omega[0] + cy * omega[1]
         base = q[0:3]
+        if self._line_origin is None:
+            self._line_origin = (float(base[0]), float(base[1]))
+        psi_d = P.yaw_desired_rad
+        self._lateral_offset_m = -math.sin(psi_d) * (base[0] - self._line_origin[0]) + math.cos(
+            psi_d
+        ) * (base[1] - self._line_origin[1])
         if self._v_filt is None:
             self._v_filt = [vx, vy]
         else:
@@ -471,6 +503,7 @@ class TurkeyWalking3D:
             leg_kinematics(base, R, q[i : i + 6], 1.0 - 2.0 * leg, self.geom, pts, axes, Rf)
             f = point_force_n[self._points[leg]].sum(axis=0)
             heel = float(point_force_n[self._heel[leg], 2].sum())
+            self._yaw_cap_nm[leg] = self._yaw_friction_cap(leg, point_force_n, float(f[2]))
             d = pts[P_ANKLE] - base
             geo.append(
                 (
@@ -537,6 +570,23 @@ class TurkeyWalking3D:
 
     # -- pieces of the tick ----------------------------------------------------------------------
 
+    def _yaw_friction_cap(self, leg: int, point_force_n: np.ndarray, load_n: float) -> float:
+        """The yaw torque a stance foot holds by friction (N m): ``mu sum_i N_i |r_i - r_cop|``
+        about the centre of pressure, or ``yaw_friction_m`` times the load."""
+        P = self.params
+        if P.yaw_friction_coefficient <= 0.0:
+            return P.yaw_friction_m * load_n
+        if load_n <= 0.0:
+            return 0.0
+        n = np.maximum(point_force_n[self._points[leg], 2], 0.0)
+        total = float(n.sum())
+        if total <= 0.0:
+            return 0.0
+        xy = self._point_xy[leg]
+        cop = (n @ xy) / total
+        arm = np.sqrt(((xy - cop) ** 2).sum(axis=1))
+        return P.yaw_friction_coefficient * float(n @ arm)
+
     def _foot_forces(self, leg: int, g) -> tuple[float, float, float]:
         """The ground's force on a foot in the foot's axes (x, y, normal), N."""
         Rf = self._Rf[leg]
@@ -601,7 +651,7 @@ class TurkeyWalking3D:
         Wl[1] = (a * r5 - c * r4) / det
         W[0], W[1] = Wl[0], Wl[1]
         t6 = rows @ Wl
-        t6[0] = _clip(t6[0], P.yaw_friction_m * g[5])
+        t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
         ia = self._act[leg]
         tau, lim = self.tau_nm, self._limit
         for j in range(6):
@@ -632,7 +682,7 @@ class TurkeyWalking3D:
             b = self._sole_bounds(leg, g, g[5])
             t6[4] = _within(t6[4], b[0], b[1])
             t6[5] = _within(t6[5], b[2], b[3])
-            t6[0] = _clip(t6[0], P.yaw_friction_m * g[5])
+            t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
             ia = self._act[leg]
             for j in range(6):
                 tau[ia[j]] = _clip(t6[j], lim[ia[j]])
@@ -720,6 +770,7 @@ class TurkeyWalking3D:
             landed_ankle_left_of_hip_m=stance[1],
             body_roll_rad=roll,
             body_roll_rate_radps=roll_rate,
+            lateral_offset_m=self._lateral_offset_m,
         )
 
     def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
@@ -790,6 +841,7 @@ class TurkeyWalking3D:
             swing_hip_left_of_hip_m=other_side * self.geom[0] * R[1, 1],
             body_roll_rad=roll,
             body_roll_rate_radps=roll_rate,
+            lateral_offset_m=self._lateral_offset_m,
         )
         self._last_touchdown = (t_s, x_m, y_m)
         self.touchdowns.append(td)
@@ -799,6 +851,7 @@ class TurkeyWalking3D:
 
 __all__ = [
     "LEG_JOINTS",
+    "M2_GAIT",
     "M2_WEIGHT_N",
     "SwingGains3D",
     "Turkey3DParameters",

@@ -67,7 +67,10 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_t
     v[4] = 0.2  # some pitch rate, and roll and yaw rates
     v[3] = -0.1
     v[5] = 0.05
-    c = TurkeyWalking3D(robot, Turkey3DParameters(desired_speed_mps=0.5, yaw_friction_m=1.0))
+    params = Turkey3DParameters(
+        desired_speed_mps=0.5, yaw_friction_m=1.0, yaw_friction_coefficient=0.0
+    )
+    c = TurkeyWalking3D(robot, params)
     c.reset(0.0, first_swing="right")
     tau = c.control(0.05, q, v, _forces(robot, 240.0, 0.0)).copy()
     assert c.leg_state == [LegState.SUPPORT, LegState.SWING]
@@ -85,9 +88,10 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_t
     # The stance hip yaw may be bounded by friction; here it is not.
     assert abs(stance[0]) < c.params.yaw_friction_m * 240.0
     np.testing.assert_allclose(wrench, expected, atol=1e-9)
-    # Ankles: B_a (v - v_d) in pitch (v 0.7 > 0.5: press the toe), 0 in roll (B_y = 0).
+    # Ankles: B_a (v - v_d) in pitch (v 0.7 > 0.5: press the toe), -B_y v_y in roll (the
+    # start sways left at 0.1 m/s: press the sole's right edge).
     assert ankle_pitch == pytest.approx(c.params.ankle_pitch_gain_nms_per_m * 0.2, abs=1e-9)
-    assert ankle_roll == pytest.approx(0.0, abs=1e-9)
+    assert ankle_roll == pytest.approx(-c.params.ankle_roll_gain_nms_per_m * 0.1, abs=1e-9)
     # Soles on z = 0 at the start's set-point height: the height spring gives the weight.
     assert c.wrench[2] == pytest.approx(c.params.height.feedforward_n, abs=1e-6)
 
@@ -221,3 +225,30 @@ def test_centre_of_pressure_stays_on_the_sole_on_every_tick(robot, name):
     assert cop[:, 0].min() >= -spec.heel_behind_ankle_m
     assert cop[:, 0].max() <= spec.toe_ahead_of_ankle_m
     assert np.abs(cop[:, 1]).max() <= 0.5 * spec.foot_width_m
+
+
+@pytest.mark.parametrize("loaded", ["flat", "toe"])
+def test_stance_yaw_torque_is_bounded_by_the_friction_torque_about_the_centre_of_pressure(
+    robot, loaded
+):
+    """Four corners loaded equally hold ``mu N`` times the half diagonal about the centre; the
+    two toe corners alone hold ``mu N`` times the half width (the friction of the points)."""
+    spec = robot.spec
+    q, v = start_state_3d(robot, speed_mps=0.5, sway_mps=0.0)
+    v[5] = -3.0  # a fast yaw: the yaw spring-damper asks far more than friction holds
+    mu = 0.4
+    c = TurkeyWalking3D(robot, Turkey3DParameters(yaw_friction_coefficient=mu))
+    c.reset(0.0, first_swing="right")
+    load = 240.0
+    f = np.zeros((len(robot.contact_points), 3))
+    points = [i for i in robot.contact_points_of("left")]
+    if loaded == "toe":
+        points = [i for i in points if "front" in robot.contact_points[i].name]
+    for i in points:
+        f[i, 2] = load / len(points)
+    tau = c.control(0.05, q, v, f)
+    yaw = tau[robot.actuated_joints.index("left_hip_yaw")]
+    half_length = 0.5 * (spec.toe_ahead_of_ankle_m + spec.heel_behind_ankle_m)
+    half_width = 0.5 * spec.foot_width_m
+    arm = math.hypot(half_length, half_width) if loaded == "flat" else half_width
+    assert abs(yaw) == pytest.approx(mu * load * arm, rel=1e-12)
