@@ -252,3 +252,52 @@ def test_stance_yaw_torque_is_bounded_by_the_friction_torque_about_the_centre_of
     half_width = 0.5 * spec.foot_width_m
     arm = math.hypot(half_length, half_width) if loaded == "flat" else half_width
     assert abs(yaw) == pytest.approx(mu * load * arm, rel=1e-12)
+
+
+def _icp_state(vy_mps: float, stance_left_m: float, offset_m: float = 0.0) -> TouchdownState:
+    """A right swing next (the left foot ``stance_left_m`` left of the body origin)."""
+    return TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=0.5,
+        hip_height_m=0.9,
+        landed_ankle_ahead_of_hip_m=-0.1,
+        step_length_m=0.2,
+        last_stance_time_s=0.3,
+        desired_speed_mps=0.5,
+        hip_lateral_speed_mps=vy_mps,
+        landed_ankle_left_of_hip_m=stance_left_m,
+        swing_hip_left_of_hip_m=-0.092,
+        lateral_offset_m=offset_m,
+    )
+
+
+def test_instantaneous_capture_point_keeps_the_swing_foot_outward_of_the_stance_foot():
+    """A fast sway towards the stance side puts the capture point across the stance foot; the
+    swing foot lands no closer than ``min_separation_m`` on its own side instead."""
+    rule = InstantaneousCapturePoint(min_outward_m=-1.0, min_separation_m=0.12)
+    # Swaying left at 1 m/s over a stance foot 0.05 m to the left: the capture point (about
+    # 0.30 m left) is across the stance foot.
+    swing = rule.update(_icp_state(1.0, 0.05))
+    assert swing.end_left_of_hip_m == pytest.approx(0.05 - 0.12, abs=1e-12)
+    # Without the sway the capture point is well outward, and the bound does nothing.
+    free = rule.update(_icp_state(0.0, 0.05))
+    unbounded = InstantaneousCapturePoint(min_outward_m=-1.0).update(_icp_state(0.0, 0.05))
+    assert free.end_left_of_hip_m == pytest.approx(unbounded.end_left_of_hip_m, abs=1e-12)
+    assert free.end_left_of_hip_m < 0.05 - 0.12
+
+
+def test_instantaneous_capture_point_steers_back_to_the_walking_line():
+    """Off the line by d, the lateral capture point is taken of v_y + d / tau (at most the
+    bound): the foot lands ``(d / tau) / w`` further out on the side of the offset, outward of
+    the body's capture point, and the pendulum falls back towards the line."""
+    w = math.sqrt(GRAVITY_MPS2 / 0.9)
+    tau = 5.0
+    on_line = InstantaneousCapturePoint(line_time_constant_s=tau).update(_icp_state(0.0, 0.1))
+    left = InstantaneousCapturePoint(line_time_constant_s=tau).update(_icp_state(0.0, 0.1, 0.2))
+    far = InstantaneousCapturePoint(line_time_constant_s=tau).update(_icp_state(0.0, 0.1, 5.0))
+    # 0.2 m left of the line: a lateral speed command of -0.04 m/s moves the foot left.
+    assert left.end_left_of_hip_m - on_line.end_left_of_hip_m == pytest.approx(
+        0.2 / tau / w, abs=1e-12
+    )
+    # Far off the line the command is bounded by max_line_speed_mps (0.1 m/s).
+    assert far.end_left_of_hip_m - on_line.end_left_of_hip_m == pytest.approx(0.1 / w, abs=1e-12)

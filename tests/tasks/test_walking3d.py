@@ -1,0 +1,50 @@
+"""M2 walks under 3D Turkey Walking: a 10 s walk in the default suite, 100 s at three speeds slow.
+
+The measures are the issue's: no fall, the body within 1 m of its walking line, the heading
+within 0.3 rad of the start's, and the commanded speed kept.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from biped.control.presets import make_controller_3d
+from biped.robots import make_robot
+from biped.tasks.walking import walk
+
+
+@pytest.fixture(scope="module")
+def m2():
+    return make_robot("m2")
+
+
+def _walk(robot, speed_mps: float, duration_s: float):
+    controller = make_controller_3d(robot, "capture-point", speed_mps)
+    return walk(robot, controller, duration_s), controller
+
+
+def _check(result, controller, speed_mps: float, duration_s: float) -> None:
+    assert not result.fell, result.fall_reason
+    assert result.walked_s == pytest.approx(duration_s)
+    frontal = result.frontal
+    assert frontal["lateral_drift_m"] < 1.0
+    assert abs(frontal["heading_change_rad"]) < 0.3
+    # The commanded speed is kept over the second half (the start is at 0.3 m/s).
+    assert result.mean_speed_last_half_mps == pytest.approx(speed_mps, abs=0.1)
+    # A walking gait, not a shuffle: a step every 0.3 to 0.6 s (swing 0.35 s, support >= 0.2 s).
+    assert duration_s / 0.6 < controller.steps < duration_s / 0.3
+
+
+def test_m2_walks_10_s_at_half_a_metre_per_second_with_the_capture_point(m2):
+    result, controller = _walk(m2, 0.5, 10.0)
+    _check(result, controller, 0.5, 10.0)
+    # Over 10 s the heading and the line are held much tighter than the 100 s bounds.
+    assert result.frontal["lateral_drift_m"] < 0.3
+    assert abs(result.frontal["heading_change_rad"]) < 0.15
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed_mps", [0.3, 0.5, 0.7])
+def test_m2_walks_100_s_with_the_capture_point(m2, speed_mps):
+    result, controller = _walk(m2, speed_mps, 100.0)
+    _check(result, controller, speed_mps, 100.0)
