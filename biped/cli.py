@@ -238,7 +238,8 @@ def _walk(args: argparse.Namespace) -> int:
 
     robot = _robot_from_args(args)
     if args.controller is None:
-        args.controller = "double-support" if robot.planar else "raibert"
+        # M2 walks under the capture point; its other presets still fall within seconds
+        args.controller = "double-support" if robot.planar else "capture-point"
     if not robot.planar and args.controller in ("double-support", "learned"):
         raise ValueError(
             f"--controller {args.controller} is for planar robots; {robot.name!r} is 3D: "
@@ -401,6 +402,8 @@ def _animate(args: argparse.Namespace) -> int:
     else:
         robot = _robot_from_args(args)
         terrain = _terrain_of(args.terrain or "flat", args.seed)
+        if args.controller is None:
+            args.controller = "raibert" if robot.planar else "capture-point"
         t, q, title = record_motion(robot, args.controller, args.speed, args.duration, terrain)
     path = animate(robot, t, q, args.output, title=title, terrain=terrain)
     print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")
@@ -986,8 +989,9 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument(
         "--controller",
         choices=tuple(dict.fromkeys((*CONTROLLER_NAMES, *CONTROLLER_NAMES_3D))),
-        default="raibert",
-        help="with --robot: walk with this controller (m2-reference: 3D robots only)",
+        default=None,
+        help="with --robot: walk with this controller (default raibert for a planar robot, "
+        "capture-point for a 3D one; m2-reference: 3D robots only)",
     )
     anim.add_argument("--speed", type=float, default=0.7, help="with --robot: desired speed (m/s)")
     anim.add_argument(
