@@ -40,14 +40,16 @@ def uninterrupted():
 def test_killed_run_resumes_to_the_same_result(tmp_path, uninterrupted, sig):
     out = tmp_path / "run"
     proc = learn_cli("spring-flamingo", "--max-trials", str(MAX_TRIALS), "--out", str(out))
+    # Seed 0 of the defaults fails two short trials, then walks 100 s (about 3 s of wall time):
+    # a signal sent once the first trial is saved lands while the run is still going.
     deadline = time.monotonic() + 120
-    while trials_done(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+    while trials_done(out) < 1 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
     assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     stopped_at = trials_done(out)
-    assert 3 <= stopped_at < MAX_TRIALS
+    assert 1 <= stopped_at < len(uninterrupted["walk_s_per_trial"])
     assert not (out / "summary.json").exists()
     if sig == signal.SIGINT:
         assert proc.returncode == 130
