@@ -41,14 +41,25 @@ def read_config_file(path: str | os.PathLike[str]) -> tuple[TWRLConfig, int | No
         If the file is missing or not TOML, a key is unknown, or a value is invalid.
     """
     path = Path(path)
+    return config_from_mapping(read_toml(path, "config file"), source=str(path))
+
+
+def read_toml(path: str | os.PathLike[str], what: str) -> dict:
+    """The table of the TOML file ``path``; ``what`` names the file in errors ("config file").
+
+    Raises
+    ------
+    ValueError
+        If the file is missing or not TOML.
+    """
+    path = Path(path)
     try:
         with path.open("rb") as f:
-            data = tomllib.load(f)
+            return tomllib.load(f)
     except FileNotFoundError:
-        raise ValueError(f"config file {path} does not exist") from None
+        raise ValueError(f"{what} {path} does not exist") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-        raise ValueError(f"config file {path} is not valid TOML: {err}") from None
-    return config_from_mapping(data, source=str(path))
+        raise ValueError(f"{what} {path} is not valid TOML: {err}") from None
 
 
 def config_from_mapping(data: dict, source: str = "config") -> tuple[TWRLConfig, int | None]:

@@ -29,19 +29,18 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import os
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from biped.experiments.config_file import _toml_value, config_from_mapping, read_config_file
+from biped.experiments.config_file import (
+    _toml_value,
+    config_from_mapping,
+    read_config_file,
+    read_toml,
+)
 from biped.experiments.protocols import _slug, protocol_variants
 from biped.tasks.twrl_config import TWRLConfig
 from biped.validation import check_seed
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 #: The keys of a sweep file.
 SPEC_KEYS = ("name", "seeds", "episodes", "evaluation_seed", "base", "protocol", "grid")
@@ -101,13 +100,7 @@ def read_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
         If the file is missing or not TOML, or a key is unknown or invalid (named).
     """
     path = Path(path)
-    try:
-        with path.open("rb") as f:
-            data = tomllib.load(f)
-    except FileNotFoundError:
-        raise ValueError(f"sweep file {path} does not exist") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-        raise ValueError(f"sweep file {path} is not valid TOML: {err}") from None
+    data = read_toml(path, "sweep file")
     return spec_from_mapping(data, source=str(path), stem=path.stem, folder=path.parent)
 
 
