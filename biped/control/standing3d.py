@@ -3,17 +3,17 @@
 The 3D twin of :mod:`biped.control.standing`: spring-dampers hold the body origin at a point (x, y
 and height, the weight as feed-forward) and the body upright (roll, pitch, yaw). The wrench is
 shared between the two stance legs by
-:func:`~biped.control.turkey3d.split_wrench_spatial`, each ankle held near zero torque, and turned
-into torques by ``J^T`` (:func:`~biped.control.leg3d_kernel.stance_rows`). If the transform is
-right, the body rolls like a rigid body on a torsional spring: natural frequency
-``sqrt(k_eff / I)``, damping ratio ``b / (2 sqrt(k_eff I))``, with ``I`` the body's roll inertia
-about the body origin and ``k_eff = k - m_b g h_b`` (gravity on the body's centre, ``h_b`` above
-the origin, works against the spring).
+:func:`~biped.control.turkey3d.split_wrench_spatial`, the ankle roll torques held near zero and
+the ankle pitch torques near half the pitch moment that only they can carry, and turned into
+torques by ``J^T`` (:func:`~biped.control.leg3d_kernel.stance_rows`). If the transform is right,
+the body feels just the virtual components: with the feet held still, it moves in the modes of
+:mod:`biped.control.standing_modes` (the springs and dampers, the body's inertia with the legs that
+follow it, gravity). Roll is not a single-axis oscillator about the body origin: the legs add
+a third to the trunk's roll inertia, and roll couples with the sideways and yaw motion of the
+origin (``tests/tasks/test_vmc_check3d.py``).
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -28,6 +28,11 @@ from biped.control.leg3d_kernel import (
 from biped.control.turkey3d import LEG_JOINTS, SIDES, split_wrench_spatial
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
+
+#: Tie-break of the double-support split (m^2): small enough that the ankles get what they are
+#: asked for, large enough that no internal yaw moment is spent on the last newton metre (with
+#: 1e-3 a roll of 0.02 rad wound up the hip yaw joints until the lighter foot spun).
+SPLIT_EPS = 1e-2
 
 
 class Standing3D:
@@ -118,29 +123,19 @@ class Standing3D:
         W[3] = self.roll.moment(roll, omega[0], 0.0)
         W[4] = self.pitch.moment(pitch, omega[1], 0.0)
         W[5] = self.yaw.moment(yaw, omega[2], 0.0)
-        zero = np.zeros(2)
         C_l = np.ascontiguousarray(self._rows[0, 4:6])
         C_r = np.ascontiguousarray(self._rows[1, 4:6])
-        W_left = split_wrench_spatial(C_l, C_r, W, 0.5, zero, zero, 1e-3)
+        # With the feet side by side the ankle pitch axes nearly coincide: the pitch moment
+        # about them (the body's, and F_x times the height) only the ankles can carry, and
+        # their sum is fixed. Zero targets would be out of reach, and the split would chase
+        # them with internal yaw moments through the slightly tilted ankle axes until a foot
+        # spins; each ankle is asked for half the sum instead, the roll ankles for zero.
+        pitch = 0.25 * float((C_l[0] + C_r[0]) @ W)
+        wanted = np.array([pitch, 0.0])
+        W_left = split_wrench_spatial(C_l, C_r, W, 0.5, wanted, wanted, SPLIT_EPS)
         for leg, Wi in ((0, W_left), (1, W - W_left)):
             t6 = self._rows[leg] @ Wi
             for j, k in enumerate(self._act[leg]):
                 self.tau_nm[k] = t6[j]
         np.clip(self.tau_nm, -self._limit, self._limit, out=self.tau_nm)
         return self.tau_nm
-
-
-def roll_prediction(robot: Robot, roll: RotationalSpringDamper) -> tuple[float, float]:
-    """(natural frequency rad/s, damping ratio) of the body's roll on ``roll``, rigid body.
-
-    The body turns about the body origin (held by the horizontal and vertical springs): its roll
-    inertia there is ``I_xx + m_b h_b^2``, and gravity on its centre, ``h_b`` above, takes
-    ``m_b g h_b`` off the spring's stiffness.
-    """
-    spec = robot.spec
-    m, h = spec.body_mass_kg, spec.body_com_above_hip_m
-    inertia = spec.body_inertia_kgm2[0] + m * h * h
-    k_eff = roll.stiffness_nm_per_rad - m * 9.81 * h
-    if k_eff <= 0.0:
-        raise ValueError(f"roll stiffness {roll.stiffness_nm_per_rad} N m/rad cannot hold the body")
-    return math.sqrt(k_eff / inertia), roll.damping_nms_per_rad / (2.0 * math.sqrt(k_eff * inertia))
