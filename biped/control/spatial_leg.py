@@ -96,6 +96,16 @@ def _base_rotation(q: np.ndarray, quat_index: int) -> tuple:
 
 
 @numba.njit(cache=True)
+def base_rotation_into(q: np.ndarray, quat_index: int, out: np.ndarray) -> None:
+    """The free flyer's rotation matrix (3, 3) from its quaternion (x, y, z, w) at
+    ``quat_index`` of ``q``, into ``out``."""
+    R = _base_rotation(q, quat_index)
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = R[3 * i + j]
+
+
+@numba.njit(cache=True)
 def _apply(R: tuple, v0: float, v1: float, v2: float) -> tuple:
     """``R @ v`` for a row-major 9-tuple ``R``."""
     return (
@@ -241,6 +251,84 @@ def _rpy_rotation(roll_rad: float, pitch_rad: float, yaw_rad: float) -> tuple:
 
 
 @numba.njit(cache=True)
+def _rpy_of(R: tuple) -> tuple:
+    """(roll, pitch, yaw) (rad) with ``R = Rz(yaw) Ry(pitch) Rx(roll)``, R a row-major 9-tuple;
+    the pitch in [-pi/2, pi/2]."""
+    return (
+        math.atan2(R[7], R[8]),
+        math.asin(min(1.0, max(-1.0, -R[6]))),
+        math.atan2(R[3], R[0]),
+    )
+
+
+@numba.njit(cache=True)
+def base_rpy(q: np.ndarray, quat_index: int) -> tuple:
+    """(roll, pitch, yaw) (rad) of the free-flyer base of ``q``, its quaternion (x, y, z, w) at
+    ``quat_index``: ``R = Rz(yaw) Ry(pitch) Rx(roll)``, the pitch in [-pi/2, pi/2]."""
+    return _rpy_of(_base_rotation(q, quat_index))
+
+
+@numba.njit(cache=True)
+def _swing_ik(
+    R: tuple,
+    d0: float,
+    d1: float,
+    d2: float,
+    yaw_rad: float,
+    geometry: np.ndarray,
+    lengths_m: np.ndarray,
+    pitch_axis: bool,
+    out: np.ndarray,
+) -> float:
+    """The closed form of :func:`swing_ik_into` for the body rotation ``R`` (row-major 9-tuple)
+    and the target ``d`` from the hip point, world axes; ``pitch_axis``: ``d`` is the ankle pitch
+    axis's point (the ankle pitch joint's origin) instead of the ankle point."""
+    h0, l1, l2, a0 = lengths_m[0], lengths_m[1], lengths_m[2], lengths_m[3]
+    R, _ = _place(R, (0.0, 0.0, 0.0), geometry, 0)
+    R = _turn(R, 2, yaw_rad)
+    # The target and the world's up direction in the hip yaw frame: r = R^T d, n = R^T e_z.
+    rx = R[0] * d0 + R[3] * d1 + R[6] * d2
+    ry = R[1] * d0 + R[4] * d1 + R[7] * d2
+    rz = R[2] * d0 + R[5] * d1 + R[8] * d2
+    nx, ny, nz = R[6], R[7], R[8]
+    # Hip roll: the leg's plane (the pitch axes are its normal) contains the target (both the
+    # ankle point and the ankle pitch axis's point lie in it).
+    roll = math.atan2(ry, -rz)
+    c, s = math.cos(roll), math.sin(roll)
+    # Into the rolled frame, Rx(-roll): the target lands in its x-z plane.
+    tz = -s * ry + c * rz
+    mx, my, mz = nx, c * ny + s * nz, -s * ny + c * nz
+    # Level sole: Ry(beta) Rx(ankle_roll) e_z = m, beta the foot's pitch in the leg's plane.
+    beta = math.atan2(mx, mz)
+    ankle_roll = math.atan2(-my, math.sqrt(mx * mx + mz * mz))
+    # The ankle pitch axis sits a0 up the ankle link from the ankle point; seen from the hip
+    # pitch axis (h0 below the roll axis) it is the two-link leg's end point (x, z).
+    if pitch_axis:
+        x = rx
+        z = tz + h0
+    else:
+        x = rx + a0 * math.sin(beta)
+        z = tz + a0 * math.cos(beta) + h0
+    distance = math.sqrt(x * x + z * z)
+    cos_k = (x * x + z * z - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    cos_k = min(1.0, max(-1.0, cos_k))
+    knee = math.acos(cos_k)
+    # As planar_leg.two_link_ik: the thigh leads the hip-ankle line by the knee's opening.
+    gamma = math.atan2(-x, -z)
+    alpha = math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
+    hip_pitch = gamma - alpha
+    out[0] = yaw_rad
+    out[1] = roll
+    out[2] = hip_pitch
+    out[3] = knee
+    ankle_pitch = beta - hip_pitch - knee
+    # Into [-pi, pi]: the three pitch angles' sum is beta only modulo a turn.
+    out[4] = ankle_pitch - 2.0 * math.pi * round(ankle_pitch / (2.0 * math.pi))
+    out[5] = ankle_roll
+    return distance
+
+
+@numba.njit(cache=True)
 def swing_ik_into(
     target_m: np.ndarray,
     body_rpy_rad: np.ndarray,
@@ -264,46 +352,37 @@ def swing_ik_into(
         The distance from the hip pitch axis to the ankle pitch axis that the target asks for
         (m); the target is reached when it lies within ``[|L1 - L2|, L1 + L2]``.
     """
-    h0, l1, l2, a0 = lengths_m[0], lengths_m[1], lengths_m[2], lengths_m[3]
     R = _rpy_rotation(body_rpy_rad[0], body_rpy_rad[1], body_rpy_rad[2])
-    R, _ = _place(R, (0.0, 0.0, 0.0), geometry, 0)
-    R = _turn(R, 2, yaw_rad)
-    # The target and the world's up direction in the hip yaw frame: r = R^T d, n = R^T e_z.
-    d0, d1, d2 = target_m[0], target_m[1], target_m[2]
-    rx = R[0] * d0 + R[3] * d1 + R[6] * d2
-    ry = R[1] * d0 + R[4] * d1 + R[7] * d2
-    rz = R[2] * d0 + R[5] * d1 + R[8] * d2
-    nx, ny, nz = R[6], R[7], R[8]
-    # Hip roll: the leg's plane (the pitch axes are its normal) contains the target.
-    roll = math.atan2(ry, -rz)
-    c, s = math.cos(roll), math.sin(roll)
-    # Into the rolled frame, Rx(-roll): the target lands in its x-z plane.
-    tz = -s * ry + c * rz
-    mx, my, mz = nx, c * ny + s * nz, -s * ny + c * nz
-    # Level sole: Ry(beta) Rx(ankle_roll) e_z = m, beta the foot's pitch in the leg's plane.
-    beta = math.atan2(mx, mz)
-    ankle_roll = math.atan2(-my, math.sqrt(mx * mx + mz * mz))
-    # The ankle pitch axis sits a0 up the ankle link from the target; seen from the hip pitch
-    # axis (h0 below the roll axis) it is the two-link leg's end point (x, z).
-    x = rx + a0 * math.sin(beta)
-    z = tz + a0 * math.cos(beta) + h0
-    distance = math.sqrt(x * x + z * z)
-    cos_k = (x * x + z * z - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
-    cos_k = min(1.0, max(-1.0, cos_k))
-    knee = math.acos(cos_k)
-    # As planar_leg.two_link_ik: the thigh leads the hip-ankle line by the knee's opening.
-    gamma = math.atan2(-x, -z)
-    alpha = math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
-    hip_pitch = gamma - alpha
-    out[0] = yaw_rad
-    out[1] = roll
-    out[2] = hip_pitch
-    out[3] = knee
-    ankle_pitch = beta - hip_pitch - knee
-    # Into [-pi, pi]: the three pitch angles' sum is beta only modulo a turn.
-    out[4] = ankle_pitch - 2.0 * math.pi * round(ankle_pitch / (2.0 * math.pi))
-    out[5] = ankle_roll
-    return distance
+    return _swing_ik(
+        R, target_m[0], target_m[1], target_m[2], yaw_rad, geometry, lengths_m, False, out
+    )
+
+
+@numba.njit(cache=True)
+def swing_ik_rotation_into(
+    target_m: np.ndarray,
+    rotation: np.ndarray,
+    yaw_rad: float,
+    geometry: np.ndarray,
+    lengths_m: np.ndarray,
+    pitch_axis: bool,
+    out: np.ndarray,
+) -> float:
+    """:func:`swing_ik_into` with the body's rotation matrix ``rotation`` (3, 3) given.
+
+    ``pitch_axis`` True: ``target_m`` is the ankle pitch axis's point (the ankle pitch joint's
+    origin) relative to the hip point, as the 3D Turkey Walking swing plans it; False: the
+    ankle point, as :func:`swing_ik_into`. ``rotation`` need not be orthonormal: a tick that
+    differences its targets over a control period passes ``R + dt [omega]x R``.
+    """
+    R = (
+        rotation[0, 0], rotation[0, 1], rotation[0, 2],
+        rotation[1, 0], rotation[1, 1], rotation[1, 2],
+        rotation[2, 0], rotation[2, 1], rotation[2, 2],
+    )  # fmt: skip
+    return _swing_ik(
+        R, target_m[0], target_m[1], target_m[2], yaw_rad, geometry, lengths_m, pitch_axis, out
+    )
 
 
 def _ik_lengths(robot: Robot, names: tuple[str, ...], geometry: np.ndarray) -> np.ndarray:
@@ -721,7 +800,9 @@ BODY_STATE_DTYPE = np.dtype(
         ("yaw_rate_radps", np.float64),
     ]
 )
-#: One leg's geometry and load: positions in the heading frame (m), forces (N).
+#: One leg's geometry and load: positions in the heading frame (m), forces (N). The ankle point
+#: is the ankle roll joint's origin; the pitch axis's point the ankle pitch joint's origin (the
+#: point the 3D Turkey Walking swing plans), ``a0`` above it along the ankle link.
 LEG_STATE_DTYPE = np.dtype(
     [
         ("ankle_ahead_of_body_m", np.float64),
@@ -730,6 +811,9 @@ LEG_STATE_DTYPE = np.dtype(
         ("ankle_ahead_of_hip_m", np.float64),
         ("ankle_left_of_hip_m", np.float64),
         ("ankle_above_hip_m", np.float64),
+        ("pitch_axis_ahead_of_body_m", np.float64),
+        ("pitch_axis_left_of_body_m", np.float64),
+        ("pitch_axis_above_body_m", np.float64),
         ("body_above_sole_m", np.float64),
         ("foot_load_n", np.float64),
         ("heel_load_n", np.float64),
@@ -783,9 +867,7 @@ def sense_into(
     """
     R0 = _base_rotation(q, quat_index)
     b = body[0]
-    b.roll_rad = math.atan2(R0[7], R0[8])
-    b.pitch_rad = math.asin(min(1.0, max(-1.0, -R0[6])))
-    b.yaw_rad = math.atan2(R0[3], R0[0])
+    b.roll_rad, b.pitch_rad, b.yaw_rad = _rpy_of(R0)
     cy, sy = math.cos(b.yaw_rad), math.sin(b.yaw_rad)
     lin = _apply(R0, v[0], v[1], v[2])
     ang = _apply(R0, v[3], v[4], v[5])
@@ -799,10 +881,13 @@ def sense_into(
         g = geometry[leg]
         R, p = _start(q, quat_index, g)
         hip = p
+        pitch_axis = p
         for k in range(6):
             R, p = _place(R, p, g, k)
             if k == 0:
                 hip = p
+            elif k == 4:
+                pitch_axis = p
             a = axes[k]
             rx, ry, rz = -p[0], -p[1], -p[2]
             ax, ay, az = R[a], R[3 + a], R[6 + a]
@@ -822,6 +907,9 @@ def sense_into(
         s.ankle_ahead_of_hip_m = cy * dx + sy * dy
         s.ankle_left_of_hip_m = -sy * dx + cy * dy
         s.ankle_above_hip_m = p[2] - hip[2]
+        s.pitch_axis_ahead_of_body_m = cy * pitch_axis[0] + sy * pitch_axis[1]
+        s.pitch_axis_left_of_body_m = -sy * pitch_axis[0] + cy * pitch_axis[1]
+        s.pitch_axis_above_body_m = pitch_axis[2]
         s.body_above_sole_m = sole_below_ankle_m * R[8] - p[2]
         fx = fy = fz = 0.0
         for i in foot_points[leg]:

@@ -5,7 +5,7 @@ and height, the weight as feed-forward) and the body upright (roll, pitch, yaw).
 shared between the two stance legs by
 :func:`~biped.control.turkey3d.split_wrench_spatial`, the ankle roll torques held near zero and
 the ankle pitch torques near half the pitch moment that only they can carry, and turned into
-torques by ``J^T`` (:func:`~biped.control.leg3d_kernel.stance_rows`). If the transform is right,
+torques by ``J^T`` (:class:`~biped.control.spatial_leg.LegPairSensing`). If the transform is right,
 the body feels just the virtual components: with the feet held still, it moves in the modes of
 :mod:`biped.control.standing_modes` (the springs and dampers, the body's inertia with the legs that
 follow it, gravity). Roll is not a single-axis oscillator about the body origin: the legs add
@@ -18,13 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
-from biped.control.leg3d_kernel import (
-    P_SOLE,
-    euler_zyx,
-    leg_kinematics,
-    quaternion_matrix,
-    stance_rows,
-)
+from biped.control.spatial_leg import LegPairSensing, base_rotation_into
 from biped.control.turkey3d import LEG_JOINTS, SIDES, split_wrench_spatial
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
@@ -70,52 +64,31 @@ class Standing3D:
     ) -> None:
         if robot.planar or not isinstance(robot.spec, M2Spec):
             raise ValueError(f"Standing3D needs a 3D M2-like robot, got {robot.name!r}")
-        spec = robot.spec
         self.robot = robot
         self.height, self.horizontal = height, horizontal
         self.roll, self.pitch, self.yaw = roll, pitch, yaw
         self.hip_height_m = hip_height_m
         self.x_desired_m, self.y_desired_m = x_desired_m, y_desired_m
-        self.geom = np.array(
-            [
-                spec.hip_spacing_half_m,
-                spec.hip_pitch_below_roll_m,
-                spec.thigh_length_m,
-                spec.shin_length_m,
-                spec.ankle_roll_below_pitch_m,
-                spec.sole_below_ankle_m,
-            ]
-        )
+        self.sensing = LegPairSensing(robot)
         names = robot.actuated_joints
         self._act = [[names.index(f"{s}_{j}") for j in LEG_JOINTS] for s in SIDES]
-        self._q_leg = [robot.joint_q_index(f"{s}_hip_yaw") for s in SIDES]
         self._limit = robot.torque_limit_nm
         self.tau_nm = np.zeros(len(names))
         self.wrench = np.zeros(6)
-        self._pts = np.zeros((6, 3))
-        self._axes = np.zeros((6, 3))
-        self._Rf = np.zeros((3, 3))
-        self._rows = np.zeros((2, 6, 6))
         self._R = np.zeros((3, 3))
 
     def control(
         self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
     ) -> np.ndarray:
         """Joint torques (n_act,) from the sensors."""
+        body, legs, rows = self.sensing.sense(q, v, point_force_n)
+        roll, pitch, yaw = (float(body[name][0]) for name in ("roll_rad", "pitch_rad", "yaw_rad"))
         R = self._R
-        quaternion_matrix(q[3], q[4], q[5], q[6], R)
-        roll, pitch, yaw = euler_zyx(R)
+        base_rotation_into(q, self.sensing.quat_index, R)
         lin = R @ v[0:3]
         omega = R @ v[3:6]
         base = q[0:3]
-        z = 0.0
-        for leg in (0, 1):
-            i = self._q_leg[leg]
-            leg_kinematics(
-                base, R, q[i : i + 6], 1.0 - 2.0 * leg, self.geom, self._pts, self._axes, self._Rf
-            )
-            stance_rows(base, self._pts, self._axes, self._rows[leg])
-            z += 0.5 * float(base[2] - self._pts[P_SOLE, 2])
+        z = 0.5 * float(legs["body_above_sole_m"].sum())
         W = self.wrench
         W[0] = self.horizontal.force(float(base[0]), lin[0], self.x_desired_m)
         W[1] = self.horizontal.force(float(base[1]), lin[1], self.y_desired_m)
@@ -123,8 +96,8 @@ class Standing3D:
         W[3] = self.roll.moment(roll, omega[0], 0.0)
         W[4] = self.pitch.moment(pitch, omega[1], 0.0)
         W[5] = self.yaw.moment(yaw, omega[2], 0.0)
-        C_l = np.ascontiguousarray(self._rows[0, 4:6])
-        C_r = np.ascontiguousarray(self._rows[1, 4:6])
+        C_l = np.ascontiguousarray(rows[0, 4:6])
+        C_r = np.ascontiguousarray(rows[1, 4:6])
         # With the feet side by side the ankle pitch axes nearly coincide: the pitch moment
         # about them (the body's, and F_x times the height) only the ankles can carry, and
         # their sum is fixed. Zero targets would be out of reach, and the split would chase
@@ -134,7 +107,7 @@ class Standing3D:
         wanted = np.array([pitch, 0.0])
         W_left = split_wrench_spatial(C_l, C_r, W, 0.5, wanted, wanted, SPLIT_EPS)
         for leg, Wi in ((0, W_left), (1, W - W_left)):
-            t6 = self._rows[leg] @ Wi
+            t6 = rows[leg] @ Wi
             for j, k in enumerate(self._act[leg]):
                 self.tau_nm[k] = t6[j]
         np.clip(self.tau_nm, -self._limit, self._limit, out=self.tau_nm)

@@ -14,16 +14,21 @@ The same design as the planar :mod:`biped.control.turkey`, with the frontal plan
   ``-B_y v_y`` bounded by the sole's width, and the lateral swing placement.
 - Yaw: a rotational spring-damper about z; its moment reaches the ground mostly through the
   stance hip's yaw joint.
+- The sensors are read by :class:`~biped.control.spatial_leg.LegPairSensing` (one Numba call:
+  the body's attitude and velocity, each leg's geometry and load as named fields, and each leg's
+  ``J_rel^T``). The "ankle" of this controller is the ankle pitch axis's point (the ankle pitch
+  joint's origin): the swing plans it, the state machine and the placement policy read it.
 - The body wrench ``W = (F, M)`` (world axes, at the body origin) becomes stance-leg torques
-  through ``tau = J_rel^T W`` (:func:`biped.control.leg3d_kernel.stance_rows`, equal to
+  through ``tau = J_rel^T W`` (:func:`biped.control.spatial_leg.sense_into`'s rows, equal to
   :class:`~biped.control.vmc.FrameVMC`). In single support the controller commands ``F_z`` and
-  ``M`` and the two ankle torques; ``F_x`` and ``F_y`` follow from the two ankle rows. In double
-  support the wrench is shared between the legs so that each ankle comes closest to its wanted
-  torques (:func:`split_wrench_spatial`).
+  ``M`` and the two ankle torques; ``F_x`` and ``F_y`` follow from the two ankle rows
+  (:func:`~biped.control.spatial_leg.single_support_into`). In double support the wrench is
+  shared between the legs so that each ankle comes closest to its wanted torques
+  (:func:`split_wrench_spatial`).
 - The swing leg tracks its ankle trajectory (relative to the body origin, in the heading frame)
-  through :func:`~biped.control.leg3d_kernel.swing_ik` with the sole level and the foot's
-  heading held, by joint PD; its hip torques are taken off the stance leg's moment, so that the
-  body feels only the virtual components.
+  through :func:`~biped.control.spatial_leg.swing_ik_rotation_into` with the sole level and the
+  foot's heading held, by joint PD; its hip torques are taken off the stance leg's moment, so
+  that the body feels only the virtual components.
 """
 
 from __future__ import annotations
@@ -37,22 +42,20 @@ import numpy as np
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
 from biped.control.gait import GaitParameters, LegState, next_leg_state
 from biped.control.lateral_placement import FixedLateral, SpatialPlacement
-from biped.control.leg3d_kernel import (
-    P_ANKLE,
-    P_SOLE,
-    euler_zyx,
-    leg_kinematics,
-    quaternion_matrix,
-    stance_rows,
-    swing_ik,
-)
 from biped.control.placement import (
     FixedPlacement,
     FootPlacementPolicy,
     SwingParameters,
     TouchdownState,
 )
-from biped.control.spatial_leg import SoleRectangle, ankle_torque_bounds_into
+from biped.control.spatial_leg import (
+    LegPairSensing,
+    SoleRectangle,
+    ankle_torque_bounds_into,
+    base_rotation_into,
+    single_support_into,
+    swing_ik_rotation_into,
+)
 from biped.control.swing import ankle_target, minimum_jerk
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
@@ -264,25 +267,32 @@ def split_wrench_spatial(
 
 
 @numba.njit(cache=True)
-def _swing_targets(
+def swing_targets_into(
     traj_h: np.ndarray,
     yaw: float,
     R_b: np.ndarray,
-    side: float,
     yaw_joint: float,
-    geom: np.ndarray,
+    geometry: np.ndarray,
+    lengths_m: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Joint targets that put the ankle at ``traj_h`` (heading frame, from the body origin)."""
+    """Joint targets (6,) that put the ankle pitch axis at ``traj_h`` (3,): from the body
+    origin, in the heading frame of yaw ``yaw`` (m); ``R_b`` (3, 3) the body's rotation, the
+    hip yaw joint at ``yaw_joint``; ``geometry``, ``lengths_m`` of the leg
+    (:class:`~biped.control.spatial_leg.SpatialLeg`)."""
     c, s = math.cos(yaw), math.sin(yaw)
-    target = np.empty(3)
-    target[0] = c * traj_h[0] - s * traj_h[1]
-    target[1] = s * traj_h[0] + c * traj_h[1]
-    target[2] = traj_h[2]
-    hip = np.empty(3)
+    # The hip point from the body origin: R_b (t_hip - t_body), the placements of the hip yaw
+    # joint and of the body frame in the base joint.
+    d = np.empty(3)
     for i in range(3):
-        hip[i] = R_b[i, 1] * side * geom[0]
-    swing_ik(target, hip, R_b, yaw_joint, geom, out)
+        hip = 0.0
+        for j in range(3):
+            hip += R_b[i, j] * (geometry[0, 3, j] - geometry[6, 3, j])
+        d[i] = -hip
+    d[0] += c * traj_h[0] - s * traj_h[1]
+    d[1] += s * traj_h[0] + c * traj_h[1]
+    d[2] += traj_h[2]
+    swing_ik_rotation_into(d, R_b, yaw_joint, geometry, lengths_m, True, out)
 
 
 def _clip(x: float, limit: float) -> float:
@@ -337,16 +347,8 @@ class TurkeyWalking3D:
             if placement is not None
             else SpatialPlacement(FixedPlacement(0.1, 0.35), FixedLateral())
         )
-        self.geom = np.array(
-            [
-                spec.hip_spacing_half_m,
-                spec.hip_pitch_below_roll_m,
-                spec.thigh_length_m,
-                spec.shin_length_m,
-                spec.ankle_roll_below_pitch_m,
-                spec.sole_below_ankle_m,
-            ]
-        )
+        self.sensing = LegPairSensing(robot)
+        self.hip_half_m = float(spec.hip_spacing_half_m)
         self.mass_kg = robot.total_mass_kg
         self.ankle_above_sole_m = spec.ankle_roll_below_pitch_m + spec.sole_below_ankle_m
         names = robot.actuated_joints
@@ -354,9 +356,6 @@ class TurkeyWalking3D:
         self._q_leg = [robot.joint_q_index(f"{s}_hip_yaw") for s in SIDES]
         self._v_leg = [robot.joint_v_index(f"{s}_hip_yaw") for s in SIDES]
         self._points = [list(robot.contact_points_of(s)) for s in SIDES]
-        self._heel = [
-            [i for i in self._points[k] if "back" in robot.contact_points[i].name] for k in range(2)
-        ]
         self._limit = robot.torque_limit_nm.copy()
         #: Each foot's contact points in the sole plane (n, 2), for the friction torque.
         self._point_xy = [
@@ -367,13 +366,10 @@ class TurkeyWalking3D:
         self.tau_nm = np.zeros(len(names))
         self.wrench = np.zeros(6)
         self.cop_m = np.full((2, 2), np.nan)
-        self._pts = np.zeros((2, 6, 3))
-        self._axes = np.zeros((2, 6, 3))
-        self._Rf = np.zeros((2, 3, 3))
-        self._rows = np.zeros((2, 6, 6))
         self._R = np.zeros((3, 3))
         self._ik0 = np.zeros(6)
         self._ik1 = np.zeros(6)
+        self._t6 = np.zeros(6)
         self._sole = SoleRectangle.from_spec(spec).array
         self._bounds = np.zeros(4)
         self.params = params if params is not None else Turkey3DParameters()
@@ -427,7 +423,7 @@ class TurkeyWalking3D:
         self.touchdowns: list[TouchdownState] = []
         self.steps = 0
         P = self.params
-        hip_y = (1.0 if swing == 0 else -1.0) * self.geom[0]
+        hip_y = (1.0 if swing == 0 else -1.0) * self.hip_half_m
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=P.desired_speed_mps,
@@ -473,16 +469,15 @@ class TurkeyWalking3D:
             (n_points, 3) ground force on each contact point (N).
         """
         P = self.params
+        body, legs, rows = self.sensing.sense(q, v, point_force_n)
+        b = body[0]
+        roll, pitch, yaw = b["roll_rad"], b["pitch_rad"], b["yaw_rad"]
+        vx, vy = b["forward_speed_mps"], b["lateral_speed_mps"]
+        roll_rate, pitch_rate = b["roll_rate_radps"], b["pitch_rate_radps"]
         R = self._R
-        quaternion_matrix(q[3], q[4], q[5], q[6], R)
-        roll, pitch, yaw = euler_zyx(R)
-        lin = R @ v[0:3]
+        base_rotation_into(q, self.sensing.quat_index, R)
         omega = R @ v[3:6]
         cy, sy = math.cos(yaw), math.sin(yaw)
-        vx = cy * lin[0] + sy * lin[1]
-        vy = -sy * lin[0] + cy * lin[1]
-        roll_rate = cy * omega[0] + sy * omega[1]
-        pitch_rate = -sy * omega[0] + cy * omega[1]
         base = q[0:3]
         if self._line_origin is None:
             self._line_origin = (float(base[0]), float(base[1]))
@@ -496,35 +491,20 @@ class TurkeyWalking3D:
             a = self.dt_s / (self.dt_s + P.velocity_filter_s)
             self._v_filt[0] += a * (vx - self._v_filt[0])
             self._v_filt[1] += a * (vy - self._v_filt[1])
-        geo = []
         for leg in (0, 1):
-            i = self._q_leg[leg]
-            pts, axes, Rf = self._pts[leg], self._axes[leg], self._Rf[leg]
-            leg_kinematics(base, R, q[i : i + 6], 1.0 - 2.0 * leg, self.geom, pts, axes, Rf)
-            f = point_force_n[self._points[leg]].sum(axis=0)
-            heel = float(point_force_n[self._heel[leg], 2].sum())
-            self._yaw_cap_nm[leg] = self._yaw_friction_cap(leg, point_force_n, float(f[2]))
-            d = pts[P_ANKLE] - base
-            geo.append(
-                (
-                    cy * d[0] + sy * d[1],  # 0 ankle ahead of the body origin (heading frame)
-                    -sy * d[0] + cy * d[1],  # 1 ankle left of the body origin
-                    d[2],  # 2 ankle above the body origin
-                    float(base[2] - pts[P_SOLE, 2]),  # 3 body origin above the sole
-                    heel,  # 4 heel load
-                    float(f[2]),  # 5 foot load
-                    f,  # 6 ground force on the foot (world)
-                    float(q[i + 5]),  # 7 ankle roll angle
-                )
-            )
+            load = legs[leg]["foot_load_n"]
+            self._yaw_cap_nm[leg] = self._yaw_friction_cap(leg, point_force_n, load)
+        geo = legs
         vfx, vfy = self._v_filt
         self._step_states(t_s, geo, vfx, vfy, roll, roll_rate, pitch, base)
         update = getattr(self.placement, "update", None)
         if update is not None:
             self._update_swings(update, t_s, geo, vfx, vfy, roll, roll_rate, pitch)
         state = self.leg_state
+        # Python bools: numpy's add two as a logical or.
         support = [
-            state[leg] == LegState.SUPPORT and geo[leg][5] > P.support_load_n for leg in (0, 1)
+            bool(state[leg] == LegState.SUPPORT and geo[leg]["foot_load_n"] > P.support_load_n)
+            for leg in (0, 1)
         ]
         tau = self.tau_nm
         lim = self._limit
@@ -537,19 +517,19 @@ class TurkeyWalking3D:
             if state[leg] == LegState.SUPPORT:
                 t6 = -self._kd * v[iv : iv + 6]
             else:
-                t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega, lin)
+                t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega)
             for j in range(6):
                 tau[ia[j]] = _clip(t6[j], lim[ia[j]])
-            axes = self._axes[leg]
+            # Row j of J_rel^T ends in -a_j: the joint's axis, world axes.
             for j in COMPENSATED_SWING_JOINTS:
-                swing_moment += tau[ia[j]] * axes[j]
+                swing_moment -= tau[ia[j]] * rows[leg, j, 3:6]
         self.cop_m[:] = np.nan
         n_support = support[0] + support[1]
         if n_support == 0:
             self.wrench[:] = 0.0
             return tau
-        z = sum(geo[leg][3] for leg in (0, 1) if support[leg]) / n_support
-        fz = P.height.force(z, lin[2], P.hip_height_m)
+        z = sum(geo[leg]["body_above_sole_m"] for leg in (0, 1) if support[leg]) / n_support
+        fz = P.height.force(z, b["vertical_speed_mps"], P.hip_height_m)
         m_roll = P.roll.moment(roll, roll_rate, 0.0)
         m_pitch = P.pitch.moment(pitch, pitch_rate, P.pitch_desired_rad)
         m_yaw = P.yaw.moment(yaw, omega[2], P.yaw_desired_rad)
@@ -558,14 +538,11 @@ class TurkeyWalking3D:
         W[3] = cy * m_roll - sy * m_pitch
         W[4] = sy * m_roll + cy * m_pitch
         W[5] = m_yaw
-        for leg in (0, 1):
-            if support[leg]:
-                stance_rows(base, self._pts[leg], self._axes[leg], self._rows[leg])
         if n_support == 1:
             leg = 0 if support[0] else 1
-            self._single_support(leg, geo[leg], W, vx, vy, swing_moment)
+            self._single_support(leg, geo[leg], rows[leg], W, vx, vy, swing_moment)
         else:
-            self._double_support(geo, W, vx, vy)
+            self._double_support(geo, rows, W, vx, vy)
         return tau
 
     # -- pieces of the tick ----------------------------------------------------------------------
@@ -587,22 +564,12 @@ class TurkeyWalking3D:
         arm = np.sqrt(((xy - cop) ** 2).sum(axis=1))
         return P.yaw_friction_coefficient * float(n @ arm)
 
-    def _foot_forces(self, leg: int, g) -> tuple[float, float, float]:
-        """The ground's force on a foot in the foot's axes (x, y, normal), N."""
-        Rf = self._Rf[leg]
-        f = g[6]
-        return (
-            Rf[0, 0] * f[0] + Rf[1, 0] * f[1] + Rf[2, 0] * f[2],
-            Rf[0, 1] * f[0] + Rf[1, 1] * f[1] + Rf[2, 1] * f[2],
-            Rf[0, 2] * f[0] + Rf[1, 2] * f[1] + Rf[2, 2] * f[2],
-        )
-
     def _sole_bounds(self, leg: int, g, load: float) -> np.ndarray:
         """(pitch low, pitch high, roll low, roll high) ankle torques, N m, that keep the
         centre of pressure on the sole with the margin
         (:func:`~biped.control.spatial_leg.ankle_torque_bounds_into`)."""
-        fx, fy, _ = self._foot_forces(leg, g)
-        roll = g[7]
+        fx, fy = g["ground_force_x_n"], g["ground_force_y_n"]
+        roll = g["ankle_roll_rad"]
         ankle_torque_bounds_into(
             load, fx, fy, roll, self._sole, self.params.cop_margin_m, self._bounds
         )
@@ -619,38 +586,31 @@ class TurkeyWalking3D:
     def _record_cop(self, leg: int, g, tau_p: float, tau_r: float) -> None:
         """The centre of pressure the ankle torques demand, in the sole frame (the balance of
         :class:`~biped.control.spatial_leg.SoleRectangle`, light foot)."""
-        fx, fy, _ = self._foot_forces(leg, g)
-        fn = g[5]
+        fx, fy = g["ground_force_x_n"], g["ground_force_y_n"]
+        fn = g["foot_load_n"]
         if fn <= 0.0:
             return
         spec = self.robot.spec
-        c, s = math.cos(g[7]), math.sin(g[7])
+        c, s = math.cos(g["ankle_roll_rad"]), math.sin(g["ankle_roll_rad"])
         y = -(tau_r + spec.sole_below_ankle_m * fy) / fn
         lever = spec.sole_below_ankle_m * c + spec.ankle_roll_below_pitch_m
         self.cop_m[leg, 0] = (tau_p + y * fx * s - lever * fx) / (fn * c + fy * s)
         self.cop_m[leg, 1] = y
 
-    def _single_support(self, leg: int, g, W: np.ndarray, vx: float, vy: float, swing_moment):
+    def _single_support(self, leg: int, g, rows, W: np.ndarray, vx: float, vy: float, swing_moment):
         P = self.params
-        rows = self._rows[leg]
         Wl = W.copy()
         if P.compensate_swing_hip:
             Wl[3:6] += swing_moment
         # The foot's load lags the command by a tick; when the command drops, the smaller of
         # the two keeps the centre of pressure on the sole.
         fz = W[2]
-        load = g[5] if g[5] < fz else (fz if fz > 0.0 else 0.0)
+        load = g["foot_load_n"] if g["foot_load_n"] < fz else (fz if fz > 0.0 else 0.0)
         tau_p, tau_r = self._ankle_targets(leg, g, load, vx, vy)
         # F_x, F_y from the two ankle rows: rows[4] . W = tau_p, rows[5] . W = tau_r.
-        a, b = rows[4, 0], rows[4, 1]
-        c, d = rows[5, 0], rows[5, 1]
-        r4 = tau_p - rows[4, 2] * fz - rows[4, 3:6] @ Wl[3:6]
-        r5 = tau_r - rows[5, 2] * fz - rows[5, 3:6] @ Wl[3:6]
-        det = a * d - b * c
-        Wl[0] = (d * r4 - b * r5) / det
-        Wl[1] = (a * r5 - c * r4) / det
+        t6 = self._t6
+        single_support_into(rows, Wl, tau_p, tau_r, t6)
         W[0], W[1] = Wl[0], Wl[1]
-        t6 = rows @ Wl
         t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
         ia = self._act[leg]
         tau, lim = self.tau_nm, self._limit
@@ -658,28 +618,27 @@ class TurkeyWalking3D:
             tau[ia[j]] = _clip(t6[j], lim[ia[j]])
         self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
-    def _double_support(self, geo, W: np.ndarray, vx: float, vy: float) -> None:
+    def _double_support(self, geo, rows, W: np.ndarray, vx: float, vy: float) -> None:
         P = self.params
         gl, gr = geo
-        load = gl[5] + gr[5]
-        weight_left = 0.5 if load <= 1.0 else min(max(gl[5] / load, 0.0), 1.0)
-        lead = 0 if gl[0] > gr[0] else 1
+        load = gl["foot_load_n"] + gr["foot_load_n"]
+        weight_left = 0.5 if load <= 1.0 else min(max(gl["foot_load_n"] / load, 0.0), 1.0)
+        lead = 0 if gl["pitch_axis_ahead_of_body_m"] > gr["pitch_axis_ahead_of_body_m"] else 1
         wanted = np.zeros((2, 2))
-        tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead][5], vx, vy)
+        tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead]["foot_load_n"], vx, vy)
         wanted[lead, 0] = tau_p
         # No horizontal damper: the net horizontal force is what the ankles imply.
-        rows_l, rows_r = self._rows[0], self._rows[1]
-        C_l = np.ascontiguousarray(rows_l[4:6])
-        C_r = np.ascontiguousarray(rows_r[4:6])
+        C_l = np.ascontiguousarray(rows[0, 4:6])
+        C_r = np.ascontiguousarray(rows[1, 4:6])
         # Choose F_x, F_y of the whole so that the summed ankle torques are the wanted ones.
         Wd = W.copy()
         Wd[0] = Wd[1] = 0.0
         Wl = split_wrench_spatial(C_l, C_r, Wd, weight_left, wanted[0], wanted[1], P.split_eps)
         tau, lim = self.tau_nm, self._limit
         for leg, Wi in ((0, Wl), (1, Wd - Wl)):
-            t6 = self._rows[leg] @ Wi
+            t6 = rows[leg] @ Wi
             g = geo[leg]
-            b = self._sole_bounds(leg, g, g[5])
+            b = self._sole_bounds(leg, g, g["foot_load_n"])
             t6[4] = _within(t6[4], b[0], b[1])
             t6[5] = _within(t6[5], b[2], b[3])
             t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
@@ -688,11 +647,15 @@ class TurkeyWalking3D:
                 tau[ia[j]] = _clip(t6[j], lim[ia[j]])
             self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
-    def _swing_torques(self, leg, t_s, g, q, v, R, yaw, omega, lin) -> np.ndarray:
+    def _swing_torques(self, leg, t_s, g, q, v, R, yaw, omega) -> np.ndarray:
         P = self.params
         G = P.swing
         if self._need_start[leg]:
-            self._swing_start[leg] = (g[0], g[1], g[2])
+            self._swing_start[leg] = (
+                g["pitch_axis_ahead_of_body_m"],
+                g["pitch_axis_left_of_body_m"],
+                g["pitch_axis_above_body_m"],
+            )
             self._need_start[leg] = False
         x0, y0, z0 = self._swing_start[leg]
         sp = self._swing_of_leg[leg]
@@ -700,8 +663,9 @@ class TurkeyWalking3D:
         T = sp.swing_time_s
         dt = self.dt_s
         z_end = -(P.hip_height_m - self.ankle_above_sole_m) - G.end_below_sole_m
-        side = 1.0 - 2.0 * leg
         yaw_joint = P.yaw_desired_rad - yaw
+        geometry = self.sensing.geometry[leg]
+        lengths = self.sensing.legs[leg].lengths_m
         traj = np.empty(3)
         out = (self._ik0, self._ik1)
         R_next = (
@@ -725,7 +689,7 @@ class TurkeyWalking3D:
             traj[0] = xa
             traj[1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
             traj[2] = za
-            _swing_targets(traj, yk, Rk, side, P.yaw_desired_rad - yk, self.geom, out[k])
+            swing_targets_into(traj, yk, Rk, P.yaw_desired_rad - yk, geometry, lengths, out[k])
         i = self._q_leg[leg]
         iv = self._v_leg[leg]
         q6 = q[i : i + 6]
@@ -736,7 +700,7 @@ class TurkeyWalking3D:
         t6 = kp * (out[0] - q6) + kd * ((out[1] - out[0]) / dt - v6)
         t6[0] = kp[0] * (yaw_joint - q6[0]) - kd[0] * v6[0]
         if self.leg_state[leg] == LegState.TOE_OFF:
-            b = self._sole_bounds(leg, g, g[5])
+            b = self._sole_bounds(leg, g, g["foot_load_n"])
             t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
 
@@ -748,7 +712,7 @@ class TurkeyWalking3D:
             other = geo[1 - leg]
             state = self._state_now(t_s, other, geo[leg], vx, vy, roll, roll_rate, pitch)
             state = replace(
-                state, swing_hip_left_of_hip_m=(1.0 - 2.0 * leg) * self.geom[0] * self._R[1, 1]
+                state, swing_hip_left_of_hip_m=(1.0 - 2.0 * leg) * self.hip_half_m * self._R[1, 1]
             )
             self._swing_of_leg[leg] = update(state)
 
@@ -759,15 +723,16 @@ class TurkeyWalking3D:
         return TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
-            hip_height_m=stance[3],
-            landed_ankle_ahead_of_hip_m=stance[0],
-            step_length_m=stance[0] - swing[0],
+            hip_height_m=stance["body_above_sole_m"],
+            landed_ankle_ahead_of_hip_m=stance["pitch_axis_ahead_of_body_m"],
+            step_length_m=stance["pitch_axis_ahead_of_body_m"]
+            - swing["pitch_axis_ahead_of_body_m"],
             last_stance_time_s=self._last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=lever * math.sin(pitch),
             hip_lateral_speed_mps=vy,
             com_left_of_hip_m=-lever * math.sin(roll) * math.cos(pitch),
-            landed_ankle_left_of_hip_m=stance[1],
+            landed_ankle_left_of_hip_m=stance["pitch_axis_left_of_body_m"],
             body_roll_rad=roll,
             body_roll_rate_radps=roll_rate,
             lateral_offset_m=self._lateral_offset_m,
@@ -781,19 +746,23 @@ class TurkeyWalking3D:
             g = geo[leg]
             sp = self._swing_of_leg[leg]
             other = old[1 - leg]
-            if other == LegState.SUPPORT and geo[1 - leg][5] <= P.support_load_n:
+            if other == LegState.SUPPORT and geo[1 - leg]["foot_load_n"] <= P.support_load_n:
                 other = LegState.LANDING  # landed, but bounced off: not yet a support
             # A 3D foot may land on its toe or an edge: in the air, the whole foot's load is
             # the touchdown signal; on the ground, the heel's is the toe-off signal.
-            heel = g[4] if old[leg] in (LegState.SUPPORT, LegState.TOE_OFF) else g[5]
+            heel = (
+                g["heel_load_n"]
+                if old[leg] in (LegState.SUPPORT, LegState.TOE_OFF)
+                else g["foot_load_n"]
+            )
             new = next_leg_state(
                 P.gait,
                 old[leg],
                 t_s - self._entered_s[leg],
                 t_s - self._left_support_s[leg],
                 heel,
-                g[5],
-                g[0],
+                g["foot_load_n"],
+                g["pitch_axis_ahead_of_body_m"],
                 other,
                 sp.swing_time_s,
             )
@@ -828,17 +797,17 @@ class TurkeyWalking3D:
             t_s=t_s,
             hip_speed_mps=vx,
             step_mean_speed_mps=step_speed,
-            hip_height_m=g[3],
-            landed_ankle_ahead_of_hip_m=g[0],
-            step_length_m=g[0] - other[0],
+            hip_height_m=g["body_above_sole_m"],
+            landed_ankle_ahead_of_hip_m=g["pitch_axis_ahead_of_body_m"],
+            step_length_m=g["pitch_axis_ahead_of_body_m"] - other["pitch_axis_ahead_of_body_m"],
             last_stance_time_s=self._last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=lever * math.sin(pitch),
             hip_lateral_speed_mps=vy,
             step_mean_lateral_speed_mps=step_lateral,
             com_left_of_hip_m=-lever * math.sin(roll) * math.cos(pitch),
-            landed_ankle_left_of_hip_m=g[1],
-            swing_hip_left_of_hip_m=other_side * self.geom[0] * R[1, 1],
+            landed_ankle_left_of_hip_m=g["pitch_axis_left_of_body_m"],
+            swing_hip_left_of_hip_m=other_side * self.hip_half_m * R[1, 1],
             body_roll_rad=roll,
             body_roll_rate_radps=roll_rate,
             lateral_offset_m=self._lateral_offset_m,

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from biped.control.leg3d_kernel import euler_zyx, quaternion_matrix, swing_ik
+from biped.control.spatial_leg import SpatialLeg, base_rpy
 from biped.dynamics.terrain import Terrain
 from biped.robots.robot import Robot
 
@@ -46,25 +46,13 @@ def start_state_3d(
     reach = hip_height_m - ankle_above_sole - spec.hip_pitch_below_roll_m
     if not 0.3 < reach < spec.thigh_length_m + spec.shin_length_m:
         raise ValueError(f"hip_height_m = {hip_height_m} m is out of the legs' reach")
-    geom = np.array(
-        [
-            spec.hip_spacing_half_m,
-            spec.hip_pitch_below_roll_m,
-            spec.thigh_length_m,
-            spec.shin_length_m,
-            spec.ankle_roll_below_pitch_m,
-            spec.sole_below_ankle_m,
-        ]
-    )
     q = robot.neutral_configuration()
     q[2] = hip_height_m
-    out = np.zeros(6)
-    for side, sign in (("left", 1.0), ("right", -1.0)):
-        hip = np.array([0.0, sign * spec.hip_spacing_half_m, hip_height_m])
-        target = hip - np.array([0.0, 0.0, hip_height_m - ankle_above_sole])
-        swing_ik(target, hip, np.eye(3), 0.0, geom, out)
-        i = robot.joint_q_index(f"{side}_hip_yaw")
-        q[i : i + 6] = out
+    # The hip point is at the body origin's height; the ankle point the sole's depth above z = 0.
+    ankle_in_hip = np.array([0.0, 0.0, spec.sole_below_ankle_m - hip_height_m])
+    for side in ("left", "right"):
+        leg = SpatialLeg(robot, side)
+        q[leg.q_index] = leg.swing_ik(ankle_in_hip, np.zeros(3))
     v = np.zeros(robot.nv)
     v[0] = speed_mps
     v[1] = sway_mps if first_stance == "left" else -sway_mps
@@ -73,9 +61,7 @@ def start_state_3d(
 
 def body_angles(q: np.ndarray) -> tuple[float, float, float]:
     """(roll, pitch, yaw) of the free-flyer base (rad)."""
-    R = np.empty((3, 3))
-    quaternion_matrix(q[3], q[4], q[5], q[6], R)
-    return euler_zyx(R)
+    return base_rpy(q, 3)
 
 
 class FallCheck3D:

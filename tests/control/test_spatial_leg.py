@@ -10,7 +10,10 @@ from biped.control.spatial_leg import (
     LEG_JOINTS,
     LegPairSensing,
     SpatialLeg,
+    base_rpy,
     single_support_into,
+    swing_ik_into,
+    swing_ik_rotation_into,
 )
 from biped.control.vmc import FrameVMC
 from biped.robots import build_robot, make_robot, vary
@@ -473,6 +476,16 @@ def test_sensing_both_legs_in_one_call_equals_pinocchio(m2):
                 from_hip,
                 atol=1e-12,
             )
+            pitch_axis = data.oMf[m2.frame_id(f"{side}_ankle_pitch")].translation
+            np.testing.assert_allclose(
+                [
+                    s["pitch_axis_ahead_of_body_m"],
+                    s["pitch_axis_left_of_body_m"],
+                    s["pitch_axis_above_body_m"],
+                ],
+                heading @ (pitch_axis - origin),
+                atol=1e-12,
+            )
             sole = data.oMf[m2.frame_id(leg.sole_frame)].translation
             assert s["body_above_sole_m"] == pytest.approx(origin[2] - sole[2], abs=1e-12)
             points = list(m2.contact_points_of(side))
@@ -510,3 +523,38 @@ def test_single_support_solves_the_ankle_rows(m2):
         np.testing.assert_allclose(tau, leg.stance_torques(q, wrench), atol=1e-9)
         assert tau[4] == pytest.approx(pitch, abs=1e-9)
         assert tau[5] == pytest.approx(roll, abs=1e-9)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_swing_ik_of_a_rotation_reaches_the_pitch_axis_target_with_the_sole_level(m2, side):
+    """The rotation-matrix entry with ``pitch_axis``: Pinocchio puts the ankle pitch joint's
+    origin on the target (1e-12) and the sole level; without ``pitch_axis`` it is swing_ik."""
+    leg = SpatialLeg(m2, side)
+    data = m2.model.createData()
+    hip, pitch_joint, sole = (
+        m2.frame_id(f) for f in (f"{side}_hip_yaw", f"{side}_ankle_pitch", leg.sole_frame)
+    )
+    rng = np.random.default_rng(23)
+    out, reference = np.empty(6), np.empty(6)
+    for _ in range(300):
+        target = rng.uniform([-0.3, -0.2, -0.8], [0.3, 0.2, -0.5])
+        rpy = rng.uniform([-0.4, -0.4, -np.pi], [0.4, 0.4, np.pi])
+        yaw = rng.uniform(-0.6, 0.6)
+        rotation = pin.rpy.rpyToMatrix(*rpy)
+        swing_ik_rotation_into(target, rotation, yaw, leg.geometry, leg.lengths_m, True, out)
+        pin.framesForwardKinematics(m2.model, data, _pose(m2, leg, rpy, out))
+        reached = data.oMf[pitch_joint].translation - data.oMf[hip].translation
+        np.testing.assert_allclose(reached, target, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(data.oMf[sole].rotation[:, 2], [0, 0, 1], rtol=0, atol=1e-12)
+        swing_ik_rotation_into(target, rotation, yaw, leg.geometry, leg.lengths_m, False, out)
+        swing_ik_into(target, rpy, yaw, leg.geometry, leg.lengths_m, reference)
+        np.testing.assert_allclose(out, reference, rtol=0.0, atol=1e-12)
+
+
+def test_base_rpy_inverts_the_rotation(m2):
+    rng = np.random.default_rng(24)
+    q = m2.neutral_configuration()
+    for _ in range(100):
+        rpy = rng.uniform([-3.0, -1.5, -3.0], [3.0, 1.5, 3.0])
+        q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(*rpy)).coeffs()
+        np.testing.assert_allclose(base_rpy(q, 3), rpy, rtol=0.0, atol=1e-12)

@@ -17,9 +17,9 @@ from biped.control.lateral_placement import (
     RaibertLateral,
     SpatialPlacement,
 )
-from biped.control.leg3d_kernel import stance_rows
 from biped.control.placement import FixedPlacement, TouchdownState
 from biped.control.presets import make_controller_3d
+from biped.control.spatial_leg import SpatialLeg
 from biped.control.turkey3d import (
     COMPENSATED_SWING_JOINTS,
     LEG_JOINTS,
@@ -76,11 +76,12 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankles_their_local_t
     assert c.leg_state == [LegState.SUPPORT, LegState.SWING]
     names = robot.actuated_joints
     right = [names.index(f"right_{j}") for j in ("hip_yaw", "hip_roll", "hip_pitch")]
-    rows = np.empty((6, 6))
-    stance_rows(q[:3].copy(), c._pts[0], c._axes[0], rows)
+    rows = SpatialLeg(robot, "left").relative_jacobian(q).T
     stance = tau[[names.index(f"left_{j}") for j in LEG_JOINTS]]
-    # The stance leg's torques put W on the body, plus the swing hip's moment to cancel.
-    swing_moment = sum(tau[right[j]] * c._axes[1][j] for j in COMPENSATED_SWING_JOINTS)
+    # The stance leg's torques put W on the body, plus the swing hip's moment to cancel; the
+    # swing hip joint j turns about a_j, the last three entries of -J_rel[:, j].
+    swing_axes = -SpatialLeg(robot, "right").relative_jacobian(q)[3:6].T
+    swing_moment = sum(tau[right[j]] * swing_axes[j] for j in COMPENSATED_SWING_JOINTS)
     wrench = np.linalg.solve(rows, stance)
     expected = c.wrench.copy()
     expected[3:] += swing_moment
