@@ -249,6 +249,8 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     pushes = _pushes_of(args.push, robot)
+    if args.push_search is not None:
+        return _push_search(args, robot)
     _compile_note()
     controller = None
     if args.controller == "learned":
@@ -268,6 +270,51 @@ def _walk(args: argparse.Namespace) -> int:
         pushes=pushes,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
+    _print_report(report, args.json)
+    return 0
+
+
+def _push_search(args: argparse.Namespace, robot: Robot) -> int:
+    """``walk --push-search DIRECTION``: larger pushes, per direction, until the robot falls."""
+    from biped.console import note
+    from biped.tasks.push_search import PUSH_AT_S, STEP_NS, directions_of, push_search
+
+    others = [flag for flag, given in (("--push", args.push), ("--plot", args.plot),
+              ("--agent", args.agent)) if given]  # fmt: skip
+    if others or args.controller == "learned" or args.terrain != "flat":
+        given = others + (["--controller learned"] if args.controller == "learned" else [])
+        given += [] if args.terrain == "flat" else ["--terrain"]
+        raise ValueError(
+            f"--push-search walks a preset controller on flat ground; drop {', '.join(given)}"
+        )
+    directions = directions_of(robot, args.push_search, "--push-search")
+    if not args.duration > PUSH_AT_S:
+        raise ValueError(
+            f"--duration must be longer than the push's time {PUSH_AT_S:g} s, got {args.duration}"
+        )
+    _compile_note()
+
+    def progress(trial: dict) -> None:
+        outcome = f"fell at {trial['walked_s']:g} s" if trial["fell"] else "walked on"
+        note(f"{trial['direction']} {trial['impulse_ns']:g} N s: {outcome}")
+
+    t0 = time.perf_counter()
+    searches = [
+        push_search(robot, args.controller, args.speed, d, args.duration, on_trial=progress)
+        for d in directions
+    ]
+    report = {
+        "robot": robot.name,
+        "controller": args.controller,
+        "desired_speed_mps": float(args.speed),
+        "duration_s": float(args.duration),
+        "push_at_s": PUSH_AT_S,
+        "step_ns": STEP_NS,
+        "largest_survived_ns": {s["direction"]: s["largest_survived_ns"] for s in searches},
+        "fell_at_ns": {s["direction"]: s["fell_at_ns"] for s in searches},
+        "trials": {s["direction"]: s["trials"] for s in searches},
+        "wall_s": round(time.perf_counter() - t0, 3),
+    }
     _print_report(report, args.json)
     return 0
 
@@ -948,6 +995,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--push", action="append", default=[], metavar="T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]",
         help="push the trunk at T_S s with an impulse of IMPULSE_X_NS N s forward (negative: "
         "backward) and IMPULSE_Y_NS sideways (3D robots), over 0.1 s; repeatable",
+    )  # fmt: skip
+    walk.add_argument(
+        "--push-search", metavar="DIRECTION",
+        help="forward, backward, left, right (3D robots) or all: walk --duration S again and "
+        "again with one push at 5 s, 5 N s and then 1 N s more each time until the robot falls; "
+        "prints each trial, and the largest impulse survived per direction (N s)",
     )  # fmt: skip
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
     walk.add_argument("--json", action="store_true", help="print one JSON object")

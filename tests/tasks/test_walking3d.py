@@ -1,4 +1,5 @@
-"""M2 walks under 3D Turkey Walking: a 10 s walk in the default suite, 100 s at three speeds slow.
+"""M2 walks under 3D Turkey Walking: a 10 s walk in the default suite, 100 s at three speeds slow;
+halving the physics step barely moves it.
 
 The measures are the issue's: no fall, the body within 1 m of its walking line, the heading
 within 0.3 rad of the start's, and the commanded speed kept.
@@ -48,3 +49,22 @@ def test_m2_walks_10_s_at_half_a_metre_per_second_with_the_capture_point(m2):
 def test_m2_walks_100_s_with_the_capture_point(m2, speed_mps):
     result, controller = _walk(m2, speed_mps, 100.0)
     _check(result, controller, speed_mps, 100.0)
+
+
+def _distance(robot, duration_s: float, dt_s: float) -> float:
+    controller = make_controller_3d(robot, "capture-point", 0.5)
+    result = walk(robot, controller, duration_s, dt_s=dt_s)
+    assert not result.fell, result.fall_reason
+    return result.distance_m
+
+
+def test_halving_the_time_step_changes_the_distance_of_a_5_s_walk_by_less_than_2_percent(m2):
+    coarse, fine = _distance(m2, 5.0, 5e-4), _distance(m2, 5.0, 2.5e-4)
+    assert abs(coarse - fine) <= 0.02 * abs(fine)  # 2.819 m against 2.825 m
+
+
+@pytest.mark.slow
+def test_halving_the_time_step_changes_the_distance_walked_in_20_s_by_less_than_2_percent(m2):
+    """The default walk (``biped walk m2``: capture point, 0.5 m/s, 20 s) at 0.5 and 0.25 ms."""
+    coarse, fine = _distance(m2, 20.0, 5e-4), _distance(m2, 20.0, 2.5e-4)
+    assert abs(coarse - fine) <= 0.02 * abs(fine)  # 11.404 m against 11.382 m
