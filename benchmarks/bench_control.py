@@ -7,18 +7,24 @@ Prints one JSON object per robot (Spring Flamingo, then M2), each with ``robot``
 - ``real_time_factor``: simulated seconds per wall second of the closed-loop walk (controller at
   1 kHz, physics at 2 kHz);
 - ``physics_only_real_time_factor``: the same run's torques replayed open loop, physics alone;
-- ``physics_us_per_control_period`` beside ``controller_us_per_tick``.
+- ``physics_us_per_control_period`` beside ``controller_us_per_tick``;
+- for M2, ``python_tick_us_per_tick``: the same replay through the readable Python tick
+  (``TurkeyWalking3D(fast=False)``), and ``kernel_speedup``, its ratio to the Numba tick;
+- ``load_average_1min``: the machine's load when the robot's figures were taken (2 cores shared).
 
-M2 does not walk for long yet (see ``docs/turkey-walking-3d.md``): its figures are measured over
-the ticks it walked (``walked_s``), however short.
+M2 walks under ``--controller-3d`` (``capture-point`` by default, the preset that walks 100 s;
+see ``docs/turkey-walking-3d.md``); a walk that falls is measured over the ticks it walked
+(``walked_s``).
 
-Run: ``python benchmarks/bench_control.py [--duration 20] [--controller raibert] [--speed 0.7]``
+Run: ``python benchmarks/bench_control.py [--duration 20] [--controller raibert] [--speed 0.7]
+[--controller-3d capture-point]``
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -33,14 +39,15 @@ from biped.tasks.walking3d import start_state_3d
 def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="walk length (s)")
-    parser.add_argument("--controller", default="raibert")
+    parser.add_argument("--controller", default="raibert", help="Spring Flamingo's preset")
+    parser.add_argument("--controller-3d", default="capture-point", help="M2's preset")
     parser.add_argument("--speed", type=float, default=0.7, help="desired speed (m/s)")
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
 
     results = [
         measure("spring-flamingo", args.controller, args.speed, args.duration, args.repeats),
-        measure("m2", args.controller, args.speed, args.duration, args.repeats),
+        measure("m2", args.controller_3d, args.speed, args.duration, args.repeats),
     ]
     for out in results:
         print(json.dumps(out, indent=2))
@@ -90,6 +97,18 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
             control(i * 1e-3, qs[i], vs[i], fs[i])
         ctrl.append(time.perf_counter() - t0)
 
+    python_tick = []
+    if not robot.planar:
+        for _ in range(repeats):
+            controller = make()
+            controller.fast = False
+            controller.reset(0.0)
+            control = controller.control
+            t0 = time.perf_counter()
+            for i in range(n):
+                control(i * 1e-3, qs[i], vs[i], fs[i])
+            python_tick.append(time.perf_counter() - t0)
+
     phys = []
     for _ in range(repeats):
         sim.reset(q, v)
@@ -99,7 +118,7 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
             step(taus[i])
         phys.append(time.perf_counter() - t0)
 
-    return {
+    out = {
         "robot": name,
         "controller": controller_name,
         "desired_speed_mps": speed,
@@ -112,7 +131,12 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
         "physics_steps_per_control_period": sim.steps_per_control,
         "real_time_factor": walked / min(closed),
         "physics_only_real_time_factor": n * sim.control_period_s / min(phys),
+        "load_average_1min": os.getloadavg()[0],
     }
+    if python_tick:
+        out["python_tick_us_per_tick"] = 1e6 * min(python_tick) / n
+        out["kernel_speedup"] = min(python_tick) / min(ctrl)
+    return out
 
 
 if __name__ == "__main__":

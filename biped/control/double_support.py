@@ -13,12 +13,14 @@ With ``F_L = w_L F + d`` and ``F_R = w_R F - d`` the optimum solves the 3x3 syst
     (c_L c_L^T + c_R c_R^T + 2 eps I) d = -c_L e_L + c_R e_R,    e_i = c_i . (w_i F) - tau_i*
 
 When the legs are parallel (``c_L = c_R``) only the sum of the ankle torques is set by ``F``; the
-solution then shares the error equally.
+solution then shares the error equally. :func:`split_wrench_spatial` is the same for a 3D biped's
+6D wrench and two ankle joints per leg.
 """
 
 from __future__ import annotations
 
 import numba
+import numpy as np
 
 
 @numba.njit(cache=True)
@@ -69,3 +71,34 @@ def split_wrench(
     d1 = (m01 * b0 + m11 * b1 + m12 * b2) / det
     d2 = (m02 * b0 + m12 * b1 + m22 * b2) / det
     return wl * fx + d0, wl * fz + d1, wl * my + d2
+
+
+@numba.njit(cache=True)
+def split_wrench_spatial(
+    C_left: np.ndarray,
+    C_right: np.ndarray,
+    wrench: np.ndarray,
+    weight_left: float,
+    tau_left_nm: np.ndarray,
+    tau_right_nm: np.ndarray,
+    eps: float,
+) -> np.ndarray:
+    """The left leg's share ``W_L`` (6,) of the body wrench; ``W_R = W - W_L``.
+
+    ``C_*`` (2, 6) are the rows of ``J^T`` of each leg's two ankle joints. As in the planar
+    :func:`~biped.control.double_support.split_wrench`, the pair is chosen whose ankle torques
+    come closest to the wanted ``tau_*`` (2,), near the split ``w_L W`` only as a tie-break::
+
+        minimise  sum_i |C_i W_i - tau_i|^2 + eps sum_i |W_i - w_i W|^2   s.t.  W_L + W_R = W
+
+    With ``W_L = w_L W + d`` the optimum solves
+    ``(C_L^T C_L + C_R^T C_R + 2 eps I) d = -C_L^T e_L + C_R^T e_R``,
+    ``e_i = C_i (w_i W) - tau_i``.
+    """
+    wl = weight_left
+    wr = 1.0 - weight_left
+    el = wl * (C_left @ wrench) - tau_left_nm
+    er = wr * (C_right @ wrench) - tau_right_nm
+    A = C_left.T @ C_left + C_right.T @ C_right + 2.0 * eps * np.eye(6)
+    b = -(C_left.T @ el) + C_right.T @ er
+    return wl * wrench + np.linalg.solve(A, b)

@@ -36,12 +36,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-import numba
 import numpy as np
 
+from biped.control import turkey3d_kernel as kernel
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
+from biped.control.double_support import split_wrench_spatial
 from biped.control.gait import GaitParameters, LegState, next_leg_state
-from biped.control.lateral_placement import FixedLateral, SpatialPlacement
+from biped.control.lateral_placement import (
+    FixedLateral,
+    InstantaneousCapturePoint,
+    SpatialPlacement,
+)
 from biped.control.placement import (
     FixedPlacement,
     FootPlacementPolicy,
@@ -52,15 +57,20 @@ from biped.control.spatial_leg import (
     LegPairSensing,
     SoleRectangle,
     ankle_torque_bounds_into,
-    base_rotation_into,
     single_support_into,
-    swing_ik_rotation_into,
 )
 from biped.control.swing import ankle_target, minimum_jerk
+from biped.control.turkey3d_kernel import (
+    base_motion_into,
+    predicted_rotation_into,
+    swing_targets_into,
+    yaw_friction_cap_nm,
+)
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
 
+_kernel_tick = kernel.tick
 #: M2's weight (N), the height spring's feed-forward.
 M2_WEIGHT_N = 24.94 * GRAVITY_MPS2
 #: M2's gait thresholds: IHMC's M2 leaves SUPPORT once the heel carries less than 100 N (of a
@@ -235,66 +245,6 @@ class Turkey3DParameters:
             )
 
 
-@numba.njit(cache=True)
-def split_wrench_spatial(
-    C_left: np.ndarray,
-    C_right: np.ndarray,
-    wrench: np.ndarray,
-    weight_left: float,
-    tau_left_nm: np.ndarray,
-    tau_right_nm: np.ndarray,
-    eps: float,
-) -> np.ndarray:
-    """The left leg's share ``W_L`` (6,) of the body wrench; ``W_R = W - W_L``.
-
-    ``C_*`` (2, 6) are the rows of ``J^T`` of each leg's two ankle joints. As in the planar
-    :func:`~biped.control.double_support.split_wrench`, the pair is chosen whose ankle torques
-    come closest to the wanted ``tau_*`` (2,), near the split ``w_L W`` only as a tie-break::
-
-        minimise  sum_i |C_i W_i - tau_i|^2 + eps sum_i |W_i - w_i W|^2   s.t.  W_L + W_R = W
-
-    With ``W_L = w_L W + d`` the optimum solves
-    ``(C_L^T C_L + C_R^T C_R + 2 eps I) d = -C_L^T e_L + C_R^T e_R``,
-    ``e_i = C_i (w_i W) - tau_i``.
-    """
-    wl = weight_left
-    wr = 1.0 - weight_left
-    el = wl * (C_left @ wrench) - tau_left_nm
-    er = wr * (C_right @ wrench) - tau_right_nm
-    A = C_left.T @ C_left + C_right.T @ C_right + 2.0 * eps * np.eye(6)
-    b = -(C_left.T @ el) + C_right.T @ er
-    return wl * wrench + np.linalg.solve(A, b)
-
-
-@numba.njit(cache=True)
-def swing_targets_into(
-    traj_h: np.ndarray,
-    yaw: float,
-    R_b: np.ndarray,
-    yaw_joint: float,
-    geometry: np.ndarray,
-    lengths_m: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """Joint targets (6,) that put the ankle pitch axis at ``traj_h`` (3,): from the body
-    origin, in the heading frame of yaw ``yaw`` (m); ``R_b`` (3, 3) the body's rotation, the
-    hip yaw joint at ``yaw_joint``; ``geometry``, ``lengths_m`` of the leg
-    (:class:`~biped.control.spatial_leg.SpatialLeg`)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    # The hip point from the body origin: R_b (t_hip - t_body), the placements of the hip yaw
-    # joint and of the body frame in the base joint.
-    d = np.empty(3)
-    for i in range(3):
-        hip = 0.0
-        for j in range(3):
-            hip += R_b[i, j] * (geometry[0, 3, j] - geometry[6, 3, j])
-        d[i] = -hip
-    d[0] += c * traj_h[0] - s * traj_h[1]
-    d[1] += s * traj_h[0] + c * traj_h[1]
-    d[2] += traj_h[2]
-    swing_ik_rotation_into(d, R_b, yaw_joint, geometry, lengths_m, True, out)
-
-
 def _clip(x: float, limit: float) -> float:
     return -limit if x < -limit else limit if x > limit else x
 
@@ -316,15 +266,27 @@ class TurkeyWalking3D:
         Chooses each swing in both planes; by default a fixed step under the hip.
     control_period_s : float
         The tick (s); the swing targets' rates are differenced over it.
+    fast : bool
+        Run the tick in Numba (:mod:`biped.control.turkey3d_kernel`, one call per tick, the
+        policy asked from Python at touchdowns only); False runs the methods of this class, the
+        readable twin that the tests hold the kernel to.
 
     Attributes
     ----------
-    leg_state : list of int
-        :class:`LegState` of the left (0) and right (1) leg.
+    leg_state : list of LegState
+        The left (0) and right (1) leg's state.
     touchdowns : list of TouchdownState
         Every touchdown so far.
     steps : int
         Touchdowns so far.
+    swing_params : SwingParameters
+        The policy's last decision: the next swing.
+    swing_of_leg : list of SwingParameters
+        The swing each leg follows (or last followed).
+    tau_nm : numpy.ndarray
+        (n_act,) the last tick's joint torques (N m).
+    wrench : numpy.ndarray
+        (6,) the last body wrench (F, M), world axes at the body origin.
     cop_m : numpy.ndarray
         (2, 2) the centre of pressure each stance foot's last ankle torques demand, in the sole
         frame (x forward, y left, from below the ankle; m); NaN for a leg not in stance.
@@ -336,13 +298,14 @@ class TurkeyWalking3D:
         params: Turkey3DParameters | None = None,
         placement: FootPlacementPolicy | None = None,
         control_period_s: float = 1e-3,
+        fast: bool = True,
     ) -> None:
         if robot.planar or not isinstance(robot.spec, M2Spec):
             raise ValueError(f"TurkeyWalking3D needs a 3D M2-like robot, got {robot.name!r}")
         spec = robot.spec
         self.robot = robot
         self.dt_s = float(control_period_s)
-        self.placement = (
+        self._placement = (
             placement
             if placement is not None
             else SpatialPlacement(FixedPlacement(0.1, 0.35), FixedLateral())
@@ -363,19 +326,46 @@ class TurkeyWalking3D:
             for k in range(2)
         ]
         self._yaw_cap_nm = [0.0, 0.0]
-        self.tau_nm = np.zeros(len(names))
-        self.wrench = np.zeros(6)
-        self.cop_m = np.full((2, 2), np.nan)
+        self.fast = bool(fast)
+        sensing = self.sensing
+        shape = (len(names), sensing.foot_points.shape[1], sensing.heel_points.shape[1])
+        if shape != (kernel.N_ACTUATED, kernel.N_FOOT_POINTS, kernel.N_HEEL_POINTS):
+            raise ValueError(
+                f"robot {robot.name!r}: {shape[0]} actuated joints, {shape[1]} contact points "
+                f"per foot, {shape[2]} at the heel; TurkeyWalking3D's kernel needs M2's 12, 4, 2"
+            )
+        self._P = np.zeros(1, kernel.PARAMS_DTYPE)
+        self._S = np.zeros(1, kernel.STATE_DTYPE)
+        # The kernel's arguments: the records' bytes.
+        self._P_bytes = self._P.view(np.uint8)
+        self._S_bytes = self._S.view(np.uint8)
+        # Both ticks write their outputs here, so that these stay the same arrays.
+        self.tau_nm = self._S["tau_nm"][0]
+        self.wrench = self._S["wrench"][0]
+        self.cop_m = self._S["cop_m"][0]
         self._R = np.zeros((3, 3))
+        self._omega = np.zeros(3)
+        self._R_next = np.zeros((3, 3))
         self._ik0 = np.zeros(6)
         self._ik1 = np.zeros(6)
         self._t6 = np.zeros(6)
+        self._hip = np.zeros(3)
         self._sole = SoleRectangle.from_spec(spec).array
         self._bounds = np.zeros(4)
         self.params = params if params is not None else Turkey3DParameters()
         self.reset()
 
     # -- parameters ------------------------------------------------------------------------------
+
+    @property
+    def placement(self) -> FootPlacementPolicy:
+        """The foot-placement policy; a new one takes effect at the next decision."""
+        return self._placement
+
+    @placement.setter
+    def placement(self, placement: FootPlacementPolicy) -> None:
+        self._placement = placement
+        self._pack_kernel_params()
 
     @property
     def params(self) -> Turkey3DParameters:
@@ -393,6 +383,95 @@ class TurkeyWalking3D:
         self._params = params
         self._kp = np.array(params.swing.kp_nm_per_rad)
         self._kd = np.array(params.swing.kd_nms_per_rad)
+        self._pack_kernel_params()
+
+    def _pack_kernel_params(self) -> None:
+        """The kernel's parameter record from the params, the robot and the placement."""
+        P = self.params
+        p = self._P[0]
+        spec = self.robot.spec
+        sensing = self.sensing
+        scalars = {
+            "dt_s": self.dt_s,
+            "desired_speed_mps": P.desired_speed_mps,
+            "hip_height_m": P.hip_height_m,
+            "height_stiffness_n_per_m": P.height.stiffness_n_per_m,
+            "height_damping_ns_per_m": P.height.damping_ns_per_m,
+            "height_feedforward_n": P.height.feedforward_n,
+            "pitch_desired_rad": P.pitch_desired_rad,
+            "yaw_desired_rad": P.yaw_desired_rad,
+            "ankle_pitch_gain_nms_per_m": P.ankle_pitch_gain_nms_per_m,
+            "ankle_roll_gain_nms_per_m": P.ankle_roll_gain_nms_per_m,
+            "cop_margin_m": P.cop_margin_m,
+            "toe_off_ankle_torque_nm": P.toe_off_ankle_torque_nm,
+            "split_eps": P.split_eps,
+            "support_load_n": P.support_load_n,
+            "yaw_friction_m": P.yaw_friction_m,
+            "yaw_friction_coefficient": P.yaw_friction_coefficient,
+            "velocity_filter_s": P.velocity_filter_s,
+            "clearance_m": P.swing.clearance_m,
+            "end_below_sole_m": P.swing.end_below_sole_m,
+            "extend_rate_mps": P.swing.extend_rate_mps,
+            "landing_gain_scale": P.swing.landing_gain_scale,
+            "ankle_above_sole_m": self.ankle_above_sole_m,
+            "sole_below_ankle_m": spec.sole_below_ankle_m,
+            "ankle_roll_below_pitch_m": spec.ankle_roll_below_pitch_m,
+            "hip_half_m": self.hip_half_m,
+            "com_lever_m": spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg,
+        }
+        for name in ("pitch", "roll", "yaw"):
+            component = getattr(P, name)
+            scalars[f"{name}_stiffness_nm_per_rad"] = component.stiffness_nm_per_rad
+            scalars[f"{name}_damping_nms_per_rad"] = component.damping_nms_per_rad
+            scalars[f"{name}_feedforward_nm"] = component.feedforward_nm
+        for name in (
+            "min_support_time_s",
+            "toe_off_heel_force_n",
+            "behind_m",
+            "max_toe_off_time_s",
+            "liftoff_force_n",
+            "min_swing_time_s",
+            "touchdown_heel_force_n",
+        ):
+            scalars[name] = getattr(P.gait, name)
+        # The capture point runs inside the kernel; any other per-tick policy from Python.
+        icp = self.placement if type(self.placement) is InstantaneousCapturePoint else None
+        p["capture_point"] = icp is not None
+        update = getattr(self.placement, "update", None)
+        self._python_update = update if icp is None else None
+        if icp is not None:
+            for name in (
+                "stance_time_s",
+                "swing_time_s",
+                "gain_s",
+                "half_width_m",
+                "min_end_m",
+                "max_end_m",
+                "min_outward_m",
+                "max_outward_m",
+                "min_separation_m",
+                "line_time_constant_s",
+                "max_line_speed_mps",
+            ):
+                scalars[f"icp_{name}"] = getattr(icp, name)
+        for name, value in scalars.items():
+            p[name] = value
+        p["compensate_swing_hip"] = P.compensate_swing_hip
+        p["ground_speed_matching"] = P.ground_speed_matching
+        p["kp"] = self._kp
+        p["kd"] = self._kd
+        p["limit_nm"] = self._limit
+        p["act"] = np.array(self._act)
+        p["q_index"] = sensing.q_index
+        p["v_index"] = np.stack([leg.v_index for leg in sensing.legs])
+        p["geometry"] = sensing.geometry
+        p["lengths_m"] = np.stack([leg.lengths_m for leg in sensing.legs])
+        p["axes"] = sensing.axes
+        p["quat_index"] = sensing.quat_index
+        p["foot_points"] = sensing.foot_points
+        p["heel_points"] = sensing.heel_points
+        p["point_xy_m"] = np.stack(self._point_xy)
+        p["sole"] = self._sole
 
     @property
     def desired_speed_mps(self) -> float:
@@ -410,8 +489,8 @@ class TurkeyWalking3D:
         if first_swing not in SIDES:
             raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
         swing = SIDES.index(first_swing)
-        self.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
-        self.leg_state[swing] = LegState.SWING
+        self._leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        self._leg_state[swing] = LegState.SWING
         self._entered_s = [t_s, t_s]
         self._left_support_s = [t_s, t_s]
         self._support_since_s = [t_s, t_s]
@@ -421,7 +500,7 @@ class TurkeyWalking3D:
         self._need_start = [False, False]
         self._need_start[swing] = True
         self.touchdowns: list[TouchdownState] = []
-        self.steps = 0
+        self._steps = 0
         P = self.params
         hip_y = (1.0 if swing == 0 else -1.0) * self.hip_half_m
         td = TouchdownState(
@@ -446,6 +525,64 @@ class TurkeyWalking3D:
         self._v_filt: list[float] | None = None
         self._line_origin: tuple[float, float] | None = None
         self._lateral_offset_m = 0.0
+        self._reset_kernel_state(t_s, swing)
+
+    def _reset_kernel_state(self, t_s: float, swing: int) -> None:
+        """The kernel's state record as :meth:`reset` leaves the Python tick's attributes."""
+        S = self._S
+        S[0] = np.zeros((), S.dtype)
+        st = S[0]
+        st["leg_state"] = [int(x) for x in self._leg_state]
+        for name in ("entered_s", "left_support_s", "support_since_s"):
+            st[name] = t_s
+        st["last_stance_time_s"] = self._last_stance_time_s
+        st["last_td_t_s"] = t_s
+        st["need_start"][swing] = 1
+        for leg in (0, 1):
+            self._write_swing(leg, self.swing_params)
+        self._write_next_swing(self.swing_params)
+        st["cop_m"] = np.nan
+
+    def _write_swing(self, leg: int, swing: SwingParameters) -> None:
+        st = self._S[0]
+        st["swing_end_x_m"][leg] = swing.end_ahead_of_hip_m
+        st["swing_end_y_m"][leg] = swing.end_left_of_hip_m
+        st["swing_time_s"][leg] = swing.swing_time_s
+
+    def _write_next_swing(self, swing: SwingParameters) -> None:
+        st = self._S[0]
+        st["next_end_x_m"] = swing.end_ahead_of_hip_m
+        st["next_end_y_m"] = swing.end_left_of_hip_m
+        st["next_swing_time_s"] = swing.swing_time_s
+
+    # -- state, read from whichever tick runs ------------------------------------------------------
+
+    @property
+    def leg_state(self) -> list[LegState]:
+        """The left and the right leg's :class:`LegState`."""
+        if self.fast:
+            return [LegState(int(x)) for x in self._S[0]["leg_state"]]
+        return self._leg_state
+
+    @property
+    def steps(self) -> int:
+        """Touchdowns so far."""
+        return int(self._S[0]["steps"]) if self.fast else self._steps
+
+    @property
+    def swing_of_leg(self) -> list[SwingParameters]:
+        """The swing each leg follows (or last followed)."""
+        if not self.fast:
+            return list(self._swing_of_leg)
+        st = self._S[0]
+        return [
+            SwingParameters(
+                float(st["swing_end_x_m"][leg]),
+                float(st["swing_time_s"][leg]),
+                float(st["swing_end_y_m"][leg]),
+            )
+            for leg in (0, 1)
+        ]
 
     # -- the tick --------------------------------------------------------------------------------
 
@@ -468,15 +605,21 @@ class TurkeyWalking3D:
         point_force_n : numpy.ndarray
             (n_points, 3) ground force on each contact point (N).
         """
+        if self.fast:
+            if self._python_update is None:
+                # The whole tick in one call (the common case, kept short: it runs at 1 kHz).
+                if _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes) >= 0:
+                    self._touchdown_fast()
+                return self.tau_nm
+            return self._control_fast(t_s, q, v, point_force_n)
         P = self.params
         body, legs, rows = self.sensing.sense(q, v, point_force_n)
         b = body[0]
         roll, pitch, yaw = b["roll_rad"], b["pitch_rad"], b["yaw_rad"]
         vx, vy = b["forward_speed_mps"], b["lateral_speed_mps"]
         roll_rate, pitch_rate = b["roll_rate_radps"], b["pitch_rate_radps"]
-        R = self._R
-        base_rotation_into(q, self.sensing.quat_index, R)
-        omega = R @ v[3:6]
+        R, omega = self._R, self._omega
+        base_motion_into(q, v, R, omega)
         cy, sy = math.cos(yaw), math.sin(yaw)
         base = q[0:3]
         if self._line_origin is None:
@@ -545,24 +688,67 @@ class TurkeyWalking3D:
             self._double_support(geo, rows, W, vx, vy)
         return tau
 
+    # -- the fast tick (biped.control.turkey3d_kernel) -------------------------------------------
+
+    def _control_fast(
+        self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
+    ) -> np.ndarray:
+        """The kernel's tick in two halves, the policy's ``update`` asked in between."""
+        P, S = self._P_bytes, self._S_bytes
+        landed = kernel.tick_begin(t_s, q, v, point_force_n, P, S)
+        if landed >= 0:
+            self._touchdown_fast()
+        self._update_swings_fast(t_s)
+        kernel.tick_end(t_s, q, v, P, S)
+        return self.tau_nm
+
+    def _touchdown_fast(self) -> None:
+        """The policy's decision at the touchdown the kernel reported (its ``td_*`` fields)."""
+        st = self._S[0]
+        td = TouchdownState(**{name: float(st[f"td_{name}"]) for name in kernel.TOUCHDOWN_FIELDS})
+        self.touchdowns.append(td)
+        self.swing_params = self.placement.choose(td)
+        self._write_next_swing(self.swing_params)
+
+    def _update_swings_fast(self, t_s: float) -> None:
+        """:meth:`_update_swings` of a policy that the kernel does not know, from the kernel's
+        state."""
+        st = self._S[0]
+        legs = st["legs"]
+        body = st["body"][0]
+        vfx, vfy = (float(x) for x in st["v_filt_mps"])
+        for leg in (0, 1):
+            if st["leg_state"][leg] == LegState.SUPPORT:
+                continue
+            state = self._policy_view(
+                t_s,
+                legs[1 - leg],
+                legs[leg],
+                vfx,
+                vfy,
+                float(body["roll_rad"]),
+                float(body["roll_rate_radps"]),
+                float(body["pitch_rad"]),
+                float(st["last_stance_time_s"]),
+                float(st["lateral_offset_m"]),
+                (1.0 - 2.0 * leg) * self.hip_half_m * float(st["rotation"][1, 1]),
+            )
+            self._write_swing(leg, self._python_update(state))
+
     # -- pieces of the tick ----------------------------------------------------------------------
 
     def _yaw_friction_cap(self, leg: int, point_force_n: np.ndarray, load_n: float) -> float:
         """The yaw torque a stance foot holds by friction (N m): ``mu sum_i N_i |r_i - r_cop|``
         about the centre of pressure, or ``yaw_friction_m`` times the load."""
         P = self.params
-        if P.yaw_friction_coefficient <= 0.0:
-            return P.yaw_friction_m * load_n
-        if load_n <= 0.0:
-            return 0.0
-        n = np.maximum(point_force_n[self._points[leg], 2], 0.0)
-        total = float(n.sum())
-        if total <= 0.0:
-            return 0.0
-        xy = self._point_xy[leg]
-        cop = (n @ xy) / total
-        arm = np.sqrt(((xy - cop) ** 2).sum(axis=1))
-        return P.yaw_friction_coefficient * float(n @ arm)
+        return yaw_friction_cap_nm(
+            point_force_n,
+            self.sensing.foot_points[leg],
+            self._point_xy[leg],
+            load_n,
+            P.yaw_friction_coefficient,
+            P.yaw_friction_m,
+        )
 
     def _sole_bounds(self, leg: int, g, load: float) -> np.ndarray:
         """(pitch low, pitch high, roll low, roll high) ankle torques, N m, that keep the
@@ -668,18 +854,8 @@ class TurkeyWalking3D:
         lengths = self.sensing.legs[leg].lengths_m
         traj = np.empty(3)
         out = (self._ik0, self._ik1)
-        R_next = (
-            R
-            + dt
-            * np.array(
-                [
-                    [0.0, -omega[2], omega[1]],
-                    [omega[2], 0.0, -omega[0]],
-                    [-omega[1], omega[0], 0.0],
-                ]
-            )
-            @ R
-        )
+        R_next = self._R_next
+        predicted_rotation_into(R, omega, dt, R_next)
         for k, (tk, Rk, yk) in enumerate(((t, R, yaw), (t + dt, R_next, yaw + omega[2] * dt))):
             xa, za = ankle_target(
                 tk, T, x0, z0, sp.end_ahead_of_hip_m, z_end, G.clearance_m, G.extend_rate_mps
@@ -689,7 +865,9 @@ class TurkeyWalking3D:
             traj[0] = xa
             traj[1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
             traj[2] = za
-            swing_targets_into(traj, yk, Rk, P.yaw_desired_rad - yk, geometry, lengths, out[k])
+            swing_targets_into(
+                traj, yk, Rk, P.yaw_desired_rad - yk, geometry, lengths, self._hip, out[k]
+            )
         i = self._q_leg[leg]
         iv = self._v_leg[leg]
         q6 = q[i : i + 6]
@@ -709,14 +887,35 @@ class TurkeyWalking3D:
         for leg in (0, 1):
             if self.leg_state[leg] == LegState.SUPPORT:
                 continue
-            other = geo[1 - leg]
-            state = self._state_now(t_s, other, geo[leg], vx, vy, roll, roll_rate, pitch)
-            state = replace(
-                state, swing_hip_left_of_hip_m=(1.0 - 2.0 * leg) * self.hip_half_m * self._R[1, 1]
+            state = self._policy_view(
+                t_s,
+                geo[1 - leg],
+                geo[leg],
+                vx,
+                vy,
+                roll,
+                roll_rate,
+                pitch,
+                self._last_stance_time_s,
+                self._lateral_offset_m,
+                (1.0 - 2.0 * leg) * self.hip_half_m * self._R[1, 1],
             )
             self._swing_of_leg[leg] = update(state)
 
-    def _state_now(self, t_s, stance, swing, vx, vy, roll, roll_rate, pitch) -> TouchdownState:
+    def _policy_view(
+        self,
+        t_s,
+        stance,
+        swing,
+        vx,
+        vy,
+        roll,
+        roll_rate,
+        pitch,
+        last_stance_time_s,
+        lateral_offset_m,
+        swing_hip_left_of_hip_m,
+    ) -> TouchdownState:
         """The policy's view of now, with ``stance`` the leg on the ground."""
         spec = self.robot.spec
         lever = spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg
@@ -727,15 +926,16 @@ class TurkeyWalking3D:
             landed_ankle_ahead_of_hip_m=stance["pitch_axis_ahead_of_body_m"],
             step_length_m=stance["pitch_axis_ahead_of_body_m"]
             - swing["pitch_axis_ahead_of_body_m"],
-            last_stance_time_s=self._last_stance_time_s,
+            last_stance_time_s=last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=lever * math.sin(pitch),
             hip_lateral_speed_mps=vy,
             com_left_of_hip_m=-lever * math.sin(roll) * math.cos(pitch),
             landed_ankle_left_of_hip_m=stance["pitch_axis_left_of_body_m"],
+            swing_hip_left_of_hip_m=swing_hip_left_of_hip_m,
             body_roll_rad=roll,
             body_roll_rate_radps=roll_rate,
-            lateral_offset_m=self._lateral_offset_m,
+            lateral_offset_m=lateral_offset_m,
         )
 
     def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
@@ -814,7 +1014,7 @@ class TurkeyWalking3D:
         )
         self._last_touchdown = (t_s, x_m, y_m)
         self.touchdowns.append(td)
-        self.steps += 1
+        self._steps += 1
         self.swing_params = self.placement.choose(td)
 
 

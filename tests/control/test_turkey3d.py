@@ -185,11 +185,11 @@ def test_a_policy_with_update_is_asked_again_during_the_swing(robot):
     q, v = start_state_3d(robot, speed_mps=0.5)
     c.reset(0.0, first_swing="right")
     c.control(0.0, q, v, _forces(robot, 240.0, 0.0))
-    first = c._swing_of_leg[1]
+    first = c.swing_of_leg[1]
     v[0] = 0.9
     for k in range(1, 60):  # the velocity filter follows within 50 ms
         c.control(k * 1e-3, q, v, _forces(robot, 240.0, 0.0))
-    assert c._swing_of_leg[1].end_ahead_of_hip_m > first.end_ahead_of_hip_m + 0.05
+    assert c.swing_of_leg[1].end_ahead_of_hip_m > first.end_ahead_of_hip_m + 0.05
 
 
 def test_spatial_placement_combines_the_planes():

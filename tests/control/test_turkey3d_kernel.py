@@ -1,0 +1,159 @@
+"""The Numba tick of 3D Turkey Walking against its readable Python twin.
+
+A walk is run in closed loop under the Python tick (``fast=False``) and its sensor readings are
+recorded; the kernel (``fast=True``) is then fed the same readings and must give the same
+torques, wrench, centres of pressure, gait states and touchdowns on every tick.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from biped.control import turkey3d_kernel as kernel
+from biped.control.lateral_placement import InstantaneousCapturePoint
+from biped.control.placement import TouchdownState
+from biped.control.presets import make_controller_3d
+from biped.dynamics import Simulator
+from biped.robots import make_robot
+from biped.tasks.walking import START_SPEED_3D_MPS
+from biped.tasks.walking3d import start_state_3d
+
+#: Torques, wrench and centre of pressure may differ by this much (N m, N, m).
+TOLERANCE = 1e-12
+
+
+@pytest.fixture(scope="module")
+def m2():
+    return make_robot("m2")
+
+
+class _FollowingCapturePoint(InstantaneousCapturePoint):
+    """The capture point as a policy the kernel does not know: asked from Python each tick."""
+
+
+def _record(robot, controller, duration_s: float) -> list[tuple]:
+    """Sensor readings of a closed-loop walk under ``controller`` (until it falls)."""
+    sim = Simulator(robot)
+    sensors = sim.reset(*start_state_3d(robot, START_SPEED_3D_MPS))
+    controller.reset(0.0)
+    readings = []
+    for i in range(int(round(duration_s / sim.control_period_s))):
+        t = i * sim.control_period_s
+        readings.append((t, sensors.q.copy(), sensors.v.copy(), sensors.point_force_n.copy()))
+        sensors = sim.step(controller.control(t, sensors.q, sensors.v, sensors.point_force_n))
+        if sensors.q[2] < 0.6:
+            break
+    return readings
+
+
+def _replay_both(slow, fast, readings) -> int:
+    """Feed both ticks the readings; assert they agree on every tick; the ticks compared."""
+    slow.reset(0.0)
+    fast.reset(0.0)
+    for t, q, v, f in readings:
+        tau_slow = slow.control(t, q, v, f).copy()
+        tau_fast = fast.control(t, q, v, f)
+        assert fast.leg_state == slow.leg_state, t
+        np.testing.assert_allclose(tau_fast, tau_slow, rtol=0.0, atol=TOLERANCE, err_msg=str(t))
+        np.testing.assert_allclose(fast.wrench, slow.wrench, rtol=0.0, atol=TOLERANCE)
+        np.testing.assert_allclose(fast.cop_m, slow.cop_m, rtol=0.0, atol=TOLERANCE)
+    assert fast.steps == slow.steps
+    assert fast.touchdowns == slow.touchdowns
+    assert fast.swing_params == slow.swing_params
+    return len(readings)
+
+
+@pytest.mark.parametrize(
+    ("name", "duration_s", "min_steps"),
+    [("capture-point", 3.0, 6), ("raibert", 2.0, 3), ("m2-reference", 2.0, 3)],
+)
+def test_kernel_tick_equals_the_python_tick_over_a_walk(m2, name, duration_s, min_steps):
+    """Every preset's walk: the kernel equals the Python tick on each of its ticks."""
+    slow = make_controller_3d(m2, name, 0.5)
+    slow.fast = False
+    readings = _record(m2, slow, duration_s)
+    fast = make_controller_3d(m2, name, 0.5)
+    assert fast.fast
+    assert _replay_both(slow, fast, readings) > 1500
+    assert fast.steps >= min_steps  # the walk stepped: both gait transitions were exercised
+
+
+def test_a_policy_the_kernel_does_not_know_is_asked_from_python_each_tick(m2):
+    """A per-tick policy other than InstantaneousCapturePoint itself runs in Python between
+    the kernel's two halves, and the tick still equals the Python tick."""
+    policy = _FollowingCapturePoint(swing_time_s=0.35)
+    slow = make_controller_3d(m2, "capture-point", 0.5)
+    slow.placement = policy
+    slow.fast = False
+    readings = _record(m2, slow, 1.5)
+    fast = make_controller_3d(m2, "capture-point", 0.5)
+    fast.placement = _FollowingCapturePoint(swing_time_s=0.35)
+    assert fast._python_update is not None
+    _replay_both(slow, fast, readings)
+    assert fast.steps >= 2
+
+
+def _random_state(rng: np.random.Generator) -> TouchdownState:
+    left = rng.random() < 0.5
+    side = 1.0 if left else -1.0
+    return TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=rng.uniform(-0.5, 1.5),
+        hip_height_m=rng.uniform(0.0, 1.0),
+        landed_ankle_ahead_of_hip_m=rng.uniform(-0.3, 0.3),
+        step_length_m=0.2,
+        last_stance_time_s=0.3,
+        desired_speed_mps=rng.uniform(0.0, 1.0),
+        hip_lateral_speed_mps=rng.uniform(-0.6, 0.6),
+        landed_ankle_left_of_hip_m=-side * rng.uniform(-0.05, 0.25),
+        swing_hip_left_of_hip_m=side * 0.092 * rng.uniform(0.9, 1.0),
+        lateral_offset_m=rng.uniform(-1.0, 1.0),
+    )
+
+
+def test_kernel_capture_point_equals_the_policy(m2):
+    """:func:`capture_point_update` equals InstantaneousCapturePoint.update bit for bit, with
+    the walking line and the stance-foot separation in play and without."""
+    rng = np.random.default_rng(7)
+    controller = make_controller_3d(m2, "capture-point", 0.5)
+    rules = [
+        InstantaneousCapturePoint(),
+        InstantaneousCapturePoint(min_separation_m=0.12, line_time_constant_s=3.0),
+        InstantaneousCapturePoint(stance_time_s=0.4, gain_s=0.3, min_outward_m=-1.0),
+    ]
+    clipped = separated = 0
+    for rule in rules:
+        controller.placement = rule
+        for _ in range(300):
+            state = _random_state(rng)
+            controller.set_desired_speed(state.desired_speed_mps)
+            expected = rule.update(state)
+            p = controller._P[0]
+            x, y = kernel.capture_point_update(
+                p,
+                state.hip_speed_mps,
+                state.hip_height_m,
+                state.hip_lateral_speed_mps,
+                state.landed_ankle_left_of_hip_m,
+                state.swing_hip_left_of_hip_m,
+                state.lateral_offset_m,
+            )
+            assert (x, y) == (expected.end_ahead_of_hip_m, expected.end_left_of_hip_m)
+            clipped += expected.end_ahead_of_hip_m in (rule.min_end_m, rule.max_end_m)
+            side = math.copysign(1.0, state.swing_hip_left_of_hip_m)
+            gap = side * (expected.end_left_of_hip_m - state.landed_ankle_left_of_hip_m)
+            separated += rule.min_separation_m > 0.0 and gap == pytest.approx(rule.min_separation_m)
+    assert clipped > 10 and separated > 10  # the branches were taken
+
+
+def test_new_parameters_reach_the_kernel(m2):
+    """Assigning params (here the desired speed) repacks the kernel's record."""
+    controller = make_controller_3d(m2, "capture-point", 0.5)
+    controller.set_desired_speed(0.7)
+    assert controller._P[0]["desired_speed_mps"] == 0.7
+    controller.params = replace(controller.params, hip_height_m=0.9)
+    assert controller._P[0]["hip_height_m"] == 0.9
