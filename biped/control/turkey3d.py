@@ -550,10 +550,15 @@ class TurkeyWalking3D:
         st["swing_time_s"][leg] = swing.swing_time_s
 
     def _write_next_swing(self, swing: SwingParameters) -> None:
+        """The policy's decision into the kernel's state (and, for the capture point, what it
+        adds to each swing from its summed step errors until the next decision)."""
         st = self._S[0]
         st["next_end_x_m"] = swing.end_ahead_of_hip_m
         st["next_end_y_m"] = swing.end_left_of_hip_m
         st["next_swing_time_s"] = swing.swing_time_s
+        integral = getattr(self.placement, "integral", None)
+        summed = integral.gain * integral.total if integral is not None else 0.0
+        st["icp_summed_m"] = summed if self._P[0]["capture_point"] else 0.0
 
     # -- state, read from whichever tick runs ------------------------------------------------------
 

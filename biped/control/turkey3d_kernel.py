@@ -194,7 +194,9 @@ def _state_dtype(n_actuated: int) -> np.dtype:
     ``last_stance_time_s``; the last touchdown's time and body position ``last_td_t_s``,
     ``last_td_x_m``, ``last_td_y_m`` (``has_last_td``); the filtered velocity ``v_filt_mps``
     (2,) (``has_v_filt``), the walking line's ``line_origin_m`` (2,) (``has_line``) and
-    ``lateral_offset_m``; ``steps``; the outputs ``tau_nm`` (n_actuated,), ``wrench`` (6,),
+    ``lateral_offset_m``; the capture point's summed step errors ``icp_summed_m`` (m, written
+    by Python after each decision); ``steps``; the outputs ``tau_nm`` (n_actuated,),
+    ``wrench`` (6,),
     ``cop_m`` (2, 2); the sensing ``body`` (1,), ``legs`` (2,) and ``rows`` (2, 6, 6) of
     :func:`~biped.control.spatial_leg.sense_into`, the body ``rotation`` (3, 3) and world
     angular velocity ``omega_radps`` (3,); the last touchdown's ``td_*`` fields
@@ -224,6 +226,7 @@ def _state_dtype(n_actuated: int) -> np.dtype:
         ("line_origin_m", np.float64, (2,)),
         ("has_line", np.bool_),
         ("lateral_offset_m", np.float64),
+        ("icp_summed_m", np.float64),
         ("steps", np.int64),
         ("tau_nm", np.float64, (n_actuated,)),
         ("wrench", np.float64, (6,)),
@@ -404,13 +407,17 @@ def capture_point_update(
     landed_ankle_left_of_hip_m: float,
     swing_hip_left_of_hip_m: float,
     lateral_offset_m: float,
+    summed_m: float,
 ) -> tuple[float, float]:
     """:meth:`~biped.control.lateral_placement.InstantaneousCapturePoint.update` (its fields
-    ``icp_*`` of ``p``): the swing's end (ahead of, left of the hip), m."""
+    ``icp_*`` of ``p``): the swing's end (ahead of, left of the hip), m. ``summed_m``: what the
+    policy adds to the sagittal end from its summed step errors, if it sums them (its
+    ``integral``'s gain times total, changed only at touchdowns); 0 otherwise."""
     w = math.sqrt(GRAVITY_MPS2 / max(hip_height_m, 0.1))
     shrink = 1.0 - math.tanh(0.5 * w * p.icp_stance_time_s)
     vx, vd = hip_speed_mps, p.desired_speed_mps
     x = vx / w - vd / w * shrink + p.icp_gain_s * (vx - vd)
+    x += summed_m
     x = p.icp_min_end_m if x < p.icp_min_end_m else p.icp_max_end_m if x > p.icp_max_end_m else x
     vy = hip_lateral_speed_mps
     if p.icp_line_time_constant_s > 0.0:
@@ -579,6 +586,7 @@ def _update_capture_point_swings(p, s) -> None:
             stance.pitch_axis_left_of_body_m,
             (1.0 - 2.0 * leg) * p.hip_half_m * s.rotation[1, 1],
             s.lateral_offset_m,
+            s.icp_summed_m,
         )
         s.swing_end_x_m[leg] = x
         s.swing_end_y_m[leg] = y

@@ -141,6 +141,7 @@ def test_kernel_capture_point_equals_the_policy(m2):
                 state.landed_ankle_left_of_hip_m,
                 state.swing_hip_left_of_hip_m,
                 state.lateral_offset_m,
+                0.0,
             )
             assert (x, y) == (expected.end_ahead_of_hip_m, expected.end_left_of_hip_m)
             clipped += expected.end_ahead_of_hip_m in (rule.min_end_m, rule.max_end_m)
