@@ -13,8 +13,12 @@ until the heel finds the ground. Both legs in SUPPORT is double support.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from enum import IntEnum
+from functools import cached_property
+
+import numba
+import numpy as np
 
 from biped.validation import check_non_negative_fields
 
@@ -60,6 +64,11 @@ class GaitParameters:
 
     def __post_init__(self) -> None:
         check_non_negative_fields(self)
+
+    @cached_property
+    def thresholds(self) -> np.ndarray:
+        """The fields as a (7,) array in their order: what :func:`leg_state_after` reads."""
+        return np.array([getattr(self, f.name) for f in fields(self)], dtype=np.float64)
 
 
 def next_leg_state(
@@ -113,4 +122,38 @@ def next_leg_state(
         return LegState.SUPPORT
     if state == LegState.SWING and time_since_support_s >= swing_time_s:
         return LegState.LANDING
+    return state
+
+
+@numba.njit(cache=True)
+def leg_state_after(
+    thresholds: np.ndarray,
+    state: int,
+    time_in_state_s: float,
+    time_since_support_s: float,
+    heel_force_n: float,
+    foot_force_n: float,
+    ankle_ahead_of_hip_m: float,
+    other_state: int,
+    swing_time_s: float,
+) -> int:
+    """:func:`next_leg_state` for the Numba ticks of both robots, with the thresholds as
+    :attr:`GaitParameters.thresholds` (7,): the one compiled copy of the state machine."""
+    if state == 0:  # SUPPORT
+        if (
+            time_in_state_s >= thresholds[0]
+            and other_state == 0
+            and heel_force_n < thresholds[1]
+            and ankle_ahead_of_hip_m < -thresholds[2]
+        ):
+            return 1
+        return 0
+    if state == 1:  # TOE_OFF
+        if foot_force_n < thresholds[4] or time_in_state_s >= thresholds[3]:
+            return 2
+        return 1
+    if time_since_support_s >= thresholds[5] and heel_force_n > thresholds[6]:
+        return 0
+    if state == 2 and time_since_support_s >= swing_time_s:  # SWING
+        return 3
     return state

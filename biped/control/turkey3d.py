@@ -424,16 +424,6 @@ class TurkeyWalking3D:
             scalars[f"{name}_stiffness_nm_per_rad"] = component.stiffness_nm_per_rad
             scalars[f"{name}_damping_nms_per_rad"] = component.damping_nms_per_rad
             scalars[f"{name}_feedforward_nm"] = component.feedforward_nm
-        for name in (
-            "min_support_time_s",
-            "toe_off_heel_force_n",
-            "behind_m",
-            "max_toe_off_time_s",
-            "liftoff_force_n",
-            "min_swing_time_s",
-            "touchdown_heel_force_n",
-        ):
-            scalars[name] = getattr(P.gait, name)
         # The capture point runs inside the kernel; any other per-tick policy from Python.
         icp = self.placement if type(self.placement) is InstantaneousCapturePoint else None
         p["capture_point"] = icp is not None
@@ -458,6 +448,7 @@ class TurkeyWalking3D:
             p[name] = value
         p["compensate_swing_hip"] = P.compensate_swing_hip
         p["ground_speed_matching"] = P.ground_speed_matching
+        p["gait_thresholds"] = P.gait.thresholds
         p["kp"] = self._kp
         p["kd"] = self._kd
         p["limit_nm"] = self._limit

@@ -24,8 +24,8 @@ The pieces, in the order of a tick:
 
 1. :func:`tick_begin`: the sensors (:func:`~biped.control.spatial_leg.sense_into`), the walking
    line's offset, the velocity filter, each stance foot's friction-bounded yaw torque, and the
-   per-leg gait state machine (:func:`next_state`, the twin of
-   :func:`~biped.control.gait.next_leg_state`).
+   per-leg gait state machine (:func:`~biped.control.gait.leg_state_after`, the compiled
+   twin of :func:`~biped.control.gait.next_leg_state` that Spring Flamingo's kernel runs too).
 2. :func:`capture_point_update` for each leg in the air, when the policy is the capture point.
 3. :func:`tick_end`: the swing torques (:func:`swing_torques`), the virtual components, and the
    stance torques of single support (:func:`~biped.control.spatial_leg.single_support_into`) or
@@ -40,6 +40,7 @@ import numba
 import numpy as np
 
 from biped.control.double_support import split_wrench_spatial
+from biped.control.gait import leg_state_after
 from biped.control.spatial_leg import (
     BODY_STATE_DTYPE,
     LEG_STATE_DTYPE,
@@ -84,14 +85,6 @@ _SCALARS = (
     "yaw_friction_m",
     "yaw_friction_coefficient",
     "velocity_filter_s",
-    # GaitParameters.
-    "min_support_time_s",
-    "toe_off_heel_force_n",
-    "behind_m",
-    "max_toe_off_time_s",
-    "liftoff_force_n",
-    "min_swing_time_s",
-    "touchdown_heel_force_n",
     # SwingGains3D's trajectory.
     "clearance_m",
     "end_below_sole_m",
@@ -151,7 +144,9 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
 
     Besides the scalars (:data:`_SCALARS`, named as in
     :class:`~biped.control.turkey3d.Turkey3DParameters`): the flags ``compensate_swing_hip``,
-    ``ground_speed_matching``, ``capture_point``; the swing PD gains ``kp``, ``kd`` (6,); the
+    ``ground_speed_matching``, ``capture_point``; the state machine's ``gait_thresholds`` (7,)
+    (:attr:`~biped.control.gait.GaitParameters.thresholds`); the swing PD gains ``kp``,
+    ``kd`` (6,); the
     torque limits ``limit_nm`` (n_actuated,); per leg (first index 0 left, 1 right) the
     actuator ``act``, configuration ``q_index`` and velocity ``v_index`` indices (2, 6), the
     leg's ``geometry`` (2, 7, 4, 3) and IK ``lengths_m`` (2, 4) of
@@ -165,6 +160,7 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
         ("compensate_swing_hip", np.bool_),
         ("ground_speed_matching", np.bool_),
         ("capture_point", np.bool_),
+        ("gait_thresholds", np.float64, (7,)),
         ("kp", np.float64, (6,)),
         ("kd", np.float64, (6,)),
         ("limit_nm", np.float64, (n_actuated,)),
@@ -366,39 +362,6 @@ def swing_targets_into(
 
 
 @numba.njit(cache=True)
-def next_state(
-    p,
-    state: int,
-    time_in_state_s: float,
-    time_since_support_s: float,
-    heel_force_n: float,
-    foot_force_n: float,
-    ankle_ahead_of_hip_m: float,
-    other_state: int,
-    swing_time_s: float,
-) -> int:
-    """:func:`biped.control.gait.next_leg_state` with the thresholds of the record ``p``."""
-    if state == SUPPORT:
-        if (
-            time_in_state_s >= p.min_support_time_s
-            and other_state == SUPPORT
-            and heel_force_n < p.toe_off_heel_force_n
-            and ankle_ahead_of_hip_m < -p.behind_m
-        ):
-            return TOE_OFF
-        return SUPPORT
-    if state == TOE_OFF:
-        if foot_force_n < p.liftoff_force_n or time_in_state_s >= p.max_toe_off_time_s:
-            return SWING
-        return TOE_OFF
-    if time_since_support_s >= p.min_swing_time_s and heel_force_n > p.touchdown_heel_force_n:
-        return SUPPORT
-    if state == SWING and time_since_support_s >= swing_time_s:
-        return LANDING
-    return state
-
-
-@numba.njit(cache=True)
 def capture_point_update(
     p,
     hip_speed_mps: float,
@@ -540,8 +503,8 @@ def tick_begin(
         if other == SUPPORT and s.legs[1 - leg].foot_load_n <= p.support_load_n:
             other = LANDING  # landed, but bounced off: not yet a support
         heel = g.heel_load_n if old == SUPPORT or old == TOE_OFF else g.foot_load_n
-        new = next_state(
-            p,
+        new = leg_state_after(
+            p.gait_thresholds,
             old,
             t_s - s.entered_s[leg],
             t_s - s.left_support_s[leg],

@@ -14,6 +14,7 @@ import numba
 import numpy as np
 
 from biped.control.double_support import split_wrench
+from biped.control.gait import leg_state_after
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import ankle_target
 
@@ -76,25 +77,12 @@ def _ankle_clip(fp: np.ndarray, tau: float, fn: float, fx: float) -> float:
 
 @numba.njit(cache=True)
 def _next_state(fp, state, t_state, t_swing, heel, load, ankle_ahead, other, swing_time) -> int:
-    """:func:`biped.control.gait.next_leg_state`."""
-    if state == SUPPORT:
-        if (
-            t_state >= fp[F_MIN_SUPPORT]
-            and other == SUPPORT
-            and heel < fp[F_TOE_OFF_HEEL]
-            and ankle_ahead < -fp[F_BEHIND]
-        ):
-            return TOE_OFF
-        return SUPPORT
-    if state == TOE_OFF:
-        if load < fp[F_LIFTOFF] or t_state >= fp[F_MAX_TOE_OFF]:
-            return SWING
-        return TOE_OFF
-    if t_swing >= fp[F_MIN_SWING] and heel > fp[F_TD_HEEL]:
-        return SUPPORT
-    if state == SWING and t_swing >= swing_time:
-        return LANDING
-    return state
+    """:func:`biped.control.gait.leg_state_after`, the thresholds read from their seven slots
+    (``F_MIN_SUPPORT`` on, in :attr:`~biped.control.gait.GaitParameters.thresholds` order)."""
+    thresholds = fp[F_MIN_SUPPORT : F_MIN_SUPPORT + 7]
+    return leg_state_after(
+        thresholds, state, t_state, t_swing, heel, load, ankle_ahead, other, swing_time
+    )
 
 
 @numba.njit(cache=True)

@@ -9,7 +9,7 @@ import pytest
 
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
-from biped.control.gait import GaitParameters, LegState, next_leg_state
+from biped.control.gait import GaitParameters, LegState, leg_state_after, next_leg_state
 from biped.control.placement import (
     CapturePointPlacement,
     FixedPlacement,
@@ -124,3 +124,26 @@ def test_integral_term_accumulates_the_step_speed_error():
     assert second - first == pytest.approx(0.05 * 0.1)
     policy.reset()
     assert policy.choose(_touchdown(0.6, 0.5)).end_ahead_of_hip_m == pytest.approx(first)
+
+
+def test_compiled_state_machine_equals_next_leg_state():
+    """leg_state_after (both robots' Numba ticks) is next_leg_state on a seeded grid of states,
+    times, loads and positions around the thresholds."""
+    rng = np.random.default_rng(3)
+    seen = set()
+    for params in (GaitParameters(), GaitParameters(toe_off_heel_force_n=100.0, behind_m=0.02)):
+        for _ in range(5000):
+            args = (
+                int(rng.integers(0, 4)),
+                rng.uniform(0.0, 0.5),
+                rng.uniform(0.0, 0.6),
+                rng.uniform(0.0, 150.0),
+                rng.uniform(0.0, 150.0),
+                rng.uniform(-0.2, 0.2),
+                int(rng.integers(0, 4)),
+                rng.uniform(0.2, 0.5),
+            )
+            expected = next_leg_state(params, *args)
+            assert leg_state_after(params.thresholds, *args) == expected
+            seen.add((args[0], int(expected)))
+    assert len(seen) >= 9  # every transition out of every state was taken
