@@ -103,8 +103,8 @@ class Standing3D:
         # their sum is fixed. Zero targets would be out of reach, and the split would chase
         # them with internal yaw moments through the slightly tilted ankle axes until a foot
         # spins; each ankle is asked for half the sum instead, the roll ankles for zero.
-        pitch = 0.25 * float((C_l[0] + C_r[0]) @ W)
-        wanted = np.array([pitch, 0.0])
+        ankle_pitch_nm = 0.25 * float((C_l[0] + C_r[0]) @ W)
+        wanted = np.array([ankle_pitch_nm, 0.0])
         W_left = split_wrench_spatial(C_l, C_r, W, 0.5, wanted, wanted, SPLIT_EPS)
         for leg, Wi in ((0, W_left), (1, W - W_left)):
             t6 = rows[leg] @ Wi
