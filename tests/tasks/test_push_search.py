@@ -24,15 +24,6 @@ def spring_flamingo():
     return make_robot("spring-flamingo")
 
 
-def test_m2_walks_on_after_a_5_n_s_push_forward_and_one_to_the_left(m2):
-    controller = make_controller_3d(m2, "capture-point", 0.5)
-    pushes = [Push(4.0, 5.0, 0.0), Push(6.0, 0.0, 5.0)]
-    result = walk(m2, controller, 9.0, pushes=pushes)
-    assert not result.fell, result.fall_reason
-    assert result.frontal["lateral_drift_m"] < 0.3
-
-
-@pytest.mark.slow
 @pytest.mark.parametrize(
     ("impulse_x_ns", "impulse_y_ns"), [(5.0, 0.0), (-5.0, 0.0), (0.0, 5.0), (0.0, -5.0)]
 )

@@ -58,12 +58,6 @@ def _distance(robot, duration_s: float, dt_s: float) -> float:
     return result.distance_m
 
 
-def test_halving_the_time_step_changes_the_distance_of_a_5_s_walk_by_less_than_2_percent(m2):
-    coarse, fine = _distance(m2, 5.0, 5e-4), _distance(m2, 5.0, 2.5e-4)
-    assert abs(coarse - fine) <= 0.02 * abs(fine)  # 2.819 m against 2.825 m
-
-
-@pytest.mark.slow
 def test_halving_the_time_step_changes_the_distance_walked_in_20_s_by_less_than_2_percent(m2):
     """The default walk (``biped walk m2``: capture point, 0.5 m/s, 20 s) at 0.5 and 0.25 ms."""
     coarse, fine = _distance(m2, 20.0, 5e-4), _distance(m2, 20.0, 2.5e-4)
