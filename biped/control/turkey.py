@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -62,6 +63,40 @@ WRENCH_PART_NAMES = (
     "speed_damper",
     "ankle_implied_fx",
 )
+
+
+class PlanarLegGeometry(NamedTuple):
+    """One planar leg as the tick sees it (the Python tick's record; the kernel's ``G_*``
+    columns of :mod:`biped.control.turkey_kernel` hold the same).
+
+    Attributes
+    ----------
+    hip_rad, knee_rad, ankle_rad : float
+        Joint angles (rad).
+    hip_ahead_of_knee_m, hip_above_knee_m : float
+        The thigh: ``l1 sin(th1)``, ``l1 cos(th1)``, ``th1`` the thigh's angle from the vertical
+        (m).
+    knee_ahead_of_ankle_m, knee_above_ankle_m : float
+        The shin: ``l2 sin(th2)``, ``l2 cos(th2)`` (m).
+    heel_load_n, foot_load_n : float
+        Normal force on the heel, and on the heel and toe together (N).
+    hip_above_sole_m : float
+        The hip above the lower end of the sole (heel or toe), m.
+    ground_force_x_n : float
+        The ground's horizontal force on the foot (N).
+    """
+
+    hip_rad: float
+    knee_rad: float
+    ankle_rad: float
+    hip_ahead_of_knee_m: float
+    hip_above_knee_m: float
+    knee_ahead_of_ankle_m: float
+    knee_above_ankle_m: float
+    heel_load_n: float
+    foot_load_n: float
+    hip_above_sole_m: float
+    ground_force_x_n: float
 
 
 @dataclass(frozen=True)
@@ -370,7 +405,11 @@ class TurkeyWalking:
             z_toe = -sp * self.toe_m - cp * self.sole_m
             height = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
             fx_foot = heel_force[0] + toe_force[0]
-            geo.append((hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height, fx_foot))
+            geo.append(
+                PlanarLegGeometry(
+                    hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height, fx_foot
+                )
+            )
 
         self._step_states(t_s, geo, vx, qs)
 
@@ -379,8 +418,8 @@ class TurkeyWalking:
         # would only spin the light leg. It holds still (joint damping) until the foot is back.
         unloaded = P.support_load_n
         support = [
-            state[0] == LegState.SUPPORT and geo[0][8] > unloaded,
-            state[1] == LegState.SUPPORT and geo[1][8] > unloaded,
+            state[0] == LegState.SUPPORT and geo[0].foot_load_n > unloaded,
+            state[1] == LegState.SUPPORT and geo[1].foot_load_n > unloaded,
         ]
         tau = self.tau_nm
         lim = self._limit
@@ -412,7 +451,7 @@ class TurkeyWalking:
         for leg in (0, 1):
             if support[leg]:
                 g = geo[leg]
-                z_sum += g[9]
+                z_sum += g.hip_above_sole_m
         z = z_sum / n_support
         hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
@@ -431,10 +470,10 @@ class TurkeyWalking:
             g = geo[leg]
             # The foot's load lags the command by a tick; when the command drops (the hip above
             # its set point), the smaller of the two keeps the centre of pressure on the sole.
-            load = g[8] if g[8] < fz else (fz if fz > 0.0 else 0.0)
-            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g[10])
-            x_rel = g[3] + g[5]
-            z_rel = g[4] + g[6]
+            load = g.foot_load_n if g.foot_load_n < fz else (fz if fz > 0.0 else 0.0)
+            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g.ground_force_x_n)
+            x_rel = g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m
+            z_rel = g.hip_above_knee_m + g.knee_above_ankle_m
             fx = (x_rel * fz - my - tau_a) / z_rel
             self._parts = (hs, hd, hf, ps, pd + pf, 0.0, fx)
             ta, tk, th = self._leg_torques(g, fx, fz, my)
@@ -476,32 +515,44 @@ class TurkeyWalking:
     @staticmethod
     def _leg_torques(g, fx: float, fz: float, my: float) -> tuple[float, float, float]:
         """``J^T F`` of one stance leg (closed form of :mod:`biped.control.planar_leg`)."""
-        s1, c1, s2, c2 = g[3], g[4], g[5], g[6]
+        s1, c1, s2, c2 = (
+            g.hip_ahead_of_knee_m,
+            g.hip_above_knee_m,
+            g.knee_ahead_of_ankle_m,
+            g.knee_above_ankle_m,
+        )
         tau_a = -(c1 + c2) * fx + (s1 + s2) * fz - my
         tau_k = -c1 * fx + s1 * fz - my
         return tau_a, tau_k, -my
 
     def _double_support(self, geo, fx: float, fz: float, my: float, vx: float) -> None:
         gl, gr = geo
-        load = gl[8] + gr[8]
-        weight_left = 0.5 if load <= 1.0 else min(max(gl[8] / load, 0.0), 1.0)
+        load = gl.foot_load_n + gr.foot_load_n
+        weight_left = 0.5 if load <= 1.0 else min(max(gl.foot_load_n / load, 0.0), 1.0)
         # Ankle targets: the trailing ankle relieved; the leading ankle runs the local speed
         # control when placement (not the double-support damper) controls speed.
         tau_l = tau_r = 0.0
         P = self.params
         if P.speed_mode != SPEED_MODES[0]:
-            lead = 0 if gl[3] + gl[5] < gr[3] + gr[5] else 1
-            tau_lead = self.ankle.torque_nm(vx, P.desired_speed_mps, geo[lead][8], geo[lead][10])
+            lead = (
+                0
+                if gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m
+                < gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m
+                else 1
+            )
+            tau_lead = self.ankle.torque_nm(
+                vx, P.desired_speed_mps, geo[lead].foot_load_n, geo[lead].ground_force_x_n
+            )
             if lead == 0:
                 tau_l = tau_lead
             else:
                 tau_r = tau_lead
         fxl, fzl, myl = split_wrench(
-            -(gl[4] + gl[6]),
-            gl[3] + gl[5],
+            -(gl.hip_above_knee_m + gl.knee_above_ankle_m),
+            gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m,
             -1.0,
-            -(gr[4] + gr[6]),
-            gr[3] + gr[5],
+            -(gr.hip_above_knee_m + gr.knee_above_ankle_m),
+            gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m,
             -1.0,
             fx,
             fz,
@@ -516,7 +567,7 @@ class TurkeyWalking:
         for leg, (f0, f1, f2) in ((0, (fxl, fzl, myl)), (1, (fx - fxl, fz - fzl, my - myl))):
             g = geo[leg]
             ta, tk, th = self._leg_torques(g, f0, f1, f2)
-            ta = self.ankle.clip_nm(ta, g[8], g[10])
+            ta = self.ankle.clip_nm(ta, g.foot_load_n, g.ground_force_x_n)
             ia = self._act[leg]
             tau[ia[0]] = _clip(th, lim[ia[0]])
             tau[ia[1]] = _clip(tk, lim[ia[1]])
@@ -535,7 +586,10 @@ class TurkeyWalking:
         P = self.params
         G = P.swing
         if self._need_start[leg]:
-            self._swing_start[leg] = (-(g[3] + g[5]), -(g[4] + g[6]))
+            self._swing_start[leg] = (
+                -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
+                -(g.hip_above_knee_m + g.knee_above_ankle_m),
+            )
             self._need_start[leg] = False
         x0, z0 = self._swing_start[leg]
         sp = self._swing_of_leg[leg]
@@ -573,7 +627,7 @@ class TurkeyWalking:
             (k1 - k0) * inv - vs[i + 1]
         )
         if self._state[leg] == LegState.TOE_OFF:
-            ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g[8])
+            ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.foot_load_n)
         else:
             ta = G.ankle_kp_nm_per_rad * (a0 - qs[i + 2]) + G.ankle_kd_nms_per_rad * (
                 (a1 - a0) * inv - vs[i + 2]
@@ -593,9 +647,9 @@ class TurkeyWalking:
                 old[leg],
                 t_s - self._entered_s[leg],
                 t_s - self._left_support_s[leg],
-                g[7],
-                g[8],
-                -(g[3] + g[5]),
+                g.heel_load_n,
+                g.foot_load_n,
+                -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
                 other,
                 sp.swing_time_s,
             )
@@ -620,9 +674,9 @@ class TurkeyWalking:
             vx,
             pitch,
             x_m,
-            g[9],
-            -(g[3] + g[5]),
-            -(other[3] + other[5]),
+            g.hip_above_sole_m,
+            -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
+            -(other.hip_ahead_of_knee_m + other.knee_ahead_of_ankle_m),
             self._last_stance_time_s,
         )
 

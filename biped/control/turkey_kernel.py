@@ -56,6 +56,12 @@ N_OUT = 10
 
 SUPPORT, TOE_OFF, SWING, LANDING = 0, 1, 2, 3
 
+# -- the per-leg geometry's columns (turkey.PlanarLegGeometry's fields) ---------------------------
+G_HIP = 0
+G_HIP_AHEAD_OF_KNEE, G_HIP_ABOVE_KNEE, G_KNEE_AHEAD_OF_ANKLE, G_KNEE_ABOVE_ANKLE = 3, 4, 5, 6
+G_HEEL_LOAD, G_FOOT_LOAD, G_HIP_ABOVE_SOLE, G_GROUND_FORCE_X = 7, 8, 9, 10
+N_GEOMETRY = 11
+
 
 @numba.njit(cache=True)
 def _clip(x: float, limit: float) -> float:
@@ -105,7 +111,7 @@ def turkey_tick(
     vz = v[1]
     l1 = fp[F_L1]
     l2 = fp[F_L2]
-    geo = np.empty((2, 11))
+    geo = np.empty((2, N_GEOMETRY))
     for leg in range(2):
         i = ip[I_QHIP + leg]
         th1 = pitch + q[i]
@@ -123,15 +129,15 @@ def turkey_tick(
         cp = math.cos(phi)
         z_heel = sp * fp[F_HEEL] - cp * fp[F_SOLE]
         z_toe = -sp * fp[F_TOE] - cp * fp[F_SOLE]
-        geo[leg, 0] = q[i]
-        geo[leg, 3] = s1
-        geo[leg, 4] = c1
-        geo[leg, 5] = s2
-        geo[leg, 6] = c2
-        geo[leg, 7] = heel
-        geo[leg, 8] = heel + toe
-        geo[leg, 9] = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
-        geo[leg, 10] = pf[hp, 0] + pf[tp, 0]
+        geo[leg, G_HIP] = q[i]
+        geo[leg, G_HIP_AHEAD_OF_KNEE] = s1
+        geo[leg, G_HIP_ABOVE_KNEE] = c1
+        geo[leg, G_KNEE_AHEAD_OF_ANKLE] = s2
+        geo[leg, G_KNEE_ABOVE_ANKLE] = c2
+        geo[leg, G_HEEL_LOAD] = heel
+        geo[leg, G_FOOT_LOAD] = heel + toe
+        geo[leg, G_HIP_ABOVE_SOLE] = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
+        geo[leg, G_GROUND_FORCE_X] = pf[hp, 0] + pf[tp, 0]
 
     # State machine.
     landed = -1
@@ -145,9 +151,9 @@ def turkey_tick(
             old,
             t - st[S_ENTERED + leg],
             t - st[S_LEFT_SUPPORT + leg],
-            geo[leg, 7],
-            geo[leg, 8],
-            -(geo[leg, 3] + geo[leg, 5]),
+            geo[leg, G_HEEL_LOAD],
+            geo[leg, G_FOOT_LOAD],
+            -(geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]),
             other,
             st[S_SWING_T + leg],
         )
@@ -163,13 +169,15 @@ def turkey_tick(
             ist[J_NEED_START + leg] = 1
         elif new == SUPPORT:
             st[S_SUPPORT_SINCE + leg] = t
-            st[S_TD_LANDED_X] = -(geo[leg, 3] + geo[leg, 5])
-            st[S_TD_OTHER_X] = -(geo[1 - leg, 3] + geo[1 - leg, 5])
-            st[S_TD_HEIGHT] = geo[leg, 9]
+            st[S_TD_LANDED_X] = -(geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE])
+            st[S_TD_OTHER_X] = -(
+                geo[1 - leg, G_HIP_AHEAD_OF_KNEE] + geo[1 - leg, G_KNEE_AHEAD_OF_ANKLE]
+            )
+            st[S_TD_HEIGHT] = geo[leg, G_HIP_ABOVE_SOLE]
             landed = leg
 
-    support0 = ist[J_STATE] == SUPPORT and geo[0, 8] > fp[F_SUPPORT_LOAD]
-    support1 = ist[J_STATE + 1] == SUPPORT and geo[1, 8] > fp[F_SUPPORT_LOAD]
+    support0 = ist[J_STATE] == SUPPORT and geo[0, G_FOOT_LOAD] > fp[F_SUPPORT_LOAD]
+    support1 = ist[J_STATE + 1] == SUPPORT and geo[1, G_FOOT_LOAD] > fp[F_SUPPORT_LOAD]
     swing_hip = 0.0
     dt = fp[F_DT]
     inv = 1.0 / dt
@@ -184,8 +192,10 @@ def turkey_tick(
             a = -fp[F_ANK_KD] * v[i + 2]
         else:
             if ist[J_NEED_START + leg] == 1:
-                st[S_START_X + leg] = -(geo[leg, 3] + geo[leg, 5])
-                st[S_START_Z + leg] = -(geo[leg, 4] + geo[leg, 6])
+                st[S_START_X + leg] = -(
+                    geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]
+                )
+                st[S_START_Z + leg] = -(geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE])
                 ist[J_NEED_START + leg] = 0
             x0 = st[S_START_X + leg]
             z0 = st[S_START_Z + leg]
@@ -216,7 +226,7 @@ def turkey_tick(
             h = fp[F_HIP_KP] * (h0 - q[i]) + fp[F_HIP_KD] * ((h1 - h0) * inv - v[i])
             k = fp[F_KNEE_KP] * (k0 - q[i + 1]) + fp[F_KNEE_KD] * ((k1 - k0) * inv - v[i + 1])
             if ist[J_STATE + leg] == TOE_OFF:
-                a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, 8], 0.0)
+                a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, G_FOOT_LOAD], 0.0)
             else:
                 a = fp[F_ANK_KP] * (a0 - q[i + 2]) + fp[F_ANK_KD] * ((a1 - a0) * inv - v[i + 2])
             h = _clip(h, fp[F_LIMIT + ip[ia]])
@@ -233,9 +243,9 @@ def turkey_tick(
         return landed
     z = 0.0
     if support0:
-        z += geo[0, 9]
+        z += geo[0, G_HIP_ABOVE_SOLE]
     if support1:
-        z += geo[1, 9]
+        z += geo[1, G_HIP_ABOVE_SOLE]
     z /= n_support
     hs = fp[F_KZ] * (fp[F_ZD] - z)
     hd = fp[F_BZ] * (0.0 - vz)
@@ -249,23 +259,30 @@ def turkey_tick(
         fx = fp[F_BX] * (vd - vx) if fp[F_DS_DAMPER] > 0.0 else 0.0
         out[5] = fx
         out[6] = 0.0
-        load = geo[0, 8] + geo[1, 8]
-        wl = 0.5 if load <= 1.0 else min(max(geo[0, 8] / load, 0.0), 1.0)
+        load = geo[0, G_FOOT_LOAD] + geo[1, G_FOOT_LOAD]
+        wl = 0.5 if load <= 1.0 else min(max(geo[0, G_FOOT_LOAD] / load, 0.0), 1.0)
         tl = 0.0
         tr = 0.0
         if fp[F_DS_DAMPER] <= 0.0:
-            lead = 0 if geo[0, 3] + geo[0, 5] < geo[1, 3] + geo[1, 5] else 1
-            t_lead = _ankle_clip(fp, fp[F_BA] * (vx - vd), geo[lead, 8], geo[lead, 10])
+            lead = (
+                0
+                if geo[0, G_HIP_AHEAD_OF_KNEE] + geo[0, G_KNEE_AHEAD_OF_ANKLE]
+                < geo[1, G_HIP_AHEAD_OF_KNEE] + geo[1, G_KNEE_AHEAD_OF_ANKLE]
+                else 1
+            )
+            t_lead = _ankle_clip(
+                fp, fp[F_BA] * (vx - vd), geo[lead, G_FOOT_LOAD], geo[lead, G_GROUND_FORCE_X]
+            )
             if lead == 0:
                 tl = t_lead
             else:
                 tr = t_lead
         fxl, fzl, myl = split_wrench(
-            -(geo[0, 4] + geo[0, 6]),
-            geo[0, 3] + geo[0, 5],
+            -(geo[0, G_HIP_ABOVE_KNEE] + geo[0, G_KNEE_ABOVE_ANKLE]),
+            geo[0, G_HIP_AHEAD_OF_KNEE] + geo[0, G_KNEE_AHEAD_OF_ANKLE],
             -1.0,
-            -(geo[1, 4] + geo[1, 6]),
-            geo[1, 3] + geo[1, 5],
+            -(geo[1, G_HIP_ABOVE_KNEE] + geo[1, G_KNEE_ABOVE_ANKLE]),
+            geo[1, G_HIP_AHEAD_OF_KNEE] + geo[1, G_KNEE_AHEAD_OF_ANKLE],
             -1.0,
             fx,
             fz,
@@ -279,25 +296,29 @@ def turkey_tick(
             f0 = fxl if leg == 0 else fx - fxl
             f1 = fzl if leg == 0 else fz - fzl
             f2 = myl if leg == 0 else my - myl
-            ta = -(geo[leg, 4] + geo[leg, 6]) * f0 + (geo[leg, 3] + geo[leg, 5]) * f1 - f2
-            tk = -geo[leg, 4] * f0 + geo[leg, 3] * f1 - f2
-            ta = _ankle_clip(fp, ta, geo[leg, 8], geo[leg, 10])
+            ta = (
+                -(geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE]) * f0
+                + (geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]) * f1
+                - f2
+            )
+            tk = -geo[leg, G_HIP_ABOVE_KNEE] * f0 + geo[leg, G_HIP_AHEAD_OF_KNEE] * f1 - f2
+            ta = _ankle_clip(fp, ta, geo[leg, G_FOOT_LOAD], geo[leg, G_GROUND_FORCE_X])
             ia = I_ACT + 3 * leg
             tau[ip[ia]] = _clip(-f2, fp[F_LIMIT + ip[ia]])
             tau[ip[ia + 1]] = _clip(tk, fp[F_LIMIT + ip[ia + 1]])
             tau[ip[ia + 2]] = _clip(ta, fp[F_LIMIT + ip[ia + 2]])
     else:
         leg = 0 if support0 else 1
-        fn = geo[leg, 8]
+        fn = geo[leg, G_FOOT_LOAD]
         load = fn if fn < fz else (fz if fz > 0.0 else 0.0)
-        ta = _ankle_clip(fp, fp[F_BA] * (vx - vd), load, geo[leg, 10])
-        x_rel = geo[leg, 3] + geo[leg, 5]
-        z_rel = geo[leg, 4] + geo[leg, 6]
+        ta = _ankle_clip(fp, fp[F_BA] * (vx - vd), load, geo[leg, G_GROUND_FORCE_X])
+        x_rel = geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]
+        z_rel = geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE]
         fx = (x_rel * fz - my - ta) / z_rel
         out[5] = 0.0
         out[6] = fx
         ta = -z_rel * fx + x_rel * fz - my
-        tk = -geo[leg, 4] * fx + geo[leg, 3] * fz - my
+        tk = -geo[leg, G_HIP_ABOVE_KNEE] * fx + geo[leg, G_HIP_AHEAD_OF_KNEE] * fz - my
         th = -my
         if fp[F_COMPENSATE] > 0.0:
             th -= swing_hip
