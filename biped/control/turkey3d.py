@@ -554,6 +554,17 @@ class TurkeyWalking3D:
     # -- state, read from whichever tick runs ------------------------------------------------------
 
     @property
+    def swing_params(self) -> SwingParameters:
+        """The next swing (the policy's last decision); assigning one (a learner's action, say)
+        makes it the swing of the next leg to leave support, in either tick."""
+        return self._swing_params
+
+    @swing_params.setter
+    def swing_params(self, swing: SwingParameters) -> None:
+        self._swing_params = swing
+        self._write_next_swing(swing)
+
+    @property
     def leg_state(self) -> list[LegState]:
         """The left and the right leg's :class:`LegState`."""
         if self.fast:
@@ -704,7 +715,6 @@ class TurkeyWalking3D:
         td = TouchdownState(**{name: float(st[f"td_{name}"]) for name in kernel.TOUCHDOWN_FIELDS})
         self.touchdowns.append(td)
         self.swing_params = self.placement.choose(td)
-        self._write_next_swing(self.swing_params)
 
     def _update_swings_fast(self, t_s: float) -> None:
         """:meth:`_update_swings` of a policy that the kernel does not know, from the kernel's

@@ -15,7 +15,7 @@ import pytest
 
 from biped.control import turkey3d_kernel as kernel
 from biped.control.lateral_placement import InstantaneousCapturePoint
-from biped.control.placement import TouchdownState
+from biped.control.placement import SwingParameters, TouchdownState
 from biped.control.presets import make_controller_3d
 from biped.dynamics import Simulator
 from biped.robots import make_robot
@@ -158,3 +158,27 @@ def test_new_parameters_reach_the_kernel(m2):
     assert controller._P[0]["desired_speed_mps"] == 0.7
     controller.params = replace(controller.params, hip_height_m=0.9)
     assert controller._P[0]["hip_height_m"] == 0.9
+
+
+def test_an_assigned_swing_reaches_the_kernel(m2):
+    """A swing assigned from outside after a touchdown (a learner's action) is the one the
+    next leg to leave support takes, in either tick."""
+    slow = make_controller_3d(m2, "fixed", 0.5)
+    slow.fast = False
+    readings = _record(m2, slow, 1.5)
+    fast = make_controller_3d(m2, "fixed", 0.5)
+    slow.reset(0.0)
+    fast.reset(0.0)
+    swing = SwingParameters(0.22, 0.3, -0.15)
+    assigned = False
+    for t, q, v, f in readings:
+        np.testing.assert_allclose(
+            fast.control(t, q, v, f), slow.control(t, q, v, f), rtol=0.0, atol=TOLERANCE
+        )
+        if slow.steps == 1 and not assigned:
+            slow.swing_params = fast.swing_params = swing
+            assigned = True
+        if assigned and swing in slow.swing_of_leg:
+            break
+    assert fast.swing_of_leg == slow.swing_of_leg
+    assert swing in fast.swing_of_leg
