@@ -1,16 +1,21 @@
 """Speed of ``biped sweep`` on Dask distributed, printed as JSON.
 
 Eight learning runs (seeds 0..7 of the default fixed-start config, learning only), each into a
-fresh output directory, three ways measured one after the other in one process:
+fresh output directory, four ways measured one after the other in one process:
 
-- a Dask ``LocalCluster`` of 1 worker and of 2 workers (single-threaded worker processes,
-  started and warmed up, by importing the package and loading the compiled kernels, before the
-  clock starts; their start-up is reported apart, as ``dask_startup_s``);
-- a process pool of 2 workers (forked from this warm process), the fallback without Dask.
+- on Dask, the ``LocalCluster`` that ``biped sweep`` starts
+  (:func:`biped.experiments.executors.local_cluster`: single-threaded worker processes with
+  its settings) of 1 worker and of 2 workers, started and warmed up, by importing the package
+  and loading the compiled kernels, before the clock starts (their start-up is reported apart,
+  as ``dask_startup_s``);
+- a process pool of 1 worker and of 2 workers (forked from this warm process), the fallback
+  without Dask.
 
-``speedup`` is the 1-worker time over the 2-worker time (the issue's bar: at least 1.7 on 2
-idle cores); ``dask_overhead_ms_per_task`` is (2-worker Dask time - 2-worker pool time) / 8 in
-milliseconds. The summaries of the three ways are checked to be equal (wall times apart).
+``speedup`` is the 1-worker Dask time over the 2-worker Dask time (the issue's bar: at least
+1.7 on 2 idle cores); ``pool_speedup`` is the same for the process pool, what these runs gain
+from a second core without Dask; ``dask_overhead_ms_per_task`` is (2-worker Dask time -
+2-worker pool time) / 8 in milliseconds. The summaries of the four ways are checked to be equal
+(wall times apart).
 
 Run: ``python benchmarks/bench_sweep.py`` on an idle machine (``--quick``: 8 short runs, to check
 that it works; its figures mean little). Needs the ``sweep`` extra.
@@ -26,6 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from biped.experiments.executors import LOCAL_CLUSTER_CONFIG, local_cluster
 from biped.experiments.run import run_learning
 from biped.experiments.sweep import run_sweep
 from biped.experiments.sweep_spec import SweepSpec
@@ -47,15 +53,10 @@ def _without_wall(summary: dict) -> list:
 
 def _time_dask(spec: SweepSpec, root: Path, workers: int) -> tuple[float, float, dict]:
     """(start-up s, sweep s, summary) of the sweep on a warm LocalCluster of ``workers``."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     started = time.perf_counter()
-    with (
-        LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with local_cluster(workers) as cluster, Client(cluster) as client:
         client.wait_for_workers(workers)
         client.run(_warm_up)
         startup = time.perf_counter() - started
@@ -90,8 +91,14 @@ def main(argv: list[str] | None = None) -> None:
         root = Path(tmp)
         startup_1, dask_1_s, summary_1 = _time_dask(spec, root / "dask-1", 1)
         startup_2, dask_2_s, summary_2 = _time_dask(spec, root / "dask-2", 2)
+        pool_1_s, summary_pool_1 = _time_pool(spec, root / "pool-1", 1)
         pool_2_s, summary_pool = _time_pool(spec, root / "pool-2", 2)
-    same = _without_wall(summary_1) == _without_wall(summary_2) == _without_wall(summary_pool)
+    same = (
+        _without_wall(summary_1)
+        == _without_wall(summary_2)
+        == _without_wall(summary_pool_1)
+        == _without_wall(summary_pool)
+    )
     report = {
         "runs": RUNS,
         "config": "quick: no ankle control, 5 s to succeed, 6 trials at most"
@@ -99,12 +106,16 @@ def main(argv: list[str] | None = None) -> None:
         else "fixed start, ankle control, CMAC, end position (defaults), seeds 0..7",
         "dask_1_worker_s": round(dask_1_s, 2),
         "dask_2_workers_s": round(dask_2_s, 2),
+        "pool_1_worker_s": round(pool_1_s, 2),
         "pool_2_workers_s": round(pool_2_s, 2),
         "speedup": round(dask_1_s / dask_2_s, 2),
         "speedup_bar": 1.7,
+        "pool_speedup": round(pool_1_s / pool_2_s, 2),
         "dask_overhead_ms_per_task": round(1000.0 * (dask_2_s - pool_2_s) / RUNS, 1),
         "dask_startup_s": {"1_worker": round(startup_1, 2), "2_workers": round(startup_2, 2)},
         "results_identical": same,
+        "dask_worker_settings": LOCAL_CLUSTER_CONFIG,
+        "dask_submission": "at most one task per worker thread submitted, in order",
         "cpu_count": os.cpu_count(),
         "load_average_1min": round(os.getloadavg()[0], 2),
         "machine": platform.machine(),

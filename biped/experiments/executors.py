@@ -8,26 +8,43 @@ that still fails is reported, not fatal to the others. Each task must be safe to
 
 - ``workers=1`` without a scheduler: one after the other, in this process.
 - Dask distributed installed (``pip install biped[sweep]``): a ``LocalCluster`` of ``workers``
-  single-threaded worker processes, or the running scheduler at ``scheduler``
-  (``dask scheduler`` / ``dask worker ADDRESS`` on any machines that see the output directory).
-  Dask itself reschedules a task whose worker dies, up to
-  ``distributed.scheduler.allowed-failures`` times, before this module's retries.
+  single-threaded worker processes (:func:`local_cluster`), or the running scheduler at
+  ``scheduler`` (``dask scheduler`` / ``dask worker ADDRESS`` on any machines that see the output
+  directory). Dask itself reschedules a task whose worker dies, up to
+  ``distributed.scheduler.allowed-failures`` times, before this module's retries. Tasks are
+  handed to the scheduler no faster than the cluster has worker threads, in their order, so a
+  worker that comes free takes the next task, as in a process pool, rather than one queued
+  behind a long run on another worker.
 - Without Dask: a :class:`concurrent.futures.ProcessPoolExecutor` of ``workers`` processes; a
   worker that dies breaks the pool, which is started again for the tasks not yet done.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import os
 import time
-from collections.abc import Callable, Hashable, Sequence
+from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 #: How often the progress is refreshed while nothing finishes (s).
 POLL_S = 1.0
+
+#: The Dask settings of the cluster :func:`local_cluster` starts. Each of Dask's defaults wakes a
+#: worker's event loop thread, which then takes the GIL from the learning run in the task thread:
+#: the statistical profiler every 10 ms (it walks the running task's stack), the event loop
+#: health check every 20 ms, the memory monitor every 0.1 s, the system monitor every 0.5 s. A
+#: sweep's tasks last seconds to minutes and nobody watches a dashboard, so the profiler is off
+#: and the rest are checked about once a second.
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
 
 
 def dask_available() -> bool:
@@ -213,44 +230,84 @@ def _run_pool(function, tasks, workers, scheduler, retries, report) -> TaskOutco
     return book.outcome()
 
 
-def _run_dask(function, tasks, workers, scheduler, retries, report) -> TaskOutcome:
+@contextlib.contextmanager
+def local_cluster(workers: int, allowed_failures: int = 2) -> Iterator[Any]:
+    """A Dask ``LocalCluster`` of ``workers`` single-threaded worker processes, for a sweep.
+
+    Its scheduler, nannies and workers run with :data:`LOCAL_CLUSTER_CONFIG`, and reschedule a
+    task whose worker died up to ``allowed_failures`` times. No dashboard.
+
+    Parameters
+    ----------
+    workers : int
+        Worker processes, at least 1.
+    allowed_failures : int
+        Dask's ``distributed.scheduler.allowed-failures``.
+
+    Yields
+    ------
+    distributed.LocalCluster
+        The running cluster; closed on exit.
+    """
     import dask
-    from distributed import Client, LocalCluster
+    from distributed import LocalCluster
+
+    settings = {**LOCAL_CLUSTER_CONFIG, "distributed.scheduler.allowed-failures": allowed_failures}
+    # Read when the scheduler and the nannies start, and passed by each nanny to the worker
+    # process it starts (again after a worker died): kept set while the cluster runs.
+    with (
+        dask.config.set(settings),
+        LocalCluster(
+            n_workers=_check_workers(workers),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+        ) as cluster,
+    ):
+        yield cluster
+
+
+def _run_dask(function, tasks, workers, scheduler, retries, report) -> TaskOutcome:
+    from distributed import Client
     from distributed import wait as dask_wait
 
     book = _Book(tasks, retries, report)
-    cluster = None
-    # Dask's own rescheduling of a task whose worker died, before ours (LocalCluster only: a
-    # running scheduler keeps its own setting).
-    with dask.config.set({"distributed.scheduler.allowed-failures": max(retries, 1)}):
-        if scheduler is None:
-            cluster = LocalCluster(
-                n_workers=min(_check_workers(workers), max(len(tasks), 1)),
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-            )
-        try:
-            with Client(cluster if cluster is not None else scheduler) as client:
-                _drive_dask(client, function, book, dask_wait)
-        finally:
-            if cluster is not None:
-                cluster.close()
+    if scheduler is not None:  # a running scheduler keeps its own settings
+        with Client(scheduler) as client:
+            _drive_dask(client, function, book, dask_wait)
+        return book.outcome()
+    # Dask's own rescheduling of a task whose worker died comes before ours.
+    count = min(_check_workers(workers), max(len(tasks), 1))
+    with local_cluster(count, max(retries, 1)) as cluster, Client(cluster) as client:
+        _drive_dask(client, function, book, dask_wait)
     return book.outcome()
 
 
 def _drive_dask(client, function, book: _Book, dask_wait) -> None:
+    """Run the book's tasks on ``client``'s cluster, at most one submitted per worker thread.
+
+    Submitted all at once, the scheduler would hand each worker a task ahead (its
+    ``worker-saturation``) or, with fewer tasks than twice the threads, all of them at once:
+    a worker that comes free would then wait on work stealing for a task queued behind a long
+    run elsewhere. Held here, the next task in order goes to whichever worker comes free first.
+    """
+
     def submit(key: Hashable, attempt: int):
         name = f"biped-sweep-{key}-{attempt}-{time.time_ns()}"
         return client.submit(function, book.tasks[key], key=name, pure=False, retries=0)
 
-    futures = {submit(key, 0): key for key in book.tasks}
-    while futures:
+    waiting = list(book.tasks)  # in order; a task to run again goes first
+    futures: dict = {}
+    threads = _threads_and_running(client, set())[0]
+    while waiting or futures:
+        while waiting and len(futures) < threads:
+            key = waiting.pop(0)
+            futures[submit(key, book.attempts[key])] = key
         try:
             done = dask_wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
         except TimeoutError:
             done = set()
-        book.counts.running = _running(client, {f.key for f in futures})
+        threads, book.counts.running = _threads_and_running(client, {f.key for f in futures})
         if not done:
             book.report(book.counts, None, None)
         for future in done:
@@ -260,18 +317,19 @@ def _drive_dask(client, function, book: _Book, dask_wait) -> None:
             else:
                 error = future.exception()
                 if book.failed(key, error):
-                    futures[submit(key, book.attempts[key])] = key
+                    waiting.insert(0, key)
             future.release()
 
 
-def _running(client, keys: set) -> int:
-    """How many of ``keys`` a worker is running now (at most one per worker thread)."""
+def _threads_and_running(client, keys: set) -> tuple[int, int]:
+    """The cluster's worker threads (at least 1) and how many of ``keys`` are running now."""
     try:
         processing = client.processing()
         threads = client.nthreads()
-    except Exception:  # the scheduler is busy or away: the count is only for the progress line
-        return 0
-    return sum(
+    except Exception:  # the scheduler is busy or away: submit one task, count none running
+        return 1, 0
+    running = sum(
         min(len([k for k in tasks if k in keys]), threads.get(worker, 1))
         for worker, tasks in processing.items()
     )
+    return max(sum(threads.values()), 1), running
