@@ -296,40 +296,44 @@ def _drive_dask(client, function, book: _Book, dask_wait) -> None:
         name = f"biped-sweep-{key}-{attempt}-{time.time_ns()}"
         return client.submit(function, book.tasks[key], key=name, pure=False, retries=0)
 
-    waiting = list(book.tasks)  # in order; a task to run again goes first
-    futures: dict = {}
-    threads = _threads_and_running(client, set())[0]
-    while waiting or futures:
+    def fill() -> None:
         while waiting and len(futures) < threads:
             key = waiting.pop(0)
             futures[submit(key, book.attempts[key])] = key
+        # Every task submitted has a worker thread to itself (fewer after a worker died).
+        book.counts.running = min(len(futures), threads)
+
+    waiting = list(book.tasks)  # in order; a task to run again goes first
+    futures: dict = {}
+    threads = _threads(client)
+    fill()
+    while futures:
         try:
             done = dask_wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
         except TimeoutError:
             done = set()
-        threads, book.counts.running = _threads_and_running(client, {f.key for f in futures})
-        if not done:
-            book.report(book.counts, None, None)
         for future in done:
             key = futures.pop(future)
             if future.status == "finished":
-                book.succeeded(key, future.result())
+                result, error = future.result(), None
             else:
-                error = future.exception()
-                if book.failed(key, error):
-                    waiting.insert(0, key)
+                result, error = None, future.exception()
             future.release()
+            if error is not None and book.failed(key, error):
+                waiting.insert(0, key)
+            fill()  # the freed thread's next task first, the bookkeeping after
+            if error is None:
+                book.succeeded(key, result)
+        threads = _threads(client)
+        fill()  # a worker may have joined
+        if not done:
+            book.report(book.counts, None, None)
 
 
-def _threads_and_running(client, keys: set) -> tuple[int, int]:
-    """The cluster's worker threads (at least 1) and how many of ``keys`` are running now."""
+def _threads(client) -> int:
+    """The worker threads of ``client``'s cluster now, at least 1 (a task waits for a worker)."""
     try:
-        processing = client.processing()
         threads = client.nthreads()
-    except Exception:  # the scheduler is busy or away: submit one task, count none running
-        return 1, 0
-    running = sum(
-        min(len([k for k in tasks if k in keys]), threads.get(worker, 1))
-        for worker, tasks in processing.items()
-    )
-    return max(sum(threads.values()), 1), running
+    except Exception:  # the scheduler is busy or away: one task submitted, the rest held
+        return 1
+    return max(sum(threads.values()), 1)
