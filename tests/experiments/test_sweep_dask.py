@@ -162,3 +162,89 @@ def test_a_sweep_through_a_separate_dask_scheduler_and_worker(tmp_path, grid_ref
     assert "sweep: 4/4 tasks done, 0 running, 0 failed" in sweep.stderr
     assert "grid / fixed_end_m=0.12: " in sweep.stdout
     assert run_files(tmp_path / "out") == run_files(reference)
+
+
+class _FakeFuture:
+    def __init__(self, key: str, task: str, fails: bool) -> None:
+        self.key, self.task, self.fails = key, task, fails
+        self.status = "pending"
+
+    def result(self):
+        return f"ran {self.task}"
+
+    def exception(self):
+        return RuntimeError(f"{self.task} failed")
+
+    def release(self) -> None:
+        pass
+
+
+class _FakeCluster:
+    """A client and ``wait`` whose tasks end one per wait, in the order the script names them.
+
+    Records what was submitted and the most tasks ever in flight; ``threads`` are the worker
+    threads it reports, ``fail_once`` the tasks whose first attempt fails.
+    """
+
+    def __init__(self, threads: int, finishing: list[str], fail_once: set[str]) -> None:
+        self.threads = threads
+        self.finishing = list(finishing)
+        self.fail_once = set(fail_once)
+        self.in_flight: dict[str, _FakeFuture] = {}
+        self.submitted: list[str] = []
+        self.most_in_flight = 0
+
+    def submit(self, function, task, key, pure, retries):
+        assert not pure and retries == 0
+        future = _FakeFuture(key, task, task in self.fail_once and task not in self.submitted)
+        self.submitted.append(task)
+        self.in_flight[task] = future
+        self.most_in_flight = max(self.most_in_flight, len(self.in_flight))
+        return future
+
+    def nthreads(self) -> dict:
+        return {f"tcp://worker-{i}": 1 for i in range(self.threads)}
+
+    def wait(self, futures, timeout, return_when):
+        assert return_when == "FIRST_COMPLETED" and len(futures) == len(self.in_flight)
+        task = next(t for t in self.finishing if t in self.in_flight)  # the script's next one
+        self.finishing.remove(task)
+        future = self.in_flight.pop(task)
+        future.status = "error" if future.fails else "finished"
+        return type("Done", (), {"done": {future}})()
+
+
+def test_dask_sweeps_submit_one_task_per_worker_thread_and_a_failed_one_first():
+    from biped.experiments.executors import _Book, _drive_dask
+
+    tasks = [(name, name) for name in "abcdef"]
+    counts = []
+    book = _Book(tasks, 1, lambda c, key, result: counts.append((key, c.done, c.running)))
+    # b ends first, its thread takes c, which fails: c runs again before d, e and f.
+    fake = _FakeCluster(2, ["b", "c", "a", "c", "d", "e", "f"], fail_once={"c"})
+    _drive_dask(fake, lambda task: task, book, fake.wait)
+    assert fake.most_in_flight == 2
+    assert fake.submitted == ["a", "b", "c", "c", "d", "e", "f"]
+    assert book.results == {name: f"ran {name}" for name in "abcdef"} and not book.errors
+    assert book.counts.retried == 1
+    assert counts[-1] == ("f", 6, 0)  # the last line: all done, none running
+    assert counts[0] == ("b", 1, 2)  # b's thread already took c
+
+
+def test_the_local_cluster_runs_its_workers_without_the_profiler():
+    from biped.experiments.executors import LOCAL_CLUSTER_CONFIG, local_cluster
+
+    def settings(dask_worker) -> tuple:
+        import dask
+
+        return (
+            "profile" in dask_worker.periodic_callbacks,
+            dask_worker.periodic_callbacks["tick"].callback_time,
+            dask.config.get("distributed.worker.memory.monitor-interval"),
+        )
+
+    with local_cluster(2) as cluster, distributed.Client(cluster) as client:
+        client.wait_for_workers(2)
+        seen = client.run(settings)
+    assert LOCAL_CLUSTER_CONFIG["distributed.worker.profile.enabled"] is False
+    assert list(seen.values()) == [(False, 1000.0, "1s")] * 2
