@@ -10,7 +10,10 @@ Prints one JSON object per robot (Spring Flamingo, then M2), each with ``robot``
 - ``physics_us_per_control_period`` beside ``controller_us_per_tick``;
 - for M2, ``python_tick_us_per_tick``: the same replay through the readable Python tick
   (``TurkeyWalking3D(fast=False)``), and ``kernel_speedup``, its ratio to the Numba tick;
-- ``load_average_1min``: the machine's load when the robot's figures were taken (2 cores shared).
+- ``load_average_1min``: the machine's load when the robot's figures were taken (2 cores shared);
+- ``controller_cpu_us_per_tick``, ``physics_cpu_us_per_control_period`` and
+  ``real_time_factor_cpu``: the same, in the process's CPU time instead of wall time: what the
+  code costs, without the time the process waited for a core on a loaded machine.
 
 M2 walks under ``--controller-3d`` (``capture-point`` by default, the preset that walks 100 s;
 see ``docs/turkey-walking-3d.md``); a walk that falls is measured over the ticks it walked
@@ -54,6 +57,17 @@ def main(argv: list[str] | None = None) -> list[dict]:
     return results
 
 
+def _best(run, repeats: int) -> tuple[float, float]:
+    """The least wall and the least CPU time (s) of ``repeats`` calls of ``run()``."""
+    wall, cpu = [], []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        run()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return min(wall), min(cpu)
+
+
 def measure(name: str, controller_name: str, speed: float, duration: float, repeats: int) -> dict:
     """The figures of one robot (the module docstring's keys)."""
     robot = make_robot(name)
@@ -62,11 +76,9 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
     walk(robot, make(), 1.0)  # compile the Numba kernels
 
     # Closed loop.
-    closed = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = walk(robot, make(), duration)
-        closed.append(time.perf_counter() - t0)
+    results = []
+    closed, closed_cpu = _best(lambda: results.append(walk(robot, make(), duration)), repeats)
+    result = results[-1]
     if result.fell and robot.planar:
         raise RuntimeError(f"the benchmark walk fell: {result.fall_reason}")
     walked = result.walked_s
@@ -87,36 +99,27 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
         taus[i] = controller.control(i * 1e-3, sensors.q, sensors.v, sensors.point_force_n)
         sensors = sim.step(taus[i])
 
-    ctrl = []
-    for _ in range(repeats):
+    def replay(fast: bool):
         controller = make()
-        controller.reset(0.0)
+        controller.fast = fast
         control = controller.control
-        t0 = time.perf_counter()
-        for i in range(n):
-            control(i * 1e-3, qs[i], vs[i], fs[i])
-        ctrl.append(time.perf_counter() - t0)
 
-    python_tick = []
-    if not robot.planar:
-        for _ in range(repeats):
-            controller = make()
-            controller.fast = False
+        def run():
             controller.reset(0.0)
-            control = controller.control
-            t0 = time.perf_counter()
             for i in range(n):
                 control(i * 1e-3, qs[i], vs[i], fs[i])
-            python_tick.append(time.perf_counter() - t0)
 
-    phys = []
-    for _ in range(repeats):
+        return run
+
+    def replay_physics():
         sim.reset(q, v)
         step = sim.step
-        t0 = time.perf_counter()
         for i in range(n):
             step(taus[i])
-        phys.append(time.perf_counter() - t0)
+
+    ctrl, ctrl_cpu = _best(replay(True), repeats)
+    python_tick = _best(replay(False), repeats)[0] if not robot.planar else None
+    phys, phys_cpu = _best(replay_physics, repeats)
 
     out = {
         "robot": name,
@@ -126,16 +129,19 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
         "walked_s": walked,
         "fell": result.fell,
         "mean_speed_mps": result.mean_speed_mps,
-        "controller_us_per_tick": 1e6 * min(ctrl) / n,
-        "physics_us_per_control_period": 1e6 * min(phys) / n,
+        "controller_us_per_tick": 1e6 * ctrl / n,
+        "physics_us_per_control_period": 1e6 * phys / n,
         "physics_steps_per_control_period": sim.steps_per_control,
-        "real_time_factor": walked / min(closed),
-        "physics_only_real_time_factor": n * sim.control_period_s / min(phys),
+        "real_time_factor": walked / closed,
+        "physics_only_real_time_factor": n * sim.control_period_s / phys,
         "load_average_1min": os.getloadavg()[0],
+        "controller_cpu_us_per_tick": 1e6 * ctrl_cpu / n,
+        "physics_cpu_us_per_control_period": 1e6 * phys_cpu / n,
+        "real_time_factor_cpu": walked / closed_cpu,
     }
-    if python_tick:
-        out["python_tick_us_per_tick"] = 1e6 * min(python_tick) / n
-        out["kernel_speedup"] = min(python_tick) / min(ctrl)
+    if python_tick is not None:
+        out["python_tick_us_per_tick"] = 1e6 * python_tick / n
+        out["kernel_speedup"] = python_tick / ctrl
     return out
 
 
