@@ -21,7 +21,10 @@ what else the machine runs. The summaries of the four ways are checked to be equ
 apart).
 
 Run: ``python benchmarks/bench_sweep.py`` on an idle machine (``--quick``: 8 short runs, to check
-that it works; its figures mean little). Needs the ``sweep`` extra.
+that it works; its figures mean little). On a busy one the JSON says so in ``note``: the wall
+times then measure this session's share of the machine (under load 5 to 10 from other jobs,
+``pool_speedup`` came out 0.95), while the CPU times still compare Dask with the pool. Needs
+the ``sweep`` extra.
 """
 
 from __future__ import annotations
@@ -151,6 +154,14 @@ def main(argv: list[str] | None = None) -> None:
         "machine": platform.machine(),
         "python": platform.python_version(),
     }
+    cores = os.cpu_count() or 1
+    if max(load_start, os.getloadavg()[0]) > 0.5 * cores:
+        # Linux shares a busy machine's cores among sessions (autogroups), not processes: a
+        # second worker then adds no CPU, and the speedups measure the share, not the sweep.
+        report["note"] = (
+            f"the machine was busy (load {load_start:.1f} on {cores} cores): the wall times and "
+            "speedups measure this session's share of it; cpu_s and dask_cpu_overhead_pct hold"
+        )
     print(json.dumps(report, indent=2))
 
 
