@@ -510,6 +510,8 @@ class TurkeyWalking3D:
         if reset_policy is not None:
             reset_policy()
         self.swing_params = self.placement.choose(td)
+        #: The leg the last decision was made for (the leg that swings next).
+        self._decided_for_leg = swing
         self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
         self.wrench[:] = 0.0
         self.cop_m[:] = np.nan
@@ -528,6 +530,7 @@ class TurkeyWalking3D:
             st[name] = t_s
         st["last_stance_time_s"] = self._last_stance_time_s
         st["last_td_t_s"] = t_s
+        st["decided_for_leg"] = swing
         st["need_start"][swing] = 1
         for leg in (0, 1):
             self._write_swing(leg, self.swing_params)
@@ -615,8 +618,12 @@ class TurkeyWalking3D:
         if self.fast:
             if self._python_update is None:
                 # The whole tick in one call (the common case, kept short: it runs at 1 kHz).
-                if _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes) >= 0:
-                    self._touchdown_fast()
+                event = _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes)
+                if event >= 0:
+                    self._touchdown_fast(event)
+                    if event >= kernel.REDECIDE and not self._P[0]["capture_point"]:
+                        # The swing changed after the tick's torques: the torques again.
+                        kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes)
                 return self.tau_nm
             return self._control_fast(t_s, q, v, point_force_n)
         P = self.params
@@ -702,19 +709,25 @@ class TurkeyWalking3D:
     ) -> np.ndarray:
         """The kernel's tick in two halves, the policy's ``update`` asked in between."""
         P, S = self._P_bytes, self._S_bytes
-        landed = kernel.tick_begin(t_s, q, v, point_force_n, P, S)
-        if landed >= 0:
-            self._touchdown_fast()
+        event = kernel.tick_begin(t_s, q, v, point_force_n, P, S)
+        if event >= 0:
+            self._touchdown_fast(event)
         self._update_swings_fast(t_s)
         kernel.tick_end(t_s, q, v, P, S)
         return self.tau_nm
 
-    def _touchdown_fast(self) -> None:
-        """The policy's decision at the touchdown the kernel reported (its ``td_*`` fields)."""
+    def _touchdown_fast(self, event: int) -> None:
+        """The policy's decision at the touchdown the kernel reported (its ``td_*`` fields),
+        or for the leg it reported leaving support on a stale one (``event`` is
+        :data:`~biped.control.turkey3d_kernel.REDECIDE` plus the leg)."""
         st = self._S[0]
         td = TouchdownState(**{name: float(st[f"td_{name}"]) for name in kernel.TOUCHDOWN_FIELDS})
-        self.touchdowns.append(td)
+        if event < kernel.REDECIDE:
+            self.touchdowns.append(td)
         self.swing_params = self.placement.choose(td)
+        if event >= kernel.REDECIDE and not self._P[0]["capture_point"]:
+            # (The kernel's capture point has already followed the body this tick.)
+            self._write_swing(event - kernel.REDECIDE, self.swing_params)
 
     def _update_swings_fast(self, t_s: float) -> None:
         """:meth:`_update_swings` of a policy that the kernel does not know, from the kernel's
@@ -979,6 +992,10 @@ class TurkeyWalking3D:
             if new == LegState.TOE_OFF:
                 self._left_support_s[leg] = t_s
                 self._last_stance_time_s = t_s - self._support_since_s[leg]
+                if self._decided_for_leg != leg:
+                    # This leg landed last, and the other never left support: the decision of
+                    # its touchdown was for the other leg (its side, its hip). Decide again.
+                    self._redecide(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base)
                 self._swing_of_leg[leg] = self.swing_params
                 self._need_start[leg] = True
             elif new == LegState.SUPPORT:
@@ -986,8 +1003,30 @@ class TurkeyWalking3D:
                 self._touchdown(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base)
 
     def _touchdown(self, leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
-        g = geo[leg]
-        other = geo[1 - leg]
+        td = self._decision_state(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base, True)
+        self._last_touchdown = (t_s, float(base[0]), float(base[1]))
+        self.touchdowns.append(td)
+        self._steps += 1
+        self.swing_params = self.placement.choose(td)
+        self._decided_for_leg = 1 - leg
+
+    def _redecide(self, leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
+        """A new decision for ``leg``, which leaves support without a step of the other leg
+        (it landed, the body did not pass onto it, and it trails now): the policy sees the
+        state with the other leg as the stance leg and ``step_length_m`` 0 (no step taken, so
+        no step error is summed)."""
+        stance = 1 - leg
+        td = self._decision_state(stance, t_s, geo, vx, vy, roll, roll_rate, pitch, base, False)
+        self.swing_params = self.placement.choose(td)
+        self._decided_for_leg = leg
+
+    def _decision_state(
+        self, stance, t_s, geo, vx, vy, roll, roll_rate, pitch, base, stepped: bool
+    ) -> TouchdownState:
+        """What the policy sees with ``stance`` on the ground and the other leg to swing next;
+        the step means run from the last touchdown."""
+        g = geo[stance]
+        other = geo[1 - stance]
         x_m, y_m = float(base[0]), float(base[1])
         t_last, x_last, y_last = self._last_touchdown
         if x_last is None or t_s <= t_last:
@@ -998,14 +1037,15 @@ class TurkeyWalking3D:
         spec = self.robot.spec
         lever = spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg
         R = self._R
-        other_side = -1.0 if leg == 0 else 1.0
-        td = TouchdownState(
+        other_side = -1.0 if stance == 0 else 1.0
+        step_length = g["pitch_axis_ahead_of_body_m"] - other["pitch_axis_ahead_of_body_m"]
+        return TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
             step_mean_speed_mps=step_speed,
             hip_height_m=g["body_above_sole_m"],
             landed_ankle_ahead_of_hip_m=g["pitch_axis_ahead_of_body_m"],
-            step_length_m=g["pitch_axis_ahead_of_body_m"] - other["pitch_axis_ahead_of_body_m"],
+            step_length_m=step_length if stepped else 0.0,
             last_stance_time_s=self._last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=lever * math.sin(pitch),
@@ -1018,10 +1058,6 @@ class TurkeyWalking3D:
             body_roll_rate_radps=roll_rate,
             lateral_offset_m=self._lateral_offset_m,
         )
-        self._last_touchdown = (t_s, x_m, y_m)
-        self.touchdowns.append(td)
-        self._steps += 1
-        self.swing_params = self.placement.choose(td)
 
 
 __all__ = [

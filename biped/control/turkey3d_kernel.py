@@ -56,6 +56,10 @@ from biped.robots.build import GRAVITY_MPS2
 SUPPORT, TOE_OFF, SWING, LANDING = 0, 1, 2, 3
 #: :func:`tick` and :func:`tick_begin` return this when no leg landed.
 NO_TOUCHDOWN = -1
+#: ... and this plus the leg when a leg left support on a decision made for the other leg (it
+#: landed last, and the other never left support): the caller decides its swing anew from the
+#: ``td_*`` fields, the other leg as the stance leg and no step taken.
+REDECIDE = 2
 
 _SCALARS = (
     # Tick, set points and virtual components (N, N m, m, s; see Turkey3DParameters).
@@ -186,7 +190,8 @@ def _state_dtype(n_actuated: int) -> np.dtype:
     ``entered_s`` its state, ``left_support_s`` and started its ``support_since_s``, the
     ``swing_start_m`` (2, 3) of its swing and ``need_start``, its swing's ``swing_end_x_m``,
     ``swing_end_y_m`` and ``swing_time_s``, and the ``yaw_cap_nm`` of its stance hip. The next
-    swing (the policy's last decision) ``next_end_x_m``, ``next_end_y_m``, ``next_swing_time_s``;
+    swing (the policy's last decision) ``next_end_x_m``, ``next_end_y_m``, ``next_swing_time_s``
+    and the leg it was made for, ``decided_for_leg``;
     ``last_stance_time_s``; the last touchdown's time and body position ``last_td_t_s``,
     ``last_td_x_m``, ``last_td_y_m`` (``has_last_td``); the filtered velocity ``v_filt_mps``
     (2,) (``has_v_filt``), the walking line's ``line_origin_m`` (2,) (``has_line``) and
@@ -212,6 +217,7 @@ def _state_dtype(n_actuated: int) -> np.dtype:
         ("next_end_x_m", np.float64),
         ("next_end_y_m", np.float64),
         ("next_swing_time_s", np.float64),
+        ("decided_for_leg", np.int64),
         ("last_stance_time_s", np.float64),
         ("last_td_t_s", np.float64),
         ("last_td_x_m", np.float64),
@@ -399,10 +405,13 @@ def capture_point_update(
 
 
 @numba.njit(cache=True)
-def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) -> None:
-    """Write the touchdown's state (``td_*``) as :meth:`TurkeyWalking3D._touchdown` does."""
-    g = s.legs[leg]
-    other = s.legs[1 - leg]
+def _decision_state(
+    p, s, stance: int, t_s: float, q: np.ndarray, vx: float, vy: float, stepped: bool
+) -> None:
+    """Write the policy's view (``td_*``) with ``stance`` on the ground and the other leg to
+    swing next, as :meth:`TurkeyWalking3D._decision_state` does."""
+    g = s.legs[stance]
+    other = s.legs[1 - stance]
     b = s.body[0]
     x_m, y_m = q[0], q[1]
     if not s.has_last_td or t_s <= s.last_td_t_s:
@@ -410,13 +419,14 @@ def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) 
     else:
         step_speed = (x_m - s.last_td_x_m) / (t_s - s.last_td_t_s)
         step_lateral = (y_m - s.last_td_y_m) / (t_s - s.last_td_t_s)
-    other_side = -1.0 if leg == 0 else 1.0
+    other_side = -1.0 if stance == 0 else 1.0
     s.td_t_s = t_s
     s.td_hip_speed_mps = vx
     s.td_step_mean_speed_mps = step_speed
     s.td_hip_height_m = g.body_above_sole_m
     s.td_landed_ankle_ahead_of_hip_m = g.pitch_axis_ahead_of_body_m
-    s.td_step_length_m = g.pitch_axis_ahead_of_body_m - other.pitch_axis_ahead_of_body_m
+    step_length = g.pitch_axis_ahead_of_body_m - other.pitch_axis_ahead_of_body_m
+    s.td_step_length_m = step_length if stepped else 0.0
     s.td_last_stance_time_s = s.last_stance_time_s
     s.td_desired_speed_mps = p.desired_speed_mps
     s.td_com_ahead_of_hip_m = p.com_lever_m * math.sin(b.pitch_rad)
@@ -428,11 +438,18 @@ def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) 
     s.td_body_roll_rad = b.roll_rad
     s.td_body_roll_rate_radps = b.roll_rate_radps
     s.td_lateral_offset_m = s.lateral_offset_m
+
+
+@numba.njit(cache=True)
+def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) -> None:
+    """Write the touchdown's state (``td_*``) as :meth:`TurkeyWalking3D._touchdown` does."""
+    _decision_state(p, s, leg, t_s, q, vx, vy, True)
     s.last_td_t_s = t_s
-    s.last_td_x_m = x_m
-    s.last_td_y_m = y_m
+    s.last_td_x_m = q[0]
+    s.last_td_y_m = q[1]
     s.has_last_td = True
     s.steps += 1
+    s.decided_for_leg = 1 - leg
 
 
 @numba.njit(cache=True)
@@ -444,9 +461,10 @@ def tick_begin(
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
 ) -> int:
-    """Sensing, filters and the gait state machine of one tick; the leg that landed, or
-    :data:`NO_TOUCHDOWN`. ``params_bytes``, ``state_bytes``: the bytes of a (1,) record of
-    :data:`PARAMS_DTYPE` and of :data:`STATE_DTYPE`."""
+    """Sensing, filters and the gait state machine of one tick; the leg that landed,
+    :data:`REDECIDE` plus the leg to decide anew, or :data:`NO_TOUCHDOWN`. ``params_bytes``,
+    ``state_bytes``: the bytes of a (1,) record of :data:`PARAMS_DTYPE` and of
+    :data:`STATE_DTYPE`."""
     p = params_bytes.view(PARAMS_DTYPE)[0]
     s = state_bytes.view(STATE_DTYPE)[0]
     sense_into(
@@ -521,6 +539,11 @@ def tick_begin(
         if new == TOE_OFF:
             s.left_support_s[leg] = t_s
             s.last_stance_time_s = t_s - s.support_since_s[leg]
+            if s.decided_for_leg != leg:
+                # TurkeyWalking3D._redecide: the caller decides this leg's swing anew.
+                _decision_state(p, s, 1 - leg, t_s, q, vfx, vfy, False)
+                s.decided_for_leg = leg
+                landed = REDECIDE + leg
             s.swing_end_x_m[leg] = s.next_end_x_m
             s.swing_end_y_m[leg] = s.next_end_y_m
             s.swing_time_s[leg] = s.next_swing_time_s
@@ -801,7 +824,7 @@ def tick(
     state_bytes: np.ndarray,
 ) -> int:
     """A whole tick (:func:`tick_begin`, the capture point's update when ``capture_point`` is
-    set, :func:`tick_end`); returns the leg that landed, or :data:`NO_TOUCHDOWN`."""
+    set, :func:`tick_end`); returns what :func:`tick_begin` returns."""
     landed = tick_begin(t_s, q, v, point_force_n, params_bytes, state_bytes)
     p = params_bytes.view(PARAMS_DTYPE)[0]
     if p.capture_point:

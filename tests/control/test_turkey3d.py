@@ -302,3 +302,45 @@ def test_instantaneous_capture_point_steers_back_to_the_walking_line():
     )
     # Far off the line the command is bounded by max_line_speed_mps (0.1 m/s).
     assert far.end_left_of_hip_m - on_line.end_left_of_hip_m == pytest.approx(0.1 / w, abs=1e-12)
+
+
+def _foot_forces(robot, loads_n: dict[str, tuple[float, float]]) -> np.ndarray:
+    """Point forces with (heel, toe) loads per foot, each shared by its two corners."""
+    f = np.zeros((len(robot.contact_points), 3))
+    for side, (heel_n, toe_n) in loads_n.items():
+        for i in robot.contact_points_of(side):
+            back = "back" in robot.contact_points[i].name
+            f[i, 2] = 0.5 * (heel_n if back else toe_n)
+    return f
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_leg_that_lands_and_leaves_again_swings_on_its_own_side(robot, fast):
+    """The right foot lands (the decision is then for the left leg's swing), carries little,
+    and trails as the body passes: it leaves support again before the left has. Its new swing
+    is decided for the right side, not the left leg's (the kernel's tick and the Python's)."""
+    policy = SpatialPlacement(FixedPlacement(0.1, 0.35), FixedLateral())
+    c = TurkeyWalking3D(robot, placement=policy, fast=fast)
+    q, v = start_state_3d(robot, speed_mps=0.5, sway_mps=0.0)
+    q[robot.joint_q_index("right_hip_pitch")] += 0.1  # the right ankle behind the hip
+    c.reset(0.0, first_swing="right")
+    dt = 1e-3
+    air = _foot_forces(robot, {"left": (120.0, 120.0), "right": (0.0, 0.0)})
+    landed = _foot_forces(robot, {"left": (120.0, 120.0), "right": (0.0, 50.0)})
+    k = 0
+    while c.leg_state[1] != LegState.SUPPORT:
+        c.control(k * dt, q, v, air if k * dt < 0.25 else landed)
+        k += 1
+        assert k < 400, "the right foot never landed"
+    assert c.steps == 1
+    assert c.swing_params.end_left_of_hip_m > 0.0  # decided for the left leg
+    while c.leg_state[1] == LegState.SUPPORT:
+        c.control(k * dt, q, v, landed)
+        k += 1
+        assert k < 800, "the right leg never left support"
+    assert c.leg_state[0] == LegState.SUPPORT
+    assert c.steps == 1  # no new step: the left never swung
+    assert len(c.touchdowns) == 1
+    half = robot.spec.hip_spacing_half_m
+    assert c.swing_of_leg[1].end_left_of_hip_m == pytest.approx(-half)
+    assert c.swing_params.end_left_of_hip_m == pytest.approx(-half)
