@@ -9,9 +9,9 @@ assumes.
 The lateral rules (``y`` is measured from the body origin, the middle of the hip line, + left):
 
 - :class:`FixedLateral`: the foot under its hip, ``y = y_hip``.
-- :class:`RaibertLateral`: ``y = y_hip + k_y v_y``, with ``v_y`` the step's mean lateral speed
-  (at a touchdown the body still sways towards the new stance foot; over a step the sway
-  cancels).
+- :class:`RaibertLateral`: ``y = y_hip + k_y v_y``, with ``v_y`` the lateral speed now
+  (followed through the swing) or the step's mean lateral speed (decided at a touchdown, where
+  the body still sways towards the new stance foot; over a step the sway cancels).
 - :class:`CapturePointLateral`: the linear inverted pendulum predicted to the end of the stance,
   the foot at its capture point less the offset of a periodic gait of step width ``2 b``.
 - :class:`InstantaneousCapturePoint` (both planes): the foot follows the body's capture point
@@ -19,15 +19,23 @@ The lateral rules (``y`` is measured from the body origin, the middle of the hip
 - :class:`M2ReferenceLateral`: the rule of IHMC's M2 controller, a swing-leg roll angle from the
   lateral velocity (0.359 rad per m/s) and the stance foot's lateral offset, turned into a foot
   position.
+
+:class:`FollowingPlacement` is a :class:`SpatialPlacement` asked again at every tick of a swing,
+so that the foot lands where its rules put it for the body as it is then.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
-from biped.control.placement import FootPlacementPolicy, SwingParameters, TouchdownState
+from biped.control.placement import (
+    FootPlacementPolicy,
+    SpeedIntegral,
+    SwingParameters,
+    TouchdownState,
+)
 from biped.robots.build import GRAVITY_MPS2
 
 
@@ -73,8 +81,13 @@ class FixedLateral:
 class RaibertLateral:
     """Raibert's rule in the frontal plane: ``y = y_hip + k_y v_y``, clipped to a width band.
 
-    ``v_y`` is the mean lateral speed of the last step: the sway of a walk reverses in every
-    stance, so the speed at the touchdown says where the body sways, not where it drifts.
+    Decided once at a touchdown, ``v_y`` is best the mean lateral speed of the last step
+    (``use_step_mean_speed``): the sway of a walk reverses in every stance, so the speed at
+    the touchdown says where the body sways, not where it drifts. Followed through the swing
+    (:class:`FollowingPlacement`), ``v_y`` is the speed now, and the rule places the foot for
+    the sway as the foot lands: on the frontal pendulum's periodic gait the feet land
+    ``b = y_hip / (1 - k_y w tanh(w T / 2))`` from the body, and a sway error changes by
+    ``cosh(w T) - k_y w sinh(w T)`` per step.
 
     Attributes
     ----------
@@ -82,15 +95,23 @@ class RaibertLateral:
         k_y (m per m/s).
     min_outward_m, max_outward_m : float
         The foot stays this far outward of the body origin, at least and at most (m).
+    use_step_mean_speed : bool
+        ``v_y`` is the step's mean lateral speed (True) or the lateral speed now (False).
     """
 
     gain_s: float = 0.2
     min_outward_m: float = 0.03
     max_outward_m: float = 0.35
+    use_step_mean_speed: bool = True
 
     def end_left_of_hip_m(self, state: TouchdownState) -> float:
         """Under the hip, moved towards where the body is going."""
-        y = state.swing_hip_left_of_hip_m + self.gain_s * state.step_mean_lateral_speed_mps
+        vy = (
+            state.step_mean_lateral_speed_mps
+            if self.use_step_mean_speed
+            else state.hip_lateral_speed_mps
+        )
+        y = state.swing_hip_left_of_hip_m + self.gain_s * vy
         return _clip_width(y, state, self.min_outward_m, self.max_outward_m)
 
 
@@ -147,34 +168,41 @@ class M2ReferenceLateral:
 
     The reference sets the swing hip's roll so that the leg's angle in the world is
     ``side (roll_offset + c_y d) + k_v v_y`` (its hip-roll target is that minus the body roll),
-    where ``d`` is the lateral distance of the body origin from the stance foot. Here the angle
-    is turned into the lateral end position ``y_hip + L sin(angle)`` of a leg of length ``L``.
+    where ``d`` is the lateral distance of the body origin from the stance foot's inner heel,
+    positive towards the swing side. Here the angle is turned into the lateral end position
+    ``y_hip + L sin(angle)`` of a leg of length ``L``. The defaults are IHMC's (its
+    ``yd_gain``, ``ceny_gain``, ``swing_roll_off``), which apply the rule through the last part
+    of the swing (their STRAIGHTEN state): use it in a :class:`FollowingPlacement`.
 
     Attributes
     ----------
     velocity_gain_rad_per_mps : float
         k_v, 0.359 rad per m/s in the reference.
     stance_offset_gain_rad_per_m : float
-        c_y (rad/m).
+        c_y (rad/m), 2 in the reference.
     roll_offset_rad : float
-        Outward offset of the swing leg (rad).
+        Outward offset of the swing leg (rad), -0.047 in the reference (inward).
     leg_length_m : float
         L, hip to ankle (m); 0 takes the touchdown's hip height.
+    heel_inset_m : float
+        The stance foot's inner heel lies this far inward of its ankle (m): M2's half sole
+        width, 0.0445 m.
     min_outward_m, max_outward_m : float
         Width band, as in :class:`RaibertLateral`.
     """
 
     velocity_gain_rad_per_mps: float = 0.359
-    stance_offset_gain_rad_per_m: float = 0.0
-    roll_offset_rad: float = 0.0
+    stance_offset_gain_rad_per_m: float = 2.0
+    roll_offset_rad: float = -0.047
     leg_length_m: float = 0.0
+    heel_inset_m: float = 0.0445
     min_outward_m: float = 0.03
     max_outward_m: float = 0.35
 
     def end_left_of_hip_m(self, state: TouchdownState) -> float:
         """The reference's swing-leg roll angle, as a foot position."""
         side = _side(state)
-        d = abs(state.landed_ankle_left_of_hip_m)
+        d = -side * state.landed_ankle_left_of_hip_m - self.heel_inset_m
         angle = (
             side * (self.roll_offset_rad + self.stance_offset_gain_rad_per_m * d)
             + self.velocity_gain_rad_per_mps * state.hip_lateral_speed_mps
@@ -232,7 +260,7 @@ class PendulumCapturePoint:
         return SwingParameters(x, self.swing_time_s)
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class InstantaneousCapturePoint:
     """Both planes at once: the swing foot follows the body's instantaneous capture point.
 
@@ -241,7 +269,7 @@ class InstantaneousCapturePoint:
     swing ankle, relative to the hip, at the capture point ``v / w`` of each plane less the
     offset of a periodic gait of stance time ``T``::
 
-        x_end = v_x / w - v_d / w (1 - tanh(w T / 2)) + k (v_x - v_d)
+        x_end = v_x / w - v_d / w (1 - tanh(w T / 2)) + k (v_x - v_d) + k_i sum(v_step - v_d)
         y_end = v_y / w + side b (1 - tanh(w T / 2))
 
     (the sagittal line is :class:`PendulumCapturePoint`'s at ``T = 0`` of prediction; the
@@ -269,6 +297,12 @@ class InstantaneousCapturePoint:
         brings the body back to the walking line in about that time; 0 ignores the line.
     max_line_speed_mps : float
         Bound of that lateral velocity command (m/s).
+    integral_gain_m_per_mps : float
+        k_i (m per m/s, per step): the sum of each step's mean-speed error, added at the
+        touchdowns (:meth:`choose`) and held during the swing, as in
+        :class:`~biped.control.placement.RaibertPlacement`; 0 for the capture point alone.
+    integral_limit_mps : float
+        Anti-windup bound of the summed error (m/s).
     """
 
     stance_time_s: float = 0.3
@@ -282,9 +316,21 @@ class InstantaneousCapturePoint:
     min_separation_m: float = 0.0
     line_time_constant_s: float = 0.0
     max_line_speed_mps: float = 0.1
+    integral_gain_m_per_mps: float = 0.0
+    integral_limit_mps: float = 5.0
+    integral: SpeedIntegral = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.integral = SpeedIntegral(self.integral_gain_m_per_mps, self.integral_limit_mps)
+
+    def reset(self) -> None:
+        """Forget the summed speed error (a new walk)."""
+        self.integral.reset()
 
     def choose(self, state: TouchdownState) -> SwingParameters:
-        """The swing to the capture point of the state at the touchdown."""
+        """The swing to the capture point of the state at the touchdown (the step's speed
+        error is summed)."""
+        self.integral.update(state)
         return self.update(state)
 
     def update(self, state: TouchdownState) -> SwingParameters:
@@ -293,6 +339,7 @@ class InstantaneousCapturePoint:
         shrink = 1.0 - math.tanh(0.5 * w * self.stance_time_s)
         vx, vd = state.hip_speed_mps, state.desired_speed_mps
         x = vx / w - vd / w * shrink + self.gain_s * (vx - vd)
+        x += self.integral.gain * self.integral.total
         x = self.min_end_m if x < self.min_end_m else self.max_end_m if x > self.max_end_m else x
         vy = state.hip_lateral_speed_mps
         if self.line_time_constant_s > 0.0:
@@ -332,4 +379,21 @@ class SpatialPlacement:
     def choose(self, state: TouchdownState) -> SwingParameters:
         """The sagittal swing, with the lateral rule's end position."""
         swing = self.sagittal.choose(state)
+        return replace(swing, end_left_of_hip_m=self.lateral.end_left_of_hip_m(state))
+
+
+class FollowingPlacement(SpatialPlacement):
+    """:class:`SpatialPlacement` asked again at every tick of a swing (:meth:`update`).
+
+    The sagittal policy's ``follow`` method (for example
+    :meth:`~biped.control.placement.RaibertPlacement.follow`) gives ``x`` for the state now, or
+    its ``choose`` when it has none; the lateral rule reads the state now. The foot lands where
+    the rule puts it for the body as it is at the landing, as Raibert's hopper placed its foot
+    during flight from the speed then.
+    """
+
+    def update(self, state: TouchdownState) -> SwingParameters:
+        """The swing for the state now."""
+        follow = getattr(self.sagittal, "follow", None)
+        swing = follow(state) if follow is not None else self.sagittal.choose(state)
         return replace(swing, end_left_of_hip_m=self.lateral.end_left_of_hip_m(state))

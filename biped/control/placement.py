@@ -145,8 +145,9 @@ class FixedPlacement:
         return SwingParameters(self.end_ahead_of_hip_m, self.swing_time_s)
 
 
-class _SpeedIntegral:
-    """The sum over steps of the mean-speed error, clipped (anti-windup).
+class SpeedIntegral:
+    """The sum over steps of the mean-speed error, clipped (anti-windup); :meth:`update` adds
+    a step's error (not at the first touchdown, nor when ``step_length_m`` is 0: no step).
 
     A gait's true neutral point is not the model's: the swing leg, the double support and the
     ankle all push too. Summing the error of each step's mean speed moves the foot until the
@@ -182,10 +183,10 @@ class _FeedbackPlacement:
     integral_limit_mps: float = 5.0
     min_end_m: float = -0.05
     max_end_m: float = 0.25
-    integral: _SpeedIntegral = field(init=False, repr=False)
+    integral: SpeedIntegral = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.integral = _SpeedIntegral(self.integral_gain_m_per_mps, self.integral_limit_mps)
+        self.integral = SpeedIntegral(self.integral_gain_m_per_mps, self.integral_limit_mps)
 
     def reset(self) -> None:
         """Forget the summed speed error (a new walk)."""
@@ -227,10 +228,18 @@ class RaibertPlacement(_FeedbackPlacement):
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """Raibert's end position."""
+        return self._swing(self._raibert_m(state), state)
+
+    def follow(self, state: TouchdownState) -> SwingParameters:
+        """Raibert's end position for the state now, during a swing: the summed step error
+        is held (it changes only at touchdowns, in :meth:`choose`)."""
+        x = self._raibert_m(state) + self.integral.gain * self.integral.total
+        return SwingParameters(_clip(x, self.min_end_m, self.max_end_m), self.swing_time_s)
+
+    def _raibert_m(self, state: TouchdownState) -> float:
         t_st = self.stance_time_s if self.stance_time_s > 0.0 else state.last_stance_time_s
         v = state.hip_speed_mps
-        x = v * t_st / 2.0 + self.gain_s * (v - state.desired_speed_mps)
-        return self._swing(x, state)
+        return v * t_st / 2.0 + self.gain_s * (v - state.desired_speed_mps)
 
 
 @dataclass(eq=False)

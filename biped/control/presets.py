@@ -12,6 +12,7 @@ from dataclasses import replace
 
 from biped.control.lateral_placement import (
     FixedLateral,
+    FollowingPlacement,
     InstantaneousCapturePoint,
     M2ReferenceLateral,
     RaibertLateral,
@@ -33,6 +34,27 @@ CONTROLLER_NAMES_3D = ("fixed", "raibert", "capture-point", "m2-reference")
 #: Swing time of the 3D presets (s), and the stance time their rules assume (s).
 SWING_TIME_3D_S = 0.35
 STANCE_TIME_3D_S = 0.4
+#: Raibert's sagittal gain k on M2 (m per m/s): the foot, followed through the swing, lands
+#: at ``v T/2 + k (v - v_d)`` ahead of the hip (plus the summed step error). On M2's linear
+#: pendulum (``w = sqrt(g / z0) = 3.27 /s``, stance ``T = 0.4 s``) a foot at ``K v`` from the
+#: body at each touchdown changes a speed error by ``cosh(w T) - K w sinh(w T)`` per step:
+#: stable for ``0.18 s < K < 0.53 s``, dead-beat at ``K = coth(w T) / w = 0.35 s``, so
+#: ``k = 0.35 - T/2 = 0.15``. Measured at 0.5 m/s, every k from 0 to 0.2 walks 20 s.
+RAIBERT_GAIN_3D_S = 0.15
+#: Raibert's lateral gain k_y on M2 (m per m/s): the foot lands ``y_hip + k_y v_y`` from the
+#: body, ``y_hip`` the swing hip's lateral offset, ``v_y`` the lateral speed as the foot lands
+#: (followed through the swing). The frontal pendulum has the sagittal band (0.18 to 0.53 s);
+#: 0.25 sits inside it, with the periodic gait's half width
+#: ``y_hip / (1 - k_y w tanh(w T / 2)) = 0.17 m``. Measured at 0.5 m/s, every k_y from 0.1 to
+#: 0.45 walks 20 s (the stance ankle's roll torque damps the sway too).
+RAIBERT_LATERAL_GAIN_3D_S = 0.25
+#: The reference M2 rule's gain c_y on the body's lateral distance from the stance foot's
+#: inner heel (rad/m). With IHMC's 2 rad/m M2 fell at 3.5 s here (0.5 m/s): from the first
+#: step the steps alternated wide and narrow (0.23 m, then 0.09 m outward of the body) and the
+#: body drifted to one side ever faster (0.2 to 1 m/s). Measured at 0.5 m/s, c_y = 0, 0.5, 1
+#: and 1.5 walk 20 s; 1 drifted and rolled least. IHMC's velocity gain (0.359 rad per m/s) and
+#: roll offset (-0.047 rad) are kept.
+M2_REFERENCE_OFFSET_GAIN_RAD_PER_M = 1.0
 
 #: The fastest walk a command or a config may ask for (m/s); Turkey Walking tracks 0.1 to
 #: 1.6 m/s.
@@ -82,11 +104,17 @@ def make_controller(
 
 
 def placement_policy_3d(name: str) -> SpatialPlacement | InstantaneousCapturePoint:
-    """The two-plane placement of 3D preset ``name`` (one of :data:`CONTROLLER_NAMES_3D`)."""
+    """The two-plane placement of 3D preset ``name`` (one of :data:`CONTROLLER_NAMES_3D`).
+
+    ``raibert`` and ``m2-reference`` follow the body through the swing
+    (:class:`~biped.control.lateral_placement.FollowingPlacement`): decided once at the
+    touchdown from a state 0.35 s old, both fell within 2 to 4 s, the body's sway and speed
+    having grown by the pendulum's ``e^(w T)`` (3.7 over a 0.4 s stance) in the meantime.
+    """
     if name == "fixed":
         return SpatialPlacement(FixedPlacement(0.15, SWING_TIME_3D_S), FixedLateral())
     raibert = RaibertPlacement(
-        gain_s=0.3,
+        gain_s=RAIBERT_GAIN_3D_S,
         stance_time_s=STANCE_TIME_3D_S,
         swing_time_s=SWING_TIME_3D_S,
         integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
@@ -94,11 +122,18 @@ def placement_policy_3d(name: str) -> SpatialPlacement | InstantaneousCapturePoi
         max_end_m=0.4,
     )
     if name == "raibert":
-        return SpatialPlacement(raibert, RaibertLateral(gain_s=0.3))
+        lateral = RaibertLateral(gain_s=RAIBERT_LATERAL_GAIN_3D_S, use_step_mean_speed=False)
+        return FollowingPlacement(raibert, lateral)
     if name == "capture-point":
-        return InstantaneousCapturePoint(swing_time_s=SWING_TIME_3D_S)
+        return InstantaneousCapturePoint(
+            swing_time_s=SWING_TIME_3D_S,
+            integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
+        )
     if name == "m2-reference":
-        return SpatialPlacement(raibert, M2ReferenceLateral())
+        reference = M2ReferenceLateral(
+            stance_offset_gain_rad_per_m=M2_REFERENCE_OFFSET_GAIN_RAD_PER_M
+        )
+        return FollowingPlacement(raibert, reference)
     raise ValueError(
         f"controller must be one of {', '.join(CONTROLLER_NAMES_3D)} for a 3D robot; got {name!r}"
     )

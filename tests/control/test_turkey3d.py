@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -11,13 +12,14 @@ from biped.control.gait import LegState
 from biped.control.lateral_placement import (
     CapturePointLateral,
     FixedLateral,
+    FollowingPlacement,
     InstantaneousCapturePoint,
     M2ReferenceLateral,
     PendulumCapturePoint,
     RaibertLateral,
     SpatialPlacement,
 )
-from biped.control.placement import FixedPlacement, TouchdownState
+from biped.control.placement import FixedPlacement, RaibertPlacement, TouchdownState
 from biped.control.presets import make_controller_3d
 from biped.control.spatial_leg import SpatialLeg
 from biped.control.turkey3d import (
@@ -130,9 +132,14 @@ def test_lateral_rules_move_the_foot_where_the_body_goes():
     drifting = replace(state, step_mean_lateral_speed_mps=-0.1)
     assert RaibertLateral(gain_s=0.3).end_left_of_hip_m(drifting) == pytest.approx(-0.122)
     rule = M2ReferenceLateral(leg_length_m=0.85)
-    moving = replace(state, hip_lateral_speed_mps=-0.2, landed_ankle_left_of_hip_m=0.0)
-    expected = -0.092 + 0.85 * math.sin(0.359 * -0.2)
+    moving = replace(state, hip_lateral_speed_mps=-0.2, landed_ankle_left_of_hip_m=0.1)
+    # The right leg swings (side -1); the body is 0.1 - 0.0445 m right of the left inner heel.
+    angle = -(-0.047 + 2.0 * (0.1 - 0.0445)) + 0.359 * -0.2
+    expected = -0.092 + 0.85 * math.sin(angle)
     assert rule.end_left_of_hip_m(moving) == pytest.approx(expected, abs=1e-12)
+    # Further from the stance foot, the foot goes further out.
+    further = replace(moving, landed_ankle_left_of_hip_m=0.15)
+    assert rule.end_left_of_hip_m(further) < rule.end_left_of_hip_m(moving) - 0.05
     # A foot is never placed across the body: the band keeps it outward.
     wild = replace(drifting, step_mean_lateral_speed_mps=2.0)
     assert RaibertLateral(gain_s=0.3).end_left_of_hip_m(wild) == pytest.approx(-0.03)
@@ -344,3 +351,81 @@ def test_a_leg_that_lands_and_leaves_again_swings_on_its_own_side(robot, fast):
     half = robot.spec.hip_spacing_half_m
     assert c.swing_of_leg[1].end_left_of_hip_m == pytest.approx(-half)
     assert c.swing_params.end_left_of_hip_m == pytest.approx(-half)
+
+
+def _lipm_step_ratio(gain_s: float, w: float, stance_s: float) -> float:
+    """A speed error's ratio over one stance of the linear inverted pendulum whose foot lands
+    ``gain_s`` times the speed ahead of the body, integrated numerically (RK4)."""
+    ratios = []
+    for dv in (0.0, 1e-3):
+        v0 = 0.4 + dv
+        xi, v = -gain_s * v0, v0  # the body behind its new foot
+        n = 4000
+        h = stance_s / n
+        for _ in range(n):
+            k1x, k1v = v, w * w * xi
+            k2x, k2v = v + 0.5 * h * k1v, w * w * (xi + 0.5 * h * k1x)
+            k3x, k3v = v + 0.5 * h * k2v, w * w * (xi + 0.5 * h * k2x)
+            k4x, k4v = v + h * k3v, w * w * (xi + h * k3x)
+            xi += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
+            v += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        ratios.append(v)
+    return (ratios[1] - ratios[0]) / 1e-3
+
+
+def test_the_3d_raibert_gains_sit_inside_the_pendulums_stable_band():
+    """A foot at ``K v`` from the body changes a speed error by ``cosh(wT) - K w sinh(wT)``
+    per step (the band the presets' gains are chosen in): checked against the integrated
+    pendulum, and the presets' ``T/2 + k`` and ``k_y`` inside it."""
+    from biped.control.presets import (
+        RAIBERT_GAIN_3D_S,
+        RAIBERT_LATERAL_GAIN_3D_S,
+        STANCE_TIME_3D_S,
+    )
+    from biped.tasks.walking3d import START_HIP_HEIGHT_3D_M
+
+    w = math.sqrt(GRAVITY_MPS2 / START_HIP_HEIGHT_3D_M)
+    T = STANCE_TIME_3D_S
+    c, s = math.cosh(w * T), math.sinh(w * T)
+    for K in (0.1, 0.35, 0.6):
+        assert _lipm_step_ratio(K, w, T) == pytest.approx(c - K * w * s, abs=1e-6)
+    low, high = (c - 1.0) / (w * s), (c + 1.0) / (w * s)
+    assert (low, high) == pytest.approx((0.176, 0.533), abs=1e-3)
+    for K in (T / 2.0 + RAIBERT_GAIN_3D_S, RAIBERT_LATERAL_GAIN_3D_S):
+        assert low < K < high
+    # The sagittal gain is the dead-beat one: a speed error is gone after one step.
+    assert abs(_lipm_step_ratio(T / 2.0 + RAIBERT_GAIN_3D_S, w, T)) < 0.05
+
+
+def test_raibert_lateral_on_the_current_speed_keeps_the_periodic_gait():
+    """Read at the landing, ``y_hip + k_y v_y`` is the periodic gait of half width
+    ``b = y_hip / (1 - k_y w tanh(w T / 2))``: its next foot is ``-b``."""
+    z0, T, k_y, y_hip = 0.9, 0.4, 0.25, 0.092
+    w = math.sqrt(GRAVITY_MPS2 / z0)
+    b = y_hip / (1.0 - k_y * w * math.tanh(0.5 * w * T))
+    # The right leg lands next: the body is moving right, towards it.
+    state = replace(
+        _periodic_touchdown(b, z0, T), hip_lateral_speed_mps=-b * w * math.tanh(0.5 * w * T)
+    )
+    rule = RaibertLateral(gain_s=k_y, use_step_mean_speed=False)
+    assert rule.end_left_of_hip_m(state) == pytest.approx(-b, abs=1e-12)
+    # The step-mean variant reads the drift instead (none here).
+    assert RaibertLateral(gain_s=k_y).end_left_of_hip_m(state) == pytest.approx(-y_hip)
+
+
+def test_following_placement_holds_the_summed_error_during_the_swing():
+    """Raibert's foot follows the speed now; the summed step error changes only at touchdowns."""
+    raibert = RaibertPlacement(gain_s=0.15, stance_time_s=0.4, integral_gain_m_per_mps=0.05)
+    policy = FollowingPlacement(raibert, RaibertLateral(gain_s=0.25, use_step_mean_speed=False))
+    touchdown = replace(
+        _periodic_touchdown(0.12, 0.9, 0.4), hip_speed_mps=0.6, step_mean_speed_mps=0.7
+    )
+    first = policy.choose(touchdown)
+    summed = 0.05 * (0.7 - 0.5)
+    assert first.end_ahead_of_hip_m == pytest.approx(0.6 * 0.2 + 0.15 * 0.1 + summed)
+    later = replace(touchdown, hip_speed_mps=0.8, hip_lateral_speed_mps=-0.3)
+    for _ in range(3):  # asked again and again: the summed error stays
+        swing = policy.update(later)
+    assert swing.end_ahead_of_hip_m == pytest.approx(0.8 * 0.2 + 0.15 * 0.3 + summed)
+    assert swing.end_left_of_hip_m == pytest.approx(-0.092 - 0.25 * 0.3)
+    assert raibert.integral.total == pytest.approx(0.2)

@@ -1,8 +1,9 @@
-"""M2 walks under 3D Turkey Walking: a 10 s walk in the default suite, 100 s at three speeds slow;
-halving the physics step barely moves it.
+"""M2 walks under 3D Turkey Walking with Raibert's rule, the capture point and the reference M2
+rule: 20 s at 0.5 m/s in the default suite, 100 s at three speeds slow; halving the physics
+step barely moves it.
 
 The measures are the issue's: no fall, the body within 1 m of its walking line, the heading
-within 0.3 rad of the start's, and the commanded speed kept.
+within 0.3 rad of the start's, and the commanded speed kept over the second half.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ def m2():
     return make_robot("m2")
 
 
-def _walk(robot, speed_mps: float, duration_s: float):
-    controller = make_controller_3d(robot, "capture-point", speed_mps)
+def _walk(robot, controller_name: str, speed_mps: float, duration_s: float):
+    controller = make_controller_3d(robot, controller_name, speed_mps)
     return walk(robot, controller, duration_s), controller
 
 
@@ -36,18 +37,20 @@ def _check(result, controller, speed_mps: float, duration_s: float) -> None:
     assert duration_s / 0.6 < controller.steps < duration_s / 0.3
 
 
-def test_m2_walks_10_s_at_half_a_metre_per_second_with_the_capture_point(m2):
-    result, controller = _walk(m2, 0.5, 10.0)
-    _check(result, controller, 0.5, 10.0)
-    # Over 10 s the heading and the line are held much tighter than the 100 s bounds.
+@pytest.mark.parametrize("controller_name", ["raibert", "capture-point"])
+def test_m2_walks_20_s_at_half_a_metre_per_second(m2, controller_name):
+    result, controller = _walk(m2, controller_name, 0.5, 20.0)
+    _check(result, controller, 0.5, 20.0)
+    # Over 20 s the heading and the line are held much tighter than the 100 s bounds.
     assert result.frontal["lateral_drift_m"] < 0.3
     assert abs(result.frontal["heading_change_rad"]) < 0.15
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("speed_mps", [0.3, 0.5, 0.7])
-def test_m2_walks_100_s_with_the_capture_point(m2, speed_mps):
-    result, controller = _walk(m2, speed_mps, 100.0)
+@pytest.mark.parametrize("controller_name", ["raibert", "capture-point", "m2-reference"])
+def test_m2_walks_100_s(m2, controller_name, speed_mps):
+    result, controller = _walk(m2, controller_name, speed_mps, 100.0)
     _check(result, controller, speed_mps, 100.0)
 
 
