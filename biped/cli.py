@@ -238,7 +238,7 @@ def _walk(args: argparse.Namespace) -> int:
 
     robot = _robot_from_args(args)
     if args.controller is None:
-        # M2 walks under the capture point; its other presets still fall within seconds
+        # M2: the capture point (raibert and m2-reference walk 100 s too; fixed falls)
         args.controller = "double-support" if robot.planar else "capture-point"
     if not robot.planar and args.controller in ("double-support", "learned"):
         raise ValueError(
