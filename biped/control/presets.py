@@ -125,10 +125,10 @@ def placement_policy_3d(name: str) -> SpatialPlacement | InstantaneousCapturePoi
         lateral = RaibertLateral(gain_s=RAIBERT_LATERAL_GAIN_3D_S, use_step_mean_speed=False)
         return FollowingPlacement(raibert, lateral)
     if name == "capture-point":
-        return InstantaneousCapturePoint(
-            swing_time_s=SWING_TIME_3D_S,
-            integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
-        )
+        # Without the summed step error: with it (0.05) the speed came out at the command to
+        # 0.001 m/s instead of 0.06-0.08 m/s over, but the largest pushes survived fell from
+        # 10, 10, 10, 7 N s (forward, back, left, right) to 7, 7, 8, 5.
+        return InstantaneousCapturePoint(swing_time_s=SWING_TIME_3D_S)
     if name == "m2-reference":
         reference = M2ReferenceLateral(
             stance_offset_gain_rad_per_m=M2_REFERENCE_OFFSET_GAIN_RAD_PER_M

@@ -429,3 +429,19 @@ def test_following_placement_holds_the_summed_error_during_the_swing():
     assert swing.end_ahead_of_hip_m == pytest.approx(0.8 * 0.2 + 0.15 * 0.3 + summed)
     assert swing.end_left_of_hip_m == pytest.approx(-0.092 - 0.25 * 0.3)
     assert raibert.integral.total == pytest.approx(0.2)
+
+
+def test_instantaneous_capture_point_sums_step_errors_only_at_decisions():
+    """With ``integral_gain_m_per_mps`` the foot moves by the summed step errors, added at each
+    decision (a step taken) and held while the swing follows the body."""
+    state = replace(_periodic_touchdown(0.12, 0.9, 0.4), step_mean_speed_mps=0.7)
+    plain = InstantaneousCapturePoint().update(state).end_ahead_of_hip_m
+    policy = InstantaneousCapturePoint(integral_gain_m_per_mps=0.05)
+    assert policy.choose(state).end_ahead_of_hip_m == pytest.approx(plain + 0.05 * 0.2)
+    for _ in range(3):
+        assert policy.update(state).end_ahead_of_hip_m == pytest.approx(plain + 0.05 * 0.2)
+    # A decision without a step (a leg re-deciding its swing) adds nothing.
+    policy.choose(replace(state, step_length_m=0.0))
+    assert policy.integral.total == pytest.approx(0.2)
+    policy.reset()
+    assert policy.update(state).end_ahead_of_hip_m == pytest.approx(plain)
