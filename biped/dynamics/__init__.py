@@ -1,6 +1,7 @@
 """How a robot moves: terrain, compliant ground contact (Numba), integration, the Simulator."""
 
 from biped.dynamics.contact import GroundContact
+from biped.dynamics.engine import ENGINE_MEMBERS, PhysicsEngine
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
@@ -21,7 +22,9 @@ from biped.dynamics.terrain import (
 __all__ = [
     "DEFAULT_CONTROL_PERIOD_S",
     "DEFAULT_DT_S",
+    "ENGINE_MEMBERS",
     "GroundContact",
+    "PhysicsEngine",
     "Sensors",
     "SimulationDiverged",
     "Simulator",
