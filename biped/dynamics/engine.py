@@ -2,10 +2,8 @@
 
 A walking loop (:func:`biped.tasks.walking.walk`), a learning task
 (:class:`biped.tasks.twrl.WalkingTask`), the Gymnasium env and the ``biped`` command drive a
-simulator through :class:`PhysicsEngine` alone, so any engine that implements it (ours,
-:class:`~biped.dynamics.simulator.Simulator`, or MuJoCo's,
-:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`) walks the same controllers and learned
-policies. ``tests/dynamics/test_engine.py`` checks both halves: our simulator implements it, and a
+simulator through :class:`PhysicsEngine` alone, so any engine that implements it (ours is
+:class:`~biped.dynamics.simulator.Simulator`) walks the same controllers and learned policies. ``tests/dynamics/test_engine.py`` checks both halves: our simulator implements it, and a
 walk and a learning trial run through a wrapper that exposes nothing else.
 
 Frames and units
