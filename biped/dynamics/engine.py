@@ -3,8 +3,9 @@
 A walking loop (:func:`biped.tasks.walking.walk`), a learning task
 (:class:`biped.tasks.twrl.WalkingTask`), the Gymnasium env and the ``biped`` command drive a
 simulator through :class:`PhysicsEngine` alone, so any engine that implements it (ours is
-:class:`~biped.dynamics.simulator.Simulator`) walks the same controllers and learned policies. ``tests/dynamics/test_engine.py`` checks both halves: our simulator implements it, and a
-walk and a learning trial run through a wrapper that exposes nothing else.
+:class:`~biped.dynamics.simulator.Simulator`) walks the same controllers and learned policies.
+``tests/dynamics/test_engine.py`` checks both halves: our simulator implements it, and a walk,
+learning trials and Gymnasium episodes run through a wrapper that exposes nothing else.
 
 Frames and units
 ----------------
