@@ -44,12 +44,16 @@ from biped.control.double_support import split_wrench_spatial
 from biped.control.gait import GaitParameters, LegState, next_leg_state
 from biped.control.lateral_placement import (
     FixedLateral,
+    FollowingPlacement,
     InstantaneousCapturePoint,
+    M2ReferenceLateral,
+    RaibertLateral,
     SpatialPlacement,
 )
 from biped.control.placement import (
     FixedPlacement,
     FootPlacementPolicy,
+    RaibertPlacement,
     SwingParameters,
     TouchdownState,
 )
@@ -427,8 +431,12 @@ class TurkeyWalking3D:
         # The capture point runs inside the kernel; any other per-tick policy from Python.
         icp = self.placement if type(self.placement) is InstantaneousCapturePoint else None
         p["capture_point"] = icp is not None
+        following = self._kernel_following(scalars, p)
+        p["following"] = following
+        #: The kernel follows the body through the swing itself (no Python per tick).
+        self._kernel_follows = icp is not None or following
         update = getattr(self.placement, "update", None)
-        self._python_update = update if icp is None else None
+        self._python_update = None if self._kernel_follows else update
         if icp is not None:
             for name in (
                 "stance_time_s",
@@ -537,6 +545,40 @@ class TurkeyWalking3D:
         self._write_next_swing(self.swing_params)
         st["cop_m"] = np.nan
 
+    def _kernel_following(self, scalars: dict, p) -> bool:
+        """Whether the placement is a FollowingPlacement the kernel runs itself (Raibert's
+        sagittal rule, a fixed, Raibert-on-the-speed-now or reference M2 lateral rule, exactly
+        these classes); if so, put its fields in ``scalars`` and its lateral kind in ``p``."""
+        policy = self.placement
+        if type(policy) is not FollowingPlacement or type(policy.sagittal) is not RaibertPlacement:
+            return False
+        lateral = policy.lateral
+        if type(lateral) is FixedLateral:
+            p["lateral_kind"] = kernel.LATERAL_FIXED
+            scalars["lateral_extra_width_m"] = lateral.extra_width_m
+        elif type(lateral) is RaibertLateral and not lateral.use_step_mean_speed:
+            p["lateral_kind"] = kernel.LATERAL_RAIBERT
+            scalars["lateral_gain_s"] = lateral.gain_s
+        elif type(lateral) is M2ReferenceLateral:
+            p["lateral_kind"] = kernel.LATERAL_M2_REFERENCE
+            scalars["m2ref_velocity_gain_rad_per_mps"] = lateral.velocity_gain_rad_per_mps
+            scalars["m2ref_offset_gain_rad_per_m"] = lateral.stance_offset_gain_rad_per_m
+            scalars["m2ref_roll_offset_rad"] = lateral.roll_offset_rad
+            scalars["m2ref_leg_length_m"] = lateral.leg_length_m
+            scalars["m2ref_heel_inset_m"] = lateral.heel_inset_m
+        else:
+            return False
+        if p["lateral_kind"] != kernel.LATERAL_FIXED:
+            scalars["lateral_min_outward_m"] = lateral.min_outward_m
+            scalars["lateral_max_outward_m"] = lateral.max_outward_m
+        raibert = policy.sagittal
+        scalars["raibert_gain_s"] = raibert.gain_s
+        scalars["raibert_stance_time_s"] = raibert.stance_time_s
+        scalars["raibert_swing_time_s"] = raibert.swing_time_s
+        scalars["raibert_min_end_m"] = raibert.min_end_m
+        scalars["raibert_max_end_m"] = raibert.max_end_m
+        return True
+
     def _write_swing(self, leg: int, swing: SwingParameters) -> None:
         st = self._S[0]
         st["swing_end_x_m"][leg] = swing.end_ahead_of_hip_m
@@ -550,9 +592,13 @@ class TurkeyWalking3D:
         st["next_end_x_m"] = swing.end_ahead_of_hip_m
         st["next_end_y_m"] = swing.end_left_of_hip_m
         st["next_swing_time_s"] = swing.swing_time_s
-        integral = getattr(self.placement, "integral", None)
+        # The summed step errors of the policy the kernel follows with (its sagittal rule's).
+        policy = self.placement
+        if self._P[0]["following"]:
+            policy = policy.sagittal
+        integral = getattr(policy, "integral", None)
         summed = integral.gain * integral.total if integral is not None else 0.0
-        st["icp_summed_m"] = summed if self._P[0]["capture_point"] else 0.0
+        st["icp_summed_m"] = summed if self._kernel_follows else 0.0
 
     # -- state, read from whichever tick runs ------------------------------------------------------
 
@@ -621,7 +667,7 @@ class TurkeyWalking3D:
                 event = _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes)
                 if event >= 0:
                     self._touchdown_fast(event)
-                    if event >= kernel.REDECIDE and not self._P[0]["capture_point"]:
+                    if event >= kernel.REDECIDE and not self._kernel_follows:
                         # The swing changed after the tick's torques: the torques again.
                         kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes)
                 return self.tau_nm
@@ -725,7 +771,7 @@ class TurkeyWalking3D:
         if event < kernel.REDECIDE:
             self.touchdowns.append(td)
         self.swing_params = self.placement.choose(td)
-        if event >= kernel.REDECIDE and not self._P[0]["capture_point"]:
+        if event >= kernel.REDECIDE and not self._kernel_follows:
             # (The kernel's capture point has already followed the body this tick.)
             self._write_swing(event - kernel.REDECIDE, self.swing_params)
 

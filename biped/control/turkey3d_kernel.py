@@ -14,11 +14,13 @@ What stays in Python is the foot-placement policy's decision at a touchdown: the
 the touchdown's state into the ``td_*`` fields and returns the leg that landed; the caller asks
 the policy, once per step, and writes its answer into the ``next_*`` fields. (The decision is
 read at the next toe-off, never in the tick of the touchdown: at most one leg is out of SUPPORT
-at a time, so a touchdown and a toe-off never share a tick.) The one policy asked at every tick
-of a swing that the kernel knows,
-:class:`~biped.control.lateral_placement.InstantaneousCapturePoint`, runs inside the tick
-(:func:`capture_point_update`); any other policy with an ``update`` method
-is asked from Python between :func:`tick_begin` and :func:`tick_end`.
+at a time, so a touchdown and a toe-off never share a tick.) The policies asked at every tick
+of a swing that the kernel knows run inside the tick:
+:class:`~biped.control.lateral_placement.InstantaneousCapturePoint`
+(:func:`capture_point_update`), and a
+:class:`~biped.control.lateral_placement.FollowingPlacement` of Raibert's sagittal rule with a
+fixed, a Raibert or the reference M2 lateral rule (:func:`following_update`); any other policy
+with an ``update`` method is asked from Python between :func:`tick_begin` and :func:`tick_end`.
 
 The pieces, in the order of a tick:
 
@@ -114,7 +116,25 @@ _SCALARS = (
     "icp_min_separation_m",
     "icp_line_time_constant_s",
     "icp_max_line_speed_mps",
+    # FollowingPlacement(RaibertPlacement, a lateral rule)'s fields, read when ``following``
+    # is set: Raibert's sagittal rule, and the lateral rule of kind ``lateral_kind``.
+    "raibert_gain_s",
+    "raibert_stance_time_s",
+    "raibert_swing_time_s",
+    "raibert_min_end_m",
+    "raibert_max_end_m",
+    "lateral_gain_s",
+    "lateral_extra_width_m",
+    "lateral_min_outward_m",
+    "lateral_max_outward_m",
+    "m2ref_velocity_gain_rad_per_mps",
+    "m2ref_offset_gain_rad_per_m",
+    "m2ref_roll_offset_rad",
+    "m2ref_leg_length_m",
+    "m2ref_heel_inset_m",
 )
+#: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral.
+LATERAL_FIXED, LATERAL_RAIBERT, LATERAL_M2_REFERENCE = 0, 1, 2
 
 #: What a touchdown hands to the placement policy: the fields of
 #: :class:`~biped.control.placement.TouchdownState`, each stored as ``td_<field>``.
@@ -164,6 +184,8 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
         ("compensate_swing_hip", np.bool_),
         ("ground_speed_matching", np.bool_),
         ("capture_point", np.bool_),
+        ("following", np.bool_),
+        ("lateral_kind", np.int64),
         ("gait_thresholds", np.float64, (7,)),
         ("kp", np.float64, (6,)),
         ("kd", np.float64, (6,)),
@@ -580,6 +602,68 @@ def _update_capture_point_swings(p, s) -> None:
 
 
 @numba.njit(cache=True)
+def following_update(
+    p,
+    hip_speed_mps: float,
+    hip_height_m: float,
+    hip_lateral_speed_mps: float,
+    landed_ankle_left_of_hip_m: float,
+    swing_hip_left_of_hip_m: float,
+    last_stance_time_s: float,
+    summed_m: float,
+) -> tuple[float, float]:
+    """:meth:`~biped.control.lateral_placement.FollowingPlacement.update` of a
+    :class:`~biped.control.placement.RaibertPlacement` (its ``follow``: ``summed_m`` its
+    integral's gain times total) and the lateral rule ``p.lateral_kind``: the swing's end
+    (ahead of, left of the hip), m."""
+    t_st = p.raibert_stance_time_s if p.raibert_stance_time_s > 0.0 else last_stance_time_s
+    v = hip_speed_mps
+    x = v * t_st / 2.0 + p.raibert_gain_s * (v - p.desired_speed_mps) + summed_m
+    low, high = p.raibert_min_end_m, p.raibert_max_end_m
+    x = low if x < low else high if x > high else x
+    side = 1.0 if swing_hip_left_of_hip_m >= 0.0 else -1.0
+    if p.lateral_kind == LATERAL_FIXED:
+        return x, swing_hip_left_of_hip_m + side * p.lateral_extra_width_m
+    if p.lateral_kind == LATERAL_RAIBERT:
+        y = swing_hip_left_of_hip_m + p.lateral_gain_s * hip_lateral_speed_mps
+    else:
+        d = -side * landed_ankle_left_of_hip_m - p.m2ref_heel_inset_m
+        angle = (
+            side * (p.m2ref_roll_offset_rad + p.m2ref_offset_gain_rad_per_m * d)
+            + p.m2ref_velocity_gain_rad_per_mps * hip_lateral_speed_mps
+        )
+        length = p.m2ref_leg_length_m if p.m2ref_leg_length_m > 0.0 else hip_height_m
+        y = swing_hip_left_of_hip_m + length * math.sin(angle)
+    outward = side * y
+    low, high = p.lateral_min_outward_m, p.lateral_max_outward_m
+    outward = low if outward < low else high if outward > high else outward
+    return x, side * outward
+
+
+@numba.njit(cache=True)
+def _update_following_swings(p, s) -> None:
+    """Each leg in the air: its swing from :func:`following_update` of the state now."""
+    vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
+    for leg in range(2):
+        if s.leg_state[leg] == SUPPORT:
+            continue
+        stance = s.legs[1 - leg]
+        x, y = following_update(
+            p,
+            vfx,
+            stance.body_above_sole_m,
+            vfy,
+            stance.pitch_axis_left_of_body_m,
+            (1.0 - 2.0 * leg) * p.hip_half_m * s.rotation[1, 1],
+            s.last_stance_time_s,
+            s.icp_summed_m,
+        )
+        s.swing_end_x_m[leg] = x
+        s.swing_end_y_m[leg] = y
+        s.swing_time_s[leg] = p.raibert_swing_time_s
+
+
+@numba.njit(cache=True)
 def _sole_bounds(p, g, load: float, out: np.ndarray) -> None:
     """TurkeyWalking3D._sole_bounds: (pitch low, high, roll low, high) ankle torques, N m."""
     ankle_torque_bounds_into(
@@ -829,5 +913,7 @@ def tick(
     p = params_bytes.view(PARAMS_DTYPE)[0]
     if p.capture_point:
         _update_capture_point_swings(p, state_bytes.view(STATE_DTYPE)[0])
+    elif p.following:
+        _update_following_swings(p, state_bytes.view(STATE_DTYPE)[0])
     tick_end(t_s, q, v, params_bytes, state_bytes)
     return landed

@@ -14,8 +14,14 @@ import numpy as np
 import pytest
 
 from biped.control import turkey3d_kernel as kernel
-from biped.control.lateral_placement import InstantaneousCapturePoint
-from biped.control.placement import SwingParameters, TouchdownState
+from biped.control.lateral_placement import (
+    FixedLateral,
+    FollowingPlacement,
+    InstantaneousCapturePoint,
+    M2ReferenceLateral,
+    RaibertLateral,
+)
+from biped.control.placement import RaibertPlacement, SwingParameters, TouchdownState
 from biped.control.presets import make_controller_3d
 from biped.dynamics import Simulator
 from biped.robots import make_robot
@@ -182,3 +188,46 @@ def test_an_assigned_swing_reaches_the_kernel(m2):
             break
     assert fast.swing_of_leg == slow.swing_of_leg
     assert swing in fast.swing_of_leg
+
+
+def test_kernel_following_placement_equals_the_policy(m2):
+    """:func:`following_update` equals FollowingPlacement.update (Raibert's sagittal rule with
+    a summed step error, each lateral rule the kernel knows) bit for bit."""
+    rng = np.random.default_rng(8)
+    controller = make_controller_3d(m2, "raibert", 0.5)
+    laterals = [
+        FixedLateral(extra_width_m=0.02),
+        RaibertLateral(gain_s=0.25, use_step_mean_speed=False),
+        M2ReferenceLateral(stance_offset_gain_rad_per_m=1.0),
+        M2ReferenceLateral(leg_length_m=0.85, min_outward_m=0.06),
+    ]
+    clipped = 0
+    for lateral in laterals:
+        for stance_time_s in (0.4, 0.0):
+            raibert = RaibertPlacement(
+                gain_s=0.15, stance_time_s=stance_time_s, integral_gain_m_per_mps=0.1
+            )
+            raibert.integral.total = 0.3
+            policy = FollowingPlacement(raibert, lateral)
+            controller.placement = policy
+            assert controller._P[0]["following"] and controller._python_update is None
+            for _ in range(200):
+                state = _random_state(rng)
+                controller.set_desired_speed(state.desired_speed_mps)
+                expected = policy.update(state)
+                x, y = kernel.following_update(
+                    controller._P[0],
+                    state.hip_speed_mps,
+                    state.hip_height_m,
+                    state.hip_lateral_speed_mps,
+                    state.landed_ankle_left_of_hip_m,
+                    state.swing_hip_left_of_hip_m,
+                    state.last_stance_time_s,
+                    raibert.integral.gain * raibert.integral.total,
+                )
+                assert (x, y) == (expected.end_ahead_of_hip_m, expected.end_left_of_hip_m)
+                clipped += expected.end_ahead_of_hip_m in (raibert.min_end_m, raibert.max_end_m)
+    assert clipped > 10  # the sagittal clip was taken
+    # A lateral rule the kernel does not know: asked from Python.
+    controller.placement = FollowingPlacement(RaibertPlacement(0.15, 0.4), RaibertLateral())
+    assert not controller._P[0]["following"] and controller._python_update is not None
