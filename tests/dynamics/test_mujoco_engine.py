@@ -1,0 +1,113 @@
+"""MuJoCo as a second engine: the same walk where the contact models agree, and where they do not.
+
+With MuJoCo's contact off and our ground law applied as forces (``ground="ours"``) only the
+rigid-body model, the integrator and the adapter differ from our simulator: the trajectories of a
+5 s walk with a push must agree to 1e-6. With MuJoCo's own contact (parameters derived from our
+ground, ``mujoco_contact_parameters``) the standing forces and the walking speed must agree with
+ours within what the derivation allows.
+"""
+
+import numpy as np
+import pytest
+
+from biped.control.presets import make_controller
+from biped.dynamics import GroundContact, Simulator, slope
+from biped.dynamics.engine import PhysicsEngine
+from biped.dynamics.mujoco_engine import MujocoSimulator, make_simulator
+from biped.tasks.conditions import Push
+from biped.tasks.walking import start_state, walk
+
+pytest.importorskip("mujoco")
+
+
+def _trajectory(robot, sim, duration_s: float, push: Push | None = None):
+    controller = make_controller(robot, "raibert", 0.4)
+    controller.reset(0.0)
+    q0, v0 = start_state(robot)
+    sensors = sim.reset(q0, v0)
+    if push is not None:
+        push.apply(sim)
+    qs, forces = [], []
+    for k in range(int(round(duration_s / sim.control_period_s))):
+        tau = controller.control(k * sim.control_period_s, sensors.q, sensors.v,
+                                 sensors.point_force_n)  # fmt: skip
+        sensors = sim.step(tau)
+        qs.append(sensors.q.copy())
+        forces.append(sensors.point_force_n.copy())
+    return np.array(qs), np.array(forces), controller.steps
+
+
+def test_both_ground_modes_implement_the_interface(spring_flamingo):
+    for ground in ("mujoco", "ours"):
+        assert isinstance(MujocoSimulator(spring_flamingo, ground=ground), PhysicsEngine)
+
+
+def test_with_our_ground_law_the_trajectories_agree_to_1e_6_over_5_s(spring_flamingo):
+    """Same rigid bodies, same semi-implicit Euler, same ground law: only round-off differs."""
+    push = Push(1.0, 4.0)
+    q_ours, f_ours, steps = _trajectory(spring_flamingo, Simulator(spring_flamingo), 5.0, push)
+    mj = MujocoSimulator(spring_flamingo, ground="ours")
+    q_mj, f_mj, steps_mj = _trajectory(spring_flamingo, mj, 5.0, push)
+    assert steps >= 8 and steps_mj == steps  # it walked, step for step the same
+    assert np.max(np.abs(q_ours - q_mj)) < 1e-6
+    assert np.max(np.abs(f_ours - f_mj)) < 1e-6  # N, read back in the world frame
+
+
+def test_mujocos_contact_carries_the_standing_robot_as_our_ground_does(spring_flamingo):
+    """1 mm into the ground at rest: each point's normal force is k_n * 1 mm = 30 N in ours; the
+    derived MuJoCo contact gives it up to the a0 / (A + R) terms of the derivation (< 10 %)."""
+    q0, v0 = start_state(spring_flamingo)
+    q0[1] -= 0.001
+    ours = Simulator(spring_flamingo).reset(q0, np.zeros_like(v0)).point_force_n.copy()
+    theirs = MujocoSimulator(spring_flamingo).reset(q0, np.zeros_like(v0)).point_force_n
+    np.testing.assert_allclose(ours[:, 2], 30.0, rtol=1e-9)
+    np.testing.assert_allclose(theirs[:, 2], ours[:, 2], rtol=0.1)
+    assert np.all(np.abs(theirs[:, 0]) < 0.05 * theirs[:, 2])  # inside the cone, near normal
+
+
+def test_a_stiffer_ground_gives_proportionally_more_force(spring_flamingo):
+    q0, _ = start_state(spring_flamingo)
+    q0[1] -= 0.001
+    v0 = np.zeros(spring_flamingo.nv)
+    soft = MujocoSimulator(spring_flamingo).reset(q0, v0).point_force_n[:, 2].sum()
+    stiff = GroundContact(normal_stiffness_n_per_m=6.0e4)
+    hard = MujocoSimulator(spring_flamingo, contact=stiff).reset(q0, v0).point_force_n[:, 2].sum()
+    assert hard == pytest.approx(2.0 * soft, rel=0.05)
+
+
+@pytest.mark.parametrize("duration_s", [20.0, pytest.param(100.0, marks=pytest.mark.slow)])
+def test_raibert_walks_on_mujoco_at_our_engines_speed(spring_flamingo, duration_s):
+    results = {}
+    for engine in ("ours", "mujoco"):
+        controller = make_controller(spring_flamingo, "raibert", 0.4)
+        sim = make_simulator(engine, spring_flamingo)
+        results[engine] = walk(spring_flamingo, controller, duration_s, simulator=sim)
+    assert not results["mujoco"].fell and results["mujoco"].walked_s == duration_s
+    for speed in ("mean_speed_mps", "mean_speed_last_half_mps"):
+        ours, theirs = getattr(results["ours"], speed), getattr(results["mujoco"], speed)
+        assert abs(theirs - ours) < 0.05, (speed, ours, theirs)
+
+
+def test_bad_engines_grounds_and_terrains_are_refused(spring_flamingo):
+    with pytest.raises(ValueError, match="ground must be one of"):
+        MujocoSimulator(spring_flamingo, ground="ice")
+    with pytest.raises(ValueError, match="flat ground only"):
+        MujocoSimulator(spring_flamingo, terrain=slope(0.05))
+    with pytest.raises(ValueError, match="engine must be one of"):
+        make_simulator("bullet", spring_flamingo)
+    sim = MujocoSimulator(spring_flamingo)
+    with pytest.raises(ValueError, match="tau_nm must have shape"):
+        sim.step(np.zeros(2))
+    with pytest.raises(ValueError, match="tau_nm must be finite"):
+        sim.step(np.full(6, np.nan))
+    with pytest.raises(ValueError, match="body must be one of"):
+        sim.apply_push("tail", (1.0, 0.0, 0.0), 0.0)
+
+
+def test_our_ground_law_on_mujoco_walks_a_slope_like_ours(spring_flamingo):
+    """ground='ours' takes any terrain: 2 s on a 3 degree slope agree with ours."""
+    terrain = slope(np.radians(3.0))
+    q_ours, _, _ = _trajectory(spring_flamingo, Simulator(spring_flamingo, terrain=terrain), 2.0)
+    mj = MujocoSimulator(spring_flamingo, terrain=terrain, ground="ours")
+    q_mj, _, _ = _trajectory(spring_flamingo, mj, 2.0)
+    assert np.max(np.abs(q_ours - q_mj)) < 1e-6
