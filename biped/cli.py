@@ -249,6 +249,11 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     pushes = _pushes_of(args.push, robot)
+    if args.engine == "mujoco" and (args.terrain != "flat" or args.push_search is not None):
+        raise ValueError(
+            "--engine mujoco walks on flat ground so far (MuJoCo's contact on a plane), without "
+            "--push-search; drop --terrain and --push-search or use --engine ours"
+        )
     if args.push_search is not None:
         return _push_search(args, robot)
     _compile_note()
@@ -268,6 +273,7 @@ def _walk(args: argparse.Namespace) -> int:
         terrain=args.terrain,
         seed=args.seed,
         pushes=pushes,
+        engine=args.engine,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
@@ -1001,6 +1007,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="forward, backward, left, right (3D robots) or all: walk --duration S again and "
         "again with one push at 5 s, 5 N s and then 1 N s more each time until the robot falls; "
         "prints each trial, and the largest impulse survived per direction (N s)",
+    )  # fmt: skip
+    walk.add_argument(
+        "--engine", choices=("ours", "mujoco"), default="ours",
+        help="the physics: ours (default) or MuJoCo with its own contact, parameters derived "
+        "from our ground (the bench extra; flat ground)",
     )  # fmt: skip
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
     walk.add_argument("--json", action="store_true", help="print one JSON object")

@@ -21,6 +21,8 @@ from biped.control.presets import (
     make_controller,
     make_controller_3d,
 )
+from biped.dynamics.engine import PhysicsEngine
+from biped.dynamics.mujoco_engine import make_simulator
 from biped.dynamics.simulator import SimulationDiverged, Simulator
 from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.robots.robot import Robot
@@ -220,7 +222,7 @@ def walk(
     min_hip_height_m: float = 0.5,
     record: bool = False,
     record_every: int = 1,
-    simulator: Simulator | None = None,
+    simulator: PhysicsEngine | None = None,
     pushes: Sequence[Push] = (),
 ) -> WalkResult:
     """Walk ``controller`` on ``robot`` for ``duration_s`` or until it falls.
@@ -246,9 +248,9 @@ def walk(
         Keep time series (:class:`WalkRecord`).
     record_every : int
         Keep every n-th tick.
-    simulator : Simulator, optional
-        Reuse this simulator (it is reset); ``dt_s``, ``control_period_s`` and ``terrain`` are
-        then its own.
+    simulator : PhysicsEngine, optional
+        Walk on this simulator, ours or another engine's (it is reset); ``dt_s``,
+        ``control_period_s`` and ``terrain`` are then its own.
     pushes : sequence of Push
         Pushes on the trunk during the walk (:class:`~biped.tasks.conditions.Push`).
     """
@@ -409,6 +411,7 @@ def run_walk_command(
     terrain: str = "flat",
     seed: int = 0,
     pushes: Sequence[Push] = (),
+    engine: str = "ours",
 ) -> dict:
     """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`, and
     :data:`~biped.control.presets.CONTROLLER_NAMES_3D` for a 3D robot).
@@ -416,15 +419,17 @@ def run_walk_command(
     A ``controller`` given (a learned one, say) walks instead, reported under
     ``controller_name``. ``terrain`` is a terrain spec
     (:func:`~biped.dynamics.terrain.parse_terrain_spec`); random slopes are drawn from
-    ``numpy.random.default_rng(seed)``. ``pushes`` push the trunk during the walk.
+    ``numpy.random.default_rng(seed)``. ``pushes`` push the trunk during the walk. ``engine``
+    is the physics: ``"ours"`` or ``"mujoco"``
+    (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's contact; flat ground).
 
     Returns
     -------
     dict
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps`` (over the whole walk),
         ``mean_speed_last_half_mps`` (over its second half), ``distance_m``, ``steps``,
-        ``desired_speed_mps``, ``controller``, ``terrain``, ``pushes``, and ``figures`` (paths)
-        when ``plot_dir`` is given; for 3D robots also ``lateral_drift_m``,
+        ``desired_speed_mps``, ``controller``, ``engine``, ``terrain``, ``pushes``, and
+        ``figures`` (paths) when ``plot_dir`` is given; for 3D robots also ``lateral_drift_m``,
         ``heading_change_rad``, ``roll_rms_rad``, ``pitch_rms_rad``.
 
     Raises
@@ -449,15 +454,16 @@ def run_walk_command(
         robot,
         controller,
         duration_s,
-        terrain=ground,
         record=plot_dir is not None,
         record_every=5,
+        simulator=make_simulator(engine, robot, terrain=ground),
         pushes=pushes,
     )
     if result.divergence is not None:
         raise result.divergence
     out = {
         "controller": controller_name,
+        "engine": engine,
         "terrain": spec.text,
         "pushes": [push.to_dict() for push in pushes],
         "desired_speed_mps": float(speed_mps),
