@@ -359,7 +359,10 @@ def _learned_walker(args: argparse.Namespace, robot: Robot):
             f"{', '.join(learned.robot_params) or 'the default parameters'}; "
             f"walking it with {', '.join(args.param)}"
         )
-    return robot, learned_controller(robot, saved, args.speed)
+    # An agent that knows the slope under its feet is told that of the ground it walks on
+    # (the one run_walk_command builds from the same --terrain and --seed).
+    ground = _terrain_of(args.terrain, args.seed)
+    return robot, learned_controller(robot, saved, args.speed, ground.slope_rad)
 
 
 def _check_seed(seed: int) -> None:
@@ -513,6 +516,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "speed_command_mps": _speed_range(args.speed_command),
         "reward": args.reward,
         "trace_decay": args.trace_decay,
+        "terrain_knowledge": args.terrain_knowledge,
         "seed": args.seed,
     }
 
@@ -841,6 +845,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--trace-decay", type=float, default=None, metavar="LAMBDA",
         help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0.5; 0 is "
         "one-step Q-learning)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--terrain-knowledge", default=None, choices=("none", "local-slope"),
+        help="what the robot knows of the ground: nothing (default), or the slope under the "
+        "landed foot at every touchdown, a last state component",
     )  # fmt: skip
     learn.add_argument(
         "--out", default=None, metavar="DIR",

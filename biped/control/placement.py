@@ -57,6 +57,10 @@ class TouchdownState:
     lateral_offset_m : float
         The body origin's distance from the walking line (the start's position along the
         desired heading), + left (m); 0 for planar robots.
+    ground_slope_rad : float
+        The slope of the ground under the landed ankle, as the robot knows it (rad, positive
+        uphill): 0 unless the controller is given the ground (``TurkeyWalking(...,
+        known_terrain=...)``); the controller knows nothing of the ground by default.
     """
 
     t_s: float
@@ -76,6 +80,7 @@ class TouchdownState:
     body_roll_rad: float = 0.0
     body_roll_rate_radps: float = 0.0
     lateral_offset_m: float = 0.0
+    ground_slope_rad: float = 0.0
 
 
 @dataclass(frozen=True)

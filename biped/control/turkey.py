@@ -29,6 +29,7 @@ same tick written to be read, and the tests hold the two bit for bit equal.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -196,6 +197,13 @@ class TurkeyWalking:
     fast : bool
         Run the tick as one Numba call (:mod:`biped.control.turkey_kernel`); False runs the
         readable Python methods of this class, its reference twin.
+    known_slope_rad : callable, optional
+        What the robot knows of the ground: None (the default), nothing; or the ground's slope
+        (rad, positive uphill) at a horizontal position x (m), for example
+        :meth:`biped.dynamics.terrain.Terrain.slope_rad`, and every
+        :class:`~biped.control.placement.TouchdownState` carries the slope under the landed
+        ankle (``ground_slope_rad``) for a placement policy to use. The tick itself (heights
+        from the stance foot, the swing's clearance) does not use it.
 
     Attributes
     ----------
@@ -212,6 +220,7 @@ class TurkeyWalking:
         placement: FootPlacementPolicy | None = None,
         control_period_s: float = 1e-3,
         fast: bool = True,
+        known_slope_rad: Callable[[float], float] | None = None,
     ) -> None:
         if not (robot.planar and isinstance(robot.spec, SpringFlamingoSpec)):
             raise ValueError(
@@ -220,6 +229,7 @@ class TurkeyWalking:
         self.robot = robot
         self._params = params if params is not None else TurkeyParameters()
         self.placement = placement if placement is not None else FixedPlacement()
+        self.known_slope_rad = known_slope_rad
         self.dt_s = float(control_period_s)
         spec = robot.spec
         self.l1 = spec.thigh_length_m
@@ -696,6 +706,8 @@ class TurkeyWalking:
         # The trunk carries most of the mass; its centre sits above the hip, leaned by the pitch.
         spec = self.robot.spec
         com = spec.body_mass_kg * spec.body_com_above_hip_m * math.sin(pitch) / self.mass_kg
+        known = self.known_slope_rad
+        slope = 0.0 if known is None else float(known(x_m + landed_x))
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
@@ -706,6 +718,7 @@ class TurkeyWalking:
             last_stance_time_s=last_stance_time_s,
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=com,
+            ground_slope_rad=slope,
         )
         self._last_touchdown = (t_s, x_m)
         self.touchdowns.append(td)

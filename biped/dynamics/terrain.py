@@ -65,6 +65,11 @@ class Terrain:
         """Terrain height at ``x_m`` (m)."""
         return terrain_height_normal(self.x_m, self.z_m, float(x_m))[0]
 
+    def slope_rad(self, x_m: float) -> float:
+        """Slope of the profile at ``x_m`` (rad, positive where it rises in +x)."""
+        _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))
+        return math.atan2(-nx, nz)
+
     def normal(self, x_m: float) -> np.ndarray:
         """Unit outward normal at ``x_m``, shape (3,)."""
         _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))

@@ -8,13 +8,19 @@ into a Turkey Walking controller that places its feet greedily by the learned Q.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from biped.control.turkey import TurkeyWalking
 from biped.experiments.checkpoint import Checkpoint, load_checkpoint
 from biped.experiments.run import run_learning
 from biped.robots.robot import Robot
-from biped.tasks.twrl import action_set, controller_parameters, learned_placement, with_speed
+from biped.tasks.twrl import (
+    action_set,
+    controller_parameters,
+    knows_slope,
+    learned_placement,
+    with_speed,
+)
 from biped.tasks.twrl_config import TWRLConfig
 from biped.validation import check_seed
 
@@ -58,7 +64,10 @@ def run_learn_command(
 
 
 def learned_controller(
-    robot: Robot, agent: str | os.PathLike[str] | Checkpoint, speed_mps: float
+    robot: Robot,
+    agent: str | os.PathLike[str] | Checkpoint,
+    speed_mps: float,
+    known_slope_rad: Callable[[float], float] | None = None,
 ) -> TurkeyWalking:
     """Turkey Walking whose feet go where the saved agent says, greedily, without learning.
 
@@ -70,8 +79,18 @@ def learned_controller(
         A run's ``checkpoint.npz`` (what ``biped learn --out DIR`` writes), or one loaded.
     speed_mps : float
         The ankle control's desired speed v_d (m/s); the agent learned at its config's.
+    known_slope_rad : callable, optional
+        The slope of the ground walked on at x (rad), for an agent of the terrain knowledge
+        "local-slope" (required for one; ignored by the others, which know nothing of it).
     """
     saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
-    placement = learned_placement(saved.progress.learner, action_set(saved.config))
-    return TurkeyWalking(robot, params, placement)
+    slope = knows_slope(saved.config)
+    if slope and known_slope_rad is None:
+        raise ValueError(
+            "the agent learned with terrain_knowledge 'local-slope': give the ground's slope"
+        )
+    placement = learned_placement(saved.progress.learner, action_set(saved.config), slope)
+    return TurkeyWalking(
+        robot, params, placement, known_slope_rad=known_slope_rad if slope else None
+    )

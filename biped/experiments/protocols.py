@@ -22,6 +22,9 @@ epsilon, the CMAC's tile width along the hip speed, the action step), each over 
 most 100 trials a run; ``state-use-no-ankle`` from the fixed start without the ankle control,
 ``state-use-random`` from random starts with it, ``state-use-slopes`` (the lambdas and the tiles
 only) from the fixed start without the ankle control on random slopes of up to 0.1 rad.
+``terrain-knowledge-slopes`` (:data:`STUDY_CHANGES`) compares, on those slopes and from the
+defaults (lambda 0.5, at most 200 trials), a robot that knows nothing of the ground with one
+that knows the slope under its landed foot (``terrain_knowledge = "local-slope"``).
 """
 
 from __future__ import annotations
@@ -76,6 +79,9 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
             ("spring-flamingo", base),
             ("heavy legs x3, 15 % longer", base.replace(robot_params=heavy_legged_params())),
         ]
+    if name in STUDY_CHANGES:
+        study = base.replace(**STUDIES[name])
+        return [(label, study.replace(**changes)) for label, changes in STUDY_CHANGES[name]]
     if name in STUDIES:
         study = base.replace(trace_decay=0.0, epsilon=0.0, max_trials=100, **STUDIES[name])
         labels = STUDY_LABELS.get(name, [label for label, _ in STATE_USE_CHANGES])
@@ -92,6 +98,16 @@ STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
     "state-use-slopes": {"ankle_control": False, "terrain": "random-slopes:0.1"},
+    "terrain-knowledge-slopes": {"ankle_control": False, "terrain": "random-slopes:0.1"},
+}
+
+#: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
+#: not :data:`STATE_USE_CHANGES` from Q(0).
+STUDY_CHANGES = {
+    "terrain-knowledge-slopes": (
+        ("no terrain knowledge", {}),
+        ("local slope", {"terrain_knowledge": "local-slope"}),
+    ),
 }
 
 #: The variants of a study that runs only some of :data:`STATE_USE_CHANGES` (the others: all).

@@ -43,6 +43,8 @@ TITLES = {
     "random start, ankle control, at most 100 trials",
     "state-use-slopes": "What makes the learner use its state: random slopes up to 0.1 rad, "
     "fixed start, no ankle control, at most 100 trials",
+    "terrain-knowledge-slopes": "What the robot knows of the ground: nothing, or the slope under "
+    "its landed foot; random slopes up to 0.1 rad, fixed start, no ankle control",
 }
 
 

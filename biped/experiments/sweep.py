@@ -81,13 +81,24 @@ class SweepTask:
     cache: str = ""
 
 
+def _same_config(recorded: object, config: TWRLConfig) -> bool:
+    """Whether a run's recorded config is ``config``: a record made before a field existed
+    (which then holds its default) is the same config."""
+    if not isinstance(recorded, dict):
+        return False
+    try:
+        return TWRLConfig.from_dict(recorded) == config
+    except (TypeError, ValueError):
+        return False
+
+
 def finished_summary(run_dir: str | os.PathLike[str], config: TWRLConfig, seed: int) -> dict | None:
     """The summary of the run of ``config`` and ``seed`` finished in ``run_dir``, or None."""
     path = Path(run_dir) / "summary.json"
     if not path.exists():
         return None
     summary = read_json(path)
-    if summary.get("seed") != seed or summary.get("config") != config.to_dict():
+    if summary.get("seed") != seed or not _same_config(summary.get("config"), config):
         raise ValueError(
             f"{run_dir}: it holds a finished run of another config or seed; use another --out"
         )

@@ -35,7 +35,7 @@ from biped.control.presets import placement_policy
 from biped.learning import QLearner
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.observation import FAILURE_KINDS
-from biped.tasks.twrl import Episode, WalkingTask, action_set
+from biped.tasks.twrl import Episode, WalkingTask, action_set, knows_slope
 from biped.tasks.twrl_config import TWRLConfig
 
 #: The first word of every evaluation episode's spawn key (see the module).
@@ -89,7 +89,8 @@ def _policy(source: str | dict, task: WalkingTask) -> FootPlacementPolicy:
     """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`."""
     if isinstance(source, str):
         return baseline_policy(source, task.config)
-    return FrozenPolicy(QLearner.from_state_dict(source), task.actions)
+    learner = QLearner.from_state_dict(source)
+    return FrozenPolicy(learner, task.actions, ground_slope=knows_slope(task.config))
 
 
 def _episode_row(index: int, episode: Episode) -> dict:

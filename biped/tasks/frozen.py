@@ -51,7 +51,11 @@ class FrozenPolicy:
         What each action index means.
     speed_command : bool, optional
         The state holds the commanded speed as a fourth component; by default, when the
-        learner's states have four components (an agent that learned with speed commands).
+        learner's states have one component more than the seed's three and the ground slope
+        is not it (an agent that learned with speed commands).
+    ground_slope : bool
+        The state holds the slope under the landed ankle as its last component (an agent of
+        the terrain knowledge "local-slope"; the controller must be given the ground).
 
     Attributes
     ----------
@@ -60,7 +64,11 @@ class FrozenPolicy:
     """
 
     def __init__(
-        self, learner: QLearner, actions: ActionSet, speed_command: bool | None = None
+        self,
+        learner: QLearner,
+        actions: ActionSet,
+        speed_command: bool | None = None,
+        ground_slope: bool = False,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -68,9 +76,17 @@ class FrozenPolicy:
             )
         self.learner = learner
         self.actions = actions
+        self.ground_slope = bool(ground_slope)
         if speed_command is None:
-            speed_command = learner.approximator.dim == len(STATE_NAMES) + 1
+            speed_command = learner.approximator.dim == len(STATE_NAMES) + 1 + self.ground_slope
         self.speed_command = bool(speed_command)
+        expected = len(STATE_NAMES) + self.speed_command + self.ground_slope
+        if learner.approximator.dim != expected:
+            raise ValueError(
+                f"the learner's states have {learner.approximator.dim} components; with "
+                f"speed_command={self.speed_command} and ground_slope={self.ground_slope} "
+                f"they would have {expected}"
+            )
         self.decisions = 0
         self._start: np.ndarray | None = None
 
@@ -83,6 +99,6 @@ class FrozenPolicy:
         if self._start is not None:
             s, self._start = self._start, None
         else:
-            s = Observation.from_touchdown(state, self.speed_command).vector()
+            s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
         self.decisions += 1
         return self.actions.swing(frozen_action(self.learner.values(s)))

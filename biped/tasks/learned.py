@@ -61,6 +61,7 @@ class LearnedPlacement:
         learning: bool = True,
         speed_command: bool = False,
         speed_error_weight_per_mps: float | None = None,
+        ground_slope: bool = False,
         visited: list[np.ndarray] | None = None,
     ) -> None:
         if learner.n_actions != actions.n_actions:
@@ -72,6 +73,7 @@ class LearnedPlacement:
         self.rng = rng
         self.learning = bool(learning)
         self.speed_command = bool(speed_command)
+        self.ground_slope = bool(ground_slope)
         self.speed_error_weight_per_mps = speed_error_weight_per_mps
         self.decisions = 0
         self.visited = visited
@@ -94,7 +96,7 @@ class LearnedPlacement:
         if self._start is not None:
             s, self._start = self._start, None
         else:
-            s = Observation.from_touchdown(state, self.speed_command).vector()
+            s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
             self._landed = True
             if self.visited is not None:
                 self.visited.append(s)

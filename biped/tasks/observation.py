@@ -16,6 +16,17 @@ With speed commands (``TWRLConfig.speed_command_mps``) the state has a fourth co
 3      ``desired_speed_mps``             the speed commanded at the touchdown         m/s
 =====  ================================  ===========================================  ======
 
+With the terrain knowledge ``"local-slope"`` (``TWRLConfig.terrain_knowledge``) the state has
+one more component, last (index 3, or 4 with speed commands):
+
+=====  ================================  ===========================================  ======
+3/4    ``ground_slope_rad``              slope of the ground under the landed ankle   rad
+=====  ================================  ===========================================  ======
+
+What the robot knows of the terrain is an explicit option (:data:`TERRAIN_KNOWLEDGE`):
+``"none"`` (the default, the seed's), or ``"local-slope"``, the slope under the foot that has
+just landed, positive uphill (the ground the next stance rolls over).
+
 The reward is the seed's: 0 while the walk goes on (which means -0.1 < v_x < 1.3 m/s and nothing
 but a foot on the ground), -1 on a failure. It is returned with its named terms, one per kind of
 failure, which sum to it. Its variant ``"speed"`` (``TWRLConfig.reward``) adds the named term
@@ -37,6 +48,10 @@ from biped.control.placement import TouchdownState
 STATE_NAMES = ("hip_speed_mps", "landed_ankle_ahead_of_hip_m", "step_length_m")
 #: The name of the fourth component, with speed commands.
 COMMAND_STATE_NAME = "desired_speed_mps"
+#: The name of the last component, with the terrain knowledge "local-slope".
+SLOPE_STATE_NAME = "ground_slope_rad"
+#: What the robot may know of the terrain: nothing, or the slope under the landed foot.
+TERRAIN_KNOWLEDGE = ("none", "local-slope")
 #: The rewards a run may learn from: the seed's 0 / -1, or with the speed-error term.
 REWARDS = ("seed", "speed")
 
@@ -61,24 +76,37 @@ class Observation:
         d_step+ (m).
     desired_speed_mps : float or None
         The commanded speed (m/s) when the learner sees it (speed commands); None otherwise.
+    ground_slope_rad : float or None
+        The slope under the landed ankle (rad, positive uphill) when the learner knows it
+        (terrain knowledge ``"local-slope"``); None otherwise.
     """
 
     hip_speed_mps: float
     landed_ankle_ahead_of_hip_m: float
     step_length_m: float
     desired_speed_mps: float | None = None
+    ground_slope_rad: float | None = None
 
     @classmethod
-    def from_touchdown(cls, td: TouchdownState, speed_command: bool = False) -> Observation:
-        """The state of a touchdown the controller reports (with its command if asked)."""
+    def from_touchdown(
+        cls, td: TouchdownState, speed_command: bool = False, ground_slope: bool = False
+    ) -> Observation:
+        """The state of a touchdown the controller reports (with its command and the slope
+        under the landed ankle if asked)."""
         command = td.desired_speed_mps if speed_command else None
-        return cls(td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m, command)
+        slope = td.ground_slope_rad if ground_slope else None
+        return cls(
+            td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m, command, slope
+        )
 
     def vector(self) -> np.ndarray:
-        """Shape (3,), components in :data:`STATE_NAMES` order; (4,) with the command last."""
+        """Shape (3,), components in :data:`STATE_NAMES` order; then the command and the
+        ground slope, each when present."""
         values = [self.hip_speed_mps, self.landed_ankle_ahead_of_hip_m, self.step_length_m]
         if self.desired_speed_mps is not None:
             values.append(self.desired_speed_mps)
+        if self.ground_slope_rad is not None:
+            values.append(self.ground_slope_rad)
         return np.array(values)
 
 

@@ -38,7 +38,7 @@ from biped.tasks.learned import LearnedPlacement
 from biped.tasks.observation import STATE_NAMES
 from biped.tasks.scaling import scaled_turkey_parameters
 from biped.tasks.starts import Start, posture_start, random_posture_start
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig
 
 #: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
 CHECK_EVERY_TICKS = 10
@@ -133,10 +133,19 @@ COMMAND_TABLE_CELLS = 3
 COMMAND_GRBF_CENTRES = 3
 #: The narrowest the command's dimension of the box and of a CMAC tile gets (m/s).
 MIN_COMMAND_WIDTH_MPS = 0.05
+#: The ground slope's resolution in the state, with the terrain knowledge "local-slope".
+SLOPE_TABLE_CELLS = 3
+SLOPE_GRBF_CENTRES = 3
+
+
+def knows_slope(config: TWRLConfig) -> bool:
+    """Whether the robot of ``config`` knows the slope under its landed foot."""
+    return config.terrain_knowledge == "local-slope"
 
 
 def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
-    """The approximators' state box: the config's, and the command's range with commands."""
+    """The approximators' state box: the config's, then the command's range with commands,
+    then +-``SLOPE_STATE_MAX_RAD`` with the terrain knowledge "local-slope"."""
     lower, upper = list(config.state_lower), list(config.state_upper)
     if config.speed_command_mps:
         low, high = config.speed_command_mps
@@ -144,21 +153,31 @@ def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
             low, high = low - MIN_COMMAND_WIDTH_MPS, high + MIN_COMMAND_WIDTH_MPS
         lower.append(low)
         upper.append(high)
+    if knows_slope(config):
+        lower.append(-SLOPE_STATE_MAX_RAD)
+        upper.append(SLOPE_STATE_MAX_RAD)
     return lower, upper
 
 
 def approximator_options(config: TWRLConfig) -> dict:
     """The keyword options of ``config.approximator``'s constructor."""
     command = bool(config.speed_command_mps)
+    slope = knows_slope(config)
     if config.approximator == "table":
-        return {"n_cells": list(config.table_cells) + [COMMAND_TABLE_CELLS] * command}
+        cells = [COMMAND_TABLE_CELLS] * command + [SLOPE_TABLE_CELLS] * slope
+        return {"n_cells": list(config.table_cells) + cells}
     if config.approximator == "cmac":
         widths = list(config.cmac_tile_width)
         if command:
-            low, high = state_box(config)[0][-1], state_box(config)[1][-1]
+            low, high = config.speed_command_mps
+            if high - low < MIN_COMMAND_WIDTH_MPS:
+                low, high = low - MIN_COMMAND_WIDTH_MPS, high + MIN_COMMAND_WIDTH_MPS
             widths.append(max((high - low) / 2.0, MIN_COMMAND_WIDTH_MPS))
+        if slope:
+            widths.append(config.slope_tile_width_rad)
         return {"tile_width": widths, "n_tilings": config.cmac_tilings}
-    return {"n_centres": list(config.grbf_centres) + [COMMAND_GRBF_CENTRES] * command}
+    centres = [COMMAND_GRBF_CENTRES] * command + [SLOPE_GRBF_CENTRES] * slope
+    return {"n_centres": list(config.grbf_centres) + centres}
 
 
 def new_learner(config: TWRLConfig) -> QLearner:
@@ -310,6 +329,7 @@ class WalkingTask:
             self.actions,
             progress.rng,
             speed_command=bool(c.speed_command_mps),
+            ground_slope=knows_slope(c),
             speed_error_weight_per_mps=weight,
             visited=progress.touchdown_states,
         )
@@ -347,8 +367,17 @@ class WalkingTask:
             first = conditions.speed_commands[0].speed_mps
             params = with_speed(params, first)
             observation = replace(observation, desired_speed_mps=first)
+        known_slope = None
+        if knows_slope(self.config):
+            known_slope = conditions.terrain.slope_rad
+            stance_x_m = float(start.q[0]) + observation.landed_ankle_ahead_of_hip_m
+            observation = replace(observation, ground_slope_rad=known_slope(stance_x_m))
         controller = TurkeyWalking(
-            self.robot, params, policy, control_period_s=self.sim.control_period_s
+            self.robot,
+            params,
+            policy,
+            control_period_s=self.sim.control_period_s,
+            known_slope_rad=known_slope,
         )
         start_trial = getattr(policy, "start_trial", None)
         if start_trial is not None:
@@ -409,9 +438,12 @@ def learn(
     return progress
 
 
-def learned_placement(learner: QLearner, actions: ActionSet) -> FrozenPolicy:
-    """The frozen greedy policy of ``learner``: no learning, ties broken deterministically."""
-    return FrozenPolicy(learner, actions)
+def learned_placement(
+    learner: QLearner, actions: ActionSet, ground_slope: bool = False
+) -> FrozenPolicy:
+    """The frozen greedy policy of ``learner``: no learning, ties broken deterministically;
+    ``ground_slope``: its state ends with the slope under the landed ankle."""
+    return FrozenPolicy(learner, actions, ground_slope=ground_slope)
 
 
 def with_speed(params: TurkeyParameters, speed_mps: float) -> TurkeyParameters:

@@ -17,8 +17,12 @@ from biped.learning.approximator import check_weight_count
 from biped.tasks.actions import LEARN_MODES, grid, make_action_set
 from biped.tasks.conditions import MAX_PUSH_NS
 from biped.tasks.failure import SPEED_WINDOW_MPS
-from biped.tasks.observation import REWARDS
+from biped.tasks.observation import REWARDS, TERRAIN_KNOWLEDGE
 from biped.validation import MAX_DURATION_S
+
+#: With the terrain knowledge "local-slope", the state box along the slope is +- this (rad):
+#: twice the steepest random slopes learned on here (0.1 rad); steeper slopes are clipped to it.
+SLOPE_STATE_MAX_RAD = 0.2
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
@@ -123,6 +127,13 @@ class TWRLConfig:
         :func:`~biped.tasks.observation.reward`).
     speed_error_weight_per_mps : float
         The weight of the speed-error term (reward per m/s), >= 0.
+    terrain_knowledge : str
+        What the robot knows of the ground (:data:`~biped.tasks.observation.TERRAIN_KNOWLEDGE`):
+        "none" (the default, the seed's: heights from the stance foot, nothing more), or
+        "local-slope": the slope under the landed ankle at every touchdown, a last state
+        component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres).
+    slope_tile_width_rad : float
+        With "local-slope": the CMAC's tile width along the slope (rad), > 0.
     """
 
     robot: str = "spring-flamingo"
@@ -161,6 +172,8 @@ class TWRLConfig:
     speed_command_interval_s: tuple[float, float] = (20.0, 40.0)
     reward: str = "seed"
     speed_error_weight_per_mps: float = 1.0
+    terrain_knowledge: str = "none"
+    slope_tile_width_rad: float = 0.1
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -208,6 +221,11 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("approximator", f"must be one of {', '.join(APPROXIMATORS)}", c.approximator)
     if c.reward not in REWARDS:
         _fail("reward", f"must be one of {', '.join(REWARDS)}", c.reward)
+    if c.terrain_knowledge not in TERRAIN_KNOWLEDGE:
+        _fail(
+            "terrain_knowledge", f"must be one of {', '.join(TERRAIN_KNOWLEDGE)}",
+            c.terrain_knowledge,
+        )  # fmt: skip
     if c.learn not in LEARN_MODES:
         _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
     for name in ("ankle_control", "random_start"):
@@ -234,6 +252,7 @@ def _check_numbers(c: TWRLConfig) -> None:
         "max_step_interval_s",
         "min_hip_height_m",
         "speed_averaging_s",
+        "slope_tile_width_rad",
     )
     for name in positive:
         if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
@@ -323,6 +342,9 @@ def _check_size(c: TWRLConfig) -> None:
     else:
         box = zip(c.state_lower, c.state_upper, c.cmac_tile_width, strict=True)
         tiles = math.prod(math.ceil(min((hi - lo) / w, 2.0**62)) + 1 for lo, hi, w in box)
+        if c.terrain_knowledge == "local-slope":
+            extent = 2.0 * SLOPE_STATE_MAX_RAD / c.slope_tile_width_rad
+            tiles *= math.ceil(min(extent, 2.0**62)) + 1
         what, n_features, remedy = "cmac_tile_width", c.cmac_tilings * tiles, "widen the tiles"
     try:
         check_weight_count(what, n_features, actions.n_actions, remedy)

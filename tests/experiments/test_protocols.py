@@ -88,9 +88,9 @@ def test_the_protocols_command_refuses_an_unknown_protocol(capsys):
 
 
 def test_the_state_use_studies_change_one_thing_at_a_time_from_q_0():
-    from biped.experiments.protocols import STATE_USE_CHANGES, STUDIES
+    from biped.experiments.protocols import STATE_USE_CHANGES, STUDIES, STUDY_CHANGES
 
-    for name in STUDIES:
+    for name in set(STUDIES) - set(STUDY_CHANGES):
         variants = dict(protocol_variants(name))
         base = variants["Q(0)"]
         assert base.trace_decay == 0.0 and base.epsilon == 0.0 and base.max_trials == 100
@@ -101,3 +101,12 @@ def test_the_state_use_studies_change_one_thing_at_a_time_from_q_0():
             if label in variants:
                 assert variants[label] == base.replace(**changes)
         assert len(variants) == (4 if name == "state-use-slopes" else len(STATE_USE_CHANGES))
+
+
+def test_the_terrain_knowledge_study_changes_only_what_the_robot_knows_from_the_defaults():
+    variants = protocol_variants("terrain-knowledge-slopes")
+    assert [label for label, _ in variants] == ["no terrain knowledge", "local slope"]
+    blind, knowing = (config for _, config in variants)
+    assert blind == TWRLConfig(ankle_control=False, terrain="random-slopes:0.1")
+    assert blind.trace_decay == 0.5 and blind.max_trials == 200
+    assert knowing == blind.replace(terrain_knowledge="local-slope")
