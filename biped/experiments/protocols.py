@@ -22,9 +22,10 @@ epsilon, the CMAC's tile width along the hip speed, the action step), each over 
 most 100 trials a run; ``state-use-no-ankle`` from the fixed start without the ankle control,
 ``state-use-random`` from random starts with it, ``state-use-slopes`` (the lambdas and the tiles
 only) from the fixed start without the ankle control on random slopes of up to 0.1 rad.
-``terrain-knowledge-slopes`` (:data:`STUDY_CHANGES`) compares, on those slopes and from the
-defaults (lambda 0.5, at most 200 trials), a robot that knows nothing of the ground with one
-that knows the slope under its landed foot (``terrain_knowledge = "local-slope"``).
+``terrain-knowledge-slopes`` (:data:`STUDY_CHANGES`) compares, on those slopes without the ankle
+control, from the defaults (lambda 0.5, at most 200 trials) but with end positions 0.15..0.31 m
+every 0.02 m, a robot that knows the slope under its landed foot (``terrain_knowledge =
+"local-slope"``) with one that knows nothing of the ground.
 """
 
 from __future__ import annotations
@@ -98,15 +99,19 @@ STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
     "state-use-slopes": {"ankle_control": False, "terrain": "random-slopes:0.1"},
-    "terrain-knowledge-slopes": {"ankle_control": False, "terrain": "random-slopes:0.1"},
+    "terrain-knowledge-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+    },
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
 #: not :data:`STATE_USE_CHANGES` from Q(0).
 STUDY_CHANGES = {
     "terrain-knowledge-slopes": (
-        ("no terrain knowledge", {}),
         ("local slope", {"terrain_knowledge": "local-slope"}),
+        ("no terrain knowledge", {}),
     ),
 }
 

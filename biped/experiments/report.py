@@ -43,8 +43,9 @@ TITLES = {
     "random start, ankle control, at most 100 trials",
     "state-use-slopes": "What makes the learner use its state: random slopes up to 0.1 rad, "
     "fixed start, no ankle control, at most 100 trials",
-    "terrain-knowledge-slopes": "What the robot knows of the ground: nothing, or the slope under "
-    "its landed foot; random slopes up to 0.1 rad, fixed start, no ankle control",
+    "terrain-knowledge-slopes": "What the robot knows of the ground: the slope under its landed "
+    "foot, or nothing; random slopes up to 0.1 rad, fixed start, no ankle control, end positions "
+    "0.15..0.31 m every 0.02 m",
 }
 
 

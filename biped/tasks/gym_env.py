@@ -77,11 +77,12 @@ class FootPlacementEnv(gymnasium.Env):
     def __init__(self, config: TWRLConfig | None = None, **changes: Any) -> None:
         base = config if config is not None else TWRLConfig()
         self.config = base.replace(**changes) if changes else base
-        if self.config.speed_command_mps or self.config.reward != "seed":
+        c = self.config
+        if c.speed_command_mps or c.reward != "seed" or c.terrain_knowledge != "none":
             raise ValueError(
                 "FootPlacementEnv observes the seed's three state numbers and returns the seed's "
-                "reward: give it no speed_command_mps and reward = 'seed' (terrain and pushes "
-                "are fine)"
+                "reward: give it no speed_command_mps, reward = 'seed' and terrain_knowledge = "
+                "'none' (terrain and pushes are fine)"
             )
         self.task = WalkingTask(self.config)
         actions = self.task.actions

@@ -105,8 +105,10 @@ def test_the_state_use_studies_change_one_thing_at_a_time_from_q_0():
 
 def test_the_terrain_knowledge_study_changes_only_what_the_robot_knows_from_the_defaults():
     variants = protocol_variants("terrain-knowledge-slopes")
-    assert [label for label, _ in variants] == ["no terrain knowledge", "local slope"]
-    blind, knowing = (config for _, config in variants)
-    assert blind == TWRLConfig(ankle_control=False, terrain="random-slopes:0.1")
+    assert [label for label, _ in variants] == ["local slope", "no terrain knowledge"]
+    knowing, blind = (config for _, config in variants)
+    assert blind == TWRLConfig(
+        ankle_control=False, terrain="random-slopes:0.1", end_range_m=(0.15, 0.31, 0.02)
+    )
     assert blind.trace_decay == 0.5 and blind.max_trials == 200
     assert knowing == blind.replace(terrain_knowledge="local-slope")

@@ -92,3 +92,8 @@ def test_stepping_without_a_running_episode_or_with_a_bad_action_is_refused():
         env.step(np.array([0.12, 0.35]))
     env.reset(seed=1)
     env.step(np.array([0.12, 0.35]))  # a new episode runs again
+
+
+def test_the_env_refuses_a_state_it_does_not_observe():
+    with pytest.raises(ValueError, match="terrain_knowledge = 'none'"):
+        FootPlacementEnv(terrain_knowledge="local-slope")
