@@ -8,9 +8,9 @@ import pytest
 
 from biped.control.placement import FixedPlacement, TouchdownState
 from biped.dynamics.terrain import parse_terrain_spec, random_slopes
-from biped.tasks.frozen import FrozenPolicy
+from biped.tasks.frozen import FrozenPolicy, frozen_action
 from biped.tasks.observation import Observation
-from biped.tasks.twrl import WalkingTask, action_set, new_learner
+from biped.tasks.twrl import WalkingTask, action_set, learn, new_learner, new_progress
 from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig
 
 
@@ -114,3 +114,44 @@ def test_a_frozen_agent_is_told_what_its_state_holds():
 def test_bad_terrain_knowledge_settings_are_refused(changes, match):
     with pytest.raises(ValueError, match=match):
         TWRLConfig(**changes)
+
+
+def _learn_slopes(seed: int, **changes) -> tuple:
+    """Learn random slopes of up to 0.1 rad without the ankle control, knowing the slope under
+    the landed foot (the study ``terrain-knowledge-slopes``'s winning variant)."""
+    config = TWRLConfig(
+        ankle_control=False,
+        terrain="random-slopes:0.1",
+        terrain_knowledge="local-slope",
+        end_range_m=(0.15, 0.31, 0.02),
+        **changes,
+    )
+    return config, learn(WalkingTask(config), new_progress(config, seed))
+
+
+def _mean_greedy_end_m(config: TWRLConfig, progress, states: np.ndarray) -> float:
+    actions = action_set(config)
+    return float(np.mean([
+        actions.swing(frozen_action(progress.learner.values(s))).end_ahead_of_hip_m
+        for s in states
+    ]))  # fmt: skip
+
+
+def test_knowing_the_slope_the_learner_walks_random_slopes_and_brakes_downhill():
+    """Quick variant (20 s of walking, seed 0): it learns within 20 trials, and its frozen
+    greedy foot goes further ahead, braking, where the foot landed going downhill than uphill."""
+    config, progress = _learn_slopes(0, success_walk_s=20.0, max_trials=20)
+    assert progress.succeeded
+    states = progress.visited_states()
+    down = states[states[:, 3] < -0.03]
+    up = states[states[:, 3] > 0.03]
+    assert len(down) >= 5 and len(up) >= 5
+    assert _mean_greedy_end_m(config, progress, down) > _mean_greedy_end_m(config, progress, up)
+
+
+@pytest.mark.slow
+def test_knowing_the_slope_learning_succeeds_on_nine_of_ten_seeds():
+    """The issue's bar: random slopes of up to 0.1 rad without the ankle control, 100 s within
+    200 trials on at least 9 of 10 seeds."""
+    succeeded = [_learn_slopes(seed)[1].succeeded for seed in range(10)]
+    assert sum(succeeded) >= 9, succeeded
