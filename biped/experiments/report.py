@@ -171,11 +171,14 @@ def _evaluation_table(summary: dict) -> list[str]:
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
-    for protocol in PROTOCOLS:
+    held_out = {}
+    for protocol in (*PROTOCOLS, *STUDIES):
         path = runs / protocol / "summary.json"
         if path.exists():
             for v in read_json(path)["variants"]:
                 found[(protocol, v["label"])] = v["statistics"]
+                if "held_out" in v:
+                    held_out[(protocol, v["label"])] = v["held_out"]["success_rate_median"]
     bars = [
         (
             ("ankle", "ankle control"),
@@ -192,6 +195,11 @@ def _verdicts(runs: Path) -> list[str]:
             "the heavy-legged biped: every seed learns",
             lambda s: s["successes"] == s["runs"],
         ),
+        (
+            ("terrain-knowledge-slopes", "local slope"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials",
+            lambda s: s["successes"] >= 0.9 * s["runs"],
+        ),
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
     for key, text, test in bars:
@@ -202,6 +210,14 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{s['successes']}/{s['runs']} succeeded"
             )
             lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
+    key = ("terrain-knowledge-slopes", "local slope")
+    if key in held_out:
+        rate = held_out[key]
+        lines.append(
+            "| random slopes up to 0.1 rad, no ankle control: the frozen policies walk 100 s on "
+            f"at least 80 % of held-out terrains (median over seeds) | median {_rate(rate)} "
+            f"| {'yes' if rate >= 0.8 else 'no'} |"
+        )
     return [*lines, ""]
 
 
