@@ -286,6 +286,13 @@ def _no_evaluation_note(protocol: str) -> list[str]:
 
 def _notes(summary: dict) -> list[str]:
     lines = []
+    runs = {v["label"]: v["statistics"]["runs"] for v in summary["variants"]}
+    if len(set(runs.values())) > 1:
+        lines.append(
+            "The variants ran over different numbers of seeds (0..N-1 each): "
+            + ", ".join(f"*{label}* {n}" for label, n in runs.items())
+            + "; a variant's table rows are of its own seeds."
+        )
     for v in summary["variants"]:
         if all(t == 1 for t in v["trials_to_success"]):
             lines.append(

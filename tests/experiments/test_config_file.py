@@ -27,6 +27,10 @@ def test_shipped_configs_are_the_protocols():
     assert read_config_file(CONFIGS / "fig5_random_start.toml")[0].random_start
     heavy = read_config_file(CONFIGS / "generality_heavy_legs.toml")[0]
     assert heavy.robot_params == heavy_legged_params()
+    assert (
+        read_config_file(CONFIGS / "random_slopes_local_slope.toml")[0]
+        == dict(protocol_variants("terrain-knowledge-slopes"))["local slope"]
+    )
 
 
 def test_round_trip_is_exact(tmp_path):
