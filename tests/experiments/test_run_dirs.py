@@ -44,6 +44,7 @@ def _a_different_value(name: str, value):
         "push_interval_s": (2.0, 5.0),
         "speed_command_mps": (0.3, 0.9),
         "reward": "speed",
+        "terrain_knowledge": "local-slope",
     }
     if name in special:
         return special[name]
