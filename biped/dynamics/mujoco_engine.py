@@ -31,7 +31,7 @@ reports, as ours does.
 Contact parameters (``ground="mujoco"``)
 -----------------------------------------
 MuJoCo's soft constraint gives a contact of regulariser ``R = (1 - d) / d * A_hat``, with ``d``
-the impedance (``solimp``; we fix it at ``d = 0.01`` over all depths) and ``A_hat`` MuJoCo's
+the impedance (``solimp``; we fix it at ``d = 0.001`` over all depths) and ``A_hat`` MuJoCo's
 diagonal estimate of the inverse inertia the contact sees (``1 / m_eff``, from
 ``body_invweight0``, fixed at compile time). With ``solref = (-k, -b)`` (direct stiffness and
 damping) MuJoCo uses ``K = k / d^2`` and ``B = b / d`` in the reference acceleration
@@ -76,7 +76,7 @@ ENGINES = ("ours", "mujoco")
 #: The ground modes of :class:`MujocoSimulator`.
 GROUND_MODES = ("mujoco", "ours")
 #: MuJoCo's contact impedance d (constant over depth), see the module docstring.
-CONTACT_IMPEDANCE = 0.01
+CONTACT_IMPEDANCE = 0.001
 #: Ratio of frictional to normal impedance (MuJoCo's ``impratio``), see the module docstring.
 FRICTION_IMPRATIO = 100.0
 

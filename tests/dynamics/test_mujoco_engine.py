@@ -55,13 +55,14 @@ def test_with_our_ground_law_the_trajectories_agree_to_1e_6_over_5_s(spring_flam
 
 def test_mujocos_contact_carries_the_standing_robot_as_our_ground_does(spring_flamingo):
     """1 mm into the ground at rest: each point's normal force is k_n * 1 mm = 30 N in ours; the
-    derived MuJoCo contact gives it up to the a0 / (A + R) terms of the derivation (< 10 %)."""
+    derived MuJoCo contact gives it up to the terms of relative size d = 0.001 the derivation
+    leaves out (< 2 %)."""
     q0, v0 = start_state(spring_flamingo)
     q0[1] -= 0.001
     ours = Simulator(spring_flamingo).reset(q0, np.zeros_like(v0)).point_force_n.copy()
     theirs = MujocoSimulator(spring_flamingo).reset(q0, np.zeros_like(v0)).point_force_n
     np.testing.assert_allclose(ours[:, 2], 30.0, rtol=1e-9)
-    np.testing.assert_allclose(theirs[:, 2], ours[:, 2], rtol=0.1)
+    np.testing.assert_allclose(theirs[:, 2], ours[:, 2], rtol=0.02)
     assert np.all(np.abs(theirs[:, 0]) < 0.05 * theirs[:, 2])  # inside the cone, near normal
 
 
@@ -75,17 +76,7 @@ def test_a_stiffer_ground_gives_proportionally_more_force(spring_flamingo):
     assert hard == pytest.approx(2.0 * soft, rel=0.05)
 
 
-#: Measured: on MuJoCo's contact Raibert slows from 0.40 to 0.39 m/s after 40 s, loses its speed
-#: at 57 s and falls backwards at 60.8 s (hip below 0.5 m); ours walks the 100 s at 0.40 m/s.
-#: Issue 13 asks for 100 s; until the cause is found the slow case is a known failure.
-_FALLS_AT_61_S = pytest.mark.xfail(
-    strict=True, reason="Raibert falls at 60.8 s on MuJoCo's contact (issue 13, open)"
-)
-
-
-@pytest.mark.parametrize(
-    "duration_s", [20.0, pytest.param(100.0, marks=[pytest.mark.slow, _FALLS_AT_61_S])]
-)
+@pytest.mark.parametrize("duration_s", [20.0, pytest.param(100.0, marks=pytest.mark.slow)])
 def test_raibert_walks_on_mujoco_at_our_engines_speed(spring_flamingo, duration_s):
     results = {}
     for engine in ("ours", "mujoco"):
