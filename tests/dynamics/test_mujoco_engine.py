@@ -76,11 +76,29 @@ def test_a_stiffer_ground_gives_proportionally_more_force(spring_flamingo):
     assert hard == pytest.approx(2.0 * soft, rel=0.05)
 
 
-@pytest.mark.parametrize("duration_s", [20.0, pytest.param(100.0, marks=pytest.mark.slow)])
-def test_raibert_walks_on_mujoco_at_our_engines_speed(spring_flamingo, duration_s):
+#: Measured: the capture point at 0.4 m/s falls at 62.0 s on MuJoCo's contact (ours walks the
+#: 100 s); issue 13 asks for 100 s, so it stays a known failure until the cause is found.
+_FALLS_AT_62_S = pytest.mark.xfail(
+    strict=True, reason="capture point at 0.4 m/s falls at 62.0 s on MuJoCo (issue 13, open)"
+)
+_SLOW_WALKS = [
+    pytest.param(
+        name,
+        speed,
+        100.0,
+        marks=[pytest.mark.slow]
+        + ([_FALLS_AT_62_S] if (name, speed) == ("capture-point", 0.4) else []),
+    )
+    for name in ("raibert", "capture-point", "double-support")
+    for speed in (0.4, 0.7)
+]
+
+
+@pytest.mark.parametrize("name, speed, duration_s", [("raibert", 0.4, 20.0), *_SLOW_WALKS])
+def test_presets_walk_on_mujoco_at_our_engines_speed(spring_flamingo, name, speed, duration_s):
     results = {}
     for engine in ("ours", "mujoco"):
-        controller = make_controller(spring_flamingo, "raibert", 0.4)
+        controller = make_controller(spring_flamingo, name, speed)
         sim = make_simulator(engine, spring_flamingo)
         results[engine] = walk(spring_flamingo, controller, duration_s, simulator=sim)
     assert not results["mujoco"].fell and results["mujoco"].walked_s == duration_s
