@@ -578,27 +578,44 @@ def tick_begin(
 
 
 @numba.njit(cache=True)
-def _update_capture_point_swings(p, s) -> None:
-    """Each leg in the air: its swing's end from :func:`capture_point_update` of the state now
-    (TurkeyWalking3D._update_swings with its _policy_view)."""
+def _update_swings(p, s) -> None:
+    """Each leg in the air: its swing's end from the per-tick rule of the state now, the
+    capture point's (:func:`capture_point_update`, TurkeyWalking3D._update_swings with its
+    _policy_view) when ``p.capture_point`` is set, else the following rule's
+    (:func:`following_update`)."""
     vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
     for leg in range(2):
         if s.leg_state[leg] == SUPPORT:
             continue
         stance = s.legs[1 - leg]
-        x, y = capture_point_update(
-            p,
-            vfx,
-            stance.body_above_sole_m,
-            vfy,
-            stance.pitch_axis_left_of_body_m,
-            (1.0 - 2.0 * leg) * p.hip_half_m * s.rotation[1, 1],
-            s.lateral_offset_m,
-            s.icp_summed_m,
-        )
+        swing_hip_left_m = (1.0 - 2.0 * leg) * p.hip_half_m * s.rotation[1, 1]
+        if p.capture_point:
+            x, y = capture_point_update(
+                p,
+                vfx,
+                stance.body_above_sole_m,
+                vfy,
+                stance.pitch_axis_left_of_body_m,
+                swing_hip_left_m,
+                s.lateral_offset_m,
+                s.icp_summed_m,
+            )
+            swing_time_s = p.icp_swing_time_s
+        else:
+            x, y = following_update(
+                p,
+                vfx,
+                stance.body_above_sole_m,
+                vfy,
+                stance.pitch_axis_left_of_body_m,
+                swing_hip_left_m,
+                s.last_stance_time_s,
+                s.icp_summed_m,
+            )
+            swing_time_s = p.raibert_swing_time_s
         s.swing_end_x_m[leg] = x
         s.swing_end_y_m[leg] = y
-        s.swing_time_s[leg] = p.icp_swing_time_s
+        s.swing_time_s[leg] = swing_time_s
 
 
 @numba.njit(cache=True)
@@ -638,29 +655,6 @@ def following_update(
     low, high = p.lateral_min_outward_m, p.lateral_max_outward_m
     outward = low if outward < low else high if outward > high else outward
     return x, side * outward
-
-
-@numba.njit(cache=True)
-def _update_following_swings(p, s) -> None:
-    """Each leg in the air: its swing from :func:`following_update` of the state now."""
-    vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
-    for leg in range(2):
-        if s.leg_state[leg] == SUPPORT:
-            continue
-        stance = s.legs[1 - leg]
-        x, y = following_update(
-            p,
-            vfx,
-            stance.body_above_sole_m,
-            vfy,
-            stance.pitch_axis_left_of_body_m,
-            (1.0 - 2.0 * leg) * p.hip_half_m * s.rotation[1, 1],
-            s.last_stance_time_s,
-            s.icp_summed_m,
-        )
-        s.swing_end_x_m[leg] = x
-        s.swing_end_y_m[leg] = y
-        s.swing_time_s[leg] = p.raibert_swing_time_s
 
 
 @numba.njit(cache=True)
@@ -907,13 +901,12 @@ def tick(
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
 ) -> int:
-    """A whole tick (:func:`tick_begin`, the capture point's update when ``capture_point`` is
-    set, :func:`tick_end`); returns what :func:`tick_begin` returns."""
+    """A whole tick (:func:`tick_begin`, the per-tick swing update of :func:`_update_swings`
+    when ``capture_point`` or ``following`` is set, :func:`tick_end`); returns what
+    :func:`tick_begin` returns."""
     landed = tick_begin(t_s, q, v, point_force_n, params_bytes, state_bytes)
     p = params_bytes.view(PARAMS_DTYPE)[0]
-    if p.capture_point:
-        _update_capture_point_swings(p, state_bytes.view(STATE_DTYPE)[0])
-    elif p.following:
-        _update_following_swings(p, state_bytes.view(STATE_DTYPE)[0])
+    if p.capture_point or p.following:
+        _update_swings(p, state_bytes.view(STATE_DTYPE)[0])
     tick_end(t_s, q, v, params_bytes, state_bytes)
     return landed
