@@ -64,6 +64,7 @@ from biped.dynamics.simulator import (
     ExternalForce,
     Sensors,
     SimulationDiverged,
+    push_force_n,
 )
 from biped.dynamics.step_kernel import BLOW_UP_SPEED
 from biped.dynamics.terrain import Terrain, flat, terrain_height_normal
@@ -371,11 +372,9 @@ class MujocoSimulator:
         if body_id < 1:
             names = [mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, i) for i in range(1, m.nbody)]
             raise ValueError(f"body must be one of {', '.join(names)}, got {body!r}")
-        impulse = np.array(impulse_ns, dtype=float).reshape(-1)
-        if impulse.shape != (3,) or not np.all(np.isfinite(impulse)):
-            raise ValueError(f"impulse_ns must be 3 finite numbers, got {impulse_ns!r}")
-        if not (is_number(duration_s) and 0.0 < duration_s <= MAX_DURATION_S):
-            raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
+        force = push_force_n(impulse_ns, duration_s, self.dt_s)
+        if duration_s > MAX_DURATION_S:
+            raise ValueError(f"duration_s must be at most {MAX_DURATION_S:g} s, got {duration_s!r}")
         if not (is_number(start_s) and 0.0 <= start_s <= MAX_DURATION_S):
             raise ValueError(
                 f"start_s must be a time in [0, {MAX_DURATION_S:g}] s, got {start_s!r}"
@@ -389,7 +388,7 @@ class MujocoSimulator:
         else:
             point = np.array(point_m, dtype=float).reshape(3)
         push = ExternalForce(
-            body, body_id, impulse / (n_steps * self.dt_s), point, start_step,
+            body, body_id, force, point, start_step,
             start_step + n_steps, self.dt_s,
         )  # fmt: skip
         self._external.append(push)

@@ -196,6 +196,29 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return view
 
 
+
+def finite_vector3(name: str, value) -> np.ndarray:
+    """``value`` as a (3,) float array, or a ``ValueError`` naming ``name`` if it is not 3 finite
+    numbers."""
+    try:
+        vector = np.array(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        vector = np.full(1, np.nan)  # refused just below, with the same message
+    if vector.shape != (3,) or not np.all(np.isfinite(vector)):
+        raise ValueError(f"{name} must be 3 finite numbers (world x, y, z), got {value!r}")
+    return vector
+
+
+def push_force_n(impulse_ns, duration_s: float, dt_s: float) -> np.ndarray:
+    """The constant world force (N) that delivers the impulse ``impulse_ns`` (3,), N s, over
+    ``duration_s`` rounded to whole physics steps of ``dt_s`` (at least one): what a push is,
+    in every engine."""
+    impulse = finite_vector3("impulse_ns", impulse_ns)
+    if not (is_number(duration_s) and duration_s > 0.0):
+        raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
+    n_steps = max(round(duration_s / dt_s), 1)
+    return impulse / (n_steps * dt_s)
+
 class Simulator:
     """A robot on a terrain under compliant ground contact.
 
@@ -585,13 +608,8 @@ class Simulator:
     ) -> ExternalForce:
         """A push: the impulse ``impulse_ns`` (3,), N s in world axes, spread evenly over
         ``duration_s`` from ``start_s`` on ``body`` (see :meth:`add_external_force`)."""
-        impulse = self._vector("impulse_ns", impulse_ns)
-        if not (isinstance(duration_s, (int, float)) and duration_s > 0.0):
-            raise ValueError(f"duration_s must be a positive time (s), got {duration_s!r}")
-        n_steps = max(round(duration_s / self.dt_s), 1)
-        return self.add_external_force(
-            body, impulse / (n_steps * self.dt_s), start_s, duration_s, point_m
-        )
+        force = push_force_n(impulse_ns, duration_s, self.dt_s)
+        return self.add_external_force(body, force, start_s, duration_s, point_m)
 
     def _body_joint(self, body: str) -> int:
         if body not in self._body_joints:
@@ -601,15 +619,7 @@ class Simulator:
             )
         return int(self._body_joints[body])
 
-    @staticmethod
-    def _vector(name: str, value) -> np.ndarray:
-        try:
-            vector = np.array(value, dtype=float).reshape(-1)
-        except (TypeError, ValueError):
-            vector = np.full(1, np.nan)  # refused just below, with the same message
-        if vector.shape != (3,) or not np.all(np.isfinite(vector)):
-            raise ValueError(f"{name} must be 3 finite numbers (world x, y, z), got {value!r}")
-        return vector
+    _vector = staticmethod(finite_vector3)
 
     def _external_due(self, n: int) -> bool:
         """Whether a force acts on a state the next ``n`` physics steps arrive at (k + 1 to
