@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from biped.interruption import on_interrupt
 from biped.robots import Robot, build_robot, get_spec, parse_params, robot_names, vary
 
 
@@ -1105,10 +1106,6 @@ def _fail(code: int, message: str) -> None:
     raise SystemExit(code)
 
 
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt  # a SIGTERM (``kill``) stops a run as Ctrl-C does: saved, resumable
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``biped`` command.
 
@@ -1117,10 +1114,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     Ctrl-C or SIGTERM, status 130, at any moment, start-up included. None of them prints a
     traceback.
     """
+    # A SIGTERM (``kill``) stops a run as Ctrl-C does: saved, resumable; see biped.interruption.
     try:
-        previous = signal.signal(signal.SIGTERM, _interrupt)
-    except ValueError:  # not the main thread: leave SIGTERM alone
-        previous = None
+        signals = (signal.SIGINT, signal.SIGTERM)
+        previous = {sig: signal.signal(sig, on_interrupt) for sig in signals}
+    except ValueError:  # not the main thread: leave the signals alone
+        previous = {}
     try:
         parser = build_parser()  # imports the robots (Pinocchio), inside the try
         args = parser.parse_args(argv)
@@ -1145,8 +1144,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         _fail(2, f"error: {err}")
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return 0
 
 

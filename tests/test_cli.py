@@ -332,10 +332,34 @@ def test_evaluate_errors(capsys, argv, message):
     assert info.value.code == 2 and message in err and "Traceback" not in err
 
 
-def test_ctrl_c_during_start_up_is_a_clean_interruption():
+def _wait_until_mapped(pid: int, library: str, timeout_s: float = 120.0) -> None:
+    """Wait until process ``pid`` has loaded the shared library ``library`` (Linux: /proc)."""
+    import time
+    from pathlib import Path
+
+    maps = Path(f"/proc/{pid}/maps")
+    if not maps.exists():  # not Linux: the imports take seconds, and this is inside them
+        time.sleep(0.3)
+        return
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            if library in maps.read_text():
+                return
+        except (OSError, ProcessLookupError):
+            return  # the process has ended: the assertions say how
+        time.sleep(0.005)
+
+
+@pytest.mark.parametrize("after_s", [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3])
+def test_ctrl_c_during_start_up_is_a_clean_interruption(after_s):
     """SIGINT while the heavy modules load (Pinocchio, Numba): exit 130, no traceback.
 
-    ``python -m biped`` is what the ``biped`` script runs (``biped.__main__``).
+    ``python -m biped`` is what the ``biped`` script runs (``biped.__main__``). The signal lands
+    ``after_s`` after Pinocchio's library is loaded, so at different moments of the imports and of
+    Numba loading (or compiling) its kernels: an interrupt raised inside native code there used to
+    be swallowed (the command ran on, status 0), abort the process (double free) or end it by
+    SIGINT (status -2) after the clean message.
     """
     import signal
     import subprocess
@@ -343,14 +367,34 @@ def test_ctrl_c_during_start_up_is_a_clean_interruption():
     import time
 
     proc = subprocess.Popen(
-        [sys.executable, "-m", "biped", "simulate", "m2", "--duration", "30"],
+        [sys.executable, "-m", "biped", "simulate", "m2", "--duration", "300"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    time.sleep(0.3)  # inside the imports: the command itself needs several seconds more
+    _wait_until_mapped(proc.pid, "pinocchio")
+    time.sleep(after_s)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
-    assert "Traceback" not in err and "biped: interrupted" in err
+    assert "Traceback" not in err and "Exception ignored" not in err
+    assert "biped: interrupted" in err
+
+
+def test_interrupt_handler_stops_at_once_only_inside_native_loading():
+    """Frames of Numba, llvmlite or an import mark native loading; the package's own do not."""
+    import sys
+
+    from biped.interruption import loading_native_code, on_interrupt
+
+    here = sys._getframe()
+    assert not loading_native_code(here)
+    with pytest.raises(KeyboardInterrupt):
+        on_interrupt(2, here)
+    namespace: dict = {}
+    source = "import sys\ndef inner():\n    return sys._getframe()\n"
+    for name in ("/site-packages/numba/core/dispatcher.py", "<frozen importlib._bootstrap>",
+                 "C:\\venv\\Lib\\site-packages\\llvmlite\\binding\\ffi.py"):  # fmt: skip
+        exec(compile(source, name, "exec"), namespace)
+        assert loading_native_code(namespace["inner"]())
 
 
 def test_walk_replays_an_agent_on_the_robot_it_learned_on(capsys, tmp_path):
