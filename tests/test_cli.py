@@ -397,6 +397,36 @@ def test_interrupt_handler_stops_at_once_only_inside_native_loading():
         assert loading_native_code(namespace["inner"]())
 
 
+def test_an_interrupt_inside_native_loading_is_raised_once_the_loading_ends(monkeypatch):
+    """A Ctrl-C while a kernel loads waits for the loading, then raises in the caller's code."""
+    import signal
+    import time
+
+    from biped import interruption
+
+    monkeypatch.setattr(interruption, "DEFER_LIMIT_S", 60.0)  # never the at-once exit, here
+    source = (
+        "import os, signal, time\n"
+        "def load():\n"
+        "    os.kill(os.getpid(), signal.SIGINT)\n"
+        "    for _ in range(20):\n"
+        "        time.sleep(0.005)\n"
+        "    return 'loaded'\n"
+    )
+    namespace: dict = {}
+    exec(compile(source, "/site-packages/numba/core/caching_like.py", "exec"), namespace)
+    previous = signal.signal(signal.SIGINT, interruption.on_interrupt)
+    loaded = []
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            loaded.append(namespace["load"]())
+            for _ in range(1000):  # the deferred interrupt lands here, within milliseconds
+                time.sleep(0.005)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert loaded == ["loaded"]
+
+
 def test_walk_replays_an_agent_on_the_robot_it_learned_on(capsys, tmp_path):
     """The run's robot parameters come with its agent; other ones given are walked, with a note."""
     out = tmp_path / "heavy"
