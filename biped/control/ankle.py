@@ -17,6 +17,40 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
+
+from biped.control.turkey_laws import ankle_speed_torque_nm, clip_to
+
+
+@numba.njit(cache=True)
+def sole_interval_nm(
+    normal_force_n: float,
+    horizontal_force_n: float,
+    toe_ahead_of_ankle_m: float,
+    heel_behind_ankle_m: float,
+    margin_m: float,
+    sole_below_ankle_m: float,
+    foot_weight_moment_nm: float,
+) -> tuple[float, float]:
+    """(lowest, highest) ankle torque (N m) that keeps a planar foot's centre of pressure
+    ``margin_m`` inside its sole: the planar robot's bound of the centre of pressure (the 3D
+    robot's is :func:`biped.control.spatial_leg.ankle_torque_bounds_into`). Both 0 without
+    load; the parameters as :class:`AnkleControl`'s fields."""
+    if normal_force_n <= 0.0:
+        return 0.0, 0.0
+    fn = normal_force_n
+    shift = sole_below_ankle_m * horizontal_force_n - foot_weight_moment_nm
+    low = shift - fn * (heel_behind_ankle_m - margin_m)
+    high = shift + fn * (toe_ahead_of_ankle_m - margin_m)
+    # The shift may not turn the window inside out or away from zero.
+    return (low if low < 0.0 else 0.0), (high if high > 0.0 else 0.0)
+
+
+# The same sources in plain Python, for the readable tick.
+_sole_interval = sole_interval_nm.py_func
+_clip_to = clip_to.py_func
+_speed_torque = ankle_speed_torque_nm.py_func
+
 
 @dataclass(frozen=True)
 class AnkleControl:
@@ -64,25 +98,22 @@ class AnkleControl:
         ``horizontal_force_n`` is the ground's horizontal force on the foot (N, + forward).
         Without load there is no room: both bounds are 0.
         """
-        if normal_force_n <= 0.0:
-            return 0.0, 0.0
-        fn = normal_force_n
-        shift = self.sole_below_ankle_m * horizontal_force_n - self.foot_weight_moment_nm
-        low = shift - fn * (self.heel_behind_ankle_m - self.margin_m)
-        high = shift + fn * (self.toe_ahead_of_ankle_m - self.margin_m)
-        # The shift may not turn the window inside out or away from zero.
-        return (low if low < 0.0 else 0.0), (high if high > 0.0 else 0.0)
+        return _sole_interval(
+            normal_force_n,
+            horizontal_force_n,
+            self.toe_ahead_of_ankle_m,
+            self.heel_behind_ankle_m,
+            self.margin_m,
+            self.sole_below_ankle_m,
+            self.foot_weight_moment_nm,
+        )
 
     def clip_nm(
         self, tau_nm: float, normal_force_n: float, horizontal_force_n: float = 0.0
     ) -> float:
         """``tau_nm`` clipped to :meth:`limits_nm`."""
         low, high = self.limits_nm(normal_force_n, horizontal_force_n)
-        if tau_nm < low:
-            return low
-        if tau_nm > high:
-            return high
-        return tau_nm
+        return _clip_to(tau_nm, low, high)
 
     def torque_nm(
         self,
@@ -91,7 +122,7 @@ class AnkleControl:
         normal_force_n: float,
         horizontal_force_n: float = 0.0,
     ) -> float:
-        """``B_a (v - v_d)``, clipped to the foot."""
-        return self.clip_nm(
-            self.gain_nms_per_m * (v_mps - v_desired_mps), normal_force_n, horizontal_force_n
-        )
+        """``B_a (v - v_d)``, clipped to the foot
+        (:func:`~biped.control.turkey_laws.ankle_speed_torque_nm`)."""
+        low, high = self.limits_nm(normal_force_n, horizontal_force_n)
+        return _speed_torque(self.gain_nms_per_m, v_mps, v_desired_mps, low, high)

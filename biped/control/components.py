@@ -13,6 +13,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from biped.control.turkey_laws import spring_damper_parts
+
+#: The law in plain Python (the Numba ticks run the compiled one; one source for both).
+_parts = spring_damper_parts.py_func
+
 
 def _check(owner: str, name: str, value: float) -> None:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -48,11 +53,16 @@ class LinearSpringDamper:
     def parts(
         self, x_m: float, v_mps: float, x_desired_m: float, v_desired_mps: float = 0.0
     ) -> tuple[float, float, float]:
-        """(spring, damper, feed-forward) forces (N); their sum is :meth:`force`."""
-        return (
-            self.stiffness_n_per_m * (x_desired_m - x_m),
-            self.damping_ns_per_m * (v_desired_mps - v_mps),
+        """(spring, damper, feed-forward) forces (N); their sum is :meth:`force`
+        (:func:`~biped.control.turkey_laws.spring_damper_parts`)."""
+        return _parts(
+            self.stiffness_n_per_m,
+            self.damping_ns_per_m,
             self.feedforward_n,
+            x_m,
+            v_mps,
+            x_desired_m,
+            v_desired_mps,
         )
 
     def force(
@@ -96,11 +106,16 @@ class RotationalSpringDamper:
         angle_desired_rad: float,
         rate_desired_radps: float = 0.0,
     ) -> tuple[float, float, float]:
-        """(spring, damper, feed-forward) moments (N m); their sum is :meth:`moment`."""
-        return (
-            self.stiffness_nm_per_rad * (angle_desired_rad - angle_rad),
-            self.damping_nms_per_rad * (rate_desired_radps - rate_radps),
+        """(spring, damper, feed-forward) moments (N m); their sum is :meth:`moment`
+        (:func:`~biped.control.turkey_laws.spring_damper_parts`)."""
+        return _parts(
+            self.stiffness_nm_per_rad,
+            self.damping_nms_per_rad,
             self.feedforward_nm,
+            angle_rad,
+            rate_radps,
+            angle_desired_rad,
+            rate_desired_radps,
         )
 
     def moment(

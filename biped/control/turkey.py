@@ -48,6 +48,15 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target
+from biped.control.turkey_laws import (
+    clip_symmetric,
+    joint_damping_nm,
+    joint_pd_nm,
+    leading_leg,
+    stance_load_n,
+    support_height_m,
+    support_weight_left,
+)
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import SpringFlamingoSpec
@@ -457,12 +466,9 @@ class TurkeyWalking:
             return tau
 
         # Body height above the stance sole(s) and the virtual components.
-        z_sum = 0.0
-        for leg in (0, 1):
-            if support[leg]:
-                g = geo[leg]
-                z_sum += g.hip_above_sole_m
-        z = z_sum / n_support
+        z = _support_height(
+            support[0], support[1], geo[0].hip_above_sole_m, geo[1].hip_above_sole_m
+        )
         hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
         fz = hs + hd + hf
@@ -478,9 +484,7 @@ class TurkeyWalking:
         else:
             leg = 0 if support[0] else 1
             g = geo[leg]
-            # The foot's load lags the command by a tick; when the command drops (the hip above
-            # its set point), the smaller of the two keeps the centre of pressure on the sole.
-            load = g.foot_load_n if g.foot_load_n < fz else (fz if fz > 0.0 else 0.0)
+            load = _stance_load(g.foot_load_n, fz)
             tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g.ground_force_x_n)
             x_rel = g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m
             z_rel = g.hip_above_knee_m + g.knee_above_ankle_m
@@ -537,18 +541,15 @@ class TurkeyWalking:
 
     def _double_support(self, geo, fx: float, fz: float, my: float, vx: float) -> None:
         gl, gr = geo
-        load = gl.foot_load_n + gr.foot_load_n
-        weight_left = 0.5 if load <= 1.0 else min(max(gl.foot_load_n / load, 0.0), 1.0)
+        weight_left = _weight_left(gl.foot_load_n, gr.foot_load_n)
         # Ankle targets: the trailing ankle relieved; the leading ankle runs the local speed
         # control when placement (not the double-support damper) controls speed.
         tau_l = tau_r = 0.0
         P = self.params
         if P.speed_mode != SPEED_MODES[0]:
-            lead = (
-                0
-                if gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m
-                < gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m
-                else 1
+            lead = _leading_leg(
+                -(gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m),
+                -(gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m),
             )
             tau_lead = self.ankle.torque_nm(
                 vx, P.desired_speed_mps, geo[lead].foot_load_n, geo[lead].ground_force_x_n
@@ -587,9 +588,9 @@ class TurkeyWalking:
         G = self.params.swing
         i = self._q_leg[leg]
         return (
-            -G.hip_kd_nms_per_rad * vs[i],
-            -G.knee_kd_nms_per_rad * vs[i + 1],
-            -G.ankle_kd_nms_per_rad * vs[i + 2],
+            _damping(G.hip_kd_nms_per_rad, vs[i]),
+            _damping(G.knee_kd_nms_per_rad, vs[i + 1]),
+            _damping(G.ankle_kd_nms_per_rad, vs[i + 2]),
         )
 
     def _swing_torques(self, leg, t_s, g, qs, vs, pitch, pitch_rate) -> tuple[float, float, float]:
@@ -632,15 +633,20 @@ class TurkeyWalking:
         inv = 1.0 / dt
         lim = self._limit
         ia = self._act[leg]
-        th = G.hip_kp_nm_per_rad * (h0 - qs[i]) + G.hip_kd_nms_per_rad * ((h1 - h0) * inv - vs[i])
-        tk = G.knee_kp_nm_per_rad * (k0 - qs[i + 1]) + G.knee_kd_nms_per_rad * (
-            (k1 - k0) * inv - vs[i + 1]
+        th = _pd(G.hip_kp_nm_per_rad, G.hip_kd_nms_per_rad, h0, (h1 - h0) * inv, qs[i], vs[i])
+        tk = _pd(
+            G.knee_kp_nm_per_rad, G.knee_kd_nms_per_rad, k0, (k1 - k0) * inv, qs[i + 1], vs[i + 1]
         )
         if self._state[leg] == LegState.TOE_OFF:
             ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.foot_load_n)
         else:
-            ta = G.ankle_kp_nm_per_rad * (a0 - qs[i + 2]) + G.ankle_kd_nms_per_rad * (
-                (a1 - a0) * inv - vs[i + 2]
+            ta = _pd(
+                G.ankle_kp_nm_per_rad,
+                G.ankle_kd_nms_per_rad,
+                a0,
+                (a1 - a0) * inv,
+                qs[i + 2],
+                vs[i + 2],
             )
         return _clip(th, lim[ia[0]]), _clip(tk, lim[ia[1]]), _clip(ta, lim[ia[2]])
 
@@ -816,8 +822,14 @@ class TurkeyWalking:
         self._out[:] = 0.0
 
 
-def _clip(x: float, limit: float) -> float:
-    return -limit if x < -limit else limit if x > limit else x
+# The shared laws (biped.control.turkey_laws) in plain Python: the kernel runs them compiled.
+_clip = clip_symmetric.py_func
+_pd = joint_pd_nm.py_func
+_damping = joint_damping_nm.py_func
+_leading_leg = leading_leg.py_func
+_stance_load = stance_load_n.py_func
+_support_height = support_height_m.py_func
+_weight_left = support_weight_left.py_func
 
 
 __all__ = [

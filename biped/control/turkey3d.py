@@ -70,6 +70,17 @@ from biped.control.turkey3d_kernel import (
     swing_targets_into,
     yaw_friction_cap_nm,
 )
+from biped.control.turkey_laws import (
+    ankle_speed_torque_nm,
+    clip_symmetric,
+    clip_to,
+    joint_damping_nm,
+    joint_pd_nm,
+    leading_leg,
+    stance_load_n,
+    support_height_m,
+    support_weight_left,
+)
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
@@ -249,12 +260,16 @@ class Turkey3DParameters:
             )
 
 
-def _clip(x: float, limit: float) -> float:
-    return -limit if x < -limit else limit if x > limit else x
-
-
-def _within(x: float, low: float, high: float) -> float:
-    return low if x < low else high if x > high else x
+# The shared laws (biped.control.turkey_laws) in plain Python: the kernel runs them compiled.
+_clip = clip_symmetric.py_func
+_within = clip_to.py_func
+_speed_torque = ankle_speed_torque_nm.py_func
+_pd = joint_pd_nm.py_func
+_damping = joint_damping_nm.py_func
+_leading_leg = leading_leg.py_func
+_stance_load = stance_load_n.py_func
+_support_height = support_height_m.py_func
+_weight_left = support_weight_left.py_func
 
 
 class TurkeyWalking3D:
@@ -718,7 +733,9 @@ class TurkeyWalking3D:
             iv = self._v_leg[leg]
             ia = self._act[leg]
             if state[leg] == LegState.SUPPORT:
-                t6 = -self._kd * v[iv : iv + 6]
+                t6 = self._t6
+                for j in range(6):
+                    t6[j] = _damping(self._kd[j], v[iv + j])
             else:
                 t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega)
             for j in range(6):
@@ -731,7 +748,9 @@ class TurkeyWalking3D:
         if n_support == 0:
             self.wrench[:] = 0.0
             return tau
-        z = sum(geo[leg]["body_above_sole_m"] for leg in (0, 1) if support[leg]) / n_support
+        z = _support_height(
+            support[0], support[1], geo[0]["body_above_sole_m"], geo[1]["body_above_sole_m"]
+        )
         fz = P.height.force(z, b["vertical_speed_mps"], P.hip_height_m)
         m_roll = P.roll.moment(roll, roll_rate, 0.0)
         m_pitch = P.pitch.moment(pitch, pitch_rate, P.pitch_desired_rad)
@@ -830,8 +849,8 @@ class TurkeyWalking3D:
         """Wanted (pitch, roll) torques of a stance ankle: local speed control, foot-bounded."""
         P = self.params
         b = self._sole_bounds(leg, g, load)
-        tau_p = _within(P.ankle_pitch_gain_nms_per_m * (vx - P.desired_speed_mps), b[0], b[1])
-        tau_r = _within(-P.ankle_roll_gain_nms_per_m * vy, b[2], b[3])
+        tau_p = _speed_torque(P.ankle_pitch_gain_nms_per_m, vx, P.desired_speed_mps, b[0], b[1])
+        tau_r = _speed_torque(-P.ankle_roll_gain_nms_per_m, vy, 0.0, b[2], b[3])
         return tau_p, tau_r
 
     def _record_cop(self, leg: int, g, tau_p: float, tau_r: float) -> None:
@@ -853,10 +872,7 @@ class TurkeyWalking3D:
         Wl = W.copy()
         if P.compensate_swing_hip:
             Wl[3:6] += swing_moment
-        # The foot's load lags the command by a tick; when the command drops, the smaller of
-        # the two keeps the centre of pressure on the sole.
-        fz = W[2]
-        load = g["foot_load_n"] if g["foot_load_n"] < fz else (fz if fz > 0.0 else 0.0)
+        load = _stance_load(g["foot_load_n"], W[2])
         tau_p, tau_r = self._ankle_targets(leg, g, load, vx, vy)
         # F_x, F_y from the two ankle rows: rows[4] . W = tau_p, rows[5] . W = tau_r.
         t6 = self._t6
@@ -872,9 +888,8 @@ class TurkeyWalking3D:
     def _double_support(self, geo, rows, W: np.ndarray, vx: float, vy: float) -> None:
         P = self.params
         gl, gr = geo
-        load = gl["foot_load_n"] + gr["foot_load_n"]
-        weight_left = 0.5 if load <= 1.0 else min(max(gl["foot_load_n"] / load, 0.0), 1.0)
-        lead = 0 if gl["pitch_axis_ahead_of_body_m"] > gr["pitch_axis_ahead_of_body_m"] else 1
+        weight_left = _weight_left(gl["foot_load_n"], gr["foot_load_n"])
+        lead = _leading_leg(gl["pitch_axis_ahead_of_body_m"], gr["pitch_axis_ahead_of_body_m"])
         wanted = np.zeros((2, 2))
         tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead]["foot_load_n"], vx, vy)
         wanted[lead, 0] = tau_p
@@ -940,8 +955,10 @@ class TurkeyWalking3D:
         kp, kd = self._kp, self._kd
         if self.leg_state[leg] == LegState.LANDING:
             kp, kd = kp * G.landing_gain_scale, kd * G.landing_gain_scale
-        t6 = kp * (out[0] - q6) + kd * ((out[1] - out[0]) / dt - v6)
-        t6[0] = kp[0] * (yaw_joint - q6[0]) - kd[0] * v6[0]
+        t6 = self._t6
+        t6[0] = _pd(kp[0], kd[0], yaw_joint, 0.0, q6[0], v6[0])  # the hip yaw held
+        for j in range(1, 6):
+            t6[j] = _pd(kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j])
         if self.leg_state[leg] == LegState.TOE_OFF:
             b = self._sole_bounds(leg, g, g["foot_load_n"])
             t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])

@@ -52,6 +52,18 @@ from biped.control.spatial_leg import (
     swing_ik_rotation_into,
 )
 from biped.control.swing import ankle_target, minimum_jerk
+from biped.control.turkey_laws import (
+    ankle_speed_torque_nm,
+    clip_symmetric,
+    clip_to,
+    joint_damping_nm,
+    joint_pd_nm,
+    leading_leg,
+    spring_damper_parts,
+    stance_load_n,
+    support_height_m,
+    support_weight_left,
+)
 from biped.robots.build import GRAVITY_MPS2
 
 #: :class:`~biped.control.gait.LegState` as plain ints.
@@ -280,14 +292,8 @@ PARAMS_DTYPE = _params_dtype(N_ACTUATED, N_FOOT_POINTS, N_HEEL_POINTS)
 STATE_DTYPE = _state_dtype(N_ACTUATED)
 
 
-@numba.njit(cache=True)
-def _clip(x: float, limit: float) -> float:
-    return -limit if x < -limit else limit if x > limit else x
-
-
-@numba.njit(cache=True)
-def _within(x: float, low: float, high: float) -> float:
-    return low if x < low else high if x > high else x
+_clip = clip_symmetric
+_within = clip_to
 
 
 @numba.njit(cache=True)
@@ -669,8 +675,10 @@ def _sole_bounds(p, g, load: float, out: np.ndarray) -> None:
 def _ankle_targets(p, g, load: float, vx: float, vy: float, bounds: np.ndarray) -> tuple:
     """TurkeyWalking3D._ankle_targets: the wanted (pitch, roll) torques of a stance ankle."""
     _sole_bounds(p, g, load, bounds)
-    tau_p = _within(p.ankle_pitch_gain_nms_per_m * (vx - p.desired_speed_mps), bounds[0], bounds[1])
-    tau_r = _within(-p.ankle_roll_gain_nms_per_m * vy, bounds[2], bounds[3])
+    tau_p = ankle_speed_torque_nm(
+        p.ankle_pitch_gain_nms_per_m, vx, p.desired_speed_mps, bounds[0], bounds[1]
+    )
+    tau_r = ankle_speed_torque_nm(-p.ankle_roll_gain_nms_per_m, vy, 0.0, bounds[2], bounds[3])
     return tau_p, tau_r
 
 
@@ -742,10 +750,10 @@ def swing_torques(
         kd = p.kd[j] * scale if scale != 1.0 else p.kd[j]
         qj = q[p.q_index[leg, j]]
         vj = v[p.v_index[leg, j]]
-        if j == 0:
-            out[0] = kp * (yaw_joint - qj) - kd * vj
+        if j == 0:  # the hip yaw held at its set point
+            out[0] = joint_pd_nm(kp, kd, yaw_joint, 0.0, qj, vj)
         else:
-            out[j] = kp * (ik0[j] - qj) + kd * ((ik1[j] - ik0[j]) / dt - vj)
+            out[j] = joint_pd_nm(kp, kd, ik0[j], (ik1[j] - ik0[j]) / dt, qj, vj)
     if s.leg_state[leg] == TOE_OFF:
         bounds = s.work_bounds
         _sole_bounds(p, g, g.foot_load_n, bounds)
@@ -773,7 +781,7 @@ def tick_end(
             continue
         if s.leg_state[leg] == SUPPORT:
             for j in range(6):
-                t6[j] = -p.kd[j] * v[p.v_index[leg, j]]
+                t6[j] = joint_damping_nm(p.kd[j], v[p.v_index[leg, j]])
         else:
             swing_torques(p, s, leg, t_s, q, v, t6)
         for j in range(6):
@@ -791,33 +799,50 @@ def tick_end(
     if n_support == 0:
         W[:] = 0.0
         return
-    z = 0.0
-    if support0:
-        z += s.legs[0].body_above_sole_m
-    if support1:
-        z += s.legs[1].body_above_sole_m
-    z /= n_support
+    z = support_height_m(
+        support0, support1, s.legs[0].body_above_sole_m, s.legs[1].body_above_sole_m
+    )
     roll, pitch, yaw = b.roll_rad, b.pitch_rad, b.yaw_rad
-    fz = (
-        p.height_stiffness_n_per_m * (p.hip_height_m - z)
-        + p.height_damping_ns_per_m * (0.0 - b.vertical_speed_mps)
-        + p.height_feedforward_n
+    hs, hd, hf = spring_damper_parts(
+        p.height_stiffness_n_per_m,
+        p.height_damping_ns_per_m,
+        p.height_feedforward_n,
+        z,
+        b.vertical_speed_mps,
+        p.hip_height_m,
+        0.0,
     )
-    m_roll = (
-        p.roll_stiffness_nm_per_rad * (0.0 - roll)
-        + p.roll_damping_nms_per_rad * (0.0 - b.roll_rate_radps)
-        + p.roll_feedforward_nm
+    rs, rd, rf = spring_damper_parts(
+        p.roll_stiffness_nm_per_rad,
+        p.roll_damping_nms_per_rad,
+        p.roll_feedforward_nm,
+        roll,
+        b.roll_rate_radps,
+        0.0,
+        0.0,
     )
-    m_pitch = (
-        p.pitch_stiffness_nm_per_rad * (p.pitch_desired_rad - pitch)
-        + p.pitch_damping_nms_per_rad * (0.0 - b.pitch_rate_radps)
-        + p.pitch_feedforward_nm
+    ps, pd, pf = spring_damper_parts(
+        p.pitch_stiffness_nm_per_rad,
+        p.pitch_damping_nms_per_rad,
+        p.pitch_feedforward_nm,
+        pitch,
+        b.pitch_rate_radps,
+        p.pitch_desired_rad,
+        0.0,
     )
-    m_yaw = (
-        p.yaw_stiffness_nm_per_rad * (p.yaw_desired_rad - yaw)
-        + p.yaw_damping_nms_per_rad * (0.0 - s.omega_radps[2])
-        + p.yaw_feedforward_nm
+    ys, yd, yf = spring_damper_parts(
+        p.yaw_stiffness_nm_per_rad,
+        p.yaw_damping_nms_per_rad,
+        p.yaw_feedforward_nm,
+        yaw,
+        s.omega_radps[2],
+        p.yaw_desired_rad,
+        0.0,
     )
+    fz = hs + hd + hf
+    m_roll = rs + rd + rf
+    m_pitch = ps + pd + pf
+    m_yaw = ys + yd + yf
     cy, sy = math.cos(yaw), math.sin(yaw)
     W[2] = fz
     W[3] = cy * m_roll - sy * m_pitch
@@ -842,8 +867,7 @@ def _single_support(p, s, leg, vx, vy, swing_moment, bounds, t6) -> None:
     if p.compensate_swing_hip:
         for i in range(3):
             Wl[3 + i] += swing_moment[i]
-    fz = W[2]
-    load = g.foot_load_n if g.foot_load_n < fz else (fz if fz > 0.0 else 0.0)
+    load = stance_load_n(g.foot_load_n, W[2])
     tau_p, tau_r = _ankle_targets(p, g, load, vx, vy, bounds)
     single_support_into(s.rows[leg], Wl, tau_p, tau_r, t6)
     W[0], W[1] = Wl[0], Wl[1]
@@ -858,9 +882,8 @@ def _single_support(p, s, leg, vx, vy, swing_moment, bounds, t6) -> None:
 def _double_support(p, s, vx, vy, bounds) -> None:
     """TurkeyWalking3D._double_support."""
     gl, gr = s.legs[0], s.legs[1]
-    load = gl.foot_load_n + gr.foot_load_n
-    weight_left = 0.5 if load <= 1.0 else min(max(gl.foot_load_n / load, 0.0), 1.0)
-    lead = 0 if gl.pitch_axis_ahead_of_body_m > gr.pitch_axis_ahead_of_body_m else 1
+    weight_left = support_weight_left(gl.foot_load_n, gr.foot_load_n)
+    lead = leading_leg(gl.pitch_axis_ahead_of_body_m, gr.pitch_axis_ahead_of_body_m)
     wanted = np.zeros((2, 2))
     g = s.legs[lead]
     tau_p, _ = _ankle_targets(p, g, g.foot_load_n, vx, vy, bounds)
