@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numba
 
-from biped.control.turkey_laws import ankle_speed_torque_nm, clip_to
+from biped.control.turkey_laws import python as law
 
 
 @numba.njit(cache=True)
@@ -46,10 +46,8 @@ def sole_interval_nm(
     return (low if low < 0.0 else 0.0), (high if high > 0.0 else 0.0)
 
 
-# The same sources in plain Python, for the readable tick.
+#: The planar bound in plain Python (the Numba tick runs it compiled; one source for both).
 _sole_interval = sole_interval_nm.py_func
-_clip_to = clip_to.py_func
-_speed_torque = ankle_speed_torque_nm.py_func
 
 
 @dataclass(frozen=True)
@@ -113,7 +111,7 @@ class AnkleControl:
     ) -> float:
         """``tau_nm`` clipped to :meth:`limits_nm`."""
         low, high = self.limits_nm(normal_force_n, horizontal_force_n)
-        return _clip_to(tau_nm, low, high)
+        return law.clip_to(tau_nm, low, high)
 
     def torque_nm(
         self,
@@ -125,4 +123,4 @@ class AnkleControl:
         """``B_a (v - v_d)``, clipped to the foot
         (:func:`~biped.control.turkey_laws.ankle_speed_torque_nm`)."""
         low, high = self.limits_nm(normal_force_n, horizontal_force_n)
-        return _speed_torque(self.gain_nms_per_m, v_mps, v_desired_mps, low, high)
+        return law.ankle_speed_torque_nm(self.gain_nms_per_m, v_mps, v_desired_mps, low, high)

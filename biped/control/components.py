@@ -13,10 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from biped.control.turkey_laws import spring_damper_parts
-
-#: The law in plain Python (the Numba ticks run the compiled one; one source for both).
-_parts = spring_damper_parts.py_func
+from biped.control.turkey_laws import python as law
 
 
 def _check(owner: str, name: str, value: float) -> None:
@@ -55,7 +52,7 @@ class LinearSpringDamper:
     ) -> tuple[float, float, float]:
         """(spring, damper, feed-forward) forces (N); their sum is :meth:`force`
         (:func:`~biped.control.turkey_laws.spring_damper_parts`)."""
-        return _parts(
+        return law.spring_damper_parts(
             self.stiffness_n_per_m,
             self.damping_ns_per_m,
             self.feedforward_n,
@@ -108,7 +105,7 @@ class RotationalSpringDamper:
     ) -> tuple[float, float, float]:
         """(spring, damper, feed-forward) moments (N m); their sum is :meth:`moment`
         (:func:`~biped.control.turkey_laws.spring_damper_parts`)."""
-        return _parts(
+        return law.spring_damper_parts(
             self.stiffness_nm_per_rad,
             self.damping_nms_per_rad,
             self.feedforward_nm,

@@ -48,15 +48,7 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target
-from biped.control.turkey_laws import (
-    clip_symmetric,
-    joint_damping_nm,
-    joint_pd_nm,
-    leading_leg,
-    stance_load_n,
-    support_height_m,
-    support_weight_left,
-)
+from biped.control.turkey_laws import python as law
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import SpringFlamingoSpec
@@ -466,7 +458,7 @@ class TurkeyWalking:
             return tau
 
         # Body height above the stance sole(s) and the virtual components.
-        z = _support_height(
+        z = law.support_height_m(
             support[0], support[1], geo[0].hip_above_sole_m, geo[1].hip_above_sole_m
         )
         hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
@@ -484,7 +476,7 @@ class TurkeyWalking:
         else:
             leg = 0 if support[0] else 1
             g = geo[leg]
-            load = _stance_load(g.foot_load_n, fz)
+            load = law.stance_load_n(g.foot_load_n, fz)
             tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g.ground_force_x_n)
             x_rel = g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m
             z_rel = g.hip_above_knee_m + g.knee_above_ankle_m
@@ -494,9 +486,9 @@ class TurkeyWalking:
             ia = act[leg]
             if P.compensate_swing_hip:
                 th -= swing_hip_tau
-            tau[ia[0]] = _clip(th, lim[ia[0]])
-            tau[ia[1]] = _clip(tk, lim[ia[1]])
-            tau[ia[2]] = _clip(ta, lim[ia[2]])
+            tau[ia[0]] = law.clip_symmetric(th, lim[ia[0]])
+            tau[ia[1]] = law.clip_symmetric(tk, lim[ia[1]])
+            tau[ia[2]] = law.clip_symmetric(ta, lim[ia[2]])
         self._wrench = (fx, fz, my)
         return tau
 
@@ -541,13 +533,13 @@ class TurkeyWalking:
 
     def _double_support(self, geo, fx: float, fz: float, my: float, vx: float) -> None:
         gl, gr = geo
-        weight_left = _weight_left(gl.foot_load_n, gr.foot_load_n)
+        weight_left = law.support_weight_left(gl.foot_load_n, gr.foot_load_n)
         # Ankle targets: the trailing ankle relieved; the leading ankle runs the local speed
         # control when placement (not the double-support damper) controls speed.
         tau_l = tau_r = 0.0
         P = self.params
         if P.speed_mode != SPEED_MODES[0]:
-            lead = _leading_leg(
+            lead = law.leading_leg(
                 -(gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m),
                 -(gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m),
             )
@@ -580,17 +572,17 @@ class TurkeyWalking:
             ta, tk, th = self._leg_torques(g, f0, f1, f2)
             ta = self.ankle.clip_nm(ta, g.foot_load_n, g.ground_force_x_n)
             ia = self._act[leg]
-            tau[ia[0]] = _clip(th, lim[ia[0]])
-            tau[ia[1]] = _clip(tk, lim[ia[1]])
-            tau[ia[2]] = _clip(ta, lim[ia[2]])
+            tau[ia[0]] = law.clip_symmetric(th, lim[ia[0]])
+            tau[ia[1]] = law.clip_symmetric(tk, lim[ia[1]])
+            tau[ia[2]] = law.clip_symmetric(ta, lim[ia[2]])
 
     def _hold_torques(self, leg: int, vs) -> tuple[float, float, float]:
         G = self.params.swing
         i = self._q_leg[leg]
         return (
-            _damping(G.hip_kd_nms_per_rad, vs[i]),
-            _damping(G.knee_kd_nms_per_rad, vs[i + 1]),
-            _damping(G.ankle_kd_nms_per_rad, vs[i + 2]),
+            law.joint_damping_nm(G.hip_kd_nms_per_rad, vs[i]),
+            law.joint_damping_nm(G.knee_kd_nms_per_rad, vs[i + 1]),
+            law.joint_damping_nm(G.ankle_kd_nms_per_rad, vs[i + 2]),
         )
 
     def _swing_torques(self, leg, t_s, g, qs, vs, pitch, pitch_rate) -> tuple[float, float, float]:
@@ -633,14 +625,16 @@ class TurkeyWalking:
         inv = 1.0 / dt
         lim = self._limit
         ia = self._act[leg]
-        th = _pd(G.hip_kp_nm_per_rad, G.hip_kd_nms_per_rad, h0, (h1 - h0) * inv, qs[i], vs[i])
-        tk = _pd(
+        th = law.joint_pd_nm(
+            G.hip_kp_nm_per_rad, G.hip_kd_nms_per_rad, h0, (h1 - h0) * inv, qs[i], vs[i]
+        )
+        tk = law.joint_pd_nm(
             G.knee_kp_nm_per_rad, G.knee_kd_nms_per_rad, k0, (k1 - k0) * inv, qs[i + 1], vs[i + 1]
         )
         if self._state[leg] == LegState.TOE_OFF:
             ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.foot_load_n)
         else:
-            ta = _pd(
+            ta = law.joint_pd_nm(
                 G.ankle_kp_nm_per_rad,
                 G.ankle_kd_nms_per_rad,
                 a0,
@@ -648,7 +642,11 @@ class TurkeyWalking:
                 qs[i + 2],
                 vs[i + 2],
             )
-        return _clip(th, lim[ia[0]]), _clip(tk, lim[ia[1]]), _clip(ta, lim[ia[2]])
+        return (
+            law.clip_symmetric(th, lim[ia[0]]),
+            law.clip_symmetric(tk, lim[ia[1]]),
+            law.clip_symmetric(ta, lim[ia[2]]),
+        )
 
     def _step_states(self, t_s: float, geo, vx: float, qs) -> None:
         P = self.params
@@ -820,16 +818,6 @@ class TurkeyWalking:
         ist[kernel.J_STATE + swing] = LegState.SWING
         ist[kernel.J_NEED_START + swing] = 1
         self._out[:] = 0.0
-
-
-# The shared laws (biped.control.turkey_laws) in plain Python: the kernel runs them compiled.
-_clip = clip_symmetric.py_func
-_pd = joint_pd_nm.py_func
-_damping = joint_damping_nm.py_func
-_leading_leg = leading_leg.py_func
-_stance_load = stance_load_n.py_func
-_support_height = support_height_m.py_func
-_weight_left = support_weight_left.py_func
 
 
 __all__ = [

@@ -70,17 +70,7 @@ from biped.control.turkey3d_kernel import (
     swing_targets_into,
     yaw_friction_cap_nm,
 )
-from biped.control.turkey_laws import (
-    ankle_speed_torque_nm,
-    clip_symmetric,
-    clip_to,
-    joint_damping_nm,
-    joint_pd_nm,
-    leading_leg,
-    stance_load_n,
-    support_height_m,
-    support_weight_left,
-)
+from biped.control.turkey_laws import python as law
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
@@ -258,18 +248,6 @@ class Turkey3DParameters:
             raise ValueError(
                 f"Turkey3DParameters.hip_height_m must be in (0.5, 1.0) m, got {self.hip_height_m}"
             )
-
-
-# The shared laws (biped.control.turkey_laws) in plain Python: the kernel runs them compiled.
-_clip = clip_symmetric.py_func
-_within = clip_to.py_func
-_speed_torque = ankle_speed_torque_nm.py_func
-_pd = joint_pd_nm.py_func
-_damping = joint_damping_nm.py_func
-_leading_leg = leading_leg.py_func
-_stance_load = stance_load_n.py_func
-_support_height = support_height_m.py_func
-_weight_left = support_weight_left.py_func
 
 
 class TurkeyWalking3D:
@@ -735,11 +713,11 @@ class TurkeyWalking3D:
             if state[leg] == LegState.SUPPORT:
                 t6 = self._t6
                 for j in range(6):
-                    t6[j] = _damping(self._kd[j], v[iv + j])
+                    t6[j] = law.joint_damping_nm(self._kd[j], v[iv + j])
             else:
                 t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega)
             for j in range(6):
-                tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+                tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
             # Row j of J_rel^T ends in -a_j: the joint's axis, world axes.
             for j in COMPENSATED_SWING_JOINTS:
                 swing_moment -= tau[ia[j]] * rows[leg, j, 3:6]
@@ -748,7 +726,7 @@ class TurkeyWalking3D:
         if n_support == 0:
             self.wrench[:] = 0.0
             return tau
-        z = _support_height(
+        z = law.support_height_m(
             support[0], support[1], geo[0]["body_above_sole_m"], geo[1]["body_above_sole_m"]
         )
         fz = P.height.force(z, b["vertical_speed_mps"], P.hip_height_m)
@@ -849,8 +827,10 @@ class TurkeyWalking3D:
         """Wanted (pitch, roll) torques of a stance ankle: local speed control, foot-bounded."""
         P = self.params
         b = self._sole_bounds(leg, g, load)
-        tau_p = _speed_torque(P.ankle_pitch_gain_nms_per_m, vx, P.desired_speed_mps, b[0], b[1])
-        tau_r = _speed_torque(-P.ankle_roll_gain_nms_per_m, vy, 0.0, b[2], b[3])
+        tau_p = law.ankle_speed_torque_nm(
+            P.ankle_pitch_gain_nms_per_m, vx, P.desired_speed_mps, b[0], b[1]
+        )
+        tau_r = law.ankle_speed_torque_nm(-P.ankle_roll_gain_nms_per_m, vy, 0.0, b[2], b[3])
         return tau_p, tau_r
 
     def _record_cop(self, leg: int, g, tau_p: float, tau_r: float) -> None:
@@ -872,24 +852,24 @@ class TurkeyWalking3D:
         Wl = W.copy()
         if P.compensate_swing_hip:
             Wl[3:6] += swing_moment
-        load = _stance_load(g["foot_load_n"], W[2])
+        load = law.stance_load_n(g["foot_load_n"], W[2])
         tau_p, tau_r = self._ankle_targets(leg, g, load, vx, vy)
         # F_x, F_y from the two ankle rows: rows[4] . W = tau_p, rows[5] . W = tau_r.
         t6 = self._t6
         single_support_into(rows, Wl, tau_p, tau_r, t6)
         W[0], W[1] = Wl[0], Wl[1]
-        t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
+        t6[0] = law.clip_symmetric(t6[0], self._yaw_cap_nm[leg])
         ia = self._act[leg]
         tau, lim = self.tau_nm, self._limit
         for j in range(6):
-            tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+            tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
         self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
     def _double_support(self, geo, rows, W: np.ndarray, vx: float, vy: float) -> None:
         P = self.params
         gl, gr = geo
-        weight_left = _weight_left(gl["foot_load_n"], gr["foot_load_n"])
-        lead = _leading_leg(gl["pitch_axis_ahead_of_body_m"], gr["pitch_axis_ahead_of_body_m"])
+        weight_left = law.support_weight_left(gl["foot_load_n"], gr["foot_load_n"])
+        lead = law.leading_leg(gl["pitch_axis_ahead_of_body_m"], gr["pitch_axis_ahead_of_body_m"])
         wanted = np.zeros((2, 2))
         tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead]["foot_load_n"], vx, vy)
         wanted[lead, 0] = tau_p
@@ -905,12 +885,12 @@ class TurkeyWalking3D:
             t6 = rows[leg] @ Wi
             g = geo[leg]
             b = self._sole_bounds(leg, g, g["foot_load_n"])
-            t6[4] = _within(t6[4], b[0], b[1])
-            t6[5] = _within(t6[5], b[2], b[3])
-            t6[0] = _clip(t6[0], self._yaw_cap_nm[leg])
+            t6[4] = law.clip_to(t6[4], b[0], b[1])
+            t6[5] = law.clip_to(t6[5], b[2], b[3])
+            t6[0] = law.clip_symmetric(t6[0], self._yaw_cap_nm[leg])
             ia = self._act[leg]
             for j in range(6):
-                tau[ia[j]] = _clip(t6[j], lim[ia[j]])
+                tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
             self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
     def _swing_torques(self, leg, t_s, g, q, v, R, yaw, omega) -> np.ndarray:
@@ -956,12 +936,14 @@ class TurkeyWalking3D:
         if self.leg_state[leg] == LegState.LANDING:
             kp, kd = kp * G.landing_gain_scale, kd * G.landing_gain_scale
         t6 = self._t6
-        t6[0] = _pd(kp[0], kd[0], yaw_joint, 0.0, q6[0], v6[0])  # the hip yaw held
+        t6[0] = law.joint_pd_nm(kp[0], kd[0], yaw_joint, 0.0, q6[0], v6[0])  # the hip yaw held
         for j in range(1, 6):
-            t6[j] = _pd(kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j])
+            t6[j] = law.joint_pd_nm(
+                kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j]
+            )
         if self.leg_state[leg] == LegState.TOE_OFF:
             b = self._sole_bounds(leg, g, g["foot_load_n"])
-            t6[4] = _within(P.toe_off_ankle_torque_nm, b[0], b[1])
+            t6[4] = law.clip_to(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
 
     def _update_swings(self, update, t_s, geo, vx, vy, roll, roll_rate, pitch) -> None:

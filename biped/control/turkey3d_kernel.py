@@ -41,6 +41,7 @@ import math
 import numba
 import numpy as np
 
+from biped.control import turkey_laws as law
 from biped.control.double_support import split_wrench_spatial
 from biped.control.gait import leg_state_after
 from biped.control.spatial_leg import (
@@ -52,18 +53,6 @@ from biped.control.spatial_leg import (
     swing_ik_rotation_into,
 )
 from biped.control.swing import ankle_target, minimum_jerk
-from biped.control.turkey_laws import (
-    ankle_speed_torque_nm,
-    clip_symmetric,
-    clip_to,
-    joint_damping_nm,
-    joint_pd_nm,
-    leading_leg,
-    spring_damper_parts,
-    stance_load_n,
-    support_height_m,
-    support_weight_left,
-)
 from biped.robots.build import GRAVITY_MPS2
 
 #: :class:`~biped.control.gait.LegState` as plain ints.
@@ -292,8 +281,8 @@ PARAMS_DTYPE = _params_dtype(N_ACTUATED, N_FOOT_POINTS, N_HEEL_POINTS)
 STATE_DTYPE = _state_dtype(N_ACTUATED)
 
 
-_clip = clip_symmetric
-_within = clip_to
+_clip = law.clip_symmetric
+_within = law.clip_to
 
 
 @numba.njit(cache=True)
@@ -675,10 +664,10 @@ def _sole_bounds(p, g, load: float, out: np.ndarray) -> None:
 def _ankle_targets(p, g, load: float, vx: float, vy: float, bounds: np.ndarray) -> tuple:
     """TurkeyWalking3D._ankle_targets: the wanted (pitch, roll) torques of a stance ankle."""
     _sole_bounds(p, g, load, bounds)
-    tau_p = ankle_speed_torque_nm(
+    tau_p = law.ankle_speed_torque_nm(
         p.ankle_pitch_gain_nms_per_m, vx, p.desired_speed_mps, bounds[0], bounds[1]
     )
-    tau_r = ankle_speed_torque_nm(-p.ankle_roll_gain_nms_per_m, vy, 0.0, bounds[2], bounds[3])
+    tau_r = law.ankle_speed_torque_nm(-p.ankle_roll_gain_nms_per_m, vy, 0.0, bounds[2], bounds[3])
     return tau_p, tau_r
 
 
@@ -751,9 +740,9 @@ def swing_torques(
         qj = q[p.q_index[leg, j]]
         vj = v[p.v_index[leg, j]]
         if j == 0:  # the hip yaw held at its set point
-            out[0] = joint_pd_nm(kp, kd, yaw_joint, 0.0, qj, vj)
+            out[0] = law.joint_pd_nm(kp, kd, yaw_joint, 0.0, qj, vj)
         else:
-            out[j] = joint_pd_nm(kp, kd, ik0[j], (ik1[j] - ik0[j]) / dt, qj, vj)
+            out[j] = law.joint_pd_nm(kp, kd, ik0[j], (ik1[j] - ik0[j]) / dt, qj, vj)
     if s.leg_state[leg] == TOE_OFF:
         bounds = s.work_bounds
         _sole_bounds(p, g, g.foot_load_n, bounds)
@@ -781,7 +770,7 @@ def tick_end(
             continue
         if s.leg_state[leg] == SUPPORT:
             for j in range(6):
-                t6[j] = joint_damping_nm(p.kd[j], v[p.v_index[leg, j]])
+                t6[j] = law.joint_damping_nm(p.kd[j], v[p.v_index[leg, j]])
         else:
             swing_torques(p, s, leg, t_s, q, v, t6)
         for j in range(6):
@@ -799,11 +788,11 @@ def tick_end(
     if n_support == 0:
         W[:] = 0.0
         return
-    z = support_height_m(
+    z = law.support_height_m(
         support0, support1, s.legs[0].body_above_sole_m, s.legs[1].body_above_sole_m
     )
     roll, pitch, yaw = b.roll_rad, b.pitch_rad, b.yaw_rad
-    hs, hd, hf = spring_damper_parts(
+    hs, hd, hf = law.spring_damper_parts(
         p.height_stiffness_n_per_m,
         p.height_damping_ns_per_m,
         p.height_feedforward_n,
@@ -812,7 +801,7 @@ def tick_end(
         p.hip_height_m,
         0.0,
     )
-    rs, rd, rf = spring_damper_parts(
+    rs, rd, rf = law.spring_damper_parts(
         p.roll_stiffness_nm_per_rad,
         p.roll_damping_nms_per_rad,
         p.roll_feedforward_nm,
@@ -821,7 +810,7 @@ def tick_end(
         0.0,
         0.0,
     )
-    ps, pd, pf = spring_damper_parts(
+    ps, pd, pf = law.spring_damper_parts(
         p.pitch_stiffness_nm_per_rad,
         p.pitch_damping_nms_per_rad,
         p.pitch_feedforward_nm,
@@ -830,7 +819,7 @@ def tick_end(
         p.pitch_desired_rad,
         0.0,
     )
-    ys, yd, yf = spring_damper_parts(
+    ys, yd, yf = law.spring_damper_parts(
         p.yaw_stiffness_nm_per_rad,
         p.yaw_damping_nms_per_rad,
         p.yaw_feedforward_nm,
@@ -867,7 +856,7 @@ def _single_support(p, s, leg, vx, vy, swing_moment, bounds, t6) -> None:
     if p.compensate_swing_hip:
         for i in range(3):
             Wl[3 + i] += swing_moment[i]
-    load = stance_load_n(g.foot_load_n, W[2])
+    load = law.stance_load_n(g.foot_load_n, W[2])
     tau_p, tau_r = _ankle_targets(p, g, load, vx, vy, bounds)
     single_support_into(s.rows[leg], Wl, tau_p, tau_r, t6)
     W[0], W[1] = Wl[0], Wl[1]
@@ -882,8 +871,8 @@ def _single_support(p, s, leg, vx, vy, swing_moment, bounds, t6) -> None:
 def _double_support(p, s, vx, vy, bounds) -> None:
     """TurkeyWalking3D._double_support."""
     gl, gr = s.legs[0], s.legs[1]
-    weight_left = support_weight_left(gl.foot_load_n, gr.foot_load_n)
-    lead = leading_leg(gl.pitch_axis_ahead_of_body_m, gr.pitch_axis_ahead_of_body_m)
+    weight_left = law.support_weight_left(gl.foot_load_n, gr.foot_load_n)
+    lead = law.leading_leg(gl.pitch_axis_ahead_of_body_m, gr.pitch_axis_ahead_of_body_m)
     wanted = np.zeros((2, 2))
     g = s.legs[lead]
     tau_p, _ = _ankle_targets(p, g, g.foot_load_n, vx, vy, bounds)

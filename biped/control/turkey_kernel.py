@@ -13,23 +13,12 @@ import math
 import numba
 import numpy as np
 
+from biped.control import turkey_laws as law
 from biped.control.ankle import sole_interval_nm
 from biped.control.double_support import split_wrench
 from biped.control.gait import leg_state_after
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import ankle_target
-from biped.control.turkey_laws import (
-    ankle_speed_torque_nm,
-    clip_symmetric,
-    clip_to,
-    joint_damping_nm,
-    joint_pd_nm,
-    leading_leg,
-    spring_damper_parts,
-    stance_load_n,
-    support_height_m,
-    support_weight_left,
-)
 
 # -- float parameters ---------------------------------------------------------------------------
 F_L1, F_L2, F_SOLE, F_HEEL, F_TOE, F_MARGIN, F_FOOT_W = range(7)
@@ -76,7 +65,7 @@ G_HEEL_LOAD, G_FOOT_LOAD, G_HIP_ABOVE_SOLE, G_GROUND_FORCE_X = 7, 8, 9, 10
 N_GEOMETRY = 11
 
 
-_clip = clip_symmetric
+_clip = law.clip_symmetric
 
 
 @numba.njit(cache=True)
@@ -90,14 +79,14 @@ def _sole(fp: np.ndarray, fn: float, fx: float) -> tuple[float, float]:
 def _ankle_clip(fp: np.ndarray, tau: float, fn: float, fx: float) -> float:
     """:meth:`AnkleControl.clip_nm`."""
     low, high = _sole(fp, fn, fx)
-    return clip_to(tau, low, high)
+    return law.clip_to(tau, low, high)
 
 
 @numba.njit(cache=True)
 def _ankle_speed(fp: np.ndarray, vx: float, fn: float, fx: float) -> float:
     """:meth:`AnkleControl.torque_nm`: the local speed control, clipped to the sole."""
     low, high = _sole(fp, fn, fx)
-    return ankle_speed_torque_nm(fp[F_BA], vx, fp[F_VD], low, high)
+    return law.ankle_speed_torque_nm(fp[F_BA], vx, fp[F_VD], low, high)
 
 
 @numba.njit(cache=True)
@@ -206,9 +195,9 @@ def turkey_tick(
         i = ip[I_QHIP + leg]
         ia = I_ACT + 3 * leg
         if ist[J_STATE + leg] == SUPPORT:
-            h = joint_damping_nm(fp[F_HIP_KD], v[i])
-            k = joint_damping_nm(fp[F_KNEE_KD], v[i + 1])
-            a = joint_damping_nm(fp[F_ANK_KD], v[i + 2])
+            h = law.joint_damping_nm(fp[F_HIP_KD], v[i])
+            k = law.joint_damping_nm(fp[F_KNEE_KD], v[i + 1])
+            a = law.joint_damping_nm(fp[F_ANK_KD], v[i + 2])
         else:
             if ist[J_NEED_START + leg] == 1:
                 st[S_START_X + leg] = -(
@@ -242,12 +231,16 @@ def turkey_tick(
             )
             h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
             h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)
-            h = joint_pd_nm(fp[F_HIP_KP], fp[F_HIP_KD], h0, (h1 - h0) * inv, q[i], v[i])
-            k = joint_pd_nm(fp[F_KNEE_KP], fp[F_KNEE_KD], k0, (k1 - k0) * inv, q[i + 1], v[i + 1])
+            h = law.joint_pd_nm(fp[F_HIP_KP], fp[F_HIP_KD], h0, (h1 - h0) * inv, q[i], v[i])
+            k = law.joint_pd_nm(
+                fp[F_KNEE_KP], fp[F_KNEE_KD], k0, (k1 - k0) * inv, q[i + 1], v[i + 1]
+            )
             if ist[J_STATE + leg] == TOE_OFF:
                 a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, G_FOOT_LOAD], 0.0)
             else:
-                a = joint_pd_nm(fp[F_ANK_KP], fp[F_ANK_KD], a0, (a1 - a0) * inv, q[i + 2], v[i + 2])
+                a = law.joint_pd_nm(
+                    fp[F_ANK_KP], fp[F_ANK_KD], a0, (a1 - a0) * inv, q[i + 2], v[i + 2]
+                )
             h = _clip(h, fp[F_LIMIT + ip[ia]])
             k = _clip(k, fp[F_LIMIT + ip[ia + 1]])
             a = _clip(a, fp[F_LIMIT + ip[ia + 2]])
@@ -260,9 +253,9 @@ def turkey_tick(
     if n_support == 0:
         out[:] = 0.0
         return landed
-    z = support_height_m(support0, support1, geo[0, G_HIP_ABOVE_SOLE], geo[1, G_HIP_ABOVE_SOLE])
-    hs, hd, hf = spring_damper_parts(fp[F_KZ], fp[F_BZ], fp[F_FFZ], z, vz, fp[F_ZD], 0.0)
-    ps, pd, pf = spring_damper_parts(fp[F_KP], fp[F_BP], fp[F_FFP], pitch, rate, fp[F_PD], 0.0)
+    z = law.support_height_m(support0, support1, geo[0, G_HIP_ABOVE_SOLE], geo[1, G_HIP_ABOVE_SOLE])
+    hs, hd, hf = law.spring_damper_parts(fp[F_KZ], fp[F_BZ], fp[F_FFZ], z, vz, fp[F_ZD], 0.0)
+    ps, pd, pf = law.spring_damper_parts(fp[F_KP], fp[F_BP], fp[F_FFP], pitch, rate, fp[F_PD], 0.0)
     pd = pd + pf  # reported with the damper
     fz = hs + hd + hf
     my = ps + pd
@@ -271,11 +264,11 @@ def turkey_tick(
         fx = fp[F_BX] * (vd - vx) if fp[F_DS_DAMPER] > 0.0 else 0.0
         out[5] = fx
         out[6] = 0.0
-        wl = support_weight_left(geo[0, G_FOOT_LOAD], geo[1, G_FOOT_LOAD])
+        wl = law.support_weight_left(geo[0, G_FOOT_LOAD], geo[1, G_FOOT_LOAD])
         tl = 0.0
         tr = 0.0
         if fp[F_DS_DAMPER] <= 0.0:
-            lead = leading_leg(
+            lead = law.leading_leg(
                 -(geo[0, G_HIP_AHEAD_OF_KNEE] + geo[0, G_KNEE_AHEAD_OF_ANKLE]),
                 -(geo[1, G_HIP_AHEAD_OF_KNEE] + geo[1, G_KNEE_AHEAD_OF_ANKLE]),
             )
@@ -316,7 +309,7 @@ def turkey_tick(
             tau[ip[ia + 2]] = _clip(ta, fp[F_LIMIT + ip[ia + 2]])
     else:
         leg = 0 if support0 else 1
-        load = stance_load_n(geo[leg, G_FOOT_LOAD], fz)
+        load = law.stance_load_n(geo[leg, G_FOOT_LOAD], fz)
         ta = _ankle_speed(fp, vx, load, geo[leg, G_GROUND_FORCE_X])
         x_rel = geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]
         z_rel = geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE]

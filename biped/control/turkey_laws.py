@@ -18,13 +18,16 @@ swing leg's inverse kinematics and how the sole bounds the centre of pressure (s
   (:func:`clip_symmetric`, :func:`clip_to`).
 
 Each function is compiled by Numba for the two robots' one-call ticks
-(:mod:`biped.control.turkey_kernel`, :mod:`biped.control.turkey3d_kernel`), and the readable
-Python twins call the same source through ``.py_func``: one text, run twice, so that the tests'
-kernel-equals-Python comparisons also hold the two robots to one law. All are scalar float
-arithmetic on their arguments, and allocate nothing.
+(:mod:`biped.control.turkey_kernel`, :mod:`biped.control.turkey3d_kernel`, which call
+``turkey_laws.clip_to`` and so on), and the readable Python twins call the same source as plain
+Python through :data:`python` (``python.clip_to``, the functions' ``py_func``): one text, run
+twice, so that the tests' kernel-equals-Python comparisons also hold the two robots to one law.
+All are scalar float arithmetic on their arguments, and allocate nothing.
 """
 
 from __future__ import annotations
+
+from types import SimpleNamespace
 
 import numba
 
@@ -123,6 +126,21 @@ def joint_damping_nm(kd: float, rate: float) -> float:
     return -kd * rate
 
 
+#: The laws as plain Python functions (each one's ``py_func``), for the readable Python ticks:
+#: called from Python, a compiled function costs a dispatch; its source costs a call.
+python = SimpleNamespace(
+    ankle_speed_torque_nm=ankle_speed_torque_nm.py_func,
+    clip_symmetric=clip_symmetric.py_func,
+    clip_to=clip_to.py_func,
+    joint_damping_nm=joint_damping_nm.py_func,
+    joint_pd_nm=joint_pd_nm.py_func,
+    leading_leg=leading_leg.py_func,
+    spring_damper_parts=spring_damper_parts.py_func,
+    stance_load_n=stance_load_n.py_func,
+    support_height_m=support_height_m.py_func,
+    support_weight_left=support_weight_left.py_func,
+)
+
 __all__ = [
     "ankle_speed_torque_nm",
     "clip_symmetric",
@@ -130,6 +148,7 @@ __all__ = [
     "joint_damping_nm",
     "joint_pd_nm",
     "leading_leg",
+    "python",
     "spring_damper_parts",
     "stance_load_n",
     "support_height_m",
