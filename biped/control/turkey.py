@@ -39,7 +39,7 @@ from biped.control import turkey_kernel as kernel
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench
-from biped.control.gait import GaitParameters, LegState, next_leg_state
+from biped.control.gait import GaitParameters, LegState
 from biped.control.placement import (
     FixedPlacement,
     FootPlacementPolicy,
@@ -48,6 +48,7 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target
+from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
@@ -99,6 +100,27 @@ class PlanarLegGeometry(NamedTuple):
     foot_load_n: float
     hip_above_sole_m: float
     ground_force_x_n: float
+
+
+class PlanarTick(NamedTuple):
+    """What the Python tick sensed this tick (its :class:`~biped.control.turkey_core.
+    TurkeyRobot` methods' ``tick``).
+
+    Attributes
+    ----------
+    geo : list of PlanarLegGeometry
+        The left and the right leg.
+    x_m, vx_mps : float
+        The hip's forward position (m) and speed (m/s).
+    pitch_rad, pitch_rate_radps : float
+        The body's pitch (rad) and its rate (rad/s).
+    """
+
+    geo: list[PlanarLegGeometry]
+    x_m: float
+    vx_mps: float
+    pitch_rad: float
+    pitch_rate_radps: float
 
 
 @dataclass(frozen=True)
@@ -182,8 +204,13 @@ class TurkeyParameters:
             )
 
 
-class TurkeyWalking:
+class TurkeyWalking(TurkeyWalkingCore):
     """The Turkey Walking controller of a planar biped (Spring Flamingo's structure).
+
+    The skeleton (gait clocks, touchdowns, the placement policy) is
+    :class:`~biped.control.turkey_core.TurkeyWalkingCore`'s; this class adds the planar robot's
+    :class:`~biped.control.turkey_core.TurkeyRobot` methods: the closed-form two-link stance
+    transform, the two-link swing IK and the planar foot's centre-of-pressure interval.
 
     Parameters
     ----------
@@ -258,7 +285,7 @@ class TurkeyWalking:
         # Plain floats during the tick (cheaper than array element writes); arrays on demand.
         self._wrench = (0.0, 0.0, 0.0)
         self._parts = (0.0,) * 7
-        self._state = [LegState.SUPPORT, LegState.SUPPORT]
+        self._leg_state = [LegState.SUPPORT, LegState.SUPPORT]
         self.touchdowns: list[TouchdownState] = []
         self.fast = bool(fast)
         self.params = self._params  # builds the ankle control and the kernel's parameters
@@ -276,21 +303,8 @@ class TurkeyWalking:
 
         ``q`` (optional) gives the swing's start position; without it the first tick takes it.
         """
-        if first_swing not in ("left", "right"):
-            raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
-        swing = 0 if first_swing == "left" else 1
-        self._state = [LegState.SUPPORT, LegState.SUPPORT]
-        self._state[swing] = LegState.SWING
-        self._entered_s = [t_s, t_s]
-        self._left_support_s = [t_s, t_s]
-        self._support_since_s = [t_s, t_s]
-        self._last_stance_time_s = 0.5
-        self._last_touchdown = (t_s, None)
+        swing = self._reset_gait(t_s, first_swing, 0.5)
         self._swing_start = [(0.0, -0.8), (0.0, -0.8)]
-        self._need_start = [False, False]
-        self._need_start[swing] = True
-        self.touchdowns = []
-        self.steps = 0
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=self.params.desired_speed_mps,
@@ -301,26 +315,28 @@ class TurkeyWalking:
             desired_speed_mps=self.params.desired_speed_mps,
             step_mean_speed_mps=self.params.desired_speed_mps,
         )
-        reset_policy = getattr(self.placement, "reset", None)
-        if reset_policy is not None:
-            reset_policy()
-        self.swing_params = self.placement.choose(td)
-        self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
+        self._first_decision(td)
         self._wrench = (0.0, 0.0, 0.0)
         self._parts = (0.0,) * 7
         self._reset_kernel_state(t_s, swing)
 
+    def _kernel_leg_states(self) -> list[LegState]:
+        return [LegState(int(x)) for x in self._ist[kernel.J_STATE : kernel.J_STATE + 2]]
+
     @property
-    def leg_state(self) -> list[int]:
-        """:class:`LegState` of the left (0) and right (1) leg."""
-        if self.fast:
-            return [LegState(int(x)) for x in self._ist[kernel.J_STATE : kernel.J_STATE + 2]]
-        return self._state
+    def leg_state(self) -> list[LegState]:
+        """:class:`LegState` of the left (0) and right (1) leg; assignable (both ticks)."""
+        return TurkeyWalkingCore.leg_state.fget(self)
 
     @leg_state.setter
     def leg_state(self, states) -> None:
-        self._state = [LegState(int(x)) for x in states]
-        self._ist[kernel.J_STATE : kernel.J_STATE + 2] = self._state
+        self._leg_state = [LegState(int(x)) for x in states]
+        self._ist[kernel.J_STATE : kernel.J_STATE + 2] = self._leg_state
+
+    @property
+    def steps(self) -> int:
+        """Touchdowns so far."""
+        return self._steps
 
     @property
     def swing_params(self) -> SwingParameters:
@@ -352,22 +368,7 @@ class TurkeyWalking:
         )
         self._fp, self._ip = self._pack_parameters()
 
-    @property
-    def desired_speed_mps(self) -> float:
-        """v_d (m/s)."""
-        return self.params.desired_speed_mps
-
-    def set_desired_speed(self, speed_mps: float) -> None:
-        """Change v_d."""
-        from dataclasses import replace
-
-        self.params = replace(self.params, desired_speed_mps=float(speed_mps))
-
     # -- the tick ---------------------------------------------------------------------------------
-
-    def __call__(self, t_s: float, sensors) -> np.ndarray:
-        """:meth:`control` from an object with ``q``, ``v`` and ``point_force_n``."""
-        return self.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
 
     def control(
         self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
@@ -422,16 +423,11 @@ class TurkeyWalking:
                 )
             )
 
-        self._step_states(t_s, geo, vx, qs)
+        tick = PlanarTick(geo, qs[0], vx, pitch, pitch_rate)
+        self._step_states(t_s, tick)
 
-        state = self._state
-        # A supporting leg whose foot has bounced off the ground cannot push: the virtual wrench
-        # would only spin the light leg. It holds still (joint damping) until the foot is back.
-        unloaded = P.support_load_n
-        support = [
-            state[0] == LegState.SUPPORT and geo[0].foot_load_n > unloaded,
-            state[1] == LegState.SUPPORT and geo[1].foot_load_n > unloaded,
-        ]
+        state = self._leg_state
+        support = self._supports(geo[0].foot_load_n, geo[1].foot_load_n)
         tau = self.tau_nm
         lim = self._limit
         act = self._act
@@ -444,7 +440,7 @@ class TurkeyWalking:
             if state[leg] == LegState.SUPPORT:
                 h, k, a = self._hold_torques(leg, vs)
             else:
-                h, k, a = self._swing_torques(leg, t_s, geo[leg], qs, vs, pitch, pitch_rate)
+                h, k, a = self._swing_torques(leg, t_s, tick, qs, vs)
             ia = act[leg]
             tau[ia[0]] = h
             tau[ia[1]] = k
@@ -472,17 +468,19 @@ class TurkeyWalking:
                 else 0.0
             )
             self._parts = (hs, hd, hf, ps, pd + pf, fx, 0.0)
-            self._double_support(geo, fx, fz, my, vx)
+            self._double_support(tick, fx, fz, my, vx)
         else:
             leg = 0 if support[0] else 1
             g = geo[leg]
-            load = law.stance_load_n(g.foot_load_n, fz)
-            tau_a = self.ankle.torque_nm(vx, P.desired_speed_mps, load, g.ground_force_x_n)
+            low, high = self.ankle_torque_bounds(leg, tick, law.stance_load_n(g.foot_load_n, fz))
+            tau_a = law.ankle_speed_torque_nm(
+                self.ankle.gain_nms_per_m, vx, P.desired_speed_mps, low, high
+            )
             x_rel = g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m
             z_rel = g.hip_above_knee_m + g.knee_above_ankle_m
             fx = (x_rel * fz - my - tau_a) / z_rel
             self._parts = (hs, hd, hf, ps, pd + pf, 0.0, fx)
-            ta, tk, th = self._leg_torques(g, fx, fz, my)
+            ta, tk, th = self.stance_leg_torques(leg, tick, (fx, fz, my))
             ia = act[leg]
             if P.compensate_swing_hip:
                 th -= swing_hip_tau
@@ -516,11 +514,58 @@ class TurkeyWalking:
             ]
         )
 
-    # -- pieces of the tick -----------------------------------------------------------------------
+    # -- the planar robot's TurkeyRobot methods ----------------------------------------------------
 
-    @staticmethod
-    def _leg_torques(g, fx: float, fz: float, my: float) -> tuple[float, float, float]:
-        """``J^T F`` of one stance leg (closed form of :mod:`biped.control.planar_leg`)."""
+    def gait_signals(self, leg: int, tick: PlanarTick, old: tuple[int, int]) -> GaitSignals:
+        """The heel's and the foot's load, the ankle ahead of the hip, the other leg's state."""
+        g = tick.geo[leg]
+        ankle_ahead = -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m)
+        return GaitSignals(g.heel_load_n, g.foot_load_n, ankle_ahead, old[1 - leg])
+
+    def touchdown(self, leg: int, t_s: float, tick: PlanarTick) -> None:
+        """The placement policy's decision at ``leg``'s touchdown (:meth:`_ask_policy`)."""
+        g = tick.geo[leg]
+        other = tick.geo[1 - leg]
+        self._ask_policy(
+            t_s,
+            tick.vx_mps,
+            tick.pitch_rad,
+            tick.x_m,
+            g.hip_above_sole_m,
+            -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
+            -(other.hip_ahead_of_knee_m + other.knee_ahead_of_ankle_m),
+            self._last_stance_time_s,
+        )
+
+    def ankle_torque_bounds(self, leg: int, tick: PlanarTick, load_n: float) -> tuple[float, float]:
+        """(low, high) ankle torque (N m) that keeps the centre of pressure on the sole, the
+        ground's horizontal force on the foot counted
+        (:func:`~biped.control.ankle.sole_interval_nm`)."""
+        return self.ankle.limits_nm(load_n, tick.geo[leg].ground_force_x_n)
+
+    def swing_joint_targets(
+        self,
+        leg: int,
+        tick: PlanarTick,
+        ankle_now_m: tuple[float, float],
+        ankle_next_m: tuple[float, float],
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """(hip, knee, ankle) targets now and a tick ahead: the two-link IK
+        (:func:`~biped.control.planar_leg.two_link_ik`) of the ankle's (x, z) from the hip, the
+        foot level at the body's pitch now and the pitch predicted a tick ahead."""
+        pitch = tick.pitch_rad
+        now = two_link_ik(ankle_now_m[0], ankle_now_m[1], pitch, self.l1, self.l2)
+        ahead = pitch + tick.pitch_rate_radps * self.dt_s
+        nxt = two_link_ik(ankle_next_m[0], ankle_next_m[1], ahead, self.l1, self.l2)
+        return now, nxt
+
+    def stance_leg_torques(
+        self, leg: int, tick: PlanarTick, wrench: tuple[float, float, float]
+    ) -> tuple[float, float, float]:
+        """(ankle, knee, hip) torques ``J^T F`` of one stance leg for ``F = (F_x, F_z, M_y)``
+        (the closed form of :mod:`biped.control.planar_leg`)."""
+        g = tick.geo[leg]
+        fx, fz, my = wrench
         s1, c1, s2, c2 = (
             g.hip_ahead_of_knee_m,
             g.hip_above_knee_m,
@@ -531,7 +576,10 @@ class TurkeyWalking:
         tau_k = -c1 * fx + s1 * fz - my
         return tau_a, tau_k, -my
 
-    def _double_support(self, geo, fx: float, fz: float, my: float, vx: float) -> None:
+    # -- pieces of the tick -----------------------------------------------------------------------
+
+    def _double_support(self, tick: PlanarTick, fx: float, fz: float, my: float, vx: float) -> None:
+        geo = tick.geo
         gl, gr = geo
         weight_left = law.support_weight_left(gl.foot_load_n, gr.foot_load_n)
         # Ankle targets: the trailing ankle relieved; the leading ankle runs the local speed
@@ -543,8 +591,9 @@ class TurkeyWalking:
                 -(gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m),
                 -(gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m),
             )
-            tau_lead = self.ankle.torque_nm(
-                vx, P.desired_speed_mps, geo[lead].foot_load_n, geo[lead].ground_force_x_n
+            low, high = self.ankle_torque_bounds(lead, tick, geo[lead].foot_load_n)
+            tau_lead = law.ankle_speed_torque_nm(
+                self.ankle.gain_nms_per_m, vx, P.desired_speed_mps, low, high
             )
             if lead == 0:
                 tau_l = tau_lead
@@ -568,9 +617,8 @@ class TurkeyWalking:
         tau = self.tau_nm
         lim = self._limit
         for leg, (f0, f1, f2) in ((0, (fxl, fzl, myl)), (1, (fx - fxl, fz - fzl, my - myl))):
-            g = geo[leg]
-            ta, tk, th = self._leg_torques(g, f0, f1, f2)
-            ta = self.ankle.clip_nm(ta, g.foot_load_n, g.ground_force_x_n)
+            ta, tk, th = self.stance_leg_torques(leg, tick, (f0, f1, f2))
+            ta = law.clip_to(ta, *self.ankle_torque_bounds(leg, tick, geo[leg].foot_load_n))
             ia = self._act[leg]
             tau[ia[0]] = law.clip_symmetric(th, lim[ia[0]])
             tau[ia[1]] = law.clip_symmetric(tk, lim[ia[1]])
@@ -585,9 +633,10 @@ class TurkeyWalking:
             law.joint_damping_nm(G.ankle_kd_nms_per_rad, vs[i + 2]),
         )
 
-    def _swing_torques(self, leg, t_s, g, qs, vs, pitch, pitch_rate) -> tuple[float, float, float]:
+    def _swing_torques(self, leg, t_s, tick: PlanarTick, qs, vs) -> tuple[float, float, float]:
         P = self.params
         G = P.swing
+        g = tick.geo[leg]
         if self._need_start[leg]:
             self._swing_start[leg] = (
                 -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
@@ -619,8 +668,7 @@ class TurkeyWalking:
             G.clearance_m,
             G.extend_rate_mps,
         )
-        h0, k0, a0 = two_link_ik(xa, za, pitch, self.l1, self.l2)
-        h1, k1, a1 = two_link_ik(xb, zb, pitch + pitch_rate * dt, self.l1, self.l2)
+        (h0, k0, a0), (h1, k1, a1) = self.swing_joint_targets(leg, tick, (xa, za), (xb, zb))
         i = self._q_leg[leg]
         inv = 1.0 / dt
         lim = self._limit
@@ -631,7 +679,8 @@ class TurkeyWalking:
         tk = law.joint_pd_nm(
             G.knee_kp_nm_per_rad, G.knee_kd_nms_per_rad, k0, (k1 - k0) * inv, qs[i + 1], vs[i + 1]
         )
-        if self._state[leg] == LegState.TOE_OFF:
+        if self._leg_state[leg] == LegState.TOE_OFF:
+            # (The push-off's bound leaves out the ground's horizontal force, as it always has.)
             ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.foot_load_n)
         else:
             ta = law.joint_pd_nm(
@@ -648,52 +697,6 @@ class TurkeyWalking:
             law.clip_symmetric(ta, lim[ia[2]]),
         )
 
-    def _step_states(self, t_s: float, geo, vx: float, qs) -> None:
-        P = self.params
-        state = self._state
-        old = (state[0], state[1])
-        for leg in (0, 1):
-            g = geo[leg]
-            other = old[1 - leg]
-            sp = self._swing_of_leg[leg]
-            new = next_leg_state(
-                P.gait,
-                old[leg],
-                t_s - self._entered_s[leg],
-                t_s - self._left_support_s[leg],
-                g.heel_load_n,
-                g.foot_load_n,
-                -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
-                other,
-                sp.swing_time_s,
-            )
-            if new == old[leg]:
-                continue
-            state[leg] = new
-            self._entered_s[leg] = t_s
-            if new == LegState.TOE_OFF:
-                self._left_support_s[leg] = t_s
-                self._last_stance_time_s = t_s - self._support_since_s[leg]
-                self._swing_of_leg[leg] = self.swing_params
-                self._need_start[leg] = True
-            elif new == LegState.SUPPORT:
-                self._support_since_s[leg] = t_s
-                self._touchdown(leg, t_s, geo, vx, qs[2], qs[0])
-
-    def _touchdown(self, leg: int, t_s: float, geo, vx: float, pitch: float, x_m: float) -> None:
-        g = geo[leg]
-        other = geo[1 - leg]
-        self._ask_policy(
-            t_s,
-            vx,
-            pitch,
-            x_m,
-            g.hip_above_sole_m,
-            -(g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m),
-            -(other.hip_ahead_of_knee_m + other.knee_ahead_of_ankle_m),
-            self._last_stance_time_s,
-        )
-
     def _ask_policy(
         self,
         t_s: float,
@@ -705,8 +708,7 @@ class TurkeyWalking:
         other_x: float,
         last_stance_time_s: float,
     ) -> None:
-        t_last, x_last = self._last_touchdown
-        step_speed = vx if x_last is None or t_s <= t_last else (x_m - x_last) / (t_s - t_last)
+        step_speed, _ = self._step_means(t_s, x_m, 0.0, vx)
         # The trunk carries most of the mass; its centre sits above the hip, leaned by the pitch.
         spec = self.robot.spec
         com = spec.body_mass_kg * spec.body_com_above_hip_m * math.sin(pitch) / self.mass_kg
@@ -724,10 +726,7 @@ class TurkeyWalking:
             com_ahead_of_hip_m=com,
             ground_slope_rad=slope,
         )
-        self._last_touchdown = (t_s, x_m)
-        self.touchdowns.append(td)
-        self.steps += 1
-        self.swing_params = self.placement.choose(td)
+        self.decide(td, x_m)
 
     # -- the fast tick (biped.control.turkey_kernel) ---------------------------------------------
 

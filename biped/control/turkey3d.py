@@ -34,14 +34,15 @@ The same design as the planar :mod:`biped.control.turkey`, with the frontal plan
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from biped.control import turkey3d_kernel as kernel
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench_spatial
-from biped.control.gait import GaitParameters, LegState, next_leg_state
+from biped.control.gait import GaitParameters, LegState
 from biped.control.lateral_placement import (
     FixedLateral,
     FollowingPlacement,
@@ -70,6 +71,7 @@ from biped.control.turkey3d_kernel import (
     swing_targets_into,
     yaw_friction_cap_nm,
 )
+from biped.control.turkey_core import SIDES, GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
@@ -84,10 +86,44 @@ M2_WEIGHT_N = 24.94 * GRAVITY_MPS2
 M2_GAIT = GaitParameters(toe_off_heel_force_n=100.0, min_support_time_s=0.2)
 #: Joints of one leg, body to foot.
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-SIDES = ("left", "right")
 #: The swing hip joints whose torque the stance leg takes over (yaw, pitch; not roll: measured,
 #: taking over the swing hip's roll torque cancels the frontal pendulum's push on the body).
 COMPENSATED_SWING_JOINTS = (0, 2)
+
+
+class SpatialTick(NamedTuple):
+    """What the Python tick sensed this tick (its :class:`~biped.control.turkey_core.
+    TurkeyRobot` methods' ``tick``).
+
+    Attributes
+    ----------
+    geo : numpy.ndarray
+        (2,) the legs' :data:`~biped.control.spatial_leg.LEG_STATE_DTYPE` records.
+    rows : numpy.ndarray
+        (2, 6, 6) each leg's ``J_rel^T`` (:func:`~biped.control.spatial_leg.sense_into`).
+    base_m : numpy.ndarray
+        (3,) the body origin's position (m).
+    vx_mps, vy_mps : float
+        The filtered forward and lateral body speed that the policy sees (m/s).
+    roll_rad, roll_rate_radps, pitch_rad, yaw_rad : float
+        The body's attitude (rad) and roll rate (rad/s).
+    rotation : numpy.ndarray
+        (3, 3) the body's rotation.
+    omega_radps : numpy.ndarray
+        (3,) its angular velocity, world axes (rad/s).
+    """
+
+    geo: np.ndarray
+    rows: np.ndarray
+    base_m: np.ndarray
+    vx_mps: float
+    vy_mps: float
+    roll_rad: float
+    roll_rate_radps: float
+    pitch_rad: float
+    yaw_rad: float
+    rotation: np.ndarray
+    omega_radps: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -250,8 +286,14 @@ class Turkey3DParameters:
             )
 
 
-class TurkeyWalking3D:
+class TurkeyWalking3D(TurkeyWalkingCore):
     """The Turkey Walking controller of a 3D biped of M2's structure.
+
+    The skeleton (gait clocks, touchdowns, the placement policy) is
+    :class:`~biped.control.turkey_core.TurkeyWalkingCore`'s; this class adds the 3D robot's
+    :class:`~biped.control.turkey_core.TurkeyRobot` methods: the ``J_rel^T`` stance transform,
+    the spatial swing IK with the sole level and the sole rectangle's centre-of-pressure bound,
+    and the frontal plane's pieces (roll, yaw, the lateral placement, the friction yaw cap).
 
     Parameters
     ----------
@@ -465,34 +507,12 @@ class TurkeyWalking3D:
         p["point_xy_m"] = np.stack(self._point_xy)
         p["sole"] = self._sole
 
-    @property
-    def desired_speed_mps(self) -> float:
-        """v_d (m/s)."""
-        return self.params.desired_speed_mps
-
-    def set_desired_speed(self, speed_mps: float) -> None:
-        """Change v_d."""
-        self.params = replace(self.params, desired_speed_mps=float(speed_mps))
-
     # -- episode ---------------------------------------------------------------------------------
 
     def reset(self, t_s: float = 0.0, first_swing: str = "right") -> None:
         """Start a walk at ``t_s``: the ``first_swing`` leg begins its swing, the other supports."""
-        if first_swing not in SIDES:
-            raise ValueError(f"first_swing must be 'left' or 'right', got {first_swing!r}")
-        swing = SIDES.index(first_swing)
-        self._leg_state = [LegState.SUPPORT, LegState.SUPPORT]
-        self._leg_state[swing] = LegState.SWING
-        self._entered_s = [t_s, t_s]
-        self._left_support_s = [t_s, t_s]
-        self._support_since_s = [t_s, t_s]
-        self._last_stance_time_s = 0.4
-        self._last_touchdown: tuple[float, float | None, float] = (t_s, None, 0.0)
+        swing = self._reset_gait(t_s, first_swing, 0.4)
         self._swing_start = np.zeros((2, 3))
-        self._need_start = [False, False]
-        self._need_start[swing] = True
-        self.touchdowns: list[TouchdownState] = []
-        self._steps = 0
         P = self.params
         hip_y = (1.0 if swing == 0 else -1.0) * self.hip_half_m
         td = TouchdownState(
@@ -507,13 +527,9 @@ class TurkeyWalking3D:
             landed_ankle_left_of_hip_m=-hip_y,
             swing_hip_left_of_hip_m=hip_y,
         )
-        reset_policy = getattr(self.placement, "reset", None)
-        if reset_policy is not None:
-            reset_policy()
-        self.swing_params = self.placement.choose(td)
+        self._first_decision(td)
         #: The leg the last decision was made for (the leg that swings next).
         self._decided_for_leg = swing
-        self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
         self.wrench[:] = 0.0
         self.cop_m[:] = np.nan
         self._v_filt: list[float] | None = None
@@ -606,12 +622,8 @@ class TurkeyWalking3D:
         self._swing_params = swing
         self._write_next_swing(swing)
 
-    @property
-    def leg_state(self) -> list[LegState]:
-        """The left and the right leg's :class:`LegState`."""
-        if self.fast:
-            return [LegState(int(x)) for x in self._S[0]["leg_state"]]
-        return self._leg_state
+    def _kernel_leg_states(self) -> list[LegState]:
+        return [LegState(int(x)) for x in self._S[0]["leg_state"]]
 
     @property
     def steps(self) -> int:
@@ -634,10 +646,6 @@ class TurkeyWalking3D:
         ]
 
     # -- the tick --------------------------------------------------------------------------------
-
-    def __call__(self, t_s: float, sensors) -> np.ndarray:
-        """:meth:`control` from an object with ``q``, ``v`` and ``point_force_n``."""
-        return self.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
 
     def control(
         self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
@@ -692,16 +700,14 @@ class TurkeyWalking3D:
             self._yaw_cap_nm[leg] = self._yaw_friction_cap(leg, point_force_n, load)
         geo = legs
         vfx, vfy = self._v_filt
-        self._step_states(t_s, geo, vfx, vfy, roll, roll_rate, pitch, base)
+        tick = SpatialTick(geo, rows, base, vfx, vfy, roll, roll_rate, pitch, yaw, R, omega)
+        self._step_states(t_s, tick)
         update = getattr(self.placement, "update", None)
         if update is not None:
             self._update_swings(update, t_s, geo, vfx, vfy, roll, roll_rate, pitch)
-        state = self.leg_state
-        # Python bools: numpy's add two as a logical or.
-        support = [
-            bool(state[leg] == LegState.SUPPORT and geo[leg]["foot_load_n"] > P.support_load_n)
-            for leg in (0, 1)
-        ]
+        state = self._leg_state
+        # (Python bools: numpy's add two as a logical or.)
+        support = self._supports(geo[0]["foot_load_n"], geo[1]["foot_load_n"])
         tau = self.tau_nm
         lim = self._limit
         swing_moment = np.zeros(3)
@@ -715,7 +721,7 @@ class TurkeyWalking3D:
                 for j in range(6):
                     t6[j] = law.joint_damping_nm(self._kd[j], v[iv + j])
             else:
-                t6 = self._swing_torques(leg, t_s, geo[leg], q, v, R, yaw, omega)
+                t6 = self._swing_torques(leg, t_s, tick, q, v)
             for j in range(6):
                 tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
             # Row j of J_rel^T ends in -a_j: the joint's axis, world axes.
@@ -740,9 +746,9 @@ class TurkeyWalking3D:
         W[5] = m_yaw
         if n_support == 1:
             leg = 0 if support[0] else 1
-            self._single_support(leg, geo[leg], rows[leg], W, vx, vy, swing_moment)
+            self._single_support(leg, tick, W, vx, vy, swing_moment)
         else:
-            self._double_support(geo, rows, W, vx, vy)
+            self._double_support(tick, W, vx, vy)
         return tau
 
     # -- the fast tick (biped.control.turkey3d_kernel) -------------------------------------------
@@ -797,8 +803,6 @@ class TurkeyWalking3D:
             )
             self._write_swing(leg, self._python_update(state))
 
-    # -- pieces of the tick ----------------------------------------------------------------------
-
     def _yaw_friction_cap(self, leg: int, point_force_n: np.ndarray, load_n: float) -> float:
         """The yaw torque a stance foot holds by friction (N m): ``mu sum_i N_i |r_i - r_cop|``
         about the centre of pressure, or ``yaw_friction_m`` times the load."""
@@ -812,10 +816,77 @@ class TurkeyWalking3D:
             P.yaw_friction_m,
         )
 
-    def _sole_bounds(self, leg: int, g, load: float) -> np.ndarray:
+    # -- the 3D robot's TurkeyRobot methods -------------------------------------------------------
+
+    def gait_signals(self, leg: int, tick: SpatialTick, old: tuple[int, int]) -> GaitSignals:
+        """The heel's (in the air: the whole foot's) and the foot's load, the ankle pitch axis
+        ahead of the body, and the other leg's state, LANDING while its foot bounced off."""
+        g = tick.geo[leg]
+        other = old[1 - leg]
+        if (
+            other == LegState.SUPPORT
+            and tick.geo[1 - leg]["foot_load_n"] <= self.params.support_load_n
+        ):
+            other = LegState.LANDING  # landed, but bounced off: not yet a support
+        # A 3D foot may land on its toe or an edge: in the air, the whole foot's load is the
+        # touchdown signal; on the ground, the heel's is the toe-off signal.
+        heel = (
+            g["heel_load_n"]
+            if old[leg] in (LegState.SUPPORT, LegState.TOE_OFF)
+            else g["foot_load_n"]
+        )
+        return GaitSignals(heel, g["foot_load_n"], g["pitch_axis_ahead_of_body_m"], other)
+
+    def touchdown(self, leg: int, t_s: float, tick: SpatialTick) -> None:
+        """The placement policy's decision at ``leg``'s touchdown, for the other leg."""
+        td = self._decision_state(leg, t_s, tick, True)
+        self.decide(td, float(tick.base_m[0]), float(tick.base_m[1]))
+        self._decided_for_leg = 1 - leg
+
+    def leaving_support(self, leg: int, t_s: float, tick: SpatialTick) -> None:
+        """A leg that landed last leaves support while the other never did: the decision of
+        its touchdown was for the other leg (its side, its hip); decide again."""
+        if self._decided_for_leg != leg:
+            self._redecide(leg, t_s, tick)
+
+    def stance_leg_torques(self, leg: int, tick: SpatialTick, wrench: np.ndarray) -> np.ndarray:
+        """The six joint torques ``J_rel^T W`` of a stance leg for the body wrench ``W`` (6,)
+        (world axes at the body origin; equal to :class:`~biped.control.vmc.FrameVMC`)."""
+        return tick.rows[leg] @ wrench
+
+    def swing_joint_targets(
+        self, leg: int, tick: SpatialTick, ankle_now_m: np.ndarray, ankle_next_m: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Joint targets (6,) now and a tick ahead that put the ankle pitch axis at
+        ``ankle_now_m``, ``ankle_next_m`` (3,) (from the body origin, heading frame), the sole
+        level and the hip yaw at its set point
+        (:func:`~biped.control.turkey3d_kernel.swing_targets_into`); the body's rotation and
+        yaw a tick ahead predicted from its angular velocity."""
+        P = self.params
+        geometry = self.sensing.geometry[leg]
+        lengths = self.sensing.legs[leg].lengths_m
+        R, omega, yaw = tick.rotation, tick.omega_radps, tick.yaw_rad
+        R_next = self._R_next
+        predicted_rotation_into(R, omega, self.dt_s, R_next)
+        yaw_next = yaw + omega[2] * self.dt_s
+        out = (self._ik0, self._ik1)
+        for k, (traj, Rk, yk) in enumerate(
+            ((ankle_now_m, R, yaw), (ankle_next_m, R_next, yaw_next))
+        ):
+            swing_targets_into(
+                traj, yk, Rk, P.yaw_desired_rad - yk, geometry, lengths, self._hip, out[k]
+            )
+        return out
+
+    def ankle_torque_bounds(self, leg: int, tick: SpatialTick, load_n: float) -> np.ndarray:
         """(pitch low, pitch high, roll low, roll high) ankle torques, N m, that keep the
-        centre of pressure on the sole with the margin
+        centre of pressure on the sole rectangle with the margin
         (:func:`~biped.control.spatial_leg.ankle_torque_bounds_into`)."""
+        return self._sole_bounds(leg, tick.geo[leg], load_n)
+
+    # -- pieces of the tick ----------------------------------------------------------------------
+
+    def _sole_bounds(self, leg: int, g, load: float) -> np.ndarray:
         fx, fy = g["ground_force_x_n"], g["ground_force_y_n"]
         roll = g["ankle_roll_rad"]
         ankle_torque_bounds_into(
@@ -823,10 +894,12 @@ class TurkeyWalking3D:
         )
         return self._bounds
 
-    def _ankle_targets(self, leg: int, g, load: float, vx: float, vy: float) -> tuple[float, float]:
+    def _ankle_targets(
+        self, leg: int, tick, load: float, vx: float, vy: float
+    ) -> tuple[float, float]:
         """Wanted (pitch, roll) torques of a stance ankle: local speed control, foot-bounded."""
         P = self.params
-        b = self._sole_bounds(leg, g, load)
+        b = self.ankle_torque_bounds(leg, tick, load)
         tau_p = law.ankle_speed_torque_nm(
             P.ankle_pitch_gain_nms_per_m, vx, P.desired_speed_mps, b[0], b[1]
         )
@@ -847,13 +920,15 @@ class TurkeyWalking3D:
         self.cop_m[leg, 0] = (tau_p + y * fx * s - lever * fx) / (fn * c + fy * s)
         self.cop_m[leg, 1] = y
 
-    def _single_support(self, leg: int, g, rows, W: np.ndarray, vx: float, vy: float, swing_moment):
+    def _single_support(self, leg: int, tick, W: np.ndarray, vx: float, vy: float, swing_moment):
         P = self.params
+        g = tick.geo[leg]
+        rows = tick.rows[leg]
         Wl = W.copy()
         if P.compensate_swing_hip:
             Wl[3:6] += swing_moment
         load = law.stance_load_n(g["foot_load_n"], W[2])
-        tau_p, tau_r = self._ankle_targets(leg, g, load, vx, vy)
+        tau_p, tau_r = self._ankle_targets(leg, tick, load, vx, vy)
         # F_x, F_y from the two ankle rows: rows[4] . W = tau_p, rows[5] . W = tau_r.
         t6 = self._t6
         single_support_into(rows, Wl, tau_p, tau_r, t6)
@@ -865,13 +940,14 @@ class TurkeyWalking3D:
             tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
         self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
-    def _double_support(self, geo, rows, W: np.ndarray, vx: float, vy: float) -> None:
+    def _double_support(self, tick, W: np.ndarray, vx: float, vy: float) -> None:
         P = self.params
+        geo, rows = tick.geo, tick.rows
         gl, gr = geo
         weight_left = law.support_weight_left(gl["foot_load_n"], gr["foot_load_n"])
         lead = law.leading_leg(gl["pitch_axis_ahead_of_body_m"], gr["pitch_axis_ahead_of_body_m"])
         wanted = np.zeros((2, 2))
-        tau_p, _ = self._ankle_targets(lead, geo[lead], geo[lead]["foot_load_n"], vx, vy)
+        tau_p, _ = self._ankle_targets(lead, tick, geo[lead]["foot_load_n"], vx, vy)
         wanted[lead, 0] = tau_p
         # No horizontal damper: the net horizontal force is what the ankles imply.
         C_l = np.ascontiguousarray(rows[0, 4:6])
@@ -882,9 +958,9 @@ class TurkeyWalking3D:
         Wl = split_wrench_spatial(C_l, C_r, Wd, weight_left, wanted[0], wanted[1], P.split_eps)
         tau, lim = self.tau_nm, self._limit
         for leg, Wi in ((0, Wl), (1, Wd - Wl)):
-            t6 = rows[leg] @ Wi
+            t6 = self.stance_leg_torques(leg, tick, Wi)
             g = geo[leg]
-            b = self._sole_bounds(leg, g, g["foot_load_n"])
+            b = self.ankle_torque_bounds(leg, tick, g["foot_load_n"])
             t6[4] = law.clip_to(t6[4], b[0], b[1])
             t6[5] = law.clip_to(t6[5], b[2], b[3])
             t6[0] = law.clip_symmetric(t6[0], self._yaw_cap_nm[leg])
@@ -893,9 +969,10 @@ class TurkeyWalking3D:
                 tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
             self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
-    def _swing_torques(self, leg, t_s, g, q, v, R, yaw, omega) -> np.ndarray:
+    def _swing_torques(self, leg, t_s, tick: SpatialTick, q, v) -> np.ndarray:
         P = self.params
         G = P.swing
+        g = tick.geo[leg]
         if self._need_start[leg]:
             self._swing_start[leg] = (
                 g["pitch_axis_ahead_of_body_m"],
@@ -909,25 +986,18 @@ class TurkeyWalking3D:
         T = sp.swing_time_s
         dt = self.dt_s
         z_end = -(P.hip_height_m - self.ankle_above_sole_m) - G.end_below_sole_m
-        yaw_joint = P.yaw_desired_rad - yaw
-        geometry = self.sensing.geometry[leg]
-        lengths = self.sensing.legs[leg].lengths_m
-        traj = np.empty(3)
-        out = (self._ik0, self._ik1)
-        R_next = self._R_next
-        predicted_rotation_into(R, omega, dt, R_next)
-        for k, (tk, Rk, yk) in enumerate(((t, R, yaw), (t + dt, R_next, yaw + omega[2] * dt))):
+        yaw_joint = P.yaw_desired_rad - tick.yaw_rad
+        traj = (np.empty(3), np.empty(3))
+        for k, tk in enumerate((t, t + dt)):
             xa, za = ankle_target(
                 tk, T, x0, z0, sp.end_ahead_of_hip_m, z_end, G.clearance_m, G.extend_rate_mps
             )
             if P.ground_speed_matching and tk > T:
                 xa -= self._v_filt[0] * (tk - T)
-            traj[0] = xa
-            traj[1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
-            traj[2] = za
-            swing_targets_into(
-                traj, yk, Rk, P.yaw_desired_rad - yk, geometry, lengths, self._hip, out[k]
-            )
+            traj[k][0] = xa
+            traj[k][1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
+            traj[k][2] = za
+        out = self.swing_joint_targets(leg, tick, traj[0], traj[1])
         i = self._q_leg[leg]
         iv = self._v_leg[leg]
         q6 = q[i : i + 6]
@@ -942,7 +1012,7 @@ class TurkeyWalking3D:
                 kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j]
             )
         if self.leg_state[leg] == LegState.TOE_OFF:
-            b = self._sole_bounds(leg, g, g["foot_load_n"])
+            b = self.ankle_torque_bounds(leg, tick, g["foot_load_n"])
             t6[4] = law.clip_to(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
 
@@ -1002,83 +1072,26 @@ class TurkeyWalking3D:
             lateral_offset_m=lateral_offset_m,
         )
 
-    def _step_states(self, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
-        P = self.params
-        state = self.leg_state
-        old = (state[0], state[1])
-        for leg in (0, 1):
-            g = geo[leg]
-            sp = self._swing_of_leg[leg]
-            other = old[1 - leg]
-            if other == LegState.SUPPORT and geo[1 - leg]["foot_load_n"] <= P.support_load_n:
-                other = LegState.LANDING  # landed, but bounced off: not yet a support
-            # A 3D foot may land on its toe or an edge: in the air, the whole foot's load is
-            # the touchdown signal; on the ground, the heel's is the toe-off signal.
-            heel = (
-                g["heel_load_n"]
-                if old[leg] in (LegState.SUPPORT, LegState.TOE_OFF)
-                else g["foot_load_n"]
-            )
-            new = next_leg_state(
-                P.gait,
-                old[leg],
-                t_s - self._entered_s[leg],
-                t_s - self._left_support_s[leg],
-                heel,
-                g["foot_load_n"],
-                g["pitch_axis_ahead_of_body_m"],
-                other,
-                sp.swing_time_s,
-            )
-            if new == old[leg]:
-                continue
-            state[leg] = LegState(new)
-            self._entered_s[leg] = t_s
-            if new == LegState.TOE_OFF:
-                self._left_support_s[leg] = t_s
-                self._last_stance_time_s = t_s - self._support_since_s[leg]
-                if self._decided_for_leg != leg:
-                    # This leg landed last, and the other never left support: the decision of
-                    # its touchdown was for the other leg (its side, its hip). Decide again.
-                    self._redecide(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base)
-                self._swing_of_leg[leg] = self.swing_params
-                self._need_start[leg] = True
-            elif new == LegState.SUPPORT:
-                self._support_since_s[leg] = t_s
-                self._touchdown(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base)
-
-    def _touchdown(self, leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
-        td = self._decision_state(leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base, True)
-        self._last_touchdown = (t_s, float(base[0]), float(base[1]))
-        self.touchdowns.append(td)
-        self._steps += 1
-        self.swing_params = self.placement.choose(td)
-        self._decided_for_leg = 1 - leg
-
-    def _redecide(self, leg, t_s, geo, vx, vy, roll, roll_rate, pitch, base) -> None:
+    def _redecide(self, leg: int, t_s: float, tick: SpatialTick) -> None:
         """A new decision for ``leg``, which leaves support without a step of the other leg
         (it landed, the body did not pass onto it, and it trails now): the policy sees the
         state with the other leg as the stance leg and ``step_length_m`` 0 (no step taken, so
         no step error is summed)."""
         stance = 1 - leg
-        td = self._decision_state(stance, t_s, geo, vx, vy, roll, roll_rate, pitch, base, False)
-        self.swing_params = self.placement.choose(td)
+        self.decide(self._decision_state(stance, t_s, tick, False))
         self._decided_for_leg = leg
 
     def _decision_state(
-        self, stance, t_s, geo, vx, vy, roll, roll_rate, pitch, base, stepped: bool
+        self, stance: int, t_s: float, tick: SpatialTick, stepped: bool
     ) -> TouchdownState:
         """What the policy sees with ``stance`` on the ground and the other leg to swing next;
         the step means run from the last touchdown."""
-        g = geo[stance]
-        other = geo[1 - stance]
-        x_m, y_m = float(base[0]), float(base[1])
-        t_last, x_last, y_last = self._last_touchdown
-        if x_last is None or t_s <= t_last:
-            step_speed, step_lateral = vx, 0.0
-        else:
-            step_speed = (x_m - x_last) / (t_s - t_last)
-            step_lateral = (y_m - y_last) / (t_s - t_last)
+        g = tick.geo[stance]
+        other = tick.geo[1 - stance]
+        vx, vy = tick.vx_mps, tick.vy_mps
+        roll, roll_rate, pitch = tick.roll_rad, tick.roll_rate_radps, tick.pitch_rad
+        x_m, y_m = float(tick.base_m[0]), float(tick.base_m[1])
+        step_speed, step_lateral = self._step_means(t_s, x_m, y_m, vx)
         spec = self.robot.spec
         lever = spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg
         R = self._R
