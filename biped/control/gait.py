@@ -126,6 +126,29 @@ def next_leg_state(
 
 
 @numba.njit(cache=True)
+def enter_leg_state(
+    leg: int,
+    new_state: int,
+    t_s: float,
+    entered_s,
+    left_support_s,
+    support_since_s,
+) -> float:
+    """The clocks of ``leg`` entering ``new_state`` at ``t_s``, one copy for every tick of both
+    robots (the Numba ticks with their state's arrays, the Python ticks with lists, through
+    ``py_func``): its time in state restarts (``entered_s``); leaving SUPPORT starts its swing
+    clock (``left_support_s``), landing its support clock (``support_since_s``); each (2,),
+    s. Returns the time the leg stood (s) when it leaves SUPPORT (TOE_OFF), else -1."""
+    entered_s[leg] = t_s
+    if new_state == 1:  # TOE_OFF
+        left_support_s[leg] = t_s
+        return t_s - support_since_s[leg]
+    if new_state == 0:  # SUPPORT
+        support_since_s[leg] = t_s
+    return -1.0
+
+
+@numba.njit(cache=True)
 def leg_state_after(
     thresholds: np.ndarray,
     state: int,

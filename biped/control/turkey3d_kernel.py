@@ -43,7 +43,7 @@ import numpy as np
 
 from biped.control import turkey_laws as law
 from biped.control.double_support import split_wrench_spatial
-from biped.control.gait import leg_state_after
+from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.spatial_leg import (
     BODY_STATE_DTYPE,
     LEG_STATE_DTYPE,
@@ -552,10 +552,9 @@ def tick_begin(
         if new == old:
             continue
         s.leg_state[leg] = new
-        s.entered_s[leg] = t_s
+        stood_s = enter_leg_state(leg, new, t_s, s.entered_s, s.left_support_s, s.support_since_s)
         if new == TOE_OFF:
-            s.left_support_s[leg] = t_s
-            s.last_stance_time_s = t_s - s.support_since_s[leg]
+            s.last_stance_time_s = stood_s
             if s.decided_for_leg != leg:
                 # TurkeyWalking3D._redecide: the caller decides this leg's swing anew.
                 _decision_state(p, s, 1 - leg, t_s, q, vfx, vfy, False)
@@ -566,7 +565,6 @@ def tick_begin(
             s.swing_time_s[leg] = s.next_swing_time_s
             s.need_start[leg] = 1
         elif new == SUPPORT:
-            s.support_since_s[leg] = t_s
             _touchdown(p, s, leg, t_s, q, vfx, vfy)
             landed = leg
     return landed
@@ -760,8 +758,8 @@ def tick_end(
     b = s.body[0]
     tau = s.tau_nm
     lim = p.limit_nm
-    support0 = s.leg_state[0] == SUPPORT and s.legs[0].foot_load_n > p.support_load_n
-    support1 = s.leg_state[1] == SUPPORT and s.legs[1].foot_load_n > p.support_load_n
+    support0 = law.leg_supports(s.leg_state[0], s.legs[0].foot_load_n, p.support_load_n)
+    support1 = law.leg_supports(s.leg_state[1], s.legs[1].foot_load_n, p.support_load_n)
     swing_moment = s.work_moment
     swing_moment[:] = 0.0
     t6 = s.work_t6

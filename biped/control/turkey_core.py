@@ -25,8 +25,11 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
-from biped.control.gait import LegState, next_leg_state
+from biped.control.gait import LegState, enter_leg_state, next_leg_state
 from biped.control.placement import SwingParameters, TouchdownState
+from biped.control.turkey_laws import python as law
+
+_enter_leg_state = enter_leg_state.py_func
 
 #: The legs, index 0 and 1.
 SIDES = ("left", "right")
@@ -167,27 +170,25 @@ class TurkeyWalkingCore:
             if new == old[leg]:
                 continue
             state[leg] = LegState(new)
-            self._entered_s[leg] = t_s
+            stood_s = _enter_leg_state(
+                leg, new, t_s, self._entered_s, self._left_support_s, self._support_since_s
+            )
             if new == LegState.TOE_OFF:
-                self._left_support_s[leg] = t_s
-                self._last_stance_time_s = t_s - self._support_since_s[leg]
+                self._last_stance_time_s = stood_s
                 self.leaving_support(leg, t_s, tick)
                 self._swing_of_leg[leg] = self.swing_params
                 self._need_start[leg] = True
             elif new == LegState.SUPPORT:
-                self._support_since_s[leg] = t_s
                 self.touchdown(leg, t_s, tick)
 
     def _supports(self, left_load_n: float, right_load_n: float) -> tuple[bool, bool]:
-        """Which legs take part in the body wrench: those in SUPPORT whose foot carries more
-        than ``params.support_load_n``. A supporting leg whose foot has bounced off cannot push
-        (the wrench would only spin the light leg); it holds still under joint damping until
-        the foot is back."""
+        """Which legs take part in the body wrench
+        (:func:`~biped.control.turkey_laws.leg_supports`)."""
         state = self._leg_state
         unloaded = self.params.support_load_n
         return (
-            bool(state[0] == LegState.SUPPORT and left_load_n > unloaded),
-            bool(state[1] == LegState.SUPPORT and right_load_n > unloaded),
+            bool(law.leg_supports(state[0], left_load_n, unloaded)),
+            bool(law.leg_supports(state[1], right_load_n, unloaded)),
         )
 
     def leaving_support(self, leg: int, t_s: float, tick: Any) -> None:

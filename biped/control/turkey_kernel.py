@@ -16,7 +16,7 @@ import numpy as np
 from biped.control import turkey_laws as law
 from biped.control.ankle import sole_interval_nm
 from biped.control.double_support import split_wrench
-from biped.control.gait import leg_state_after
+from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import ankle_target
 
@@ -168,15 +168,20 @@ def turkey_tick(
         if new == old:
             continue
         ist[J_STATE + leg] = new
-        st[S_ENTERED + leg] = t
+        stood_s = enter_leg_state(
+            leg,
+            new,
+            t,
+            st[S_ENTERED : S_ENTERED + 2],
+            st[S_LEFT_SUPPORT : S_LEFT_SUPPORT + 2],
+            st[S_SUPPORT_SINCE : S_SUPPORT_SINCE + 2],
+        )
         if new == TOE_OFF:
-            st[S_LEFT_SUPPORT + leg] = t
-            st[S_LAST_STANCE] = t - st[S_SUPPORT_SINCE + leg]
+            st[S_LAST_STANCE] = stood_s
             st[S_END_X + leg] = st[S_NEXT_END]
             st[S_SWING_T + leg] = st[S_NEXT_T]
             ist[J_NEED_START + leg] = 1
         elif new == SUPPORT:
-            st[S_SUPPORT_SINCE + leg] = t
             st[S_TD_LANDED_X] = -(geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE])
             st[S_TD_OTHER_X] = -(
                 geo[1 - leg, G_HIP_AHEAD_OF_KNEE] + geo[1 - leg, G_KNEE_AHEAD_OF_ANKLE]
@@ -184,8 +189,8 @@ def turkey_tick(
             st[S_TD_HEIGHT] = geo[leg, G_HIP_ABOVE_SOLE]
             landed = leg
 
-    support0 = ist[J_STATE] == SUPPORT and geo[0, G_FOOT_LOAD] > fp[F_SUPPORT_LOAD]
-    support1 = ist[J_STATE + 1] == SUPPORT and geo[1, G_FOOT_LOAD] > fp[F_SUPPORT_LOAD]
+    support0 = law.leg_supports(ist[J_STATE], geo[0, G_FOOT_LOAD], fp[F_SUPPORT_LOAD])
+    support1 = law.leg_supports(ist[J_STATE + 1], geo[1, G_FOOT_LOAD], fp[F_SUPPORT_LOAD])
     swing_hip = 0.0
     dt = fp[F_DT]
     inv = 1.0 / dt

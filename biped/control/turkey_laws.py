@@ -7,7 +7,8 @@ swing leg's inverse kinematics and how the sole bounds the centre of pressure (s
 
 - the virtual components' law, ``k (x_d - x) + b (v_d - v) + F_ff`` (:func:`spring_damper_parts`;
   :mod:`biped.control.components`' dataclasses evaluate the same source);
-- which support leg carries how much, and which leads (:func:`support_weight_left`,
+- which legs support (:func:`leg_supports`), how much each carries and which leads
+  (:func:`support_weight_left`,
   :func:`leading_leg`, :func:`support_height_m`, :func:`stance_load_n`);
 - the stance ankle's local speed control ``B_a (v - v_d)``, clipped to the interval that keeps
   the centre of pressure on the sole (:func:`ankle_speed_torque_nm`; the interval is the robot's:
@@ -57,6 +58,14 @@ def spring_damper_parts(
     """A virtual spring-damper's (spring, damper, feed-forward) parts, in the units of its gains:
     ``k (x_d - x)``, ``b (v_d - v)``, ``F_ff``; the component's output is their sum."""
     return stiffness * (x_desired - x), damping * (rate_desired - rate), feedforward
+
+
+@numba.njit(cache=True)
+def leg_supports(state: int, foot_load_n: float, support_load_n: float) -> bool:
+    """Whether a leg takes part in the body wrench: in SUPPORT (0) with its foot carrying more
+    than ``support_load_n`` (N). A supporting leg whose foot has bounced off cannot push (the
+    wrench would only spin the light leg); it holds still under joint damping instead."""
+    return state == 0 and foot_load_n > support_load_n
 
 
 @numba.njit(cache=True)
@@ -135,6 +144,7 @@ python = SimpleNamespace(
     joint_damping_nm=joint_damping_nm.py_func,
     joint_pd_nm=joint_pd_nm.py_func,
     leading_leg=leading_leg.py_func,
+    leg_supports=leg_supports.py_func,
     spring_damper_parts=spring_damper_parts.py_func,
     stance_load_n=stance_load_n.py_func,
     support_height_m=support_height_m.py_func,
@@ -148,6 +158,7 @@ __all__ = [
     "joint_damping_nm",
     "joint_pd_nm",
     "leading_leg",
+    "leg_supports",
     "python",
     "spring_damper_parts",
     "stance_load_n",

@@ -12,7 +12,7 @@ from biped.control.turkey3d import TurkeyWalking3D
 from biped.control.turkey_core import TurkeyRobot, TurkeyWalkingCore
 from biped.robots import make_robot
 
-#: Each law's arguments, drawn from a seeded generator (floats; bools where the law takes them).
+#: Each law's arguments, drawn from a seeded generator: floats, bools (b), leg states (i).
 _ARGUMENT_KINDS = {
     "ankle_speed_torque_nm": "fffff",
     "clip_symmetric": "ff",
@@ -20,6 +20,7 @@ _ARGUMENT_KINDS = {
     "joint_damping_nm": "ff",
     "joint_pd_nm": "ffffff",
     "leading_leg": "ff",
+    "leg_supports": "iff",
     "spring_damper_parts": "fffffff",
     "stance_load_n": "ff",
     "support_height_m": "bbff",
@@ -28,7 +29,12 @@ _ARGUMENT_KINDS = {
 
 
 def _arguments(rng: np.random.Generator, kinds: str) -> list:
-    args = [bool(rng.integers(2)) if k == "b" else float(rng.normal(0.0, 50.0)) for k in kinds]
+    draw = {
+        "b": lambda: bool(rng.integers(2)),
+        "i": lambda: int(rng.integers(4)),
+        "f": lambda: float(rng.normal(0.0, 50.0)),
+    }
+    args = [draw[k]() for k in kinds]
     if kinds == "bbff" and not (args[0] or args[1]):
         args[0] = True  # at least one leg supports
     return args
@@ -66,6 +72,22 @@ def test_the_ankle_speed_torque_keeps_the_centre_of_pressure_on_the_planar_sole(
             assert -(heel - margin) - 1e-12 <= cop <= toe - margin + 1e-12
 
 
+def test_entering_a_state_restarts_its_clocks_and_reports_the_stance():
+    """Leaving SUPPORT starts the swing clock and returns how long the leg stood; landing
+    starts the support clock; the compiled and the Python twin agree (lists and arrays)."""
+    from biped.control.gait import LegState, enter_leg_state
+
+    for clocks in (np.zeros((3, 2)), [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]):
+        run = enter_leg_state if isinstance(clocks, np.ndarray) else enter_leg_state.py_func
+        entered, left_support, support_since = clocks
+        assert run(1, LegState.SUPPORT, 0.4, entered, left_support, support_since) == -1.0
+        assert support_since[1] == 0.4 and entered[1] == 0.4
+        stood = run(1, LegState.TOE_OFF, 1.0, entered, left_support, support_since)
+        assert stood == pytest.approx(0.6) and left_support[1] == 1.0 and entered[1] == 1.0
+        assert run(1, LegState.SWING, 1.1, entered, left_support, support_since) == -1.0
+        assert (left_support[1], support_since[1], entered[0]) == (1.0, 0.4, 0.0)
+
+
 def test_ankle_control_is_the_shared_law_with_the_planar_bound():
     a = AnkleControl(40.0, 0.17, 0.06, 0.02, 0.03, 0.05)
     low, high = sole_interval_nm(120.0, 8.0, 0.17, 0.06, 0.02, 0.03, 0.05)
@@ -84,7 +106,13 @@ def test_both_robots_are_one_skeleton_with_their_own_leg(robot_name, cls):
     controller = cls(make_robot(robot_name))
     assert isinstance(controller, TurkeyWalkingCore)
     assert isinstance(controller, TurkeyRobot)
-    for shared in ("_step_states", "decide", "_supports", "_reset_gait", "_step_means"):
+    for shared in (
+        "_step_states",
+        "decide",
+        "_supports",
+        "_reset_gait",
+        "_step_means",
+    ):
         assert getattr(cls, shared) is getattr(TurkeyWalkingCore, shared)
     for own in ("gait_signals", "touchdown", "stance_leg_torques", "swing_joint_targets"):
         assert getattr(cls, own) is not getattr(TurkeyRobot, own)
