@@ -399,11 +399,19 @@ def _check_vmc(args: argparse.Namespace) -> int:
     return 0
 
 
-def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: float, terrain=None):
+def record_motion(
+    robot: Robot,
+    controller: str,
+    speed_mps: float,
+    duration_s: float,
+    terrain=None,
+    engine: str = "ours",
+):
     """A motion to animate: ``robot`` walking under the named controller, until it falls.
 
     ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`) is the ground; flat by default.
-    Returns the times (n,), configurations (n, nq), and a title.
+    ``engine`` is the physics, "ours" or "mujoco". Returns the times (n,), configurations
+    (n, nq), and a title.
 
     Raises
     ------
@@ -411,6 +419,7 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
         If the simulation diverges: a divergence is not a motion to show.
     """
     from biped.control.presets import make_controller, make_controller_3d
+    from biped.dynamics.mujoco_engine import make_simulator
     from biped.tasks.walking import walk
 
     make = make_controller if robot.planar else make_controller_3d
@@ -418,13 +427,15 @@ def record_motion(robot: Robot, controller: str, speed_mps: float, duration_s: f
         robot,
         make(robot, controller, speed_mps),
         duration_s,
-        terrain=terrain,
         record=True,
         record_every=10,
+        simulator=make_simulator(engine, robot, terrain=terrain),
     )
     if result.divergence is not None:
         raise result.divergence
     title = f"{controller} at {speed_mps:g} m/s"
+    if engine != "ours":
+        title += f" on {engine}"
     if result.fell:
         title += f" (fell at {result.walked_s:.1f} s)"
     return result.record.t_s, result.record.q, title
@@ -441,6 +452,8 @@ def _animate(args: argparse.Namespace) -> int:
         raise ValueError("--param goes with --robot; a run directory has its own robot")
     if args.run_dir is not None and args.terrain is not None:
         raise ValueError("--terrain goes with --robot; a run's trial is shown on the run's terrain")
+    if args.run_dir is not None and args.engine is not None:
+        raise ValueError("--engine goes with --robot; a run's trial is replayed on the run's engine")
     _compile_note()
     if args.run_dir is not None:
         from biped.experiments.plots import walk_times
@@ -461,7 +474,9 @@ def _animate(args: argparse.Namespace) -> int:
         terrain = _terrain_of(args.terrain or "flat", args.seed)
         if args.controller is None:
             args.controller = "raibert" if robot.planar else "capture-point"
-        t, q, title = record_motion(robot, args.controller, args.speed, args.duration, terrain)
+        t, q, title = record_motion(
+            robot, args.controller, args.speed, args.duration, terrain, args.engine or "ours"
+        )
     path = animate(robot, t, q, args.output, title=title, terrain=terrain)
     print(f"wrote {path} ({len(t)} recorded states, {t[-1]:.1f} s)")
     return 0
@@ -518,6 +533,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "reward": args.reward,
         "trace_decay": args.trace_decay,
         "terrain_knowledge": args.terrain_knowledge,
+        "engine": args.engine,
         "seed": args.seed,
     }
 
@@ -667,6 +683,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
         "speed_command_mps": _speed_range(args.speed_command),
+        "engine": args.engine,
     }
 
 
@@ -742,6 +759,10 @@ def _report(args: argparse.Namespace) -> int:
     print(f"wrote {write_report(args.runs_dir, args.docs)}")
     return 0
 
+
+#: The ``--engine`` choices: :data:`biped.dynamics.mujoco_engine.ENGINES`, spelt out so that the
+#: parser is built without importing the physics (a test checks that the two agree).
+ENGINE_CHOICES = ("ours", "mujoco")
 
 #: The ``--terrain`` forms, for the help of every command that takes it.
 TERRAIN_HELP = (
@@ -853,6 +874,11 @@ def build_parser() -> argparse.ArgumentParser:
         "landed foot at every touchdown, a last state component",
     )  # fmt: skip
     learn.add_argument(
+        "--engine", choices=ENGINE_CHOICES, default=None,
+        help="the physics engine the trials walk on: ours (default) or mujoco (MuJoCo's own "
+        "contact, parameters derived from our ground; config key engine)",
+    )  # fmt: skip
+    learn.add_argument(
         "--out", default=None, metavar="DIR",
         help="run directory: new, empty, or a run of this config and seed (resumed); default "
         "runs/ROBOT_APPROXIMATOR_LEARN_seedN, plus a hash of the config if it differs from the "
@@ -915,6 +941,11 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--success-s", type=float, default=None, metavar="S",
         help="an episode that walks S seconds succeeds (default the config's, 100 s)",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--engine", choices=ENGINE_CHOICES, default=None,
+        help="the physics engine of the episodes (default the config's): a run learned on one "
+        "engine and walked on the other is the sim-to-sim transfer",
     )  # fmt: skip
     evaluate.add_argument(
         "--workers", type=int, default=None,
@@ -1019,7 +1050,7 @@ def build_parser() -> argparse.ArgumentParser:
         "prints each trial, and the largest impulse survived per direction (N s)",
     )  # fmt: skip
     walk.add_argument(
-        "--engine", choices=("ours", "mujoco"), default="ours",
+        "--engine", choices=ENGINE_CHOICES, default="ours",
         help="the physics: ours (default) or MuJoCo with its own contact, parameters derived "
         "from our ground (the bench extra; flat ground)",
     )  # fmt: skip
@@ -1075,6 +1106,10 @@ def build_parser() -> argparse.ArgumentParser:
     anim.add_argument(
         "--seed", type=int, default=0, help="with --robot: seeds the random terrain (default 0)"
     )
+    anim.add_argument(
+        "--engine", choices=ENGINE_CHOICES, default=None,
+        help="with --robot: the physics engine, ours (default) or mujoco; with DIR the run's own",
+    )  # fmt: skip
     anim.add_argument(
         "--duration", type=float, default=6.0,
         help="simulated seconds to show (s); with DIR, the first seconds of the trial",

@@ -57,6 +57,15 @@ from __future__ import annotations
 import numpy as np
 
 from biped.dynamics.contact import GroundContact, contact_force
+from biped.dynamics.mujoco_kernel import (
+    STATE_BLEW_UP,
+    STATE_NOT_FINITE,
+    contact_point_forces,
+    foot_events,
+    ground_depths,
+    soft_stop_forces,
+    state_status,
+)
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
@@ -181,22 +190,33 @@ class MujocoSimulator:
         self._foot_codes = [{"left": 0, "right": 1}.get(c.foot, 2) for c in self._points]
         joint = mujoco.mjtObj.mjOBJ_JOINT
         stops = robot.soft_stops if soft_stops else ()
-        self._stops = [
-            (
-                int(m.jnt_qposadr[mujoco.mj_name2id(m, joint, s.joint)]),
-                int(m.jnt_dofadr[mujoco.mj_name2id(m, joint, s.joint)]),
-                s.lower_rad, s.upper_rad, s.stiffness_nm_per_rad, s.damping_nms_per_rad,
-            )
-            for s in stops
-        ]  # fmt: skip
+        self._stop_index = np.array(
+            [
+                (
+                    int(m.jnt_qposadr[mujoco.mj_name2id(m, joint, s.joint)]),
+                    int(m.jnt_dofadr[mujoco.mj_name2id(m, joint, s.joint)]),
+                )
+                for s in stops
+            ],
+            dtype=np.int64,
+        ).reshape(-1, 2)
+        self._stop_params = np.array(
+            [(s.lower_rad, s.upper_rad, s.stiffness_nm_per_rad, s.damping_nms_per_rad)
+             for s in stops],
+            dtype=float,
+        ).reshape(-1, 4)  # fmt: skip
         if ground == "mujoco":
             self._configure_contact(m)
         else:
             m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-        self._sphere_point = {
-            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere"): i
-            for i, c in enumerate(self._feet)
-        }
+        # geom id -> foot point index (-1: not a foot sphere), for reading contacts back
+        self._geom_point = np.full(m.ngeom, -1, dtype=np.int64)
+        if ground == "mujoco":
+            for i, c in enumerate(self._feet):
+                g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
+                self._geom_point[g] = i
+        self._site_index = np.array(self._site_ids, dtype=np.int64)
+        self._foot_of = np.array([f if f < 2 else -1 for f in self._foot_codes], dtype=np.int64)
         n_feet, n_all = len(self._feet), len(self._points)
         self._q = np.zeros(robot.nq)
         self._v = np.zeros(robot.nv)
@@ -204,6 +224,7 @@ class MujocoSimulator:
         self._forces = np.zeros((n_all, 3))
         self._positions = np.zeros((n_all, 3))
         self._depths = np.zeros(n_all)
+        self._deepest = 0.0
         self._anchors = np.zeros((n_all, 3))
         self._in_contact = np.zeros(n_all, dtype=np.int64)
         self._foot_force = np.zeros((2, 3))
@@ -404,18 +425,37 @@ class MujocoSimulator:
         mj.mj_fwdPosition(m, d)
         mj.mj_fwdVelocity(m, d)
         self._q[:], self._v[:] = self._map.from_mujoco(d.qpos, d.qvel)
-        if not (np.all(np.isfinite(self._q)) and np.all(np.isfinite(self._v))):
+        status = state_status(self._q, self._v, BLOW_UP_SPEED)
+        if status == STATE_NOT_FINITE:
             self._diverged("the state is not finite")
-        if np.max(np.abs(self._v)) > BLOW_UP_SPEED:
+        if status == STATE_BLEW_UP:
             self._diverged(f"the state blew up: a speed passed {BLOW_UP_SPEED:g} m/s or rad/s")
         qfrc = d.qfrc_applied
-        qfrc[:] = 0.0
-        for iq, iv, lo, hi, k, b in self._stops:
-            angle, rate = d.qpos[iq], d.qvel[iv]
-            if angle < lo:
-                qfrc[iv] += max(k * (lo - angle) - b * rate, 0.0)
-            elif angle > hi:
-                qfrc[iv] += min(k * (hi - angle) - b * rate, 0.0)
+        soft_stop_forces(d.qpos, d.qvel, self._stop_index, self._stop_params, qfrc)
+        if self._external:
+            self._external_forces(qfrc)
+        self._positions[:] = d.site_xpos[self._site_index]
+        if self.ground == "ours":
+            self._our_ground(qfrc)
+        mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
+        if self.ground == "mujoco":
+            self._mujoco_ground()
+        self._tau_applied[:] = d.actuator_force
+        foot_events(
+            self._in_contact, self._forces, self._foot_of, self._foot_force,
+            self._foot_contact, self._touchdowns, self._liftoffs, self._body_contact,
+        )  # fmt: skip
+        deepest = float(np.max(self._depths)) if self.ground == "ours" else self._deepest
+        if deepest > self.contact.max_penetration_m and self._step_count > 0:
+            self._diverged(
+                f"penetration: a contact point went {deepest:.3g} m into the "
+                f"ground, deeper than max_penetration_m = {self.contact.max_penetration_m} m",
+                "penetration",
+            )
+
+    def _external_forces(self, qfrc: np.ndarray) -> None:
+        """The pushes acting at this step, added to ``qfrc``; finished ones dropped."""
+        mj, m, d = self._mj, self.mj_model, self.mj_data
         k = self._step_count
         self._external = [f for f in self._external if f.end_step > k]
         for f in self._external:
@@ -423,20 +463,6 @@ class MujocoSimulator:
                 body = f.joint_id
                 point = d.xpos[body] + d.xmat[body].reshape(3, 3) @ f.point_in_joint_m
                 mj.mj_applyFT(m, d, f.force_n, self._zero3, point, body, qfrc)
-        self._positions[:] = [d.site_xpos[s] for s in self._site_ids]
-        if self.ground == "ours":
-            self._our_ground(qfrc)
-        mj.mj_forwardSkip(m, d, mj.mjtStage.mjSTAGE_VEL, 0)
-        if self.ground == "mujoco":
-            self._mujoco_ground()
-        self._tau_applied[:] = d.actuator_force
-        self._events()
-        if np.max(self._depths) > self.contact.max_penetration_m and self._step_count > 0:
-            self._diverged(
-                f"penetration: a contact point went {np.max(self._depths):.3g} m into the "
-                f"ground, deeper than max_penetration_m = {self.contact.max_penetration_m} m",
-                "penetration",
-            )
 
     def _our_ground(self, qfrc: np.ndarray) -> None:
         """Our ground law at each point, added to ``qfrc`` as J^T f."""
@@ -469,46 +495,21 @@ class MujocoSimulator:
 
     def _mujoco_ground(self) -> None:
         """The world force on each foot point from MuJoCo's contacts; depths from geometry."""
-        mj, m, d = self._mj, self.mj_model, self.mj_data
-        h = float(self.terrain.z_m[0])
-        self._depths[:] = h - self._positions[:, 2]
-        self._forces[:] = 0.0
-        self._in_contact[:] = 0
-        local = np.zeros(6)
-        for c in range(d.ncon):
-            con = d.contact[c]
-            for geom, sign in ((con.geom2, 1.0), (con.geom1, -1.0)):
-                point = self._sphere_point.get(int(geom))
-                if point is None:
-                    continue
-                mj.mj_contactForce(m, d, c, local)
-                frame = con.frame.reshape(3, 3)
-                self._forces[point] += sign * (frame.T @ local[:3])
-                self._in_contact[point] = 1
+        d = self.mj_data
+        self._deepest = ground_depths(
+            self._positions, self.terrain.x_m, self.terrain.z_m, self._depths
+        )
+        if d.ncon:
+            contact = d.contact
+            contact_point_forces(
+                contact.geom, contact.efc_address, contact.frame, d.efc_force,
+                self._geom_point, self._forces, self._in_contact,
+            )  # fmt: skip
+        else:
+            self._forces[:] = 0.0
+            self._in_contact[:] = 0
         n_feet = len(self._feet)
-        body = self._depths[n_feet:] > 0.0
-        self._in_contact[n_feet:] = body
-
-    def _events(self) -> None:
-        """Foot forces and contact, touchdowns and lift-offs, body contact."""
-        self._foot_force[:] = 0.0
-        now = [0, 0]
-        on_body = 0
-        for i, foot in enumerate(self._foot_codes):
-            if not self._in_contact[i]:
-                continue
-            if foot == 2:
-                on_body += 1
-                continue
-            self._foot_force[foot] += self._forces[i]
-            now[foot] = 1
-        for foot in range(2):
-            if now[foot] and not self._foot_contact[foot]:
-                self._touchdowns[foot] += 1
-            elif self._foot_contact[foot] and not now[foot]:
-                self._liftoffs[foot] += 1
-            self._foot_contact[foot] = now[foot]
-        self._body_contact[0] = on_body
+        self._in_contact[n_feet:] = self._depths[n_feet:] > 0.0
 
     def _diverged(self, reason: str, kind: str = "blow-up") -> None:
         raise SimulationDiverged(reason, self.t_s, self._q, self._v, kind)

@@ -25,7 +25,8 @@ import numpy as np
 
 from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
-from biped.dynamics.simulator import Sensors, SimulationDiverged, Simulator
+from biped.dynamics.mujoco_engine import make_simulator
+from biped.dynamics.simulator import Sensors, SimulationDiverged
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
@@ -270,7 +271,7 @@ class WalkingTask:
         self.terrain_spec = parse_terrain_spec(config.terrain, "TWRLConfig.terrain")
         # A fixed ground is built once; random slopes are drawn anew for every trial.
         fixed_ground = None if self.terrain_spec.random else self.terrain_spec.make()
-        self.sim = Simulator(self.robot, terrain=fixed_ground)
+        self.sim = make_simulator(config.engine, self.robot, terrain=fixed_ground)
         self._speed_changes: list[tuple[int, float]] = []
         self.check = FailureCheck(
             self.robot,

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, fields
 
 from biped.control.presets import MAX_SPEED_MPS
+from biped.dynamics.mujoco_engine import ENGINES
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
 from biped.learning.approximator import check_weight_count
@@ -134,6 +135,12 @@ class TWRLConfig:
         component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres).
     slope_tile_width_rad : float
         With "local-slope": the CMAC's tile width along the slope (rad), > 0.
+    engine : str
+        The physics engine every trial walks on (:data:`~biped.dynamics.mujoco_engine.ENGINES`):
+        "ours" (the default, :class:`~biped.dynamics.simulator.Simulator`) or "mujoco"
+        (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's own contact with
+        parameters derived from our ground). A run learned on one and evaluated on the other
+        is the sim-to-sim transfer (``biped evaluate RUN --engine``).
     """
 
     robot: str = "spring-flamingo"
@@ -174,6 +181,7 @@ class TWRLConfig:
     speed_error_weight_per_mps: float = 1.0
     terrain_knowledge: str = "none"
     slope_tile_width_rad: float = 0.1
+    engine: str = "ours"
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -226,6 +234,8 @@ def _check_choices(c: TWRLConfig) -> None:
             "terrain_knowledge", f"must be one of {', '.join(TERRAIN_KNOWLEDGE)}",
             c.terrain_knowledge,
         )  # fmt: skip
+    if c.engine not in ENGINES:
+        _fail("engine", f"must be one of {', '.join(ENGINES)}", c.engine)
     if c.learn not in LEARN_MODES:
         _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
     for name in ("ankle_control", "random_start"):
