@@ -250,10 +250,10 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     pushes = _pushes_of(args.push, robot)
-    if args.engine == "mujoco" and (args.terrain != "flat" or args.push_search is not None):
+    if args.engine == "mujoco" and args.push_search is not None:
         raise ValueError(
-            "--engine mujoco walks on flat ground so far (MuJoCo's contact on a plane), without "
-            "--push-search; drop --terrain and --push-search or use --engine ours"
+            "--engine mujoco walks without --push-search so far; drop --push-search or use "
+            "--engine ours"
         )
     if args.push_search is not None:
         return _push_search(args, robot)
@@ -453,7 +453,9 @@ def _animate(args: argparse.Namespace) -> int:
     if args.run_dir is not None and args.terrain is not None:
         raise ValueError("--terrain goes with --robot; a run's trial is shown on the run's terrain")
     if args.run_dir is not None and args.engine is not None:
-        raise ValueError("--engine goes with --robot; a run's trial is replayed on the run's engine")
+        raise ValueError(
+            "--engine goes with --robot; a run's trial is replayed on the run's engine"
+        )
     _compile_note()
     if args.run_dir is not None:
         from biped.experiments.plots import walk_times
@@ -1052,7 +1054,7 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument(
         "--engine", choices=ENGINE_CHOICES, default="ours",
         help="the physics: ours (default) or MuJoCo with its own contact, parameters derived "
-        "from our ground (the bench extra; flat ground)",
+        "from our ground (the bench extra; the terrain as boxes)",
     )  # fmt: skip
     walk.add_argument("--plot", metavar="DIR", help="write time-series and stick-figure figures")
     walk.add_argument("--json", action="store_true", help="print one JSON object")

@@ -10,7 +10,8 @@ is a constraint with its own softness, not our stop.
 Two ground modes (``ground=``):
 
 ``"mujoco"``
-    MuJoCo's own contact: a plane at the ground height (flat terrain only, so far) and the
+    MuJoCo's own contact: a plane at the ground height on flat terrain, one box per segment on
+    any other (slopes, random slopes, stairs; :mod:`biped.dynamics.mujoco_terrain`), and the
     exporter's 5 mm spheres at the contact points, elliptic friction cone, ``condim`` 3, contact
     parameters derived from :class:`~biped.dynamics.contact.GroundContact` (below).
 ``"ours"``
@@ -66,6 +67,7 @@ from biped.dynamics.mujoco_kernel import (
     soft_stop_forces,
     state_status,
 )
+from biped.dynamics.mujoco_terrain import BOX_PREFIX, add_terrain_geoms, is_flat
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
@@ -125,7 +127,8 @@ class MujocoSimulator:
     robot : Robot
         What to simulate.
     terrain : Terrain, optional
-        Ground; flat at z = 0 by default. ``ground="mujoco"`` takes flat ground only.
+        Ground; flat at z = 0 by default. With ``ground="mujoco"`` a terrain that is not flat
+        becomes boxes, and a new one (:meth:`set_terrain`) recompiles the model.
     contact : GroundContact, optional
         Our ground parameters: used as they are with ``ground="ours"``, converted to MuJoCo's
         with ``ground="mujoco"``.
@@ -148,8 +151,6 @@ class MujocoSimulator:
         soft_stops: bool = True,
     ) -> None:
         import mujoco
-
-        from biped.robots.export import to_mjcf
 
         if ground not in GROUND_MODES:
             raise ValueError(f"ground must be one of {', '.join(GROUND_MODES)}, got {ground!r}")
@@ -174,49 +175,15 @@ class MujocoSimulator:
         self.dt_s = float(dt_s)
         self.control_period_s = float(control_period_s)
         self.steps_per_control = int(round(ratio))
-        self.terrain = flat()
         self._check_terrain(terrain if terrain is not None else flat())
         self.terrain = terrain if terrain is not None else flat()
 
-        m = mujoco.MjModel.from_xml_string(to_mjcf(robot, self.dt_s, floor=ground == "mujoco"))
-        self.mj_model = m
-        self.mj_data = mujoco.MjData(m)
-        self._map = state_map(robot, m)
-        site = mujoco.mjtObj.mjOBJ_SITE
         self._feet = list(robot.contact_points)
         self._points = self._feet + list(robot.body_points)
-        self._site_ids = [mujoco.mj_name2id(m, site, c.name) for c in self._points]
-        self._site_bodies = [int(m.site_bodyid[s]) for s in self._site_ids]
         self._foot_codes = [{"left": 0, "right": 1}.get(c.foot, 2) for c in self._points]
-        joint = mujoco.mjtObj.mjOBJ_JOINT
-        stops = robot.soft_stops if soft_stops else ()
-        self._stop_index = np.array(
-            [
-                (
-                    int(m.jnt_qposadr[mujoco.mj_name2id(m, joint, s.joint)]),
-                    int(m.jnt_dofadr[mujoco.mj_name2id(m, joint, s.joint)]),
-                )
-                for s in stops
-            ],
-            dtype=np.int64,
-        ).reshape(-1, 2)
-        self._stop_params = np.array(
-            [(s.lower_rad, s.upper_rad, s.stiffness_nm_per_rad, s.damping_nms_per_rad)
-             for s in stops],
-            dtype=float,
-        ).reshape(-1, 4)  # fmt: skip
-        if ground == "mujoco":
-            self._configure_contact(m)
-        else:
-            m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-        # geom id -> foot point index (-1: not a foot sphere), for reading contacts back
-        self._geom_point = np.full(m.ngeom, -1, dtype=np.int64)
-        if ground == "mujoco":
-            for i, c in enumerate(self._feet):
-                g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
-                self._geom_point[g] = i
-        self._site_index = np.array(self._site_ids, dtype=np.int64)
         self._foot_of = np.array([f if f < 2 else -1 for f in self._foot_codes], dtype=np.int64)
+        self._soft_stops = robot.soft_stops if soft_stops else ()
+        self._load_model()
         n_feet, n_all = len(self._feet), len(self._points)
         self._q = np.zeros(robot.nq)
         self._v = np.zeros(robot.nv)
@@ -255,32 +222,85 @@ class MujocoSimulator:
     def _check_terrain(self, terrain: Terrain) -> None:
         if not isinstance(terrain, Terrain):
             raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
-        if self.ground == "mujoco" and np.ptp(terrain.z_m) != 0.0:
-            raise ValueError(
-                f"terrain {terrain.name!r}: MuJoCo's contact (ground='mujoco') takes flat ground "
-                "only so far; use ground='ours' for slopes and steps"
-            )
+
+    def _load_model(self) -> None:
+        """Compile the MJCF twin (with the terrain's boxes unless it is flat) and everything
+        that refers to its ids."""
+        mujoco, robot = self._mj, self.robot
+        from biped.robots.export import to_mjcf
+
+        mjcf = to_mjcf(robot, self.dt_s, floor=self.ground == "mujoco")
+        if self.ground == "mujoco" and not is_flat(self.terrain):
+            mjcf = add_terrain_geoms(mjcf, self.terrain)
+        m = mujoco.MjModel.from_xml_string(mjcf)
+        self.mj_model = m
+        self.mj_data = mujoco.MjData(m)
+        self._map = state_map(robot, m)
+        site = mujoco.mjtObj.mjOBJ_SITE
+        self._site_ids = [mujoco.mj_name2id(m, site, c.name) for c in self._points]
+        self._site_bodies = [int(m.site_bodyid[s]) for s in self._site_ids]
+        self._site_index = np.array(self._site_ids, dtype=np.int64)
+        joint = mujoco.mjtObj.mjOBJ_JOINT
+        stops = self._soft_stops
+        self._stop_index = np.array(
+            [
+                (
+                    int(m.jnt_qposadr[mujoco.mj_name2id(m, joint, s.joint)]),
+                    int(m.jnt_dofadr[mujoco.mj_name2id(m, joint, s.joint)]),
+                )
+                for s in stops
+            ],
+            dtype=np.int64,
+        ).reshape(-1, 2)
+        self._stop_params = np.array(
+            [(s.lower_rad, s.upper_rad, s.stiffness_nm_per_rad, s.damping_nms_per_rad)
+             for s in stops],
+            dtype=float,
+        ).reshape(-1, 4)  # fmt: skip
+        # geom id -> foot point index (-1: not a foot sphere), for reading contacts back
+        self._geom_point = np.full(m.ngeom, -1, dtype=np.int64)
+        if self.ground == "mujoco":
+            self._configure_contact(m)
+            for i, c in enumerate(self._feet):
+                g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
+                self._geom_point[g] = i
+        else:
+            m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
 
     def _configure_contact(self, m) -> None:
-        """Plane at the terrain's height; spheres with the derived contact parameters."""
+        """The ground (plane at a flat terrain's height, or the terrain's boxes); spheres with
+        the derived contact parameters."""
         mj = self._mj
         m.opt.cone = mj.mjtCone.mjCONE_ELLIPTIC
         m.opt.impratio = FRICTION_IMPRATIO
-        floor = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, "floor")
-        m.geom_pos[floor, 2] = float(self.terrain.z_m[0])
+        if is_flat(self.terrain):
+            floor = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, "floor")
+            # The compiler marks the plane as in its body's frame, which would make MuJoCo
+            # ignore geom_pos: unmark it, so that the plane can be moved.
+            m.geom_sameframe[floor] = 0
+            m.geom_pos[floor, 2] = float(self.terrain.z_m[0])
+            grounds = [floor]
+        else:  # the boxes are the ground (they replace the plane)
+            grounds = [
+                g for g in range(m.ngeom)
+                if (mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g) or "").startswith(BOX_PREFIX)
+            ]  # fmt: skip
         d = CONTACT_IMPEDANCE
+        for geom in grounds:
+            m.geom_condim[geom] = 3
+            m.geom_friction[geom] = (self.contact.friction_coefficient, 0.0, 0.0)
+            m.geom_solimp[geom] = (d, d, 0.001, 0.5, 2.0)
+            m.geom_solmix[geom] = 0.0  # the sphere's own parameters rule each contact
+            m.geom_solref[geom] = (-1.0, -1.0)
         for c in self._feet:
             g = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
             inverse_weight = float(m.body_invweight0[m.geom_bodyid[g], 0])
             k, b = mujoco_contact_parameters(self.contact, inverse_weight, d)
-            for geom in (g, floor):
-                m.geom_condim[geom] = 3
-                m.geom_friction[geom] = (self.contact.friction_coefficient, 0.0, 0.0)
-                m.geom_solimp[geom] = (d, d, 0.001, 0.5, 2.0)
+            m.geom_condim[g] = 3
+            m.geom_friction[g] = (self.contact.friction_coefficient, 0.0, 0.0)
+            m.geom_solimp[g] = (d, d, 0.001, 0.5, 2.0)
             m.geom_solref[g] = (-k, -b)
             m.geom_solmix[g] = 1.0
-        m.geom_solmix[floor] = 0.0  # the sphere's own parameters rule each contact
-        m.geom_solref[floor] = (-1.0, -1.0)
 
     # -- the interface ---------------------------------------------------------------------------
 
@@ -302,10 +322,14 @@ class MujocoSimulator:
     def set_terrain(self, terrain: Terrain) -> None:
         """Walk on ``terrain`` from the next :meth:`reset` on."""
         self._check_terrain(terrain)
-        self.terrain = terrain
-        if self.ground == "mujoco":
+        before, self.terrain = self.terrain, terrain
+        if self.ground != "mujoco":
+            return
+        if is_flat(before) and is_flat(terrain):
             floor = self._mj.mj_name2id(self.mj_model, self._mj.mjtObj.mjOBJ_GEOM, "floor")
             self.mj_model.geom_pos[floor, 2] = float(terrain.z_m[0])
+        else:  # new geometry: a new model (about 15 ms for 200 boxes)
+            self._load_model()
 
     def reset(
         self, q: np.ndarray, v: np.ndarray | None = None, tau_applied_nm: np.ndarray | None = None

@@ -421,7 +421,8 @@ def run_walk_command(
     (:func:`~biped.dynamics.terrain.parse_terrain_spec`); random slopes are drawn from
     ``numpy.random.default_rng(seed)``. ``pushes`` push the trunk during the walk. ``engine``
     is the physics: ``"ours"`` or ``"mujoco"``
-    (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's contact; flat ground).
+    (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's contact; the terrain as
+    boxes).
 
     Returns
     -------

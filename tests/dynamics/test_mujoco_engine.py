@@ -110,8 +110,8 @@ def test_presets_walk_on_mujoco_at_our_engines_speed(spring_flamingo, name, spee
 def test_bad_engines_grounds_and_terrains_are_refused(spring_flamingo):
     with pytest.raises(ValueError, match="ground must be one of"):
         MujocoSimulator(spring_flamingo, ground="ice")
-    with pytest.raises(ValueError, match="flat ground only"):
-        MujocoSimulator(spring_flamingo, terrain=slope(0.05))
+    with pytest.raises(ValueError, match="terrain must be a Terrain"):
+        MujocoSimulator(spring_flamingo, terrain="slope:0.05")
     with pytest.raises(ValueError, match="engine must be one of"):
         make_simulator("bullet", spring_flamingo)
     sim = MujocoSimulator(spring_flamingo)

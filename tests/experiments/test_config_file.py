@@ -46,6 +46,7 @@ def test_round_trip_is_exact(tmp_path):
         ('aproximator = "cmac"\n', "unknown key 'aproximator'"),
         ('approximator = "svm"\n', "approximator"),
         ("alpha = -1.0\n", "alpha"),
+        ('engine = "bullet"\n', "engine must be one of ours, mujoco, got 'bullet'"),
         ("seed = -3\n", "seed must be a non-negative integer"),
         ("alpha = = 1\n", "not valid TOML"),
     ],
