@@ -166,7 +166,20 @@ def _export(args: argparse.Namespace) -> int:
             f"--output {args.output!r}: a {args.format.upper()} file must end in "
             f"{' or '.join(suffixes)}"
         )
-    path = export(_robot_from_args(args), args.format, args.output)
+    robot = _robot_from_args(args)
+    if args.floor:
+        if args.format != "mjcf":
+            raise ValueError("--floor goes with --format mjcf (MuJoCo's contact)")
+        from biped.dynamics.mujoco_export import mjcf_with_ground
+        from biped.tasks.walking import start_state
+        from biped.tasks.walking3d import start_state_3d
+
+        q, _ = start_state(robot) if robot.planar else start_state_3d(robot, 0.0)
+        path = Path(args.output)
+        path.write_text(mjcf_with_ground(robot, q), encoding="utf-8")
+        print(f"wrote MJCF of {args.robot} with our ground as MuJoCo contact to {path}")
+        return 0
+    path = export(robot, args.format, args.output)
     print(f"wrote {args.format.upper()} of {args.robot} to {path}")
     return 0
 
@@ -791,6 +804,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_robot_arguments(export)
     export.add_argument("--format", required=True, choices=("urdf", "mjcf"), help="file format")
     export.add_argument("--output", "-o", required=True, help="path of the file to write")
+    export.add_argument(
+        "--floor", action="store_true",
+        help="MJCF only: add our ground as MuJoCo contact (the floor, contact spheres on the "
+        "feet, knees and trunk, parameters derived from our ground, elliptic cone) and a "
+        "keyframe 'stand', so that MuJoCo's own viewer simulates the file as is",
+    )  # fmt: skip
     export.set_defaults(func=_export)
 
     simulate = sub.add_parser(

@@ -233,6 +233,7 @@ class MujocoSimulator:
         if self.ground == "mujoco" and not is_flat(self.terrain):
             mjcf = add_terrain_geoms(mjcf, self.terrain)
         m = mujoco.MjModel.from_xml_string(mjcf)
+        self.mjcf = mjcf  # what was compiled, before the contact parameters set below
         self.mj_model = m
         self.mj_data = mujoco.MjData(m)
         self._map = state_map(robot, m)

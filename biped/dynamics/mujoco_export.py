@@ -1,0 +1,106 @@
+"""An MJCF that MuJoCo's own loader and viewer simulate as our MuJoCo engine does (``biped export
+--floor``).
+
+:func:`biped.robots.export.to_mjcf` with ``floor=True`` is the rigid-body twin with a plane and
+contact spheres at MuJoCo's default contact. :func:`mjcf_with_ground` writes into it what
+:class:`~biped.dynamics.mujoco_engine.MujocoSimulator` sets on the compiled model: the elliptic
+cone and ``impratio``, each sphere's ``solref`` derived from our ground
+(:func:`~biped.dynamics.mujoco_engine.mujoco_contact_parameters`), ``solimp``, ``condim`` and the
+friction coefficient on the spheres and the ground (a plane, or the terrain's boxes), so that a
+person opening the file in ``python -m mujoco.viewer`` sees our ground's stiffness, damping and
+friction. It adds what a file alone needs and the adapter does in Python: 5 mm spheres on the
+body points (knees, trunk), so that a robot that falls lies on the floor instead of sinking
+through it, and a keyframe ``stand`` at a given posture (the feet on the floor).
+
+What the file cannot hold: the knee soft stops (our spring-damper law; the adapter applies it as
+generalized forces) and a controller. Unpowered, the robot folds up and comes to rest on its
+spheres; ``tests/dynamics/test_mujoco_export.py`` loads the file with
+``mujoco.MjModel.from_xml_path``, lets it fall from ``stand`` and checks that the floor then
+carries its weight.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+from biped.dynamics.contact import GroundContact
+from biped.dynamics.mujoco_engine import (
+    FRICTION_IMPRATIO,
+    MujocoSimulator,
+    mujoco_contact_parameters,
+)
+from biped.dynamics.simulator import DEFAULT_DT_S
+from biped.dynamics.terrain import Terrain
+from biped.robots.export import MJCF_CONTACT_SPHERE_RADIUS_M
+from biped.robots.robot import Robot
+
+#: The geom attributes copied from the adapter's compiled model onto the colliding geoms.
+_CONTACT_ATTRIBUTES = ("condim", "friction", "solimp", "solref", "solmix")
+
+
+def mjcf_with_ground(
+    robot: Robot,
+    q_stand: np.ndarray,
+    terrain: Terrain | None = None,
+    contact: GroundContact | None = None,
+    dt_s: float = DEFAULT_DT_S,
+) -> str:
+    """The robot, our ground as MuJoCo contact, body spheres and the keyframe ``stand``.
+
+    Parameters
+    ----------
+    robot : Robot
+        What to export.
+    q_stand : numpy.ndarray
+        Shape (nq,), Pinocchio's configuration of the keyframe ``stand`` (zero velocity).
+    terrain : Terrain, optional
+        The ground: flat at z = 0 by default (a plane), boxes otherwise.
+    contact : GroundContact, optional
+        Our ground parameters, converted as :class:`MujocoSimulator` converts them.
+    dt_s : float
+        The time step (s).
+
+    Returns
+    -------
+    str
+        An MJCF document that ``mujoco.MjModel.from_xml_string`` loads as is.
+    """
+    sim = MujocoSimulator(robot, terrain=terrain, contact=contact, dt_s=dt_s)
+    mj, m = sim._mj, sim.mj_model
+    doc = ET.fromstring(sim.mjcf)
+    option = doc.find("option")
+    option.set("cone", "elliptic")
+    option.set("impratio", repr(FRICTION_IMPRATIO))
+    for geom in doc.iter("geom"):
+        gid = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, geom.get("name") or "")
+        if gid < 0 or not m.geom_contype[gid]:
+            continue
+        if geom.get("name") == "floor":
+            geom.set("pos", " ".join(repr(float(x)) for x in m.geom_pos[gid]))
+        for name in _CONTACT_ATTRIBUTES:
+            value = np.atleast_1d(getattr(m, f"geom_{name}")[gid])
+            geom.set(name, " ".join(repr(v.item()) for v in value))
+    # Body spheres with the foot spheres' contact law (their solref derived for their own body),
+    # so that a fallen robot rests on the floor.
+    first = robot.contact_points[0].name + "_sphere"
+    sphere = doc.find(f".//geom[@name='{first}']")
+    for point in robot.body_points:
+        body = doc.find(f".//body/site[@name='{point.name}']/..")
+        if body is None:
+            raise ValueError(f"body point {point.name!r} has no site")
+        site = mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, point.name)
+        k, b = mujoco_contact_parameters(
+            sim.contact, float(m.body_invweight0[m.site_bodyid[site], 0])
+        )
+        ball = ET.SubElement(body, "geom", dict(sphere.attrib))
+        ball.set("name", f"{point.name}_sphere")
+        ball.set("pos", " ".join(repr(float(x)) for x in point.local_position_m))
+        ball.set("size", repr(MJCF_CONTACT_SPHERE_RADIUS_M))
+        ball.set("solref", f"{-k!r} {-b!r}")
+    qpos, _ = sim._map.to_mujoco(np.asarray(q_stand, dtype=float), np.zeros(robot.nv))
+    keyframe = ET.SubElement(doc, "keyframe")
+    ET.SubElement(keyframe, "key", name="stand", qpos=" ".join(repr(float(x)) for x in qpos))
+    ET.indent(doc)
+    return ET.tostring(doc, encoding="unicode") + "\n"
