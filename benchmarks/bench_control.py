@@ -1,6 +1,7 @@
 """Speed of the control half: the controller tick, and closed-loop walking against physics alone.
 
-Prints one JSON object per robot (Spring Flamingo, then M2), each with ``robot`` and:
+Prints one JSON object per robot and engine (Spring Flamingo, then M2, on our engine; then both
+on MuJoCo), each with ``engine``, ``robot`` and ``real_time_factor``. Our engine's objects have:
 
 - ``controller_us_per_tick``: sensors to torques (state machine, virtual components, closed-form
   VMC, swing IK), replayed over the sensor readings of a real walk;
@@ -18,6 +19,12 @@ Prints one JSON object per robot (Spring Flamingo, then M2), each with ``robot``
 M2 walks under ``--controller-3d`` (``capture-point`` by default, the preset that walks 100 s;
 see ``docs/turkey-walking-3d.md``); a walk that falls is measured over the ticks it walked
 (``walked_s``).
+
+The MuJoCo objects (``engine`` "mujoco", :class:`~biped.dynamics.mujoco_engine.MujocoSimulator`
+with MuJoCo's own contact) time the same closed-loop walk: ``real_time_factor`` (wall) and
+``real_time_factor_cpu``, and ``real_time_factor_vs_ours``, the ratio to our engine's measured in
+the same run. M2 falls early on MuJoCo's contact (``docs/simulation.md``): its figure is over the
+seconds it walked.
 
 Run: ``python benchmarks/bench_control.py [--duration 20] [--controller raibert] [--speed 0.7]
 [--controller-3d capture-point]``
@@ -52,6 +59,10 @@ def main(argv: list[str] | None = None) -> list[dict]:
         measure("spring-flamingo", args.controller, args.speed, args.duration, args.repeats),
         measure("m2", args.controller_3d, args.speed, args.duration, args.repeats),
     ]
+    for ours, controller in zip(results[:2], (args.controller, args.controller_3d), strict=True):
+        results.append(
+            measure_mujoco(ours, controller, args.speed, args.duration, args.repeats)
+        )
     for out in results:
         print(json.dumps(out, indent=2))
     return results
@@ -122,6 +133,7 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
     phys, phys_cpu = _best(replay_physics, repeats)
 
     out = {
+        "engine": "ours",
         "robot": name,
         "controller": controller_name,
         "desired_speed_mps": speed,
@@ -143,6 +155,40 @@ def measure(name: str, controller_name: str, speed: float, duration: float, repe
         out["python_tick_us_per_tick"] = 1e6 * python_tick / n
         out["kernel_speedup"] = python_tick / ctrl
     return out
+
+
+def measure_mujoco(
+    ours: dict, controller_name: str, speed: float, duration: float, repeats: int
+) -> dict:
+    """The closed-loop walk of :func:`measure` on MuJoCo; ``ours`` is that robot's figures."""
+    from biped.dynamics.mujoco_engine import MujocoSimulator
+
+    name = ours["robot"]
+    robot = make_robot(name)
+    factory = make_controller if robot.planar else make_controller_3d
+    make = lambda: factory(robot, controller_name, speed)  # noqa: E731
+    sim = MujocoSimulator(robot)
+    walk(robot, make(), 0.1, simulator=sim)  # compile the adapter's kernels
+    results = []
+    closed, closed_cpu = _best(
+        lambda: results.append(walk(robot, make(), duration, simulator=sim)), repeats
+    )
+    result = results[-1]
+    real_time_factor = result.walked_s / closed
+    return {
+        "engine": "mujoco",
+        "robot": name,
+        "controller": controller_name,
+        "desired_speed_mps": speed,
+        "walk_duration_s": duration,
+        "walked_s": result.walked_s,
+        "fell": result.fell,
+        "mean_speed_mps": result.mean_speed_mps,
+        "real_time_factor": real_time_factor,
+        "real_time_factor_cpu": result.walked_s / closed_cpu,
+        "real_time_factor_vs_ours": real_time_factor / ours["real_time_factor"],
+        "load_average_1min": os.getloadavg()[0],
+    }
 
 
 if __name__ == "__main__":
