@@ -22,6 +22,11 @@ of a swing that the kernel knows run inside the tick:
 fixed, a Raibert or the reference M2 lateral rule (:func:`following_update`); any other policy
 with an ``update`` method is asked from Python between :func:`tick_begin` and :func:`tick_end`.
 
+The laws this tick shares with Spring Flamingo's (:mod:`biped.control.turkey_kernel`) are
+:mod:`biped.control.turkey_laws`' (called as ``law.<name>``), the state machine and its clocks
+of :mod:`biped.control.gait` and the swing profile of :mod:`biped.control.swing`; its leg is
+:mod:`biped.control.spatial_leg`'s.
+
 The pieces, in the order of a tick:
 
 1. :func:`tick_begin`: the sensors (:func:`~biped.control.spatial_leg.sense_into`), the walking
@@ -459,7 +464,7 @@ def _decision_state(
 
 @numba.njit(cache=True)
 def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) -> None:
-    """Write the touchdown's state (``td_*``) as :meth:`TurkeyWalking3D._touchdown` does."""
+    """Write the touchdown's state (``td_*``) as :meth:`TurkeyWalking3D.touchdown` does."""
     _decision_state(p, s, leg, t_s, q, vx, vy, True)
     s.last_td_t_s = t_s
     s.last_td_x_m = q[0]
@@ -528,7 +533,7 @@ def tick_begin(
             p.yaw_friction_m,
         )
     vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
-    # The gait state machine (TurkeyWalking3D._step_states).
+    # The gait state machine (TurkeyWalkingCore._step_states, TurkeyWalking3D.gait_signals).
     landed = NO_TOUCHDOWN
     old0, old1 = s.leg_state[0], s.leg_state[1]
     for leg in range(2):
@@ -556,7 +561,7 @@ def tick_begin(
         if new == TOE_OFF:
             s.last_stance_time_s = stood_s
             if s.decided_for_leg != leg:
-                # TurkeyWalking3D._redecide: the caller decides this leg's swing anew.
+                # TurkeyWalking3D.leaving_support: the caller decides this leg's swing anew.
                 _decision_state(p, s, 1 - leg, t_s, q, vfx, vfy, False)
                 s.decided_for_leg = leg
                 landed = REDECIDE + leg
@@ -652,7 +657,8 @@ def following_update(
 
 @numba.njit(cache=True)
 def _sole_bounds(p, g, load: float, out: np.ndarray) -> None:
-    """TurkeyWalking3D._sole_bounds: (pitch low, high, roll low, high) ankle torques, N m."""
+    """TurkeyWalking3D.ankle_torque_bounds: (pitch low, high, roll low, high) ankle torques,
+    N m."""
     ankle_torque_bounds_into(
         load, g.ground_force_x_n, g.ground_force_y_n, g.ankle_roll_rad, p.sole, p.cop_margin_m, out
     )

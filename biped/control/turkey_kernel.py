@@ -4,6 +4,13 @@ The arithmetic is that of :mod:`biped.control.turkey` line for line (the tests h
 1e-9 N m over a walk's recorded sensor readings); only the packing differs: parameters and state
 live in flat arrays whose slots are named below. The foot-placement policy stays in Python: the
 kernel reports a touchdown and the caller asks the policy, once per step.
+
+What it shares with M2's kernel (:mod:`biped.control.turkey3d_kernel`): the compiled state machine
+and its clocks (:mod:`biped.control.gait`), the swing profile (:mod:`biped.control.swing`) and the
+laws of :mod:`biped.control.turkey_laws` (virtual components, the CoP-bounded ankle speed torque,
+the swing PD, the support tests); its own are the planar leg
+(:mod:`biped.control.planar_leg`, :func:`biped.control.ankle.sole_interval_nm`) and the flat state
+layout below.
 """
 
 from __future__ import annotations
