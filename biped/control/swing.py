@@ -76,6 +76,17 @@ def clearance_bump(s: float) -> float:
 
 
 @numba.njit(cache=True)
+def swing_end_height_m(
+    hip_height_m: float, ankle_above_sole_m: float, end_below_sole_m: float
+) -> float:
+    """Where the swing's ankle trajectory ends, above the hip (m, negative): the ankle as high
+    above the ground as it stands (``hip_height_m`` the set point of the hip above the sole,
+    ``ankle_above_sole_m`` the ankle's height above its sole), and ``end_below_sole_m`` lower,
+    so that the foot reaches for the ground. One copy for both robots' ticks."""
+    return -(hip_height_m - ankle_above_sole_m) - end_below_sole_m
+
+
+@numba.njit(cache=True)
 def ankle_target(
     t_s: float,
     swing_time_s: float,

@@ -47,7 +47,7 @@ from biped.control.placement import (
     TouchdownState,
 )
 from biped.control.planar_leg import two_link_ik
-from biped.control.swing import SwingGains, ankle_target
+from biped.control.swing import SwingGains, ankle_target, swing_end_height_m
 from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
 from biped.robots.build import GRAVITY_MPS2
@@ -646,7 +646,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         x0, z0 = self._swing_start[leg]
         sp = self._swing_of_leg[leg]
         t = t_s - self._left_support_s[leg]
-        z_end = -(P.hip_height_m - self.sole_m) - G.end_below_sole_m
+        z_end = swing_end_height_m.py_func(P.hip_height_m, self.sole_m, G.end_below_sole_m)
         dt = self.dt_s
         xa, za = ankle_target(
             t,

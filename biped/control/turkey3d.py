@@ -64,7 +64,7 @@ from biped.control.spatial_leg import (
     ankle_torque_bounds_into,
     single_support_into,
 )
-from biped.control.swing import ankle_target, minimum_jerk
+from biped.control.swing import ankle_target, minimum_jerk, swing_end_height_m
 from biped.control.turkey3d_kernel import (
     base_motion_into,
     predicted_rotation_into,
@@ -985,7 +985,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         t = t_s - self._left_support_s[leg]
         T = sp.swing_time_s
         dt = self.dt_s
-        z_end = -(P.hip_height_m - self.ankle_above_sole_m) - G.end_below_sole_m
+        z_end = swing_end_height_m.py_func(
+            P.hip_height_m, self.ankle_above_sole_m, G.end_below_sole_m
+        )
         yaw_joint = P.yaw_desired_rad - tick.yaw_rad
         traj = (np.empty(3), np.empty(3))
         for k, tk in enumerate((t, t + dt)):

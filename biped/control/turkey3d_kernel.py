@@ -57,7 +57,7 @@ from biped.control.spatial_leg import (
     single_support_into,
     swing_ik_rotation_into,
 )
-from biped.control.swing import ankle_target, minimum_jerk
+from biped.control.swing import ankle_target, minimum_jerk, swing_end_height_m
 from biped.robots.build import GRAVITY_MPS2
 
 #: :class:`~biped.control.gait.LegState` as plain ints.
@@ -707,7 +707,7 @@ def swing_torques(
     t = t_s - s.left_support_s[leg]
     T = s.swing_time_s[leg]
     dt = p.dt_s
-    z_end = -(p.hip_height_m - p.ankle_above_sole_m) - p.end_below_sole_m
+    z_end = swing_end_height_m(p.hip_height_m, p.ankle_above_sole_m, p.end_below_sole_m)
     yaw_joint = p.yaw_desired_rad - yaw
     R_now = s.work_rotation[0]
     R_next = s.work_rotation[1]

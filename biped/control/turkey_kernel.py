@@ -25,7 +25,7 @@ from biped.control.ankle import sole_interval_nm
 from biped.control.double_support import split_wrench
 from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.planar_leg import two_link_ik
-from biped.control.swing import ankle_target
+from biped.control.swing import ankle_target, swing_end_height_m
 
 # -- float parameters ---------------------------------------------------------------------------
 F_L1, F_L2, F_SOLE, F_HEEL, F_TOE, F_MARGIN, F_FOOT_W = range(7)
@@ -220,7 +220,7 @@ def turkey_tick(
             x0 = st[S_START_X + leg]
             z0 = st[S_START_Z + leg]
             ts = t - st[S_LEFT_SUPPORT + leg]
-            z_end = -(fp[F_ZD] - fp[F_SOLE]) - fp[F_END_BELOW]
+            z_end = swing_end_height_m(fp[F_ZD], fp[F_SOLE], fp[F_END_BELOW])
             xa, za = ankle_target(
                 ts,
                 st[S_SWING_T + leg],

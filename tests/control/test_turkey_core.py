@@ -56,6 +56,22 @@ def test_each_compiled_law_is_its_python_source_bit_for_bit(name):
         assert compiled(*args) == python(*args), args
 
 
+def test_the_swing_ends_with_the_sole_just_below_the_ground_it_stands_on():
+    """The ankle, ``z_d`` below the hip when the hip stands at its set point above the sole,
+    stands ``ankle_above_sole_m`` above the ground: the swing ends ``end_below_sole_m`` lower;
+    compiled and source agree."""
+    from biped.control.swing import swing_end_height_m
+
+    z_end = swing_end_height_m(0.82, 0.04, 0.01)
+    assert z_end == pytest.approx(-(0.82 - 0.04) - 0.01)
+    sole_height_m = 0.82 + z_end - 0.04  # hip at its set point, ankle z_end from it
+    assert sole_height_m == pytest.approx(-0.01)
+    rng = np.random.default_rng(5)
+    for _ in range(100):
+        args = [float(x) for x in rng.uniform(0.0, 1.0, 3)]
+        assert swing_end_height_m(*args) == swing_end_height_m.py_func(*args)
+
+
 def test_the_ankle_speed_torque_keeps_the_centre_of_pressure_on_the_planar_sole():
     """tau = B_a (v - v_d) within the planar interval puts the centre of pressure, from the
     foot's moment balance ``tau + W_f x_f = d F_n + h F_x``, on the sole inside the margin."""
