@@ -254,10 +254,10 @@ def _walk(args: argparse.Namespace) -> int:
     if args.controller is None:
         # M2: the capture point (raibert and m2-reference walk 100 s too; fixed falls)
         args.controller = "double-support" if robot.planar else "capture-point"
-    if not robot.planar and args.controller in ("double-support", "learned"):
+    if not robot.planar and args.controller == "double-support":
         raise ValueError(
             f"--controller {args.controller} is for planar robots; {robot.name!r} is 3D: "
-            "give fixed, raibert, capture-point or m2-reference"
+            "give fixed, raibert, capture-point, m2-reference or learned"
         )
     if robot.planar and args.controller == "m2-reference":
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
@@ -519,8 +519,12 @@ def _learn_config(args: argparse.Namespace):
         if args.config is not None or args.robot is not None or given or args.param:
             raise ValueError("--resume DIR continues a run as it was: give no other settings")
         return run_config(args.resume)
+    from biped.tasks.twrl_config import task_defaults
+
     config, seed = read_config_file(args.config) if args.config else (TWRLConfig(), None)
     changes = {k: v for k, v in _learn_overrides(args).items() if v is not None}
+    if args.robot is not None and args.config is None:
+        config = task_defaults(args.robot)
     if args.robot is not None:
         changes["robot"] = args.robot
     elif args.config is None:
@@ -549,6 +553,8 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "trace_decay": args.trace_decay,
         "terrain_knowledge": args.terrain_knowledge,
         "engine": args.engine,
+        "learn_planes": args.learn_planes,
+        "lateral_pushes_max_ns": args.lateral_pushes,
         "seed": args.seed,
     }
 
@@ -853,6 +859,17 @@ def build_parser() -> argparse.ArgumentParser:
         help="what is learned: the swing end position (default), the swing time, or both",
     )  # fmt: skip
     learn.add_argument(
+        "--learn-planes", default=None, choices=("sagittal", "frontal", "both", "joint"),
+        help="3D robots: what is learned: the sagittal placement (the lateral by the reference "
+        "M2 rule), the frontal one (the sagittal by Raibert's rule), both as two agents "
+        "(default), or both by one joint agent",
+    )  # fmt: skip
+    learn.add_argument(
+        "--lateral-pushes", type=float, default=None, metavar="MAX_NS",
+        help="3D robots: push the trunk sideways during every trial, impulses uniform in "
+        "[-MAX_NS, MAX_NS] N s over 0.1 s, every 2 to 6 s (M2's default: see docs/learning.md)",
+    )  # fmt: skip
+    learn.add_argument(
         "--no-ankle-control", action="store_true", help="switch the stance-ankle speed control off"
     )
     learn.add_argument(
@@ -1044,7 +1061,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="speed control: the original horizontal damper in double support (planar default), "
         "or foot placement by a fixed swing, Raibert's rule (3D default), the capture point, a "
-        "learned agent (planar), or for 3D robots the reference M2 frontal rule",
+        "learned agent (--agent), or for 3D robots the reference M2 frontal rule",
     )
     walk.add_argument(
         "--agent", metavar="PATH",

@@ -5,7 +5,7 @@ is interrupted resumes from its last trial and ends exactly as an uninterrupted 
 (weights, configuration, update count), the generator's ``bit_generator.state``, the per-trial
 records, the touchdown states visited and the config are all there. The learner's arrays carry
 the prefix ``learner.``, so :meth:`biped.learning.QLearner.from_state_dict` reads them back
-unchanged.
+unchanged; a 3D robot's second (frontal) agent, when it has one, carries ``frontal_learner.``.
 """
 
 from __future__ import annotations
@@ -48,6 +48,8 @@ def checkpoint_arrays(
 ) -> dict[str, np.ndarray]:
     """Every array of a checkpoint (see the module)."""
     arrays = with_prefix("learner", progress.learner.state_dict())
+    if progress.frontal_learner is not None:
+        arrays.update(with_prefix("frontal_learner", progress.frontal_learner.state_dict()))
     arrays["format"] = np.array(CHECKPOINT_FORMAT)
     arrays["config"] = np.array(json.dumps(config.to_dict()))
     arrays["seed"] = np.array(seed, dtype=np.int64)
@@ -118,6 +120,9 @@ def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
         raise ValueError(f"{path}: not a checkpoint of format {CHECKPOINT_FORMAT!r}")
     try:
         learner = QLearner.from_state_dict(without_prefix("learner", arrays))
+        frontal = None
+        if any(key.startswith("frontal_learner.") for key in arrays):
+            frontal = QLearner.from_state_dict(without_prefix("frontal_learner", arrays))
         rng = _generator_from_state(json.loads(str(arrays["rng_state"])))
         records = _records(arrays, int(arrays["trial"]))
         visited = list(arrays["touchdown_states"]) if "touchdown_states" in arrays else []
@@ -129,7 +134,7 @@ def load_checkpoint(path: str | os.PathLike[str]) -> Checkpoint:
     except (TypeError, ValueError, IndexError, AttributeError, OverflowError) as err:
         raise ValueError(f"{path}: not a valid checkpoint: {err}") from None
     return Checkpoint(
-        progress=Progress(learner, rng, records, visited),
+        progress=Progress(learner, rng, records, visited, frontal),
         config=config,
         seed=seed,
         wall_s=wall_s,

@@ -19,16 +19,18 @@ from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import run_config
 from biped.robots.registry import merge_params
 from biped.tasks.evaluate import evaluate
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import is_3d, task_defaults
 
 
 def run_agent(run_dir: str | os.PathLike[str]):
-    """The config, seed and final learner of the run in ``run_dir``."""
+    """The config, seed and final learner of the run in ``run_dir`` (a 3D robot's: its list of
+    learners, one per agent)."""
     config, seed = run_config(run_dir)
     checkpoint = Path(run_dir) / "checkpoint.npz"
     if not checkpoint.exists():
         raise ValueError(f"{run_dir} has no checkpoint.npz: the run has no agent yet")
-    return config, seed, load_checkpoint(checkpoint).progress.learner
+    progress = load_checkpoint(checkpoint).progress
+    return config, seed, progress.learners if is_3d(config.robot) else progress.learner
 
 
 def evaluate_target(
@@ -58,7 +60,7 @@ def evaluate_target(
     else:
         if robot is None:
             raise ValueError("--policy needs a ROBOT to walk")
-        config = TWRLConfig(robot=robot)
+        config = task_defaults(robot)
         source = name = policy
     params = changes.pop("robot_params", ())
     # The options' parameters override the run's by name (a run's robot, varied).

@@ -11,6 +11,7 @@ import os
 from collections.abc import Callable, Sequence
 
 from biped.control.turkey import TurkeyWalking
+from biped.control.turkey3d import TurkeyWalking3D
 from biped.experiments.checkpoint import Checkpoint, load_checkpoint
 from biped.experiments.run import run_learning
 from biped.robots.robot import Robot
@@ -19,9 +20,10 @@ from biped.tasks.twrl import (
     controller_parameters,
     knows_slope,
     learned_placement,
+    plane_policy,
     with_speed,
 )
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import task_defaults
 from biped.validation import check_seed
 
 
@@ -35,8 +37,12 @@ def run_learn_command(
     seed: int = 0,
     max_trials: int | None = None,
     out_dir: str | os.PathLike[str] | None = None,
+    learn_planes: str | None = None,
 ) -> dict:
     """Learn foot placement from zero knowledge; return the report of ``biped learn``.
+
+    The task is :func:`~biped.tasks.twrl_config.task_defaults` of the robot with these changes
+    (``learn_planes`` for a 3D robot only; None keeps its default).
 
     Returns
     -------
@@ -45,8 +51,9 @@ def run_learn_command(
         (the learning curve), ``sim_s``, ``wall_s``, ``seed``, ``out_dir`` and ``config``.
     """
     changes = {} if max_trials is None else {"max_trials": max_trials}
-    config = TWRLConfig(
-        robot=robot_name,
+    if learn_planes is not None:
+        changes["learn_planes"] = learn_planes
+    config = task_defaults(robot_name).replace(
         robot_params=tuple(robot_params),
         approximator=approximator,
         learn=learn,
@@ -68,7 +75,7 @@ def learned_controller(
     agent: str | os.PathLike[str] | Checkpoint,
     speed_mps: float,
     known_slope_rad: Callable[[float], float] | None = None,
-) -> TurkeyWalking:
+) -> TurkeyWalking | TurkeyWalking3D:
     """Turkey Walking whose feet go where the saved agent says, greedily, without learning.
 
     Parameters
@@ -85,6 +92,10 @@ def learned_controller(
     """
     saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
+    if not robot.planar:
+        # A 3D robot's agents, frozen, each in its plane (biped.tasks.planes).
+        placement = plane_policy(saved.config, saved.progress.learners)
+        return TurkeyWalking3D(robot, params, placement)
     slope = knows_slope(saved.config)
     if slope and known_slope_rad is None:
         raise ValueError(

@@ -29,7 +29,15 @@ from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
 from biped.experiments.run_dir import claim_run_dir
 from biped.experiments.state_use import placement_slope
-from biped.tasks.twrl import Progress, TrialRecord, WalkingTask, action_set, learn, new_progress
+from biped.tasks.twrl import (
+    Progress,
+    TrialRecord,
+    WalkingTask,
+    action_set,
+    agent_names,
+    learn,
+    new_progress,
+)
 from biped.tasks.twrl_config import TWRLConfig
 
 RECORD_COLUMNS = tuple(f.name for f in dataclasses.fields(TrialRecord))
@@ -46,6 +54,9 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
     visited = progress.visited_states()
     learner = progress.learner
     q_max = max((float(learner.values(s).max()) for s in visited), default=None)
+    if agent_names(config)[0] != "sagittal":
+        # A 3D robot's frontal or joint agent: no end position against the hip speed to fit.
+        return {"touchdowns": len(visited), "q_max_visited": q_max, "greedy_slope_s": None}
     fit = placement_slope(learner.values, action_set(config), visited)
     return {
         "touchdowns": len(visited),

@@ -96,13 +96,14 @@ def draw_pushes(
     max_ns: float,
     interval_s: tuple[float, float],
     walk_s: float,
+    sideways: bool = False,
 ) -> tuple[Push, ...]:
     """Forward or backward pushes through a walk of ``walk_s``, drawn from ``rng``.
 
     The time to the first push and between pushes is uniform in ``interval_s``; each impulse is
-    uniform in [-max_ns, max_ns] (its sign forward or backward). For each push the interval is
-    drawn, then the impulse; the drawing stops at the first push that would not end within the
-    walk. Nothing is drawn when ``max_ns`` is 0.
+    uniform in [-max_ns, max_ns] (its sign forward or backward; left or right with
+    ``sideways``). For each push the interval is drawn, then the impulse; the drawing stops at
+    the first push that would not end within the walk. Nothing is drawn when ``max_ns`` is 0.
     """
     if max_ns == 0.0:
         return ()
@@ -114,7 +115,7 @@ def draw_pushes(
         impulse = float(rng.uniform(-max_ns, max_ns))
         if t + PUSH_DURATION_S > walk_s:
             return tuple(pushes)
-        pushes.append(Push(t, impulse))
+        pushes.append(Push(t, 0.0, impulse) if sideways else Push(t, impulse))
 
 
 @dataclass(frozen=True)

@@ -31,12 +31,14 @@ from dataclasses import replace
 import numpy as np
 
 from biped.control.placement import FixedPlacement, FootPlacementPolicy
-from biped.control.presets import placement_policy
+from biped.control.presets import placement_policy, placement_policy_3d
 from biped.learning import QLearner
+from biped.tasks.frontal import OutwardLateral
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.observation import FAILURE_KINDS
+from biped.tasks.planes import FollowingPlanePlacement, PlanePlacement, lateral_rule, sagittal_rule
 from biped.tasks.twrl import Episode, WalkingTask, action_set, knows_slope
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import TWRLConfig, is_3d
 
 #: The first word of every evaluation episode's spawn key (see the module).
 EVALUATION_STREAM = 0xE7A1
@@ -44,6 +46,46 @@ EVALUATION_STREAM = 0xE7A1
 #: The baselines by name; ``constant:END_M`` holds the end position END_M (m) every step and
 #: ``action:I`` holds action I of the config's action set.
 BASELINES = ("raibert", "capture-point", "constant:END_M", "action:I")
+#: A 3D robot's baselines: the 3D presets (:func:`~biped.control.presets.placement_policy_3d`);
+#: ``constant:END_M`` holds the sagittal end position (the lateral by the reference M2 rule),
+#: ``lateral:OUT_M`` the lateral one OUT_M outward of the body origin (the sagittal by
+#: Raibert's rule), ``constant:END_M:OUT_M`` both.
+BASELINES_3D = (
+    "raibert",
+    "capture-point",
+    "m2-reference",
+    "constant:END_M[:OUT_M]",
+    "lateral:OUT_M",
+)
+
+
+def _metres(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and -1.0 <= value <= 1.0):
+        raise ValueError(f"policy {what} needs a number in [-1, 1] m, got {text!r}")
+    return value
+
+
+def baseline_policy_3d(name: str, config: TWRLConfig) -> FootPlacementPolicy:
+    """The 3D baseline ``name`` (one of :data:`BASELINES_3D`) with the config's swing time."""
+    if name in ("raibert", "capture-point", "m2-reference"):
+        return placement_policy_3d(name)
+    kind, _, value = name.partition(":")
+    if kind == "lateral":
+        outward = OutwardLateral(_metres(value, "lateral:OUT_M"))
+        return FollowingPlanePlacement(sagittal_rule(), lateral_rule=outward)
+    if kind == "constant":
+        end, _, out = value.partition(":")
+        sagittal = FixedPlacement(_metres(end, "constant:END_M"), config.fixed_swing_time_s)
+        if out:
+            return PlanePlacement(sagittal, lateral_rule=OutwardLateral(_metres(out, "OUT_M")))
+        return FollowingPlanePlacement(sagittal, lateral_rule=lateral_rule())
+    raise ValueError(
+        f"policy must be one of {', '.join(BASELINES_3D)} for a 3D robot; got {name!r}"
+    )
 
 
 def episode_generator(seed: int, episode: int) -> np.random.Generator:
@@ -59,8 +101,11 @@ def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
     """The baseline ``name`` (one of :data:`BASELINES`) for the task of ``config``.
 
     Raibert's rule and the capture point are the presets of ``biped walk`` with the config's
-    swing time; a constant end position keeps the config's swing time too.
+    swing time; a constant end position keeps the config's swing time too. A 3D robot's are
+    :func:`baseline_policy_3d`'s.
     """
+    if is_3d(config.robot):
+        return baseline_policy_3d(name, config)
     if name in ("raibert", "capture-point"):
         return replace(placement_policy(name), swing_time_s=config.fixed_swing_time_s)
     kind, _, value = name.partition(":")
@@ -85,10 +130,13 @@ def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
     raise ValueError(f"policy must be one of {', '.join(BASELINES)}; got {name!r}")
 
 
-def _policy(source: str | dict, task: WalkingTask) -> FootPlacementPolicy:
-    """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`."""
+def _policy(source: str | dict | list, task: WalkingTask) -> FootPlacementPolicy:
+    """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`
+    (of a 3D robot's learners' state dicts, a list)."""
     if isinstance(source, str):
         return baseline_policy(source, task.config)
+    if isinstance(source, list):
+        return task.plane_policy([QLearner.from_state_dict(d) for d in source])
     learner = QLearner.from_state_dict(source)
     return FrozenPolicy(learner, task.actions, ground_slope=knows_slope(task.config))
 
@@ -127,7 +175,7 @@ def _run_episodes(job: tuple[dict, str | dict, int, Sequence[int]]) -> list[tupl
 
 def evaluate(
     config: TWRLConfig,
-    policy: str | QLearner,
+    policy: str | QLearner | list[QLearner],
     episodes: int = 20,
     seed: int = 0,
     workers: int = 1,
@@ -138,9 +186,10 @@ def evaluate(
     ----------
     config : TWRLConfig
         The task: robot, controller, starts, failure checks, ``success_walk_s``.
-    policy : str or QLearner
-        A baseline's name (:data:`BASELINES`) or a learner, evaluated frozen
-        (:class:`~biped.tasks.frozen.FrozenPolicy`).
+    policy : str or QLearner or list of QLearner
+        A baseline's name (:data:`BASELINES`, :data:`BASELINES_3D`) or a learner, evaluated
+        frozen (:class:`~biped.tasks.frozen.FrozenPolicy`); a 3D robot's run's learners, a list
+        (:meth:`~biped.tasks.twrl.WalkingTask.plane_policy`).
     episodes : int
         How many episodes.
     seed : int
@@ -161,7 +210,10 @@ def evaluate(
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
             raise ValueError(f"{name} must be a positive integer, got {value!r}")
     episode_generator(seed, 0)  # validates the seed
-    source = policy.state_dict() if isinstance(policy, QLearner) else str(policy)
+    if isinstance(policy, (list, tuple)):
+        source = [learner.state_dict() for learner in policy]
+    else:
+        source = policy.state_dict() if isinstance(policy, QLearner) else str(policy)
     if isinstance(source, str):
         baseline_policy(source, config)  # a bad name fails here, not in a worker
     data = config.to_dict()

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biped.control.spatial_leg import base_rpy
 from biped.dynamics.terrain import Terrain
 from biped.robots.robot import Robot
 
@@ -165,3 +166,75 @@ class MeanSpeed:
         self._x[i] = x_m
         self._i = i + 1 if i + 1 < self.n else 0
         return mean
+
+
+class FailureCheck3D:
+    """The failure tests of a 3D robot (M2's structure): those of :class:`FailureCheck` where
+    the two agree (the forward speed window, the body contact flag, the stall), with the
+    posture in 3D and a lateral speed window.
+
+    A fall is the body origin lower than ``min_hip_height_m`` above the ground, or the body
+    rolled or pitched further than ``max_tilt_rad``; a knee or the trunk on the ground is the
+    simulator's body contact flag. The lateral speed tested is the mean over the same window as
+    the forward one (:class:`MeanSpeed` of the body's y); out of its window it is a failure of
+    kind "speed".
+
+    Parameters
+    ----------
+    terrain : Terrain
+        The ground.
+    min_hip_height_m : float
+        A fall: the body origin lower than this above the ground (m).
+    max_tilt_rad : float
+        A fall: roll or pitch beyond this (rad).
+    speed_window_mps, lateral_speed_window_mps : tuple of float
+        The open intervals the forward and the lateral mean speed must stay in (m/s).
+    max_step_interval_s : float
+        A stall: no touchdown for this long (s).
+    """
+
+    def __init__(
+        self,
+        terrain: Terrain,
+        min_hip_height_m: float = 0.5,
+        max_tilt_rad: float = 0.5,
+        speed_window_mps: tuple[float, float] = SPEED_WINDOW_MPS,
+        lateral_speed_window_mps: tuple[float, float] = (-0.6, 0.6),
+        max_step_interval_s: float = 2.0,
+    ) -> None:
+        self.terrain = terrain
+        self.min_hip_height_m = float(min_hip_height_m)
+        self.max_tilt_rad = float(max_tilt_rad)
+        self.low_mps, self.high_mps = (float(x) for x in speed_window_mps)
+        self.lateral_low_mps, self.lateral_high_mps = (float(x) for x in lateral_speed_window_mps)
+        self.max_step_interval_s = float(max_step_interval_s)
+
+    speed = FailureCheck.speed
+    body_contact = FailureCheck.body_contact
+    stall = FailureCheck.stall
+    periodic = FailureCheck.periodic
+
+    def lateral_speed(self, speed_mps: float) -> Failure | None:
+        """The mean lateral hip speed outside its window."""
+        vy = float(speed_mps)
+        if self.lateral_low_mps < vy < self.lateral_high_mps:
+            return None
+        return Failure(
+            "speed",
+            f"mean lateral hip speed {vy:.3f} m/s outside "
+            f"({self.lateral_low_mps}, {self.lateral_high_mps})",
+        )
+
+    def posture(self, q: np.ndarray) -> Failure | None:
+        """The body origin too low, or the body tipped past ``max_tilt_rad``."""
+        above = float(q[2]) - self.terrain.height_m(float(q[0]))
+        if above < self.min_hip_height_m:
+            return Failure("fall", f"hip height {above:.3f} m below {self.min_hip_height_m} m")
+        roll, pitch, _ = base_rpy(q, 3)
+        if abs(roll) > self.max_tilt_rad or abs(pitch) > self.max_tilt_rad:
+            return Failure(
+                "fall",
+                f"body tipped over (roll {roll:.2f} rad, pitch {pitch:.2f} rad, "
+                f"limit {self.max_tilt_rad} rad)",
+            )
+        return None

@@ -18,6 +18,8 @@ about 0.06 with the defaults).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from biped.control.placement import SwingParameters, TouchdownState
@@ -56,6 +58,10 @@ class FrozenPolicy:
     ground_slope : bool
         The state holds the slope under the landed ankle as its last component (an agent of
         the terrain knowledge "local-slope"; the controller must be given the ground).
+    observe, swing_of : callable, optional
+        As in :class:`~biped.tasks.learned.LearnedPlacement`: the state of a touchdown and the
+        swing of an action (a 3D robot's frontal or joint agent); with ``observe`` the state's
+        size is the learner's.
 
     Attributes
     ----------
@@ -69,6 +75,8 @@ class FrozenPolicy:
         actions: ActionSet,
         speed_command: bool | None = None,
         ground_slope: bool = False,
+        observe: Callable[[TouchdownState], np.ndarray] | None = None,
+        swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -76,7 +84,14 @@ class FrozenPolicy:
             )
         self.learner = learner
         self.actions = actions
+        self.observe = observe
+        self.swing_of = swing_of
+        self.decisions = 0
+        self._start: np.ndarray | None = None
         self.ground_slope = bool(ground_slope)
+        if observe is not None:
+            self.speed_command = False
+            return
         if speed_command is None:
             speed_command = learner.approximator.dim == len(STATE_NAMES) + 1 + self.ground_slope
         self.speed_command = bool(speed_command)
@@ -87,18 +102,25 @@ class FrozenPolicy:
                 f"speed_command={self.speed_command} and ground_slope={self.ground_slope} "
                 f"they would have {expected}"
             )
-        self.decisions = 0
-        self._start: np.ndarray | None = None
 
     def start_trial(self, observation: Observation) -> None:
         """The state of the first decision of the next walk (the controller's is synthetic)."""
-        self._start = observation.vector()
+        self.start_state(observation.vector())
+
+    def start_state(self, s: np.ndarray) -> None:
+        """:meth:`start_trial` with the learner's state vector ``s`` itself."""
+        self._start = np.asarray(s, dtype=np.float64)
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """The greedy swing at this touchdown."""
         if self._start is not None:
             s, self._start = self._start, None
+        elif self.observe is not None:
+            s = self.observe(state)
         else:
             s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
         self.decisions += 1
-        return self.actions.swing(frozen_action(self.learner.values(s)))
+        action = frozen_action(self.learner.values(s))
+        if self.swing_of is not None:
+            return self.swing_of(action, state)
+        return self.actions.swing(action)

@@ -18,6 +18,8 @@ fixed start cannot be redrawn.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from biped.control.placement import SwingParameters, TouchdownState
@@ -46,6 +48,13 @@ class LearnedPlacement:
         default) for the seed's 0 / -1 reward (:func:`~biped.tasks.observation.reward`).
     visited : list, optional
         The state of every touchdown is appended to it (not the start's synthetic state).
+    observe : callable, optional
+        The learner's state of a touchdown, ``observe(state) -> numpy.ndarray``; by default the
+        seed's :class:`Observation` (a 3D robot's frontal agent sees
+        :func:`~biped.tasks.frontal.frontal_vector`).
+    swing_of : callable, optional
+        The swing of an action at a touchdown, ``swing_of(action, state)``; by default
+        ``actions.swing(action)``. ``actions`` then needs only ``n_actions``.
 
     Attributes
     ----------
@@ -63,6 +72,8 @@ class LearnedPlacement:
         speed_error_weight_per_mps: float | None = None,
         ground_slope: bool = False,
         visited: list[np.ndarray] | None = None,
+        observe: Callable[[TouchdownState], np.ndarray] | None = None,
+        swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -77,13 +88,19 @@ class LearnedPlacement:
         self.speed_error_weight_per_mps = speed_error_weight_per_mps
         self.decisions = 0
         self.visited = visited
+        self.observe = observe
+        self.swing_of = swing_of
         self._previous: tuple[np.ndarray, int] | None = None
         self._start: np.ndarray | None = None
         self._landed = False
 
     def start_trial(self, observation: Observation) -> None:
         """The state of the first decision of the next walk (the controller's is synthetic)."""
-        self._start = observation.vector()
+        self.start_state(observation.vector())
+
+    def start_state(self, s: np.ndarray) -> None:
+        """:meth:`start_trial` with the learner's state vector ``s`` itself."""
+        self._start = np.asarray(s, dtype=np.float64)
         self._landed = False
         self.learner.end_episode()
 
@@ -95,6 +112,11 @@ class LearnedPlacement:
         """Learn from the step that ended here, then pick the next swing."""
         if self._start is not None:
             s, self._start = self._start, None
+        elif self.observe is not None:
+            s = self.observe(state)
+            self._landed = True
+            if self.visited is not None:
+                self.visited.append(s)
         else:
             s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
             self._landed = True
@@ -107,6 +129,8 @@ class LearnedPlacement:
         action = self.learner.act(s, self.rng, epsilon)
         self._previous = (s, action)
         self.decisions += 1
+        if self.swing_of is not None:
+            return self.swing_of(action, state)
         return self.actions.swing(action)
 
     def step_reward(self, state: TouchdownState) -> tuple[float, dict[str, float]]:

@@ -15,6 +15,7 @@ from biped.robots.robot import Robot
 from biped.robots.specs import SpringFlamingoSpec
 from biped.tasks.observation import Observation
 from biped.tasks.walking import start_state
+from biped.tasks.walking3d import start_state_3d
 
 #: (left, right) ankle ahead of the hip (m) of the six start postures; the first is the fixed
 #: start (legs parallel). Relative to the legs' length 0.84 m of Spring Flamingo; scaled with it.
@@ -49,6 +50,8 @@ class Start:
         Initial forward speed (m/s).
     left_ahead_of_hip_m, right_ahead_of_hip_m : float
         Where the ankles stand relative to the hip (m).
+    sway_mps : float
+        A 3D start's lateral speed towards its first stance foot (m/s); 0 for a planar one.
     """
 
     q: np.ndarray
@@ -58,6 +61,7 @@ class Start:
     speed_mps: float
     left_ahead_of_hip_m: float
     right_ahead_of_hip_m: float
+    sway_mps: float = 0.0
 
     def observation(self) -> Observation:
         """The learner's state before the first swing: the stance leg is the one ahead."""
@@ -95,3 +99,29 @@ def random_posture_start(
     posture = int(rng.integers(len(START_POSTURES_M)))
     speed = float(rng.uniform(*speed_range_mps))
     return posture_start(robot, posture, speed, hip_height_m)
+
+
+def start_3d(
+    robot: Robot, speed_mps: float, sway_mps: float, first_stance: str, hip_height_m: float
+) -> Start:
+    """A 3D robot's start: legs parallel under the hips
+    (:func:`~biped.tasks.walking3d.start_state_3d`), ``speed_mps`` forward and ``sway_mps``
+    towards ``first_stance``; the other leg swings first."""
+    q, v = start_state_3d(robot, speed_mps, hip_height_m, sway_mps, first_stance)
+    first = "right" if first_stance == "left" else "left"
+    return Start(q, v, first, 0, float(speed_mps), 0.0, 0.0, float(sway_mps))
+
+
+def random_start_3d(
+    robot: Robot,
+    rng: np.random.Generator,
+    speed_range_mps: tuple[float, float],
+    sway_range_mps: tuple[float, float],
+    hip_height_m: float,
+) -> Start:
+    """A 3D start drawn from ``rng``: the first stance foot (left or right), then a uniform
+    forward speed, then a uniform sway towards that foot."""
+    first_stance = ("left", "right")[int(rng.integers(2))]
+    speed = float(rng.uniform(*speed_range_mps))
+    sway = float(rng.uniform(*sway_range_mps))
+    return start_3d(robot, speed, sway, first_stance, hip_height_m)

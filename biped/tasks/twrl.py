@@ -23,8 +23,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from biped.control.placement import FootPlacementPolicy
+from biped.control.placement import FootPlacementPolicy, TouchdownState
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
+from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
 from biped.dynamics.mujoco_engine import make_simulator
 from biped.dynamics.simulator import Sensors, SimulationDiverged
 from biped.dynamics.terrain import parse_terrain_spec
@@ -33,13 +34,35 @@ from biped.robots import make_robot
 from biped.robots.robot import Robot
 from biped.tasks.actions import ActionSet, make_action_set
 from biped.tasks.conditions import TrialConditions, draw_pushes, draw_speed_commands
-from biped.tasks.failure import Failure, FailureCheck, MeanSpeed
+from biped.tasks.failure import Failure, FailureCheck, FailureCheck3D, MeanSpeed
+from biped.tasks.frontal import (
+    FRONTAL_ROLL_CELLS,
+    FRONTAL_ROLL_CENTRES,
+    FRONTAL_ROLL_MAX_RAD,
+    FRONTAL_ROLL_TILE_RAD,
+    LateralActions,
+    lateral_actions,
+)
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.learned import LearnedPlacement
 from biped.tasks.observation import STATE_NAMES
+from biped.tasks.planes import (
+    PLANE_AGENTS,
+    PlanePlacement,
+    frontal_observer,
+    joint_observer,
+    joint_swing,
+    plane_placement,
+)
 from biped.tasks.scaling import scaled_turkey_parameters
-from biped.tasks.starts import Start, posture_start, random_posture_start
-from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig
+from biped.tasks.starts import (
+    Start,
+    posture_start,
+    random_posture_start,
+    random_start_3d,
+    start_3d,
+)
+from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig, is_3d
 
 #: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
 CHECK_EVERY_TICKS = 10
@@ -107,8 +130,20 @@ class TrialRecord:
     distance_m: float
 
 
-def controller_parameters(config: TWRLConfig, robot: Robot) -> TurkeyParameters:
-    """Turkey Walking in placement mode, the ankle on or off, scaled to ``robot``."""
+def controller_parameters(
+    config: TWRLConfig, robot: Robot
+) -> TurkeyParameters | Turkey3DParameters:
+    """Turkey Walking in placement mode, the ankle on or off, scaled to ``robot``.
+
+    A 3D robot walks under :class:`~biped.control.turkey3d.TurkeyWalking3D` with its own
+    defaults; "ankle on" is its stance ankle's pitch and roll controls at their default gains
+    (``ankle_gain_nms_per_m`` is the planar robot's), "off" both at 0.
+    """
+    if not robot.planar:
+        params = Turkey3DParameters(desired_speed_mps=config.desired_speed_mps)
+        if config.ankle_control:
+            return params
+        return replace(params, ankle_pitch_gain_nms_per_m=0.0, ankle_roll_gain_nms_per_m=0.0)
     gain = config.ankle_gain_nms_per_m if config.ankle_control else 0.0
     base = TurkeyParameters(
         desired_speed_mps=config.desired_speed_mps,
@@ -181,16 +216,67 @@ def approximator_options(config: TWRLConfig) -> dict:
     return {"n_centres": list(config.grbf_centres) + centres}
 
 
-def new_learner(config: TWRLConfig) -> QLearner:
-    """A learner with zero knowledge: Q = 0 everywhere (optimistic, since rewards are <= 0)."""
+def agent_names(config: TWRLConfig) -> tuple[str, ...]:
+    """The agents a run of ``config`` learns (:data:`~biped.tasks.planes.PLANE_AGENTS`): a planar
+    robot's one sagittal agent; a 3D robot's by ``learn_planes``."""
+    return PLANE_AGENTS[config.learn_planes] if is_3d(config.robot) else ("sagittal",)
+
+
+def frontal_action_set(config: TWRLConfig) -> LateralActions:
+    """The frontal agent's lateral end positions."""
+    return lateral_actions(config.lateral_range_m, config.fixed_swing_time_s)
+
+
+def frontal_box(config: TWRLConfig) -> tuple[list[float], list[float], dict]:
+    """The frontal agent's state box and approximator options (:mod:`biped.tasks.frontal`)."""
+    lower, upper = list(config.frontal_state_lower), list(config.frontal_state_upper)
+    roll = config.frontal_roll_state
+    if roll:
+        lower.append(-FRONTAL_ROLL_MAX_RAD)
+        upper.append(FRONTAL_ROLL_MAX_RAD)
+    if config.approximator == "table":
+        options = {"n_cells": list(config.frontal_table_cells) + [FRONTAL_ROLL_CELLS] * roll}
+    elif config.approximator == "cmac":
+        widths = list(config.frontal_cmac_tile_width) + [FRONTAL_ROLL_TILE_RAD] * roll
+        options = {"tile_width": widths, "n_tilings": config.cmac_tilings}
+    else:
+        options = {"n_centres": list(config.frontal_grbf_centres) + [FRONTAL_ROLL_CENTRES] * roll}
+    return lower, upper, options
+
+
+def agent_box(config: TWRLConfig, name: str) -> tuple[list[float], list[float], dict, int]:
+    """Agent ``name``'s state box, approximator options and number of actions."""
+    if name == "sagittal":
+        lower, upper = state_box(config)
+        return lower, upper, approximator_options(config), action_set(config).n_actions
+    f_lower, f_upper, f_options = frontal_box(config)
+    n_lateral = frontal_action_set(config).n_actions
+    if name == "frontal":
+        return f_lower, f_upper, f_options, n_lateral
     lower, upper = state_box(config)
-    q = make_approximator(
-        config.approximator,
-        lower,
-        upper,
-        action_set(config).n_actions,
-        **approximator_options(config),
-    )
+    options = approximator_options(config)
+    joint = {key: list(value) + list(f_options[key]) for key, value in options.items()
+             if key != "n_tilings"}  # fmt: skip
+    if "n_tilings" in options:
+        joint["n_tilings"] = options["n_tilings"]
+    return lower + f_lower, upper + f_upper, joint, action_set(config).n_actions * n_lateral
+
+
+def new_learners(config: TWRLConfig) -> list[QLearner]:
+    """The zero-knowledge learners of :func:`agent_names`, in that order."""
+    return [_zero_learner(config, *agent_box(config, name)) for name in agent_names(config)]
+
+
+def new_learner(config: TWRLConfig) -> QLearner:
+    """A learner with zero knowledge: Q = 0 everywhere (optimistic, since rewards are <= 0);
+    the first of :func:`new_learners`."""
+    return _zero_learner(config, *agent_box(config, agent_names(config)[0]))
+
+
+def _zero_learner(
+    config: TWRLConfig, lower: list[float], upper: list[float], options: dict, n_actions: int
+) -> QLearner:
+    q = make_approximator(config.approximator, lower, upper, n_actions, **options)
     # Every reward is 0 or less (0 or -1, or the speed reward's -w |v - v_d|), so no return
     # exceeds 0: the ceiling keeps Q there (see QLearner.update for how generalisation would
     # otherwise lift it above).
@@ -220,12 +306,22 @@ class Progress:
     touchdown_states : list of numpy.ndarray
         The learner's state at every touchdown so far (the starts' synthetic states not
         included), shape (3,) each (4 with speed commands): the states it visited.
+    frontal_learner : QLearner or None
+        A 3D robot's second agent, the frontal one, when ``learn_planes`` is "both"
+        (``learner`` is then the sagittal one).
     """
 
     learner: QLearner
     rng: np.random.Generator
     records: list[TrialRecord] = field(default_factory=list)
     touchdown_states: list[np.ndarray] = field(default_factory=list)
+    frontal_learner: QLearner | None = None
+
+    @property
+    def learners(self) -> list[QLearner]:
+        """Every agent, in the order of :func:`agent_names`."""
+        extra = [self.frontal_learner] if self.frontal_learner is not None else []
+        return [self.learner, *extra]
 
     @property
     def trials(self) -> int:
@@ -250,8 +346,10 @@ class Progress:
 
 
 def new_progress(config: TWRLConfig, seed: int) -> Progress:
-    """A fresh run: a zero-knowledge learner and ``numpy.random.default_rng(seed)``."""
-    return Progress(new_learner(config), np.random.default_rng(seed))
+    """A fresh run: zero-knowledge learners and ``numpy.random.default_rng(seed)``."""
+    learners = new_learners(config)
+    frontal = learners[1] if len(learners) > 1 else None
+    return Progress(learners[0], np.random.default_rng(seed), frontal_learner=frontal)
 
 
 class WalkingTask:
@@ -273,17 +371,47 @@ class WalkingTask:
         fixed_ground = None if self.terrain_spec.random else self.terrain_spec.make()
         self.sim = make_simulator(config.engine, self.robot, terrain=fixed_ground)
         self._speed_changes: list[tuple[int, float]] = []
-        self.check = FailureCheck(
-            self.robot,
-            self.sim.terrain,
-            min_hip_height_m=config.min_hip_height_m,
-            max_step_interval_s=config.max_step_interval_s,
-        )
+        self.spatial = not self.robot.planar
+        #: The mean lateral speed (3D robots only; None for a planar one).
+        self.mean_lateral_speed: MeanSpeed | None = None
+        if self.spatial:
+            if knows_slope(config):
+                raise ValueError(
+                    "TWRLConfig.terrain_knowledge must be 'none' for a 3D robot, "
+                    f"got {config.terrain_knowledge!r}"
+                )
+            self.frontal_actions = frontal_action_set(config)
+            self.check = FailureCheck3D(
+                self.sim.terrain,
+                min_hip_height_m=config.min_hip_height_m,
+                max_tilt_rad=config.max_tilt_rad,
+                lateral_speed_window_mps=config.lateral_speed_window_mps,
+                max_step_interval_s=config.max_step_interval_s,
+            )
+            self.mean_lateral_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
+            # Built once (its sensing is costly); each walk gives it its placement and params.
+            self.controller_3d = TurkeyWalking3D(
+                self.robot, self.params, control_period_s=self.sim.control_period_s
+            )
+        else:
+            self.check = FailureCheck(
+                self.robot,
+                self.sim.terrain,
+                min_hip_height_m=config.min_hip_height_m,
+                max_step_interval_s=config.max_step_interval_s,
+            )
         self.mean_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
 
     def start(self, rng: np.random.Generator) -> Start:
         """The next trial's start (draws from ``rng`` only for a random start)."""
         c = self.config
+        if self.spatial:
+            height = self.params.hip_height_m
+            if c.random_start:
+                return random_start_3d(
+                    self.robot, rng, c.random_speed_range_mps, c.random_sway_range_mps, height
+                )
+            return start_3d(self.robot, c.start_speed_mps, c.start_sway_mps, "left", height)
         if c.random_start:
             return random_posture_start(
                 self.robot, rng, c.random_speed_range_mps, self.params.hip_height_m
@@ -298,6 +426,11 @@ class WalkingTask:
         spec = self.terrain_spec
         terrain = spec.make(rng) if spec.random else self.sim.terrain
         pushes = draw_pushes(rng, c.pushes_max_ns, c.push_interval_s, c.success_walk_s)
+        if self.spatial and c.lateral_pushes_max_ns > 0.0:
+            sideways = draw_pushes(
+                rng, c.lateral_pushes_max_ns, c.push_interval_s, c.success_walk_s, sideways=True
+            )
+            pushes = tuple(sorted(pushes + sideways, key=lambda p: p.start_s))
         commands = draw_speed_commands(
             rng, c.speed_command_mps, c.speed_command_interval_s, c.success_walk_s
         )
@@ -312,6 +445,8 @@ class WalkingTask:
         start = conditions.start
         sensors = self.sim.reset(start.q, start.v)
         self.mean_speed.reset(float(sensors.q[0]), start.speed_mps)
+        if self.mean_lateral_speed is not None:
+            self.mean_lateral_speed.reset(float(sensors.q[1]), float(start.v[1]))
         for push in conditions.pushes:
             push.apply(self.sim)
         # The command at t = 0 is the controller's own; the changes come at control ticks.
@@ -325,15 +460,18 @@ class WalkingTask:
         """Run and learn from one trial; append its record to ``progress`` and return it."""
         c = self.config
         weight = c.speed_error_weight_per_mps if c.reward == "speed" else None
-        policy = LearnedPlacement(
-            progress.learner,
-            self.actions,
-            progress.rng,
-            speed_command=bool(c.speed_command_mps),
-            ground_slope=knows_slope(c),
-            speed_error_weight_per_mps=weight,
-            visited=progress.touchdown_states,
-        )
+        if self.spatial:
+            policy = self.plane_policy(progress.learners, progress.rng, progress.touchdown_states)
+        else:
+            policy = LearnedPlacement(
+                progress.learner,
+                self.actions,
+                progress.rng,
+                speed_command=bool(c.speed_command_mps),
+                ground_slope=knows_slope(c),
+                speed_error_weight_per_mps=weight,
+                visited=progress.touchdown_states,
+            )
         episode = self.run_episode(policy, progress.rng)
         failure = episode.failure
         if failure is not None:
@@ -352,6 +490,34 @@ class WalkingTask:
         progress.records.append(record)
         return record
 
+    def plane_policy(
+        self,
+        learners: list[QLearner],
+        rng: np.random.Generator | None = None,
+        visited: list[np.ndarray] | None = None,
+    ) -> PlanePlacement:
+        """:func:`plane_policy` of this task's config."""
+        return plane_policy(self.config, learners, rng, visited)
+
+    def start_touchdown(self, start: Start, params) -> TouchdownState:
+        """A 3D start as the touchdown its first decision sees: the stance foot under its hip,
+        the body moving at the start's speed and sway."""
+        half = self.controller_3d.hip_half_m
+        side = 1.0 if start.first_swing == "left" else -1.0
+        return TouchdownState(
+            t_s=0.0,
+            hip_speed_mps=start.speed_mps,
+            hip_height_m=params.hip_height_m,
+            landed_ankle_ahead_of_hip_m=0.0,
+            step_length_m=0.0,
+            last_stance_time_s=0.4,
+            desired_speed_mps=params.desired_speed_mps,
+            step_mean_speed_mps=start.speed_mps,
+            hip_lateral_speed_mps=float(start.v[1]),
+            landed_ankle_left_of_hip_m=-side * half,
+            swing_hip_left_of_hip_m=side * half,
+        )
+
     def run_episode(self, policy: FootPlacementPolicy, rng: np.random.Generator) -> Episode:
         """Draw the conditions (start, terrain, ...) from ``rng`` and walk ``policy`` until a
         failure or ``success_walk_s``.
@@ -368,6 +534,8 @@ class WalkingTask:
             first = conditions.speed_commands[0].speed_mps
             params = with_speed(params, first)
             observation = replace(observation, desired_speed_mps=first)
+        if self.spatial:
+            return self._run_episode_3d(policy, conditions, params)
         known_slope = None
         if knows_slope(self.config):
             known_slope = conditions.terrain.slope_rad
@@ -390,6 +558,24 @@ class WalkingTask:
         distance_m = float(self.sim.sensors.q[0]) - x0
         return Episode(start, walk_s, failure, int(controller.steps), distance_m)
 
+    def _run_episode_3d(
+        self, policy: FootPlacementPolicy, conditions: TrialConditions, params
+    ) -> Episode:
+        """:meth:`run_episode` of a 3D robot: the one controller, given this walk's policy."""
+        start = conditions.start
+        controller = self.controller_3d
+        controller.params = params
+        controller.placement = policy
+        start_trial = getattr(policy, "start_trial", None)
+        if start_trial is not None:
+            start_trial(self.start_touchdown(start, params))
+        sensors = self.begin(conditions)
+        controller.reset(0.0, first_swing=start.first_swing)
+        x0 = float(sensors.q[0])
+        walk_s, failure = self._walk(controller, sensors)
+        distance_m = float(self.sim.sensors.q[0]) - x0
+        return Episode(start, walk_s, failure, int(controller.steps), distance_m)
+
     def _walk(self, controller: TurkeyWalking, sensors) -> tuple[float, Failure | None]:
         """Tick until a failure or ``success_walk_s``; return the time walked and the failure."""
         period = self.sim.control_period_s
@@ -397,6 +583,10 @@ class WalkingTask:
         check = self.check
         low, high = check.low_mps, check.high_mps
         control, step, mean_speed = controller.control, self.sim.step, self.mean_speed.update
+        lateral = self.mean_lateral_speed
+        lateral_speed = lateral.update if lateral is not None else None
+        if lateral is not None:
+            lateral_low, lateral_high = check.lateral_low_mps, check.lateral_high_mps
         steps_seen, last_touchdown_s = 0, 0.0
         changes = iter(self._speed_changes)
         change_tick, change_mps = next(changes, (-1, 0.0))
@@ -413,6 +603,10 @@ class WalkingTask:
             speed = mean_speed(sensors.q[0])
             if not low < speed < high:
                 return t, check.speed(speed)
+            if lateral_speed is not None:
+                vy = lateral_speed(sensors.q[1])
+                if not lateral_low < vy < lateral_high:
+                    return t, check.lateral_speed(vy)
             if tick % CHECK_EVERY_TICKS == 0:
                 if controller.steps != steps_seen:
                     steps_seen, last_touchdown_s = controller.steps, t
@@ -437,6 +631,49 @@ def learn(
         if on_trial is not None:
             on_trial(progress)
     return progress
+
+
+def plane_policy(
+    config: TWRLConfig,
+    learners: list[QLearner],
+    rng: np.random.Generator | None = None,
+    visited: list[np.ndarray] | None = None,
+) -> PlanePlacement:
+    """A 3D robot's placement by ``learners`` (in the order of :func:`agent_names`): learning,
+    its ties and exploration drawn from ``rng``, or frozen greedy when ``rng`` is None
+    (:class:`~biped.tasks.frozen.FrozenPolicy`). The first agent's touchdown states are
+    appended to ``visited``."""
+    names = agent_names(config)
+    if len(learners) != len(names):
+        raise ValueError(f"learn_planes {config.learn_planes!r} needs {len(names)} learners")
+    sagittal_actions, lateral = action_set(config), frontal_action_set(config)
+    roll = config.frontal_roll_state
+    parts = []
+    for i, (name, learner) in enumerate(zip(names, learners, strict=True)):
+        if name == "sagittal":
+            actions, observe, swing_of = sagittal_actions, None, None
+        elif name == "frontal":
+            actions, observe, swing_of = lateral, frontal_observer(roll), lateral.swing
+        else:
+            actions = _JointActions(sagittal_actions.n_actions * lateral.n_actions)
+            observe, swing_of = joint_observer(roll), joint_swing(sagittal_actions, lateral)
+        if rng is None:
+            part = FrozenPolicy(learner, actions, observe=observe, swing_of=swing_of)
+        else:
+            first = visited if i == 0 else None
+            part = LearnedPlacement(
+                learner, actions, rng, visited=first, observe=observe, swing_of=swing_of
+            )
+        parts.append(part)
+    return plane_placement(config.learn_planes, parts)
+
+
+@dataclass(frozen=True)
+class _JointActions:
+    """What a joint agent's policy needs of its action set: the count (its swings come from
+    :func:`~biped.tasks.planes.joint_swing`)."""
+
+    n_actions: int
 
 
 def learned_placement(

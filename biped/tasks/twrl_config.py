@@ -15,6 +15,8 @@ from biped.dynamics.mujoco_engine import ENGINES
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
 from biped.learning.approximator import check_weight_count
+from biped.robots.registry import SPECS
+from biped.robots.specs import M2Spec
 from biped.tasks.actions import LEARN_MODES, grid, make_action_set
 from biped.tasks.conditions import MAX_PUSH_NS
 from biped.tasks.failure import SPEED_WINDOW_MPS
@@ -36,7 +38,44 @@ _TUPLE_LENGTHS = {
     "table_cells": 3,
     "cmac_tile_width": 3,
     "grbf_centres": 3,
+    "lateral_range_m": 3,
+    "frontal_state_lower": 2,
+    "frontal_state_upper": 2,
+    "frontal_table_cells": 2,
+    "frontal_cmac_tile_width": 2,
+    "frontal_grbf_centres": 2,
+    "lateral_speed_window_mps": 2,
+    "random_sway_range_mps": 2,
 }
+
+#: What a 3D robot learns (``TWRLConfig.learn_planes``): the sagittal placement (the lateral by
+#: the reference M2 rule), the frontal one (the sagittal by Raibert's rule), both as two agents,
+#: or both as one agent over the joint state and the product of the action sets. A planar robot
+#: learns "sagittal".
+LEARN_PLANES = ("sagittal", "frontal", "both", "joint")
+#: The fields only a 3D robot reads: :meth:`TWRLConfig.to_dict` leaves them out for a planar
+#: robot, so that a planar run's record is what it was before they existed.
+FIELDS_3D = (
+    "learn_planes",
+    "lateral_range_m",
+    "frontal_state_lower",
+    "frontal_state_upper",
+    "frontal_table_cells",
+    "frontal_cmac_tile_width",
+    "frontal_roll_state",
+    "frontal_grbf_centres",
+    "lateral_speed_window_mps",
+    "max_tilt_rad",
+    "lateral_pushes_max_ns",
+    "start_sway_mps",
+    "random_sway_range_mps",
+)
+
+
+def is_3d(robot: str) -> bool:
+    """Whether the registered robot ``robot`` is a 3D one (M2's structure)."""
+    spec = SPECS.get(robot)
+    return spec is not None and issubclass(spec, M2Spec)
 
 
 @dataclass(frozen=True)
@@ -141,6 +180,36 @@ class TWRLConfig:
         (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's own contact with
         parameters derived from our ground). A run learned on one and evaluated on the other
         is the sim-to-sim transfer (``biped evaluate RUN --engine``).
+
+    The fields below are a 3D robot's (M2's); a planar robot ignores them and must keep
+    ``learn_planes`` "sagittal" (:mod:`biped.tasks.frontal` has the frontal state and actions).
+
+    learn_planes : str
+        One of :data:`LEARN_PLANES`.
+    lateral_range_m : tuple of float
+        (low, high, step) of the learned lateral end positions of the swing ankle, outward of the
+        body origin towards the swing leg's side (m): M2's hips are 0.092 m out.
+    frontal_state_lower, frontal_state_upper : tuple of float
+        The frontal agent's state box: lateral hip speed towards the swing side (m/s), landed
+        ankle towards the swing side of the hip (m).
+    frontal_table_cells, frontal_cmac_tile_width, frontal_grbf_centres : tuple
+        The frontal agent's resolutions, as ``table_cells`` and the others for the sagittal.
+    frontal_roll_state : bool
+        The frontal state has the body roll towards the swing side (rad) as a third component
+        (box +-``FRONTAL_ROLL_MAX_RAD`` of :mod:`biped.tasks.frontal`).
+    lateral_speed_window_mps : tuple of float
+        The open interval the mean lateral hip speed must stay in (m/s); outside it is a
+        failure of kind "speed".
+    max_tilt_rad : float
+        A body rolled or pitched further than this has fallen (rad).
+    lateral_pushes_max_ns : float
+        Sideways pushes on the trunk, impulses uniform in +-this (N s) at the intervals of
+        ``push_interval_s``, drawn after the forward ones; 0 for none.
+    start_sway_mps : float
+        Lateral speed of the fixed start towards its first stance foot (m/s).
+    random_sway_range_mps : tuple of float
+        (low, high) of the random start's uniform lateral speed towards its first stance foot
+        (m/s); the random start also draws which foot stands first.
     """
 
     robot: str = "spring-flamingo"
@@ -182,6 +251,19 @@ class TWRLConfig:
     terrain_knowledge: str = "none"
     slope_tile_width_rad: float = 0.1
     engine: str = "ours"
+    learn_planes: str = "sagittal"
+    lateral_range_m: tuple[float, float, float] = (0.0, 0.24, 0.02)
+    frontal_state_lower: tuple[float, float] = (-0.6, -0.35)
+    frontal_state_upper: tuple[float, float] = (0.6, 0.05)
+    frontal_table_cells: tuple[int, int] = (2, 2)
+    frontal_cmac_tile_width: tuple[float, float] = (0.6, 0.2)
+    frontal_roll_state: bool = False
+    frontal_grbf_centres: tuple[int, int] = (3, 3)
+    lateral_speed_window_mps: tuple[float, float] = (-0.6, 0.6)
+    max_tilt_rad: float = 0.5
+    lateral_pushes_max_ns: float = 0.0
+    start_sway_mps: float = 0.15
+    random_sway_range_mps: tuple[float, float] = (0.0, 0.3)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -196,10 +278,12 @@ class TWRLConfig:
         _check_size(self)
 
     def to_dict(self) -> dict:
-        """JSON-ready: tuples as lists."""
+        """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`."""
+        skip = () if is_3d(self.robot) else FIELDS_3D
         return {
             f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
             for f in fields(self)
+            if f.name not in skip
         }
 
     @classmethod
@@ -214,6 +298,18 @@ class TWRLConfig:
     def replace(self, **changes: object) -> TWRLConfig:
         """A copy with ``changes`` (validated)."""
         return dataclasses.replace(self, **changes)
+
+
+#: What the TW-RL task of a 3D robot changes from :class:`TWRLConfig`'s defaults
+#: (:func:`task_defaults`): both planes learned, as two agents, and sideways pushes, without
+#: which a constant lateral placement already walks (docs/learning.md).
+TASK_DEFAULTS_3D = {"learn_planes": "both", "lateral_pushes_max_ns": 5.0}
+
+
+def task_defaults(robot: str) -> TWRLConfig:
+    """The default learning task of robot ``robot``: :class:`TWRLConfig`'s defaults, with
+    :data:`TASK_DEFAULTS_3D` for a 3D robot."""
+    return TWRLConfig(robot=robot, **(TASK_DEFAULTS_3D if is_3d(robot) else {}))
 
 
 def _fail(name: str, rule: str, value: object) -> None:
@@ -238,7 +334,11 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("engine", f"must be one of {', '.join(ENGINES)}", c.engine)
     if c.learn not in LEARN_MODES:
         _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
-    for name in ("ankle_control", "random_start"):
+    if c.learn_planes not in LEARN_PLANES:
+        _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
+    if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
+        _fail("learn_planes", "must be 'sagittal' for a planar robot", c.learn_planes)
+    for name in ("ankle_control", "random_start", "frontal_roll_state"):
         if not isinstance(getattr(c, name), bool):
             _fail(name, "must be true or false", getattr(c, name))
     if not isinstance(c.robot, str) or not c.robot:
@@ -263,6 +363,7 @@ def _check_numbers(c: TWRLConfig) -> None:
         "min_hip_height_m",
         "speed_averaging_s",
         "slope_tile_width_rad",
+        "max_tilt_rad",
     )
     for name in positive:
         if not (_is_number(getattr(c, name)) and getattr(c, name) > 0.0):
@@ -273,6 +374,7 @@ def _check_numbers(c: TWRLConfig) -> None:
         "fixed_end_m",
         "pushes_max_ns",
         "speed_error_weight_per_mps",
+        "start_sway_mps",
     )
     for name in finite:
         if not _is_number(getattr(c, name)):
@@ -321,8 +423,33 @@ def _check_ranges(c: TWRLConfig) -> None:
         _fail("cmac_tile_width", "must be positive", c.cmac_tile_width)
     if not all(lo < hi for lo, hi in zip(c.state_lower, c.state_upper, strict=True)):
         _fail("state_upper", f"must exceed state_lower {c.state_lower} everywhere", c.state_upper)
-    if not 0.0 <= c.pushes_max_ns <= MAX_PUSH_NS:
-        _fail("pushes_max_ns", f"must be in [0, {MAX_PUSH_NS:g}] N s", c.pushes_max_ns)
+    for name in ("pushes_max_ns", "lateral_pushes_max_ns"):
+        if not 0.0 <= getattr(c, name) <= MAX_PUSH_NS:
+            _fail(name, f"must be in [0, {MAX_PUSH_NS:g}] N s", getattr(c, name))
+    for name in ("frontal_table_cells", "frontal_grbf_centres"):
+        value = getattr(c, name)
+        if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in value):
+            _fail(name, "must be positive integers", value)
+    if not all(x > 0.0 for x in c.frontal_cmac_tile_width):
+        _fail("frontal_cmac_tile_width", "must be positive", c.frontal_cmac_tile_width)
+    lower, upper = c.frontal_state_lower, c.frontal_state_upper
+    if not all(lo < hi for lo, hi in zip(lower, upper, strict=True)):
+        _fail("frontal_state_upper", f"must exceed frontal_state_lower {lower}", upper)
+    low, high = c.lateral_speed_window_mps
+    if not low < 0.0 < high:
+        _fail(
+            "lateral_speed_window_mps", "must be (low, high) with low < 0 < high (m/s)", (low, high)
+        )
+    low, high = c.random_sway_range_mps
+    if not -MAX_SPEED_MPS <= low <= high <= MAX_SPEED_MPS:
+        _fail(
+            "random_sway_range_mps",
+            f"must be (low, high) with -{MAX_SPEED_MPS:g} <= low <= high <= {MAX_SPEED_MPS:g} m/s",
+            (low, high),
+        )
+    if not c.max_tilt_rad < math.pi / 2.0:
+        _fail("max_tilt_rad", "must be in (0, pi/2) rad", c.max_tilt_rad)
+    grid("TWRLConfig.lateral_range_m", *c.lateral_range_m)
     for name in ("push_interval_s", "speed_command_interval_s"):
         low, high = getattr(c, name)
         if not 0.0 < low <= high:
@@ -358,5 +485,26 @@ def _check_size(c: TWRLConfig) -> None:
         what, n_features, remedy = "cmac_tile_width", c.cmac_tilings * tiles, "widen the tiles"
     try:
         check_weight_count(what, n_features, actions.n_actions, remedy)
+        if is_3d(c.robot) and c.learn_planes != "sagittal":
+            n_lateral = len(grid("lateral_range_m", *c.lateral_range_m))
+            if c.approximator == "table":
+                what, frontal = "frontal_table_cells", math.prod(c.frontal_table_cells)
+            elif c.approximator == "grbf":
+                what, frontal = "frontal_grbf_centres", math.prod(c.frontal_grbf_centres)
+            else:
+                box = zip(
+                    c.frontal_state_lower, c.frontal_state_upper, c.frontal_cmac_tile_width,
+                    strict=True,
+                )  # fmt: skip
+                frontal = c.cmac_tilings * math.prod(
+                    math.ceil(min((hi - lo) / w, 2.0**62)) + 1 for lo, hi, w in box
+                )
+                what = "frontal_cmac_tile_width"
+            if c.learn_planes == "joint":
+                check_weight_count(
+                    what, n_features * frontal, actions.n_actions * n_lateral, remedy
+                )
+            else:
+                check_weight_count(what, frontal, n_lateral, remedy)
     except ValueError as err:
         raise ValueError(f"TWRLConfig.{err}") from None

@@ -1,0 +1,219 @@
+"""A 3D robot's foot placement in two planes, each by a learned agent or by a rule.
+
+:class:`PlanePlacement` is the :class:`~biped.control.placement.FootPlacementPolicy` that a 3D
+learning task hands to :class:`~biped.control.turkey3d.TurkeyWalking3D`. At each touchdown it
+asks its sagittal part for the end position ahead of the hip and the swing time, and its frontal
+part for the lateral end position, each part reading its own plane of the
+:class:`~biped.control.placement.TouchdownState` (the planes decoupled, as the seed assumes), or
+one joint agent for both. What is learned is ``TWRLConfig.learn_planes``:
+
+==============  =================================  ==========================================
+learn_planes    sagittal part                      frontal part
+==============  =================================  ==========================================
+``sagittal``    agent (the planar robot's task)    the reference M2 rule, followed
+``frontal``     Raibert's rule, followed           agent (:mod:`biped.tasks.frontal`)
+``both``        agent                              a second agent
+``joint``       one agent over both states and the product of both action sets
+==============  =================================  ==========================================
+
+An agent decides once per touchdown and its decision holds through the swing; a rule is the
+3D preset's (:func:`~biped.control.presets.placement_policy_3d`), which follows the body through
+the swing: decided once at a touchdown, the presets fell within 2 to 4 s (see there). When a part
+is a rule, the placement is a :class:`FollowingPlanePlacement`, asked again at every tick.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+
+import numpy as np
+
+from biped.control.lateral_placement import LateralRule
+from biped.control.placement import FootPlacementPolicy, SwingParameters, TouchdownState
+from biped.control.presets import placement_policy_3d
+from biped.tasks.actions import ActionSet
+from biped.tasks.frontal import LateralActions, frontal_vector
+from biped.tasks.observation import Observation
+
+#: The agents each ``learn_planes`` learns, in the order of a run's learners.
+PLANE_AGENTS = {
+    "sagittal": ("sagittal",),
+    "frontal": ("frontal",),
+    "both": ("sagittal", "frontal"),
+    "joint": ("joint",),
+}
+
+
+def sagittal_rule() -> FootPlacementPolicy:
+    """Raibert's sagittal rule of the 3D preset ``raibert`` (a fresh one: it sums step errors)."""
+    return placement_policy_3d("raibert").sagittal
+
+
+def lateral_rule() -> LateralRule:
+    """The reference M2 lateral rule of the 3D preset ``m2-reference``."""
+    return placement_policy_3d("m2-reference").lateral
+
+
+def sagittal_vector(state: TouchdownState) -> np.ndarray:
+    """The sagittal agent's state: the seed's three numbers (:class:`Observation`)."""
+    return Observation.from_touchdown(state).vector()
+
+
+def joint_observer(roll: bool) -> Callable[[TouchdownState], np.ndarray]:
+    """The joint agent's state: the sagittal three numbers, then the frontal ones."""
+
+    def observe(state: TouchdownState) -> np.ndarray:
+        return np.concatenate((sagittal_vector(state), frontal_vector(state, roll)))
+
+    return observe
+
+
+def frontal_observer(roll: bool) -> Callable[[TouchdownState], np.ndarray]:
+    """The frontal agent's state (:func:`~biped.tasks.frontal.frontal_vector`)."""
+
+    def observe(state: TouchdownState) -> np.ndarray:
+        return frontal_vector(state, roll)
+
+    return observe
+
+
+def joint_swing(
+    sagittal: ActionSet, lateral: LateralActions
+) -> Callable[[int, TouchdownState], SwingParameters]:
+    """The swing of a joint action: index ``i_sagittal * n_lateral + i_lateral``."""
+    n_lateral = lateral.n_actions
+
+    def swing_of(action: int, state: TouchdownState) -> SwingParameters:
+        i_sagittal, i_lateral = divmod(int(action), n_lateral)
+        swing = sagittal.swing(i_sagittal)
+        return replace(swing, end_left_of_hip_m=lateral.end_left_of_hip_m(i_lateral, state))
+
+    return swing_of
+
+
+class PlanePlacement:
+    """The sagittal part's swing with the frontal part's lateral end (see the module).
+
+    Parameters
+    ----------
+    sagittal : FootPlacementPolicy
+        Gives the end position ahead of the hip and the swing time (and, with no frontal part,
+        the lateral end too: a joint agent).
+    frontal : FootPlacementPolicy, optional
+        An agent whose swing's ``end_left_of_hip_m`` is the lateral end.
+    lateral_rule : LateralRule, optional
+        A rule for the lateral end instead (not with ``frontal``).
+    """
+
+    def __init__(
+        self,
+        sagittal: FootPlacementPolicy,
+        frontal: FootPlacementPolicy | None = None,
+        lateral_rule: LateralRule | None = None,
+    ) -> None:
+        if frontal is not None and lateral_rule is not None:
+            raise ValueError("PlanePlacement takes a frontal agent or a lateral rule, not both")
+        self.sagittal = sagittal
+        self.frontal = frontal
+        self.lateral_rule = lateral_rule
+        self._held: SwingParameters | None = None
+
+    @property
+    def parts(self) -> tuple:
+        """The sagittal part, then the frontal one if there is one."""
+        return (self.sagittal,) if self.frontal is None else (self.sagittal, self.frontal)
+
+    def start_trial(self, state: TouchdownState) -> None:
+        """The start of a walk as a touchdown: each agent's first state is its view of it."""
+        for part in self.parts:
+            start_state = getattr(part, "start_state", None)
+            if start_state is not None:
+                observe = getattr(part, "observe", None) or sagittal_vector
+                start_state(observe(state))
+
+    def reset(self) -> None:
+        """A new walk: every part forgets its pending step."""
+        for part in self.parts:
+            reset = getattr(part, "reset", None)
+            if reset is not None:
+                reset()
+        self._held = None
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """The next swing: each plane's part decides from the touchdown."""
+        swing = self.sagittal.choose(state)
+        if self.frontal is not None:
+            y = self.frontal.choose(state).end_left_of_hip_m
+            swing = replace(swing, end_left_of_hip_m=y)
+        elif self.lateral_rule is not None:
+            swing = replace(swing, end_left_of_hip_m=self.lateral_rule.end_left_of_hip_m(state))
+        self._held = swing
+        return swing
+
+    def fail(self, kind: str) -> float:
+        """The walk failed: every learning part makes its terminal update; the reward."""
+        reward = 0.0
+        for part in self.parts:
+            fail = getattr(part, "fail", None)
+            if fail is not None:
+                reward = fail(kind)
+        return reward
+
+
+class FollowingPlanePlacement(PlanePlacement):
+    """A :class:`PlanePlacement` whose rule part follows the body through the swing.
+
+    :meth:`update` (asked at every tick for each leg in the air) keeps the agent's decision of
+    the last touchdown and redoes the rule's part for the state now: Raibert's ``follow`` for the
+    sagittal rule, the lateral rule for the frontal one.
+    """
+
+    def update(self, state: TouchdownState) -> SwingParameters:
+        """The swing for the state now: the agent's part held, the rule's part followed."""
+        swing = self._held if self._held is not None else self.choose(state)
+        follow = getattr(self.sagittal, "follow", None)
+        if follow is not None:
+            x = follow(state)
+            swing = replace(
+                swing, end_ahead_of_hip_m=x.end_ahead_of_hip_m, swing_time_s=x.swing_time_s
+            )
+        if self.lateral_rule is not None:
+            swing = replace(swing, end_left_of_hip_m=self.lateral_rule.end_left_of_hip_m(state))
+        return swing
+
+
+def plane_placement(
+    learn_planes: str,
+    parts: Sequence[FootPlacementPolicy],
+) -> PlanePlacement:
+    """The placement of ``learn_planes`` from its agents' policies ``parts`` (learning or
+    frozen, in the order of :data:`PLANE_AGENTS`), with the rules it needs."""
+    names = PLANE_AGENTS.get(learn_planes)
+    if names is None:
+        raise ValueError(
+            f"learn_planes must be one of {', '.join(PLANE_AGENTS)}; got {learn_planes!r}"
+        )
+    if len(parts) != len(names):
+        raise ValueError(f"learn_planes {learn_planes!r} has {len(names)} agents, got {len(parts)}")
+    if learn_planes == "sagittal":
+        return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule())
+    if learn_planes == "frontal":
+        return FollowingPlanePlacement(sagittal_rule(), frontal=parts[0])
+    if learn_planes == "both":
+        return PlanePlacement(parts[0], frontal=parts[1])
+    return PlanePlacement(parts[0])
+
+
+__all__ = [
+    "PLANE_AGENTS",
+    "FollowingPlanePlacement",
+    "PlanePlacement",
+    "frontal_observer",
+    "joint_observer",
+    "joint_swing",
+    "lateral_rule",
+    "plane_placement",
+    "sagittal_rule",
+    "sagittal_vector",
+]
