@@ -13,6 +13,10 @@
 - ``biped evaluate`` of 20 held-out episodes of 100 s (Raibert's rule from random starts, so
   that the episodes differ and nearly all walk the whole 100 s) on two worker processes:
   ``evaluate_20_episodes_wall_s``, the simulated seconds and their ratio.
+- An M2 learning run (issue 10: both planes by two agents, sideways pushes up to 5 N s, the
+  default task of ``biped learn m2``), seed 0, at most :data:`M2_MAX_TRIALS` trials: simulated
+  seconds per wall second against the bar :data:`M2_FLOOR_SIM_OVER_WALL`, and as a ratio to the
+  planar run of the same process.
 
 Run: ``python benchmarks/bench_learning.py`` (one core, two for the evaluation; the first run
 compiles Numba kernels, which is done before anything is timed).
@@ -27,7 +31,7 @@ import time
 from biped.experiments.run import run_learning
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.evaluate import evaluate
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import TWRLConfig, task_defaults
 
 #: Worker processes of the timed evaluation (the issue's bar: under a minute on 2 cores).
 EVALUATION_WORKERS = 2
@@ -82,6 +86,37 @@ def random_slopes_figures(flat_sim_over_wall: float) -> dict:
     }
 
 
+#: The M2 run's bar: simulated seconds per wall second (issue 10).
+M2_FLOOR_SIM_OVER_WALL = 15.0
+#: Trials of the timed M2 run (a bound on the benchmark's time).
+M2_MAX_TRIALS = 30
+
+
+def m2_figures(planar_sim_over_wall: float) -> dict:
+    """Time an M2 learning run of ``biped learn m2``'s default task (see the module)."""
+    config = task_defaults("m2").replace(max_trials=M2_MAX_TRIALS)
+    run_learning(config.replace(max_trials=1, success_walk_s=1.0), 0)  # compile the 3D kernels
+    started, cpu_started = time.perf_counter(), time.process_time()
+    summary = run_learning(config, 0)
+    wall = time.perf_counter() - started
+    cpu = time.process_time() - cpu_started
+    ratio = summary["sim_s"] / wall
+    return {
+        "config": f"M2, both planes as two agents, sideways pushes up to 5 N s, CMAC, seed 0, "
+        f"at most {M2_MAX_TRIALS} trials",
+        "success": summary["success"],
+        "trials": summary["trials"],
+        "wall_s": round(wall, 2),
+        "sim_s": round(summary["sim_s"], 1),
+        "sim_over_wall": round(ratio, 1),
+        "floor_sim_over_wall": M2_FLOOR_SIM_OVER_WALL,
+        "meets_floor": ratio >= M2_FLOOR_SIM_OVER_WALL,
+        "sim_over_wall_vs_planar": round(ratio / planar_sim_over_wall, 3),
+        "cpu_s": round(cpu, 2),
+        "sim_over_cpu": round(summary["sim_s"] / cpu, 1),
+    }
+
+
 def main() -> None:
     """Print the benchmark's JSON."""
     config = TWRLConfig()
@@ -106,6 +141,7 @@ def main() -> None:
             "q_updates": summary["q_updates"],
         },
         "random_slopes_learning_run": slopes,
+        "m2_learning_run": m2_figures(summary["sim_s"] / wall),
         "q_update_us": q_update_us_by_approximator(config),
         "evaluation": evaluation,
         "evaluate_20_episodes_wall_s": evaluation["wall_s"],

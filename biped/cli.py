@@ -703,6 +703,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "success_walk_s": args.success_s,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
+        "lateral_pushes_max_ns": args.lateral_pushes,
         "speed_command_mps": _speed_range(args.speed_command),
         "engine": args.engine,
     }
@@ -968,6 +969,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--pushes", type=float, default=None, metavar="MAX_NS",
         help="push the trunk during every episode, forward or backward, impulses uniform in "
+        "[-MAX_NS, MAX_NS] N s at random times drawn from the episode's stream; default the "
+        "config's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--lateral-pushes", type=float, default=None, metavar="MAX_NS",
+        help="3D robots: push the trunk sideways during every episode, impulses uniform in "
         "[-MAX_NS, MAX_NS] N s at random times drawn from the episode's stream; default the "
         "config's",
     )  # fmt: skip

@@ -143,7 +143,11 @@ def _policy(source: str | dict | list, task: WalkingTask) -> FootPlacementPolicy
 
 def _episode_row(index: int, episode: Episode) -> dict:
     failure = episode.failure
+    frontal = {}
+    if episode.lateral_drift_m is not None:
+        frontal = {"lateral_drift_m": episode.lateral_drift_m, "roll_rms_rad": episode.roll_rms_rad}
     return {
+        **frontal,
         "episode": index,
         "walk_s": episode.walk_s,
         "failure": failure.kind if failure else "",
@@ -236,7 +240,15 @@ def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> 
     walk_s = [r["walk_s"] for r in rows]
     successes = sum(1 for r in rows if r["failure"] == "")
     total_s = sum(walk_s)
+    frontal = {}
+    if rows and "lateral_drift_m" in rows[0]:
+        # A 3D robot's: means over the episodes.
+        frontal = {
+            "mean_lateral_drift_m": sum(r["lateral_drift_m"] for r in rows) / len(rows),
+            "mean_roll_rms_rad": sum(r["roll_rms_rad"] for r in rows) / len(rows),
+        }
     return {
+        **frontal,
         "episodes": len(rows),
         "seed": seed,
         "success_walk_s": config.success_walk_s,

@@ -208,6 +208,16 @@ class FailureCheck3D:
         self.low_mps, self.high_mps = (float(x) for x in speed_window_mps)
         self.lateral_low_mps, self.lateral_high_mps = (float(x) for x in lateral_speed_window_mps)
         self.max_step_interval_s = float(max_step_interval_s)
+        self.reset_measures()
+
+    def reset_measures(self) -> None:
+        """Forget the roll of the checks so far (a new walk)."""
+        self.n_checks = 0
+        self.roll_sq = 0.0
+
+    def roll_rms_rad(self) -> float:
+        """RMS of the body roll over the posture checks since :meth:`reset_measures` (rad)."""
+        return math.sqrt(self.roll_sq / self.n_checks) if self.n_checks else 0.0
 
     speed = FailureCheck.speed
     body_contact = FailureCheck.body_contact
@@ -231,6 +241,8 @@ class FailureCheck3D:
         if above < self.min_hip_height_m:
             return Failure("fall", f"hip height {above:.3f} m below {self.min_hip_height_m} m")
         roll, pitch, _ = base_rpy(q, 3)
+        self.n_checks += 1
+        self.roll_sq += roll * roll
         if abs(roll) > self.max_tilt_rad or abs(pitch) > self.max_tilt_rad:
             return Failure(
                 "fall",

@@ -84,6 +84,10 @@ class Episode:
         Touchdowns.
     distance_m : float
         Forward distance of the hip (m).
+    lateral_drift_m : float or None
+        A 3D robot's sideways distance of the body origin from its start, at the end (m).
+    roll_rms_rad : float or None
+        A 3D robot's body roll RMS over the walk's posture checks (rad).
     """
 
     start: Start
@@ -91,6 +95,8 @@ class Episode:
     failure: Failure | None
     steps: int
     distance_m: float
+    lateral_drift_m: float | None = None
+    roll_rms_rad: float | None = None
 
 
 @dataclass(frozen=True)
@@ -571,10 +577,19 @@ class WalkingTask:
             start_trial(self.start_touchdown(start, params))
         sensors = self.begin(conditions)
         controller.reset(0.0, first_swing=start.first_swing)
-        x0 = float(sensors.q[0])
+        self.check.reset_measures()
+        x0, y0 = float(sensors.q[0]), float(sensors.q[1])
         walk_s, failure = self._walk(controller, sensors)
-        distance_m = float(self.sim.sensors.q[0]) - x0
-        return Episode(start, walk_s, failure, int(controller.steps), distance_m)
+        end = self.sim.sensors.q
+        return Episode(
+            start,
+            walk_s,
+            failure,
+            int(controller.steps),
+            float(end[0]) - x0,
+            abs(float(end[1]) - y0),
+            self.check.roll_rms_rad(),
+        )
 
     def _walk(self, controller: TurkeyWalking, sensors) -> tuple[float, Failure | None]:
         """Tick until a failure or ``success_walk_s``; return the time walked and the failure."""

@@ -252,7 +252,7 @@ class TWRLConfig:
     slope_tile_width_rad: float = 0.1
     engine: str = "ours"
     learn_planes: str = "sagittal"
-    lateral_range_m: tuple[float, float, float] = (0.0, 0.24, 0.02)
+    lateral_range_m: tuple[float, float, float] = (0.04, 0.16, 0.02)
     frontal_state_lower: tuple[float, float] = (-0.6, -0.35)
     frontal_state_upper: tuple[float, float] = (0.6, 0.05)
     frontal_table_cells: tuple[int, int] = (2, 2)
@@ -426,6 +426,8 @@ def _check_ranges(c: TWRLConfig) -> None:
     for name in ("pushes_max_ns", "lateral_pushes_max_ns"):
         if not 0.0 <= getattr(c, name) <= MAX_PUSH_NS:
             _fail(name, f"must be in [0, {MAX_PUSH_NS:g}] N s", getattr(c, name))
+    if c.lateral_pushes_max_ns > 0.0 and isinstance(c.robot, str) and not is_3d(c.robot):
+        _fail("lateral_pushes_max_ns", "must be 0 for a planar robot", c.lateral_pushes_max_ns)
     for name in ("frontal_table_cells", "frontal_grbf_centres"):
         value = getattr(c, name)
         if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in value):

@@ -1,0 +1,201 @@
+"""TW-RL on a 3D robot: the frontal state and actions, the two-plane placement, the 3D failure
+checks, the config's 3D fields, and seeded learning on M2."""
+
+import math
+
+import numpy as np
+import pytest
+
+from biped.control.placement import FixedPlacement, RaibertPlacement, TouchdownState
+from biped.dynamics.terrain import flat
+from biped.tasks.failure import FailureCheck3D
+from biped.tasks.frontal import OutwardLateral, frontal_vector, lateral_actions, swing_side
+from biped.tasks.planes import FollowingPlanePlacement, PlanePlacement, plane_placement
+from biped.tasks.starts import start_3d
+from biped.tasks.twrl import (
+    WalkingTask,
+    agent_names,
+    learn,
+    new_learners,
+    new_progress,
+    plane_policy,
+)
+from biped.tasks.twrl_config import FIELDS_3D, TWRLConfig, task_defaults
+
+
+def _touchdown(side: float, vy: float, stance_y: float, roll: float = 0.0) -> TouchdownState:
+    """A touchdown before a swing of ``side`` (+1 left), mirrored by ``side``."""
+    return TouchdownState(
+        t_s=1.0,
+        hip_speed_mps=0.5,
+        hip_height_m=0.92,
+        landed_ankle_ahead_of_hip_m=0.05,
+        step_length_m=0.2,
+        last_stance_time_s=0.4,
+        desired_speed_mps=0.5,
+        hip_lateral_speed_mps=side * vy,
+        landed_ankle_left_of_hip_m=side * stance_y,
+        swing_hip_left_of_hip_m=side * 0.092,
+        body_roll_rad=side * roll,
+    )
+
+
+def test_the_frontal_state_of_mirror_touchdowns_is_one_state():
+    left, right = _touchdown(1.0, -0.2, -0.11, 0.03), _touchdown(-1.0, -0.2, -0.11, 0.03)
+    assert swing_side(left) == 1.0 and swing_side(right) == -1.0
+    np.testing.assert_array_equal(frontal_vector(left, roll=True), [-0.2, -0.11, 0.03])
+    np.testing.assert_array_equal(frontal_vector(right, roll=True), frontal_vector(left, True))
+    assert frontal_vector(left).shape == (2,)
+
+
+def test_a_lateral_action_lands_outward_on_the_swing_side():
+    actions = lateral_actions((0.0, 0.24, 0.02), 0.35)
+    assert actions.n_actions == 13
+    i = actions.outward_m.index(0.1)
+    assert actions.swing(i, _touchdown(1.0, 0.0, -0.1)).end_left_of_hip_m == 0.1
+    assert actions.swing(i, _touchdown(-1.0, 0.0, -0.1)).end_left_of_hip_m == -0.1
+    assert OutwardLateral(0.1).end_left_of_hip_m(_touchdown(-1.0, 0.0, -0.1)) == -0.1
+
+
+def test_the_plane_placement_takes_each_plane_from_its_part():
+    td = _touchdown(1.0, 0.1, -0.1)
+    placement = PlanePlacement(FixedPlacement(0.17, 0.3), lateral_rule=OutwardLateral(0.12))
+    swing = placement.choose(td)
+    assert (swing.end_ahead_of_hip_m, swing.swing_time_s, swing.end_left_of_hip_m) == (
+        0.17,
+        0.3,
+        0.12,
+    )
+    with pytest.raises(ValueError, match="not both"):
+        PlanePlacement(FixedPlacement(), FixedPlacement(), OutwardLateral(0.1))
+
+
+def test_a_following_placement_holds_the_agent_and_follows_the_rule():
+    """The sagittal rule is Raibert's ``follow`` for the state now; the lateral end is the one
+    decided at the touchdown, whatever the state does after it."""
+    rule = RaibertPlacement(gain_s=0.15, stance_time_s=0.4, min_end_m=-0.1, max_end_m=0.4)
+    frontal = PlanePlacement(FixedPlacement(0.0, 0.35), lateral_rule=OutwardLateral(0.14))
+    placement = FollowingPlanePlacement(rule, frontal=frontal)
+    placement.choose(_touchdown(1.0, 0.1, -0.1))
+    later = _touchdown(1.0, -0.3, -0.05)
+    later = TouchdownState(**{**later.__dict__, "hip_speed_mps": 0.8})
+    swing = placement.update(later)
+    assert swing.end_left_of_hip_m == 0.14
+    assert swing.end_ahead_of_hip_m == rule.follow(later).end_ahead_of_hip_m
+    assert swing.end_ahead_of_hip_m == pytest.approx(0.8 * 0.4 / 2 + 0.15 * 0.3)
+
+
+def test_each_learn_planes_has_its_agents_and_partners():
+    m2 = task_defaults("m2")
+    assert m2.learn_planes == "both" and m2.lateral_pushes_max_ns > 0.0
+    expected = {
+        "sagittal": (("sagittal",), FollowingPlanePlacement, 11),
+        "frontal": (("frontal",), FollowingPlanePlacement, 7),
+        "both": (("sagittal", "frontal"), PlanePlacement, 11),
+        "joint": (("joint",), PlanePlacement, 11 * 7),
+    }
+    for planes, (names, kind, n_first) in expected.items():
+        config = m2.replace(learn_planes=planes)
+        assert agent_names(config) == names
+        learners = new_learners(config)
+        assert learners[0].n_actions == n_first
+        assert type(plane_policy(config, learners)) is kind
+    joint = new_learners(m2.replace(learn_planes="joint"))[0]
+    assert joint.approximator.dim == 5
+    with pytest.raises(ValueError, match="agents"):
+        plane_placement("both", [FixedPlacement()])
+
+
+def test_the_config_refuses_bad_3d_fields_by_name():
+    with pytest.raises(ValueError, match="learn_planes"):
+        TWRLConfig(robot="m2", learn_planes="diagonal")
+    with pytest.raises(ValueError, match="learn_planes.*planar"):
+        TWRLConfig(learn_planes="frontal")
+    with pytest.raises(ValueError, match="lateral_speed_window_mps"):
+        TWRLConfig(robot="m2", lateral_speed_window_mps=(0.1, 0.6))
+    with pytest.raises(ValueError, match="max_tilt_rad"):
+        TWRLConfig(robot="m2", max_tilt_rad=2.0)
+    with pytest.raises(ValueError, match="lateral_pushes_max_ns"):
+        TWRLConfig(robot="m2", lateral_pushes_max_ns=-1.0)
+
+
+def test_a_planar_record_has_no_3d_fields_and_a_3d_one_round_trips():
+    planar = TWRLConfig().to_dict()
+    assert not set(FIELDS_3D) & set(planar)
+    assert TWRLConfig.from_dict(planar) == TWRLConfig()
+    m2 = task_defaults("m2").replace(learn_planes="joint", frontal_roll_state=True)
+    assert set(FIELDS_3D) <= set(m2.to_dict())
+    assert TWRLConfig.from_dict(m2.to_dict()) == m2
+
+
+def test_the_3d_failure_checks(m2):
+    check = FailureCheck3D(flat(), min_hip_height_m=0.5, max_tilt_rad=0.5)
+    start = start_3d(m2, 0.4, 0.15, "left", 0.92)
+    assert check.posture(start.q) is None
+    low = start.q.copy()
+    low[2] = 0.45
+    assert check.posture(low).kind == "fall"
+    tipped = start.q.copy()
+    # A roll of 0.6 rad about x: quaternion (x, y, z, w) = (sin 0.3, 0, 0, cos 0.3).
+    tipped[3:7] = [math.sin(0.3), 0.0, 0.0, math.cos(0.3)]
+    assert check.posture(tipped).kind == "fall"
+    assert "roll 0.60" in check.posture(tipped).reason
+    assert check.lateral_speed(0.59) is None
+    assert check.lateral_speed(-0.61).kind == "speed"
+    assert check.speed(1.31).kind == "speed"
+
+
+def test_the_3d_start_moves_towards_its_first_stance_foot(m2):
+    start = start_3d(m2, 0.4, 0.15, "right", 0.92)
+    assert start.first_swing == "left"
+    assert start.v[0] == 0.4 and start.v[1] == -0.15 and start.sway_mps == 0.15
+
+
+#: M2's default task with a shorter success time: two agents from zero knowledge, through
+#: sideways pushes up to 5 N s.
+QUICK = task_defaults("m2").replace(success_walk_s=20.0, max_trials=30)
+
+
+def test_m2_learns_both_planes_from_zero_knowledge_seeded():
+    """Seed 0: the two agents walk 20 s, through the pushes, within 30 trials (measured: 22);
+    the first trial fails (zero knowledge is no walking)."""
+    task = WalkingTask(QUICK)
+    progress = learn(task, new_progress(QUICK, 0))
+    assert progress.succeeded
+    assert progress.records[0].failure != ""
+    assert progress.frontal_learner is not None and progress.frontal_learner.n_updates > 0
+    assert progress.learner.n_updates > 0
+
+
+def test_an_interrupted_m2_run_resumes_to_the_same_agents(tmp_path):
+    """Both agents, the generator and the records are in the checkpoint: 2 trials, stopped,
+    then resumed to 4, end as 4 trials without a stop, bit for bit."""
+    from biped.experiments.checkpoint import load_checkpoint
+    from biped.experiments.run import run_learning
+
+    config = QUICK.replace(max_trials=4)
+    whole = run_learning(config, 3, tmp_path / "whole")
+    run_learning(config, 3, tmp_path / "cut", stop_after_trials=2)
+    resumed = run_learning(config, 3, tmp_path / "cut")
+    assert resumed["walk_s_per_trial"] == whole["walk_s_per_trial"]
+    a = load_checkpoint(tmp_path / "whole" / "checkpoint.npz").progress
+    b = load_checkpoint(tmp_path / "cut" / "checkpoint.npz").progress
+    assert len(a.learners) == len(b.learners) == 2
+    for x, y in zip(a.learners, b.learners, strict=True):
+        for key, value in x.state_dict().items():
+            np.testing.assert_array_equal(value, y.state_dict()[key])
+
+
+def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
+    """``biped walk m2 --controller learned``'s controller: the run's agents, frozen, in 3D."""
+    from biped.control.turkey3d import TurkeyWalking3D
+    from biped.experiments.learn_command import learned_controller
+    from biped.experiments.run import run_learning
+    from biped.tasks.walking import walk
+
+    run_learning(QUICK.replace(max_trials=1), 0, tmp_path / "run")
+    controller = learned_controller(m2, tmp_path / "run" / "checkpoint.npz", 0.5)
+    assert isinstance(controller, TurkeyWalking3D)
+    assert type(controller.placement) is PlanePlacement
+    result = walk(m2, controller, 0.5)
+    assert result.walked_s == 0.5 and result.steps >= 1
