@@ -53,7 +53,8 @@ def config_hash(config: TWRLConfig) -> str:
 
     The fields of :data:`NAMED_FIELDS` are left out: the readable part of the name shows them.
     """
-    defaults = TWRLConfig().to_dict()
+    # The defaults of the same robot: a 3D robot's record has fields a planar one leaves out.
+    defaults = TWRLConfig(robot=config.robot).to_dict()
     changed = {
         name: value
         for name, value in config.to_dict().items()

@@ -16,7 +16,7 @@ from biped.experiments.run_dir import (
     config_hash,
     default_run_dir,
 )
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import FIELDS_3D, TWRLConfig
 
 ONE_TRIAL = TWRLConfig(max_trials=1, success_walk_s=2.0)
 
@@ -45,6 +45,15 @@ def _a_different_value(name: str, value):
         "speed_command_mps": (0.3, 0.9),
         "reward": "speed",
         "terrain_knowledge": "local-slope",
+        "learn_planes": "frontal",
+        "lateral_range_m": (0.06, 0.16, 0.02),
+        "frontal_state_lower": (-0.5, -0.35),
+        "frontal_state_upper": (0.5, 0.05),
+        "frontal_table_cells": (3, 2),
+        "frontal_grbf_centres": (4, 3),
+        "lateral_speed_window_mps": (-0.5, 0.5),
+        "random_sway_range_mps": (0.0, 0.2),
+        "lateral_pushes_max_ns": 3.0,
     }
     if name in special:
         return special[name]
@@ -62,11 +71,25 @@ def _a_different_value(name: str, value):
 def test_the_all_defaults_name_is_the_readmes_and_any_change_gets_its_own_name():
     assert str(default_run_dir(TWRLConfig(), 0)) == "runs/spring-flamingo_cmac_end-position_seed0"
     names = {default_run_dir(TWRLConfig(), 0)}
-    for f in dataclasses.fields(TWRLConfig):
+    planar = [f for f in dataclasses.fields(TWRLConfig) if f.name not in FIELDS_3D]
+    for f in planar:
         config = TWRLConfig().replace(**{f.name: _a_different_value(f.name, f.default)})
         names.add(default_run_dir(config, 0))
     names.add(default_run_dir(TWRLConfig(), 1))
-    assert len(names) == len(dataclasses.fields(TWRLConfig)) + 2  # every change, a new name
+    assert len(names) == len(planar) + 2  # every change, a new name
+
+
+def test_every_3d_field_changes_a_3d_run_s_name_and_no_planar_one():
+    m2 = TWRLConfig(robot="m2")
+    names = {default_run_dir(m2, 0)}
+    for name in FIELDS_3D:
+        names.add(
+            default_run_dir(m2.replace(**{name: _a_different_value(name, getattr(m2, name))}), 0)
+        )
+    assert len(names) == len(FIELDS_3D) + 1
+    # A planar robot ignores them: its record, and so its name, leaves them out.
+    quiet = TWRLConfig(lateral_range_m=(0.06, 0.16, 0.02), max_tilt_rad=0.4)
+    assert default_run_dir(quiet, 0) == default_run_dir(TWRLConfig(), 0)
 
 
 def test_the_hash_is_stable_and_of_the_changed_fields_only():
