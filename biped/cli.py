@@ -943,7 +943,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--policy", default=None, metavar="raibert|capture-point|constant:END_M|action:I",
         help="evaluate a baseline instead of a learned agent: Raibert's rule, the capture "
         "point, a constant swing end END_M (m ahead of the hip), or action I of the action set "
-        "held every step",
+        "held every step; for m2 also m2-reference, constant:END_M:OUT_M (both planes constant, "
+        "OUT_M outward of the body) and lateral:OUT_M (Raibert sagittal, constant lateral)",
     )  # fmt: skip
     evaluate.add_argument(
         "--param", action="append", default=[], metavar="NAME=VALUE",

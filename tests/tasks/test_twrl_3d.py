@@ -199,3 +199,26 @@ def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
     assert type(controller.placement) is PlanePlacement
     result = walk(m2, controller, 0.5)
     assert result.walked_s == 0.5 and result.steps >= 1
+
+
+#: Measured by hand (docs/learning.md): of seeds 0 to 3, three walked 100 s at trials 38, 46
+#: and 68; seed 3 had not after 150. Issue 10's bar (median at most 50, every seed within 150)
+#: is not met yet, so the protocol stays a known failure until it is.
+_BAR_NOT_MET = pytest.mark.xfail(
+    strict=True, reason="M2, both planes: seed 3 does not walk 100 s within 150 trials (issue 10)"
+)
+
+
+@pytest.mark.slow
+@_BAR_NOT_MET
+def test_m2_learns_both_planes_over_ten_seeds_within_the_issues_bar():
+    """Issue 10: two agents from zero knowledge walk 100 s through the sideways pushes in a
+    median of at most 50 trials over 10 seeds, every seed within 150."""
+    config = task_defaults("m2").replace(max_trials=150)
+    task = WalkingTask(config)
+    trials = []
+    for seed in range(10):
+        progress = learn(task, new_progress(config, seed))
+        trials.append(progress.trials if progress.succeeded else math.inf)
+    assert max(trials) <= 150
+    assert float(np.median(trials)) <= 50
