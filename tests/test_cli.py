@@ -319,7 +319,7 @@ def test_evaluate_a_baseline(capsys):
         (["--policy", "raibert", "spring-flamingo", "--seed", "-1"], "seed must be"),
         (["--policy", "raibert", "spring-flamingo", "--success-s", "0"], "--success-s"),
         (["--policy", "raibert", "spring-flamingo", "--workers", "0"], "--workers must be"),
-        (["--policy", "raibert", "m2", "--episodes", "1"], "planar"),
+        (["--policy", "action:0", "m2", "--episodes", "1"], "for a 3D robot"),
         (["--policy", "raibert", "spring-flamingo", "--terrain", "hills"], "terrain"),
         (["--policy", "raibert", "spring-flamingo", "--pushes", "-1"], "pushes_max_ns"),
         (["--policy", "raibert", "spring-flamingo", "--speed-command", "fast"], "--speed-command"),
