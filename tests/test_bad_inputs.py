@@ -95,7 +95,7 @@ TABLE = [
     (["walk", SF, "--controller", "learned", "--agent", "{tmp}/run_empty_checkpoint"], 2,
      ["run_empty_checkpoint/checkpoint.npz"]),
     (["walk", "m2", "--controller", "double-support"], 2, ["--controller double-support", "3D"]),
-    (["walk", "m2", "--controller", "learned"], 2, ["--controller learned", "3D"]),
+    (["walk", "m2", "--controller", "learned"], 2, ["--controller learned needs --agent"]),
     (["walk", SF, "--controller", "m2-reference"], 2, ["--controller m2-reference"]),
     (["walk", "m2", *DIVERGING_M2, "--duration", "1"], 2, ["simulation diverged at t = "]),
     (["walk", SF, *DIVERGING, "--duration", "1"], 2, ["simulation diverged at t = ", "blow-up"]),

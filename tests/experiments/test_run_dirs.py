@@ -45,6 +45,7 @@ def _a_different_value(name: str, value):
         "speed_command_mps": (0.3, 0.9),
         "reward": "speed",
         "terrain_knowledge": "local-slope",
+        "engine": "mujoco",
         "learn_planes": "frontal",
         "lateral_range_m": (0.06, 0.16, 0.02),
         "frontal_state_lower": (-0.5, -0.35),
