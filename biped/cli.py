@@ -68,6 +68,7 @@ def check_options(args: argparse.Namespace) -> None:
         check_seed(args.seed, "--seed")
     _check_count(given.get("trial"), "--trial")
     _check_count(given.get("max_trials"), "--max-trials")
+    _check_count(given.get("success_trials"), "--success-trials")
     _check_count(given.get("workers"), "--workers")
     _check_count(given.get("configurations"), "--configurations", MAX_COUNT)
     _check_count(given.get("episodes"), "--episodes", MAX_COUNT)
@@ -546,6 +547,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "ankle_control": False if args.no_ankle_control else None,
         "random_start": True if args.random_start else None,
         "max_trials": args.max_trials,
+        "success_trials": args.success_trials,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
         "speed_command_mps": _speed_range(args.speed_command),
@@ -619,6 +621,8 @@ def _learn(args: argparse.Namespace) -> int:
         return 130
     figures = plot_runs(out, out / "figures", gait=False)
     goal = f"{config.success_walk_s:g} s"
+    if config.success_trials > 1:
+        goal = f"{goal} in {config.success_trials} trials in a row"
     outcome = (
         f"walked {goal} without failure at trial {summary['trials_to_success']}"
         if summary["success"]
@@ -902,6 +906,11 @@ def build_parser() -> argparse.ArgumentParser:
     learn.add_argument(
         "--max-trials", type=int, default=None, help="give up after N trials (default 200)"
     )
+    learn.add_argument(
+        "--success-trials", type=int, default=None, metavar="K",
+        help="learning ends when K trials in a row walk 100 s without failure (default 1, the "
+        "seed's: the first such trial ends it)",
+    )  # fmt: skip
     learn.add_argument(
         "--trace-decay", type=float, default=None, metavar="LAMBDA",
         help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0.5; 0 is "

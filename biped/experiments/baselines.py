@@ -10,7 +10,8 @@ For one config (a protocol variant) and the seeds its learning runs used:
   order of the actions (``numpy.random.default_rng(s).permutation``), then, from the same
   generator, one start per trial as TW-RL does; trial ``k`` holds the next constant of the order
   every step, and a constant is dropped when its trial fails. Its success criterion is TW-RL's:
-  one trial that walks ``success_walk_s``. With every constant dropped it has failed;
+  ``success_trials`` trials in a row (one by default) that walk ``success_walk_s``, all of one
+  constant. With every constant dropped, or ``max_trials`` used up, it has failed;
 - ``raibert`` and ``capture_point``: the analytic placements, on the same episodes.
 
 Every evaluation is written to a cache directory keyed by what determines it (the config, the
@@ -66,13 +67,19 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
     order = [int(a) for a in rng.permutation(task.actions.n_actions)]
     walks: list[float] = []
     final = None
-    for action in order[: config.max_trials]:
+    for action in order:
         swing = task.actions.swing(action)
         policy = FixedPlacement(swing.end_ahead_of_hip_m, swing.swing_time_s)
-        episode = task.run_episode(policy, rng)
-        walks.append(episode.walk_s)
-        if episode.failure is None:
-            final = action
+        in_a_row = 0
+        while final is None and len(walks) < config.max_trials:
+            episode = task.run_episode(policy, rng)
+            walks.append(episode.walk_s)
+            if episode.failure is not None:
+                break
+            in_a_row += 1
+            if in_a_row == config.success_trials:
+                final = action
+        if final is not None or len(walks) >= config.max_trials:
             break
     return {
         "seed": seed,
@@ -88,6 +95,22 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
 
 def _key(*parts: object) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
+
+
+#: Fields added to :class:`TWRLConfig` after evaluations were first cached, with the default
+#: that they had implicitly before: left out of a cache key at that value, so that the caches
+#: of earlier runs still hold.
+_LATER_FIELDS = {"success_trials": 1}
+
+
+def _cache_dict(config: TWRLConfig, learning: bool = True) -> dict:
+    """``config.to_dict()`` as cache keys see it; without ``learning``, with no field that only
+    decides when learning stops (a baseline's walks do not depend on it)."""
+    data = config.to_dict()
+    for name, default in _LATER_FIELDS.items():
+        if data[name] == default or not learning:
+            del data[name]
+    return data
 
 
 def _agent_digest(state: dict[str, np.ndarray]) -> str:
@@ -133,7 +156,7 @@ def agent_job(
     data = config.to_dict()
     path = Path(run_dir) / "checkpoint.npz"
     digest = _agent_digest(load_checkpoint(path).progress.learner.state_dict())
-    key = _key("evaluate", data, digest, episodes, evaluation_seed)
+    key = _key("evaluate", _cache_dict(config), digest, episodes, evaluation_seed)
     return ("agent", cache, key, data, str(path), episodes, evaluation_seed)
 
 
@@ -148,14 +171,14 @@ def baseline_job(
 ) -> tuple:
     """The held-out evaluation of the baseline ``name`` (of :func:`baseline_names`), as a job."""
     data = config.to_dict()
-    key = _key("evaluate", data, name, episodes, evaluation_seed)
+    key = _key("evaluate", _cache_dict(config, learning=False), name, episodes, evaluation_seed)
     return ("baseline", cache, key, data, name, episodes, evaluation_seed)
 
 
 def drop_job(config: TWRLConfig, seed: int, cache: str | None) -> tuple:
     """Constant dropping's run of ``seed``, as a job."""
     data = config.to_dict()
-    return ("drop", cache, _key("drop", data, int(seed)), data, int(seed))
+    return ("drop", cache, _key("drop", _cache_dict(config), int(seed)), data, int(seed))
 
 
 def variant_baselines(

@@ -25,7 +25,15 @@ only) from the fixed start without the ankle control on random slopes of up to 0
 ``terrain-knowledge-slopes`` (:data:`STUDY_CHANGES`) compares, on those slopes without the ankle
 control, from the defaults (lambda 0.5, at most 200 trials) but with end positions 0.15..0.31 m
 every 0.02 m, a robot that knows the slope under its landed foot (``terrain_knowledge =
-"local-slope"``) with one that knows nothing of the ground.
+"local-slope"``) with one that knows nothing of the ground. ``stopping-slopes`` holds that
+study's knowing robot and changes when learning stops: at the first trial that walks 100 s
+(``success_trials = 1``, the seed's rule) or at three in a row, with the default CMAC tiles
+or tiles 0.4 m/s wide along the hip speed.
+
+Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes on the trunk of
+up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
+the speed reward), both from the fixed start with the ankle control;
+:mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 """
 
 from __future__ import annotations
@@ -104,6 +112,14 @@ STUDIES = {
         "terrain": "random-slopes:0.1",
         "end_range_m": (0.15, 0.31, 0.02),
     },
+    "pushes": {"pushes_max_ns": 10.0},
+    "speed-commands": {"speed_command_mps": (0.3, 0.9), "reward": "speed"},
+    "stopping-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+        "terrain_knowledge": "local-slope",
+    },
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -112,6 +128,16 @@ STUDY_CHANGES = {
     "terrain-knowledge-slopes": (
         ("local slope", {"terrain_knowledge": "local-slope"}),
         ("no terrain knowledge", {}),
+    ),
+    "pushes": (("pushes up to 10 N s", {}),),
+    "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
+    "stopping-slopes": (
+        ("first success", {}),
+        ("3 in a row", {"success_trials": 3}),
+        (
+            "3 in a row, speed tiles 0.4 m/s",
+            {"success_trials": 3, "cmac_tile_width": (0.4, 0.5, 0.8)},
+        ),
     ),
 }
 

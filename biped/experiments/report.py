@@ -17,6 +17,7 @@ from pathlib import Path
 
 from biped.experiments.files import read_json, write_text
 from biped.experiments.protocols import PROTOCOLS, STUDIES
+from biped.experiments.speed_tracking import FILE_NAME as SPEED_TRACKING_FILE
 from biped.experiments.state_use import FLAT_SLOPE_S
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.twrl import action_set
@@ -46,6 +47,13 @@ TITLES = {
     "terrain-knowledge-slopes": "What the robot knows of the ground: the slope under its landed "
     "foot, or nothing; random slopes up to 0.1 rad, fixed start, no ankle control, end positions "
     "0.15..0.31 m every 0.02 m",
+    "pushes": "Pushes on the trunk up to 10 N s, forward or backward, every 2 to 6 s; fixed start, "
+    "ankle control",
+    "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
+    "20 to 40 s), the speed reward; fixed start, ankle control",
+    "stopping-slopes": "When learning stops: the first 100 s success, or three in a row; random "
+    "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
+    "positions 0.15..0.31 m every 0.02 m",
 }
 
 
@@ -178,7 +186,11 @@ def _verdicts(runs: Path) -> list[str]:
             for v in read_json(path)["variants"]:
                 found[(protocol, v["label"])] = v["statistics"]
                 if "held_out" in v:
-                    held_out[(protocol, v["label"])] = v["held_out"]["success_rate_median"]
+                    held_out[(protocol, v["label"])] = {
+                        "median": v["held_out"]["success_rate_median"],
+                        "runs": len(v["held_out"]["success_rate"]),
+                        "raibert": v["baselines"]["raibert"]["success_rate"],
+                    }
     bars = [
         (
             ("ankle", "ankle control"),
@@ -210,13 +222,73 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{s['successes']}/{s['runs']} succeeded"
             )
             lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
-    key = ("terrain-knowledge-slopes", "local slope")
-    if key in held_out:
-        rate = held_out[key]
+    slope_bar = (
+        "random slopes up to 0.1 rad, no ankle control: the frozen policies walk 100 s on at "
+        "least 80 % of held-out terrains (median over seeds)"
+    )
+    for key in held_out:
+        slopes = key[0] in ("terrain-knowledge-slopes", "stopping-slopes")
+        if slopes and key[1] != "no terrain knowledge":
+            rate = held_out[key]["median"]
+            lines.append(
+                f"| {slope_bar}: *{key[0]}, {key[1]}* | median {_rate(rate)} over "
+                f"{held_out[key]['runs']} seeds (Raibert {_rate(held_out[key]['raibert'])}) "
+                f"| {'yes' if rate >= 0.8 else 'no'} |"
+            )
+    for key in held_out:
+        if key[0] == "pushes":
+            rate, raibert = held_out[key]["median"], held_out[key]["raibert"]
+            lines.append(
+                "| pushes up to 10 N s, ankle control: the frozen policies' held-out success "
+                f"(median over seeds) at least Raibert's | {_rate(rate)} over "
+                f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
+                f"| {'yes' if rate >= raibert else 'no'} |"
+            )
+    tracking = runs / "speed-commands" / SPEED_TRACKING_FILE
+    if tracking.exists():
+        result = read_json(tracking)
+        rows, met = [], True
+        for v, row in result["by_command"].items():
+            n = len(row["agents"])
+            ok = abs(row["median_speed_mps"] - float(v)) <= result["tolerance_mps"]
+            met = met and ok
+            rows.append(f"{v} m/s: median {row['median_speed_mps']:.2f} ({row['within']}/{n})")
         lines.append(
-            "| random slopes up to 0.1 rad, no ankle control: the frozen policies walk 100 s on "
-            f"at least 80 % of held-out terrains (median over seeds) | median {_rate(rate)} "
-            f"| {'yes' if rate >= 0.8 else 'no'} |"
+            "| speed commands 0.3..0.9 m/s: the learned policy's mean speed within 0.1 m/s of the "
+            "command at 0.3, 0.6 and 0.9 m/s (median over seeds; seeds within) "
+            f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
+        )
+    return [*lines, ""]
+
+
+def _speed_tracking_lines(runs: Path) -> list[str]:
+    """The speed-command study's agents and baselines walking at each command held."""
+    path = runs / "speed-commands" / SPEED_TRACKING_FILE
+    if not path.exists():
+        return []
+    result = read_json(path)
+    lines = [
+        "Each seed's final agent, frozen, and the baselines walk from the fixed start with one "
+        "command held for the whole walk (`python -m biped.experiments.speed_tracking "
+        "RUNS_DIR`): mean speed, distance over time, the start at 0.4 m/s included; a walk that "
+        "falls counts with the distance it made. Nothing is random, so each is one walk.",
+        "",
+        "| command | agents: mean speed, median [min, max] | agents within "
+        f"{result['tolerance_mps']:g} m/s | agents walking 100 s | Raibert | capture point |",
+        "|---|---|---|---|---|---|",
+    ]
+    for v, row in result["by_command"].items():
+        speeds = [a["mean_speed_mps"] for a in row["agents"]]
+        walked = sum(1 for a in row["agents"] if a["success_rate"] == 1.0)
+
+        def baseline(b: dict) -> str:
+            fell = "" if b["success_rate"] == 1.0 else " (fell)"
+            return f"{b['mean_speed_mps']:.2f} m/s{fell}"
+
+        lines.append(
+            f"| {v} m/s | {row['median_speed_mps']:.2f} [{min(speeds):.2f}, {max(speeds):.2f}] "
+            f"| {row['within']}/{len(speeds)} | {walked}/{len(speeds)} "
+            f"| {baseline(row['raibert'])} | {baseline(row['capture_point'])} |"
         )
     return [*lines, ""]
 
@@ -402,6 +474,8 @@ def write_report(
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += _stale_note(protocol, summary) + _notes(summary)
         lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
+        if protocol == "speed-commands":
+            lines += _speed_tracking_lines(runs)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
     lines += _state_use(summaries) + _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [

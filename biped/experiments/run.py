@@ -67,11 +67,12 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
 
 def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) -> dict:
     """The outcome of a run, JSON-ready."""
+    success = progress.learned(config)
     return {
         "seed": seed,
-        "success": progress.succeeded,
+        "success": success,
         "trials": progress.trials,
-        "trials_to_success": progress.trials if progress.succeeded else None,
+        "trials_to_success": progress.trials if success else None,
         "walk_s_per_trial": [r.walk_s for r in progress.records],
         "failures": [r.failure for r in progress.records],
         "diverged_trials": [

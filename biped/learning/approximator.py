@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from biped.learning.greedy import largest
+from biped.learning.traces import ReplacingTraces
 
 
 class Approximator(abc.ABC):
@@ -120,6 +121,24 @@ class Approximator(abc.ABC):
             )
         check_target(scale)
         self._weights += scale * change
+
+    def step_traces(
+        self,
+        traces: ReplacingTraces,
+        greedy: bool,
+        factor: float,
+        rows: np.ndarray,
+        action: int,
+        coefficients: np.ndarray,
+        scale: float,
+        ceiling: float,
+    ) -> None:
+        """One traced update of the weights (:meth:`ReplacingTraces.step
+        <biped.learning.traces.ReplacingTraces.step>`): the traces decay (or are cut), (rows,
+        action) is visited, the weights move by ``scale * e`` and those moved are lowered to
+        ``ceiling``."""
+        check_target(scale)
+        traces.step(self._weights, greedy, factor, rows, action, coefficients, scale, ceiling)
 
     @abc.abstractmethod
     def reset(self, initial_value: float) -> None:

@@ -220,6 +220,9 @@ class CMAC(Approximator):
         check_weight_count("tile_width", n_rows, self.n_actions, "widen the tiles or set hash_size")
         self._weights = np.empty((n_rows, self.n_actions))
         self._arguments = (self._box, self.offsets, self.n_tiles, self.hash_table, self.hash_size)
+        # Every state's coefficients: one array, read-only, not one per call.
+        self._direction = np.full(self.n_tilings, 1.0 / self.n_tilings)
+        self._direction.flags.writeable = False
         self.reset(initial_value)
 
     def _make_hash_table(self, hash_table: np.ndarray | None) -> np.ndarray:
@@ -274,7 +277,7 @@ class CMAC(Approximator):
 
     def update_direction(self, state: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """The active tiles, each with coefficient ``1 / n_tilings`` (the divided step size)."""
-        return self.active_tiles(state), np.full(self.n_tilings, 1.0 / self.n_tilings)
+        return self.active_tiles(state), self._direction
 
     def weight_ceiling(self, max_value: float) -> float:
         """Q is the sum of ``n_tilings`` weights: each at most ``max_value / n_tilings``."""

@@ -225,21 +225,28 @@ class QLearner:
 
     def _traced_update(self, state: ArrayLike, action: int, target: float) -> float:
         """Watkins' Q(lambda) with replacing traces: decay or cut, visit, move every traced
-        weight by alpha times the TD error."""
+        weight by alpha times the TD error (:mod:`biped.learning.traces`, sparse and compiled)."""
         q = self.approximator.values(state)
         action = self.approximator.check_action(action)
-        if self._traces is None:
+        first = self._traces is None
+        if first:
             self._traces = ReplacingTraces(self.approximator.weights.shape)
-        # The action was chosen by the Q of now (no update since): greedy if it ties the best.
-        if q[action] == largest(q):
-            self._traces.decay(self.config.gamma * self.config.trace_decay)
-        else:
-            self._traces.clear()
         rows, coefficients = self.approximator.update_direction(state)
-        self._traces.visit(rows, action, coefficients)
         error = float(target) - float(q[action])
-        self.approximator.add_to_weights(self._traces.e, self.config.alpha * error)
-        if self._ceiling != math.inf:
+        # The action was chosen by the Q of now (no update since): greedy if it ties the best.
+        self.approximator.step_traces(
+            self._traces,
+            q[action] == largest(q),
+            self.config.gamma * self.config.trace_decay,
+            rows,
+            action,
+            coefficients,
+            self.config.alpha * error,
+            self._ceiling,
+        )
+        if first and self._ceiling != math.inf:
+            # A traced update lowers only the weights it moves (as the one-step rule does); the
+            # first lowers them all, so that the others are within the ceiling from then on.
             self.approximator.clip_weights(self._ceiling)
         return error
 

@@ -350,6 +350,20 @@ class Progress:
         """The last trial walked without failure."""
         return bool(self.records) and self.records[-1].failure == ""
 
+    @property
+    def successes_in_a_row(self) -> int:
+        """How many of the last trials, in a row, walked without failure."""
+        count = 0
+        for record in reversed(self.records):
+            if record.failure != "":
+                break
+            count += 1
+        return count
+
+    def learned(self, config: TWRLConfig) -> bool:
+        """Whether learning is done: the last ``config.success_trials`` trials all walked."""
+        return self.successes_in_a_row >= config.success_trials
+
 
 def new_progress(config: TWRLConfig, seed: int) -> Progress:
     """A fresh run: zero-knowledge learners and ``numpy.random.default_rng(seed)``."""
@@ -636,12 +650,13 @@ def learn(
     progress: Progress,
     on_trial: Callable[[Progress], None] | None = None,
 ) -> Progress:
-    """Run trials until one walks ``success_walk_s`` without failure, or ``max_trials``.
+    """Run trials until ``success_trials`` in a row walk ``success_walk_s`` without failure
+    (one, by default), or ``max_trials``.
 
     ``progress`` may come from a checkpoint: learning continues exactly where it stopped.
     ``on_trial(progress)`` is called after every trial (to checkpoint, log or plot).
     """
-    while not progress.succeeded and progress.trials < task.config.max_trials:
+    while not progress.learned(task.config) and progress.trials < task.config.max_trials:
         task.run_trial(progress)
         if on_trial is not None:
             on_trial(progress)

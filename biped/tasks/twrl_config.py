@@ -134,6 +134,12 @@ class TWRLConfig:
         A trial that walks this long without failure ends learning (s).
     max_trials : int
         Learning gives up after this many trials.
+    success_trials : int
+        Learning ends when this many consecutive trials each walk ``success_walk_s`` without
+        failure. 1 (the default) is the seed's rule: the first such trial ends learning, and
+        one lucky course can end it; more asks the policy to walk several courses in a row
+        (random terrain, starts or pushes differ from trial to trial), learning all along.
+        At most ``max_trials``.
     max_step_interval_s : float
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
@@ -238,6 +244,7 @@ class TWRLConfig:
     trace_decay: float = 0.5
     success_walk_s: float = 100.0
     max_trials: int = 200
+    success_trials: int = 1
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
     speed_averaging_s: float = 0.1
@@ -408,13 +415,15 @@ def _check_numbers(c: TWRLConfig) -> None:
             _fail(name, f"must be at most {MAX_DURATION_S:g} s", getattr(c, name))
     if not 0.001 <= c.speed_averaging_s <= 1.0:
         _fail("speed_averaging_s", "must be in [0.001, 1] s", c.speed_averaging_s)
-    for name in ("max_trials", "cmac_tilings"):
+    for name in ("max_trials", "cmac_tilings", "success_trials"):
         value = getattr(c, name)
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             _fail(name, "must be a positive integer", value)
 
 
 def _check_ranges(c: TWRLConfig) -> None:
+    if c.success_trials > c.max_trials:
+        _fail("success_trials", f"must be at most max_trials ({c.max_trials})", c.success_trials)
     for name in ("table_cells", "grbf_centres"):
         value = getattr(c, name)
         if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in value):

@@ -23,6 +23,20 @@ def test_constant_dropping_tries_the_seeds_order_and_stops_at_the_first_that_wal
     assert run["final_action"] == run["order"][run["trials_to_success"] - 1]
 
 
+def test_constant_dropping_with_three_in_a_row_keeps_a_constant_until_it_fails():
+    """With ``success_trials`` 3 a constant is held, trial after trial, until it fails or has
+    walked three in a row; with 1 it is the seed's rule, the same run as before."""
+    one = constant_dropping(SHORT, 4)
+    three = constant_dropping(SHORT.replace(success_trials=3), 4)
+    assert three["order"] == one["order"]
+    # From the fixed start every trial of one constant is the same walk: the first constant
+    # that walks walks three in a row, after the same failures.
+    walks = one["walk_s_per_trial"]
+    assert three["walk_s_per_trial"] == walks + [2.0, 2.0]
+    assert three["final_action"] == one["final_action"]
+    assert three["trials_to_success"] == one["trials_to_success"] + 2
+
+
 def test_a_protocol_summary_holds_held_out_agents_and_baselines_that_agree(tmp_path):
     summary = run_protocol("ankle", tmp_path, [0, 1], max_workers=1, base=SHORT, episodes=2)
     variant = summary["variants"][1]  # no ankle control

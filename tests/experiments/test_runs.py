@@ -121,3 +121,24 @@ def test_learn_takes_the_trace_decay_from_the_command_line(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["learn", "--help"])
     assert "--trace-decay" in capsys.readouterr().out
+
+
+def test_with_three_successes_in_a_row_learning_goes_on_past_the_first():
+    """``success_trials`` 3: the run is the seed's up to its first success (one generator, the
+    same draws), then learns on until three trials in a row walk; 1 stops at the first."""
+    from biped.experiments.run import run_learning
+    from biped.tasks.twrl_config import TWRLConfig
+
+    short = TWRLConfig(
+        ankle_control=False, terrain="random-slopes:0.1", success_walk_s=4.0, max_trials=40
+    )
+    # Seed 3 walks 4 s at its second trial, then fails on the next courses.
+    first = run_learning(short, 3)
+    three = run_learning(short.replace(success_trials=3), 3)
+    assert first["success"] and three["success"]
+    n = first["trials"]
+    assert three["walk_s_per_trial"][:n] == first["walk_s_per_trial"]
+    walked = "".join("o" if f == "" else "x" for f in three["failures"])
+    assert walked.endswith("xooo") and "ooo" not in walked[:-1]
+    assert walked.count("x") > walked[:n].count("x") + 3  # it failed, and learned, after
+    assert three["trials_to_success"] == three["trials"] and three["q_updates"] > first["q_updates"]

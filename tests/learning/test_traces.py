@@ -199,3 +199,59 @@ def test_a_saved_learner_keeps_its_lambda_and_ceiling(tmp_path):
     walk_corridor(agent)
     walk_corridor(again)
     assert again.approximator.weights.tobytes() == agent.approximator.weights.tobytes()
+
+
+def _dense_traced_update(approximator, e, config, ceiling, state, action, reward, nxt, fell):
+    """The dense NumPy rule, written from the module docstring: the twin of the sparse kernel.
+
+    Decay every trace (or cut them all), replace (s, a), move every weight by alpha delta e,
+    lower every weight to the ceiling; a terminal step then cuts the traces.
+    """
+    target = reward if fell else reward + config.gamma * approximator.values(nxt).max()
+    q = approximator.values(state)
+    if q[action] == q.max():
+        e *= config.gamma * config.trace_decay
+    else:
+        e.fill(0.0)
+    rows, coefficients = approximator.update_direction(state)
+    e[rows, action] = np.maximum(e[rows, action], coefficients)
+    approximator.add_to_weights(e, config.alpha * (target - q[action]))
+    approximator.clip_weights(ceiling)
+    if fell:
+        e.fill(0.0)
+
+
+@pytest.mark.parametrize(
+    ("kind", "options"),
+    [("table", {}), ("cmac", {}), ("cmac", {"hash_size": 7}), ("grbf", {})],
+)
+def test_the_sparse_traces_are_the_dense_rule_bit_for_bit(kind, options):
+    """Sparse traces move exactly the weights, by exactly the amounts, of dense ones, with
+    greedy steps (traces kept), exploratory ones (cut), failures and the ceiling; a hashed
+    CMAC, whose tilings collide in one row, included."""
+    rng = np.random.default_rng(3)
+    config = QLearningConfig(0.5, 0.9, epsilon=0.2, trace_decay=0.7, max_value=0.0)
+    learner = QLearner(make_approximator(kind, [0.0, -1.0], [1.0, 1.0], 4, **options), config)
+    twin = make_approximator(kind, [0.0, -1.0], [1.0, 1.0], 4, **options)
+    twin.reset(0.0)
+    e = np.zeros(twin.weights.shape)
+    ceiling = twin.weight_ceiling(0.0)
+    state = rng.uniform([0.0, -1.0], [1.0, 1.0])
+    cuts = 0
+    for _ in range(1500):
+        action = learner.act(state, rng)
+        nxt = np.clip(state + rng.normal(0.0, 0.1, 2), [0.0, -1.0], [1.0, 1.0])
+        fell = bool(rng.random() < 0.05)
+        reward = -1.0 if fell else -0.1 * rng.random()
+        q = twin.values(state)
+        cuts += q[action] != q.max()
+        _dense_traced_update(twin, e, config, ceiling, state, action, reward, nxt, fell)
+        learner.update(state, action, reward, nxt, fell)
+        assert learner.approximator.weights.tobytes() == twin.weights.tobytes()
+        if not fell:
+            np.testing.assert_array_equal(learner._traces.e, e)
+        state = rng.uniform([0.0, -1.0], [1.0, 1.0]) if fell else nxt
+    assert cuts > 50  # exploratory steps happened, and they cut the traces
+    assert learner._traces.n_visited > 0
+    learner.end_episode()
+    assert learner._traces.n_visited == 0 and not learner._traces.e.any()

@@ -1,0 +1,108 @@
+"""Does a learned agent walk at the speed it is commanded? The bar of the speed-command study.
+
+The study ``speed-commands`` (:mod:`biped.experiments.protocols`) learns with a command drawn
+per trial from 0.3..0.9 m/s. Here each seed's final agent, frozen, walks held-out episodes with
+one command held the whole walk (``speed_command_mps = (v, v)``, the config otherwise the
+run's), for v in :data:`COMMANDS_MPS`; so do Raibert's rule and the capture point, whose
+controller gets the same set point. The measure is ``mean_speed_mps`` of
+:func:`~biped.tasks.evaluate.evaluate`: distance over time, the start (0.4 m/s) included; a walk
+that falls counts with the distance it made. The bar: within :data:`TOLERANCE_MPS` of v.
+
+From the fixed start on flat ground nothing is random, so each (policy, command) is one walk
+of ``success_walk_s``, counted ``episodes`` times.
+
+Run: ``python -m biped.experiments.speed_tracking RUNS_DIR`` after ``biped sweep --protocol
+speed-commands --out RUNS_DIR``; it writes ``RUNS_DIR/speed-commands/speed_tracking.json``,
+which ``biped report`` shows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.files import read_json, write_json
+from biped.tasks.evaluate import evaluate
+from biped.tasks.twrl_config import TWRLConfig
+
+#: The commands of the bar (m/s).
+COMMANDS_MPS = (0.3, 0.6, 0.9)
+#: How close the mean speed must come to the command (m/s).
+TOLERANCE_MPS = 0.1
+#: The study whose runs are measured, and the file the measurement goes to.
+STUDY = "speed-commands"
+FILE_NAME = "speed_tracking.json"
+
+
+def _walk(config: TWRLConfig, policy, command_mps: float, episodes: int, seed: int) -> dict:
+    held = config.replace(speed_command_mps=(command_mps, command_mps))
+    result = evaluate(held, policy, episodes=episodes, seed=seed)
+    return {k: result[k] for k in ("mean_speed_mps", "success_rate", "mean_walk_s")}
+
+
+def speed_tracking(
+    config: TWRLConfig,
+    run_dirs: Sequence[str | os.PathLike[str]],
+    commands_mps: Sequence[float] = COMMANDS_MPS,
+    episodes: int = 1,
+    seed: int = 0,
+) -> dict:
+    """Each run's frozen agent, Raibert's rule and the capture point at each command.
+
+    Returns
+    -------
+    dict
+        ``commands_mps``, ``tolerance_mps``, and per command (its text as the key) ``agents``
+        (per seed: ``mean_speed_mps``, ``success_rate``, ``mean_walk_s``), ``within`` (how many
+        agents come within the tolerance), ``median_speed_mps`` and the baselines ``raibert``
+        and ``capture_point``.
+    """
+    learners = [load_checkpoint(Path(d) / "checkpoint.npz").progress.learner for d in run_dirs]
+    by_command = {}
+    for v in commands_mps:
+        agents = [_walk(config, learner, v, episodes, seed) for learner in learners]
+        speeds = [a["mean_speed_mps"] for a in agents]
+        by_command[f"{v:g}"] = {
+            "agents": agents,
+            "within": sum(1 for s in speeds if abs(s - v) <= TOLERANCE_MPS),
+            "median_speed_mps": statistics.median(speeds),
+            "raibert": _walk(config, "raibert", v, episodes, seed),
+            "capture_point": _walk(config, "capture-point", v, episodes, seed),
+        }
+    return {
+        "commands_mps": [float(v) for v in commands_mps],
+        "tolerance_mps": TOLERANCE_MPS,
+        "episodes": episodes,
+        "seed": seed,
+        "by_command": by_command,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m biped.experiments.speed_tracking RUNS_DIR [--episodes N] [--seed S]``."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs_dir", help="where `biped sweep --protocol speed-commands` wrote")
+    parser.add_argument("--episodes", type=int, default=1, help="held-out episodes (1)")
+    parser.add_argument("--seed", type=int, default=0, help="their seed (0)")
+    args = parser.parse_args(argv)
+    study = Path(args.runs_dir) / STUDY
+    summary = read_json(study / "summary.json")
+    variant = summary["variants"][0]
+    config = TWRLConfig.from_dict(variant["config"])
+    run_dirs = [study / variant["dir"] / f"seed-{s:03d}" for s in summary["seeds"]]
+    result = speed_tracking(config, run_dirs, episodes=args.episodes, seed=args.seed)
+    result["variant"] = variant["label"]
+    write_json(study / FILE_NAME, result)
+    for v, row in result["by_command"].items():
+        speeds = [round(a["mean_speed_mps"], 3) for a in row["agents"]]
+        raibert = round(row["raibert"]["mean_speed_mps"], 3)
+        print(v, row["within"], "of", len(speeds), speeds, "raibert", raibert)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
