@@ -13,6 +13,8 @@ from biped.tasks.twrl_config import TWRLConfig
 def q_update_us(config: TWRLConfig, n_updates: int = 20000, seed: int = 0) -> float:
     """Microseconds per :meth:`~biped.learning.QLearner.update` (best of three batches).
 
+    Process CPU time, not wall time: other jobs on a shared machine do not inflate it.
+
     The states are uniform in the config's state box, the actions uniform, the rewards 0 (not
     terminal, so every update also reads the next state's best value), as in a walk.
     """
@@ -24,10 +26,10 @@ def q_update_us(config: TWRLConfig, n_updates: int = 20000, seed: int = 0) -> fl
     update = learner.update
     best = float("inf")
     for _ in range(3):
-        start = time.perf_counter()
+        start = time.process_time()
         for i in range(n_updates):
             update(states[i], actions[i], 0.0, states[i + 1], False)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return 1e6 * best / n_updates
 
 

@@ -112,3 +112,20 @@ def test_the_terrain_knowledge_study_changes_only_what_the_robot_knows_from_the_
     )
     assert blind.trace_decay == 0.5 and blind.max_trials == 200
     assert knowing == blind.replace(terrain_knowledge="local-slope")
+
+
+def test_the_stopping_study_changes_only_when_learning_stops_and_the_tiles():
+    variants = dict(protocol_variants("stopping-slopes"))
+    first = variants["first success"]
+    assert first == dict(protocol_variants("terrain-knowledge-slopes"))["local slope"]
+    assert first.success_trials == 1
+    assert variants["3 in a row"] == first.replace(success_trials=3)
+    tiles = variants["3 in a row, speed tiles 0.4 m/s"]
+    assert tiles == first.replace(success_trials=3, cmac_tile_width=(0.4, 0.5, 0.8))
+
+
+def test_the_push_and_speed_studies_are_the_defaults_with_the_issues_conditions():
+    (_, pushes), = protocol_variants("pushes")
+    assert pushes == TWRLConfig(pushes_max_ns=10.0) and pushes.ankle_control
+    (_, commands), = protocol_variants("speed-commands")
+    assert commands == TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed")

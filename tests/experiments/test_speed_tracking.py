@@ -1,0 +1,30 @@
+"""The speed-command bar's measurement: agents and baselines walking at each command held."""
+
+from __future__ import annotations
+
+import pytest
+
+from biped.experiments.run import run_learning
+from biped.experiments.speed_tracking import TOLERANCE_MPS, speed_tracking
+from biped.tasks.twrl_config import TWRLConfig
+
+#: Speed commands from 0.3..0.9 m/s, 10 s to succeed: a run that learns in a few trials.
+SHORT = TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed", success_walk_s=10.0)
+
+
+def test_each_agent_and_baseline_walks_at_each_command_and_raibert_follows_it(tmp_path):
+    run = tmp_path / "seed-000"
+    summary = run_learning(SHORT.replace(max_trials=30), 0, run)
+    result = speed_tracking(SHORT, [run], commands_mps=(0.3, 0.9))
+    assert result["commands_mps"] == [0.3, 0.9] and result["tolerance_mps"] == TOLERANCE_MPS
+    slow, fast = result["by_command"]["0.3"], result["by_command"]["0.9"]
+    for command, row in result["by_command"].items():
+        (agent,) = row["agents"]
+        assert row["median_speed_mps"] == agent["mean_speed_mps"]
+        close = abs(agent["mean_speed_mps"] - float(command)) <= TOLERANCE_MPS
+        assert row["within"] == int(close)
+    # The ankle control tracks the set point it is given: faster at 0.9 than at 0.3 m/s.
+    assert fast["raibert"]["mean_speed_mps"] > slow["raibert"]["mean_speed_mps"] + 0.1
+    assert summary["trials"] >= 1
+    with pytest.raises(ValueError, match="speed_command_mps"):
+        speed_tracking(SHORT, [run], commands_mps=(1.5,))
