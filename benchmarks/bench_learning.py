@@ -4,6 +4,9 @@
   seconds, the simulated seconds in it, and their ratio.
 - Microseconds per Q update for the table, the CMAC and the Gaussian RBF, as the runs configure
   them, measured in the same process one after the other.
+- The same Q updates with the dense eligibility traces the learner had before its sparse ones
+  (:class:`DenseTracesLearner`, the same arithmetic on every weight): ``q_update_us_dense`` and
+  the ratio ``q_update_dense_over_sparse``.
 - A learning run on random slopes (up to 0.1 rad, drawn anew each trial, no ankle control: the
   issue's hard case), seed 0, at most :data:`SLOPES_MAX_TRIALS` trials: simulated seconds per
   wall second against the floor of :data:`SLOPES_FLOOR_SIM_OVER_WALL`, and as a ratio to the
@@ -28,10 +31,55 @@ import json
 import platform
 import time
 
+import numpy as np
+
 from biped.experiments.run import run_learning
-from biped.experiments.timing import q_update_us_by_approximator
+from biped.experiments.timing import q_update_us, q_update_us_by_approximator
+from biped.learning import QLearner
+from biped.learning.greedy import largest
+from biped.tasks import twrl
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig, task_defaults
+
+
+class DenseTracesLearner(QLearner):
+    """Q(lambda) as it was before the sparse traces: decay, move and clip every weight."""
+
+    def _traced_update(self, state, action, target):  # noqa: ANN001, ANN202 (as the base)
+        q = self.approximator.values(state)
+        if not hasattr(self, "_dense"):
+            self._dense = np.zeros(self.approximator.weights.shape)
+        if q[action] == largest(q):
+            self._dense *= self.config.gamma * self.config.trace_decay
+        else:
+            self._dense.fill(0.0)
+        rows, coefficients = self.approximator.update_direction(state)
+        column = self._dense[:, action]
+        column[rows] = np.maximum(column[rows], coefficients)
+        error = float(target) - float(q[action])
+        self.approximator.add_to_weights(self._dense, self.config.alpha * error)
+        self.approximator.clip_weights(self._ceiling)
+        return error
+
+    def end_episode(self) -> None:
+        """Cut the dense traces too."""
+        super().end_episode()
+        if hasattr(self, "_dense"):
+            self._dense.fill(0.0)
+
+
+def dense_trace_figures(config: TWRLConfig, sparse_us: dict[str, float]) -> dict:
+    """Microseconds per update with :class:`DenseTracesLearner`, and the ratio to the sparse."""
+    def dense(c: TWRLConfig) -> DenseTracesLearner:
+        learner = twrl.new_learner(c)
+        return DenseTracesLearner(learner.approximator, learner.config)
+
+    dense_us = {
+        kind: round(q_update_us(config.replace(approximator=kind), make_learner=dense), 3)
+        for kind in sparse_us
+    }
+    ratios = {kind: round(dense_us[kind] / sparse_us[kind], 2) for kind in dense_us}
+    return {"q_update_us_dense": dense_us, "q_update_dense_over_sparse": ratios}
 
 #: Worker processes of the timed evaluation (the issue's bar: under a minute on 2 cores).
 EVALUATION_WORKERS = 2
@@ -142,7 +190,8 @@ def main() -> None:
         },
         "random_slopes_learning_run": slopes,
         "m2_learning_run": m2_figures(summary["sim_s"] / wall),
-        "q_update_us": q_update_us_by_approximator(config),
+        "q_update_us": (costs := q_update_us_by_approximator(config)),
+        **dense_trace_figures(config, costs),
         "evaluation": evaluation,
         "evaluate_20_episodes_wall_s": evaluation["wall_s"],
         "python": platform.python_version(),

@@ -11,9 +11,9 @@ that falls counts with the distance it made. The bar: within :data:`TOLERANCE_MP
 From the fixed start on flat ground nothing is random, so each (policy, command) is one walk
 of ``success_walk_s``, counted ``episodes`` times.
 
-Run: ``python -m biped.experiments.speed_tracking RUNS_DIR`` after ``biped sweep --protocol
-speed-commands --out RUNS_DIR``; it writes ``RUNS_DIR/speed-commands/speed_tracking.json``,
-which ``biped report`` shows.
+Run: ``python -m biped.experiments.speed_tracking RUNS_DIR`` after (or while) ``biped sweep
+--protocol speed-commands --out RUNS_DIR``; it writes ``RUNS_DIR/speed-commands/
+speed_tracking.json``, which ``biped report`` shows.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json, write_json
+from biped.experiments.protocols import _slug, protocol_variants
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -83,25 +84,56 @@ def speed_tracking(
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m biped.experiments.speed_tracking RUNS_DIR [--episodes N] [--seed S]``."""
+    """``python -m biped.experiments.speed_tracking RUNS_DIR [--episodes N] [--seed S]``.
+
+    Measures every finished run (one with a ``summary.json``) of the study's variant under
+    ``RUNS_DIR/speed-commands``, each seed's walks cached in ``speed_tracking/seed-NNN.json``
+    (run again, it measures only the runs finished since), and writes the whole.
+    """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs_dir", help="where `biped sweep --protocol speed-commands` wrote")
     parser.add_argument("--episodes", type=int, default=1, help="held-out episodes (1)")
     parser.add_argument("--seed", type=int, default=0, help="their seed (0)")
     args = parser.parse_args(argv)
+    (label, config), = protocol_variants(STUDY)
     study = Path(args.runs_dir) / STUDY
-    summary = read_json(study / "summary.json")
-    variant = summary["variants"][0]
-    config = TWRLConfig.from_dict(variant["config"])
-    run_dirs = [study / variant["dir"] / f"seed-{s:03d}" for s in summary["seeds"]]
-    result = speed_tracking(config, run_dirs, episodes=args.episodes, seed=args.seed)
-    result["variant"] = variant["label"]
+    runs = sorted(p.parent for p in (study / _slug(label)).glob("seed-*/summary.json"))
+    cache = study / "speed_tracking"
+    per_seed = []
+    for run in runs:
+        path = cache / f"{run.name}.json"
+        if not path.exists():
+            result = speed_tracking(config, [run], episodes=args.episodes, seed=args.seed)
+            write_json(path, result)
+        per_seed.append(read_json(path))
+    if not per_seed:
+        parser.error(f"no finished run under {study / _slug(label)}")
+    result = _merge(per_seed)
+    result.update(variant=label, seeds=[int(run.name.partition("-")[2]) for run in runs])
     write_json(study / FILE_NAME, result)
     for v, row in result["by_command"].items():
         speeds = [round(a["mean_speed_mps"], 3) for a in row["agents"]]
         raibert = round(row["raibert"]["mean_speed_mps"], 3)
         print(v, row["within"], "of", len(speeds), speeds, "raibert", raibert)
     return 0
+
+
+def _merge(per_seed: Sequence[dict]) -> dict:
+    """One :func:`speed_tracking` result from those of one run each (the baselines are the
+    same walks in every one of them)."""
+    merged = {k: per_seed[0][k] for k in ("commands_mps", "tolerance_mps", "episodes", "seed")}
+    merged["by_command"] = {}
+    for v, first in per_seed[0]["by_command"].items():
+        agents = [a for result in per_seed for a in result["by_command"][v]["agents"]]
+        speeds = [a["mean_speed_mps"] for a in agents]
+        merged["by_command"][v] = {
+            "agents": agents,
+            "within": sum(1 for x in speeds if abs(x - float(v)) <= merged["tolerance_mps"]),
+            "median_speed_mps": statistics.median(speeds),
+            "raibert": first["raibert"],
+            "capture_point": first["capture_point"],
+        }
+    return merged
 
 
 if __name__ == "__main__":

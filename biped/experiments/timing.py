@@ -3,22 +3,30 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 
+from biped.learning import QLearner
 from biped.tasks.twrl import new_learner
 from biped.tasks.twrl_config import TWRLConfig
 
 
-def q_update_us(config: TWRLConfig, n_updates: int = 20000, seed: int = 0) -> float:
+def q_update_us(
+    config: TWRLConfig,
+    n_updates: int = 20000,
+    seed: int = 0,
+    make_learner: Callable[[TWRLConfig], QLearner] = new_learner,
+) -> float:
     """Microseconds per :meth:`~biped.learning.QLearner.update` (best of three batches).
 
     Process CPU time, not wall time: other jobs on a shared machine do not inflate it.
 
-    The states are uniform in the config's state box, the actions uniform, the rewards 0 (not
+    ``make_learner`` builds the learner from the config (a variant's, to compare). The states
+    are uniform in the config's state box, the actions uniform, the rewards 0 (not
     terminal, so every update also reads the next state's best value), as in a walk.
     """
-    learner = new_learner(config)
+    learner = make_learner(config)
     rng = np.random.default_rng(seed)
     lower, upper = np.array(config.state_lower), np.array(config.state_upper)
     states = lower + (upper - lower) * rng.random((n_updates + 1, len(lower)))
