@@ -27,8 +27,7 @@ control, from the defaults (lambda 0.5, at most 200 trials) but with end positio
 every 0.02 m, a robot that knows the slope under its landed foot (``terrain_knowledge =
 "local-slope"``) with one that knows nothing of the ground. ``stopping-slopes`` holds that
 study's knowing robot and changes when learning stops: at the first trial that walks 100 s
-(``success_trials = 1``, the seed's rule) or at three in a row, with the default CMAC tiles
-or tiles 0.4 m/s wide along the hip speed.
+(``success_trials = 1``, the seed's rule) or at three in a row.
 
 Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes on the trunk of
 up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
@@ -134,10 +133,6 @@ STUDY_CHANGES = {
     "stopping-slopes": (
         ("first success", {}),
         ("3 in a row", {"success_trials": 3}),
-        (
-            "3 in a row, speed tiles 0.4 m/s",
-            {"success_trials": 3, "cmac_tile_width": (0.4, 0.5, 0.8)},
-        ),
     ),
 }
 

@@ -114,14 +114,13 @@ def test_the_terrain_knowledge_study_changes_only_what_the_robot_knows_from_the_
     assert knowing == blind.replace(terrain_knowledge="local-slope")
 
 
-def test_the_stopping_study_changes_only_when_learning_stops_and_the_tiles():
+def test_the_stopping_study_changes_only_when_learning_stops():
     variants = dict(protocol_variants("stopping-slopes"))
     first = variants["first success"]
     assert first == dict(protocol_variants("terrain-knowledge-slopes"))["local slope"]
     assert first.success_trials == 1
     assert variants["3 in a row"] == first.replace(success_trials=3)
-    tiles = variants["3 in a row, speed tiles 0.4 m/s"]
-    assert tiles == first.replace(success_trials=3, cmac_tile_width=(0.4, 0.5, 0.8))
+    assert len(variants) == 2
 
 
 def test_the_push_and_speed_studies_are_the_defaults_with_the_issues_conditions():
