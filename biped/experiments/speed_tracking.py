@@ -99,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     study = Path(args.runs_dir) / STUDY
     runs = sorted(p.parent for p in (study / _slug(label)).glob("seed-*/summary.json"))
     cache = study / "speed_tracking"
+    cache.mkdir(parents=True, exist_ok=True)
     per_seed = []
     for run in runs:
         path = cache / f"{run.name}.json"
