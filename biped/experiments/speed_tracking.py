@@ -51,8 +51,12 @@ def speed_tracking(
     commands_mps: Sequence[float] = COMMANDS_MPS,
     episodes: int = 1,
     seed: int = 0,
+    baselines: bool = True,
 ) -> dict:
     """Each run's frozen agent, Raibert's rule and the capture point at each command.
+
+    Without ``baselines`` the agents only (their rows have no ``raibert`` and
+    ``capture_point``).
 
     Returns
     -------
@@ -70,10 +74,13 @@ def speed_tracking(
         by_command[f"{v:g}"] = {
             "agents": agents,
             "within": sum(1 for s in speeds if abs(s - v) <= TOLERANCE_MPS),
-            "median_speed_mps": statistics.median(speeds),
-            "raibert": _walk(config, "raibert", v, episodes, seed),
-            "capture_point": _walk(config, "capture-point", v, episodes, seed),
+            "median_speed_mps": statistics.median(speeds) if speeds else None,
         }
+        if baselines:
+            by_command[f"{v:g}"].update(
+                raibert=_walk(config, "raibert", v, episodes, seed),
+                capture_point=_walk(config, "capture-point", v, episodes, seed),
+            )
     return {
         "commands_mps": [float(v) for v in commands_mps],
         "tolerance_mps": TOLERANCE_MPS,
@@ -100,16 +107,22 @@ def main(argv: list[str] | None = None) -> int:
     runs = sorted(p.parent for p in (study / _slug(label)).glob("seed-*/summary.json"))
     cache = study / "speed_tracking"
     cache.mkdir(parents=True, exist_ok=True)
+    if not runs:
+        parser.error(f"no finished run under {study / _slug(label)}")
+    path = cache / "baselines.json"
+    if not path.exists():
+        write_json(path, speed_tracking(config, [], episodes=args.episodes, seed=args.seed))
+    baselines = read_json(path)
     per_seed = []
     for run in runs:
         path = cache / f"{run.name}.json"
         if not path.exists():
-            result = speed_tracking(config, [run], episodes=args.episodes, seed=args.seed)
-            write_json(path, result)
+            measured = speed_tracking(
+                config, [run], episodes=args.episodes, seed=args.seed, baselines=False
+            )
+            write_json(path, measured)
         per_seed.append(read_json(path))
-    if not per_seed:
-        parser.error(f"no finished run under {study / _slug(label)}")
-    result = _merge(per_seed)
+    result = _merge(baselines, per_seed)
     result.update(variant=label, seeds=[int(run.name.partition("-")[2]) for run in runs])
     write_json(study / FILE_NAME, result)
     for v, row in result["by_command"].items():
@@ -119,12 +132,12 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _merge(per_seed: Sequence[dict]) -> dict:
-    """One :func:`speed_tracking` result from those of one run each (the baselines are the
-    same walks in every one of them)."""
-    merged = {k: per_seed[0][k] for k in ("commands_mps", "tolerance_mps", "episodes", "seed")}
+def _merge(baselines: dict, per_seed: Sequence[dict]) -> dict:
+    """One :func:`speed_tracking` result from the baselines' (of no run) and those of one run
+    each without baselines."""
+    merged = {k: baselines[k] for k in ("commands_mps", "tolerance_mps", "episodes", "seed")}
     merged["by_command"] = {}
-    for v, first in per_seed[0]["by_command"].items():
+    for v, first in baselines["by_command"].items():
         agents = [a for result in per_seed for a in result["by_command"][v]["agents"]]
         speeds = [a["mean_speed_mps"] for a in agents]
         merged["by_command"][v] = {

@@ -26,5 +26,8 @@ def test_each_agent_and_baseline_walks_at_each_command_and_raibert_follows_it(tm
     # The ankle control tracks the set point it is given: faster at 0.9 than at 0.3 m/s.
     assert fast["raibert"]["mean_speed_mps"] > slow["raibert"]["mean_speed_mps"] + 0.1
     assert summary["trials"] >= 1
+    # The agents alone: the same walk, no baselines.
+    alone = speed_tracking(SHORT, [run], commands_mps=(0.3,), baselines=False)["by_command"]
+    assert alone["0.3"]["agents"] == slow["agents"] and "raibert" not in alone["0.3"]
     with pytest.raises(ValueError, match="speed_command_mps"):
         speed_tracking(SHORT, [run], commands_mps=(1.5,))
