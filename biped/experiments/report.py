@@ -251,12 +251,12 @@ def _verdicts(runs: Path) -> list[str]:
         rows, met = [], True
         for v, row in result["by_command"].items():
             n = len(row["agents"])
-            ok = abs(row["median_speed_mps"] - float(v)) <= result["tolerance_mps"]
-            met = met and ok
-            rows.append(f"{v} m/s: median {row['median_speed_mps']:.2f} ({row['within']}/{n})")
+            met = met and 2 * row["within"] >= n
+            rows.append(f"{v} m/s: {row['within']}/{n} (median {row['median_speed_mps']:.2f})")
         lines.append(
             "| speed commands 0.3..0.9 m/s: the learned policy's mean speed within 0.1 m/s of the "
-            "command at 0.3, 0.6 and 0.9 m/s (median over seeds; seeds within) "
+            "command at 0.3, 0.6 and 0.9 m/s (seeds whose agent walks 100 s within it; met if "
+            "at least half at each) "
             f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
         )
     return [*lines, ""]
@@ -274,7 +274,7 @@ def _speed_tracking_lines(runs: Path) -> list[str]:
         "RUNS_DIR`): mean speed, distance over time, the start at 0.4 m/s included; a walk that "
         "falls counts with the distance it made. Nothing is random, so each is one walk.",
         "",
-        "| command | agents: mean speed, median [min, max] | agents within "
+        "| command | agents: mean speed, median [min, max] | agents walking 100 s within "
         f"{result['tolerance_mps']:g} m/s | agents walking 100 s | Raibert | capture point |",
         "|---|---|---|---|---|---|",
     ]

@@ -5,8 +5,10 @@ per trial from 0.3..0.9 m/s. Here each seed's final agent, frozen, walks held-ou
 one command held the whole walk (``speed_command_mps = (v, v)``, the config otherwise the
 run's), for v in :data:`COMMANDS_MPS`; so do Raibert's rule and the capture point, whose
 controller gets the same set point. The measure is ``mean_speed_mps`` of
-:func:`~biped.tasks.evaluate.evaluate`: distance over time, the start (0.4 m/s) included; a walk
-that falls counts with the distance it made. The bar: within :data:`TOLERANCE_MPS` of v.
+:func:`~biped.tasks.evaluate.evaluate`: distance over time, the start (0.4 m/s) included. The
+bar: within :data:`TOLERANCE_MPS` of v; an agent counts as within (:func:`tracks`) only if it
+also walks the whole ``success_walk_s`` (a walk that falls after a second has the start's
+speed, not the command's).
 
 From the fixed start on flat ground nothing is random, so each (policy, command) is one walk
 of ``success_walk_s``, counted ``episodes`` times.
@@ -39,6 +41,12 @@ STUDY = "speed-commands"
 FILE_NAME = "speed_tracking.json"
 
 
+def tracks(walk: dict, command_mps: float) -> bool:
+    """Whether ``walk`` (one of an agent's rows) walked every episode within the tolerance."""
+    close = abs(walk["mean_speed_mps"] - command_mps) <= TOLERANCE_MPS
+    return walk["success_rate"] == 1.0 and close
+
+
 def _walk(config: TWRLConfig, policy, command_mps: float, episodes: int, seed: int) -> dict:
     held = config.replace(speed_command_mps=(command_mps, command_mps))
     result = evaluate(held, policy, episodes=episodes, seed=seed)
@@ -63,7 +71,7 @@ def speed_tracking(
     dict
         ``commands_mps``, ``tolerance_mps``, and per command (its text as the key) ``agents``
         (per seed: ``mean_speed_mps``, ``success_rate``, ``mean_walk_s``), ``within`` (how many
-        agents come within the tolerance), ``median_speed_mps`` and the baselines ``raibert``
+        agents :func:`tracks` the command), ``median_speed_mps`` and the baselines ``raibert``
         and ``capture_point``.
     """
     learners = [load_checkpoint(Path(d) / "checkpoint.npz").progress.learner for d in run_dirs]
@@ -73,7 +81,7 @@ def speed_tracking(
         speeds = [a["mean_speed_mps"] for a in agents]
         by_command[f"{v:g}"] = {
             "agents": agents,
-            "within": sum(1 for s in speeds if abs(s - v) <= TOLERANCE_MPS),
+            "within": sum(1 for a in agents if tracks(a, v)),
             "median_speed_mps": statistics.median(speeds) if speeds else None,
         }
         if baselines:
@@ -142,7 +150,7 @@ def _merge(baselines: dict, per_seed: Sequence[dict]) -> dict:
         speeds = [a["mean_speed_mps"] for a in agents]
         merged["by_command"][v] = {
             "agents": agents,
-            "within": sum(1 for x in speeds if abs(x - float(v)) <= merged["tolerance_mps"]),
+            "within": sum(1 for a in agents if tracks(a, float(v))),
             "median_speed_mps": statistics.median(speeds),
             "raibert": first["raibert"],
             "capture_point": first["capture_point"],

@@ -22,7 +22,7 @@ def test_each_agent_and_baseline_walks_at_each_command_and_raibert_follows_it(tm
         (agent,) = row["agents"]
         assert row["median_speed_mps"] == agent["mean_speed_mps"]
         close = abs(agent["mean_speed_mps"] - float(command)) <= TOLERANCE_MPS
-        assert row["within"] == int(close)
+        assert row["within"] == int(close and agent["success_rate"] == 1.0)
     # The ankle control tracks the set point it is given: faster at 0.9 than at 0.3 m/s.
     assert fast["raibert"]["mean_speed_mps"] > slow["raibert"]["mean_speed_mps"] + 0.1
     assert summary["trials"] >= 1
