@@ -243,7 +243,7 @@ def _verdicts(runs: Path) -> list[str]:
                 "| pushes up to 10 N s, ankle control: the frozen policies' held-out success "
                 f"(median over seeds) at least Raibert's | {_rate(rate)} over "
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
-                f"| {'yes' if rate >= raibert else 'no'} |"
+                f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
             )
     tracking = runs / "speed-commands" / SPEED_TRACKING_FILE
     if tracking.exists():
@@ -272,7 +272,8 @@ def _speed_tracking_lines(runs: Path) -> list[str]:
         "Each seed's final agent, frozen, and the baselines walk from the fixed start with one "
         "command held for the whole walk (`python -m biped.experiments.speed_tracking "
         "RUNS_DIR`): mean speed, distance over time, the start at 0.4 m/s included; a walk that "
-        "falls counts with the distance it made. Nothing is random, so each is one walk.",
+        "falls counts with the distance it made, and an agent tracks the command only if it "
+        "walks the whole 100 s within the tolerance. Nothing is random, so each is one walk.",
         "",
         "| command | agents: mean speed, median [min, max] | agents walking 100 s within "
         f"{result['tolerance_mps']:g} m/s | agents walking 100 s | Raibert | capture point |",
