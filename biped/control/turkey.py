@@ -460,7 +460,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
         fz = hs + hd + hf
-        my = ps + pd + pf
+        my = ps + (pd + pf)  # summed as the kernel sums it, so the two agree to the bit
         if n_support == 2:
             fx = (
                 P.speed_damper.force(vx, P.desired_speed_mps)

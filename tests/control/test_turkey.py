@@ -77,20 +77,27 @@ def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torq
     np.testing.assert_allclose(_leg_wrench(robot, q, stance, "left"), c.wrench, atol=1e-9)
 
 
-@pytest.mark.parametrize(("name", "speed"), [("double-support", 0.5), ("capture-point", 0.9)])
-def test_numba_tick_is_the_python_tick(robot, name, speed):
+@pytest.mark.parametrize(
+    ("name", "speed", "pitch_feedforward_nm"),
+    [("double-support", 0.5, 0.0), ("capture-point", 0.9, 0.0), ("raibert", 0.6, 1.3)],
+)
+def test_numba_tick_is_the_python_tick(robot, name, speed, pitch_feedforward_nm):
     """The one-call kernel and the readable Python methods give the same torques, bit for bit,
-    tick after tick of a closed-loop walk (the Python twin drives the simulator)."""
+    tick after tick of a closed-loop walk (the Python twin drives the simulator); with a pitch
+    feed-forward too, which the two must add in the same order."""
+    from biped.control.components import RotationalSpringDamper
     from biped.control.presets import make_controller
     from biped.dynamics import Simulator
+
+    params = TurkeyParameters(pitch=RotationalSpringDamper(70.0, 12.0, pitch_feedforward_nm))
 
     sim = Simulator(robot)
     q, v = start_state(robot)
     sensors = sim.reset(q, v)
-    python = make_controller(robot, name, speed)
+    python = make_controller(robot, name, speed, params)
     python.fast = False
     python.reset(0.0)
-    fast = make_controller(robot, name, speed)
+    fast = make_controller(robot, name, speed, params)
     fast.reset(0.0)
     for tick in range(4000):
         t = tick * 1e-3
