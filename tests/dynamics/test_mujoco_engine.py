@@ -130,3 +130,30 @@ def test_our_ground_law_on_mujoco_walks_a_slope_like_ours(spring_flamingo):
     mj = MujocoSimulator(spring_flamingo, terrain=terrain, ground="ours")
     q_mj, _, _ = _trajectory(spring_flamingo, mj, 2.0)
     assert np.max(np.abs(q_ours - q_mj)) < 1e-6
+
+
+def _underdamped_ground(robot, damping_ratio: float) -> GroundContact:
+    """Our ground with the damping ratio ``damping_ratio`` against the foot's effective mass
+    (MuJoCo's convention for a contact: ``1 / A_hat`` of the foot body, 0.95 kg on Spring
+    Flamingo, where the default 150 N s/m is 0.44): ``b = 2 zeta sqrt(k m)``."""
+    import mujoco
+
+    sim = MujocoSimulator(robot)
+    m = sim.mj_model
+    geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, robot.contact_points[0].name + "_sphere")
+    mass_kg = 1.0 / m.body_invweight0[m.geom_bodyid[geom], 0]
+    k = GroundContact().normal_stiffness_n_per_m
+    b = 2.0 * damping_ratio * np.sqrt(k * mass_kg)
+    return GroundContact(normal_damping_ns_per_m=b, tangential_damping_ns_per_m=b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", ["ours", "mujoco"])
+def test_raibert_walks_100_s_on_underdamped_ground(spring_flamingo, engine):
+    """Damping ratio 0.2 (b = 67.6 N s/m): 0.518 m/s on ours, 0.515 on MuJoCo."""
+    contact = _underdamped_ground(spring_flamingo, 0.2)
+    sim = make_simulator(engine, spring_flamingo, contact=contact)
+    result = walk(spring_flamingo, make_controller(spring_flamingo, "raibert", 0.5), 100.0,
+                  simulator=sim)  # fmt: skip
+    assert not result.fell and result.walked_s == 100.0
+    assert abs(result.mean_speed_mps - 0.5) < 0.05
