@@ -47,8 +47,9 @@ from biped.dynamics.step_kernel import (
     STATUS_MESSAGES,
     TAU_TOTAL,
     KernelLayout,
-    actuate_kernel,
-    physics_kernel,
+    actuate_kernel_at,
+    address_table,
+    physics_kernel_at,
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
@@ -62,6 +63,11 @@ DEFAULT_CONTROL_PERIOD_S = 1e-3
 #: The most physics steps in one control period: a million steps per command is a typo in dt_s.
 MAX_STEPS_PER_CONTROL = 1_000_000
 
+#: The kernel modes of a control period's physics steps: all but the last also take the held
+#: command through the actuators; the last leaves that to the next period's new command.
+_HELD = INTEGRATE | PASSIVE | ACTUATE
+_LAST = INTEGRATE | PASSIVE
+_FLOAT64 = np.dtype(np.float64)
 
 
 def kernels_compiled() -> bool:
@@ -71,7 +77,7 @@ def kernels_compiled() -> bool:
     commands use this to say so instead of sitting silent.
     """
     try:
-        return os.path.exists(physics_kernel._cache._cache_file._index_path)
+        return os.path.exists(physics_kernel_at._cache._cache_file._index_path)
     except AttributeError:  # another Numba's internals: assume the worst, say it may compile
         return False
 
@@ -334,10 +340,15 @@ class Simulator:
         self._tau_total = tau[TAU_TOTAL]
         self._tau_cmd = actuators[CMD]
         self._tau_applied = actuators[APPLIED]
+        self._command_shape = self._tau_cmd.shape
         self._anchors = points[:n_feet, ANCHOR : ANCHOR + 3]
         self._point_depth = points[:n_feet, DEPTH]
         self._all_depths = points[:, DEPTH]
         self._ddq = self.data.ddq
+        self._table = address_table(self._x, self._flags, self._fp, self._ip, self._ddq)
+        # What a physics step passes to pin.aba, bound once: attribute loads are a tenth of the
+        # Python a step runs.
+        self._aba_args = (pin.aba, model, self.data, self._q, self._v, self._tau_total)
         self._step_count = 0
         self.sensors = Sensors(
             q=_read_only(self._q),
@@ -403,6 +414,7 @@ class Simulator:
         self.layout = dataclasses.replace(self.layout, n_knots=terrain.x_m.size)
         self._ip = self.layout.pack_ints(*self._int_parts)
         self._fp = self.layout.pack_floats(*self._float_parts, terrain.knots)
+        self._table = address_table(self._x, self._flags, self._fp, self._ip, self._ddq)
 
     @property
     def body_names(self) -> tuple[str, ...]:
@@ -456,7 +468,7 @@ class Simulator:
         if tau_applied_nm is not None:
             self._tau_applied[:] = tau_applied_nm
         self._step_count = 0
-        status = physics_kernel(PASSIVE, self._x, self._flags, self._fp, self._ip, self._ddq)
+        status = physics_kernel_at(PASSIVE, self._table)
         # The contacts of the initial state are not touchdown events.
         self._events[:] = 0
         return status
@@ -472,46 +484,32 @@ class Simulator:
         SimulationDiverged
             If the state leaves the physically meaningful range (see its ``kind``).
         """
-        if n_steps is None:
-            n = self.steps_per_control
-        elif (
-            isinstance(n_steps, (int, np.integer))
-            and not isinstance(n_steps, bool)
-            and 1 <= n_steps <= MAX_STEPS_PER_CONTROL
-        ):
-            n = int(n_steps)
-        else:
-            raise ValueError(
-                f"n_steps must be a whole number in [1, {MAX_STEPS_PER_CONTROL}], got {n_steps!r}"
-            )
+        n = self.steps_per_control if n_steps is None else _whole_steps(n_steps)
         if (
             type(tau_nm) is not np.ndarray
-            or tau_nm.dtype != np.float64
-            or tau_nm.shape != self._tau_cmd.shape
+            or tau_nm.dtype is not _FLOAT64
+            or tau_nm.shape != self._command_shape
         ):
             tau_nm = self._as_command(tau_nm)
         if self._external and self._external_due(n):
             return self._step_with_external(tau_nm, n)
-        kernel = physics_kernel
-        aba = pin.aba
-        model, data = self.model, self.data
-        x, flags, fp, ip, ddq = self._x, self._flags, self._fp, self._ip, self._ddq
-        q, v, tau_total = self._q, self._v, self._tau_total
-        status = actuate_kernel(tau_nm, x, flags, fp, ip)
-        if status != OK:
+        aba, model, data, q, v, tau_total = self._aba_args
+        table = self._table
+        status = actuate_kernel_at(tau_nm, table)
+        if status:
             self._check(status)
         aba(model, data, q, v, tau_total)
-        full = INTEGRATE | PASSIVE | ACTUATE
-        for _ in range(n - 1):
-            status = kernel(full, x, flags, fp, ip, ddq)
-            if status != OK:
-                self._step_count += 1
+        held = n - 1  # a while loop: a range costs a fifth of a microsecond to set up
+        while held:
+            status = physics_kernel_at(_HELD, table)
+            if status:
+                self._step_count += n - held
                 self._check(status)
-            self._step_count += 1
             aba(model, data, q, v, tau_total)
-        status = kernel(INTEGRATE | PASSIVE, x, flags, fp, ip, ddq)
-        self._step_count += 1
-        if status != OK:
+            held -= 1
+        status = physics_kernel_at(_LAST, table)
+        self._step_count += n
+        if status:
             self._check(status)
         return self.sensors
 
@@ -594,8 +592,7 @@ class Simulator:
         if start_step == self._step_count:
             # The forces of the current state are computed already: add this one to them.
             self._fill_slots([push])
-            status = physics_kernel(EXTERNAL, self._x, self._flags, self._fp, self._ip, self._ddq)
-            self._check(status)
+            self._check(physics_kernel_at(EXTERNAL, self._table))
         return push
 
     def apply_push(
@@ -639,23 +636,22 @@ class Simulator:
 
     def _step_with_external(self, tau_nm: np.ndarray, n: int) -> Sensors:
         """:meth:`step` one physics step at a time, each with the forces acting on it."""
-        model, data = self.model, self.data
-        x, flags, fp, ip, ddq = self._x, self._flags, self._fp, self._ip, self._ddq
-        q, v, tau_total = self._q, self._v, self._tau_total
-        status = actuate_kernel(tau_nm, x, flags, fp, ip)
+        aba, model, data, q, v, tau_total = self._aba_args
+        table = self._table
+        status = actuate_kernel_at(tau_nm, table)
         if status != OK:
             self._check(status)
-        pin.aba(model, data, q, v, tau_total)
+        aba(model, data, q, v, tau_total)
         for i in range(n):
             k = self._step_count + 1  # the state this physics step arrives at
             acting = [f for f in self._external if f.start_step <= k < f.end_step]
-            mode = INTEGRATE | PASSIVE | (ACTUATE if i < n - 1 else 0) | self._fill_slots(acting)
-            status = physics_kernel(mode, x, flags, fp, ip, ddq)
+            mode = (_HELD if i < n - 1 else _LAST) | self._fill_slots(acting)
+            status = physics_kernel_at(mode, table)
             self._step_count += 1
             if status != OK:
                 self._check(status)
             if i < n - 1:
-                pin.aba(model, data, q, v, tau_total)
+                aba(model, data, q, v, tau_total)
         return self.sensors
 
     def _as_command(self, tau_nm) -> np.ndarray:
@@ -717,6 +713,20 @@ class Simulator:
         """Total linear momentum of the robot, world axes (N s): m times the CoM velocity."""
         pin.centerOfMass(self.model, self.data, self._q, self._v)
         return self.robot.total_mass_kg * self.data.vcom[0].copy()
+
+
+def _whole_steps(n_steps) -> int:
+    """``n_steps`` as an int, or a ``ValueError`` if it is not a whole number in
+    [1, :data:`MAX_STEPS_PER_CONTROL`]."""
+    if (
+        isinstance(n_steps, (int, np.integer))
+        and not isinstance(n_steps, bool)
+        and 1 <= n_steps <= MAX_STEPS_PER_CONTROL
+    ):
+        return int(n_steps)
+    raise ValueError(
+        f"n_steps must be a whole number in [1, {MAX_STEPS_PER_CONTROL}], got {n_steps!r}"
+    )
 
 
 def _overlap(a: ExternalForce, b: ExternalForce) -> bool:

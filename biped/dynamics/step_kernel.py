@@ -13,6 +13,13 @@ command, through the torque limit and the first-order lag) and ``EXTERNAL`` (the
 the external-force slots, J^T f at the current poses, added to the passive forces), summed into
 ``tau_total``. ``EXTERNAL`` alone adds the slots' forces to the passive forces already computed at
 the current state (for a push that starts now).
+
+The simulator calls the kernels through :func:`physics_kernel_at` and :func:`actuate_kernel_at`,
+which take the five arrays as one :func:`address_table`: Numba's dispatcher unboxes each array
+argument (about 0.1 us), and slices of an array it unboxed carry a reference count that every
+block of the unpack pays again; views built from raw addresses carry none. Two calls in three
+of a control period are these, so the table saves about a microsecond a call, a tenth of a
+step.
 """
 
 from __future__ import annotations
@@ -22,6 +29,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from numba import types
+from numba.extending import intrinsic
 
 from biped.dynamics.contact import contact_force
 from biped.dynamics.kinematics import add_point_force, forward_kinematics, integrate, point_velocity
@@ -394,3 +403,84 @@ def actuate_kernel(
         return NONFINITE_COMMAND
     sum_torques(tau_total, passive, applied, act_v)
     return OK
+
+
+#: Rows of an :func:`address_table`: each (address, length) of one of the kernel's arrays.
+_TABLE_X, _TABLE_FLAGS, _TABLE_FP, _TABLE_IP, _TABLE_DDQ = 0, 2, 4, 6, 8
+
+
+def address_table(
+    x: np.ndarray, flags: np.ndarray, fp: np.ndarray, ip: np.ndarray, ddq: np.ndarray
+) -> np.ndarray:
+    """The (address, length) of each of the kernels' five arrays, for the ``_at`` kernels.
+
+    The kernels read and write the arrays' memory through it: the caller keeps the five arrays
+    alive, and never resizes them, for as long as it uses the table (the :class:`Simulator`
+    holds both, and makes a new table when it replaces an array).
+
+    Raises
+    ------
+    ValueError
+        If an array is not one-dimensional and contiguous, of float64 (``x``, ``fp``, ``ddq``)
+        or int64 (``flags``, ``ip``).
+    """
+    arrays = {"x": (x, np.float64), "flags": (flags, np.int64), "fp": (fp, np.float64),
+              "ip": (ip, np.int64), "ddq": (ddq, np.float64)}  # fmt: skip
+    rows = []
+    for name, (a, dtype) in arrays.items():
+        if not (
+            isinstance(a, np.ndarray) and a.dtype == dtype and a.ndim == 1 and a.flags.c_contiguous
+        ):
+            raise ValueError(
+                f"{name} must be a contiguous 1-D {np.dtype(dtype).name} array, got "
+                f"{getattr(a, 'dtype', type(a).__name__)} of shape {np.shape(a)}"
+            )
+        rows.append((a.ctypes.data, a.size))
+    return np.array(rows, dtype=np.int64).ravel()
+
+
+@intrinsic
+def _float_pointer(typingctx, address):
+    """The int64 ``address`` as a float64 pointer (for ``numba.carray``)."""
+    pointer = types.CPointer(types.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(pointer))
+
+    return pointer(types.int64), codegen
+
+
+@intrinsic
+def _int_pointer(typingctx, address):
+    """The int64 ``address`` as an int64 pointer (for ``numba.carray``)."""
+    pointer = types.CPointer(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(pointer))
+
+    return pointer(types.int64), codegen
+
+
+@numba.njit(cache=True, inline="always")
+def _arrays(table: np.ndarray):
+    """The five arrays of an :func:`address_table`, as views without a reference count."""
+    x = numba.carray(_float_pointer(table[_TABLE_X]), table[_TABLE_X + 1])
+    flags = numba.carray(_int_pointer(table[_TABLE_FLAGS]), table[_TABLE_FLAGS + 1])
+    fp = numba.carray(_float_pointer(table[_TABLE_FP]), table[_TABLE_FP + 1])
+    ip = numba.carray(_int_pointer(table[_TABLE_IP]), table[_TABLE_IP + 1])
+    ddq = numba.carray(_float_pointer(table[_TABLE_DDQ]), table[_TABLE_DDQ + 1])
+    return x, flags, fp, ip, ddq
+
+
+@numba.njit(cache=True)
+def physics_kernel_at(mode: int, table: np.ndarray) -> int:
+    """:func:`physics_kernel` on the arrays of the :func:`address_table` ``table``."""
+    x, flags, fp, ip, ddq = _arrays(table)
+    return physics_kernel(mode, x, flags, fp, ip, ddq)
+
+
+@numba.njit(cache=True)
+def actuate_kernel_at(command: np.ndarray, table: np.ndarray) -> int:
+    """:func:`actuate_kernel` of ``command`` on the arrays of the :func:`address_table`."""
+    x, flags, fp, ip, _ = _arrays(table)
+    return actuate_kernel(command, x, flags, fp, ip)
