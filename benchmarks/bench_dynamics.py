@@ -2,10 +2,14 @@
 
 For each robot standing with its feet loaded, prints JSON with:
 
-- ``us_per_step``: our step (fused Numba kernel + ``pin.aba``), timed over control periods;
+- ``us_per_step``: our step (fused Numba kernel + ``pin.aba``), timed over blocks of control
+  periods that replay the torques of a posture hold from one standing state;
 - ``floor_us_per_step``: one ``pin.aba`` plus one ``pin.integrate`` from Python, nothing else;
 - ``ratio``: the two divided (the issue's floor is 2.0, the goal 1.2), the median over
   alternating blocks so that the load of a shared machine falls on both alike;
+- ``cpu_us_per_step``, ``floor_cpu_us_per_step``, ``ratio_cpu``: the same in the thread's CPU
+  time, which leaves out the time the process waited for a core (on a loaded machine the wall
+  clock ratios scatter by a tenth from run to run, the CPU ones by a few hundredths);
 - where MuJoCo is installed, ``mujoco_us_per_step`` for the exported MJCF (same dt, Euler,
   sphere contacts at our contact points on a plane) and ``ratio_to_mujoco``.
 
@@ -45,9 +49,14 @@ def posture_gains(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
 
 
 class OurStanding:
-    """Our simulator standing under a posture hold; times only ``Simulator.step``."""
+    """Our simulator standing under a posture hold; times only ``Simulator.step``.
 
-    def __init__(self, robot: Robot) -> None:
+    The hold's torques over ``periods`` control periods from a standing state are recorded
+    once; each timed block resets to that state and replays them, so a block times the steps
+    alone (no controller, no clock read per period) along the same trajectory every time.
+    """
+
+    def __init__(self, robot: Robot, periods: int) -> None:
         self.robot = robot
         self.sim = Simulator(
             robot, dt_s=DEFAULT_DT_S, control_period_s=DEFAULT_DT_S * STEPS_PER_CALL
@@ -56,7 +65,14 @@ class OurStanding:
         self.sim.reset(self.q_ref)
         self.iq = np.array([robot.joint_q_index(j) for j in robot.actuated_joints])
         self.kp, self.kd = posture_gains(robot)
-        self.run(100)  # settle onto all contact points
+        for _ in range(100):  # settle onto all contact points
+            self.sim.step(self.hold())
+        self.start = (self.sim.q, self.sim.v, self.sim.sensors.tau_applied_nm.copy())
+        self.sim.reset(*self.start)
+        self.torques = []
+        for _ in range(periods):
+            self.torques.append(self.hold())
+            self.sim.step(self.torques[-1])
 
     def hold(self) -> np.ndarray:
         s = self.sim.sensors
@@ -65,30 +81,31 @@ class OurStanding:
             - self.kd * s.v[self.robot.actuated_v_index]
         )
 
-    def run(self, periods: int) -> float:
-        """Microseconds per physics step over ``periods`` control periods."""
-        elapsed = 0.0
-        step = self.sim.step
-        for _ in range(periods):
-            tau = self.hold()
-            t0 = time.perf_counter()
+    def run(self) -> tuple[float, float]:
+        """Microseconds per physics step over the recorded periods, wall and CPU."""
+        self.sim.reset(*self.start)
+        step, torques = self.sim.step, self.torques
+        t0, c0 = time.perf_counter(), time.thread_time()
+        for tau in torques:
             step(tau)
-            elapsed += time.perf_counter() - t0
-        return elapsed / (periods * STEPS_PER_CALL) * 1e6
+        wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+        steps = len(torques) * STEPS_PER_CALL
+        return wall / steps * 1e6, cpu / steps * 1e6
 
 
-def time_floor(robot: Robot, q: np.ndarray, v: np.ndarray, steps: int) -> float:
-    """Microseconds of one ``pin.aba`` plus one ``pin.integrate`` from Python."""
+def time_floor(robot: Robot, q: np.ndarray, v: np.ndarray, steps: int) -> tuple[float, float]:
+    """Microseconds of one ``pin.aba`` plus one ``pin.integrate`` from Python, wall and CPU."""
     model = robot.model
     data = model.createData()
     tau = np.zeros(model.nv)
     aba, integrate = pin.aba, pin.integrate
     dt = DEFAULT_DT_S
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for _ in range(steps):
         aba(model, data, q, v, tau)
         integrate(model, q, v * dt)
-    return (time.perf_counter() - t0) / steps * 1e6
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    return wall / steps * 1e6, cpu / steps * 1e6
 
 
 class MujocoStanding:
@@ -127,18 +144,25 @@ class MujocoStanding:
 
 def bench(robot: Robot, blocks: int, periods: int) -> dict:
     """Alternate short blocks of ours, the floor and MuJoCo, so machine load hits all alike."""
-    ours = OurStanding(robot)
+    ours = OurStanding(robot, periods)
     try:
         mj: MujocoStanding | None = MujocoStanding(robot, ours)
     except ImportError:
         mj = None
     times: dict[str, list[float]] = {"ours": [], "floor": [], "mujoco": []}
+    cpu: dict[str, list[float]] = {"ours": [], "floor": []}
+    q, v = ours.start[0], ours.start[1]
     for _ in range(blocks):
-        times["ours"].append(ours.run(periods))
-        times["floor"].append(time_floor(robot, ours.sim.q, ours.sim.v, periods * STEPS_PER_CALL))
+        for name, (wall_us, cpu_us) in (
+            ("ours", ours.run()),
+            ("floor", time_floor(robot, q, v, periods * STEPS_PER_CALL)),
+        ):
+            times[name].append(wall_us)
+            cpu[name].append(cpu_us)
         if mj is not None:
             times["mujoco"].append(mj.run(periods))
     ratio = np.array(times["ours"]) / np.array(times["floor"])
+    ratio_cpu = np.array(cpu["ours"]) / np.array(cpu["floor"])
     result = {
         "robot": robot.name,
         "dt_s": DEFAULT_DT_S,
@@ -147,6 +171,9 @@ def bench(robot: Robot, blocks: int, periods: int) -> dict:
         "us_per_step": round(float(np.median(times["ours"])), 3),
         "floor_us_per_step": round(float(np.median(times["floor"])), 3),
         "ratio": round(float(np.median(ratio)), 3),
+        "cpu_us_per_step": round(float(np.median(cpu["ours"])), 3),
+        "floor_cpu_us_per_step": round(float(np.median(cpu["floor"])), 3),
+        "ratio_cpu": round(float(np.median(ratio_cpu)), 3),
     }
     if mj is not None:
         result["mujoco_us_per_step"] = round(float(np.median(times["mujoco"])), 3)

@@ -50,6 +50,7 @@ from biped.dynamics.step_kernel import (
     actuate_kernel_at,
     address_table,
     physics_kernel_at,
+    physics_kernel_at_direct,
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
@@ -349,6 +350,7 @@ class Simulator:
         # What a physics step passes to pin.aba, bound once: attribute loads are a tenth of the
         # Python a step runs.
         self._aba_args = (pin.aba, model, self.data, self._q, self._v, self._tau_total)
+        self._physics = physics_kernel_at_direct()
         self._step_count = 0
         self.sensors = Sensors(
             q=_read_only(self._q),
@@ -494,20 +496,20 @@ class Simulator:
         if self._external and self._external_due(n):
             return self._step_with_external(tau_nm, n)
         aba, model, data, q, v, tau_total = self._aba_args
-        table = self._table
+        table, physics = self._table, self._physics
         status = actuate_kernel_at(tau_nm, table)
         if status:
             self._check(status)
         aba(model, data, q, v, tau_total)
         held = n - 1  # a while loop: a range costs a fifth of a microsecond to set up
         while held:
-            status = physics_kernel_at(_HELD, table)
+            status = physics(_HELD, table)
             if status:
                 self._step_count += n - held
                 self._check(status)
             aba(model, data, q, v, tau_total)
             held -= 1
-        status = physics_kernel_at(_LAST, table)
+        status = physics(_LAST, table)
         self._step_count += n
         if status:
             self._check(status)

@@ -484,3 +484,18 @@ def actuate_kernel_at(command: np.ndarray, table: np.ndarray) -> int:
     """:func:`actuate_kernel` of ``command`` on the arrays of the :func:`address_table`."""
     x, flags, fp, ip, _ = _arrays(table)
     return actuate_kernel(command, x, flags, fp, ip)
+
+
+#: The Numba signature of :func:`physics_kernel_at`.
+PHYSICS_AT_SIGNATURE = "int64(int64, int64[::1])"
+
+
+def physics_kernel_at_direct():
+    """:func:`physics_kernel_at`'s compiled function for (int, int64 table), called directly.
+
+    Numba's dispatcher matches a call's argument types to a compiled version before it runs it,
+    about 0.17 us, a fifth of a kernel call. The function ``compile`` returns skips that, and
+    converts its arguments as the signature says without checking them: call it only with a
+    Python int mode and an :func:`address_table` (a wrong type is read as the right one).
+    """
+    return physics_kernel_at.compile(PHYSICS_AT_SIGNATURE)

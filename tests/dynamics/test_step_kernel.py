@@ -14,6 +14,7 @@ from biped.dynamics.step_kernel import (
     address_table,
     physics_kernel,
     physics_kernel_at,
+    physics_kernel_at_direct,
 )
 
 
@@ -23,7 +24,8 @@ def _arrays(sim: Simulator):
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_kernels_through_the_table_equal_the_plain_kernels_bit_for_bit(robot, seed):
-    """Every mode, from seeded states in contact: same status, same state to the last bit."""
+    """Every mode, from seeded states in contact: same status, same state to the last bit, through
+    the dispatcher or the compiled function directly."""
     rng = np.random.default_rng(seed)
     sim = Simulator(robot)
     q = robot.neutral_configuration()
@@ -38,9 +40,10 @@ def test_kernels_through_the_table_equal_the_plain_kernels_bit_for_bit(robot, se
         x[:], flags[:] = start_x, start_flags
         status = physics_kernel(mode, x, flags, fp, ip, ddq)
         expected_x, expected_flags = x.copy(), flags.copy()
-        x[:], flags[:] = start_x, start_flags
-        assert physics_kernel_at(mode, sim._table) == status
-        assert np.array_equal(x, expected_x) and np.array_equal(flags, expected_flags)
+        for kernel in (physics_kernel_at, physics_kernel_at_direct()):
+            x[:], flags[:] = start_x, start_flags
+            assert kernel(mode, sim._table) == status
+            assert np.array_equal(x, expected_x) and np.array_equal(flags, expected_flags)
     x[:], flags[:] = start_x, start_flags
     status = actuate_kernel(command, x, flags, fp, ip)
     expected_x, expected_flags = x.copy(), flags.copy()
