@@ -47,10 +47,9 @@ from biped.dynamics.step_kernel import (
     STATUS_MESSAGES,
     TAU_TOTAL,
     KernelLayout,
-    actuate_kernel_at,
     address_table,
+    direct_kernels,
     physics_kernel_at,
-    physics_kernel_at_direct,
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
@@ -350,7 +349,9 @@ class Simulator:
         # What a physics step passes to pin.aba, bound once: attribute loads are a tenth of the
         # Python a step runs.
         self._aba_args = (pin.aba, model, self.data, self._q, self._v, self._tau_total)
-        self._physics = physics_kernel_at_direct()
+        # Called without Numba's type matching: the table's types are fixed, and step() lets
+        # through only 1-D float64 commands of the right length.
+        self._physics, self._actuate = direct_kernels()
         self._step_count = 0
         self.sensors = Sensors(
             q=_read_only(self._q),
@@ -470,7 +471,7 @@ class Simulator:
         if tau_applied_nm is not None:
             self._tau_applied[:] = tau_applied_nm
         self._step_count = 0
-        status = physics_kernel_at(PASSIVE, self._table)
+        status = self._physics(PASSIVE, self._table)
         # The contacts of the initial state are not touchdown events.
         self._events[:] = 0
         return status
@@ -497,7 +498,7 @@ class Simulator:
             return self._step_with_external(tau_nm, n)
         aba, model, data, q, v, tau_total = self._aba_args
         table, physics = self._table, self._physics
-        status = actuate_kernel_at(tau_nm, table)
+        status = self._actuate(tau_nm, table)
         if status:
             self._check(status)
         aba(model, data, q, v, tau_total)
@@ -594,7 +595,7 @@ class Simulator:
         if start_step == self._step_count:
             # The forces of the current state are computed already: add this one to them.
             self._fill_slots([push])
-            self._check(physics_kernel_at(EXTERNAL, self._table))
+            self._check(self._physics(EXTERNAL, self._table))
         return push
 
     def apply_push(
@@ -640,7 +641,7 @@ class Simulator:
         """:meth:`step` one physics step at a time, each with the forces acting on it."""
         aba, model, data, q, v, tau_total = self._aba_args
         table = self._table
-        status = actuate_kernel_at(tau_nm, table)
+        status = self._actuate(tau_nm, table)
         if status != OK:
             self._check(status)
         aba(model, data, q, v, tau_total)
@@ -648,7 +649,7 @@ class Simulator:
             k = self._step_count + 1  # the state this physics step arrives at
             acting = [f for f in self._external if f.start_step <= k < f.end_step]
             mode = (_HELD if i < n - 1 else _LAST) | self._fill_slots(acting)
-            status = physics_kernel_at(mode, table)
+            status = self._physics(mode, table)
             self._step_count += 1
             if status != OK:
                 self._check(status)

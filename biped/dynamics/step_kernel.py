@@ -486,16 +486,23 @@ def actuate_kernel_at(command: np.ndarray, table: np.ndarray) -> int:
     return actuate_kernel(command, x, flags, fp, ip)
 
 
-#: The Numba signature of :func:`physics_kernel_at`.
+#: The Numba signatures the simulator calls :func:`physics_kernel_at` and
+#: :func:`actuate_kernel_at` with; the command may have any strides.
 PHYSICS_AT_SIGNATURE = "int64(int64, int64[::1])"
+ACTUATE_AT_SIGNATURE = "int64(float64[:], int64[::1])"
 
 
-def physics_kernel_at_direct():
-    """:func:`physics_kernel_at`'s compiled function for (int, int64 table), called directly.
+def direct_kernels():
+    """The compiled functions of :func:`physics_kernel_at` and :func:`actuate_kernel_at`.
 
     Numba's dispatcher matches a call's argument types to a compiled version before it runs it,
     about 0.17 us, a fifth of a kernel call. The function ``compile`` returns skips that, and
-    converts its arguments as the signature says without checking them: call it only with a
-    Python int mode and an :func:`address_table` (a wrong type is read as the right one).
+    converts its arguments as the signature says without checking them: call the physics one
+    only with a Python int mode and an :func:`address_table`, the actuator one only with a 1-D
+    float64 command of ``n_actuators`` (any strides) and the table (a wrong type is read as the
+    right one).
     """
-    return physics_kernel_at.compile(PHYSICS_AT_SIGNATURE)
+    return (
+        physics_kernel_at.compile(PHYSICS_AT_SIGNATURE),
+        actuate_kernel_at.compile(ACTUATE_AT_SIGNATURE),
+    )

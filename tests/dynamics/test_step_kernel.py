@@ -12,9 +12,9 @@ from biped.dynamics.step_kernel import (
     actuate_kernel,
     actuate_kernel_at,
     address_table,
+    direct_kernels,
     physics_kernel,
     physics_kernel_at,
-    physics_kernel_at_direct,
 )
 
 
@@ -40,16 +40,18 @@ def test_kernels_through_the_table_equal_the_plain_kernels_bit_for_bit(robot, se
         x[:], flags[:] = start_x, start_flags
         status = physics_kernel(mode, x, flags, fp, ip, ddq)
         expected_x, expected_flags = x.copy(), flags.copy()
-        for kernel in (physics_kernel_at, physics_kernel_at_direct()):
+        for kernel in (physics_kernel_at, direct_kernels()[0]):
             x[:], flags[:] = start_x, start_flags
             assert kernel(mode, sim._table) == status
             assert np.array_equal(x, expected_x) and np.array_equal(flags, expected_flags)
     x[:], flags[:] = start_x, start_flags
     status = actuate_kernel(command, x, flags, fp, ip)
     expected_x, expected_flags = x.copy(), flags.copy()
-    x[:], flags[:] = start_x, start_flags
-    assert actuate_kernel_at(command, sim._table) == status
-    assert np.array_equal(x, expected_x) and np.array_equal(flags, expected_flags)
+    strided = np.repeat(command, 2)[::2]  # the direct call reads any strides
+    for kernel, given in ((actuate_kernel_at, command), (direct_kernels()[1], strided)):
+        x[:], flags[:] = start_x, start_flags
+        assert kernel(given, sim._table) == status
+        assert np.array_equal(x, expected_x) and np.array_equal(flags, expected_flags)
 
 
 def test_the_table_follows_a_new_terrain(spring_flamingo):
