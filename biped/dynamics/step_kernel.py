@@ -19,7 +19,10 @@ which take the five arrays as one :func:`address_table`: Numba's dispatcher unbo
 argument (about 0.1 us), and slices of an array it unboxed carry a reference count that every
 block of the unpack pays again; views built from raw addresses carry none. Two calls in three
 of a control period are these, so the table saves about a microsecond a call, a tenth of a
-step.
+step. :func:`physics_kernel` and :func:`actuate_kernel` are inlined into them (a call between
+compiled functions that pass six arrays costs 0.15 us; the price is about 5 s more of the
+one-time compile), and the simulator calls their compiled functions directly
+(:func:`direct_kernels`).
 """
 
 from __future__ import annotations
@@ -156,7 +159,7 @@ def _slices(sizes: list[tuple[str, int]]) -> dict[str, slice]:
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def physics_kernel(
     mode: int, x: np.ndarray, flags: np.ndarray, fp: np.ndarray, ip: np.ndarray, ddq: np.ndarray
 ) -> int:
@@ -376,7 +379,7 @@ def sum_torques(
         tau_total[act_v[a]] += applied[a]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def actuate_kernel(
     command: np.ndarray, x: np.ndarray, flags: np.ndarray, fp: np.ndarray, ip: np.ndarray
 ) -> int:
