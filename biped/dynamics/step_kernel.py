@@ -16,10 +16,9 @@ the current state (for a push that starts now).
 
 The simulator calls the kernels through :func:`physics_kernel_at` and :func:`actuate_kernel_at`,
 which take the five arrays as one :func:`address_table`: Numba's dispatcher unboxes each array
-argument (about 0.1 us), and slices of an array it unboxed carry a reference count that every
-block of the unpack pays again; views built from raw addresses carry none. Two calls in three
-of a control period are these, so the table saves about a microsecond a call, a tenth of a
-step. :func:`physics_kernel` and :func:`actuate_kernel` are inlined into them (a call between
+argument (about 0.1 us), and slicing the unboxed arrays into the blocks cost 0.3 us more than
+slicing views built from raw addresses, so the table saves about 0.75 us of each call, a tenth
+of a step. :func:`physics_kernel` and :func:`actuate_kernel` are inlined into them (a call between
 compiled functions that pass six arrays costs 0.15 us; the price is about 5 s more of the
 one-time compile), and the simulator calls their compiled functions directly
 (:func:`direct_kernels`).
@@ -95,7 +94,7 @@ class KernelLayout:
 
     def state_slices(self) -> dict[str, slice]:
         """Blocks of the float state: q, v, generalized forces (2, nv), actuators (2, na),
-        points (npt, 13), foot forces (2, 3), joint poses (nj, 12), scratch (2, 3, 3), external
+        points (npt, 13), foot forces (2, 3), joint poses (nj, 12), external
         forces (MAX_EXTERNAL_FORCES, 6)."""
         return _slices(
             [
@@ -106,7 +105,6 @@ class KernelLayout:
                 ("points", POINT_COLUMNS * self.n_points),
                 ("foot_force", 6),
                 ("poses", 12 * self.n_joints),
-                ("scratch", 18),
                 ("external", EXTERNAL_COLUMNS * MAX_EXTERNAL_FORCES),
             ]
         )
@@ -206,8 +204,7 @@ def physics_kernel(
     o += 6
     poses = x[o : o + 12 * nj]
     o += 12 * nj
-    scratch = x[o : o + 18]
-    external = x[o + 18 : o + 18 + EXTERNAL_COLUMNS * MAX_EXTERNAL_FORCES]
+    external = x[o : o + EXTERNAL_COLUMNS * MAX_EXTERNAL_FORCES]
     # flags: [contact (npt), foot_contact (2), touchdowns (2), liftoffs (2), body_contact (1),
     # external_joint (MAX_EXTERNAL_FORCES)]
     fc = npt
@@ -241,7 +238,7 @@ def physics_kernel(
             elif q[iq] > hi:
                 t = stops[4 * s + 2] * (hi - q[iq]) - stops[4 * s + 3] * v[iv]
                 passive[iv] += min(t, 0.0)
-        forward_kinematics(q, joints, placements, poses, scratch)
+        forward_kinematics(q, joints, placements, poses)
         foot_force[:] = 0.0
         on_left = 0
         on_right = 0

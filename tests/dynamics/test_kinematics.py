@@ -1,5 +1,7 @@
 """The Numba kinematics of the fast path against Pinocchio's own frame kinematics."""
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -30,7 +32,7 @@ def numba_points(robot, q, v):
     """Joint world poses from the Numba forward kinematics, as rotations and origins."""
     tree = TreeArrays.from_model(robot.model)
     poses = np.zeros((robot.model.njoints, 12))
-    forward_kinematics(q, tree.joints.ravel(), tree.placements.ravel(), poses.ravel(), np.zeros(18))
+    forward_kinematics(q, tree.joints.ravel(), tree.placements.ravel(), poses.ravel())
     return tree, poses, poses[:, :9].reshape(-1, 3, 3), poses[:, 9:]
 
 
@@ -88,3 +90,71 @@ def test_unsupported_joint_is_refused():
     model.addJoint(0, pin.JointModelSpherical(), pin.SE3.Identity(), "ball")
     with pytest.raises(ValueError, match="ball"):
         TreeArrays.from_model(model)
+
+
+def loop_forward_kinematics(q, joints, placements):
+    """The joint poses by plain loops over r, c, k (the order the kernel's sums keep), in Python."""
+    nj = len(joints)
+    poses = np.zeros((nj, 12))
+    poses[0, [0, 4, 8]] = 1.0
+    for j in range(1, nj):
+        code, parent, iq, _ = joints[j]
+        R, t = poses[parent, :9].reshape(3, 3), poses[parent, 9:]
+        P, p = placements[j, :9].reshape(3, 3), placements[j, 9:]
+        before = np.zeros((3, 3))
+        origin = np.zeros(3)
+        for r in range(3):
+            acc = t[r]
+            for c in range(3):
+                acc += R[r, c] * p[c]
+                s = 0.0
+                for k in range(3):
+                    s += R[r, k] * P[k, c]
+                before[r, c] = s
+            origin[r] = acc
+        if code >= 4:  # prismatic
+            for r in range(3):
+                origin[r] = origin[r] + before[r, code - 4] * q[iq]
+            poses[j, :9], poses[j, 9:] = before.ravel(), origin
+            continue
+        if code == 0:  # free flyer
+            for r in range(3):
+                moved = before[r, 0] * q[iq] + before[r, 1] * q[iq + 1]
+                origin[r] += moved + before[r, 2] * q[iq + 2]
+            x, y, z, w = q[iq + 3 : iq + 7]
+            motion = np.array(
+                [
+                    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+                ]
+            )
+        else:
+            c, s = math.cos(q[iq]), math.sin(q[iq])
+            motion = np.zeros((3, 3))
+            a, b = [(1, 2), (2, 0), (0, 1)][code - 1]  # the plane the rotation turns
+            motion[code - 1, code - 1] = 1.0
+            motion[a, a], motion[a, b], motion[b, a], motion[b, b] = c, -s, s, c
+        for r in range(3):
+            for c2 in range(3):
+                s = 0.0
+                for k in range(3):
+                    s += before[r, k] * motion[k, c2]
+                poses[j, 3 * r + c2] = s
+        poses[j, 9:] = origin
+    return poses
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_forward_kinematics_equals_the_loop_order_bit_for_bit(robot, seed):
+    """Register arithmetic in the kernel, loops here: the same sums in the same order, so the
+    same bits, signed zeros included (some coordinates exactly 0.0 or -0.0)."""
+    rng = np.random.default_rng(300 + seed)
+    tree = TreeArrays.from_model(robot.model)
+    for i in range(40):
+        q, _ = random_state(robot, rng)
+        q[rng.integers(7 if not robot.planar else 0, robot.nq, 2)] = 0.0 if i % 2 else -0.0
+        poses = np.zeros((robot.model.njoints, 12))
+        forward_kinematics(q, tree.joints.ravel(), tree.placements.ravel(), poses.ravel())
+        expected = loop_forward_kinematics(q, tree.joints, tree.placements)
+        assert poses.tobytes() == expected.tobytes()
