@@ -108,30 +108,43 @@ SLOPES_FLOOR_SIM_OVER_WALL = 25.0
 SLOPES_MAX_TRIALS = 40
 
 
-def random_slopes_figures(flat_sim_over_wall: float) -> dict:
-    """Time a learning run on random slopes (see the module)."""
-    config = TWRLConfig(
-        terrain="random-slopes:0.1", ankle_control=False, max_trials=SLOPES_MAX_TRIALS
-    )
+def timed_learning_figures(
+    config: TWRLConfig, label: str, floor: float, baseline_key: str, baseline: float
+) -> dict:
+    """Time one learning run of ``config`` (seed 0): its figures, its simulated seconds per wall
+    second against ``floor`` and, as ``sim_over_wall_vs_<baseline_key>``, against ``baseline``."""
     started, cpu_started = time.perf_counter(), time.process_time()
     summary = run_learning(config, 0)
     wall = time.perf_counter() - started
     cpu = time.process_time() - cpu_started
     ratio = summary["sim_s"] / wall
     return {
-        "config": f"random slopes up to 0.1 rad, no ankle control, CMAC, seed 0, at most "
-        f"{SLOPES_MAX_TRIALS} trials",
+        "config": label,
         "success": summary["success"],
         "trials": summary["trials"],
         "wall_s": round(wall, 2),
         "sim_s": round(summary["sim_s"], 1),
         "sim_over_wall": round(ratio, 1),
-        "floor_sim_over_wall": SLOPES_FLOOR_SIM_OVER_WALL,
-        "meets_floor": ratio >= SLOPES_FLOOR_SIM_OVER_WALL,
-        "sim_over_wall_vs_flat": round(ratio / flat_sim_over_wall, 3),
+        "floor_sim_over_wall": floor,
+        "meets_floor": ratio >= floor,
+        f"sim_over_wall_vs_{baseline_key}": round(ratio / baseline, 3),
         "cpu_s": round(cpu, 2),
         "sim_over_cpu": round(summary["sim_s"] / cpu, 1),
     }
+
+
+def random_slopes_figures(flat_sim_over_wall: float) -> dict:
+    """Time a learning run on random slopes (see the module)."""
+    config = TWRLConfig(
+        terrain="random-slopes:0.1", ankle_control=False, max_trials=SLOPES_MAX_TRIALS
+    )
+    label = (
+        "random slopes up to 0.1 rad, no ankle control, CMAC, seed 0, at most "
+        f"{SLOPES_MAX_TRIALS} trials"
+    )
+    return timed_learning_figures(
+        config, label, SLOPES_FLOOR_SIM_OVER_WALL, "flat", flat_sim_over_wall
+    )
 
 
 #: The M2 run's bar: simulated seconds per wall second (issue 10).
@@ -144,25 +157,13 @@ def m2_figures(planar_sim_over_wall: float) -> dict:
     """Time an M2 learning run of ``biped learn m2``'s default task (see the module)."""
     config = task_defaults("m2").replace(max_trials=M2_MAX_TRIALS)
     run_learning(config.replace(max_trials=1, success_walk_s=1.0), 0)  # compile the 3D kernels
-    started, cpu_started = time.perf_counter(), time.process_time()
-    summary = run_learning(config, 0)
-    wall = time.perf_counter() - started
-    cpu = time.process_time() - cpu_started
-    ratio = summary["sim_s"] / wall
-    return {
-        "config": f"M2, both planes as two agents, sideways pushes up to 5 N s, CMAC, seed 0, "
-        f"at most {M2_MAX_TRIALS} trials",
-        "success": summary["success"],
-        "trials": summary["trials"],
-        "wall_s": round(wall, 2),
-        "sim_s": round(summary["sim_s"], 1),
-        "sim_over_wall": round(ratio, 1),
-        "floor_sim_over_wall": M2_FLOOR_SIM_OVER_WALL,
-        "meets_floor": ratio >= M2_FLOOR_SIM_OVER_WALL,
-        "sim_over_wall_vs_planar": round(ratio / planar_sim_over_wall, 3),
-        "cpu_s": round(cpu, 2),
-        "sim_over_cpu": round(summary["sim_s"] / cpu, 1),
-    }
+    label = (
+        "M2, both planes as two agents, sideways pushes up to 5 N s, CMAC, seed 0, "
+        f"at most {M2_MAX_TRIALS} trials"
+    )
+    return timed_learning_figures(
+        config, label, M2_FLOOR_SIM_OVER_WALL, "planar", planar_sim_over_wall
+    )
 
 
 def main() -> None:
