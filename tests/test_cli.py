@@ -168,6 +168,43 @@ def test_animate_a_runs_trial(capsys, short_run, tmp_path):
         assert gif.n_frames >= 5
 
 
+@pytest.fixture(scope="module")
+def m2_run(tmp_path_factory):
+    """An M2 run directory of one trial, both planes learned (two agents)."""
+    out = tmp_path_factory.mktemp("m2run")
+    assert main(["learn", "m2", "--max-trials", "1", "--out", str(out), "--json"]) == 0
+    return out
+
+
+def test_plot_draws_an_m2_runs_curves_both_agents_maps_and_its_3d_gait(capsys, m2_run, tmp_path):
+    from PIL import Image
+
+    code, out, _ = run(capsys, "plot", str(m2_run), "--out", str(tmp_path))
+    assert code == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == [
+        "learning_curves.png", "trial_001_lateral.png", "trial_001_sticks.png",
+        "trial_001_time_series.png", "value_map.png", "value_map_frontal.png",
+    ]  # fmt: skip
+    assert out.count("wrote ") == len(names)
+    for name in names:
+        with Image.open(tmp_path / name) as image:
+            assert min(image.size) > 200
+    with Image.open(tmp_path / "trial_001_sticks.png") as image:  # side and back views
+        assert image.size[0] > 2 * image.size[1]
+
+
+def test_animate_an_m2_runs_trial(capsys, m2_run, tmp_path):
+    from PIL import Image
+
+    path = tmp_path / "trial.gif"
+    code, out, _ = run(capsys, "animate", str(m2_run), "--duration", "0.5", "-o", str(path))
+    assert code == 0
+    assert "wrote" in out
+    with Image.open(path) as gif:
+        assert gif.n_frames >= 10
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [

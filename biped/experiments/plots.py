@@ -1,5 +1,11 @@
 """The figures of ``biped plot DIR``: learning curves, a trial's gait, the learned value map.
 
+A 3D robot's run (M2) gets the same figures: its gait's strip is drawn from its own skeleton,
+from the side and from behind (:mod:`biped.viz.walk_plots`), and each of its agents has a value
+map: the sagittal one as for a planar robot, the frontal one over the lateral state. The joint
+agent's state has five dimensions and its actions pair a sagittal with a lateral placement, so
+no two-dimensional map shows it: it is skipped, with a note saying so.
+
 ``DIR`` is one run directory (it has ``trials.csv``) or any directory above run directories
 (a protocol's, with a run per seed): the learning curves then have one curve per seed, a panel
 per variant.
@@ -12,9 +18,17 @@ import math
 import os
 from pathlib import Path
 
+from biped.console import note
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import record_trial, run_config
-from biped.tasks.twrl import action_set, state_box
+from biped.tasks.twrl import (
+    action_set,
+    agent_box,
+    agent_names,
+    frontal_action_set,
+    frontal_box,
+    state_box,
+)
 from biped.viz.learning_curves import plot_learning_curves
 from biped.viz.value_map import plot_value_map
 
@@ -24,6 +38,13 @@ STATE_LABELS = (
     "landed ankle ahead of hip d_ha_x+ (m)",
     "step length d_step+ (m)",
     "commanded speed v_d (m/s)",  # with speed commands
+)
+#: Axis labels of the frontal agent's state, in the order of
+#: :data:`~biped.tasks.frontal.FRONTAL_STATE_NAMES`.
+FRONTAL_STATE_LABELS = (
+    "lateral hip speed outward v_hip_y+ (m/s)",
+    "landed ankle outward of hip d_ha_y+ (m)",
+    "body roll outward (rad)",  # with frontal_roll_state
 )
 
 
@@ -87,29 +108,61 @@ def plot_runs(
     ]
     if len(runs) == 1:
         run = runs[0]
-        written.append(plot_agent_value_map(run, out / "value_map.png"))
+        written += plot_agent_value_maps(run, out)
         if gait:
             written += plot_trial_gait(run, out, trial)
     return written
 
 
-def plot_agent_value_map(run_dir: Path, path: Path) -> Path:
-    """The value map of the run's final agent over hip speed and landed-ankle position (with
-    speed commands, at the middle of the command's range)."""
+def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
+    """The value map of each of the run's final agents (see the module docstring).
+
+    The sagittal agent's, ``value_map.png``, is over hip speed and landed-ankle position (with
+    speed commands, at the middle of the command's range); the frontal agent's,
+    ``value_map_frontal.png``, over the lateral hip speed and ankle offset (with the roll state,
+    at zero roll). A joint agent gets none, and a note on stderr.
+    """
     saved = load_checkpoint(run_dir / "checkpoint.npz")
     config = saved.config
-    actions = action_set(config)
-    ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
-    lower, upper = state_box(config)
-    return plot_value_map(
-        saved.progress.learner.values,
-        lower,
-        upper,
-        STATE_LABELS[: len(lower)],
-        ends,
-        path,
-        title=f"learned Q after {saved.progress.trials} trials ({config.approximator})",
-    )
+    title = f"learned Q after {saved.progress.trials} trials ({config.approximator})"
+    written = []
+    for name, learner in zip(agent_names(config), saved.progress.learners, strict=True):
+        if name == "sagittal":
+            actions = action_set(config)
+            ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
+            lower, upper = state_box(config)
+            written.append(
+                plot_value_map(
+                    learner.values,
+                    lower,
+                    upper,
+                    STATE_LABELS[: len(lower)],
+                    ends,
+                    out / "value_map.png",
+                    title=title,
+                )
+            )
+        elif name == "frontal":
+            lower, upper, _ = frontal_box(config)
+            written.append(
+                plot_value_map(
+                    learner.values,
+                    lower,
+                    upper,
+                    FRONTAL_STATE_LABELS[: len(lower)],
+                    frontal_action_set(config).outward_m,
+                    out / "value_map_frontal.png",
+                    title=f"frontal agent: {title}",
+                    action_label="swing end outward of the hip (m)",
+                )
+            )
+        else:
+            n_dims = len(agent_box(config, name)[0])
+            note(
+                f"no value map of the {name} agent: its state has {n_dims} dimensions and its "
+                "actions pair a sagittal with a lateral placement"
+            )
+    return written
 
 
 def plot_trial_gait(run_dir: Path, out: Path, trial: int | None = None) -> list[Path]:

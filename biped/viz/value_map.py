@@ -56,6 +56,7 @@ def plot_value_map(
     axes: tuple[int, int] = (0, 1),
     fixed: Sequence[float] | None = None,
     title: str = "",
+    action_label: str = "swing end ahead of the hip (m)",
 ) -> Path:
     """Write the value map of a Q function (see the module docstring) to a PNG file.
 
@@ -76,6 +77,10 @@ def plot_value_map(
     fixed : sequence of float, optional
         Values of all state variables (those on ``axes`` are overwritten); the box's centre by
         default.
+    title : str
+        The figure's title.
+    action_label : str
+        What ``action_end_m`` measures, with its unit (the placement colour bar's label).
     """
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
     fixed = (lower + upper) / 2 if fixed is None else np.asarray(fixed, float)
@@ -91,14 +96,14 @@ def plot_value_map(
     fig.colorbar(im1, ax=ax1, label="V(s) = max_a Q(s, a)")
     ax1.set_title("state value (0: nothing tried has failed yet)", fontsize=10)
     im2 = ax2.imshow(placement, origin="lower", extent=extent, aspect="auto", cmap="coolwarm")
-    fig.colorbar(im2, ax=ax2, label="swing end ahead of the hip (m)")
+    fig.colorbar(im2, ax=ax2, label=action_label)
     ax2.set_title("greedy foot placement (mean over tied best actions)", fontsize=10)
     others = [k for k in range(len(lower)) if k not in axes]
     held = ", ".join(f"{state_names[k]} = {fixed[k]:.2f}" for k in others)
     for ax in (ax1, ax2):
         ax.set_xlabel(state_names[axes[0]])
         ax.set_ylabel(state_names[axes[1]])
-    fig.suptitle(f"{title}  ({held})" if title else held, fontsize=10)
+    fig.suptitle(f"{title}  ({held})" if title and held else title or held, fontsize=10)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
