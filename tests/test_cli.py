@@ -194,6 +194,17 @@ def test_plot_draws_an_m2_runs_curves_both_agents_maps_and_its_3d_gait(capsys, m
         assert image.size[0] > 2 * image.size[1]
 
 
+def test_plot_says_a_joint_agent_has_no_value_map(capsys, tmp_path):
+    run_dir = tmp_path / "run"
+    argv = ["learn", "m2", "--learn-planes", "joint", "--max-trials", "1", "--out", str(run_dir)]
+    assert main([*argv, "--json"]) == 0
+    capsys.readouterr()
+    code, _, err = run(capsys, "plot", str(run_dir), "--no-gait", "--out", str(tmp_path / "f"))
+    assert code == 0
+    assert sorted(p.name for p in (tmp_path / "f").iterdir()) == ["learning_curves.png"]
+    assert "no value map of the joint agent: its state has 5 dimensions" in err
+
+
 def test_animate_an_m2_runs_trial(capsys, m2_run, tmp_path):
     from PIL import Image
 
