@@ -21,6 +21,7 @@ machine (:func:`~biped.control.gait.leg_state_after`), the swing profile
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
@@ -92,7 +93,7 @@ class TurkeyRobot(Protocol):
         ...
 
 
-class TurkeyWalkingCore:
+class TurkeyWalkingCore(ABC):
     """The robot-independent half of the readable Turkey Walking tick (see the module).
 
     A subclass sets ``params`` (with ``gait`` and ``desired_speed_mps``), ``placement`` and
@@ -137,9 +138,9 @@ class TurkeyWalkingCore:
 
     # -- the gait ----------------------------------------------------------------------------
 
+    @abstractmethod
     def _kernel_leg_states(self) -> list[LegState]:
         """The legs' states in the kernel's state (the fast tick's)."""
-        raise NotImplementedError
 
     @property
     def leg_state(self) -> list[LegState]:
@@ -194,6 +195,7 @@ class TurkeyWalkingCore:
     def leaving_support(self, leg: int, t_s: float, tick: Any) -> None:
         """``leg`` leaves SUPPORT on this tick, before it takes the policy's last decision as
         its swing; nothing by default."""
+        return
 
     # -- the placement policy ----------------------------------------------------------------
 

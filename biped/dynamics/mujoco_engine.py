@@ -75,6 +75,7 @@ from biped.dynamics.simulator import (
     ExternalForce,
     Sensors,
     SimulationDiverged,
+    StateReadout,
     push_force_n,
 )
 from biped.dynamics.step_kernel import BLOW_UP_SPEED
@@ -119,7 +120,7 @@ def mujoco_contact_parameters(
     return contact.normal_stiffness_n_per_m * scale, contact.normal_damping_ns_per_m * scale
 
 
-class MujocoSimulator:
+class MujocoSimulator(StateReadout):
     """A robot on a terrain in MuJoCo; the :class:`~biped.dynamics.engine.PhysicsEngine` interface.
 
     Parameters
@@ -304,21 +305,6 @@ class MujocoSimulator:
             m.geom_solmix[g] = 1.0
 
     # -- the interface ---------------------------------------------------------------------------
-
-    @property
-    def t_s(self) -> float:
-        """Simulated time since the last reset (s)."""
-        return self._step_count * self.dt_s
-
-    @property
-    def q(self) -> np.ndarray:
-        """A copy of the configuration."""
-        return self._q.copy()
-
-    @property
-    def v(self) -> np.ndarray:
-        """A copy of the velocity."""
-        return self._v.copy()
 
     def set_terrain(self, terrain: Terrain) -> None:
         """Walk on ``terrain`` from the next :meth:`reset` on."""

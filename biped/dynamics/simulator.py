@@ -225,7 +225,33 @@ def push_force_n(impulse_ns, duration_s: float, dt_s: float) -> np.ndarray:
     n_steps = max(round(duration_s / dt_s), 1)
     return impulse / (n_steps * dt_s)
 
-class Simulator:
+class StateReadout:
+    """The time and state that both engines report the same way (:class:`Simulator`,
+    :class:`~biped.dynamics.mujoco_engine.MujocoSimulator`): from ``_step_count`` steps of
+    ``dt_s`` and the arrays ``_q`` and ``_v`` an engine keeps."""
+
+    dt_s: float
+    _step_count: int
+    _q: np.ndarray
+    _v: np.ndarray
+
+    @property
+    def t_s(self) -> float:
+        """Simulated time since the last reset (s)."""
+        return self._step_count * self.dt_s
+
+    @property
+    def q(self) -> np.ndarray:
+        """A copy of the configuration."""
+        return self._q.copy()
+
+    @property
+    def v(self) -> np.ndarray:
+        """A copy of the velocity."""
+        return self._v.copy()
+
+
+class Simulator(StateReadout):
     """A robot on a terrain under compliant ground contact.
 
     Parameters
@@ -378,21 +404,6 @@ class Simulator:
         self._reset_state(robot.neutral_configuration(), np.zeros(model.nv), None)
 
     # -- state -----------------------------------------------------------------------------------
-
-    @property
-    def t_s(self) -> float:
-        """Simulated time since the last reset (s)."""
-        return self._step_count * self.dt_s
-
-    @property
-    def q(self) -> np.ndarray:
-        """A copy of the configuration."""
-        return self._q.copy()
-
-    @property
-    def v(self) -> np.ndarray:
-        """A copy of the velocity."""
-        return self._v.copy()
 
     @property
     def anchors_m(self) -> np.ndarray:
