@@ -793,7 +793,11 @@ ENGINE_CHOICES = ("ours", "mujoco")
 #: The ``--terrain`` forms, for the help of every command that takes it.
 TERRAIN_HELP = (
     "the ground: flat (default), slope:RAD (uphill for RAD > 0, |RAD| <= 0.5, from x = 1 m), "
-    "stairs:RISE_M:TREAD_M (from x = 1 m; a negative rise steps down), or random-slopes:MAX_RAD "
+    "stairs:RISE_M:TREAD_M (from x = 1 m; a negative rise steps down), "
+    "random-stairs:RISE_M:TREAD_M (flights of 3 to 8 steps up or down, 1 m landings, from "
+    "x = 2 m), "
+    "mixed:MAX_RAD:RISE_M:TREAD_M (flights and stretches of random slope), a stair's RISE_M and "
+    "TREAD_M each a number or a range LO..HI drawn per course, or random-slopes:MAX_RAD "
     "(1 m segments of random slope in [-MAX_RAD, MAX_RAD] from x = 2 m"
 )
 

@@ -8,11 +8,18 @@ small finite run (``riser_run_m``), whose steep normal pushes a toe that hits a 
 The height does not depend on y; the normal lies in the x-z plane.
 
 A :class:`TerrainSpec` is a terrain as the command line and the configs name it
-(:func:`parse_terrain_spec`): ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD`` or
-``stairs:RISE_M:TREAD_M``. Every one is flat near the start (x = 0), where trials begin with both
-feet on z = 0: a slope starts at x = 1 m, random slopes at 2 m, stairs at 1 m, each running
-:data:`SPEC_LENGTH_M` metres. :meth:`TerrainSpec.make` builds the terrain; random slopes draw
-their angles from the generator it is given, so a seeded run draws the same ground again.
+(:func:`parse_terrain_spec`): ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD``,
+``stairs:RISE_M:TREAD_M``, ``random-stairs:RISE_M:TREAD_M`` or ``mixed:MAX_RAD:RISE_M:TREAD_M``,
+where a stair's RISE_M and TREAD_M may each be a range ``LO..HI`` drawn anew for every course.
+Every one is flat near the start (x = 0), where trials begin with both feet on z = 0: a slope
+starts at x = 1 m, random slopes and the random courses at 2 m, stairs at 1 m, each running
+:data:`SPEC_LENGTH_M` metres. :meth:`TerrainSpec.make` builds the terrain; random slopes, stairs
+of a drawn rise or tread and the random courses draw from the generator it is given, so a
+seeded run draws the same ground again.
+
+A random course (:func:`random_course`) is flights of stairs, up or down, with a flat landing
+after each (``random-stairs``), or flights and stretches of random slope in a random order
+(``mixed``).
 """
 
 from __future__ import annotations
@@ -145,6 +152,60 @@ def steps(
     return Terrain(np.array(x), np.array(z), name="steps")
 
 
+#: A flight of a random course has this many steps, drawn uniformly (inclusive).
+FLIGHT_STEPS = (3, 8)
+#: A stretch of random slope of a mixed course has this many 1 m segments, drawn (inclusive).
+SLOPE_SEGMENTS = (2, 5)
+#: The flat landing after every flight and stretch of a random course (m).
+LANDING_M = 1.0
+
+
+def random_course(
+    rng: np.random.Generator,
+    rise_m: tuple[float, float],
+    tread_m: tuple[float, float],
+    max_angle_rad: float | None = None,
+    length_m: float = 200.0,
+    flat_start_m: float = 2.0,
+    riser_run_m: float = 0.002,
+) -> Terrain:
+    """A random course: flat for ``flat_start_m``, then sections until ``length_m``.
+
+    Each section is a flight of stairs or, when ``max_angle_rad`` is given, with probability
+    1/2 a stretch of random slope; a flat landing of :data:`LANDING_M` follows it. A flight has
+    :data:`FLIGHT_STEPS` steps, goes up or down with probability 1/2, and draws one rise
+    magnitude uniform in ``rise_m`` (m, 0 <= low <= high) and one tread uniform in ``tread_m``
+    (m) for all its steps; a stretch has :data:`SLOPE_SEGMENTS` segments of 1 m, each of a slope
+    uniform in [-max_angle_rad, max_angle_rad]. Draws come from ``rng`` in that order.
+    """
+    if not 0.0 <= rise_m[0] <= rise_m[1]:
+        raise ValueError(f"rise_m must be (low, high) with 0 <= low <= high, got {rise_m!r}")
+    if not riser_run_m < tread_m[0] <= tread_m[1]:
+        raise ValueError(f"tread_m must be (low, high) with {riser_run_m} < low <= high")
+    if max_angle_rad is not None and not 0.0 <= max_angle_rad < math.pi / 2:
+        raise ValueError(f"max_angle_rad must be in [0, pi/2), got {max_angle_rad!r}")
+    x, z = [-1.0, flat_start_m], [0.0, 0.0]
+    while x[-1] < length_m:
+        if max_angle_rad is not None and rng.random() < 0.5:
+            n = int(rng.integers(SLOPE_SEGMENTS[0], SLOPE_SEGMENTS[1] + 1))
+            for angle in rng.uniform(-max_angle_rad, max_angle_rad, size=n):
+                x.append(x[-1] + 1.0)
+                z.append(z[-1] + math.tan(angle))
+        else:
+            n = int(rng.integers(FLIGHT_STEPS[0], FLIGHT_STEPS[1] + 1))
+            sign = 1.0 if rng.random() < 0.5 else -1.0
+            rise = sign * float(rng.uniform(rise_m[0], rise_m[1]))
+            tread = float(rng.uniform(tread_m[0], tread_m[1]))
+            for _ in range(n):
+                x += [x[-1] + riser_run_m, x[-1] + tread]
+                z += [z[-1] + rise, z[-1] + rise]
+        x.append(x[-1] + LANDING_M)
+        z.append(z[-1])
+    x.append(x[-1] + 1.0)
+    z.append(z[-1])
+    return Terrain(np.array(x), np.array(z), name="course")
+
+
 @numba.njit(cache=True, inline="always")
 def terrain_height_normal(x_knots: np.ndarray, z_knots: np.ndarray, x: float):
     """Height and unit normal (nx, nz) of the profile at ``x``.
@@ -176,10 +237,25 @@ def terrain_height_normal(x_knots: np.ndarray, z_knots: np.ndarray, x: float):
 #: How far a terrain of a :class:`TerrainSpec` runs beyond its flat start (m): more than a
 #: 100 s walk at the fastest speed a trial allows (1.3 m/s).
 SPEC_LENGTH_M = 200.0
-#: Where a spec's slope and stairs begin (m); random slopes begin at 2 m (:func:`random_slopes`).
+#: Where a spec's slope and stairs begin (m); random slopes and the random courses begin at 2 m
+#: (:func:`random_slopes`, :func:`random_course`).
 SPEC_START_M = 1.0
-#: The forms of a terrain spec.
-TERRAIN_SPEC_FORMS = ("flat", "slope:RAD", "random-slopes:MAX_RAD", "stairs:RISE_M:TREAD_M")
+#: The forms of a terrain spec (a stair's RISE_M and TREAD_M may each be a range LO..HI).
+TERRAIN_SPEC_FORMS = (
+    "flat",
+    "slope:RAD",
+    "random-slopes:MAX_RAD",
+    "stairs:RISE_M:TREAD_M",
+    "random-stairs:RISE_M:TREAD_M",
+    "mixed:MAX_RAD:RISE_M:TREAD_M",
+)
+#: The spec kinds whose every course is drawn from a generator.
+RANDOM_KINDS = ("random-slopes", "random-stairs", "mixed")
+
+
+def _number_or_range(low: float, high: float | None) -> str:
+    """A spec's number, or its range ``LO..HI``."""
+    return f"{low!r}" if high is None else f"{low!r}..{high!r}"
 
 
 @dataclass(frozen=True)
@@ -189,47 +265,80 @@ class TerrainSpec:
     Attributes
     ----------
     kind : str
-        "flat", "slope", "random-slopes" or "stairs".
+        "flat", "slope", "random-slopes", "stairs", "random-stairs" or "mixed".
     angle_rad : float
         The slope's angle (rad, positive uphill), or the largest random slope's.
     rise_m, tread_m : float
-        A stair's rise (m, negative: steps down) and tread (m).
+        A stair's rise (m; for "stairs" negative steps down, for the random courses the rise's
+        magnitude) and tread (m), or the low ends of their ranges.
+    rise_high_m, tread_high_m : float or None
+        The high ends of the ranges the rise and the tread are drawn from, uniformly, for every
+        course; None: fixed at ``rise_m`` and ``tread_m``.
     """
 
     kind: str = "flat"
     angle_rad: float = 0.0
     rise_m: float = 0.0
     tread_m: float = 0.0
+    rise_high_m: float | None = None
+    tread_high_m: float | None = None
 
     @property
     def random(self) -> bool:
         """Whether :meth:`make` draws from its generator (a new ground every time)."""
-        return self.kind == "random-slopes"
+        drawn = self.rise_high_m is not None or self.tread_high_m is not None
+        return self.kind in RANDOM_KINDS or (self.kind == "stairs" and drawn)
+
+    @property
+    def rise_range_m(self) -> tuple[float, float]:
+        """(low, high) of the rise (m)."""
+        return (self.rise_m, self.rise_m if self.rise_high_m is None else self.rise_high_m)
+
+    @property
+    def tread_range_m(self) -> tuple[float, float]:
+        """(low, high) of the tread (m)."""
+        return (self.tread_m, self.tread_m if self.tread_high_m is None else self.tread_high_m)
 
     @property
     def text(self) -> str:
         """The spec's canonical text, what :func:`parse_terrain_spec` reads back."""
+        stairs = (
+            f"{_number_or_range(self.rise_m, self.rise_high_m)}:"
+            f"{_number_or_range(self.tread_m, self.tread_high_m)}"
+        )
         if self.kind == "slope":
             return f"slope:{self.angle_rad!r}"
         if self.kind == "random-slopes":
             return f"random-slopes:{self.angle_rad!r}"
-        if self.kind == "stairs":
-            return f"stairs:{self.rise_m!r}:{self.tread_m!r}"
+        if self.kind in ("stairs", "random-stairs"):
+            return f"{self.kind}:{stairs}"
+        if self.kind == "mixed":
+            return f"mixed:{self.angle_rad!r}:{stairs}"
         return "flat"
 
     def make(self, rng: np.random.Generator | None = None) -> Terrain:
-        """The terrain; random slopes draw their angles from ``rng`` (required for them)."""
+        """The terrain; a random one draws from ``rng`` (required for it)."""
+        if self.random and rng is None:
+            raise ValueError(
+                f"{self.kind} terrain {self.text!r} needs a numpy.random.Generator to draw from"
+            )
         if self.kind == "slope":
             return slope(self.angle_rad, start_m=SPEC_START_M)
         if self.kind == "random-slopes":
-            if rng is None:
-                raise ValueError(
-                    "random-slopes terrain needs a numpy.random.Generator to draw from"
-                )
             return random_slopes(rng, self.angle_rad, length_m=SPEC_LENGTH_M)
         if self.kind == "stairs":
-            n_steps = int(math.ceil(SPEC_LENGTH_M / self.tread_m))
-            return steps(self.rise_m, self.tread_m, n_steps, start_m=SPEC_START_M)
+            rise, tread = self.rise_m, self.tread_m
+            if self.random:
+                rise = float(rng.uniform(*self.rise_range_m))
+                tread = float(rng.uniform(*self.tread_range_m))
+            n_steps = int(math.ceil(SPEC_LENGTH_M / tread))
+            return steps(rise, tread, n_steps, start_m=SPEC_START_M)
+        if self.kind in ("random-stairs", "mixed"):
+            angle = self.angle_rad if self.kind == "mixed" else None
+            course = random_course(
+                rng, self.rise_range_m, self.tread_range_m, angle, length_m=SPEC_LENGTH_M
+            )
+            return Terrain(course.x_m, course.z_m, name=self.kind)
         return flat()
 
 
@@ -241,11 +350,39 @@ MAX_SPEC_RISE_M = 0.3
 MIN_SPEC_TREAD_M = 0.05
 
 
+def _parse_range(
+    text: str, name: str, spec: str, field_name: str
+) -> tuple[float, float | None]:
+    """``X`` as (X, None), ``LO..HI`` as (LO, HI) with LO <= HI; finite numbers."""
+    parts = text.split("..")
+    if len(parts) > 2:
+        raise ValueError(f"{name} {spec!r}: {field_name} must be a number or a range LO..HI")
+    try:
+        values = [float(x) for x in parts]
+    except ValueError:
+        raise ValueError(
+            f"{name} {spec!r}: {field_name} must be a number or a range LO..HI of numbers"
+        ) from None
+    if not all(math.isfinite(x) for x in values):
+        raise ValueError(f"{name} {spec!r}: {field_name} must be finite")
+    if len(values) == 1:
+        return values[0], None
+    if values[0] > values[1]:
+        raise ValueError(f"{name} {spec!r}: {field_name}'s range LO..HI must have LO <= HI")
+    return values[0], values[1]
+
+
 def parse_terrain_spec(text: str, name: str = "terrain") -> TerrainSpec:
     """The :class:`TerrainSpec` of ``text``: one of :data:`TERRAIN_SPEC_FORMS`.
 
     ``slope:RAD`` takes |RAD| <= 0.5 (positive uphill); ``random-slopes:MAX_RAD`` 0 <= MAX_RAD <=
     0.5; ``stairs:RISE_M:TREAD_M`` |RISE_M| <= 0.3 (negative: steps down) and TREAD_M >= 0.05.
+    In ``random-stairs:RISE_M:TREAD_M`` (flights up and down) and
+    ``mixed:MAX_RAD:RISE_M:TREAD_M`` (flights and random slopes up to MAX_RAD) RISE_M is the
+    rise's magnitude, 0 <= RISE_M <= 0.3. A stair's RISE_M and TREAD_M may each be a range
+    ``LO..HI`` (LO <= HI, both in the allowed range): every course draws its value uniformly in
+    it (for ``stairs``, one rise and one tread for the whole staircase; for the random courses,
+    one per flight).
 
     Raises
     ------
@@ -256,9 +393,13 @@ def parse_terrain_spec(text: str, name: str = "terrain") -> TerrainSpec:
     if not isinstance(text, str):
         raise ValueError(f"{name} must be a string, one of {forms}; got {text!r}")
     kind, *numbers = text.strip().split(":")
-    arity = {"flat": 0, "slope": 1, "random-slopes": 1, "stairs": 2}
+    arity = {
+        "flat": 0, "slope": 1, "random-slopes": 1, "stairs": 2, "random-stairs": 2, "mixed": 3,
+    }  # fmt: skip
     if kind not in arity or len(numbers) != arity[kind]:
         raise ValueError(f"{name} must be one of {forms}; got {text!r}")
+    if kind in ("stairs", "random-stairs", "mixed"):
+        return _parse_stairs(kind, numbers, text, name)
     try:
         values = [float(x) for x in numbers]
     except ValueError:
@@ -273,11 +414,28 @@ def parse_terrain_spec(text: str, name: str = "terrain") -> TerrainSpec:
         if not 0.0 <= values[0] <= MAX_SPEC_ANGLE_RAD:
             raise ValueError(f"{name} {text!r}: MAX_RAD must be in [0, 0.5] rad")
         return TerrainSpec("random-slopes", angle_rad=values[0])
-    if kind == "stairs":
-        rise, tread = values
-        if abs(rise) > MAX_SPEC_RISE_M:
-            raise ValueError(f"{name} {text!r}: RISE_M must be in [-0.3, 0.3] m")
-        if tread < MIN_SPEC_TREAD_M:
-            raise ValueError(f"{name} {text!r}: TREAD_M must be at least 0.05 m")
-        return TerrainSpec("stairs", rise_m=rise, tread_m=tread)
     return TerrainSpec()
+
+
+def _parse_stairs(kind: str, numbers: list[str], text: str, name: str) -> TerrainSpec:
+    """The spec of ``stairs``, ``random-stairs`` or ``mixed`` (see :func:`parse_terrain_spec`)."""
+    angle = 0.0
+    if kind == "mixed":
+        low, high = _parse_range(numbers[0], name, text, "MAX_RAD")
+        if high is not None or not 0.0 <= low <= MAX_SPEC_ANGLE_RAD:
+            raise ValueError(f"{name} {text!r}: MAX_RAD must be one number in [0, 0.5] rad")
+        angle = low
+    rise, rise_high = _parse_range(numbers[-2], name, text, "RISE_M")
+    tread, tread_high = _parse_range(numbers[-1], name, text, "TREAD_M")
+    rises = [rise] + ([] if rise_high is None else [rise_high])
+    if kind == "stairs":
+        if not all(abs(r) <= MAX_SPEC_RISE_M for r in rises):
+            raise ValueError(f"{name} {text!r}: RISE_M must be in [-0.3, 0.3] m")
+    elif not all(0.0 <= r <= MAX_SPEC_RISE_M for r in rises):
+        raise ValueError(
+            f"{name} {text!r}: RISE_M (the rise's magnitude; flights go up and down) must be "
+            "in [0, 0.3] m"
+        )
+    if tread < MIN_SPEC_TREAD_M:
+        raise ValueError(f"{name} {text!r}: TREAD_M must be at least 0.05 m")
+    return TerrainSpec(kind, angle, rise, tread, rise_high, tread_high)

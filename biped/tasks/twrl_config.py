@@ -149,7 +149,10 @@ class TWRLConfig:
         millisecond jump of the hip's velocity at a foot strike is no failure.
     terrain : str
         The ground of every trial: ``flat``, ``slope:RAD``, ``random-slopes:MAX_RAD`` (drawn anew
-        each trial from the run's generator) or ``stairs:RISE_M:TREAD_M`` (negative rise: down);
+        each trial from the run's generator), ``stairs:RISE_M:TREAD_M`` (negative rise: down),
+        ``random-stairs:RISE_M:TREAD_M`` (flights up and down) or
+        ``mixed:MAX_RAD:RISE_M:TREAD_M`` (flights and random slopes), a stair's numbers each a
+        number or a range ``LO..HI`` drawn per trial;
         see :func:`~biped.dynamics.terrain.parse_terrain_spec`. Stored in its canonical text.
     pushes_max_ns : float
         Pushes on the trunk during every trial, forward or backward, of impulses uniform in

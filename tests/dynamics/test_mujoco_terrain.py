@@ -23,6 +23,9 @@ _TERRAINS = {
     "random-slopes": random_slopes(np.random.default_rng(3), 0.1, length_m=60.0),
     "stairs up": steps(0.08, 0.3, 20),
     "stairs down": steps(-0.1, 0.25, 20),
+    "mixed course": parse_terrain_spec("mixed:0.15:0.03..0.08:0.25..0.4").make(
+        np.random.default_rng(0)
+    ),
 }
 
 
