@@ -366,7 +366,13 @@ class TurkeyWalking(TurkeyWalkingCore):
             spec.sole_below_ankle_m,
             spec.foot_mass_kg * GRAVITY_MPS2 * spec.foot_com_ahead_of_ankle_m,
         )
-        self._fp, self._ip = self._pack_parameters()
+        fp, ip = self._pack_parameters()
+        if hasattr(self, "_fp"):
+            # In place: a batch (biped.control.batch_turkey) may tick these very arrays.
+            self._fp[:] = fp
+            self._ip[:] = ip
+        else:
+            self._fp, self._ip = fp, ip
 
     # -- the tick ---------------------------------------------------------------------------------
 
@@ -733,22 +739,45 @@ class TurkeyWalking(TurkeyWalkingCore):
     def _control_fast(
         self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
     ) -> np.ndarray:
-        st = self._st
-        landed = kernel.turkey_tick(
-            t_s, q, v, point_force_n, self._fp, self._ip, st, self._ist, self.tau_nm, self._out
-        )
+        fp, ip, st, ist, tau, out = self.kernel_arrays()
+        landed = kernel.turkey_tick(t_s, q, v, point_force_n, fp, ip, st, ist, tau, out)
         if landed >= 0:
-            self._ask_policy(
-                t_s,
-                float(v[0]),
-                float(q[2]),
-                float(q[0]),
-                st[kernel.S_TD_HEIGHT],
-                st[kernel.S_TD_LANDED_X],
-                st[kernel.S_TD_OTHER_X],
-                st[kernel.S_LAST_STANCE],
-            )
+            self.after_kernel_touchdown(t_s, q, v)
         return self.tau_nm
+
+    def after_kernel_touchdown(self, t_s: float, q: np.ndarray, v: np.ndarray) -> None:
+        """The placement policy's decision after a kernel tick reported a touchdown (the
+        Python half of the fast tick; a batch of controllers calls it for the robots that
+        landed)."""
+        st = self._st
+        self._ask_policy(
+            t_s,
+            float(v[0]),
+            float(q[2]),
+            float(q[0]),
+            st[kernel.S_TD_HEIGHT],
+            st[kernel.S_TD_LANDED_X],
+            st[kernel.S_TD_OTHER_X],
+            st[kernel.S_LAST_STANCE],
+        )
+
+    def kernel_arrays(self) -> tuple[np.ndarray, ...]:
+        """The fast tick's arrays in :func:`~biped.control.turkey_kernel.turkey_tick`'s order
+        after ``point_force_n``: float and int parameters, float and int state, torques,
+        outputs."""
+        return self._fp, self._ip, self._st, self._ist, self.tau_nm, self._out
+
+    def move_kernel_arrays(self, arrays: tuple[np.ndarray, ...]) -> None:
+        """Hold the fast tick's arrays in ``arrays`` (of :meth:`kernel_arrays`' shapes, rows
+        of a batch's stacks, say): their values copied there, the tick reads and writes them
+        from now on."""
+        for new, old in zip(arrays, self.kernel_arrays(), strict=True):
+            if new.shape != old.shape or new.dtype != old.dtype:
+                raise ValueError(
+                    f"kernel array of shape {new.shape} {new.dtype}, needs {old.shape} {old.dtype}"
+                )
+            new[...] = old
+        self._fp, self._ip, self._st, self._ist, self.tau_nm, self._out = arrays
 
     def _pack_parameters(self) -> tuple[np.ndarray, np.ndarray]:
         P, G, S = self.params, self.params.swing, self.params.gait

@@ -667,10 +667,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
                 # The whole tick in one call (the common case, kept short: it runs at 1 kHz).
                 event = _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes)
                 if event >= 0:
-                    self._touchdown_fast(event)
-                    if event >= kernel.REDECIDE and not self._kernel_follows:
-                        # The swing changed after the tick's torques: the torques again.
-                        kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes)
+                    self.after_kernel_event(t_s, q, v, event)
                 return self.tau_nm
             return self._control_fast(t_s, q, v, point_force_n)
         P = self.params
@@ -764,6 +761,42 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self._update_swings_fast(t_s)
         kernel.tick_end(t_s, q, v, P, S)
         return self.tau_nm
+
+    @property
+    def ticks_in_one_call(self) -> bool:
+        """Whether the fast tick is one kernel call (:func:`~biped.control.turkey3d_kernel.tick`)
+        with Python only at an event: not so for a policy with an ``update`` that the kernel
+        does not run, which Python asks every tick."""
+        return self.fast and self._python_update is None
+
+    def after_kernel_event(self, t_s: float, q: np.ndarray, v: np.ndarray, event: int) -> None:
+        """The Python half of a one-call tick that reported ``event`` (>= 0): the policy's
+        decision, and the torques again when the swing changed after them (a batch of
+        controllers calls it for the robots with an event)."""
+        self._touchdown_fast(event)
+        if event >= kernel.REDECIDE and not self._kernel_follows:
+            # The swing changed after the tick's torques: the torques again.
+            kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes)
+
+    def kernel_records(self) -> tuple[np.ndarray, np.ndarray]:
+        """The fast tick's (1,) parameter and state records
+        (:data:`~biped.control.turkey3d_kernel.PARAMS_DTYPE`, ``STATE_DTYPE``)."""
+        return self._P, self._S
+
+    def move_kernel_records(self, params: np.ndarray, state: np.ndarray) -> None:
+        """Hold the fast tick's records in ``params`` and ``state`` ((1,) records of
+        :meth:`kernel_records`' dtypes, one-row slices of a batch's stacks, say): their values
+        copied there, the tick reads and writes them from now on."""
+        for new, old in ((params, self._P), (state, self._S)):
+            if new.shape != (1,) or new.dtype != old.dtype or not new.flags.c_contiguous:
+                raise ValueError(f"kernel record of shape {new.shape}, needs (1,) of its dtype")
+            new[...] = old
+        self._P, self._S = params, state
+        self._P_bytes = params.view(np.uint8)
+        self._S_bytes = state.view(np.uint8)
+        self.tau_nm = state["tau_nm"][0]
+        self.wrench = state["wrench"][0]
+        self.cop_m = state["cop_m"][0]
 
     def _touchdown_fast(self, event: int) -> None:
         """The policy's decision at the touchdown the kernel reported (its ``td_*`` fields),
