@@ -1,5 +1,6 @@
 """How a robot moves: terrain, compliant ground contact (Numba), integration, the Simulator."""
 
+from biped.dynamics.batch_simulator import BatchSensors, BatchSimulationDiverged, BatchSimulator
 from biped.dynamics.contact import GroundContact
 from biped.dynamics.engine import ENGINE_MEMBERS, PhysicsEngine
 from biped.dynamics.simulator import (
@@ -20,6 +21,9 @@ from biped.dynamics.terrain import (
 )
 
 __all__ = [
+    "BatchSensors",
+    "BatchSimulationDiverged",
+    "BatchSimulator",
     "DEFAULT_CONTROL_PERIOD_S",
     "DEFAULT_DT_S",
     "ENGINE_MEMBERS",

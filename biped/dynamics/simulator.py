@@ -447,22 +447,7 @@ class Simulator(StateReadout):
 
         A reset starts a new run: external forces scheduled before it are dropped.
         """
-        try:
-            q = np.asarray(q, dtype=float)
-            v = np.zeros(self.model.nv) if v is None else np.asarray(v, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"reset needs q and v as arrays of numbers, got {q!r}") from None
-        if q.shape != (self.model.nq,) or v.shape != (self.model.nv,):
-            raise ValueError(
-                f"reset needs q of shape ({self.model.nq},) and v of shape ({self.model.nv},), "
-                f"got {q.shape} and {v.shape}"
-            )
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
-            raise ValueError("reset: q and v must be finite (got NaN or inf)")
-        if not self.robot.planar:
-            norm = np.linalg.norm(q[3:7])
-            if abs(norm - 1.0) > 1e-6:
-                raise ValueError(f"reset: the base quaternion q[3:7] must be unit, has norm {norm}")
+        q, v = checked_state(self.robot, q, v)
         status = self._reset_state(q, v, tau_applied_nm)
         if status == DEEP_PENETRATION:
             raise ValueError(
@@ -689,29 +674,10 @@ class Simulator(StateReadout):
 
     def _divergence(self, status: int) -> tuple[str, str]:
         """The kind and a reason that fits: penetration at sane speeds, or a blow-up."""
-        height = float(self._q[1 if self.robot.planar else 2])
-        speed = float(np.max(np.abs(self._v))) if self._v.size else 0.0
-        finite = math.isfinite(height) and math.isfinite(speed)
-        side = "above" if height >= 0.0 else "below"
-        where = f"the base {abs(height):.3g} m {side} z = 0" if finite else "the state not finite"
-        if status == DEEP_PENETRATION and finite and speed <= BLOW_UP_SPEED:
-            depth = float(np.max(self._all_depths))
-            return "penetration", (
-                f"penetration: a contact point went {depth:.3g} m into the ground, deeper than "
-                f"max_penetration_m = {self.contact.max_penetration_m} m (speeds up to "
-                f"{speed:.3g} m/s or rad/s, {where}): the ground cannot hold this robot up"
-            )
-        what = (
-            "the state blew up and drove a contact point deeper than max_penetration_m into "
-            "the ground"
-            if status == DEEP_PENETRATION
-            else STATUS_MESSAGES[status]
-        )
-        size = f"speeds up to {speed:.3g} m/s or rad/s, " if finite else ""
-        return "blow-up", (
-            f"blow-up: {what} ({size}{where}): the integration is unstable, typically a "
-            "robot too light or too stiff for the time step dt_s"
-        )
+        return divergence_reason(
+            status, self._q, self._v, self.robot.planar, self._all_depths,
+            self.contact.max_penetration_m,
+        )  # fmt: skip
 
     # -- energies and momentum (for checks; these call Pinocchio from Python) ---------------------
 
@@ -745,3 +711,64 @@ def _whole_steps(n_steps) -> int:
 
 def _overlap(a: ExternalForce, b: ExternalForce) -> bool:
     return a.start_step < b.end_step and b.start_step < a.end_step
+
+
+def checked_state(robot: Robot, q, v, what: str = "reset") -> tuple[np.ndarray, np.ndarray]:
+    """``q`` and ``v`` (zeros if None) as float arrays of ``robot``'s sizes, or a ``ValueError``
+    (prefixed by ``what``) if they are not numbers of those shapes, not finite, or the free
+    flyer's quaternion is not unit."""
+    try:
+        q = np.asarray(q, dtype=float)
+        v = np.zeros(robot.nv) if v is None else np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} needs q and v as arrays of numbers, got {q!r}") from None
+    if q.shape != (robot.nq,) or v.shape != (robot.nv,):
+        raise ValueError(
+            f"{what} needs q of shape ({robot.nq},) and v of shape ({robot.nv},), "
+            f"got {q.shape} and {v.shape}"
+        )
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        raise ValueError(f"{what}: q and v must be finite (got NaN or inf)")
+    if not robot.planar:
+        norm = np.linalg.norm(q[3:7])
+        if abs(norm - 1.0) > 1e-6:
+            raise ValueError(f"{what}: the base quaternion q[3:7] must be unit, has norm {norm}")
+    return q, v
+
+
+def divergence_reason(
+    status: int,
+    q: np.ndarray,
+    v: np.ndarray,
+    planar: bool,
+    depths_m: np.ndarray,
+    max_penetration_m: float,
+) -> tuple[str, str]:
+    """The kind (``"penetration"`` or ``"blow-up"``) and a reason for a kernel's ``status``.
+
+    A penetration at sane speeds is the ground failing to hold the robot up; anything else is
+    the integration blowing up.
+    """
+    height = float(q[1 if planar else 2])
+    speed = float(np.max(np.abs(v))) if v.size else 0.0
+    finite = math.isfinite(height) and math.isfinite(speed)
+    side = "above" if height >= 0.0 else "below"
+    where = f"the base {abs(height):.3g} m {side} z = 0" if finite else "the state not finite"
+    if status == DEEP_PENETRATION and finite and speed <= BLOW_UP_SPEED:
+        depth = float(np.max(depths_m))
+        return "penetration", (
+            f"penetration: a contact point went {depth:.3g} m into the ground, deeper than "
+            f"max_penetration_m = {max_penetration_m} m (speeds up to "
+            f"{speed:.3g} m/s or rad/s, {where}): the ground cannot hold this robot up"
+        )
+    what = (
+        "the state blew up and drove a contact point deeper than max_penetration_m into "
+        "the ground"
+        if status == DEEP_PENETRATION
+        else STATUS_MESSAGES[status]
+    )
+    size = f"speeds up to {speed:.3g} m/s or rad/s, " if finite else ""
+    return "blow-up", (
+        f"blow-up: {what} ({size}{where}): the integration is unstable, typically a "
+        "robot too light or too stiff for the time step dt_s"
+    )

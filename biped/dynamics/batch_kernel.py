@@ -1,0 +1,155 @@
+"""The batched physics kernels: the single robot's fused kernel run over N robots in one call.
+
+A :class:`~biped.dynamics.batch_simulator.BatchSimulator` keeps robot r's arrays in row r of
+five 2-D arrays, each row laid out exactly as the single robot's arrays
+(:class:`~biped.dynamics.step_kernel.KernelLayout`): the state ``x`` (N, state size), the
+flags (N, flag size), the parameters ``fp`` (N, width) and ``ip`` (N, int size) (per row: each
+robot has its own terrain, so its own knots and knot count) and the accelerations ``ddq``
+(N, nv). The kernels here loop over the rows and call the single robot's
+:func:`~biped.dynamics.step_kernel.physics_kernel` and
+:func:`~biped.dynamics.step_kernel.actuate_kernel` on each (inlined, the same arithmetic in the
+same order), so a robot's arithmetic is the single robot's whatever the other rows hold.
+
+After a robot's row is advanced its q, v and generalized force are copied into the (N, nq),
+(N, nv) and (N, nv) buffers that ``pin.abaInParallel`` reads as (nq, N), (nv, N) matrices
+(a C-ordered (N, n) array is a column-major (n, N) one: no copy at the Pinocchio boundary).
+
+A row whose step returns a non-zero status (divergence, a contact point too deep) is marked
+dead (``live[r] = 0``) with its status kept in ``status[r]``: the kernels skip dead rows, so the
+other robots finish the control period and the simulator raises for the dead one afterwards.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from biped.dynamics.step_kernel import INTEGRATE, OK, actuate_kernel, physics_kernel
+
+
+@numba.njit(cache=True, inline="always")
+def _export_row(r: int, x: np.ndarray, nq: int, nv: int, q_out, v_out, tau_out) -> None:
+    """Copy row r's q, v and generalized force (``tau_total``) into the aba buffers."""
+    for i in range(nq):
+        q_out[r, i] = x[i]
+    for i in range(nv):
+        v_out[r, i] = x[nq + i]
+        tau_out[r, i] = x[nq + nv + i]
+
+
+@numba.njit(cache=True)
+def batch_physics(
+    mode: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    q_out: np.ndarray,
+    v_out: np.ndarray,
+    tau_out: np.ndarray,
+    live: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+) -> int:
+    """:func:`physics_kernel` of ``mode`` on every live row; the number of rows that died.
+
+    Rows with ``live[r] == 0`` are left untouched; a row whose status is not OK gets
+    ``live[r] = 0`` and ``status[r]`` set (its buffers are not refreshed). ``steps[r]`` counts
+    the physics steps integrated (``INTEGRATE``), the one that failed included.
+    """
+    n = x.shape[0]
+    nq = ip[0, 0]
+    nv = ip[0, 1]
+    died = 0
+    for r in range(n):
+        if not live[r]:
+            continue
+        xr = x[r]
+        s = physics_kernel(mode, xr, flags[r], fp[r], ip[r], ddq[r])
+        if mode & INTEGRATE:
+            steps[r] += 1
+        if s != OK:
+            live[r] = 0
+            status[r] = s
+            died += 1
+            continue
+        _export_row(r, xr, nq, nv, q_out, v_out, tau_out)
+    return died
+
+
+@numba.njit(cache=True)
+def batch_actuate(
+    command: np.ndarray,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    q_out: np.ndarray,
+    v_out: np.ndarray,
+    tau_out: np.ndarray,
+    live: np.ndarray,
+    status: np.ndarray,
+) -> int:
+    """:func:`actuate_kernel` of ``command[r]`` (N, na) on every live row; the rows that died."""
+    n = x.shape[0]
+    nq = ip[0, 0]
+    nv = ip[0, 1]
+    died = 0
+    for r in range(n):
+        if not live[r]:
+            continue
+        xr = x[r]
+        s = actuate_kernel(command[r], xr, flags[r], fp[r], ip[r])
+        if s != OK:
+            live[r] = 0
+            status[r] = s
+            died += 1
+            continue
+        _export_row(r, xr, nq, nv, q_out, v_out, tau_out)
+    return died
+
+
+@numba.njit(cache=True)
+def row_physics(
+    r: int,
+    mode: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    q_out: np.ndarray,
+    v_out: np.ndarray,
+    tau_out: np.ndarray,
+) -> int:
+    """:func:`physics_kernel` of ``mode`` on row ``r`` alone (a reset); its status."""
+    xr = x[r]
+    s = physics_kernel(mode, xr, flags[r], fp[r], ip[r], ddq[r])
+    _export_row(r, xr, ip[0, 0], ip[0, 1], q_out, v_out, tau_out)
+    return s
+
+
+_F2 = "float64[:, ::1]"
+_I2 = "int64[:, ::1]"
+_I1 = "int64[::1]"
+#: The signatures the batch simulator calls the kernels with (all arrays C-contiguous).
+BATCH_PHYSICS_SIGNATURE = (
+    f"int64(int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1}, {_I1})"
+)
+BATCH_ACTUATE_SIGNATURE = (
+    f"int64({_F2}, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1})"
+)
+
+
+def direct_batch_kernels():
+    """The compiled functions of :func:`batch_physics` and :func:`batch_actuate`.
+
+    Called without the dispatcher's type matching (as the single robot's
+    :func:`~biped.dynamics.step_kernel.direct_kernels`): pass only C-contiguous arrays of the
+    signatures' types (float64 2-D, int64 2-D and 1-D), which the simulator guarantees.
+    """
+    return (
+        batch_physics.compile(BATCH_PHYSICS_SIGNATURE),
+        batch_actuate.compile(BATCH_ACTUATE_SIGNATURE),
+    )
