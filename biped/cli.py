@@ -289,6 +289,7 @@ def _walk(args: argparse.Namespace) -> int:
         seed=args.seed,
         pushes=pushes,
         engine=args.engine,
+        terrain_knowledge=args.terrain_knowledge,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
@@ -790,6 +791,8 @@ def _report(args: argparse.Namespace) -> int:
 #: parser is built without importing the physics (a test checks that the two agree).
 ENGINE_CHOICES = ("ours", "mujoco")
 
+#: What ``walk --terrain-knowledge`` may name (biped.control.terrain_sense.TERRAIN_KNOWLEDGE).
+TERRAIN_KNOWLEDGE_CHOICES = ("none", "local-slope", "next-step")
 #: The ``--terrain`` forms, for the help of every command that takes it.
 TERRAIN_HELP = (
     "the ground: flat (default), slope:RAD (uphill for RAD > 0, |RAD| <= 0.5, from x = 1 m), "
@@ -1097,6 +1100,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain", default="flat", metavar="SPEC", help=TERRAIN_HELP + ", drawn from --seed)"
     )
     walk.add_argument("--seed", type=int, default=0, help="seeds the random terrain (default 0)")
+    walk.add_argument(
+        "--terrain-knowledge", default="none", choices=TERRAIN_KNOWLEDGE_CHOICES,
+        help="what the controller's tick knows of the ground: nothing (default: heights from "
+        "the stance sole, the foot lands level), the slope under each foot (local-slope), or "
+        "also the ground where the swing foot lands and under its way (next-step); Spring "
+        "Flamingo",
+    )  # fmt: skip
     walk.add_argument(
         "--push", action="append", default=[], metavar="T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]",
         help="push the trunk at T_S s with an impulse of IMPULSE_X_NS N s forward (negative: "

@@ -91,6 +91,23 @@ def test_walk_reports_a_walk(capsys):
     assert report["steps"] >= 4 and report["mean_speed_mps"] > 0.2
 
 
+def test_walk_with_terrain_knowledge_reports_it(capsys):
+    code, out, _ = run(
+        capsys, "walk", "spring-flamingo", "--controller", "raibert", "--terrain", "slope:0.1",
+        "--terrain-knowledge", "local-slope", "--duration", "3", "--json",
+    )  # fmt: skip
+    report = json.loads(out)
+    assert code == 0 and report["terrain_knowledge"] == "local-slope"
+    assert not report["fell"] and report["distance_m"] > 1.0  # onto the slope, from x = 1 m
+
+
+def test_walk_refuses_terrain_knowledge_m2_cannot_read(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["walk", "m2", "--terrain-knowledge", "next-step", "--duration", "1"])
+    assert info.value.code == 2
+    assert "TurkeyWalking3D reads only none" in capsys.readouterr().err
+
+
 def test_walk_refuses_a_planar_controller_for_a_3d_robot(capsys):
     with pytest.raises(SystemExit) as info:
         main(["walk", "m2", "--controller", "double-support"])

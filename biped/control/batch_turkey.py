@@ -24,6 +24,7 @@ import numba
 import numpy as np
 
 from biped.control import turkey3d_kernel, turkey_kernel
+from biped.control.terrain_sense import ground_knots
 from biped.control.turkey import TurkeyWalking
 from biped.control.turkey3d import TurkeyWalking3D
 from biped.robots.robot import Robot
@@ -46,13 +47,26 @@ def planar_batch_tick(
     tau: np.ndarray,
     out: np.ndarray,
     event: np.ndarray,
+    ground: np.ndarray,
 ) -> None:
     """:func:`~biped.control.turkey_kernel.turkey_tick` of every active slot ``i``, at its own
-    time ``t_s[i]`` on its own row of each stack; the landed leg (or -1) into ``event[i]``."""
+    time ``t_s[i]`` on its own row of each stack; the landed leg (or -1) into ``event[i]``.
+    ``ground``: the terrain's (2, n) knots, one for all slots (unread: a batched controller
+    knows nothing of the terrain, see :meth:`BatchTurkeyWalking.attach`)."""
     for i in range(t_s.shape[0]):
         if active[i]:
             event[i] = turkey_kernel.turkey_tick(
-                t_s[i], q[i], v[i], point_force_n[i], fp[i], ip[i], st[i], ist[i], tau[i], out[i]
+                t_s[i],
+                q[i],
+                v[i],
+                point_force_n[i],
+                fp[i],
+                ip[i],
+                st[i],
+                ist[i],
+                tau[i],
+                out[i],
+                ground,
             )
         else:
             event[i] = NO_EVENT
@@ -68,13 +82,15 @@ def spatial_batch_tick(
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
     event: np.ndarray,
+    ground: np.ndarray,
 ) -> None:
     """:func:`~biped.control.turkey3d_kernel.tick` of every active slot ``i`` on row ``i`` of
-    the (N, record size) byte stacks; its event (or -1) into ``event[i]``."""
+    the (N, record size) byte stacks; its event (or -1) into ``event[i]``; ``ground`` as in
+    :func:`planar_batch_tick`."""
     for i in range(t_s.shape[0]):
         if active[i]:
             event[i] = turkey3d_kernel.tick(
-                t_s[i], q[i], v[i], point_force_n[i], params_bytes[i], state_bytes[i]
+                t_s[i], q[i], v[i], point_force_n[i], params_bytes[i], state_bytes[i], ground
             )
         else:
             event[i] = NO_EVENT
@@ -110,6 +126,7 @@ class BatchTurkeyWalking:
         self._active = np.zeros(n_slots, dtype=np.uint8)
         self._one_call = np.zeros(n_slots, dtype=np.uint8)
         self.event = np.full(n_slots, NO_EVENT, dtype=np.int64)
+        self._ground = ground_knots(None)
         if self.planar:
             k = turkey_kernel
             self._fp = np.zeros((n_slots, k.N_FLOAT_PARAMS))
@@ -131,6 +148,11 @@ class BatchTurkeyWalking:
         self._check_slot(slot)
         if not getattr(controller, "fast", False):
             raise ValueError("a batched controller needs fast=True (its kernel's tick)")
+        if controller.terrain_knowledge != "none":
+            raise ValueError(
+                "a batched controller knows nothing of the terrain: terrain_knowledge must be "
+                f"'none', got {controller.terrain_knowledge!r}"
+            )
         self.detach(slot)
         if self.planar:
             if not isinstance(controller, TurkeyWalking):
@@ -175,7 +197,7 @@ class BatchTurkeyWalking:
         if self.planar:
             planar_batch_tick(
                 t_s, self._active, q, v, point_force_n, self._fp, self._ip, self._st,
-                self._ist, self.tau_nm, self._out, event,
+                self._ist, self.tau_nm, self._out, event, self._ground,
             )  # fmt: skip
             for i in np.flatnonzero(event >= 0).tolist():
                 self.controllers[i].after_kernel_touchdown(float(t_s[i]), q[i], v[i])
@@ -184,7 +206,9 @@ class BatchTurkeyWalking:
         one_call = self._one_call
         for i, controller in enumerate(self.controllers):
             one_call[i] = controller is not None and controller.ticks_in_one_call
-        spatial_batch_tick(t_s, one_call, q, v, point_force_n, self._P_bytes, self._S_bytes, event)
+        spatial_batch_tick(
+            t_s, one_call, q, v, point_force_n, self._P_bytes, self._S_bytes, event, self._ground
+        )
         for i in np.flatnonzero(event >= 0).tolist():
             self.controllers[i].after_kernel_event(float(t_s[i]), q[i], v[i], int(event[i]))
         for i in np.flatnonzero(self._active > one_call).tolist():

@@ -47,9 +47,11 @@ from biped.control.placement import (
     TouchdownState,
 )
 from biped.control.planar_leg import two_link_ik
-from biped.control.swing import SwingGains, ankle_target, swing_end_height_m
+from biped.control.swing import SwingGains, ankle_target, clearance_bump, swing_end_height_m
+from biped.control.terrain_sense import python as sense
 from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
+from biped.dynamics.terrain import Terrain
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import SpringFlamingoSpec
@@ -87,6 +89,15 @@ class PlanarLegGeometry(NamedTuple):
         The hip above the lower end of the sole (heel or toe), m.
     ground_force_x_n : float
         The ground's horizontal force on the foot (N).
+    slope_rad : float
+        The slope under the ankle as the controller knows it (rad; 0 with the terrain knowledge
+        ``"none"``, :mod:`biped.control.terrain_sense`).
+    hip_above_ground_m : float
+        The hip above the ground under it, seen from this foot (m): ``hip_above_sole_m`` less
+        the slope's rise over the hip's lead (equal to it without knowledge).
+    sole_load_n, sole_force_x_n : float
+        The ground's force on the foot along the sole's normal and along the sole (N): the
+        world's vertical and horizontal force turned by ``slope_rad``.
     """
 
     hip_rad: float
@@ -100,6 +111,10 @@ class PlanarLegGeometry(NamedTuple):
     foot_load_n: float
     hip_above_sole_m: float
     ground_force_x_n: float
+    slope_rad: float = 0.0
+    hip_above_ground_m: float = 0.0
+    sole_load_n: float = 0.0
+    sole_force_x_n: float = 0.0
 
 
 class PlanarTick(NamedTuple):
@@ -114,6 +129,8 @@ class PlanarTick(NamedTuple):
         The hip's forward position (m) and speed (m/s).
     pitch_rad, pitch_rate_radps : float
         The body's pitch (rad) and its rate (rad/s).
+    z_m, vz_mps : float
+        The hip's height (m) and vertical speed (m/s).
     """
 
     geo: list[PlanarLegGeometry]
@@ -121,6 +138,8 @@ class PlanarTick(NamedTuple):
     vx_mps: float
     pitch_rad: float
     pitch_rate_radps: float
+    z_m: float = 0.0
+    vz_mps: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -230,8 +249,16 @@ class TurkeyWalking(TurkeyWalkingCore):
         (rad, positive uphill) at a horizontal position x (m), for example
         :meth:`biped.dynamics.terrain.Terrain.slope_rad`, and every
         :class:`~biped.control.placement.TouchdownState` carries the slope under the landed
-        ankle (``ground_slope_rad``) for a placement policy to use. The tick itself (heights
-        from the stance foot, the swing's clearance) does not use it.
+        ankle (``ground_slope_rad``) for a placement policy to use. The tick itself does not
+        use it (``terrain_knowledge`` is the tick's).
+    terrain : Terrain, optional
+        The ground the robot walks on, as far as ``terrain_knowledge`` lets the tick read it.
+    terrain_knowledge : str
+        What the tick knows of ``terrain`` (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`):
+        ``"none"`` (the default; ``terrain`` unread), ``"local-slope"`` (the slope under each
+        foot) or ``"next-step"`` (also the ground where the swing lands and under its way);
+        see :mod:`biped.control.terrain_sense`. With knowledge, every ``TouchdownState``
+        carries the known slope under the landed ankle unless ``known_slope_rad`` is given.
 
     Attributes
     ----------
@@ -249,6 +276,8 @@ class TurkeyWalking(TurkeyWalkingCore):
         control_period_s: float = 1e-3,
         fast: bool = True,
         known_slope_rad: Callable[[float], float] | None = None,
+        terrain: Terrain | None = None,
+        terrain_knowledge: str = "none",
     ) -> None:
         if not (robot.planar and isinstance(robot.spec, SpringFlamingoSpec)):
             raise ValueError(
@@ -288,6 +317,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         self._leg_state = [LegState.SUPPORT, LegState.SUPPORT]
         self.touchdowns: list[TouchdownState] = []
         self.fast = bool(fast)
+        self._set_ground(terrain, terrain_knowledge)
         self.params = self._params  # builds the ankle control and the kernel's parameters
         self._st = np.zeros(kernel.N_FLOAT_STATE)
         self._ist = np.zeros(kernel.N_INT_STATE, dtype=np.int64)
@@ -423,13 +453,36 @@ class TurkeyWalking(TurkeyWalkingCore):
             z_toe = -sp * self.toe_m - cp * self.sole_m
             height = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
             fx_foot = heel_force[0] + toe_force[0]
+            load = heel + toe
+            # What the terrain knowledge adds: the slope under the ankle, the hip above the
+            # ground under it, the ground's force in the sole's frame (the sensed ones without).
+            if self._know == 0:
+                slope, above, sole_load, sole_fx = 0.0, height, load, fx_foot
+            else:
+                slope = sense.known_slope_rad(self._ground, qs[0] - (s1 + s2))
+                above = sense.hip_above_ground_m(height, s1 + s2, slope)
+                sole_load, sole_fx = sense.slope_frame_forces(load, fx_foot, slope)
             geo.append(
                 PlanarLegGeometry(
-                    hip, knee, ankle_angle, s1, c1, s2, c2, heel, heel + toe, height, fx_foot
-                )
+                    hip,
+                    knee,
+                    ankle_angle,
+                    s1,
+                    c1,
+                    s2,
+                    c2,
+                    heel,
+                    load,
+                    height,
+                    fx_foot,
+                    slope,
+                    above,
+                    sole_load,
+                    sole_fx,
+                )  # fmt: skip
             )
 
-        tick = PlanarTick(geo, qs[0], vx, pitch, pitch_rate)
+        tick = PlanarTick(geo, qs[0], vx, pitch, pitch_rate, qs[1], vz)
         self._step_states(t_s, tick)
 
         state = self._leg_state
@@ -459,9 +512,9 @@ class TurkeyWalking(TurkeyWalkingCore):
             self._parts = (0.0,) * 7
             return tau
 
-        # Body height above the stance sole(s) and the virtual components.
+        # Body height above the ground (the stance sole(s) without knowledge), the components.
         z = law.support_height_m(
-            support[0], support[1], geo[0].hip_above_sole_m, geo[1].hip_above_sole_m
+            support[0], support[1], geo[0].hip_above_ground_m, geo[1].hip_above_ground_m
         )
         hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
@@ -478,7 +531,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         else:
             leg = 0 if support[0] else 1
             g = geo[leg]
-            low, high = self.ankle_torque_bounds(leg, tick, law.stance_load_n(g.foot_load_n, fz))
+            low, high = self.ankle_torque_bounds(leg, tick, law.stance_load_n(g.sole_load_n, fz))
             tau_a = law.ankle_speed_torque_nm(
                 self.ankle.gain_nms_per_m, vx, P.desired_speed_mps, low, high
             )
@@ -545,9 +598,9 @@ class TurkeyWalking(TurkeyWalkingCore):
 
     def ankle_torque_bounds(self, leg: int, tick: PlanarTick, load_n: float) -> tuple[float, float]:
         """(low, high) ankle torque (N m) that keeps the centre of pressure on the sole, the
-        ground's horizontal force on the foot counted
-        (:func:`~biped.control.ankle.sole_interval_nm`)."""
-        return self.ankle.limits_nm(load_n, tick.geo[leg].ground_force_x_n)
+        ground's force along the sole counted (:func:`~biped.control.ankle.sole_interval_nm`;
+        the horizontal force, without terrain knowledge)."""
+        return self.ankle.limits_nm(load_n, tick.geo[leg].sole_force_x_n)
 
     def swing_joint_targets(
         self,
@@ -597,7 +650,7 @@ class TurkeyWalking(TurkeyWalkingCore):
                 -(gl.hip_ahead_of_knee_m + gl.knee_ahead_of_ankle_m),
                 -(gr.hip_ahead_of_knee_m + gr.knee_ahead_of_ankle_m),
             )
-            low, high = self.ankle_torque_bounds(lead, tick, geo[lead].foot_load_n)
+            low, high = self.ankle_torque_bounds(lead, tick, geo[lead].sole_load_n)
             tau_lead = law.ankle_speed_torque_nm(
                 self.ankle.gain_nms_per_m, vx, P.desired_speed_mps, low, high
             )
@@ -624,7 +677,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         lim = self._limit
         for leg, (f0, f1, f2) in ((0, (fxl, fzl, myl)), (1, (fx - fxl, fz - fzl, my - myl))):
             ta, tk, th = self.stance_leg_torques(leg, tick, (f0, f1, f2))
-            ta = law.clip_to(ta, *self.ankle_torque_bounds(leg, tick, geo[leg].foot_load_n))
+            ta = law.clip_to(ta, *self.ankle_torque_bounds(leg, tick, geo[leg].sole_load_n))
             ia = self._act[leg]
             tau[ia[0]] = law.clip_symmetric(th, lim[ia[0]])
             tau[ia[1]] = law.clip_symmetric(tk, lim[ia[1]])
@@ -653,6 +706,16 @@ class TurkeyWalking(TurkeyWalkingCore):
         sp = self._swing_of_leg[leg]
         t = t_s - self._left_support_s[leg]
         z_end = swing_end_height_m.py_func(P.hip_height_m, self.sole_m, G.end_below_sole_m)
+        # With terrain knowledge: where the swing ends, and the slope the sole lands on.
+        foot = 0.0
+        if self._know == 1:
+            foot = tick.geo[1 - leg].slope_rad
+            z_end += sense.slope_rise_m(foot, sp.end_ahead_of_hip_m)
+        elif self._know == 2:
+            x_land = tick.x_m + sp.end_ahead_of_hip_m
+            foot = sense.known_slope_rad(self._ground, x_land)
+            top = sense.ground_max_m(self._ground, x_land - self.heel_m, x_land + self.toe_m)
+            z_end = top + self.sole_m - tick.z_m - G.end_below_sole_m
         dt = self.dt_s
         xa, za = ankle_target(
             t,
@@ -674,7 +737,16 @@ class TurkeyWalking(TurkeyWalkingCore):
             G.clearance_m,
             G.extend_rate_mps,
         )
+        if self._know == 2 and t < sp.swing_time_s:
+            # Above the highest ground under and ahead of the sole, by the clearance bump.
+            za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s)
+            zb = self._above_floor(
+                tick.x_m + tick.vx_mps * dt + xb, tick.z_m + tick.vz_mps * dt, zb, t + dt,
+                sp.swing_time_s,
+            )  # fmt: skip
         (h0, k0, a0), (h1, k1, a1) = self.swing_joint_targets(leg, tick, (xa, za), (xb, zb))
+        a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)
+        a1 -= foot
         i = self._q_leg[leg]
         inv = 1.0 / dt
         lim = self._limit
@@ -687,7 +759,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         )
         if self._leg_state[leg] == LegState.TOE_OFF:
             # (The push-off's bound leaves out the ground's horizontal force, as it always has.)
-            ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.foot_load_n)
+            ta = self.ankle.clip_nm(P.toe_off_ankle_torque_nm, g.sole_load_n)
         else:
             ta = law.joint_pd_nm(
                 G.ankle_kp_nm_per_rad,
@@ -702,6 +774,19 @@ class TurkeyWalking(TurkeyWalkingCore):
             law.clip_symmetric(tk, lim[ia[1]]),
             law.clip_symmetric(ta, lim[ia[2]]),
         )
+
+    def _above_floor(
+        self, ankle_x_m: float, hip_z_m: float, z_m: float, t_s: float, swing_time_s: float
+    ) -> float:
+        """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised
+        to :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the
+        floor's lift the clearance bump at ``t_s`` into the swing."""
+        lift = self.params.swing.clearance_m * clearance_bump.py_func(t_s / swing_time_s)
+        floor = sense.swing_floor_m(
+            self._ground, ankle_x_m, self.heel_m, self.toe_m, self.sole_m, lift
+        )
+        low = floor - hip_z_m
+        return low if z_m < low else z_m
 
     def _ask_policy(
         self,
@@ -719,7 +804,10 @@ class TurkeyWalking(TurkeyWalkingCore):
         spec = self.robot.spec
         com = spec.body_mass_kg * spec.body_com_above_hip_m * math.sin(pitch) / self.mass_kg
         known = self.known_slope_rad
-        slope = 0.0 if known is None else float(known(x_m + landed_x))
+        if known is not None:
+            slope = float(known(x_m + landed_x))
+        else:
+            slope = self._known_slope_at(x_m + landed_x)
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
@@ -740,7 +828,9 @@ class TurkeyWalking(TurkeyWalkingCore):
         self, t_s: float, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
     ) -> np.ndarray:
         fp, ip, st, ist, tau, out = self.kernel_arrays()
-        landed = kernel.turkey_tick(t_s, q, v, point_force_n, fp, ip, st, ist, tau, out)
+        landed = kernel.turkey_tick(
+            t_s, q, v, point_force_n, fp, ip, st, ist, tau, out, self._ground
+        )
         if landed >= 0:
             self.after_kernel_touchdown(t_s, q, v)
         return self.tau_nm
@@ -823,6 +913,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         fp[kernel.F_CLEARANCE], fp[kernel.F_END_BELOW] = G.clearance_m, G.end_below_sole_m
         fp[kernel.F_EXTEND], fp[kernel.F_DT] = G.extend_rate_mps, self.dt_s
         fp[kernel.F_LIMIT : kernel.F_LIMIT + len(self._limit)] = self._limit
+        fp[kernel.F_KNOWLEDGE] = self._know
         ip = np.zeros(kernel.N_INT_PARAMS, dtype=np.int64)
         ip[kernel.I_QHIP : kernel.I_QHIP + 2] = self._q_leg
         ip[kernel.I_HEEL : kernel.I_HEEL + 2] = self._heel

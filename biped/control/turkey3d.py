@@ -73,6 +73,7 @@ from biped.control.turkey3d_kernel import (
 )
 from biped.control.turkey_core import SIDES, GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
+from biped.dynamics.terrain import Terrain
 from biped.robots.build import GRAVITY_MPS2
 from biped.robots.robot import Robot
 from biped.robots.specs import M2Spec
@@ -309,6 +310,13 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         Run the tick in Numba (:mod:`biped.control.turkey3d_kernel`, one call per tick, the
         policy asked from Python at touchdowns only); False runs the methods of this class, the
         readable twin that the tests hold the kernel to.
+    terrain : Terrain, optional
+        The ground the robot walks on (its profile in x), as far as ``terrain_knowledge`` lets
+        the tick read it.
+    terrain_knowledge : str
+        What the tick knows of ``terrain``
+        (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`); M2's tick reads nothing of it
+        yet: only ``"none"``, the default.
 
     Attributes
     ----------
@@ -331,6 +339,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         frame (x forward, y left, from below the ankle; m); NaN for a leg not in stance.
     """
 
+    #: What this tick can know of the ground (the rest is Spring Flamingo's so far).
+    terrain_knowledge_levels = ("none",)
+
     def __init__(
         self,
         robot: Robot,
@@ -338,9 +349,12 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         placement: FootPlacementPolicy | None = None,
         control_period_s: float = 1e-3,
         fast: bool = True,
+        terrain: Terrain | None = None,
+        terrain_knowledge: str = "none",
     ) -> None:
         if robot.planar or not isinstance(robot.spec, M2Spec):
             raise ValueError(f"TurkeyWalking3D needs a 3D M2-like robot, got {robot.name!r}")
+        self._set_ground(terrain, terrain_knowledge)
         spec = robot.spec
         self.robot = robot
         self.dt_s = float(control_period_s)
@@ -457,6 +471,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             "ankle_roll_below_pitch_m": spec.ankle_roll_below_pitch_m,
             "hip_half_m": self.hip_half_m,
             "com_lever_m": spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg,
+            "terrain_knowledge": float(self._know),
         }
         for name in ("pitch", "roll", "yaw"):
             component = getattr(P, name)
@@ -665,7 +680,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         if self.fast:
             if self._python_update is None:
                 # The whole tick in one call (the common case, kept short: it runs at 1 kHz).
-                event = _kernel_tick(t_s, q, v, point_force_n, self._P_bytes, self._S_bytes)
+                event = _kernel_tick(
+                    t_s, q, v, point_force_n, self._P_bytes, self._S_bytes, self._ground
+                )
                 if event >= 0:
                     self.after_kernel_event(t_s, q, v, event)
                 return self.tau_nm
@@ -755,11 +772,11 @@ class TurkeyWalking3D(TurkeyWalkingCore):
     ) -> np.ndarray:
         """The kernel's tick in two halves, the policy's ``update`` asked in between."""
         P, S = self._P_bytes, self._S_bytes
-        event = kernel.tick_begin(t_s, q, v, point_force_n, P, S)
+        event = kernel.tick_begin(t_s, q, v, point_force_n, P, S, self._ground)
         if event >= 0:
             self._touchdown_fast(event)
         self._update_swings_fast(t_s)
-        kernel.tick_end(t_s, q, v, P, S)
+        kernel.tick_end(t_s, q, v, P, S, self._ground)
         return self.tau_nm
 
     @property
@@ -776,7 +793,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self._touchdown_fast(event)
         if event >= kernel.REDECIDE and not self._kernel_follows:
             # The swing changed after the tick's torques: the torques again.
-            kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes)
+            kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes, self._ground)
 
     def kernel_records(self) -> tuple[np.ndarray, np.ndarray]:
         """The fast tick's (1,) parameter and state records

@@ -138,6 +138,8 @@ _SCALARS = (
     "m2ref_roll_offset_rad",
     "m2ref_leg_length_m",
     "m2ref_heel_inset_m",
+    # What the tick knows of the ground: the code of biped.control.terrain_sense.
+    "terrain_knowledge",
 )
 #: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral.
 LATERAL_FIXED, LATERAL_RAIBERT, LATERAL_M2_REFERENCE = 0, 1, 2
@@ -482,11 +484,14 @@ def tick_begin(
     point_force_n: np.ndarray,
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
+    ground: np.ndarray,
 ) -> int:
     """Sensing, filters and the gait state machine of one tick; the leg that landed,
     :data:`REDECIDE` plus the leg to decide anew, or :data:`NO_TOUCHDOWN`. ``params_bytes``,
     ``state_bytes``: the bytes of a (1,) record of :data:`PARAMS_DTYPE` and of
-    :data:`STATE_DTYPE`."""
+    :data:`STATE_DTYPE`; ``ground``: the terrain's (2, n) knots
+    (:func:`biped.control.terrain_sense.ground_knots`), read as far as the parameters'
+    ``terrain_knowledge`` allows."""
     p = params_bytes.view(PARAMS_DTYPE)[0]
     s = state_bytes.view(STATE_DTYPE)[0]
     sense_into(
@@ -755,7 +760,12 @@ def swing_torques(
 
 @numba.njit(cache=True)
 def tick_end(
-    t_s: float, q: np.ndarray, v: np.ndarray, params_bytes: np.ndarray, state_bytes: np.ndarray
+    t_s: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    params_bytes: np.ndarray,
+    state_bytes: np.ndarray,
+    ground: np.ndarray,
 ) -> None:
     """Swing torques, the virtual components and the stance torques into the state's
     ``tau_nm``; arguments as :func:`tick_begin`."""
@@ -916,13 +926,14 @@ def tick(
     point_force_n: np.ndarray,
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
+    ground: np.ndarray,
 ) -> int:
     """A whole tick (:func:`tick_begin`, the per-tick swing update of :func:`_update_swings`
     when ``capture_point`` or ``following`` is set, :func:`tick_end`); returns what
     :func:`tick_begin` returns."""
-    landed = tick_begin(t_s, q, v, point_force_n, params_bytes, state_bytes)
+    landed = tick_begin(t_s, q, v, point_force_n, params_bytes, state_bytes, ground)
     p = params_bytes.view(PARAMS_DTYPE)[0]
     if p.capture_point or p.following:
         _update_swings(p, state_bytes.view(STATE_DTYPE)[0])
-    tick_end(t_s, q, v, params_bytes, state_bytes)
+    tick_end(t_s, q, v, params_bytes, state_bytes, ground)
     return landed

@@ -28,6 +28,8 @@ import numpy as np
 
 from biped.control.gait import LegState, enter_leg_state, next_leg_state
 from biped.control.placement import SwingParameters, TouchdownState
+from biped.control.terrain_sense import TERRAIN_KNOWLEDGE, ground_knots, knowledge_code
+from biped.control.terrain_sense import python as sense
 from biped.control.turkey_laws import python as law
 
 _enter_leg_state = enter_leg_state.py_func
@@ -135,6 +137,43 @@ class TurkeyWalkingCore(ABC):
             reset_policy()
         self.swing_params = self.placement.choose(state)
         self._swing_of_leg: list[SwingParameters] = [self.swing_params, self.swing_params]
+
+    # -- the ground --------------------------------------------------------------------------
+
+    #: The terrain knowledge this robot's tick reads (:data:`~biped.control.terrain_sense.
+    #: TERRAIN_KNOWLEDGE`, or the first of them).
+    terrain_knowledge_levels: tuple[str, ...] = TERRAIN_KNOWLEDGE
+
+    def _set_ground(self, terrain, terrain_knowledge: str) -> None:
+        """Remember ``terrain`` and what the tick knows of it (:mod:`biped.control.terrain_sense`):
+        its knots for the kernel, the knowledge's code."""
+        code = knowledge_code(terrain_knowledge)
+        if terrain_knowledge not in self.terrain_knowledge_levels:
+            raise ValueError(
+                f"terrain_knowledge {terrain_knowledge!r}: {type(self).__name__} reads only "
+                f"{', '.join(self.terrain_knowledge_levels)}"
+            )
+        if code > 0 and terrain is None:
+            raise ValueError(
+                f"terrain_knowledge {terrain_knowledge!r} needs the terrain: give terrain="
+            )
+        self.terrain = terrain
+        self.terrain_knowledge = terrain_knowledge
+        self._know = code
+        self._ground = ground_knots(terrain)
+
+    def set_terrain(self, terrain, terrain_knowledge: str) -> None:
+        """Walk on ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`, or None) knowing
+        ``terrain_knowledge`` of it (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`);
+        takes effect at the next tick."""
+        self._set_ground(terrain, terrain_knowledge)
+        self.params = self.params  # the kernel's parameters carry the knowledge
+
+    def _known_slope_at(self, x_m: float) -> float:
+        """The slope under ``x_m`` (rad) as the tick knows it: 0 without knowledge."""
+        if self._know == 0:
+            return 0.0
+        return float(sense.known_slope_rad(self._ground, float(x_m)))
 
     # -- the gait ----------------------------------------------------------------------------
 

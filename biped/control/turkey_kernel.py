@@ -20,12 +20,13 @@ import math
 import numba
 import numpy as np
 
+from biped.control import terrain_sense as sense
 from biped.control import turkey_laws as law
 from biped.control.ankle import sole_interval_nm
 from biped.control.double_support import split_wrench
 from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.planar_leg import two_link_ik
-from biped.control.swing import ankle_target, swing_end_height_m
+from biped.control.swing import ankle_target, clearance_bump, swing_end_height_m
 
 # -- float parameters ---------------------------------------------------------------------------
 F_L1, F_L2, F_SOLE, F_HEEL, F_TOE, F_MARGIN, F_FOOT_W = range(7)
@@ -37,7 +38,8 @@ F_MIN_SUPPORT, F_TOE_OFF_HEEL, F_BEHIND, F_MAX_TOE_OFF, F_LIFTOFF, F_MIN_SWING, 
 F_HIP_KP, F_HIP_KD, F_KNEE_KP, F_KNEE_KD, F_ANK_KP, F_ANK_KD = range(30, 36)
 F_CLEARANCE, F_END_BELOW, F_EXTEND, F_DT = range(36, 40)
 F_LIMIT = 40  # six torque limits, actuated order
-N_FLOAT_PARAMS = 46
+F_KNOWLEDGE = 46  # the terrain knowledge's code (biped.control.terrain_sense.TERRAIN_KNOWLEDGE)
+N_FLOAT_PARAMS = 47
 
 # -- int parameters: q index of each hip, heel and toe point of each foot, actuator indices -------
 I_QHIP, I_HEEL, I_TOE, I_ACT = 0, 2, 4, 6  # I_ACT + 3 * leg + (0 hip, 1 knee, 2 ankle)
@@ -69,7 +71,9 @@ SUPPORT, TOE_OFF, SWING, LANDING = 0, 1, 2, 3
 G_HIP = 0
 G_HIP_AHEAD_OF_KNEE, G_HIP_ABOVE_KNEE, G_KNEE_AHEAD_OF_ANKLE, G_KNEE_ABOVE_ANKLE = 3, 4, 5, 6
 G_HEEL_LOAD, G_FOOT_LOAD, G_HIP_ABOVE_SOLE, G_GROUND_FORCE_X = 7, 8, 9, 10
-N_GEOMETRY = 11
+# What the terrain knowledge adds (without it: 0, the hip above the sole, the world's forces).
+G_SLOPE, G_HIP_ABOVE_GROUND, G_SOLE_LOAD, G_SOLE_FORCE_X = 11, 12, 13, 14
+N_GEOMETRY = 15
 
 
 _clip = law.clip_symmetric
@@ -97,6 +101,25 @@ def _ankle_speed(fp: np.ndarray, vx: float, fn: float, fx: float) -> float:
 
 
 @numba.njit(cache=True)
+def _above_floor(
+    fp: np.ndarray,
+    ground: np.ndarray,
+    ankle_x_m: float,
+    hip_z_m: float,
+    z_m: float,
+    t_s: float,
+    swing_time_s: float,
+) -> float:
+    """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised to
+    :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the floor's lift
+    the clearance bump at ``t_s`` into the swing."""
+    lift = fp[F_CLEARANCE] * clearance_bump(t_s / swing_time_s)
+    floor = sense.swing_floor_m(ground, ankle_x_m, fp[F_HEEL], fp[F_TOE], fp[F_SOLE], lift)
+    low = floor - hip_z_m
+    return low if z_m < low else z_m
+
+
+@numba.njit(cache=True)
 def _next_state(fp, state, t_state, t_swing, heel, load, ankle_ahead, other, swing_time) -> int:
     """:func:`biped.control.gait.leg_state_after`, the thresholds read from their seven slots
     (``F_MIN_SUPPORT`` on, in :attr:`~biped.control.gait.GaitParameters.thresholds` order)."""
@@ -118,8 +141,13 @@ def turkey_tick(
     ist: np.ndarray,
     tau: np.ndarray,
     out: np.ndarray,
+    ground: np.ndarray,
 ) -> int:
-    """One tick: state machine and torques into ``tau``; returns the leg that landed, or -1."""
+    """One tick: state machine and torques into ``tau``; returns the leg that landed, or -1.
+
+    ``ground`` is the terrain's (2, n) knots (:func:`biped.control.terrain_sense.ground_knots`),
+    read as far as the terrain knowledge ``fp[F_KNOWLEDGE]`` allows."""
+    know = int(fp[F_KNOWLEDGE])
     pitch = q[2]
     rate = v[2]
     vx = v[0]
@@ -153,6 +181,22 @@ def turkey_tick(
         geo[leg, G_FOOT_LOAD] = heel + toe
         geo[leg, G_HIP_ABOVE_SOLE] = c1 + c2 - (z_heel if z_heel < z_toe else z_toe)
         geo[leg, G_GROUND_FORCE_X] = pf[hp, 0] + pf[tp, 0]
+        if know == 0:
+            geo[leg, G_SLOPE] = 0.0
+            geo[leg, G_HIP_ABOVE_GROUND] = geo[leg, G_HIP_ABOVE_SOLE]
+            geo[leg, G_SOLE_LOAD] = geo[leg, G_FOOT_LOAD]
+            geo[leg, G_SOLE_FORCE_X] = geo[leg, G_GROUND_FORCE_X]
+        else:
+            slope = sense.known_slope_rad(ground, q[0] - (s1 + s2))
+            geo[leg, G_SLOPE] = slope
+            geo[leg, G_HIP_ABOVE_GROUND] = sense.hip_above_ground_m(
+                geo[leg, G_HIP_ABOVE_SOLE], s1 + s2, slope
+            )
+            fn, ft = sense.slope_frame_forces(
+                geo[leg, G_FOOT_LOAD], geo[leg, G_GROUND_FORCE_X], slope
+            )
+            geo[leg, G_SOLE_LOAD] = fn
+            geo[leg, G_SOLE_FORCE_X] = ft
 
     # State machine.
     landed = -1
@@ -221,6 +265,15 @@ def turkey_tick(
             z0 = st[S_START_Z + leg]
             ts = t - st[S_LEFT_SUPPORT + leg]
             z_end = swing_end_height_m(fp[F_ZD], fp[F_SOLE], fp[F_END_BELOW])
+            foot = 0.0
+            if know == 1:
+                foot = geo[1 - leg, G_SLOPE]
+                z_end += sense.slope_rise_m(foot, st[S_END_X + leg])
+            elif know == 2:
+                x_land = q[0] + st[S_END_X + leg]
+                foot = sense.known_slope_rad(ground, x_land)
+                top = sense.ground_max_m(ground, x_land - fp[F_HEEL], x_land + fp[F_TOE])
+                z_end = top + fp[F_SOLE] - q[1] - fp[F_END_BELOW]
             xa, za = ankle_target(
                 ts,
                 st[S_SWING_T + leg],
@@ -241,14 +294,28 @@ def turkey_tick(
                 fp[F_CLEARANCE],
                 fp[F_EXTEND],
             )
+            if know == 2 and ts < st[S_SWING_T + leg]:
+                # Above the highest ground under and ahead of the sole, by the clearance bump.
+                za = _above_floor(fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg])
+                zb = _above_floor(
+                    fp,
+                    ground,
+                    q[0] + vx * dt + xb,
+                    q[1] + vz * dt,
+                    zb,
+                    ts + dt,
+                    st[S_SWING_T + leg],
+                )
             h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
             h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)
+            a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)
+            a1 -= foot
             h = law.joint_pd_nm(fp[F_HIP_KP], fp[F_HIP_KD], h0, (h1 - h0) * inv, q[i], v[i])
             k = law.joint_pd_nm(
                 fp[F_KNEE_KP], fp[F_KNEE_KD], k0, (k1 - k0) * inv, q[i + 1], v[i + 1]
             )
             if ist[J_STATE + leg] == TOE_OFF:
-                a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, G_FOOT_LOAD], 0.0)
+                a = _ankle_clip(fp, fp[F_TOE_OFF_TAU], geo[leg, G_SOLE_LOAD], 0.0)
             else:
                 a = law.joint_pd_nm(
                     fp[F_ANK_KP], fp[F_ANK_KD], a0, (a1 - a0) * inv, q[i + 2], v[i + 2]
@@ -265,7 +332,9 @@ def turkey_tick(
     if n_support == 0:
         out[:] = 0.0
         return landed
-    z = law.support_height_m(support0, support1, geo[0, G_HIP_ABOVE_SOLE], geo[1, G_HIP_ABOVE_SOLE])
+    z = law.support_height_m(
+        support0, support1, geo[0, G_HIP_ABOVE_GROUND], geo[1, G_HIP_ABOVE_GROUND]
+    )
     hs, hd, hf = law.spring_damper_parts(fp[F_KZ], fp[F_BZ], fp[F_FFZ], z, vz, fp[F_ZD], 0.0)
     ps, pd, pf = law.spring_damper_parts(fp[F_KP], fp[F_BP], fp[F_FFP], pitch, rate, fp[F_PD], 0.0)
     pd = pd + pf  # reported with the damper
@@ -284,7 +353,7 @@ def turkey_tick(
                 -(geo[0, G_HIP_AHEAD_OF_KNEE] + geo[0, G_KNEE_AHEAD_OF_ANKLE]),
                 -(geo[1, G_HIP_AHEAD_OF_KNEE] + geo[1, G_KNEE_AHEAD_OF_ANKLE]),
             )
-            t_lead = _ankle_speed(fp, vx, geo[lead, G_FOOT_LOAD], geo[lead, G_GROUND_FORCE_X])
+            t_lead = _ankle_speed(fp, vx, geo[lead, G_SOLE_LOAD], geo[lead, G_SOLE_FORCE_X])
             if lead == 0:
                 tl = t_lead
             else:
@@ -314,15 +383,15 @@ def turkey_tick(
                 - f2
             )
             tk = -geo[leg, G_HIP_ABOVE_KNEE] * f0 + geo[leg, G_HIP_AHEAD_OF_KNEE] * f1 - f2
-            ta = _ankle_clip(fp, ta, geo[leg, G_FOOT_LOAD], geo[leg, G_GROUND_FORCE_X])
+            ta = _ankle_clip(fp, ta, geo[leg, G_SOLE_LOAD], geo[leg, G_SOLE_FORCE_X])
             ia = I_ACT + 3 * leg
             tau[ip[ia]] = _clip(-f2, fp[F_LIMIT + ip[ia]])
             tau[ip[ia + 1]] = _clip(tk, fp[F_LIMIT + ip[ia + 1]])
             tau[ip[ia + 2]] = _clip(ta, fp[F_LIMIT + ip[ia + 2]])
     else:
         leg = 0 if support0 else 1
-        load = law.stance_load_n(geo[leg, G_FOOT_LOAD], fz)
-        ta = _ankle_speed(fp, vx, load, geo[leg, G_GROUND_FORCE_X])
+        load = law.stance_load_n(geo[leg, G_SOLE_LOAD], fz)
+        ta = _ankle_speed(fp, vx, load, geo[leg, G_SOLE_FORCE_X])
         x_rel = geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]
         z_rel = geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE]
         fx = (x_rel * fz - my - ta) / z_rel

@@ -112,3 +112,47 @@ def test_numba_tick_is_the_python_tick(robot, name, speed, pitch_feedforward_nm)
         sensors = sim.step(tau)
     np.testing.assert_array_equal(fast.wrench_parts, python.wrench_parts)
     assert fast.steps == python.steps >= 8
+
+
+@pytest.mark.parametrize(
+    ("terrain", "knowledge"),
+    [("slope:-0.15", "local-slope"), ("slope:0.15", "next-step"), ("stairs:0.05:0.3", "next-step")],
+)
+def test_numba_tick_is_the_python_tick_knowing_the_terrain(robot, terrain, knowledge):
+    """With terrain knowledge too (the slope-frame sole bound, the height above the ground,
+    the swing's end and floor, the pitched sole), kernel and Python agree bit for bit over a
+    closed-loop walk onto the terrain."""
+    from biped.control.presets import make_controller
+    from biped.dynamics import Simulator
+    from biped.dynamics.terrain import parse_terrain_spec
+
+    ground = parse_terrain_spec(terrain).make()
+    sim = Simulator(robot, terrain=ground)
+    q, v = start_state(robot)
+    sensors = sim.reset(q, v)
+    python = make_controller(robot, "raibert", 0.6)
+    python.fast = False
+    fast = make_controller(robot, "raibert", 0.6)
+    for c in (python, fast):
+        c.set_terrain(ground, knowledge)
+        c.reset(0.0)
+    for tick in range(4000):
+        t = tick * 1e-3
+        tau = python.control(t, sensors.q, sensors.v, sensors.point_force_n).copy()
+        np.testing.assert_array_equal(
+            fast.control(t, sensors.q, sensors.v, sensors.point_force_n), tau
+        )
+        assert fast.leg_state == python.leg_state
+        sensors = sim.step(tau)
+    assert float(sensors.q[0]) > 1.5  # onto the terrain, which starts at x = 1 m
+    assert fast.steps == python.steps >= 6
+    assert [td.ground_slope_rad for td in fast.touchdowns] == [
+        td.ground_slope_rad for td in python.touchdowns
+    ]
+
+
+def test_terrain_knowledge_without_a_terrain_is_refused(robot):
+    with pytest.raises(ValueError, match="terrain_knowledge 'next-step' needs the terrain"):
+        TurkeyWalking(robot, terrain_knowledge="next-step")
+    with pytest.raises(ValueError, match="terrain_knowledge must be one of none, local-slope"):
+        TurkeyWalking(robot, terrain_knowledge="stairs")
