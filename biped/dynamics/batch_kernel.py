@@ -1,5 +1,8 @@
 """The batched physics kernels: the single robot's fused kernel run over N robots in one call.
 
+:func:`batch_period` runs a whole control period of every robot, the ABA in Numba, in one call;
+:func:`batch_actuate` and :func:`batch_physics` are the steps of the ``pin.abaInParallel`` path.
+
 A :class:`~biped.dynamics.batch_simulator.BatchSimulator` keeps robot r's arrays in row r of
 five 2-D arrays, each row laid out exactly as the single robot's arrays
 (:class:`~biped.dynamics.step_kernel.KernelLayout`): the state ``x`` (N, state size), the
@@ -10,9 +13,10 @@ robot has its own terrain, so its own knots and knot count) and the acceleration
 :func:`~biped.dynamics.step_kernel.actuate_kernel` on each (inlined, the same arithmetic in the
 same order), so a robot's arithmetic is the single robot's whatever the other rows hold.
 
-After a robot's row is advanced its q, v and generalized force are copied into the (N, nq),
-(N, nv) and (N, nv) buffers that ``pin.abaInParallel`` reads as (nq, N), (nv, N) matrices
-(a C-ordered (N, n) array is a column-major (n, N) one: no copy at the Pinocchio boundary).
+On the abaInParallel path, after a robot's row is advanced its q, v and generalized force are
+copied into the (N, nq), (N, nv) and (N, nv) buffers that ``pin.abaInParallel`` reads as
+(nq, N), (nv, N) matrices (a C-ordered (N, n) array is a column-major (n, N) one: no copy at the
+Pinocchio boundary).
 
 A row whose step returns a non-zero status (divergence, a contact point too deep) is marked
 dead (``live[r] = 0``) with its status kept in ``status[r]``: the kernels skip dead rows, so the
@@ -24,7 +28,18 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from biped.dynamics.step_kernel import INTEGRATE, OK, actuate_kernel, physics_kernel
+from biped.dynamics.aba_kernel import aba
+from biped.dynamics.step_kernel import (
+    ACTUATE,
+    INTEGRATE,
+    OK,
+    PASSIVE,
+    actuate_kernel,
+    physics_kernel,
+)
+
+_HELD = INTEGRATE | PASSIVE | ACTUATE
+_LAST = INTEGRATE | PASSIVE
 
 
 @numba.njit(cache=True, inline="always")
@@ -111,6 +126,62 @@ def batch_actuate(
 
 
 @numba.njit(cache=True)
+def batch_period(
+    command: np.ndarray,
+    n_steps: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    live: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    dyn: np.ndarray,
+    scratch: np.ndarray,
+) -> int:
+    """A whole control period of ``n_steps`` physics steps for every live row, the ABA in Numba
+    (:func:`~biped.dynamics.aba_kernel.aba`); the number of rows that died.
+
+    Robot by robot: the command through the actuators, then per physics step the ABA at the
+    current state and :func:`physics_kernel` (all steps but the last also take the held command
+    through the actuators, as the single simulator's). ``joints``, ``placements`` (flat),
+    ``dyn`` and ``scratch`` are the tree's, shared by all rows (``scratch`` is overwritten by
+    each ABA, so no row sees another's).
+    """
+    n = x.shape[0]
+    nq = ip[0, 0]
+    nv = ip[0, 1]
+    died = 0
+    for r in range(n):
+        if not live[r]:
+            continue
+        xr = x[r]
+        fr = flags[r]
+        fpr = fp[r]
+        ipr = ip[r]
+        ar = ddq[r]
+        s = actuate_kernel(command[r], xr, fr, fpr, ipr)
+        q = xr[0:nq]
+        v = xr[nq : nq + nv]
+        tau = xr[nq + nv : nq + 2 * nv]
+        k = 0
+        while s == OK and k < n_steps:
+            aba(q, v, tau, joints, placements, dyn, scratch, ar)
+            mode = _HELD if k < n_steps - 1 else _LAST
+            s = physics_kernel(mode, xr, fr, fpr, ipr, ar)
+            steps[r] += 1
+            k += 1
+        if s != OK:
+            live[r] = 0
+            status[r] = s
+            died += 1
+    return died
+
+
+@numba.njit(cache=True)
 def row_physics(
     r: int,
     mode: int,
@@ -137,9 +208,18 @@ _I1 = "int64[::1]"
 BATCH_PHYSICS_SIGNATURE = (
     f"int64(int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1}, {_I1})"
 )
+BATCH_PERIOD_SIGNATURE = (
+    f"int64({_F2}, int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_I1}, {_I1}, {_I1}, {_I1}, "
+    "float64[::1], float64[::1], float64[::1])"
+)
 BATCH_ACTUATE_SIGNATURE = (
     f"int64({_F2}, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1})"
 )
+
+
+def direct_period_kernel():
+    """The compiled function of :func:`batch_period` (see :func:`direct_batch_kernels`)."""
+    return batch_period.compile(BATCH_PERIOD_SIGNATURE)
 
 
 def direct_batch_kernels():

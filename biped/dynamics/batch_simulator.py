@@ -1,17 +1,19 @@
 """The :class:`BatchSimulator`: N robots of one model, each on its own terrain, stepped together.
 
-Per physics step: one ``pin.abaInParallel`` for the N robots' accelerations and one call of the
-batched Numba kernel (:mod:`biped.dynamics.batch_kernel`) for all N robots' actuators, soft
-stops, ground contact and integration. The Python of a step, and the unboxing of a kernel's
-arguments, is paid once per batch instead of once per robot.
+Robot r's arrays are row r of five 2-D arrays laid out as the single robot's, and the single
+robot's fused kernel runs on each row (:mod:`biped.dynamics.batch_kernel`). The accelerations
+come from the Numba ABA (:mod:`biped.dynamics.aba_kernel`; ``aba="numba"``, the default: a whole
+control period of all N robots is one Numba call) or from ``pin.abaInParallel`` (``aba=
+"pinocchio"``: one Pinocchio call and one kernel call per physics step). The Python of a step,
+and the unboxing of a kernel's arguments, is paid once per batch instead of once per robot.
 
 Each robot's arithmetic is that of a :class:`~biped.dynamics.simulator.Simulator` on the same
-robot, but for one thing: ``pin.abaInParallel`` runs Pinocchio's ABA in its WORLD convention,
-where ``pin.aba`` from Python (the single simulator's) defaults to LOCAL; the two agree to
-round-off (about 1e-13 relative), so a robot of a batch follows the single simulator's trajectory
-to round-off amplified by the contact events, not bit for bit. A robot's own trajectory is bit
-for bit the same whatever N, whatever slot it sits in and whatever the other robots do: every
-robot has its own rows of every array, and abaInParallel computes each column alone.
+robot but for the ABA: the Numba one sums in another order, ``abaInParallel`` runs Pinocchio's
+WORLD convention where ``pin.aba`` from Python defaults to LOCAL; both agree with it to
+round-off, so a robot of a batch follows the single simulator's trajectory to round-off
+amplified by the contact events, not bit for bit. A robot's own trajectory is bit for bit the
+same whatever N, whatever slot it sits in and whatever the other robots do: every robot has its
+own rows of every array, and no kernel mixes rows.
 """
 
 from __future__ import annotations
@@ -23,8 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from biped.dynamics.batch_kernel import direct_batch_kernels, row_physics
+from biped.dynamics.aba_kernel import dynamics_constants, scratch_size
+from biped.dynamics.batch_kernel import direct_batch_kernels, direct_period_kernel, row_physics
 from biped.dynamics.contact import GroundContact
+from biped.dynamics.kinematics import TreeArrays
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
@@ -53,6 +57,8 @@ from biped.robots.robot import Robot
 
 #: The most robots in one batch (a million robots is a typo).
 MAX_ROBOTS = 100_000
+#: Where the batch's accelerations come from (see :class:`BatchSimulator`).
+ABA_ENGINES = ("numba", "pinocchio")
 
 _HELD = INTEGRATE | PASSIVE | ACTUATE
 _LAST = INTEGRATE | PASSIVE
@@ -155,10 +161,14 @@ class BatchSimulator:
         One ground for all, or one per robot; flat at z = 0 by default.
     contact, dt_s, control_period_s, actuator_lag_s, gravity, soft_stops
         As for :class:`~biped.dynamics.simulator.Simulator`, the same for every robot.
+    aba : str
+        ``"numba"`` (the default, faster: measured in ``docs/simulation.md``) or
+        ``"pinocchio"`` (``pin.abaInParallel``).
     aba_threads : int
-        Threads of ``pin.abaInParallel`` (>= 1). Each robot's accelerations are the same bit for
-        bit whatever the number; 2 threads pay on an idle 2-core machine at N >= 8, and cost many
-        times more than they save on a loaded one (the threads wait for each other).
+        Threads of ``pin.abaInParallel`` (>= 1), for ``aba="pinocchio"``. Each robot's
+        accelerations are the same bit for bit whatever the number; 2 threads pay on an idle
+        2-core machine at N >= 8, and cost many times more than they save on a loaded one (the
+        threads wait for each other).
 
     Attributes
     ----------
@@ -181,6 +191,7 @@ class BatchSimulator:
         actuator_lag_s: float = 0.0,
         gravity: bool = True,
         soft_stops: bool = True,
+        aba: str = "numba",
         aba_threads: int = 1,
     ) -> None:
         if not (
@@ -197,6 +208,8 @@ class BatchSimulator:
             and 1 <= aba_threads <= 256
         ):
             raise ValueError(f"aba_threads must be a whole number in [1, 256], got {aba_threads!r}")
+        if aba not in ABA_ENGINES:
+            raise ValueError(f"aba must be one of {', '.join(ABA_ENGINES)}, got {aba!r}")
         n = int(n_robots)
         terrains = self._terrains(terrain, n)
         # One single-robot simulator, the template: it validates the options and packs a robot's
@@ -214,6 +227,7 @@ class BatchSimulator:
         self.actuator_lag_s = template.actuator_lag_s
         self.model = template.model
         self.layout = template.layout
+        self.aba = aba
         self.aba_threads = int(aba_threads)
         nq, nv = self.model.nq, self.model.nv
         na = self.layout.n_actuators
@@ -243,6 +257,14 @@ class BatchSimulator:
             self._q_aba.T, self._v_aba.T, self._tau_aba.T, self._ddq.T,
         )  # fmt: skip
         self._physics, self._actuate = direct_batch_kernels()
+        tree = TreeArrays.from_model(self.model)
+        self._period = direct_period_kernel() if aba == "numba" else None
+        self._tree_args = (
+            np.ascontiguousarray(tree.joints.ravel()),
+            np.ascontiguousarray(tree.placements.ravel()),
+            dynamics_constants(self.model),
+            np.zeros(scratch_size(self.model.njoints)),
+        )
         self._kernel_arrays = (self._x, self._flags, self._fp, self._ip)
         self._exports = (self._q_aba, self._v_aba, self._tau_aba, self._live, self._status)
         s = self.layout.state_slices()
@@ -373,8 +395,9 @@ class BatchSimulator:
         slot: int,
         q: np.ndarray,
         v: np.ndarray | None = None,
-        terrain: Terrain | None = None,
         tau_applied_nm: np.ndarray | None = None,
+        *,
+        terrain: Terrain | None = None,
     ) -> Sensors:
         """Put robot ``slot`` at (q, v), on ``terrain`` if given (else its current one), with
         fresh contact anchors and time 0; it is stepped again from the next :meth:`step`.
@@ -461,8 +484,16 @@ class BatchSimulator:
                     f"tau_nm must be finite for every active robot; row {int(bad[0])} is "
                     f"{tau_nm[bad[0]]}"
                 )
-        aba, threads, pool, q, v, tau, ddq = self._aba_args
         x, flags, fp, ip = self._kernel_arrays
+        if self._period is not None:
+            died = self._period(
+                tau_nm, self.steps_per_control, x, flags, fp, ip, self._ddq, self._live,
+                self._status, self._steps, *self._tree_args,
+            )  # fmt: skip
+            if died:
+                self._raise_new_divergences()
+            return self.batch_sensors
+        aba, threads, pool, q, v, tau, ddq = self._aba_args
         q_out, v_out, tau_out, live, status = self._exports
         physics, steps, a = self._physics, self._steps, self._ddq
         died = self._actuate(tau_nm, x, flags, fp, ip, q_out, v_out, tau_out, live, status)

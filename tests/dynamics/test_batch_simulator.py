@@ -11,7 +11,7 @@ import pytest
 
 from biped.control.presets import make_controller, make_controller_3d
 from biped.dynamics import SimulationDiverged, Simulator, flat, random_slopes
-from biped.dynamics.batch_simulator import BatchSimulationDiverged, BatchSimulator
+from biped.dynamics.batch_simulator import ABA_ENGINES, BatchSimulationDiverged, BatchSimulator
 from biped.tasks.walking import start_state
 from biped.tasks.walking3d import start_state_3d
 
@@ -33,14 +33,15 @@ def _in_the_air(robot, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray
     return q, rng.normal(size=robot.nv)
 
 
-def test_accelerations_equal_pin_aba(robot):
+@pytest.mark.parametrize("engine", ABA_ENGINES)
+def test_accelerations_equal_pin_aba(robot, engine):
     """One physics step per period from seeded states in the air: the accelerations it
-    integrated are pin.aba's of tau = S^T u: bit for bit in Pinocchio's WORLD convention (what
-    abaInParallel computes), to 1e-10 relative in LOCAL (the single simulator's; torques near
-    the limits on a light foot reach 1e4 rad/s^2, where round-off is 1e-12 absolute)."""
+    integrated are pin.aba's of tau = S^T u (the single simulator's), to 1e-10 relative
+    (torques near the limits on a light foot reach 1e4 rad/s^2, where round-off is 1e-12);
+    through abaInParallel, bit for bit those of pin.aba in Pinocchio's WORLD convention."""
     rng = np.random.default_rng(3)
     n = 6
-    batch = BatchSimulator(robot, n, dt_s=5e-4, control_period_s=5e-4)
+    batch = BatchSimulator(robot, n, dt_s=5e-4, control_period_s=5e-4, aba=engine)
     states = [_in_the_air(robot, rng) for _ in range(n)]
     for slot, (q, v) in enumerate(states):
         batch.reset(slot, q, v)
@@ -51,8 +52,9 @@ def test_accelerations_equal_pin_aba(robot):
         tau = np.zeros(robot.nv)
         tau[list(robot.actuated_v_index)] = u[slot]
         got = batch.accelerations[slot]
-        world = pin.aba(robot.model, data, q, v, tau, pin.Convention.WORLD)
-        assert np.array_equal(got, world)
+        if engine == "pinocchio":
+            world = pin.aba(robot.model, data, q, v, tau, pin.Convention.WORLD)
+            assert np.array_equal(got, world)
         expected = pin.aba(robot.model, data, q, v, tau)
         assert np.all(np.abs(got - expected) <= 1e-10 * np.maximum(1.0, np.abs(expected)))
         assert np.max(np.abs(expected)) > 1.0  # not trivially zero
@@ -106,12 +108,13 @@ def _walk_single(robot, speed_mps: float, ticks: int) -> np.ndarray:
     return trace
 
 
-def test_each_robot_of_a_batch_walks_as_the_single_simulator_walks(robot):
+@pytest.mark.parametrize("engine", ABA_ENGINES)
+def test_each_robot_of_a_batch_walks_as_the_single_simulator_walks(robot, engine):
     """2 s of walking (touchdowns, lift-offs, slip) for three robots at three speeds: each
-    within 1e-6 of the same walk alone on the single simulator."""
+    within 1e-6 of the same walk alone on the single simulator, with either ABA."""
     speeds = (0.3, 0.4, 0.5)
     ticks = 2000
-    batch = BatchSimulator(robot, 3)
+    batch = BatchSimulator(robot, 3, aba=engine)
     trace = _walk_batch(robot, batch, (0, 1, 2), speeds, ticks)
     for i, speed in enumerate(speeds):
         alone = _walk_single(robot, speed, ticks)
@@ -119,16 +122,18 @@ def test_each_robot_of_a_batch_walks_as_the_single_simulator_walks(robot):
         assert alone[-1, 0] - alone[0, 0] > 0.3  # it walked forward
 
 
-@pytest.mark.parametrize("n", [1, 8, 32])
-def test_a_robots_trajectory_is_bit_identical_whatever_n_and_the_others(spring_flamingo, n):
+@pytest.mark.parametrize("n, engine", [(1, "numba"), (8, "numba"), (32, "numba"), (8, "pinocchio")])
+def test_a_robots_trajectory_is_bit_identical_whatever_n_and_the_others(
+    spring_flamingo, n, engine
+):
     """Slot n - 1 walks the same walk to the last bit in a batch of 1, 8 or 32 whose other
-    robots walk at other speeds on other ground (or stand, at N = 1 there are none)."""
+    robots walk at other speeds on other ground (at N = 1 there are none)."""
     ticks = 300
-    alone = BatchSimulator(spring_flamingo, 1)
+    alone = BatchSimulator(spring_flamingo, 1, aba=engine)
     reference = _walk_batch(spring_flamingo, alone, (0,), (0.4,), ticks)
     rng = np.random.default_rng(n)
     terrains = [random_slopes(rng, 0.1) for _ in range(n - 1)] + [flat()]
-    batch = BatchSimulator(spring_flamingo, n, terrain=terrains)
+    batch = BatchSimulator(spring_flamingo, n, terrain=terrains, aba=engine)
     slots = tuple(range(n))
     speeds = tuple(rng.uniform(0.2, 0.6, size=n - 1)) + (0.4,)
     trace = _walk_batch(spring_flamingo, batch, slots, speeds, ticks)
@@ -227,6 +232,7 @@ def test_divergence_names_the_slot_and_the_others_finish_the_period(spring_flami
         ({"n_robots": 2.0}, "n_robots"),
         ({"n_robots": True}, "n_robots"),
         ({"n_robots": 2, "aba_threads": 0}, "aba_threads"),
+        ({"n_robots": 2, "aba": "featherstone"}, "aba"),
         ({"n_robots": 2, "terrain": [flat()]}, "terrain"),
         ({"n_robots": 2, "dt_s": -1.0}, "dt_s"),
     ],

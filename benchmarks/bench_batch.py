@@ -1,0 +1,148 @@
+"""Speed of many robots stepped at once, as ratios against baselines measured in the same run.
+
+Prints JSON ``{"benchmark": "batch", "rows": [...]}``, one row per (kind, robot, N). Each row
+kind is one function ``<kind>_row(robot, n_robots, args) -> dict`` listed in :data:`ROW_KINDS`;
+a new kind (the closed loop: physics and controller) is one more function and one more entry.
+
+``physics`` rows: each robot standing under a posture hold whose torques over ``--periods``
+control periods are recorded once (``bench_dynamics.OurStanding``) and replayed, so a block
+times the steps alone. Fields:
+
+- ``us_per_robot_step``: one physics step of one robot in the batch (the batch's time over a
+  block divided by N and by the physics steps), for each ABA engine of the batch
+  (``"numba"``, ``"pinocchio"``: ``pin.abaInParallel`` with ``aba_threads``);
+- ``us_per_step``: the single :class:`~biped.dynamics.Simulator` replaying the same torques;
+- ``floor_us_per_step``: one ``pin.aba`` plus one ``pin.integrate`` from Python;
+- ``speedup``: ``us_per_step / us_per_robot_step`` (medians over alternating blocks, so the
+  load of a shared machine falls on all alike), and ``single_ratio_to_floor``;
+- the same in the thread's CPU time (``cpu_us_per_robot_step``, ``speedup_cpu``, ...), which
+  leaves out the time the process waited for a core: steadier on a loaded machine (with
+  ``--threads`` > 1 it misses the other threads' work).
+
+Run: ``python benchmarks/bench_batch.py [--blocks N] [--periods N] [--sizes 1,8,32,128]
+[--kinds physics] [--threads 1]``. Numbers from a loaded machine scatter; rerun idle.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from bench_dynamics import STEPS_PER_CALL, OurStanding, time_floor  # noqa: E402
+
+from biped.dynamics import DEFAULT_DT_S, BatchSimulator  # noqa: E402
+from biped.robots import Robot, make_robot  # noqa: E402
+
+ROBOTS = ("spring-flamingo", "m2")
+ABA_ENGINES = ("numba", "pinocchio")
+
+
+class BatchStanding:
+    """N robots of a batch, each standing from the single bench's start state under its
+    recorded torques; times only ``BatchSimulator.step``."""
+
+    def __init__(self, ours: OurStanding, n_robots: int, aba: str, threads: int) -> None:
+        self.ours = ours
+        self.batch = BatchSimulator(
+            ours.robot,
+            n_robots,
+            dt_s=DEFAULT_DT_S,
+            control_period_s=DEFAULT_DT_S * STEPS_PER_CALL,
+            aba=aba,
+            aba_threads=threads,
+        )
+        self.torques = [np.ascontiguousarray(np.tile(t, (n_robots, 1))) for t in ours.torques]
+        self.run()  # compile and warm up
+
+    def run(self) -> tuple[float, float]:
+        """Microseconds per robot per physics step over the recorded periods, wall and CPU."""
+        batch = self.batch
+        for slot in range(batch.n_robots):
+            batch.reset(slot, *self.ours.start)
+        step, torques = batch.step, self.torques
+        t0, c0 = time.perf_counter(), time.thread_time()
+        for tau in torques:
+            step(tau)
+        wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+        steps = len(torques) * STEPS_PER_CALL * batch.n_robots
+        return wall / steps * 1e6, cpu / steps * 1e6
+
+
+def _median(values: list[float]) -> float:
+    return round(float(np.median(values)), 3)
+
+
+def physics_row(robot: Robot, n_robots: int, args: argparse.Namespace) -> dict:
+    """Physics alone: the batch per robot step against the single simulator and the floor."""
+    ours = OurStanding(robot, args.periods)
+    batches = {aba: BatchStanding(ours, n_robots, aba, args.threads) for aba in ABA_ENGINES}
+    names = ("single", "floor", *ABA_ENGINES)
+    times: dict[str, list[float]] = {name: [] for name in names}
+    cpu: dict[str, list[float]] = {name: [] for name in names}
+    q, v = ours.start[0], ours.start[1]
+    for _ in range(args.blocks):
+        timed = {
+            "single": ours.run(),
+            "floor": time_floor(robot, q, v, args.periods * STEPS_PER_CALL),
+            **{aba: batch.run() for aba, batch in batches.items()},
+        }
+        for name, (wall_us, cpu_us) in timed.items():
+            times[name].append(wall_us)
+            cpu[name].append(cpu_us)
+    single = np.array(times["single"])
+    single_cpu = np.array(cpu["single"])
+    return {
+        "kind": "physics",
+        "robot": robot.name,
+        "n_robots": n_robots,
+        "aba_threads": args.threads,
+        "us_per_robot_step": {a: _median(times[a]) for a in ABA_ENGINES},
+        "us_per_step": _median(times["single"]),
+        "floor_us_per_step": _median(times["floor"]),
+        "speedup": {a: _median(single / np.array(times[a])) for a in ABA_ENGINES},
+        "single_ratio_to_floor": _median(single / np.array(times["floor"])),
+        "cpu_us_per_robot_step": {a: _median(cpu[a]) for a in ABA_ENGINES},
+        "cpu_us_per_step": _median(cpu["single"]),
+        "floor_cpu_us_per_step": _median(cpu["floor"]),
+        "speedup_cpu": {a: _median(single_cpu / np.array(cpu[a])) for a in ABA_ENGINES},
+        "single_ratio_to_floor_cpu": _median(single_cpu / np.array(cpu["floor"])),
+    }
+
+
+#: The row kinds, by name: each a function (robot, n_robots, args) -> dict.
+ROW_KINDS: dict[str, Callable[[Robot, int, argparse.Namespace], dict]] = {
+    "physics": physics_row,
+}
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--blocks", type=int, default=15, help="alternating timed blocks (median)")
+    parser.add_argument("--periods", type=int, default=200, help="control periods per block")
+    parser.add_argument("--sizes", default="1,8,32,128", help="batch sizes N, comma-separated")
+    parser.add_argument("--robots", default=",".join(ROBOTS), help="robots, comma-separated")
+    parser.add_argument(
+        "--kinds", default=",".join(ROW_KINDS), help=f"row kinds of {', '.join(ROW_KINDS)}"
+    )
+    parser.add_argument("--threads", type=int, default=1, help="threads of pin.abaInParallel")
+    args = parser.parse_args(argv)
+    sizes = [int(n) for n in args.sizes.split(",")]
+    rows = []
+    for kind in args.kinds.split(","):
+        for name in args.robots.split(","):
+            robot = make_robot(name)
+            for n in sizes:
+                rows.append(ROW_KINDS[kind](robot, n, args))
+    print(json.dumps({"benchmark": "batch", "dt_s": DEFAULT_DT_S, "rows": rows}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
