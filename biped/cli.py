@@ -549,11 +549,14 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "random_start": True if args.random_start else None,
         "max_trials": args.max_trials,
         "success_trials": args.success_trials,
+        "validation_courses": args.validation_courses,
+        "validation_min_success": args.validation_min_success,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
         "speed_command_mps": _speed_range(args.speed_command),
         "reward": args.reward,
         "trace_decay": args.trace_decay,
+        "initial_value": args.initial_value,
         "terrain_knowledge": args.terrain_knowledge,
         "engine": args.engine,
         "learn_planes": args.learn_planes,
@@ -629,6 +632,12 @@ def _learn(args: argparse.Namespace) -> int:
         if summary["success"]
         else f"did not walk {goal} in {summary['trials']} trials"
     )
+    if summary.get("validation"):
+        v = summary["validation"]
+        outcome += (
+            f" (its frozen policy then walked {v['successes']} of {v['walked']} validation "
+            f"courses, {v['needed']} needed)"
+        )
     diverged = summary["diverged_trials"]
     if diverged:
         outcome += (
@@ -919,9 +928,25 @@ def build_parser() -> argparse.ArgumentParser:
         "seed's: the first such trial ends it)",
     )  # fmt: skip
     learn.add_argument(
+        "--validation-courses", type=int, default=None, metavar="N",
+        help="learning ends only when, after the trials of --success-trials, the frozen greedy "
+        "policy also walks 100 s on N fixed validation courses (streams no learning run or "
+        "evaluation uses), else it goes on; default 0: no validation, the seed's rule",
+    )  # fmt: skip
+    learn.add_argument(
+        "--validation-min-success", type=float, default=None, metavar="FRACTION",
+        help="the fraction of the validation courses that must walk, in (0, 1] (default 1)",
+    )  # fmt: skip
+    learn.add_argument(
         "--trace-decay", type=float, default=None, metavar="LAMBDA",
         help="lambda of Watkins' Q(lambda) eligibility traces, in [0, 1] (default 0.5; 0 is "
         "one-step Q-learning)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--initial-value", type=float, default=None, metavar="Q0",
+        help="Q everywhere before learning, in [-10, 0] (default 0: every untried action looks "
+        "best); with --reward speed, -w e / (1 - gamma) prefers an action holding the speed "
+        "within e m/s to an untried one",
     )  # fmt: skip
     learn.add_argument(
         "--terrain-knowledge", default=None, choices=("none", "local-slope"),

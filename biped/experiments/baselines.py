@@ -100,12 +100,17 @@ def _key(*parts: object) -> str:
 #: Fields added to :class:`TWRLConfig` after evaluations were first cached, with the default
 #: that they had implicitly before: left out of a cache key at that value, so that the caches
 #: of earlier runs still hold.
-_LATER_FIELDS = {"success_trials": 1}
+_LATER_FIELDS = {
+    "success_trials": 1,
+    "validation_courses": 0,
+    "validation_min_success": 1.0,
+    "initial_value": 0.0,
+}
 
 
 def _cache_dict(config: TWRLConfig, learning: bool = True) -> dict:
     """``config.to_dict()`` as cache keys see it; without ``learning``, with no field that only
-    decides when learning stops (a baseline's walks do not depend on it)."""
+    decides how learning goes or when it stops (a baseline's walks do not depend on them)."""
     data = config.to_dict()
     for name, default in _LATER_FIELDS.items():
         if data[name] == default or not learning:

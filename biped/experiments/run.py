@@ -84,7 +84,29 @@ def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) 
         "wall_s": wall_s,
         "q_updates": progress.learner.n_updates,
         **state_use(progress, config),
+        **_validation(progress, config),
         "config": config.to_dict(),
+    }
+
+
+def _validation(progress: Progress, config: TWRLConfig) -> dict:
+    """With ``validation_courses``: the validation after the last trial (None if there was
+    none), as ``{"validation": ...}``; nothing otherwise, so that a run without it is recorded
+    as before."""
+    if config.validation_courses == 0:
+        return {}
+    last = progress.validation
+    if last is None or last[0] != progress.trials:
+        return {"validation": None}
+    v = last[1]
+    return {
+        "validation": {
+            "passed": v.passed,
+            "successes": v.successes,
+            "walked": v.walked,
+            "needed": v.needed,
+            "walk_s": v.walk_s,
+        }
     }
 
 

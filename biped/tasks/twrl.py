@@ -63,6 +63,7 @@ from biped.tasks.starts import (
     start_3d,
 )
 from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig, is_3d
+from biped.tasks.validation import Validation, validate
 
 #: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
 CHECK_EVERY_TICKS = 10
@@ -274,8 +275,8 @@ def new_learners(config: TWRLConfig) -> list[QLearner]:
 
 
 def new_learner(config: TWRLConfig) -> QLearner:
-    """A learner with zero knowledge: Q = 0 everywhere (optimistic, since rewards are <= 0);
-    the first of :func:`new_learners`."""
+    """A learner with zero knowledge: Q = ``config.initial_value`` everywhere (0 by default,
+    optimistic, since rewards are <= 0); the first of :func:`new_learners`."""
     return _zero_learner(config, *agent_box(config, agent_names(config)[0]))
 
 
@@ -290,7 +291,7 @@ def _zero_learner(
         config.alpha,
         config.gamma,
         config.epsilon,
-        initial_value=0.0,
+        initial_value=config.initial_value,
         trace_decay=config.trace_decay,
         max_value=0.0,
     )
@@ -315,6 +316,10 @@ class Progress:
     frontal_learner : QLearner or None
         A 3D robot's second agent, the frontal one, when ``learn_planes`` is "both"
         (``learner`` is then the sagittal one).
+    validation : tuple of (int, Validation) or None
+        With ``validation_courses``: the trial count at the last validation and its outcome
+        (:mod:`biped.tasks.validation`). Not saved in a checkpoint: a pure function of the
+        agent, it is walked again on resuming.
     """
 
     learner: QLearner
@@ -322,6 +327,7 @@ class Progress:
     records: list[TrialRecord] = field(default_factory=list)
     touchdown_states: list[np.ndarray] = field(default_factory=list)
     frontal_learner: QLearner | None = None
+    validation: tuple[int, Validation] | None = None
 
     @property
     def learners(self) -> list[QLearner]:
@@ -361,8 +367,23 @@ class Progress:
         return count
 
     def learned(self, config: TWRLConfig) -> bool:
-        """Whether learning is done: the last ``config.success_trials`` trials all walked."""
-        return self.successes_in_a_row >= config.success_trials
+        """Whether learning is done: the last ``config.success_trials`` trials all walked, and
+        with ``validation_courses``, the frozen policy passed its validation after the last."""
+        if self.successes_in_a_row < config.success_trials:
+            return False
+        if config.validation_courses == 0:
+            return True
+        last = self.validation
+        return last is not None and last[0] == self.trials and last[1].passed
+
+    def validation_due(self, config: TWRLConfig) -> bool:
+        """Whether the seed's rule is met at this trial but the validation of ``config`` has
+        not been walked yet."""
+        return (
+            config.validation_courses > 0
+            and self.successes_in_a_row >= config.success_trials
+            and (self.validation is None or self.validation[0] != self.trials)
+        )
 
 
 def new_progress(config: TWRLConfig, seed: int) -> Progress:
@@ -651,16 +672,21 @@ def learn(
     on_trial: Callable[[Progress], None] | None = None,
 ) -> Progress:
     """Run trials until ``success_trials`` in a row walk ``success_walk_s`` without failure
-    (one, by default), or ``max_trials``.
+    (one, by default), or ``max_trials``; with ``validation_courses``, until the frozen policy
+    also walks the validation courses after such a trial (:mod:`biped.tasks.validation`).
 
     ``progress`` may come from a checkpoint: learning continues exactly where it stopped.
     ``on_trial(progress)`` is called after every trial (to checkpoint, log or plot).
     """
-    while not progress.learned(task.config) and progress.trials < task.config.max_trials:
+    config = task.config
+    while True:
+        if progress.validation_due(config):
+            progress.validation = (progress.trials, validate(task, progress.learners))
+        if progress.learned(config) or progress.trials >= config.max_trials:
+            return progress
         task.run_trial(progress)
         if on_trial is not None:
             on_trial(progress)
-    return progress
 
 
 def plane_policy(

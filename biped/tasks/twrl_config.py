@@ -26,6 +26,10 @@ from biped.validation import MAX_DURATION_S
 #: With the terrain knowledge "local-slope", the state box along the slope is +- this (rad):
 #: twice the steepest random slopes learned on here (0.1 rad); steeper slopes are clipped to it.
 SLOPE_STATE_MAX_RAD = 0.2
+#: ``initial_value`` is at least minus this: ten times the failure's return, -1.
+MAX_INITIAL_DEPTH = 10.0
+#: The most validation courses a run may ask for.
+MAX_VALIDATION_COURSES = 100
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
@@ -130,6 +134,13 @@ class TWRLConfig:
         Lambda of Watkins' Q(lambda), in [0, 1]; 0 is one-step Q-learning. The default 0.5
         won over ten seeds on both flat protocols (the study ``state-use-*`` of
         :mod:`biped.experiments.protocols`).
+    initial_value : float
+        Q everywhere before learning, <= 0 (no return exceeds 0). 0 (the default) is
+        optimistic: every untried action looks best until it fails. A negative value is
+        optimistic only for actions worse than it: with the speed reward, whose every step
+        costs ``-w |v_step - v_d|``, an untried action (at 0) otherwise always beats every tried
+        one, also in the frozen greedy policy; ``-w e / (1 - gamma)`` makes an action that
+        holds the speed within ``e`` m/s look better than an untried one.
     success_walk_s : float
         A trial that walks this long without failure ends learning (s).
     max_trials : int
@@ -140,6 +151,14 @@ class TWRLConfig:
         one lucky course can end it; more asks the policy to walk several courses in a row
         (random terrain, starts or pushes differ from trial to trial), learning all along.
         At most ``max_trials``.
+    validation_courses : int
+        0 (the default: the seed's stopping rule alone), or N: when ``success_trials`` in a row
+        have walked, learning ends only if the frozen greedy policy also walks at least
+        ``validation_min_success`` of N fixed validation courses, drawn from streams that no
+        learning run and no held-out evaluation uses (:mod:`biped.tasks.validation`); if not,
+        learning goes on. At most :data:`MAX_VALIDATION_COURSES`.
+    validation_min_success : float
+        The fraction of the validation courses the frozen policy must walk, in (0, 1].
     max_step_interval_s : float
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
@@ -245,9 +264,12 @@ class TWRLConfig:
     gamma: float = 0.9
     epsilon: float = 0.0
     trace_decay: float = 0.5
+    initial_value: float = 0.0
     success_walk_s: float = 100.0
     max_trials: int = 200
     success_trials: int = 1
+    validation_courses: int = 0
+    validation_min_success: float = 1.0
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
     speed_averaging_s: float = 0.1
@@ -409,6 +431,8 @@ def _check_numbers(c: TWRLConfig) -> None:
             _fail(name, "must be in [0, 1]", getattr(c, name))
     if c.alpha > 1.0:
         _fail("alpha", "must be in (0, 1]", c.alpha)
+    if not (_is_number(c.initial_value) and -MAX_INITIAL_DEPTH <= c.initial_value <= 0.0):
+        _fail("initial_value", f"must be in [-{MAX_INITIAL_DEPTH:g}, 0]", c.initial_value)
     # The same ranges as the command line's (walk --speed, --duration).
     for name in ("desired_speed_mps", "start_speed_mps"):
         if not 0.0 < getattr(c, name) <= MAX_SPEED_MPS:
@@ -425,6 +449,16 @@ def _check_numbers(c: TWRLConfig) -> None:
 
 
 def _check_ranges(c: TWRLConfig) -> None:
+    courses = c.validation_courses
+    if (
+        isinstance(courses, bool)
+        or not isinstance(courses, int)
+        or not (0 <= courses <= MAX_VALIDATION_COURSES)
+    ):
+        _fail("validation_courses", f"must be an integer in [0, {MAX_VALIDATION_COURSES}]", courses)
+    rate = c.validation_min_success
+    if not (_is_number(rate) and 0.0 < rate <= 1.0):
+        _fail("validation_min_success", "must be in (0, 1]", rate)
     if c.success_trials > c.max_trials:
         _fail("success_trials", f"must be at most max_trials ({c.max_trials})", c.success_trials)
     for name in ("table_cells", "grbf_centres"):

@@ -1,0 +1,89 @@
+"""The validation stopping rule: learning ends only when the frozen policy walks fixed courses
+that no learning run or evaluation draws; the run is the seed's up to the seed's stopping point
+(validation draws nothing from the run's generator), and it resumes exactly."""
+
+import numpy as np
+import pytest
+
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.run import run_learning
+from biped.tasks.evaluate import episode_generator
+from biped.tasks.frozen import FrozenPolicy
+from biped.tasks.twrl import WalkingTask
+from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.validation import course_generator, successes_needed, validate
+
+#: Random slopes without the ankle control, the slope known, 10 s walks: with seed 1 the seed's
+#: rule stops at trial 6 (a lucky course), and the frozen policy of then fails a validation
+#: course (measured), so learning goes on.
+SLOPES = TWRLConfig(
+    ankle_control=False,
+    terrain="random-slopes:0.1",
+    end_range_m=(0.15, 0.31, 0.02),
+    terrain_knowledge="local-slope",
+    success_walk_s=10.0,
+    max_trials=60,
+)
+
+
+def test_the_validation_courses_are_fixed_and_apart_from_learning_and_evaluation():
+    draws = [course_generator(c).random(4) for c in range(3)]
+    assert np.array_equal(draws[0], course_generator(0).random(4))
+    assert not np.array_equal(draws[0], draws[1])
+    for other in (np.random.default_rng(0), episode_generator(0, 0), episode_generator(0, 1)):
+        assert not np.array_equal(draws[0], other.random(4))
+    with pytest.raises(ValueError, match="course"):
+        course_generator(-1)
+
+
+def test_the_successes_needed_round_up_without_round_off():
+    assert successes_needed(5, 0.8) == 4
+    assert successes_needed(5, 1.0) == 5
+    assert successes_needed(10, 0.7) == 7
+    assert successes_needed(3, 0.01) == 1
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("validation_courses", -1), ("validation_courses", 101), ("validation_courses", 1.5),
+     ("validation_min_success", 0.0), ("validation_min_success", 1.5),
+     ("validation_min_success", float("nan"))],
+)  # fmt: skip
+def test_bad_validation_settings_are_refused_by_name(field, value):
+    with pytest.raises(ValueError, match=field):
+        TWRLConfig(**{field: value})
+
+
+def test_learning_goes_on_until_the_frozen_policy_walks_every_validation_course(tmp_path):
+    seed_rule = run_learning(SLOPES, 1, tmp_path / "seed")
+    validated = run_learning(SLOPES.replace(validation_courses=5), 1)
+    assert seed_rule["success"] and "validation" not in seed_rule
+    assert validated["success"]
+    assert validated["validation"] == {
+        "passed": True, "successes": 5, "walked": 5, "needed": 5, "walk_s": 50.0,
+    }  # fmt: skip
+    n = seed_rule["trials"]
+    # The same draws up to the seed's stopping point: validation uses its own streams.
+    assert validated["walk_s_per_trial"][:n] == seed_rule["walk_s_per_trial"]
+    assert validated["trials"] > n
+    # The seed's agent, frozen at its first success, fails a course: that success was luck.
+    learner = load_checkpoint(tmp_path / "seed" / "checkpoint.npz").progress.learner
+    early = validate(WalkingTask(SLOPES.replace(validation_courses=5)), [learner])
+    assert not early.passed and early.successes < 5
+
+
+def test_a_validated_run_resumes_exactly_and_its_final_agent_walks_the_courses(tmp_path):
+    config = SLOPES.replace(validation_courses=5)
+    whole = run_learning(config, 1)
+    cut = run_learning(config, 1, tmp_path / "run", stop_after_trials=7)
+    assert cut["interrupted"] and cut["trials"] == 7
+    resumed = run_learning(config, 1, tmp_path / "run")
+    for key in ("trials", "walk_s_per_trial", "failures", "q_updates", "validation"):
+        assert resumed[key] == whole[key]
+    learner = load_checkpoint(tmp_path / "run" / "checkpoint.npz").progress.learner
+    task = WalkingTask(config)
+    assert validate(task, [learner]).passed
+    # Walked as `biped evaluate` walks it, course by course: every course 10 s, no failure.
+    policy = FrozenPolicy(learner, task.actions, ground_slope=True)
+    for course in range(5):
+        assert task.run_episode(policy, course_generator(course)).failure is None
