@@ -24,7 +24,7 @@ counted ``episodes`` times, and the result says so (``distinct_episodes`` is 1).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
@@ -33,6 +33,7 @@ import numpy as np
 from biped.control.placement import FixedPlacement, FootPlacementPolicy
 from biped.control.presets import placement_policy, placement_policy_3d
 from biped.learning import QLearner
+from biped.tasks.batch_walk import EpisodeJob, batch_physics_available, run_batched
 from biped.tasks.frontal import OutwardLateral
 from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.observation import FAILURE_KINDS
@@ -133,12 +134,22 @@ def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
 def _policy(source: str | dict | list, task: WalkingTask) -> FootPlacementPolicy:
     """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`
     (of a 3D robot's learners' state dicts, a list)."""
+    return _policy_maker(source, task)()
+
+
+def _policy_maker(
+    source: str | dict | list, task: WalkingTask
+) -> Callable[[], FootPlacementPolicy]:
+    """What makes :func:`_policy`'s policy, each call a new one; the learners are read once
+    and shared (a frozen policy does not change them)."""
     if isinstance(source, str):
-        return baseline_policy(source, task.config)
+        return lambda: baseline_policy(source, task.config)
     if isinstance(source, list):
-        return task.plane_policy([QLearner.from_state_dict(d) for d in source])
+        learners = [QLearner.from_state_dict(d) for d in source]
+        return lambda: task.plane_policy(learners)
     learner = QLearner.from_state_dict(source)
-    return FrozenPolicy(learner, task.actions, ground_slope=knows_slope(task.config))
+    slope = knows_slope(task.config)
+    return lambda: FrozenPolicy(learner, task.actions, ground_slope=slope)
 
 
 def _episode_row(index: int, episode: Episode) -> dict:
@@ -163,10 +174,15 @@ def _generator_state(rng: np.random.Generator) -> str:
     return repr(rng.bit_generator.state)
 
 
-def _run_episodes(job: tuple[dict, str | dict, int, Sequence[int]]) -> list[tuple[dict, bool]]:
-    """Walk episodes ``indices`` of ``seed``; each row with whether it drew from its generator."""
-    config, source, seed, indices = job
+def _run_episodes(
+    job: tuple[dict, str | dict, int, Sequence[int], int],
+) -> list[tuple[dict, bool]]:
+    """Walk episodes ``indices`` of ``seed`` (in lockstep, ``batch`` at a time, when ``batch``
+    is above 1); each row with whether it drew from its generator."""
+    config, source, seed, indices, batch = job
     task = WalkingTask(TWRLConfig.from_dict(config))
+    if batch > 1:
+        return _run_batched(task, source, seed, indices, batch)
     policy = _policy(source, task)
     rows = []
     for index in indices:
@@ -177,12 +193,43 @@ def _run_episodes(job: tuple[dict, str | dict, int, Sequence[int]]) -> list[tupl
     return rows
 
 
+def batch_physics(config: TWRLConfig) -> str:
+    """The physics of a batched evaluation (:data:`~biped.tasks.batch_walk.PHYSICS`): the
+    batch simulator, or single simulators in a stack where the batch cannot go (pushes, or no
+    batch simulator installed)."""
+    pushes = config.pushes_max_ns > 0.0 or config.lateral_pushes_max_ns > 0.0
+    if not batch_physics_available():
+        return "stack"
+    from biped.dynamics.batch_simulator import BatchSimulator
+
+    return "stack" if pushes and not hasattr(BatchSimulator, "apply_push") else "batch"
+
+
+def _run_batched(
+    task: WalkingTask, source: str | dict | list, seed: int, indices: Sequence[int], batch: int
+) -> list[tuple[dict, bool]]:
+    """:func:`_run_episodes` in lockstep (:mod:`biped.tasks.batch_walk`): a policy and a
+    generator per episode, the episodes ``batch`` at a time."""
+    make_policy = _policy_maker(source, task)
+    jobs, before = [], {}
+    for index in indices:
+        rng = episode_generator(seed, index)
+        before[index] = _generator_state(rng)
+        jobs.append(EpisodeJob(index, make_policy(), rng))
+    episodes = run_batched(task, jobs, batch, batch_physics(task.config))
+    return [
+        (_episode_row(job.key, episodes[job.key]), _generator_state(job.rng) != before[job.key])
+        for job in jobs
+    ]
+
+
 def evaluate(
     config: TWRLConfig,
     policy: str | QLearner | list[QLearner],
     episodes: int = 20,
     seed: int = 0,
     workers: int = 1,
+    batch: int = 1,
 ) -> dict:
     """Walk ``policy`` on ``episodes`` held-out episodes of ``config``; return the result.
 
@@ -200,6 +247,11 @@ def evaluate(
         The evaluation seed (see the module for its streams).
     workers : int
         Processes; the result is the same for any number.
+    batch : int
+        Episodes walked in lockstep by each process (:mod:`biped.tasks.batch_walk`, on the
+        batch simulator; engine ``"ours"`` only); 1 walks them one at a time. Each episode's
+        success, walk time and steps are the same for any number (to the batch simulator's
+        round-off, see :mod:`biped.tasks.batch_walk`).
 
     Returns
     -------
@@ -210,9 +262,15 @@ def evaluate(
         simulation diverged, counted as falls), ``distinct_episodes``, ``episodes``,
         ``seed``, ``success_walk_s`` and ``rows`` (one dict per episode).
     """
-    for name, value, low in (("episodes", episodes, 1), ("workers", workers, 1)):
+    for name, value, low in (
+        ("episodes", episodes, 1),
+        ("workers", workers, 1),
+        ("batch", batch, 1),
+    ):
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
             raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    if batch > 1 and config.engine != "ours":
+        raise ValueError(f"batch needs engine 'ours', got TWRLConfig.engine = {config.engine!r}")
     episode_generator(seed, 0)  # validates the seed
     if isinstance(policy, (list, tuple)):
         source = [learner.state_dict() for learner in policy]
@@ -221,19 +279,33 @@ def evaluate(
     if isinstance(source, str):
         baseline_policy(source, config)  # a bad name fails here, not in a worker
     data = config.to_dict()
-    first, drew = _run_episodes((data, source, seed, [0]))[0]
-    if not drew:
-        rows = [{**first, "episode": i} for i in range(episodes)]
-        return _summary(config, seed, rows, distinct=1)
-    rest = list(range(1, episodes))
-    jobs = [(data, source, seed, rest[k::workers]) for k in range(workers) if rest[k::workers]]
+    if batch > 1 and _conditions_draw(config, seed):
+        # Every episode differs: episode 0 walks in the batch with the rest.
+        first, rest = None, list(range(episodes))
+    else:
+        first, drew = _run_episodes((data, source, seed, [0], 1))[0]
+        if not drew:
+            rows = [{**first, "episode": i} for i in range(episodes)]
+            return _summary(config, seed, rows, distinct=1)
+        rest = list(range(1, episodes))
+    chunks = [rest[k::workers] for k in range(workers) if rest[k::workers]]
+    jobs = [(data, source, seed, chunk, batch) for chunk in chunks]
     if workers == 1 or len(jobs) <= 1:
         done = [_run_episodes(job) for job in jobs]
     else:
         with ProcessPoolExecutor(max_workers=len(jobs)) as pool:
             done = list(pool.map(_run_episodes, jobs))
-    rows = sorted([first, *(row for chunk in done for row, _ in chunk)], key=lambda r: r["episode"])
+    walked = [row for chunk in done for row, _ in chunk]
+    rows = sorted(walked if first is None else [first, *walked], key=lambda r: r["episode"])
     return _summary(config, seed, rows, distinct=episodes)
+
+
+def _conditions_draw(config: TWRLConfig, seed: int) -> bool:
+    """Whether drawing episode 0's conditions (start, terrain, ...) takes from its generator."""
+    rng = episode_generator(seed, 0)
+    before = _generator_state(rng)
+    WalkingTask(config).conditions(rng)
+    return _generator_state(rng) != before
 
 
 def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> dict:

@@ -168,6 +168,42 @@ class MeanSpeed:
         return mean
 
 
+class BatchMeanSpeed:
+    """N :class:`MeanSpeed` s in one array, updated together: row r's mean is what row r's own
+    :class:`MeanSpeed` returns, bit for bit (the same arithmetic, elementwise).
+
+    Parameters
+    ----------
+    n_rows : int
+        N.
+    averaging_s, period_s : float
+        As for :class:`MeanSpeed`.
+    """
+
+    def __init__(self, n_rows: int, averaging_s: float, period_s: float) -> None:
+        one = MeanSpeed(averaging_s, period_s)
+        self.n = one.n
+        self.window_s = one.window_s
+        self._back = np.arange(self.n - 1, -1, -1) * (self.window_s / self.n)
+        self._x = np.zeros((n_rows, self.n))
+        self._i = np.zeros(n_rows, dtype=np.int64)
+        self._rows = np.arange(n_rows)
+
+    def reset(self, row: int, x_m: float, speed_mps: float) -> None:
+        """Row ``row`` starts a new walk (:meth:`MeanSpeed.reset`)."""
+        self._x[row] = x_m - speed_mps * self._back
+        self._i[row] = 0
+
+    def update(self, x_m: np.ndarray) -> np.ndarray:
+        """Record every row's hip position (N,) of this tick; return the (N,) mean speeds."""
+        rows, i = self._rows, self._i
+        mean = (x_m - self._x[rows, i]) / self.window_s
+        self._x[rows, i] = x_m
+        i += 1
+        i[i == self.n] = 0
+        return mean
+
+
 class FailureCheck3D:
     """The failure tests of a 3D robot (M2's structure): those of :class:`FailureCheck` where
     the two agree (the forward speed window, the body contact flag, the stall), with the

@@ -28,7 +28,7 @@ from biped.control.turkey import TurkeyParameters, TurkeyWalking
 from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
 from biped.dynamics.mujoco_engine import make_simulator
 from biped.dynamics.simulator import Sensors, SimulationDiverged
-from biped.dynamics.terrain import parse_terrain_spec
+from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
 from biped.robots.robot import Robot
@@ -98,6 +98,22 @@ class Episode:
     distance_m: float
     lateral_drift_m: float | None = None
     roll_rms_rad: float | None = None
+
+
+@dataclass(frozen=True)
+class EpisodePlan:
+    """An episode ready to walk (:meth:`WalkingTask.plan_episode`).
+
+    Attributes
+    ----------
+    conditions : TrialConditions
+        Its start, terrain, pushes and speed commands.
+    controller : TurkeyWalking or TurkeyWalking3D
+        Its controller, with the episode's parameters and policy (not yet reset).
+    """
+
+    conditions: TrialConditions
+    controller: TurkeyWalking | TurkeyWalking3D
 
 
 @dataclass(frozen=True)
@@ -422,26 +438,33 @@ class WalkingTask:
                     f"got {config.terrain_knowledge!r}"
                 )
             self.frontal_actions = frontal_action_set(config)
-            self.check = FailureCheck3D(
-                self.sim.terrain,
-                min_hip_height_m=config.min_hip_height_m,
-                max_tilt_rad=config.max_tilt_rad,
-                lateral_speed_window_mps=config.lateral_speed_window_mps,
-                max_step_interval_s=config.max_step_interval_s,
-            )
+            self.check = self.new_check(self.sim.terrain)
             self.mean_lateral_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
             # Built once (its sensing is costly); each walk gives it its placement and params.
             self.controller_3d = TurkeyWalking3D(
                 self.robot, self.params, control_period_s=self.sim.control_period_s
             )
         else:
-            self.check = FailureCheck(
-                self.robot,
-                self.sim.terrain,
+            self.check = self.new_check(self.sim.terrain)
+        self.mean_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
+
+    def new_check(self, terrain: Terrain) -> FailureCheck | FailureCheck3D:
+        """The failure checks of this task's config on ``terrain`` (a walk's own)."""
+        config = self.config
+        if self.spatial:
+            return FailureCheck3D(
+                terrain,
                 min_hip_height_m=config.min_hip_height_m,
+                max_tilt_rad=config.max_tilt_rad,
+                lateral_speed_window_mps=config.lateral_speed_window_mps,
                 max_step_interval_s=config.max_step_interval_s,
             )
-        self.mean_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
+        return FailureCheck(
+            self.robot,
+            terrain,
+            min_hip_height_m=config.min_hip_height_m,
+            max_step_interval_s=config.max_step_interval_s,
+        )
 
     def start(self, rng: np.random.Generator) -> Start:
         """The next trial's start (draws from ``rng`` only for a random start)."""
@@ -490,11 +513,7 @@ class WalkingTask:
             self.mean_lateral_speed.reset(float(sensors.q[1]), float(start.v[1]))
         for push in conditions.pushes:
             push.apply(self.sim)
-        # The command at t = 0 is the controller's own; the changes come at control ticks.
-        period = self.sim.control_period_s
-        self._speed_changes = [
-            (int(round(c.t_s / period)), c.speed_mps) for c in conditions.speed_commands[1:]
-        ]
+        self._speed_changes = self.speed_changes(conditions)
         return sensors
 
     def run_trial(self, progress: Progress) -> TrialRecord:
@@ -567,6 +586,39 @@ class WalkingTask:
         (:mod:`biped.tasks.evaluate`) share: the same conditions, controller and failure checks.
         A policy with a ``start_trial(observation)`` method is told the start's state first.
         """
+        plan = self.plan_episode(policy, rng)
+        conditions, controller = plan.conditions, plan.controller
+        start = conditions.start
+        sensors = self.begin(conditions)
+        controller.reset(0.0, first_swing=start.first_swing)
+        if self.spatial:
+            self.check.reset_measures()
+        x0, y0 = float(sensors.q[0]), float(sensors.q[1])
+        walk_s, failure = self._walk(controller, sensors)
+        end = self.sim.sensors.q
+        if not self.spatial:
+            return Episode(start, walk_s, failure, int(controller.steps), float(end[0]) - x0)
+        return Episode(
+            start,
+            walk_s,
+            failure,
+            int(controller.steps),
+            float(end[0]) - x0,
+            abs(float(end[1]) - y0),
+            self.check.roll_rms_rad(),
+        )
+
+    def plan_episode(
+        self,
+        policy: FootPlacementPolicy,
+        rng: np.random.Generator,
+        controller_3d: TurkeyWalking3D | None = None,
+    ) -> EpisodePlan:
+        """What :meth:`run_episode` does before the walk: the conditions drawn from ``rng``,
+        the controller of ``policy`` built (a 3D robot's: ``controller_3d``, by default the
+        task's own, given this walk's parameters and policy) and the policy told the start
+        (``start_trial``). The walk itself is the caller's: :meth:`begin`, the controller's
+        reset at ``first_swing``, the ticks (a batch of them: :mod:`biped.tasks.batch_walk`)."""
         conditions = self.conditions(rng)
         start = conditions.start
         observation = start.observation()
@@ -575,8 +627,14 @@ class WalkingTask:
             first = conditions.speed_commands[0].speed_mps
             params = with_speed(params, first)
             observation = replace(observation, desired_speed_mps=first)
+        start_trial = getattr(policy, "start_trial", None)
         if self.spatial:
-            return self._run_episode_3d(policy, conditions, params)
+            controller = self.controller_3d if controller_3d is None else controller_3d
+            controller.params = params
+            controller.placement = policy
+            if start_trial is not None:
+                start_trial(self.start_touchdown(start, params))
+            return EpisodePlan(conditions, controller)
         known_slope = None
         if knows_slope(self.config):
             known_slope = conditions.terrain.slope_rad
@@ -589,42 +647,15 @@ class WalkingTask:
             control_period_s=self.sim.control_period_s,
             known_slope_rad=known_slope,
         )
-        start_trial = getattr(policy, "start_trial", None)
         if start_trial is not None:
             start_trial(observation)
-        sensors = self.begin(conditions)
-        controller.reset(0.0, first_swing=start.first_swing)
-        x0 = float(sensors.q[0])
-        walk_s, failure = self._walk(controller, sensors)
-        distance_m = float(self.sim.sensors.q[0]) - x0
-        return Episode(start, walk_s, failure, int(controller.steps), distance_m)
+        return EpisodePlan(conditions, controller)
 
-    def _run_episode_3d(
-        self, policy: FootPlacementPolicy, conditions: TrialConditions, params
-    ) -> Episode:
-        """:meth:`run_episode` of a 3D robot: the one controller, given this walk's policy."""
-        start = conditions.start
-        controller = self.controller_3d
-        controller.params = params
-        controller.placement = policy
-        start_trial = getattr(policy, "start_trial", None)
-        if start_trial is not None:
-            start_trial(self.start_touchdown(start, params))
-        sensors = self.begin(conditions)
-        controller.reset(0.0, first_swing=start.first_swing)
-        self.check.reset_measures()
-        x0, y0 = float(sensors.q[0]), float(sensors.q[1])
-        walk_s, failure = self._walk(controller, sensors)
-        end = self.sim.sensors.q
-        return Episode(
-            start,
-            walk_s,
-            failure,
-            int(controller.steps),
-            float(end[0]) - x0,
-            abs(float(end[1]) - y0),
-            self.check.roll_rms_rad(),
-        )
+    def speed_changes(self, conditions: TrialConditions) -> list[tuple[int, float]]:
+        """The speed commands after the first, as (control tick, speed m/s): the command at
+        t = 0 is the controller's own; the changes come at control ticks."""
+        period = self.sim.control_period_s
+        return [(int(round(c.t_s / period)), c.speed_mps) for c in conditions.speed_commands[1:]]
 
     def _walk(self, controller: TurkeyWalking, sensors) -> tuple[float, Failure | None]:
         """Tick until a failure or ``success_walk_s``; return the time walked and the failure."""

@@ -1,0 +1,303 @@
+"""Episodes in lockstep: N walks of one task at a time, each tick one batched call per layer.
+
+:class:`BatchEpisodes` walks a stream of episodes of a :class:`~biped.tasks.twrl.WalkingTask`
+(each a policy and a generator, as :meth:`~biped.tasks.twrl.WalkingTask.run_episode` takes
+them) in N slots: the robots' physics in one batch (a
+:class:`~biped.dynamics.batch_simulator.BatchSimulator`, or a
+:class:`~biped.dynamics.simulator_stack.SimulatorStack` of single simulators), their Turkey
+Walking in one Numba call (:class:`~biped.control.batch_turkey.BatchTurkeyWalking`), the mean
+speeds of the failure test in one array operation (:class:`~biped.tasks.failure.BatchMeanSpeed`).
+A slot whose episode fails or walks ``success_walk_s`` takes the next episode of the stream.
+
+Each episode is planned by the task itself (:meth:`~biped.tasks.twrl.WalkingTask.plan_episode`:
+its conditions, controller and policy) and checked with the single walk's checks in the single
+walk's order (divergence, mean speed, lateral mean speed, then every
+:data:`~biped.tasks.twrl.CHECK_EVERY_TICKS` the body contact, posture and stall), so its
+:class:`~biped.tasks.twrl.Episode` is that of ``run_episode``: bit for bit on a stack of single
+simulators, to the batch simulator's round-off on a batch (Pinocchio's parallel ABA agrees with
+the single ``pin.aba`` to about 1e-13, which a walk's contacts may amplify).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped.control.batch_turkey import BatchTurkeyWalking
+from biped.control.placement import FootPlacementPolicy
+from biped.control.turkey3d import TurkeyWalking3D
+from biped.dynamics.simulator import SimulationDiverged
+from biped.dynamics.simulator_stack import SimulatorStack
+from biped.tasks.failure import BatchMeanSpeed, Failure
+from biped.tasks.twrl import CHECK_EVERY_TICKS, Episode, WalkingTask
+
+#: The physics of a batch: ``"batch"`` (one BatchSimulator) or ``"stack"`` (single simulators).
+PHYSICS = ("batch", "stack")
+
+
+@dataclass
+class EpisodeJob:
+    """One episode to walk: a key to report it under, its policy and its generator."""
+
+    key: object
+    policy: FootPlacementPolicy
+    rng: np.random.Generator
+
+
+def batch_physics_available() -> bool:
+    """Whether :class:`~biped.dynamics.batch_simulator.BatchSimulator` is installed."""
+    try:
+        from biped.dynamics import batch_simulator  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class _SlotPushes:
+    """What :meth:`~biped.tasks.conditions.Push.apply` calls, for one slot of a batch."""
+
+    def __init__(self, sim, slot: int) -> None:
+        self.sim, self.slot = sim, slot
+
+    def apply_push(self, body: str, impulse_ns, start_s: float, duration_s: float) -> None:
+        apply = getattr(self.sim, "apply_push", None)
+        if apply is None:
+            raise ValueError(
+                f"physics {type(self.sim).__name__} cannot push a slot; walk pushes with "
+                "physics='stack'"
+            )
+        apply(self.slot, body, impulse_ns, start_s, duration_s)
+
+
+class BatchEpisodes:
+    """N slots walking a task's episodes in lockstep (see the module).
+
+    Parameters
+    ----------
+    task : WalkingTask
+        The task (its robot, parameters, conditions and checks); its engine must be ``"ours"``.
+    n_slots : int
+        N.
+    physics : str
+        One of :data:`PHYSICS`.
+    """
+
+    def __init__(self, task: WalkingTask, n_slots: int, physics: str = "batch") -> None:
+        if isinstance(n_slots, bool) or not isinstance(n_slots, int) or n_slots < 1:
+            raise ValueError(f"n_slots must be a positive integer, got {n_slots!r}")
+        if physics not in PHYSICS:
+            raise ValueError(f"physics must be one of {', '.join(PHYSICS)}, got {physics!r}")
+        if task.config.engine != "ours":
+            raise ValueError(
+                f"a batch walks on engine 'ours', not TWRLConfig.engine = {task.config.engine!r}"
+            )
+        self.task = task
+        self.n_slots = n_slots
+        robot, single = task.robot, task.sim
+        options = {"dt_s": single.dt_s, "control_period_s": single.control_period_s}
+        if physics == "batch":
+            from biped.dynamics.batch_simulator import BatchSimulator
+
+            self.sim = BatchSimulator(robot, n_slots, single.terrain, single.contact, **options)
+        else:
+            self.sim = SimulatorStack(
+                robot, n_slots, single.terrain, contact=single.contact, **options
+            )
+        self.period_s = single.control_period_s
+        self.controllers = BatchTurkeyWalking(robot, n_slots)
+        config = task.config
+        self.mean_speed = BatchMeanSpeed(n_slots, config.speed_averaging_s, self.period_s)
+        self.lateral_speed = (
+            BatchMeanSpeed(n_slots, config.speed_averaging_s, self.period_s)
+            if task.spatial
+            else None
+        )
+        self.n_ticks = int(round(config.success_walk_s / self.period_s))
+        # A 3D controller is built once per slot (its sensing is costly), as the task's own is.
+        self._controllers_3d = (
+            [
+                TurkeyWalking3D(robot, task.params, control_period_s=self.period_s)
+                for _ in range(n_slots)
+            ]
+            if task.spatial
+            else None
+        )
+        self._checks = [task.new_check(single.terrain) for _ in range(n_slots)]
+        self._jobs: list[EpisodeJob | None] = [None] * n_slots
+        self._plans: list = [None] * n_slots
+        self._start_xy = np.zeros((n_slots, 2))
+        self._changes: list[Iterator[tuple[int, float]]] = [iter(())] * n_slots
+        self._change_tick = np.full(n_slots, -1, dtype=np.int64)
+        self._change_mps = np.zeros(n_slots)
+        self._tick = np.zeros(n_slots, dtype=np.int64)
+        self._active = np.zeros(n_slots, dtype=bool)
+        self._steps_seen = np.zeros(n_slots, dtype=np.int64)
+        self._last_touchdown_s = np.zeros(n_slots)
+
+    # -- a slot's episode ----------------------------------------------------------------------
+
+    def _begin(self, slot: int, job: EpisodeJob) -> None:
+        """:meth:`WalkingTask.run_episode`'s start of a walk, in ``slot``: the plan, then what
+        :meth:`WalkingTask.begin` does to the task's simulator, done to the slot's."""
+        task = self.task
+        controller_3d = self._controllers_3d[slot] if self._controllers_3d is not None else None
+        self.controllers.detach(slot)
+        plan = task.plan_episode(job.policy, job.rng, controller_3d=controller_3d)
+        conditions, controller = plan.conditions, plan.controller
+        start = conditions.start
+        check = self._checks[slot]
+        check.terrain = conditions.terrain
+        sensors = self.sim.reset(slot, start.q, start.v, terrain=conditions.terrain)
+        self.mean_speed.reset(slot, float(sensors.q[0]), start.speed_mps)
+        if self.lateral_speed is not None:
+            self.lateral_speed.reset(slot, float(sensors.q[1]), float(start.v[1]))
+        pushes = _SlotPushes(self.sim, slot)
+        for push in conditions.pushes:
+            push.apply(pushes)
+        changes = iter(task.speed_changes(conditions))
+        self._changes[slot] = changes
+        self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
+        controller.reset(0.0, first_swing=start.first_swing)
+        if task.spatial:
+            check.reset_measures()
+        self._start_xy[slot] = float(sensors.q[0]), float(sensors.q[1])
+        self.controllers.attach(slot, controller)
+        self._jobs[slot] = job
+        self._plans[slot] = plan
+        self._tick[slot] = 0
+        self._steps_seen[slot] = 0
+        self._last_touchdown_s[slot] = 0.0
+        self._active[slot] = True
+
+    def _end(self, slot: int, walk_s: float, failure: Failure | None) -> tuple[object, Episode]:
+        """The slot's episode as :meth:`WalkingTask.run_episode` returns it; the slot empties."""
+        self._active[slot] = False
+        self.sim.freeze(slot)
+        plan = self._plans[slot]
+        controller = plan.controller
+        end = self.sim.sensors(slot).q
+        x0, y0 = (float(x) for x in self._start_xy[slot])
+        start = plan.conditions.start
+        if self.task.spatial:
+            check = self._checks[slot]
+            episode = Episode(
+                start,
+                walk_s,
+                failure,
+                int(controller.steps),
+                float(end[0]) - x0,
+                abs(float(end[1]) - y0),
+                check.roll_rms_rad(),
+            )
+        else:
+            episode = Episode(start, walk_s, failure, int(controller.steps), float(end[0]) - x0)
+        self.controllers.detach(slot)
+        key = self._jobs[slot].key
+        self._jobs[slot] = self._plans[slot] = None
+        return key, episode
+
+    # -- the lockstep ----------------------------------------------------------------------------
+
+    def run(
+        self,
+        jobs: Iterable[EpisodeJob],
+        on_episode: Callable[[object, Episode], None] | None = None,
+    ) -> dict[object, Episode]:
+        """Walk every job's episode; return the episodes by key (``on_episode(key, episode)``
+        is called as each ends)."""
+        pending = iter(jobs)
+        done: dict[object, Episode] = {}
+
+        def finish(slot: int, walk_s: float, failure: Failure | None) -> None:
+            key, episode = self._end(slot, walk_s, failure)
+            done[key] = episode
+            if on_episode is not None:
+                on_episode(key, episode)
+
+        exhausted = False
+        while True:
+            if not exhausted:
+                for slot in np.flatnonzero(~self._active).tolist():
+                    job = next(pending, None)
+                    if job is None:
+                        exhausted = True
+                        break
+                    self._begin(slot, job)
+            if not self._active.any():
+                return done
+            self._tick_all(finish)
+
+    def _tick_all(self, finish: Callable[[int, float, Failure | None], None]) -> None:
+        """One control tick of every active slot (:meth:`WalkingTask._walk`'s body)."""
+        period, active, tick = self.period_s, self._active, self._tick
+        for slot in np.flatnonzero(active & (tick == self._change_tick)).tolist():
+            self.controllers.controllers[slot].set_desired_speed(float(self._change_mps[slot]))
+            changes = self._changes[slot]
+            self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
+        sensors = self.sim.batch_sensors
+        tau = self.controllers.control(tick * period, sensors.q, sensors.v, sensors.point_force_n)
+        ended = np.zeros(self.n_slots, dtype=bool)
+        try:
+            sensors = self.sim.step(tau)
+        except SimulationDiverged as exc:
+            errors = getattr(exc, "errors", {})
+            for slot in exc.slots:
+                reason = errors[slot].reason if slot in errors else _slot_reason(exc, slot)
+                t = (int(tick[slot]) + 1) * period
+                finish(slot, t, Failure("fall", f"simulation diverged: {reason}"))
+                ended[slot] = True
+            sensors = self.sim.batch_sensors
+        check = self._checks[0]
+        low, high = check.low_mps, check.high_mps
+        speed = self.mean_speed.update(sensors.q[:, 0])
+        live = active & ~ended
+        for slot in np.flatnonzero(live & ~((low < speed) & (speed < high))).tolist():
+            t = (int(tick[slot]) + 1) * period
+            finish(slot, t, self._checks[slot].speed(float(speed[slot])))
+            live[slot] = False
+        if self.lateral_speed is not None:
+            vy = self.lateral_speed.update(sensors.q[:, 1])
+            low, high = check.lateral_low_mps, check.lateral_high_mps
+            for slot in np.flatnonzero(live & ~((low < vy) & (vy < high))).tolist():
+                t = (int(tick[slot]) + 1) * period
+                finish(slot, t, self._checks[slot].lateral_speed(float(vy[slot])))
+                live[slot] = False
+        for slot in np.flatnonzero(live & (tick % CHECK_EVERY_TICKS == 0)).tolist():
+            t = (int(tick[slot]) + 1) * period
+            steps = self.controllers.controllers[slot].steps
+            if steps != self._steps_seen[slot]:
+                self._steps_seen[slot], self._last_touchdown_s[slot] = steps, t
+            failure = self._checks[slot].periodic(
+                self.sim.sensors(slot), t, float(self._last_touchdown_s[slot])
+            )
+            if failure is not None:
+                finish(slot, t, failure)
+                live[slot] = False
+        tick[live] += 1
+        for slot in np.flatnonzero(live & (tick == self.n_ticks)).tolist():
+            finish(slot, self.n_ticks * period, None)
+
+
+def _slot_reason(exc: SimulationDiverged, slot: int) -> str:
+    """The reason of a batch's divergence of ``slot`` (its message names the slot first)."""
+    reason = exc.reason
+    prefix = f"slot {slot}: "
+    return reason[len(prefix) :] if reason.startswith(prefix) else reason
+
+
+def run_batched(
+    task: WalkingTask,
+    jobs: Iterable[EpisodeJob],
+    n_slots: int,
+    physics: str = "batch",
+) -> dict[object, Episode]:
+    """Walk ``jobs`` on ``task`` in ``n_slots`` slots (fewer if there are fewer jobs)."""
+    jobs = list(jobs)
+    if not jobs:
+        return {}
+    return BatchEpisodes(task, min(n_slots, len(jobs)), physics).run(jobs)
+
+
+__all__ = ["PHYSICS", "BatchEpisodes", "EpisodeJob", "batch_physics_available", "run_batched"]

@@ -1,0 +1,114 @@
+"""Episodes in lockstep: each episode of a batch is the episode walked alone."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped.tasks.batch_walk import BatchEpisodes, EpisodeJob, batch_physics_available
+from biped.tasks.evaluate import episode_generator, evaluate
+from biped.tasks.failure import BatchMeanSpeed, MeanSpeed
+from biped.tasks.twrl import WalkingTask, new_learners
+from biped.tasks.twrl_config import TWRLConfig, task_defaults
+
+#: Spring Flamingo episodes that differ in everything an episode draws: start, ground, pushes,
+#: speed commands; one of seed 3's falls.
+PLANAR = TWRLConfig(
+    random_start=True,
+    random_speed_range_mps=(0.3, 0.7),
+    terrain="random-slopes:0.05",
+    pushes_max_ns=8.0,
+    speed_command_mps=(0.3, 0.7),
+    speed_command_interval_s=(0.5, 1.5),
+    success_walk_s=3.0,
+)
+#: M2 episodes from random starts.
+SPATIAL = task_defaults("m2").replace(random_start=True, success_walk_s=2.0)
+
+
+def _same_walks(a: dict, b: dict) -> None:
+    assert a["walk_s_per_episode"] == b["walk_s_per_episode"]
+    assert [r["failure"] for r in a["rows"]] == [r["failure"] for r in b["rows"]]
+    assert [r["steps"] for r in a["rows"]] == [r["steps"] for r in b["rows"]]
+    assert a["success_rate"] == b["success_rate"]
+
+
+def test_batched_mean_speeds_are_the_single_ones_bit_for_bit():
+    rng = np.random.default_rng(4)
+    batch = BatchMeanSpeed(3, 0.1, 1e-3)
+    singles = [MeanSpeed(0.1, 1e-3) for _ in range(3)]
+    for r, single in enumerate(singles):
+        x, speed = rng.normal(), rng.uniform(0.2, 0.8)
+        single.reset(x, speed)
+        batch.reset(r, x, speed)
+    x = rng.normal(size=3)
+    for tick in range(250):
+        x = x + rng.uniform(0.0, 1e-3, size=3)
+        if tick == 120:  # a slot restarts mid-window
+            singles[1].reset(float(x[1]), 0.5)
+            batch.reset(1, float(x[1]), 0.5)
+        means = batch.update(x)
+        assert means.tolist() == [s.update(float(xi)) for s, xi in zip(singles, x, strict=True)]
+
+
+def test_batched_evaluation_on_single_simulators_is_the_unbatched_one_exactly(monkeypatch):
+    """On a stack of single simulators the lockstep changes nothing: every row (walk time,
+    failure and its reason, steps, distance) of 5 Spring Flamingo episodes in 2 slots (slots
+    refilled as episodes end) equals the unbatched evaluation's, pushes, slopes and speed
+    commands included; so does a frozen learner's on M2 in 2 slots."""
+    import biped.tasks.evaluate as evaluation
+
+    monkeypatch.setattr(evaluation, "batch_physics", lambda config: "stack")
+    alone = evaluate(PLANAR, "constant:0.1", episodes=5, seed=3)
+    batched = evaluate(PLANAR, "constant:0.1", episodes=5, seed=3, batch=2)
+    assert batched == alone
+    assert alone["distinct_episodes"] == 5
+    assert {r["failure"] for r in alone["rows"]} > {""}  # some fall: slots refill mid-batch
+    learners = new_learners(SPATIAL)
+    assert evaluate(SPATIAL, learners, episodes=3, seed=1, batch=2) == evaluate(
+        SPATIAL, learners, episodes=3, seed=1
+    )
+
+
+@pytest.mark.skipif(not batch_physics_available(), reason="no BatchSimulator")
+@pytest.mark.parametrize("config", [PLANAR.replace(pushes_max_ns=0.0), SPATIAL], ids=["sf", "m2"])
+def test_batched_evaluation_walks_the_same_episodes(config):
+    """On the batch simulator each episode walks as long, fails the same way and steps as often
+    as alone (the batch's physics agrees with the single simulator's to round-off)."""
+    policy = "raibert"
+    alone = evaluate(config, policy, episodes=4, seed=5)
+    batched = evaluate(config, policy, episodes=4, seed=5, batch=3)
+    _same_walks(batched, alone)
+
+
+def test_a_batch_refuses_what_it_cannot_walk():
+    with pytest.raises(ValueError, match="engine"):
+        BatchEpisodes(WalkingTask(TWRLConfig(engine="mujoco")), 2)
+    with pytest.raises(ValueError, match="physics"):
+        BatchEpisodes(WalkingTask(TWRLConfig()), 2, physics="gpu")
+    with pytest.raises(ValueError, match="batch"):
+        evaluate(TWRLConfig(), "raibert", episodes=2, batch=0)
+    with pytest.raises(ValueError, match="n_slots"):
+        BatchEpisodes(WalkingTask(TWRLConfig()), 0)
+
+
+def test_a_batch_returns_each_job_under_its_key():
+    task = WalkingTask(TWRLConfig(success_walk_s=0.5))
+    jobs = [EpisodeJob(f"e{i}", _fixed(task), episode_generator(0, i)) for i in range(3)]
+    seen = []
+    done = BatchEpisodes(task, 2, physics="stack").run(jobs, lambda key, ep: seen.append(key))
+    assert sorted(done) == sorted(seen) == ["e0", "e1", "e2"]
+    alone = task.run_episode(_fixed(task), episode_generator(0, 1))
+    batched = done["e1"]
+    assert (batched.walk_s, batched.failure, batched.steps, batched.distance_m) == (
+        alone.walk_s,
+        alone.failure,
+        alone.steps,
+        alone.distance_m,
+    )
+
+
+def _fixed(task):
+    from biped.tasks.evaluate import baseline_policy
+
+    return baseline_policy("raibert", task.config)
