@@ -688,8 +688,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ValueError(f"--workers must be a positive integer, got {args.workers}")
     workers = args.workers if args.workers is not None else os.cpu_count() or 1
     _compile_note(quiet=args.json)
+    if args.batch is not None and args.batch < 1:
+        raise ValueError(f"--batch must be a positive integer, got {args.batch}")
     report = evaluate_target(
-        run_dir, args.policy, robot, changes, args.episodes, args.seed, workers
+        run_dir, args.policy, robot, changes, args.episodes, args.seed, workers, args.batch
     )
     if args.json:
         print(json.dumps(report, indent=2))
@@ -1037,6 +1039,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--workers", type=int, default=None,
         help="processes (default the cpu count); the result is the same for any number",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--batch", type=int, default=None, metavar="N",
+        help="episodes each process walks in lockstep on the batch simulator (default 32 on "
+        "engine 'ours', 1 otherwise); 1 walks them one at a time; each episode's success, "
+        "walk time and steps are the same for any N",
     )  # fmt: skip
     evaluate.add_argument("--json", action="store_true", help="print one JSON object")
     evaluate.set_defaults(func=_evaluate)

@@ -372,10 +372,29 @@ def test_evaluate_a_baseline(capsys):
     assert report["config"]["speed_command_mps"] == [0.4, 0.6]
 
 
+@pytest.mark.parametrize("robot", ["spring-flamingo", "m2"])
+def test_evaluate_batched_walks_each_episode_as_unbatched(capsys, robot):
+    """``--batch 3`` (episodes in lockstep on the batch simulator) and ``--batch 1`` (one at a
+    time, the single simulator) give every episode the same success and walk time."""
+    reports = []
+    for batch in ("1", "3"):
+        code, out, _ = run(capsys, "evaluate", "--policy", "raibert", robot, "--random-start",
+                           "--episodes", "4", "--success-s", "1.5", "--workers", "1", "--batch",
+                           batch, "--json")  # fmt: skip
+        assert code == 0
+        reports.append(json.loads(out))
+    unbatched, batched = reports
+    assert (unbatched["batch"], batched["batch"]) == (1, 3)
+    assert batched["distinct_episodes"] == 4
+    for key in ("walk_s_per_episode", "failure_per_episode", "success_rate"):
+        assert batched[key] == unbatched[key]
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [
         (["spring-flamingo"], "give --policy POLICY ROBOT"),
+        (["--policy", "raibert", "spring-flamingo", "--batch", "0"], "--batch must be"),
         (["/no/such/run"], "not a run directory"),
         (["--policy", "raibert", "/no/such/run"], "--policy walks a ROBOT"),
         (["--policy", "ribert", "spring-flamingo"], "policy must be one of"),

@@ -21,6 +21,9 @@ from biped.robots.registry import merge_params
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import is_3d, task_defaults
 
+#: Episodes a process of ``biped evaluate`` walks in lockstep by default (engine "ours").
+DEFAULT_BATCH = 32
+
 
 def run_agent(run_dir: str | os.PathLike[str]):
     """The config, seed and final learner of the run in ``run_dir`` (a 3D robot's: its list of
@@ -41,14 +44,19 @@ def evaluate_target(
     episodes: int = 20,
     seed: int = 0,
     workers: int = 1,
+    batch: int | None = None,
 ) -> dict:
     """Evaluate a run's frozen agent (``run_dir``) or a baseline (``policy`` on ``robot``).
+
+    ``batch`` episodes a process walks in lockstep (:func:`~biped.tasks.evaluate.evaluate`);
+    None: :data:`DEFAULT_BATCH` on engine ``"ours"``, one at a time on another.
 
     Returns
     -------
     dict
         :func:`~biped.tasks.evaluate.evaluate`'s result without the per-episode rows, plus
-        ``policy``, ``run_dir`` (or None), ``failure_per_episode``, ``config`` and ``wall_s``.
+        ``policy``, ``run_dir`` (or None), ``failure_per_episode``, ``config``, ``batch`` and
+        ``wall_s``.
     """
     if (run_dir is None) == (policy is None):
         raise ValueError("give a run directory, or --policy POLICY with a ROBOT; not both")
@@ -66,13 +74,16 @@ def evaluate_target(
     # The options' parameters override the run's by name (a run's robot, varied).
     config = config.replace(robot_params=merge_params(config.robot_params, params), **changes)
     started = time.perf_counter()
-    result = evaluate(config, source, episodes=episodes, seed=seed, workers=workers)
+    if batch is None:
+        batch = DEFAULT_BATCH if config.engine == "ours" else 1
+    result = evaluate(config, source, episodes=episodes, seed=seed, workers=workers, batch=batch)
     rows = result.pop("rows")
     result.update(
         policy=name,
         run_dir=None if run_dir is None else str(run_dir),
         failure_per_episode=[r["failure"] for r in rows],
         config=config.to_dict(),
+        batch=batch,
         wall_s=round(time.perf_counter() - started, 3),
     )
     return result
