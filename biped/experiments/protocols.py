@@ -33,6 +33,8 @@ Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes
 up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
 the speed reward), both from the fixed start with the ankle control;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
+``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
+untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
 """
 
 from __future__ import annotations
@@ -113,6 +115,11 @@ STUDIES = {
     },
     "pushes": {"pushes_max_ns": 10.0},
     "speed-commands": {"speed_command_mps": (0.3, 0.9), "reward": "speed"},
+    "speed-commands-q0": {
+        "speed_command_mps": (0.3, 0.9),
+        "reward": "speed",
+        "initial_value": -1.0,
+    },
     "stopping-slopes": {
         "ankle_control": False,
         "terrain": "random-slopes:0.1",
@@ -130,6 +137,7 @@ STUDY_CHANGES = {
     ),
     "pushes": (("pushes up to 10 N s", {}),),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
+    "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),
     "stopping-slopes": (
         ("first success", {}),
         ("3 in a row", {"success_trials": 3}),

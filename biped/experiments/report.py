@@ -18,6 +18,7 @@ from pathlib import Path
 from biped.experiments.files import read_json, write_text
 from biped.experiments.protocols import PROTOCOLS, STUDIES
 from biped.experiments.speed_tracking import FILE_NAME as SPEED_TRACKING_FILE
+from biped.experiments.speed_tracking import SPEED_STUDIES
 from biped.experiments.state_use import FLAT_SLOPE_S
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.twrl import action_set
@@ -51,6 +52,9 @@ TITLES = {
     "ankle control",
     "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
     "20 to 40 s), the speed reward; fixed start, ankle control",
+    "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
+    "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
+    "the study speed-commands",
     "stopping-slopes": "When learning stops: the first 100 s success, or three in a row; random "
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m",
@@ -245,33 +249,38 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
                 f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
             )
-    tracking = runs / "speed-commands" / SPEED_TRACKING_FILE
-    if tracking.exists():
+    for study in SPEED_STUDIES:
+        tracking = runs / study / SPEED_TRACKING_FILE
+        if not tracking.exists():
+            continue
         result = read_json(tracking)
         rows, met = [], True
         for v, row in result["by_command"].items():
             n = len(row["agents"])
             met = met and 2 * row["within"] >= n
             rows.append(f"{v} m/s: {row['within']}/{n} (median {row['median_speed_mps']:.2f})")
+        which = "" if study == "speed-commands" else f": *{study}, {result['variant']}*"
         lines.append(
             "| speed commands 0.3..0.9 m/s: the learned policy's mean speed within 0.1 m/s of the "
             "command at 0.3, 0.6 and 0.9 m/s (seeds whose agent walks 100 s within it; met if "
-            "at least half at each) "
+            f"at least half at each){which} "
             f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
         )
     return [*lines, ""]
 
 
-def _speed_tracking_lines(runs: Path) -> list[str]:
-    """The speed-command study's agents and baselines walking at each command held."""
-    path = runs / "speed-commands" / SPEED_TRACKING_FILE
+def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str]:
+    """A speed-command study's agents and baselines walking at each command held."""
+    path = runs / study / SPEED_TRACKING_FILE
     if not path.exists():
         return []
     result = read_json(path)
+    option = "" if study == "speed-commands" else f" --study {study}"
     lines = [
         "Each seed's final agent, frozen, and the baselines walk from the fixed start with one "
         "command held for the whole walk (`python -m biped.experiments.speed_tracking "
-        "RUNS_DIR`): mean speed, distance over time, the start at 0.4 m/s included; a walk that "
+        f"RUNS_DIR{option}`): mean speed, distance over time, the start at 0.4 m/s included; "
+        "a walk that "
         "falls counts with the distance it made, and an agent tracks the command only if it "
         "walks the whole 100 s within the tolerance. Nothing is random, so each is one walk.",
         "",
@@ -477,8 +486,8 @@ def write_report(
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += _stale_note(protocol, summary) + _notes(summary)
         lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
-        if protocol == "speed-commands":
-            lines += _speed_tracking_lines(runs)
+        if protocol in SPEED_STUDIES:
+            lines += _speed_tracking_lines(runs, protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
     lines += _state_use(summaries) + _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [

@@ -36,8 +36,10 @@ from biped.tasks.twrl_config import TWRLConfig
 COMMANDS_MPS = (0.3, 0.6, 0.9)
 #: How close the mean speed must come to the command (m/s).
 TOLERANCE_MPS = 0.1
-#: The study whose runs are measured, and the file the measurement goes to.
+#: The study whose runs are measured by default, and the file the measurement goes to.
 STUDY = "speed-commands"
+#: The studies of one variant each that learn with speed commands (``--study``).
+SPEED_STUDIES = ("speed-commands", "speed-commands-q0")
 FILE_NAME = "speed_tracking.json"
 
 
@@ -99,19 +101,24 @@ def speed_tracking(
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m biped.experiments.speed_tracking RUNS_DIR [--episodes N] [--seed S]``.
+    """``python -m biped.experiments.speed_tracking RUNS_DIR [--episodes N] [--seed S] [--study
+    NAME]``.
 
     Measures every finished run (one with a ``summary.json``) of the study's variant under
-    ``RUNS_DIR/speed-commands``, each seed's walks cached in ``speed_tracking/seed-NNN.json``
-    (run again, it measures only the runs finished since), and writes the whole.
+    ``RUNS_DIR/NAME`` (``speed-commands`` by default, or another of :data:`SPEED_STUDIES`),
+    each seed's walks cached in ``speed_tracking/seed-NNN.json`` (run again, it measures only
+    the runs finished since), and writes the whole.
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs_dir", help="where `biped sweep --protocol speed-commands` wrote")
     parser.add_argument("--episodes", type=int, default=1, help="held-out episodes (1)")
     parser.add_argument("--seed", type=int, default=0, help="their seed (0)")
+    parser.add_argument(
+        "--study", default=STUDY, choices=SPEED_STUDIES, help=f"whose runs ({STUDY})"
+    )
     args = parser.parse_args(argv)
-    (label, config), = protocol_variants(STUDY)
-    study = Path(args.runs_dir) / STUDY
+    (label, config), = protocol_variants(args.study)
+    study = Path(args.runs_dir) / args.study
     runs = sorted(p.parent for p in (study / _slug(label)).glob("seed-*/summary.json"))
     cache = study / "speed_tracking"
     cache.mkdir(parents=True, exist_ok=True)

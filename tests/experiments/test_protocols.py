@@ -128,3 +128,10 @@ def test_the_push_and_speed_studies_are_the_defaults_with_the_issues_conditions(
     assert pushes == TWRLConfig(pushes_max_ns=10.0) and pushes.ankle_control
     (_, commands), = protocol_variants("speed-commands")
     assert commands == TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed")
+
+
+def test_the_pessimistic_speed_study_changes_the_start_and_the_stopping_rule_only():
+    (_, commands), = protocol_variants("speed-commands")
+    (label, pessimistic), = protocol_variants("speed-commands-q0")
+    assert pessimistic == commands.replace(initial_value=-1.0, success_trials=3)
+    assert label == "Q0 = -1, 3 in a row"
