@@ -35,6 +35,9 @@ the speed reward), both from the fixed start with the ankle control;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
+``validation-slopes`` holds ``stopping-slopes``' base and stops learning only when, after a
+trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses
+(:mod:`biped.tasks.validation`).
 """
 
 from __future__ import annotations
@@ -126,6 +129,12 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
         "terrain_knowledge": "local-slope",
     },
+    "validation-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+        "terrain_knowledge": "local-slope",
+    },
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -141,6 +150,12 @@ STUDY_CHANGES = {
     "stopping-slopes": (
         ("first success", {}),
         ("3 in a row", {"success_trials": 3}),
+    ),
+    "validation-slopes": (
+        (
+            "5 validation courses, 4 needed",
+            {"validation_courses": 5, "validation_min_success": 0.8},
+        ),
     ),
 }
 

@@ -52,6 +52,10 @@ TITLES = {
     "ankle control",
     "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
     "20 to 40 s), the speed reward; fixed start, ankle control",
+    "validation-slopes": "Stopping on validation courses: learning ends when, after a trial "
+    "that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses; random "
+    "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
+    "positions 0.15..0.31 m every 0.02 m",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -232,7 +236,7 @@ def _verdicts(runs: Path) -> list[str]:
         "least 80 % of held-out terrains (median over seeds)"
     )
     for key in held_out:
-        slopes = key[0] in ("terrain-knowledge-slopes", "stopping-slopes")
+        slopes = key[0] in ("terrain-knowledge-slopes", "stopping-slopes", "validation-slopes")
         if slopes and key[1] != "no terrain knowledge":
             rate = held_out[key]["median"]
             lines.append(

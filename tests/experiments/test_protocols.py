@@ -135,3 +135,9 @@ def test_the_pessimistic_speed_study_changes_the_start_and_the_stopping_rule_onl
     (label, pessimistic), = protocol_variants("speed-commands-q0")
     assert pessimistic == commands.replace(initial_value=-1.0, success_trials=3)
     assert label == "Q0 = -1, 3 in a row"
+
+
+def test_the_validation_study_changes_only_when_learning_stops():
+    first = dict(protocol_variants("stopping-slopes"))["first success"]
+    (_, validated), = protocol_variants("validation-slopes")
+    assert validated == first.replace(validation_courses=5, validation_min_success=0.8)
