@@ -10,7 +10,7 @@ times the steps alone. Fields:
 
 - ``us_per_robot_step``: one physics step of one robot in the batch (the batch's time over a
   block divided by N and by the physics steps), for each ABA engine of the batch
-  (``"numba"``, ``"pinocchio"``: ``pin.abaInParallel`` with ``aba_threads``);
+  (``"numba"``, ``"pinocchio"``: ``pin.abaInParallel``), on ``--threads`` threads;
 - ``us_per_step``: the single :class:`~biped.dynamics.Simulator` replaying the same torques;
 - ``floor_us_per_step``: one ``pin.aba`` plus one ``pin.integrate`` from Python;
 - ``speedup``: ``us_per_step / us_per_robot_step`` (medians over alternating blocks, so the
@@ -57,7 +57,7 @@ class BatchStanding:
             dt_s=DEFAULT_DT_S,
             control_period_s=DEFAULT_DT_S * STEPS_PER_CALL,
             aba=aba,
-            aba_threads=threads,
+            threads=threads,
         )
         self.torques = [np.ascontiguousarray(np.tile(t, (n_robots, 1))) for t in ours.torques]
         self.run()  # compile and warm up
@@ -103,7 +103,7 @@ def physics_row(robot: Robot, n_robots: int, args: argparse.Namespace) -> dict:
         "kind": "physics",
         "robot": robot.name,
         "n_robots": n_robots,
-        "aba_threads": args.threads,
+        "threads": args.threads,
         "us_per_robot_step": {a: _median(times[a]) for a in ABA_ENGINES},
         "us_per_step": _median(times["single"]),
         "floor_us_per_step": _median(times["floor"]),

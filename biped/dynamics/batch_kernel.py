@@ -125,6 +125,46 @@ def batch_actuate(
     return died
 
 
+@numba.njit(cache=True, inline="always")
+def _robot_period(
+    r: int,
+    command: np.ndarray,
+    n_steps: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    steps: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    dyn: np.ndarray,
+    scratch: np.ndarray,
+) -> int:
+    """Row r's control period: the command through the actuators, then per physics step the ABA
+    at the current state and :func:`physics_kernel` (all steps but the last also take the held
+    command through the actuators, as the single simulator's); its status."""
+    nq = ip[r, 0]
+    nv = ip[r, 1]
+    xr = x[r]
+    fr = flags[r]
+    fpr = fp[r]
+    ipr = ip[r]
+    ar = ddq[r]
+    s = actuate_kernel(command[r], xr, fr, fpr, ipr)
+    q = xr[0:nq]
+    v = xr[nq : nq + nv]
+    tau = xr[nq + nv : nq + 2 * nv]
+    k = 0
+    while s == OK and k < n_steps:
+        aba(q, v, tau, joints, placements, dyn, scratch, ar)
+        mode = _HELD if k < n_steps - 1 else _LAST
+        s = physics_kernel(mode, xr, fr, fpr, ipr, ar)
+        steps[r] += 1
+        k += 1
+    return s
+
+
 @numba.njit(cache=True)
 def batch_period(
     command: np.ndarray,
@@ -142,42 +182,60 @@ def batch_period(
     dyn: np.ndarray,
     scratch: np.ndarray,
 ) -> int:
-    """A whole control period of ``n_steps`` physics steps for every live row, the ABA in Numba
-    (:func:`~biped.dynamics.aba_kernel.aba`); the number of rows that died.
+    """A whole control period of ``n_steps`` physics steps for every live row, robot by robot,
+    the ABA in Numba (:func:`~biped.dynamics.aba_kernel.aba`); the number of rows that died.
 
-    Robot by robot: the command through the actuators, then per physics step the ABA at the
-    current state and :func:`physics_kernel` (all steps but the last also take the held command
-    through the actuators, as the single simulator's). ``joints``, ``placements`` (flat),
-    ``dyn`` and ``scratch`` are the tree's, shared by all rows (``scratch`` is overwritten by
-    each ABA, so no row sees another's).
+    ``joints``, ``placements`` (flat) and ``dyn`` are the tree's, shared by all rows;
+    ``scratch`` (threads, size) the ABA's, row 0 used here (each ABA overwrites it before
+    reading it, so no row sees another's). A row whose status is not OK gets ``live[r] = 0``
+    and ``status[r]`` set.
     """
-    n = x.shape[0]
-    nq = ip[0, 0]
-    nv = ip[0, 1]
     died = 0
-    for r in range(n):
+    for r in range(x.shape[0]):
         if not live[r]:
             continue
-        xr = x[r]
-        fr = flags[r]
-        fpr = fp[r]
-        ipr = ip[r]
-        ar = ddq[r]
-        s = actuate_kernel(command[r], xr, fr, fpr, ipr)
-        q = xr[0:nq]
-        v = xr[nq : nq + nv]
-        tau = xr[nq + nv : nq + 2 * nv]
-        k = 0
-        while s == OK and k < n_steps:
-            aba(q, v, tau, joints, placements, dyn, scratch, ar)
-            mode = _HELD if k < n_steps - 1 else _LAST
-            s = physics_kernel(mode, xr, fr, fpr, ipr, ar)
-            steps[r] += 1
-            k += 1
+        s = _robot_period(
+            r, command, n_steps, x, flags, fp, ip, ddq, steps, joints, placements, dyn,
+            scratch[0],
+        )  # fmt: skip
         if s != OK:
             live[r] = 0
             status[r] = s
             died += 1
+    return died
+
+
+@numba.njit(cache=True, parallel=True)
+def batch_period_parallel(
+    command: np.ndarray,
+    n_steps: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    live: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    dyn: np.ndarray,
+    scratch: np.ndarray,
+) -> int:
+    """:func:`batch_period` with the robots shared among Numba's threads (``prange``), each
+    thread its own row of ``scratch``. The same arithmetic robot by robot: bit for bit the same
+    results whatever the number of threads."""
+    died = 0
+    for r in numba.prange(x.shape[0]):
+        if live[r]:
+            s = _robot_period(
+                r, command, n_steps, x, flags, fp, ip, ddq, steps, joints, placements, dyn,
+                scratch[numba.get_thread_id()],
+            )  # fmt: skip
+            if s != OK:
+                live[r] = 0
+                status[r] = s
+                died += 1
     return died
 
 
@@ -210,16 +268,18 @@ BATCH_PHYSICS_SIGNATURE = (
 )
 BATCH_PERIOD_SIGNATURE = (
     f"int64({_F2}, int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_I1}, {_I1}, {_I1}, {_I1}, "
-    "float64[::1], float64[::1], float64[::1])"
+    f"float64[::1], float64[::1], {_F2})"
 )
 BATCH_ACTUATE_SIGNATURE = (
     f"int64({_F2}, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1})"
 )
 
 
-def direct_period_kernel():
-    """The compiled function of :func:`batch_period` (see :func:`direct_batch_kernels`)."""
-    return batch_period.compile(BATCH_PERIOD_SIGNATURE)
+def direct_period_kernel(parallel: bool = False):
+    """The compiled function of :func:`batch_period`, or of :func:`batch_period_parallel`
+    (see :func:`direct_batch_kernels`)."""
+    kernel = batch_period_parallel if parallel else batch_period
+    return kernel.compile(BATCH_PERIOD_SIGNATURE)
 
 
 def direct_batch_kernels():

@@ -22,6 +22,7 @@ import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
@@ -164,11 +165,12 @@ class BatchSimulator:
     aba : str
         ``"numba"`` (the default, faster: measured in ``docs/simulation.md``) or
         ``"pinocchio"`` (``pin.abaInParallel``).
-    aba_threads : int
-        Threads of ``pin.abaInParallel`` (>= 1), for ``aba="pinocchio"``. Each robot's
-        accelerations are the same bit for bit whatever the number; 2 threads pay on an idle
-        2-core machine at N >= 8, and cost many times more than they save on a loaded one (the
-        threads wait for each other).
+    threads : int
+        Threads that share the robots: Numba's (``prange`` over the robots) for ``"numba"``,
+        ``pin.abaInParallel``'s for ``"pinocchio"``; in [1, ``numba.config.NUMBA_NUM_THREADS``].
+        Each robot's trajectory is the same bit for bit whatever the number; 2 threads pay on an
+        idle 2-core machine, and cost more than they save on a loaded one (the threads wait for
+        each other).
 
     Attributes
     ----------
@@ -192,7 +194,7 @@ class BatchSimulator:
         gravity: bool = True,
         soft_stops: bool = True,
         aba: str = "numba",
-        aba_threads: int = 1,
+        threads: int = 1,
     ) -> None:
         if not (
             isinstance(n_robots, (int, np.integer))
@@ -202,12 +204,15 @@ class BatchSimulator:
             raise ValueError(
                 f"n_robots must be a whole number in [1, {MAX_ROBOTS}], got {n_robots!r}"
             )
+        most = numba.config.NUMBA_NUM_THREADS
         if not (
-            isinstance(aba_threads, (int, np.integer))
-            and not isinstance(aba_threads, bool)
-            and 1 <= aba_threads <= 256
+            isinstance(threads, (int, np.integer))
+            and not isinstance(threads, bool)
+            and 1 <= threads <= most
         ):
-            raise ValueError(f"aba_threads must be a whole number in [1, 256], got {aba_threads!r}")
+            raise ValueError(
+                f"threads must be a whole number in [1, {most}] (Numba's threads), got {threads!r}"
+            )
         if aba not in ABA_ENGINES:
             raise ValueError(f"aba must be one of {', '.join(ABA_ENGINES)}, got {aba!r}")
         n = int(n_robots)
@@ -228,7 +233,7 @@ class BatchSimulator:
         self.model = template.model
         self.layout = template.layout
         self.aba = aba
-        self.aba_threads = int(aba_threads)
+        self.threads = int(threads)
         nq, nv = self.model.nq, self.model.nv
         na = self.layout.n_actuators
         self._n_feet = len(robot.contact_points)
@@ -249,21 +254,23 @@ class BatchSimulator:
         self._status = np.zeros(n, dtype=np.int64)
         self._steps = np.zeros(n, dtype=np.int64)
         self._command_shape = (n, na)
-        self._pool = pin.ModelPool(self.model, self.aba_threads)
+        self._pool = pin.ModelPool(self.model, self.threads)
         # (nq, N) column-major views of the C-ordered (N, nq) buffers: what abaInParallel reads
         # and writes without a copy.
         self._aba_args = (
-            pin.abaInParallel, self.aba_threads, self._pool,
+            pin.abaInParallel, self.threads, self._pool,
             self._q_aba.T, self._v_aba.T, self._tau_aba.T, self._ddq.T,
         )  # fmt: skip
         self._physics, self._actuate = direct_batch_kernels()
         tree = TreeArrays.from_model(self.model)
-        self._period = direct_period_kernel() if aba == "numba" else None
+        self._period = (
+            direct_period_kernel(parallel=self.threads > 1) if aba == "numba" else None
+        )
         self._tree_args = (
             np.ascontiguousarray(tree.joints.ravel()),
             np.ascontiguousarray(tree.placements.ravel()),
             dynamics_constants(self.model),
-            np.zeros(scratch_size(self.model.njoints)),
+            np.zeros((self.threads, scratch_size(self.model.njoints))),
         )
         self._kernel_arrays = (self._x, self._flags, self._fp, self._ip)
         self._exports = (self._q_aba, self._v_aba, self._tau_aba, self._live, self._status)
@@ -486,6 +493,8 @@ class BatchSimulator:
                 )
         x, flags, fp, ip = self._kernel_arrays
         if self._period is not None:
+            if self.threads > 1:
+                numba.set_num_threads(self.threads)
             died = self._period(
                 tau_nm, self.steps_per_control, x, flags, fp, ip, self._ddq, self._live,
                 self._status, self._steps, *self._tree_args,

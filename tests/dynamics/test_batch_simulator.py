@@ -140,6 +140,27 @@ def test_a_robots_trajectory_is_bit_identical_whatever_n_and_the_others(
     assert np.array_equal(trace[:, -1], reference[:, 0])
 
 
+@pytest.mark.parametrize("engine", ABA_ENGINES)
+def test_two_threads_give_the_same_bits_as_one(spring_flamingo, engine):
+    """Five robots on their own ground, shared among two threads: every trajectory bit for bit
+    that of one thread."""
+    ticks = 200
+    rng = np.random.default_rng(4)
+    terrains = [random_slopes(rng, 0.1) for _ in range(5)]
+    speeds = (0.2, 0.3, 0.4, 0.5, 0.6)
+    traces = [
+        _walk_batch(
+            spring_flamingo,
+            BatchSimulator(spring_flamingo, 5, terrain=terrains, aba=engine, threads=threads),
+            tuple(range(5)),
+            speeds,
+            ticks,
+        )
+        for threads in (1, 2)
+    ]
+    assert np.array_equal(traces[0], traces[1])
+
+
 def test_a_reset_mid_batch_leaves_the_others_alone(robot):
     """Slot 1 restarts at tick 150 at another speed; slots 0 and 2 go on bit for bit as in a
     batch without the reset."""
@@ -231,7 +252,8 @@ def test_divergence_names_the_slot_and_the_others_finish_the_period(spring_flami
         ({"n_robots": 0}, "n_robots"),
         ({"n_robots": 2.0}, "n_robots"),
         ({"n_robots": True}, "n_robots"),
-        ({"n_robots": 2, "aba_threads": 0}, "aba_threads"),
+        ({"n_robots": 2, "threads": 0}, "threads"),
+        ({"n_robots": 2, "threads": 10**6}, "threads"),
         ({"n_robots": 2, "aba": "featherstone"}, "aba"),
         ({"n_robots": 2, "terrain": [flat()]}, "terrain"),
         ({"n_robots": 2, "dt_s": -1.0}, "dt_s"),
