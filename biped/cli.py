@@ -559,6 +559,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "initial_value": args.initial_value,
         "terrain_knowledge": args.terrain_knowledge,
         "engine": args.engine,
+        "init_agent": args.init_agent,
         "learn_planes": args.learn_planes,
         "lateral_pushes_max_ns": args.lateral_pushes,
         "seed": args.seed,
@@ -857,7 +858,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     learn = sub.add_parser(
         "learn",
-        help="learn foot placement from zero knowledge (TW-RL): trials until 100 s of walking",
+        help="learn foot placement from zero knowledge (or --init-agent DIR) (TW-RL): trials "
+        "until 100 s of walking",
         description="Q-learning of the swing foot's placement under Turkey Walking. Options "
         "given here override a --config file; --resume continues an interrupted run.",
     )
@@ -959,6 +961,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--engine", choices=ENGINE_CHOICES, default=None,
         help="the physics engine the trials walk on: ours (default) or mujoco (MuJoCo's own "
         "contact, parameters derived from our ground; config key engine)",
+    )  # fmt: skip
+    learn.add_argument(
+        "--init-agent", default=None, metavar="DIR",
+        help="start from the agents of the run in DIR (or its checkpoint.npz), learned before "
+        "(on flat ground, say), instead of zero knowledge: the same robot, approximator, state "
+        "and action set (config key init_agent); read once, when the run starts",
     )  # fmt: skip
     learn.add_argument(
         "--out", default=None, metavar="DIR",

@@ -17,8 +17,9 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json
+from biped.experiments.init_agent import start_progress
 from biped.robots.robot import Robot
-from biped.tasks.twrl import TrialRecord, WalkingTask, new_progress
+from biped.tasks.twrl import TrialRecord, WalkingTask
 from biped.tasks.twrl_config import TWRLConfig
 from biped.tasks.walking import WalkRecord, WalkRecorder
 from biped.validation import check_seed
@@ -96,7 +97,7 @@ def record_trial(
     if not 1 <= trial <= max(trials_run, 1):
         raise ValueError(f"trial must be between 1 and {trials_run} for {run_dir}, got {trial}")
     silent = WalkingTask(config)
-    progress = new_progress(config, seed)
+    progress = start_progress(config, seed)
     for _ in range(trial - 1):
         silent.run_trial(progress)
     recording = _RecordingTask(config, every)

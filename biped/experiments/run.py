@@ -10,6 +10,9 @@ The run directory holds:
   learned --agent PATH`` replays;
 - ``summary.json``: the outcome, written when the run ends.
 
+A config of ``init_agent`` starts from that agent (:mod:`biped.experiments.init_agent`), read
+when the run starts; a resumed run continues from its own checkpoint and does not read it again.
+
 Every file is written atomically. Started again on a directory with a checkpoint, the run
 continues from it, and ends exactly as it would have without the interruption. A run writes
 only into a new or empty directory or one of its own config and seed, and holds the directory's
@@ -27,6 +30,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
+from biped.experiments.init_agent import start_progress
 from biped.experiments.run_dir import claim_run_dir
 from biped.experiments.state_use import placement_slope
 from biped.tasks.twrl import (
@@ -36,7 +40,6 @@ from biped.tasks.twrl import (
     action_set,
     agent_names,
     learn,
-    new_progress,
 )
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -118,7 +121,7 @@ def _write_trials(path: Path, progress: Progress) -> None:
 def _resume(out: Path, config: TWRLConfig, seed: int) -> tuple[Progress, float]:
     checkpoint = out / "checkpoint.npz"
     if not checkpoint.exists():
-        return new_progress(config, seed), 0.0
+        return start_progress(config, seed), 0.0
     saved = load_checkpoint(checkpoint)
     if saved.config != config or saved.seed != seed:
         raise ValueError(
@@ -169,10 +172,11 @@ def _run(
 ) -> dict:
     started = time.perf_counter()
     task = WalkingTask(config)
-    progress, wall_before = new_progress(config, seed), 0.0
     if out is not None:
         progress, wall_before = _resume(out, config, seed)
         write_json(out / "config.json", {"seed": seed, "config": config.to_dict()})
+    else:
+        progress, wall_before = start_progress(config, seed), 0.0
 
     def after_trial(p: Progress) -> None:
         if out is not None:

@@ -58,7 +58,7 @@ def config_hash(config: TWRLConfig) -> str:
     changed = {
         name: value
         for name, value in config.to_dict().items()
-        if name not in NAMED_FIELDS and value != defaults[name]
+        if name not in NAMED_FIELDS and value != defaults.get(name)
     }
     if not changed:
         return ""

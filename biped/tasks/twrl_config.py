@@ -208,6 +208,13 @@ class TWRLConfig:
         (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's own contact with
         parameters derived from our ground). A run learned on one and evaluated on the other
         is the sim-to-sim transfer (``biped evaluate RUN --engine``).
+    init_agent : str
+        "" (the default): learning starts from zero knowledge. Otherwise the path of a run
+        directory (its ``checkpoint.npz``) or of a checkpoint, whose agents' weights the run
+        starts from (learned on flat ground, say), read when the run starts and never again (a
+        resumed run continues from its own checkpoint). Its approximator, state box and action
+        set must be this config's (:mod:`biped.experiments.init_agent`). Left out of
+        :meth:`to_dict` when "".
 
     The fields below are a 3D robot's (M2's); a planar robot ignores them and must keep
     ``learn_planes`` "sagittal" (:mod:`biped.tasks.frontal` has the frontal state and actions).
@@ -283,6 +290,7 @@ class TWRLConfig:
     terrain_knowledge: str = "none"
     slope_tile_width_rad: float = 0.1
     engine: str = "ours"
+    init_agent: str = ""
     learn_planes: str = "sagittal"
     lateral_range_m: tuple[float, float, float] = (0.04, 0.16, 0.02)
     frontal_state_lower: tuple[float, float] = (-0.6, -0.35)
@@ -310,8 +318,10 @@ class TWRLConfig:
         _check_size(self)
 
     def to_dict(self) -> dict:
-        """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`."""
+        """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`; without
+        ``init_agent`` when it is "" (a run from zero knowledge records what it always did)."""
         skip = () if is_3d(self.robot) else FIELDS_3D
+        skip += () if self.init_agent else ("init_agent",)
         return {
             f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
             for f in fields(self)
@@ -375,6 +385,8 @@ def _check_choices(c: TWRLConfig) -> None:
             _fail(name, "must be true or false", getattr(c, name))
     if not isinstance(c.robot, str) or not c.robot:
         _fail("robot", "must be a robot name", c.robot)
+    if not isinstance(c.init_agent, str):
+        _fail("init_agent", 'must be a path (a run directory or checkpoint) or ""', c.init_agent)
     if not isinstance(c.robot_params, tuple) or not all(
         isinstance(p, str) and "=" in p for p in c.robot_params
     ):

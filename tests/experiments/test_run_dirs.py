@@ -46,6 +46,7 @@ def _a_different_value(name: str, value):
         "reward": "speed",
         "terrain_knowledge": "local-slope",
         "engine": "mujoco",
+        "init_agent": "runs/flat",
         "learn_planes": "frontal",
         "lateral_range_m": (0.06, 0.16, 0.02),
         "frontal_state_lower": (-0.5, -0.35),
