@@ -558,6 +558,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "trace_decay": args.trace_decay,
         "initial_value": args.initial_value,
         "terrain_knowledge": args.terrain_knowledge,
+        "controller_terrain_knowledge": args.controller_terrain_knowledge,
         "engine": args.engine,
         "init_agent": args.init_agent,
         "learn_planes": args.learn_planes,
@@ -723,6 +724,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "lateral_pushes_max_ns": args.lateral_pushes,
         "speed_command_mps": _speed_range(args.speed_command),
         "engine": args.engine,
+        "controller_terrain_knowledge": args.controller_terrain_knowledge,
     }
 
 
@@ -805,6 +807,15 @@ ENGINE_CHOICES = ("ours", "mujoco")
 
 #: What ``walk --terrain-knowledge`` may name (biped.control.terrain_sense.TERRAIN_KNOWLEDGE).
 TERRAIN_KNOWLEDGE_CHOICES = ("none", "local-slope", "next-step")
+#: What Turkey Walking's tick may know of the ground (biped.control.terrain_sense's
+#: TERRAIN_KNOWLEDGE, spelt out so that the parser is built without importing the physics).
+CONTROLLER_KNOWLEDGE_CHOICES = ("none", "local-slope", "next-step")
+CONTROLLER_KNOWLEDGE_HELP = (
+    "what Turkey Walking's tick knows of every trial's ground (config key "
+    "controller_terrain_knowledge): nothing (default), the slope under each foot (local-slope), "
+    "or also the ground where the swing lands (next-step); the learner's state is unchanged"
+)
+
 #: The ``--terrain`` forms, for the help of every command that takes it.
 TERRAIN_HELP = (
     "the ground: flat (default), slope:RAD (uphill for RAD > 0, |RAD| <= 0.5, from x = 1 m), "
@@ -958,6 +969,10 @@ def build_parser() -> argparse.ArgumentParser:
         "landed foot at every touchdown, a last state component",
     )  # fmt: skip
     learn.add_argument(
+        "--controller-terrain-knowledge", default=None, choices=CONTROLLER_KNOWLEDGE_CHOICES,
+        help=CONTROLLER_KNOWLEDGE_HELP,
+    )  # fmt: skip
+    learn.add_argument(
         "--engine", choices=ENGINE_CHOICES, default=None,
         help="the physics engine the trials walk on: ours (default) or mujoco (MuJoCo's own "
         "contact, parameters derived from our ground; config key engine)",
@@ -1017,6 +1032,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain", default=None, metavar="SPEC",
         help=TERRAIN_HELP + "; drawn for each episode from the evaluation seed); default the "
         "config's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--controller-terrain-knowledge", default=None, choices=CONTROLLER_KNOWLEDGE_CHOICES,
+        help="what Turkey Walking's tick knows of every episode's ground: nothing, local-slope "
+        "or next-step (see biped learn); default the config's",
     )  # fmt: skip
     evaluate.add_argument(
         "--pushes", type=float, default=None, metavar="MAX_NS",

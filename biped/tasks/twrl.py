@@ -632,6 +632,8 @@ class WalkingTask:
             controller = self.controller_3d if controller_3d is None else controller_3d
             controller.params = params
             controller.placement = policy
+            if self.config.controller_terrain_knowledge != "none":
+                controller.set_terrain(conditions.terrain, self.config.controller_terrain_knowledge)
             if start_trial is not None:
                 start_trial(self.start_touchdown(start, params))
             return EpisodePlan(conditions, controller)
@@ -640,12 +642,15 @@ class WalkingTask:
             known_slope = conditions.terrain.slope_rad
             stance_x_m = float(start.q[0]) + observation.landed_ankle_ahead_of_hip_m
             observation = replace(observation, ground_slope_rad=known_slope(stance_x_m))
+        tick_knows = self.config.controller_terrain_knowledge
         controller = TurkeyWalking(
             self.robot,
             params,
             policy,
             control_period_s=self.sim.control_period_s,
             known_slope_rad=known_slope,
+            terrain=conditions.terrain if tick_knows != "none" else None,
+            terrain_knowledge=tick_knows,
         )
         if start_trial is not None:
             start_trial(observation)

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, fields
 
 from biped.control.presets import MAX_SPEED_MPS
+from biped.control.terrain_sense import TERRAIN_KNOWLEDGE as CONTROLLER_TERRAIN_KNOWLEDGE
 from biped.dynamics.mujoco_engine import ENGINES
 from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import APPROXIMATORS
@@ -199,7 +200,16 @@ class TWRLConfig:
         What the robot knows of the ground (:data:`~biped.tasks.observation.TERRAIN_KNOWLEDGE`):
         "none" (the default, the seed's: heights from the stance foot, nothing more), or
         "local-slope": the slope under the landed ankle at every touchdown, a last state
-        component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres).
+        component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres). The
+        learner's knowledge; the controller's tick is ``controller_terrain_knowledge``.
+    controller_terrain_knowledge : str
+        What Turkey Walking's tick knows of the ground of every trial
+        (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`): "none" (the default, the
+        seed's), "local-slope" (the slope under each foot: the height set point above the ground
+        under the hip, the swing ending on the slope with the sole pitched to it, the stance
+        ankle's centre-of-pressure bound in the sole's frame) or "next-step" (also the ground
+        where the swing lands and under its way: it clears a riser and reaches down a step).
+        The learner's state does not change with it. M2's tick reads it once its kernel does.
     slope_tile_width_rad : float
         With "local-slope": the CMAC's tile width along the slope (rad), > 0.
     engine : str
@@ -288,6 +298,7 @@ class TWRLConfig:
     reward: str = "seed"
     speed_error_weight_per_mps: float = 1.0
     terrain_knowledge: str = "none"
+    controller_terrain_knowledge: str = "none"
     slope_tile_width_rad: float = 0.1
     engine: str = "ours"
     init_agent: str = ""
@@ -367,6 +378,12 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("approximator", f"must be one of {', '.join(APPROXIMATORS)}", c.approximator)
     if c.reward not in REWARDS:
         _fail("reward", f"must be one of {', '.join(REWARDS)}", c.reward)
+    if c.controller_terrain_knowledge not in CONTROLLER_TERRAIN_KNOWLEDGE:
+        _fail(
+            "controller_terrain_knowledge",
+            f"must be one of {', '.join(CONTROLLER_TERRAIN_KNOWLEDGE)}",
+            c.controller_terrain_knowledge,
+        )
     if c.terrain_knowledge not in TERRAIN_KNOWLEDGE:
         _fail(
             "terrain_knowledge", f"must be one of {', '.join(TERRAIN_KNOWLEDGE)}",

@@ -1,0 +1,37 @@
+"""The learning task's controller knows the trial's ground as its config says
+(``controller_terrain_knowledge``): the same walk as without, unless the tick is told."""
+
+import numpy as np
+import pytest
+
+from biped.cli import CONTROLLER_KNOWLEDGE_CHOICES
+from biped.control.terrain_sense import TERRAIN_KNOWLEDGE
+from biped.tasks.evaluate import baseline_policy
+from biped.tasks.twrl import WalkingTask
+from biped.tasks.twrl_config import TWRLConfig
+
+
+def test_the_command_lines_choices_are_the_controllers():
+    assert CONTROLLER_KNOWLEDGE_CHOICES == TERRAIN_KNOWLEDGE
+
+
+def test_an_unknown_knowledge_is_refused_with_the_choices():
+    with pytest.raises(ValueError, match="controller_terrain_knowledge must be one of none, "
+                       "local-slope, next-step"):  # fmt: skip
+        TWRLConfig(controller_terrain_knowledge="map")
+
+
+def test_raibert_climbs_stairs_in_the_task_only_when_the_tick_knows_the_next_step():
+    """5 cm stairs of 0.3 m treads, 30 s: blind, Raibert's placement stops on the stairs within
+    10 s; knowing where the swing lands (the trial's own drawn ground), it walks them."""
+    config = TWRLConfig(terrain="stairs:0.05:0.3", success_walk_s=30.0)
+    walks = {}
+    for knowledge in ("none", "next-step"):
+        known = config.replace(controller_terrain_knowledge=knowledge)
+        episode = WalkingTask(known).run_episode(
+            baseline_policy("raibert", known), np.random.default_rng(0)
+        )
+        walks[knowledge] = episode
+    assert walks["none"].failure is not None and walks["none"].walk_s < 10.0
+    assert walks["next-step"].failure is None
+    assert walks["next-step"].distance_m > 10.0
