@@ -75,7 +75,9 @@ def evaluate_target(
     config = config.replace(robot_params=merge_params(config.robot_params, params), **changes)
     started = time.perf_counter()
     if batch is None:
-        batch = DEFAULT_BATCH if config.engine == "ours" else 1
+        # The batched controller knows nothing of the terrain: a knowing tick walks alone.
+        blind = config.controller_terrain_knowledge == "none"
+        batch = DEFAULT_BATCH if config.engine == "ours" and blind else 1
     result = evaluate(config, source, episodes=episodes, seed=seed, workers=workers, batch=batch)
     rows = result.pop("rows")
     result.update(
