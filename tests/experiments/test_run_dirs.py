@@ -47,6 +47,7 @@ def _a_different_value(name: str, value):
         "terrain_knowledge": "local-slope",
         "engine": "mujoco",
         "init_agent": "runs/flat",
+        "controller_terrain_knowledge": "next-step",
         "learn_planes": "frontal",
         "lateral_range_m": (0.06, 0.16, 0.02),
         "frontal_state_lower": (-0.5, -0.35),
