@@ -48,6 +48,7 @@ def _a_different_value(name: str, value):
         "engine": "mujoco",
         "init_agent": "runs/flat",
         "controller_terrain_knowledge": "next-step",
+        "initial_value": -0.5,
         "learn_planes": "frontal",
         "lateral_range_m": (0.06, 0.16, 0.02),
         "frontal_state_lower": (-0.5, -0.35),
