@@ -19,8 +19,18 @@ times the steps alone. Fields:
   leaves out the time the process waited for a core: steadier on a loaded machine (with
   ``--threads`` > 1 it misses the other threads' work).
 
+``closed-loop`` rows: N episodes of ``--walk-s`` (the default task's fixed start, Raibert's
+rule) walked in lockstep by :class:`~biped.tasks.batch_walk.BatchEpisodes` (the batch
+simulator and the batched Turkey Walking tick, the failure checks included), against one
+episode walked alone by ``WalkingTask.run_episode``: ``us_per_robot_step`` and ``us_per_step``
+per physics step of one robot, ``floor_us_per_step`` as above, ``speedup`` (median over
+``--loop-blocks`` alternating blocks). Then ``biped evaluate``'s 20 episodes of 100 s on 2
+processes, unbatched and batched: ``evaluate_20_episodes_wall_s``,
+``evaluate_20_episodes_batched_wall_s`` (and whether the two walked the same episodes).
+
 Run: ``python benchmarks/bench_batch.py [--blocks N] [--periods N] [--sizes 1,8,32,128]
-[--kinds physics] [--threads 1]``. Numbers from a loaded machine scatter; rerun idle.
+[--kinds physics,closed-loop] [--threads 1] [--walk-s 1] [--evaluate-batch 32]``. Numbers
+from a loaded machine scatter; rerun idle.
 """
 
 from __future__ import annotations
@@ -39,7 +49,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_dynamics import STEPS_PER_CALL, OurStanding, time_floor  # noqa: E402
 
 from biped.dynamics import DEFAULT_DT_S, BatchSimulator  # noqa: E402
+from biped.experiments.evaluate_command import DEFAULT_BATCH  # noqa: E402
 from biped.robots import Robot, make_robot  # noqa: E402
+from biped.tasks.batch_walk import BatchEpisodes, EpisodeJob  # noqa: E402
+from biped.tasks.evaluate import baseline_policy, evaluate  # noqa: E402
+from biped.tasks.twrl import WalkingTask  # noqa: E402
+from biped.tasks.twrl_config import TWRLConfig, task_defaults  # noqa: E402
 
 ROBOTS = ("spring-flamingo", "m2")
 ABA_ENGINES = ("numba", "pinocchio")
@@ -117,9 +132,93 @@ def physics_row(robot: Robot, n_robots: int, args: argparse.Namespace) -> dict:
     }
 
 
+#: The closed loop's walk: the default task's fixed start, Raibert's rule (walks both robots).
+CLOSED_LOOP_POLICY = "raibert"
+
+
+def _closed_loop_task(robot: Robot, walk_s: float) -> WalkingTask:
+    return WalkingTask(task_defaults(robot.name).replace(success_walk_s=walk_s))
+
+
+def closed_loop_row(robot: Robot, n_robots: int, args: argparse.Namespace) -> dict:
+    """The closed loop, physics and controller: N episodes of ``--walk-s`` in lockstep
+    (:class:`~biped.tasks.batch_walk.BatchEpisodes`) against one episode walked alone
+    (:meth:`~biped.tasks.twrl.WalkingTask.run_episode`), per robot and physics step."""
+    task = _closed_loop_task(robot, args.walk_s)
+    policy = baseline_policy(CLOSED_LOOP_POLICY, task.config)
+    steps = int(round(args.walk_s / task.sim.dt_s))
+    episodes = BatchEpisodes(task, n_robots)
+
+    def batched() -> float:
+        jobs = [EpisodeJob(i, policy, np.random.default_rng(0)) for i in range(n_robots)]
+        t0 = time.perf_counter()
+        done = episodes.run(jobs)
+        wall = time.perf_counter() - t0
+        if any(e.failure is not None for e in done.values()):
+            raise RuntimeError(f"{robot.name}: a closed-loop episode fell; the timing is off")
+        return wall / (n_robots * steps) * 1e6
+
+    def single() -> float:
+        t0 = time.perf_counter()
+        task.run_episode(policy, np.random.default_rng(0))
+        return (time.perf_counter() - t0) / steps * 1e6
+
+    batched(), single()  # compile and warm up
+    q, v = task.start(np.random.default_rng(0)).q, task.start(np.random.default_rng(0)).v
+    times: dict[str, list[float]] = {"batched": [], "single": [], "floor": []}
+    for _ in range(args.loop_blocks):
+        times["single"].append(single())
+        times["batched"].append(batched())
+        times["floor"].append(time_floor(robot, q, v, steps)[0])
+    ratio = np.array(times["single"]) / np.array(times["batched"])
+    return {
+        "kind": "closed-loop",
+        "robot": robot.name,
+        "n_robots": n_robots,
+        "walk_s": args.walk_s,
+        "us_per_robot_step": _median(times["batched"]),
+        "us_per_step": _median(times["single"]),
+        "floor_us_per_step": _median(times["floor"]),
+        "speedup": _median(list(ratio)),
+        "single_ratio_to_floor": _median(list(np.array(times["single"]) / times["floor"])),
+    }
+
+
+#: The timed evaluation: ``biped evaluate`` of 20 episodes of 100 s, Raibert's rule from random
+#: starts, evaluation seed 0, on 2 processes (bench_learning's), unbatched and batched.
+EVALUATION_WORKERS = 2
+
+
+def evaluation_figures(batch: int) -> dict:
+    """Wall seconds of the timed evaluation unbatched and in lockstep ``batch`` at a time; the
+    two must agree episode by episode (success and walk time)."""
+    config = TWRLConfig(random_start=True)
+    results, walls = {}, {}
+    for name, size in (("unbatched", 1), ("batched", batch)):
+        t0 = time.perf_counter()
+        results[name] = evaluate(
+            config, "raibert", episodes=20, seed=0, workers=EVALUATION_WORKERS, batch=size
+        )
+        walls[name] = round(time.perf_counter() - t0, 2)
+    same = all(
+        results["batched"][key] == results["unbatched"][key]
+        for key in ("walk_s_per_episode", "success_rate")
+    )
+    return {
+        "evaluate_20_episodes_wall_s": walls["unbatched"],
+        "evaluate_20_episodes_batched_wall_s": walls["batched"],
+        "evaluate_batch": batch,
+        "evaluate_workers": EVALUATION_WORKERS,
+        "evaluate_sim_s": round(sum(results["unbatched"]["walk_s_per_episode"]), 1),
+        "evaluate_speedup": round(walls["unbatched"] / walls["batched"], 2),
+        "evaluate_same_episodes": same,
+    }
+
+
 #: The row kinds, by name: each a function (robot, n_robots, args) -> dict.
 ROW_KINDS: dict[str, Callable[[Robot, int, argparse.Namespace], dict]] = {
     "physics": physics_row,
+    "closed-loop": closed_loop_row,
 }
 
 
@@ -133,6 +232,12 @@ def main(argv: list[str] | None = None) -> None:
         "--kinds", default=",".join(ROW_KINDS), help=f"row kinds of {', '.join(ROW_KINDS)}"
     )
     parser.add_argument("--threads", type=int, default=1, help="threads of pin.abaInParallel")
+    parser.add_argument("--walk-s", type=float, default=1.0, help="closed-loop episode (s)")
+    parser.add_argument("--loop-blocks", type=int, default=3, help="closed-loop blocks (median)")
+    parser.add_argument(
+        "--evaluate-batch", type=int, default=DEFAULT_BATCH,
+        help="time biped evaluate (20 x 100 s) unbatched and at this batch; 0 skips it",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     sizes = [int(n) for n in args.sizes.split(",")]
     rows = []
@@ -141,7 +246,10 @@ def main(argv: list[str] | None = None) -> None:
             robot = make_robot(name)
             for n in sizes:
                 rows.append(ROW_KINDS[kind](robot, n, args))
-    print(json.dumps({"benchmark": "batch", "dt_s": DEFAULT_DT_S, "rows": rows}, indent=2))
+    report = {"benchmark": "batch", "dt_s": DEFAULT_DT_S, "rows": rows}
+    if args.evaluate_batch > 0:
+        report.update(evaluation_figures(args.evaluate_batch))
+    print(json.dumps(report, indent=2))
 
 
 if __name__ == "__main__":

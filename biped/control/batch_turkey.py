@@ -48,11 +48,13 @@ def planar_batch_tick(
     out: np.ndarray,
     event: np.ndarray,
     ground: np.ndarray,
-) -> None:
+) -> int:
     """:func:`~biped.control.turkey_kernel.turkey_tick` of every active slot ``i``, at its own
-    time ``t_s[i]`` on its own row of each stack; the landed leg (or -1) into ``event[i]``.
+    time ``t_s[i]`` on its own row of each stack; the landed leg (or -1) into ``event[i]``;
+    returns how many slots landed.
     ``ground``: the terrain's (2, n) knots, one for all slots (unread: a batched controller
     knows nothing of the terrain, see :meth:`BatchTurkeyWalking.attach`)."""
+    events = 0
     for i in range(t_s.shape[0]):
         if active[i]:
             event[i] = turkey_kernel.turkey_tick(
@@ -70,6 +72,9 @@ def planar_batch_tick(
             )
         else:
             event[i] = NO_EVENT
+        if event[i] >= 0:
+            events += 1
+    return events
 
 
 @numba.njit(cache=True)
@@ -83,10 +88,11 @@ def spatial_batch_tick(
     state_bytes: np.ndarray,
     event: np.ndarray,
     ground: np.ndarray,
-) -> None:
+) -> int:
     """:func:`~biped.control.turkey3d_kernel.tick` of every active slot ``i`` on row ``i`` of
     the (N, record size) byte stacks; its event (or -1) into ``event[i]``; ``ground`` as in
-    :func:`planar_batch_tick`."""
+    :func:`planar_batch_tick`; returns how many slots had an event."""
+    events = 0
     for i in range(t_s.shape[0]):
         if active[i]:
             event[i] = turkey3d_kernel.tick(
@@ -94,6 +100,9 @@ def spatial_batch_tick(
             )
         else:
             event[i] = NO_EVENT
+        if event[i] >= 0:
+            events += 1
+    return events
 
 
 class BatchTurkeyWalking:
@@ -126,6 +135,7 @@ class BatchTurkeyWalking:
         self._active = np.zeros(n_slots, dtype=np.uint8)
         self._one_call = np.zeros(n_slots, dtype=np.uint8)
         self.event = np.full(n_slots, NO_EVENT, dtype=np.int64)
+        self._python_slots: list[int] = []
         self._ground = ground_knots(None)
         if self.planar:
             k = turkey_kernel
@@ -173,6 +183,18 @@ class BatchTurkeyWalking:
             controller.move_kernel_records(self._P[slot : slot + 1], self._S[slot : slot + 1])
         self.controllers[slot] = controller
         self._active[slot] = 1
+        self.refresh(slot)
+
+    def refresh(self, slot: int) -> None:
+        """Whether ``slot``'s M2 controller ticks in the batch's call or, its policy needing
+        Python every tick, by its own :meth:`control`: read at :meth:`attach`, and again here
+        (call it after giving an attached controller another placement policy)."""
+        controller = self.controllers[slot]
+        one_call = controller is not None and (self.planar or controller.ticks_in_one_call)
+        self._one_call[slot] = one_call
+        self._python_slots = [
+            i for i, c in enumerate(self.controllers) if c is not None and not self._one_call[i]
+        ]
 
     def detach(self, slot: int) -> None:
         """Empty ``slot``; its controller gets its kernel state back in arrays of its own."""
@@ -186,6 +208,7 @@ class BatchTurkeyWalking:
             controller.move_kernel_records(*(r.copy() for r in controller.kernel_records()))
         self.controllers[slot] = None
         self._active[slot] = 0
+        self.refresh(slot)
 
     def control(
         self, t_s: np.ndarray, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
@@ -195,23 +218,23 @@ class BatchTurkeyWalking:
         :attr:`tau_nm` (N, n_act), each row what ``controllers[i].control`` would return."""
         event = self.event
         if self.planar:
-            planar_batch_tick(
+            landed = planar_batch_tick(
                 t_s, self._active, q, v, point_force_n, self._fp, self._ip, self._st,
                 self._ist, self.tau_nm, self._out, event, self._ground,
             )  # fmt: skip
-            for i in np.flatnonzero(event >= 0).tolist():
-                self.controllers[i].after_kernel_touchdown(float(t_s[i]), q[i], v[i])
+            if landed:
+                for i in np.flatnonzero(event >= 0).tolist():
+                    self.controllers[i].after_kernel_touchdown(float(t_s[i]), q[i], v[i])
             return self.tau_nm
+        events = spatial_batch_tick(
+            t_s, self._one_call, q, v, point_force_n, self._P_bytes, self._S_bytes, event,
+            self._ground,
+        )  # fmt: skip
+        if events:
+            for i in np.flatnonzero(event >= 0).tolist():
+                self.controllers[i].after_kernel_event(float(t_s[i]), q[i], v[i], int(event[i]))
         # An M2 slot whose policy needs Python each tick runs its own control, outside.
-        one_call = self._one_call
-        for i, controller in enumerate(self.controllers):
-            one_call[i] = controller is not None and controller.ticks_in_one_call
-        spatial_batch_tick(
-            t_s, one_call, q, v, point_force_n, self._P_bytes, self._S_bytes, event, self._ground
-        )
-        for i in np.flatnonzero(event >= 0).tolist():
-            self.controllers[i].after_kernel_event(float(t_s[i]), q[i], v[i], int(event[i]))
-        for i in np.flatnonzero(self._active > one_call).tolist():
+        for i in self._python_slots:
             self.controllers[i].control(float(t_s[i]), q[i], v[i], point_force_n[i])
         return self.tau_nm
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from biped.control.batch_turkey import BatchTurkeyWalking
@@ -30,7 +31,7 @@ from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
 from biped.dynamics.simulator_stack import SimulatorStack
-from biped.tasks.failure import BatchMeanSpeed, Failure
+from biped.tasks.failure import BatchMeanSpeed, Failure, ring_mean_update
 from biped.tasks.twrl import CHECK_EVERY_TICKS, Episode, WalkingTask
 
 #: The physics of a batch: ``"batch"`` (one BatchSimulator) or ``"stack"`` (single simulators).
@@ -135,6 +136,18 @@ class BatchEpisodes:
         self._active = np.zeros(n_slots, dtype=bool)
         self._steps_seen = np.zeros(n_slots, dtype=np.int64)
         self._last_touchdown_s = np.zeros(n_slots)
+        self._t_s = np.zeros(n_slots)
+        self._code = np.zeros(n_slots, dtype=np.int64)
+        self._speed = np.zeros(n_slots)
+        self._lateral = np.zeros(n_slots)
+        check = self._checks[0]
+        lateral = (check.lateral_low_mps, check.lateral_high_mps) if task.spatial else (0.0, 0.0)
+        self._window = np.array([check.low_mps, check.high_mps, *lateral])
+        self._lateral_ring = (
+            self.lateral_speed.ring
+            if self.lateral_speed is not None
+            else (np.zeros((n_slots, 1)), np.zeros(n_slots, dtype=np.int64))
+        )
 
     # -- a slot's episode ----------------------------------------------------------------------
 
@@ -174,6 +187,7 @@ class BatchEpisodes:
     def _end(self, slot: int, walk_s: float, failure: Failure | None) -> tuple[object, Episode]:
         """The slot's episode as :meth:`WalkingTask.run_episode` returns it; the slot empties."""
         self._active[slot] = False
+        self._ended += 1
         self.sim.freeze(slot)
         plan = self._plans[slot]
         controller = plan.controller
@@ -217,28 +231,32 @@ class BatchEpisodes:
                 on_episode(key, episode)
 
         exhausted = False
+        self._ended = 1  # (slots to fill: look for them)
         while True:
-            if not exhausted:
+            if self._ended and not exhausted:
+                self._ended = 0
                 for slot in np.flatnonzero(~self._active).tolist():
                     job = next(pending, None)
                     if job is None:
                         exhausted = True
                         break
                     self._begin(slot, job)
-            if not self._active.any():
+                if not self._active.any():
+                    return done
+            elif self._ended and not self._active.any():
                 return done
             self._tick_all(finish)
 
     def _tick_all(self, finish: Callable[[int, float, Failure | None], None]) -> None:
         """One control tick of every active slot (:meth:`WalkingTask._walk`'s body)."""
-        period, active, tick = self.period_s, self._active, self._tick
-        for slot in np.flatnonzero(active & (tick == self._change_tick)).tolist():
-            self.controllers.controllers[slot].set_desired_speed(float(self._change_mps[slot]))
-            changes = self._changes[slot]
-            self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
+        period, active, tick, t_s = self.period_s, self._active, self._tick, self._t_s
+        if tick_times(active, tick, self._change_tick, period, t_s):
+            for slot in np.flatnonzero(active & (tick == self._change_tick)).tolist():
+                self.controllers.controllers[slot].set_desired_speed(float(self._change_mps[slot]))
+                changes = self._changes[slot]
+                self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
         sensors = self.sim.batch_sensors
-        tau = self.controllers.control(tick * period, sensors.q, sensors.v, sensors.point_force_n)
-        ended = np.zeros(self.n_slots, dtype=bool)
+        tau = self.controllers.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
         try:
             sensors = self.sim.step(tau)
         except SimulationDiverged as exc:
@@ -247,37 +265,109 @@ class BatchEpisodes:
                 reason = errors[slot].reason if slot in errors else _slot_reason(exc, slot)
                 t = (int(tick[slot]) + 1) * period
                 finish(slot, t, Failure("fall", f"simulation diverged: {reason}"))
-                ended[slot] = True
             sensors = self.sim.batch_sensors
-        check = self._checks[0]
-        low, high = check.low_mps, check.high_mps
-        speed = self.mean_speed.update(sensors.q[:, 0])
-        live = active & ~ended
-        for slot in np.flatnonzero(live & ~((low < speed) & (speed < high))).tolist():
-            t = (int(tick[slot]) + 1) * period
-            finish(slot, t, self._checks[slot].speed(float(speed[slot])))
-            live[slot] = False
-        if self.lateral_speed is not None:
-            vy = self.lateral_speed.update(sensors.q[:, 1])
-            low, high = check.lateral_low_mps, check.lateral_high_mps
-            for slot in np.flatnonzero(live & ~((low < vy) & (vy < high))).tolist():
-                t = (int(tick[slot]) + 1) * period
-                finish(slot, t, self._checks[slot].lateral_speed(float(vy[slot])))
-                live[slot] = False
-        for slot in np.flatnonzero(live & (tick % CHECK_EVERY_TICKS == 0)).tolist():
-            t = (int(tick[slot]) + 1) * period
-            steps = self.controllers.controllers[slot].steps
-            if steps != self._steps_seen[slot]:
-                self._steps_seen[slot], self._last_touchdown_s[slot] = steps, t
-            failure = self._checks[slot].periodic(
-                self.sim.sensors(slot), t, float(self._last_touchdown_s[slot])
-            )
-            if failure is not None:
-                finish(slot, t, failure)
-                live[slot] = False
-        tick[live] += 1
-        for slot in np.flatnonzero(live & (tick == self.n_ticks)).tolist():
-            finish(slot, self.n_ticks * period, None)
+        code, speed, lateral = self._code, self._speed, self._lateral
+        events = lockstep_checks(
+            active, tick, sensors.q, *self.mean_speed.ring, *self._lateral_ring,
+            self.mean_speed.window_s, self._window, self.lateral_speed is not None,
+            CHECK_EVERY_TICKS, self.n_ticks, code, speed, lateral,
+        )  # fmt: skip
+        if not events:
+            return
+        for slot in np.flatnonzero(code).tolist():
+            c = int(code[slot])
+            if c == SPEED_OUT:
+                finish(slot, (int(tick[slot]) + 1) * period, self._checks[slot].speed(speed[slot]))
+                continue
+            if c == LATERAL_OUT:
+                failure = self._checks[slot].lateral_speed(lateral[slot])
+                finish(slot, (int(tick[slot]) + 1) * period, failure)
+                continue
+            if c & CHECK_DUE:
+                t = int(tick[slot]) * period  # (the tick already advanced)
+                steps = self.controllers.controllers[slot].steps
+                if steps != self._steps_seen[slot]:
+                    self._steps_seen[slot], self._last_touchdown_s[slot] = steps, t
+                failure = self._checks[slot].periodic(
+                    self.sim.sensors(slot), t, float(self._last_touchdown_s[slot])
+                )
+                if failure is not None:
+                    finish(slot, t, failure)
+                    continue
+            if c & WALKED:
+                finish(slot, self.n_ticks * period, None)
+
+
+#: :func:`lockstep_checks`' codes: the mean speed (or the lateral one) out of its window (the
+#: tick not advanced); bits of a tick that advanced: the periodic checks are due, the walk is
+#: done.
+SPEED_OUT, LATERAL_OUT, CHECK_DUE, WALKED = 1, 2, 4, 8
+
+
+@numba.njit(cache=True)
+def tick_times(
+    active: np.ndarray, tick: np.ndarray, change_tick: np.ndarray, period_s: float, t_s: np.ndarray
+) -> int:
+    """Each slot's time ``tick * period_s`` into ``t_s``; returns how many active slots have a
+    speed command due this tick."""
+    due = 0
+    for i in range(tick.shape[0]):
+        t_s[i] = tick[i] * period_s
+        if active[i] and tick[i] == change_tick[i]:
+            due += 1
+    return due
+
+
+@numba.njit(cache=True)
+def lockstep_checks(
+    active: np.ndarray,
+    tick: np.ndarray,
+    q: np.ndarray,
+    ring_x: np.ndarray,
+    index_x: np.ndarray,
+    ring_y: np.ndarray,
+    index_y: np.ndarray,
+    window_s: float,
+    bounds: np.ndarray,
+    lateral: bool,
+    check_every: int,
+    n_ticks: int,
+    code: np.ndarray,
+    speed: np.ndarray,
+    lateral_speed: np.ndarray,
+) -> int:
+    """After a physics period: each active slot's mean speeds updated
+    (:func:`~biped.tasks.failure.ring_mean_update`, the hip's x and, when ``lateral``, its y)
+    and tested against ``bounds`` (low, high, lateral low, lateral high; open windows); a slot
+    whose speeds pass advances its tick and is flagged when its periodic checks are due (its
+    tick before advancing a multiple of ``check_every``) or its walk is done. Returns how many
+    slots have a code."""
+    events = 0
+    for i in range(tick.shape[0]):
+        code[i] = 0
+        if not active[i]:
+            continue
+        v = ring_mean_update(ring_x[i], index_x, i, q[i, 0], window_s)
+        speed[i] = v
+        if not (bounds[0] < v < bounds[1]):
+            code[i] = SPEED_OUT
+            events += 1
+            continue
+        if lateral:
+            vy = ring_mean_update(ring_y[i], index_y, i, q[i, 1], window_s)
+            lateral_speed[i] = vy
+            if not (bounds[2] < vy < bounds[3]):
+                code[i] = LATERAL_OUT
+                events += 1
+                continue
+        c = CHECK_DUE if tick[i] % check_every == 0 else 0
+        tick[i] += 1
+        if tick[i] == n_ticks:
+            c |= WALKED
+        if c:
+            code[i] = c
+            events += 1
+    return events
 
 
 def _slot_reason(exc: SimulationDiverged, slot: int) -> str:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from biped.control.spatial_leg import base_rpy
@@ -187,7 +188,6 @@ class BatchMeanSpeed:
         self._back = np.arange(self.n - 1, -1, -1) * (self.window_s / self.n)
         self._x = np.zeros((n_rows, self.n))
         self._i = np.zeros(n_rows, dtype=np.int64)
-        self._rows = np.arange(n_rows)
 
     def reset(self, row: int, x_m: float, speed_mps: float) -> None:
         """Row ``row`` starts a new walk (:meth:`MeanSpeed.reset`)."""
@@ -196,12 +196,26 @@ class BatchMeanSpeed:
 
     def update(self, x_m: np.ndarray) -> np.ndarray:
         """Record every row's hip position (N,) of this tick; return the (N,) mean speeds."""
-        rows, i = self._rows, self._i
-        mean = (x_m - self._x[rows, i]) / self.window_s
-        self._x[rows, i] = x_m
-        i += 1
-        i[i == self.n] = 0
+        mean = np.empty(len(self._i))
+        for row in range(len(self._i)):
+            mean[row] = ring_mean_update(self._x[row], self._i, row, float(x_m[row]), self.window_s)
         return mean
+
+    @property
+    def ring(self) -> tuple[np.ndarray, np.ndarray]:
+        """The (N, n) positions and the (N,) next index, for a compiled caller of
+        :func:`ring_mean_update`."""
+        return self._x, self._i
+
+
+@numba.njit(cache=True)
+def ring_mean_update(ring: np.ndarray, index: np.ndarray, row: int, x_m: float, window_s: float):
+    """:meth:`MeanSpeed.update` of one ring (``ring``, its next index ``index[row]``)."""
+    i = index[row]
+    mean = (x_m - ring[i]) / window_s
+    ring[i] = x_m
+    index[row] = i + 1 if i + 1 < ring.shape[0] else 0
+    return mean
 
 
 class FailureCheck3D:
