@@ -29,6 +29,13 @@ every 0.02 m, a robot that knows the slope under its landed foot (``terrain_know
 study's knowing robot and changes when learning stops: at the first trial that walks 100 s
 (``success_trials = 1``, the seed's rule) or at three in a row.
 
+Issue 12's terrain studies, from the defaults (fixed start, ankle control): ``terrain-slopes``
+on random slopes up to 0.15 rad, blind or with Turkey Walking's tick knowing the slope under
+each foot (``controller_terrain_knowledge``); ``terrain-stairs`` on courses of flights up and
+down (rises 3 to 8 cm, treads 0.25 to 0.4 m), blind or with the tick knowing the next step, and
+on stairs up with it; ``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from
+the flat-ground agent :data:`FLAT_AGENT` (``init_agent``).
+
 Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes on the trunk of
 up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
 the speed reward), both from the fixed start with the ankle control;
@@ -106,6 +113,16 @@ def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[s
 
 PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "resolution", "generality")
 
+#: Issue 12's random slopes (rad) and stairs: rises 3 to 8 cm, treads 0.25 to 0.4 m, drawn per
+#: flight of a course of flights up and down, or per staircase up.
+TERRAIN_MAX_SLOPE_RAD = 0.15
+STAIRS_UP_AND_DOWN = "random-stairs:0.03..0.08:0.25..0.4"
+STAIRS_UP = "stairs:0.03..0.08:0.25..0.4"
+#: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
+#: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
+#: spring-flamingo --out DIR`` writes (a test checks that it still does).
+FLAT_AGENT = "docs/results-data/agents/spring-flamingo-flat-seed0/checkpoint.npz"
+
 #: The studies of what makes the learner use its state: the base of each.
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
@@ -135,6 +152,9 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
         "terrain_knowledge": "local-slope",
     },
+    "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
+    "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
+    "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -156,6 +176,21 @@ STUDY_CHANGES = {
             "5 validation courses, 4 needed",
             {"validation_courses": 5, "validation_min_success": 0.8},
         ),
+    ),
+    "terrain-slopes": (
+        ("blind", {}),
+        ("the tick knows the slope", {"controller_terrain_knowledge": "local-slope"}),
+    ),
+    "terrain-stairs": (
+        ("up and down, blind", {}),
+        ("up and down, the tick knows the next step",
+         {"controller_terrain_knowledge": "next-step"}),
+        ("up, the tick knows the next step",
+         {"terrain": STAIRS_UP, "controller_terrain_knowledge": "next-step"}),
+    ),  # fmt: skip
+    "init-agent-slopes": (
+        ("from zero knowledge", {}),
+        ("from the flat agent", {"init_agent": FLAT_AGENT}),
     ),
 }
 

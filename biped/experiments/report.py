@@ -62,6 +62,13 @@ TITLES = {
     "stopping-slopes": "When learning stops: the first 100 s success, or three in a row; random "
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m",
+    "terrain-slopes": "Random slopes up to 0.15 rad (issue 12): blind, or Turkey Walking's tick "
+    "knowing the slope under each foot; fixed start, ankle control",
+    "terrain-stairs": "Stairs (issue 12): courses of flights up and down (rises 3 to 8 cm, treads "
+    "0.25 to 0.4 m, drawn per flight), blind or the tick knowing the next step; and stairs up "
+    "(one rise and tread drawn per course) with it; fixed start, ankle control",
+    "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
+    "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
 }
 
 
@@ -199,6 +206,8 @@ def _verdicts(runs: Path) -> list[str]:
                         "median": v["held_out"]["success_rate_median"],
                         "runs": len(v["held_out"]["success_rate"]),
                         "raibert": v["baselines"]["raibert"]["success_rate"],
+                        "capture_point": v["baselines"]["capture_point"]["success_rate"],
+                        "best_constant": v["baselines"]["best_constant"]["success_rate"],
                     }
     bars = [
         (
@@ -253,6 +262,7 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
                 f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
             )
+    lines += _terrain_verdicts(runs, found, held_out)
     for study in SPEED_STUDIES:
         tracking = runs / study / SPEED_TRACKING_FILE
         if not tracking.exists():
@@ -271,6 +281,46 @@ def _verdicts(runs: Path) -> list[str]:
             f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
         )
     return [*lines, ""]
+
+
+#: Issue 12's terrain studies, each with what its bar asks.
+TERRAIN_BARS = {
+    "terrain-slopes": "Spring Flamingo on random slopes up to 0.15 rad",
+    "terrain-stairs": "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)",
+}
+
+
+def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
+    """Issue 12's bars: the learned policies walk 100 s on at least 80 % of held-out courses
+    (median over seeds), beside the baselines on the same courses; and what a flat agent saves.
+    A study that has not been run is listed as not run."""
+    lines = []
+    for study, text in TERRAIN_BARS.items():
+        bar = f"{text}: the learned policies walk 100 s on at least 80 % of held-out courses"
+        keys = [key for key in held_out if key[0] == study]
+        if not keys:
+            lines.append(f"| {bar} | not run | - |")
+        for key in keys:
+            h = held_out[key]
+            lines.append(
+                f"| {bar}: *{key[1]}* | median {_rate(h['median'])} over {h['runs']} seeds "
+                f"(Raibert {_rate(h['raibert'])}, capture point {_rate(h['capture_point'])}, best "
+                f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'} |"
+            )
+    zero = found.get(("init-agent-slopes", "from zero knowledge"))
+    flat = found.get(("init-agent-slopes", "from the flat agent"))
+    bar = "learning from the flat agent (`--init-agent`) needs fewer trials on 0.15 rad slopes"
+    if zero is None or flat is None:
+        lines.append(f"| {bar} | not run | - |")
+    else:
+        saved = flat["trials_median"] < zero["trials_median"]
+        lines.append(
+            f"| {bar} | median {_number(flat['trials_median'], 1)} trials (worst "
+            f"{_number(flat['trials_max'])}) against {_number(zero['trials_median'], 1)} "
+            f"(worst {_number(zero['trials_max'])}) from zero knowledge, {flat['runs']} seeds "
+            f"| {'yes' if saved else 'no'} |"
+        )
+    return lines
 
 
 def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str]:

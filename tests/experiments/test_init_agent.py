@@ -3,6 +3,7 @@ checks that the agent fits, bit-for-bit runs, resumes that do not read it again,
 it saves on a slope."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ import pytest
 from biped.cli import main
 from biped.experiments.checkpoint import Checkpoint, load_checkpoint, save_checkpoint
 from biped.experiments.init_agent import initial_learners, start_progress
+from biped.experiments.protocols import FLAT_AGENT
 from biped.experiments.run import run_learning
 from biped.experiments.run_dir import config_hash
 from biped.learning import QLearner
@@ -172,3 +174,16 @@ def test_learn_takes_init_agent_from_the_command_line(tmp_path, flat_agent, caps
     with pytest.raises(SystemExit):
         main(["learn", "--resume", str(out), "--init-agent", str(flat_agent)])
     assert "give no other settings" in capsys.readouterr().err
+
+
+def test_the_flat_agent_of_the_init_agent_study_is_seed_0_of_the_defaults(tmp_path):
+    """``init-agent-slopes`` starts from a file in the repository: it must be what the code
+    learns, so that the study's runs come back bit for bit."""
+    run_learning(TWRLConfig(), 0, tmp_path / "flat")
+    fresh = load_checkpoint(tmp_path / "flat" / "checkpoint.npz")
+    stored = load_checkpoint(Path(__file__).resolve().parents[2] / FLAT_AGENT)
+    assert stored.config == TWRLConfig() and stored.seed == 0
+    assert [r.walk_s for r in stored.progress.records] == [r.walk_s for r in fresh.progress.records]
+    assert np.array_equal(
+        stored.progress.learner.approximator.weights, fresh.progress.learner.approximator.weights
+    )
