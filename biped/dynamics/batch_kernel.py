@@ -31,15 +31,49 @@ import numpy as np
 from biped.dynamics.aba_kernel import aba
 from biped.dynamics.step_kernel import (
     ACTUATE,
+    EXTERNAL,
+    EXTERNAL_COLUMNS,
     INTEGRATE,
+    MAX_EXTERNAL_FORCES,
     OK,
     PASSIVE,
+    POINT_COLUMNS,
     actuate_kernel,
     physics_kernel,
 )
 
+#: External forces one robot may have scheduled (not yet ended) at one time.
+MAX_SCHEDULED = 16
+
 _HELD = INTEGRATE | PASSIVE | ACTUATE
 _LAST = INTEGRATE | PASSIVE
+
+
+@numba.njit(cache=True, inline="always")
+def _fill_external(
+    xr: np.ndarray, fr: np.ndarray, ipr: np.ndarray, k: int, ints: np.ndarray, floats: np.ndarray,
+    count: int,
+) -> int:
+    """Fill a row's external-force slots with its scheduled forces acting on the physics step
+    that arrives at state ``k``, in the order scheduled (the single simulator's
+    ``_fill_slots``); ``EXTERNAL`` if there are any, else 0.
+
+    ``ints`` holds rows (joint, start step, end step), ``floats`` rows (force 3, point 3), for
+    the first ``count`` scheduled forces.
+    """
+    nq, nv, nj, npt, na = ipr[0], ipr[1], ipr[2], ipr[3], ipr[4]
+    xo = nq + 3 * nv + 2 * na + POINT_COLUMNS * npt + 6 + 12 * nj
+    fo = npt + 7
+    for i in range(MAX_EXTERNAL_FORCES):
+        fr[fo + i] = 0
+    filled = 0
+    for e in range(count):
+        if ints[3 * e + 1] <= k < ints[3 * e + 2] and filled < MAX_EXTERNAL_FORCES:
+            fr[fo + filled] = ints[3 * e]
+            for c in range(EXTERNAL_COLUMNS):
+                xr[xo + EXTERNAL_COLUMNS * filled + c] = floats[EXTERNAL_COLUMNS * e + c]
+            filled += 1
+    return EXTERNAL if filled else 0
 
 
 @numba.njit(cache=True, inline="always")
@@ -66,6 +100,9 @@ def batch_physics(
     live: np.ndarray,
     status: np.ndarray,
     steps: np.ndarray,
+    ext_ints: np.ndarray,
+    ext_floats: np.ndarray,
+    ext_count: np.ndarray,
 ) -> int:
     """:func:`physics_kernel` of ``mode`` on every live row; the number of rows that died.
 
@@ -81,7 +118,12 @@ def batch_physics(
         if not live[r]:
             continue
         xr = x[r]
-        s = physics_kernel(mode, xr, flags[r], fp[r], ip[r], ddq[r])
+        m = mode
+        if mode & INTEGRATE and ext_count[r]:
+            m |= _fill_external(
+                xr, flags[r], ip[r], steps[r] + 1, ext_ints[r], ext_floats[r], ext_count[r]
+            )
+        s = physics_kernel(m, xr, flags[r], fp[r], ip[r], ddq[r])
         if mode & INTEGRATE:
             steps[r] += 1
         if s != OK:
@@ -136,6 +178,9 @@ def _robot_period(
     ip: np.ndarray,
     ddq: np.ndarray,
     steps: np.ndarray,
+    ext_ints: np.ndarray,
+    ext_floats: np.ndarray,
+    ext_count: np.ndarray,
     joints: np.ndarray,
     placements: np.ndarray,
     dyn: np.ndarray,
@@ -159,6 +204,10 @@ def _robot_period(
     while s == OK and k < n_steps:
         aba(q, v, tau, joints, placements, dyn, scratch, ar)
         mode = _HELD if k < n_steps - 1 else _LAST
+        if ext_count[r]:
+            mode |= _fill_external(
+                xr, fr, ipr, steps[r] + 1, ext_ints[r], ext_floats[r], ext_count[r]
+            )
         s = physics_kernel(mode, xr, fr, fpr, ipr, ar)
         steps[r] += 1
         k += 1
@@ -177,6 +226,9 @@ def batch_period(
     live: np.ndarray,
     status: np.ndarray,
     steps: np.ndarray,
+    ext_ints: np.ndarray,
+    ext_floats: np.ndarray,
+    ext_count: np.ndarray,
     joints: np.ndarray,
     placements: np.ndarray,
     dyn: np.ndarray,
@@ -195,7 +247,8 @@ def batch_period(
         if not live[r]:
             continue
         s = _robot_period(
-            r, command, n_steps, x, flags, fp, ip, ddq, steps, joints, placements, dyn,
+            r, command, n_steps, x, flags, fp, ip, ddq, steps, ext_ints, ext_floats, ext_count,
+            joints, placements, dyn,
             scratch[0],
         )  # fmt: skip
         if s != OK:
@@ -217,6 +270,9 @@ def batch_period_parallel(
     live: np.ndarray,
     status: np.ndarray,
     steps: np.ndarray,
+    ext_ints: np.ndarray,
+    ext_floats: np.ndarray,
+    ext_count: np.ndarray,
     joints: np.ndarray,
     placements: np.ndarray,
     dyn: np.ndarray,
@@ -229,7 +285,8 @@ def batch_period_parallel(
     for r in numba.prange(x.shape[0]):
         if live[r]:
             s = _robot_period(
-                r, command, n_steps, x, flags, fp, ip, ddq, steps, joints, placements, dyn,
+                r, command, n_steps, x, flags, fp, ip, ddq, steps, ext_ints, ext_floats, ext_count,
+            joints, placements, dyn,
                 scratch[numba.get_thread_id()],
             )  # fmt: skip
             if s != OK:
@@ -263,12 +320,14 @@ _F2 = "float64[:, ::1]"
 _I2 = "int64[:, ::1]"
 _I1 = "int64[::1]"
 #: The signatures the batch simulator calls the kernels with (all arrays C-contiguous).
+_EXT = f"{_I2}, {_F2}, {_I1}"  # the scheduled external forces
 BATCH_PHYSICS_SIGNATURE = (
-    f"int64(int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1}, {_I1})"
+    f"int64(int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1}, {_I1}, "
+    f"{_EXT})"
 )
 BATCH_PERIOD_SIGNATURE = (
-    f"int64({_F2}, int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_I1}, {_I1}, {_I1}, {_I1}, "
-    f"float64[::1], float64[::1], {_F2})"
+    f"int64({_F2}, int64, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_I1}, {_I1}, {_I1}, {_EXT}, "
+    f"{_I1}, float64[::1], float64[::1], {_F2})"
 )
 BATCH_ACTUATE_SIGNATURE = (
     f"int64({_F2}, {_F2}, {_I2}, {_F2}, {_I2}, {_F2}, {_F2}, {_F2}, {_I1}, {_I1})"

@@ -27,17 +27,24 @@ import numpy as np
 import pinocchio as pin
 
 from biped.dynamics.aba_kernel import dynamics_constants, scratch_size
-from biped.dynamics.batch_kernel import direct_batch_kernels, direct_period_kernel, row_physics
+from biped.dynamics.batch_kernel import (
+    MAX_SCHEDULED,
+    direct_batch_kernels,
+    direct_period_kernel,
+    row_physics,
+)
 from biped.dynamics.contact import GroundContact
 from biped.dynamics.kinematics import TreeArrays
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
+    ExternalForce,
     Sensors,
     SimulationDiverged,
     Simulator,
     checked_state,
     divergence_reason,
+    push_force_n,
 )
 from biped.dynamics.step_kernel import (
     ACTUATE,
@@ -46,6 +53,8 @@ from biped.dynamics.step_kernel import (
     CMD,
     DEEP_PENETRATION,
     DEPTH,
+    EXTERNAL,
+    EXTERNAL_COLUMNS,
     FORCE,
     INTEGRATE,
     OK,
@@ -253,6 +262,13 @@ class BatchSimulator:
         self._live = np.ones(n, dtype=np.int64)
         self._status = np.zeros(n, dtype=np.int64)
         self._steps = np.zeros(n, dtype=np.int64)
+        # Scheduled external forces, row r robot r's: (joint, start step, end step) and
+        # (force, point in the joint's frame), the first ext_count[r] in the order scheduled.
+        self._ext_ints = np.zeros((n, 3 * MAX_SCHEDULED), dtype=np.int64)
+        self._ext_floats = np.zeros((n, EXTERNAL_COLUMNS * MAX_SCHEDULED))
+        self._ext_count = np.zeros(n, dtype=np.int64)
+        self._external: list[list[ExternalForce]] = [[] for _ in range(n)]
+        self._ext_args = (self._ext_ints, self._ext_floats, self._ext_count)
         self._command_shape = (n, na)
         self._pool = pin.ModelPool(self.model, self.threads)
         # (nq, N) column-major views of the C-ordered (N, nq) buffers: what abaInParallel reads
@@ -274,6 +290,10 @@ class BatchSimulator:
         )
         self._kernel_arrays = (self._x, self._flags, self._fp, self._ip)
         self._exports = (self._q_aba, self._v_aba, self._tau_aba, self._live, self._status)
+        s = self.layout.state_slices()
+        f = self.layout.flag_slices()
+        self._slot_forces = self._x[:, s["external"]]
+        self._slot_joints = self._flags[:, f["external_joint"]]
         s = self.layout.state_slices()
         self._all_depths = self._x[:, s["points"]].reshape(n, -1, POINT_COLUMNS)[:, :, DEPTH]
         self._anchors = self._x[:, s["points"]].reshape(n, -1, POINT_COLUMNS)[
@@ -458,6 +478,8 @@ class BatchSimulator:
         self._steps[r] = 0
         self._status[r] = OK
         self._live[r] = 1
+        self._external[r] = []
+        self._ext_count[r] = 0
         x, flags, fp, ip = self._kernel_arrays
         status = row_physics(r, PASSIVE, x, flags, fp, ip, self._ddq, *self._exports[:3])
         self._events[r] = 0  # the contacts of the initial state are not touchdown events
@@ -497,25 +519,98 @@ class BatchSimulator:
                 numba.set_num_threads(self.threads)
             died = self._period(
                 tau_nm, self.steps_per_control, x, flags, fp, ip, self._ddq, self._live,
-                self._status, self._steps, *self._tree_args,
+                self._status, self._steps, *self._ext_args, *self._tree_args,
             )  # fmt: skip
             if died:
                 self._raise_new_divergences()
             return self.batch_sensors
         aba, threads, pool, q, v, tau, ddq = self._aba_args
         q_out, v_out, tau_out, live, status = self._exports
-        physics, steps, a = self._physics, self._steps, self._ddq
+        physics, steps, a, ext = self._physics, self._steps, self._ddq, self._ext_args
         died = self._actuate(tau_nm, x, flags, fp, ip, q_out, v_out, tau_out, live, status)
         aba(threads, pool, q, v, tau, ddq)
         held = self.steps_per_control - 1
         while held:
-            died += physics(_HELD, x, flags, fp, ip, a, q_out, v_out, tau_out, live, status, steps)
+            died += physics(
+                _HELD, x, flags, fp, ip, a, q_out, v_out, tau_out, live, status, steps, *ext
+            )
             aba(threads, pool, q, v, tau, ddq)
             held -= 1
-        died += physics(_LAST, x, flags, fp, ip, a, q_out, v_out, tau_out, live, status, steps)
+        died += physics(
+            _LAST, x, flags, fp, ip, a, q_out, v_out, tau_out, live, status, steps, *ext
+        )
         if died:
             self._raise_new_divergences()
         return self.batch_sensors
+
+    # -- external forces --------------------------------------------------------------------------
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Names of the bodies an external force may act on."""
+        return self._template.body_names
+
+    def external_forces(self, slot: int) -> tuple[ExternalForce, ...]:
+        """Robot ``slot``'s external forces scheduled since its last reset, not ended yet."""
+        r = self._slot(slot)
+        return tuple(f for f in self._external[r] if f.end_step > self._steps[r])
+
+    def add_external_force(
+        self, slot: int, body: str, force_n, start_s: float, duration_s: float, point_m=None
+    ) -> ExternalForce:
+        """The constant world force ``force_n`` on robot ``slot``'s ``body`` from ``start_s``
+        (its time since its reset) for ``duration_s``: as
+        :meth:`Simulator.add_external_force <biped.dynamics.simulator.Simulator.add_external_force>`
+        (the same checks and the same arithmetic), for one robot. At most
+        :data:`~biped.dynamics.batch_kernel.MAX_SCHEDULED` forces a robot may have scheduled and
+        not ended."""
+        r = self._slot(slot)
+        now = int(self._steps[r])
+        scheduled = [f for f in self._external[r] if f.end_step > now]
+        push = self._template._new_external_force(
+            body, force_n, start_s, duration_s, point_m, now, tuple(scheduled)
+        )
+        if len(scheduled) >= MAX_SCHEDULED:
+            raise ValueError(
+                f"slot {r} has {len(scheduled)} external forces scheduled; at most "
+                f"{MAX_SCHEDULED} may be scheduled at one time"
+            )
+        scheduled.append(push)
+        self._external[r] = scheduled
+        for e, f in enumerate(scheduled):
+            self._ext_ints[r, 3 * e : 3 * e + 3] = (f.joint_id, f.start_step, f.end_step)
+            row = self._ext_floats[r, EXTERNAL_COLUMNS * e : EXTERNAL_COLUMNS * (e + 1)]
+            row[:3] = f.force_n
+            row[3:] = f.point_in_joint_m
+        self._ext_count[r] = len(scheduled)
+        if push.start_step == now:
+            # The forces of the current state are computed already: add this one to them.
+            self._slot_joints[r] = 0
+            self._slot_joints[r, 0] = push.joint_id
+            self._slot_forces[r, :3] = push.force_n
+            self._slot_forces[r, 3:EXTERNAL_COLUMNS] = push.point_in_joint_m
+            x, flags, fp, ip = self._kernel_arrays
+            status = row_physics(r, EXTERNAL, x, flags, fp, ip, self._ddq, *self._exports[:3])
+            if status != OK:
+                self._live[r] = 0
+                self._status[r] = -status
+                self._raise(r, (r,), status)
+        return push
+
+    def apply_push(
+        self,
+        slot: int,
+        body: str,
+        impulse_ns,
+        start_s: float,
+        duration_s: float = 0.1,
+        point_m=None,
+    ) -> ExternalForce:
+        """A push on robot ``slot``: the impulse ``impulse_ns`` (3,), N s in world axes, spread
+        evenly over ``duration_s`` from ``start_s`` on ``body`` (see
+        :meth:`add_external_force`)."""
+        force = push_force_n(impulse_ns, duration_s, self.dt_s)
+        return self.add_external_force(slot, body, force, start_s, duration_s, point_m)
 
     def _as_command(self, tau_nm) -> np.ndarray:
         try:

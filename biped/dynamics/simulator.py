@@ -545,6 +545,28 @@ class Simulator(StateReadout):
         ExternalForce
             What was scheduled. It ends at the next :meth:`reset` at the latest.
         """
+        push = self._new_external_force(
+            body, force_n, start_s, duration_s, point_m, self._step_count, self.external_forces
+        )
+        self._external.append(push)
+        if push.start_step == self._step_count:
+            # The forces of the current state are computed already: add this one to them.
+            self._fill_slots([push])
+            self._check(self._physics(EXTERNAL, self._table))
+        return push
+
+    def _new_external_force(
+        self,
+        body: str,
+        force_n,
+        start_s: float,
+        duration_s: float,
+        point_m,
+        now_step: int,
+        scheduled: tuple[ExternalForce, ...],
+    ) -> ExternalForce:
+        """The checked :class:`ExternalForce` of :meth:`add_external_force` at physics step
+        ``now_step``, beside the forces ``scheduled`` that have not ended (nothing changes)."""
         joint_id = self._body_joint(body)
         force = self._vector("force_n", force_n)
         if self.robot.planar and force[1] != 0.0:
@@ -556,10 +578,10 @@ class Simulator(StateReadout):
                 f"start_s must be a finite time in [0, {MAX_DURATION_S:g}] s, got {start_s!r}"
             )
         start_step = int(round(start_s / self.dt_s))
-        if start_step < self._step_count:
+        if start_step < now_step:
             raise ValueError(
-                f"start_s = {start_s} s is before now (t = {self.t_s:.6f} s); forces cannot act "
-                "in the past"
+                f"start_s = {start_s} s is before now (t = {now_step * self.dt_s:.6f} s); forces "
+                "cannot act in the past"
             )
         if not (is_number(duration_s) and duration_s <= MAX_DURATION_S):
             raise ValueError(
@@ -581,17 +603,12 @@ class Simulator(StateReadout):
             body, joint_id, force, np.array(point, dtype=float), start_step,
             start_step + n_steps, self.dt_s,
         )  # fmt: skip
-        overlapping = [f for f in self.external_forces if _overlap(f, push)]
+        overlapping = [f for f in scheduled if _overlap(f, push)]
         if len(overlapping) >= MAX_EXTERNAL_FORCES:
             raise ValueError(
                 f"at most {MAX_EXTERNAL_FORCES} external forces may act at one time; "
                 f"{len(overlapping)} already overlap this one"
             )
-        self._external.append(push)
-        if start_step == self._step_count:
-            # The forces of the current state are computed already: add this one to them.
-            self._fill_slots([push])
-            self._check(self._physics(EXTERNAL, self._table))
         return push
 
     def apply_push(

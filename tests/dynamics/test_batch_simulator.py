@@ -70,12 +70,17 @@ def _start(robot, speed_mps: float):
     return start_state(robot, speed_mps) if robot.planar else start_state_3d(robot, speed_mps)
 
 
-def _walk_batch(robot, batch: BatchSimulator, slots, speeds, ticks: int, reset_at=None):
+def _walk_batch(
+    robot, batch: BatchSimulator, slots, speeds, ticks: int, reset_at=None, pushes=None
+):
     """Walk a controller per slot in ``slots`` (the others hold zero torque); the q of each
-    walked slot after every tick. ``reset_at``: (tick, slot, speed) to restart one slot."""
+    walked slot after every tick. ``reset_at``: (tick, slot, speed) to restart one slot;
+    ``pushes``: per slot, (start_s, impulse_ns) pushes on the trunk scheduled at the start."""
     controllers = {}
     for slot, speed in zip(slots, speeds, strict=True):
         batch.reset(slot, *_start(robot, speed))
+        for start_s, impulse in (pushes or {}).get(slot, ()):
+            batch.apply_push(slot, "body", impulse, start_s)
         controllers[slot] = _controller(robot, speed)
         controllers[slot].reset(0.0)
     tau = np.zeros((batch.n_robots, len(robot.actuated_joints)))
@@ -95,9 +100,11 @@ def _walk_batch(robot, batch: BatchSimulator, slots, speeds, ticks: int, reset_a
     return trace
 
 
-def _walk_single(robot, speed_mps: float, ticks: int) -> np.ndarray:
+def _walk_single(robot, speed_mps: float, ticks: int, pushes=()) -> np.ndarray:
     sim = Simulator(robot)
     sensors = sim.reset(*_start(robot, speed_mps))
+    for start_s, impulse in pushes:
+        sim.apply_push("body", impulse, start_s)
     controller = _controller(robot, speed_mps)
     controller.reset(0.0)
     trace = np.zeros((ticks, robot.nq))
@@ -184,6 +191,48 @@ def test_a_robot_reset_onto_new_ground_walks_as_a_simulator_built_on_it(spring_f
     a = _walk_batch(spring_flamingo, fresh, (1,), (0.4,), 200)
     b = _walk_batch(spring_flamingo, moved, (1,), (0.4,), 200)
     assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("engine", ABA_ENGINES)
+def test_pushed_robots_walk_as_pushed_on_the_single_simulator(robot, engine):
+    """Three robots, pushed differently (none; a push now, at t = 0, and a lateral or downward
+    one later; two overlapping pushes): each within 1e-6 of the same pushes on the single
+    simulator over 1.5 s, and an unpushed robot bit for bit as in a batch without pushes."""
+    side = 0.0 if robot.planar else 3.0
+    pushes = {
+        1: [(0.0, (4.0, 0.0, 0.0)), (0.6, (0.0, side, -3.0))],
+        2: [(0.4, (-3.0, 0.0, 0.0)), (0.45, (2.0, side, 0.0))],
+    }
+    ticks = 1500
+    speeds = (0.3, 0.4, 0.5)
+    pushed = BatchSimulator(robot, 3, aba=engine)
+    trace = _walk_batch(robot, pushed, (0, 1, 2), speeds, ticks, pushes=pushes)
+    plain = _walk_batch(robot, BatchSimulator(robot, 3, aba=engine), (0, 1, 2), speeds, ticks)
+    assert np.array_equal(trace[:, 0], plain[:, 0])
+    for slot in (1, 2):
+        alone = _walk_single(robot, speeds[slot], ticks, pushes[slot])
+        assert np.max(np.abs(trace[:, slot] - alone)) < 1e-6
+        assert np.max(np.abs(trace[:, slot] - plain[:, slot])) > 1e-3  # the pushes acted
+
+
+def test_bad_pushes_are_refused_naming_the_field(spring_flamingo):
+    batch = BatchSimulator(spring_flamingo, 2)
+    with pytest.raises(ValueError, match="force_n"):
+        batch.add_external_force(0, "body", (1.0, 2.0, 0.0), 0.0, 0.01)
+    with pytest.raises(ValueError, match="body"):
+        batch.apply_push(0, "tail", (1.0, 0.0, 0.0), 0.0)
+    with pytest.raises(ValueError, match="slot"):
+        batch.apply_push(2, "body", (1.0, 0.0, 0.0), 0.0)
+    batch.step(np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="before now"):
+        batch.apply_push(0, "body", (1.0, 0.0, 0.0), 0.0)
+    for _ in range(4):
+        batch.apply_push(1, "body", (1.0, 0.0, 0.0), 0.01, 0.01)
+    with pytest.raises(ValueError, match="at most 4"):
+        batch.apply_push(1, "body", (1.0, 0.0, 0.0), 0.01, 0.01)
+    assert len(batch.external_forces(1)) == 4 and batch.external_forces(0) == ()
+    batch.reset(1, *start_state(spring_flamingo))
+    assert batch.external_forces(1) == ()
 
 
 def test_sensors_of_a_slot_are_the_rows_of_the_batch_sensors(m2):
