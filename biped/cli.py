@@ -377,8 +377,11 @@ def _learned_walker(args: argparse.Namespace, robot: Robot):
         )
     # An agent that knows the slope under its feet is told that of the ground it walks on
     # (the one run_walk_command builds from the same --terrain and --seed).
+    from biped.tasks.twrl import known_ground_rad
+
     ground = _terrain_of(args.terrain, args.seed)
-    return robot, learned_controller(robot, saved, args.speed, ground.slope_rad)
+    known = known_ground_rad(learned, ground)
+    return robot, learned_controller(robot, saved, args.speed, known)
 
 
 def _check_seed(seed: int) -> None:
@@ -964,9 +967,10 @@ def build_parser() -> argparse.ArgumentParser:
         "within e m/s to an untried one",
     )  # fmt: skip
     learn.add_argument(
-        "--terrain-knowledge", default=None, choices=("none", "local-slope"),
-        help="what the robot knows of the ground: nothing (default), or the slope under the "
-        "landed foot at every touchdown, a last state component",
+        "--terrain-knowledge", default=None, choices=("none", "local-slope", "next-step"),
+        help="what the learner knows of the ground: nothing (default), the slope under the "
+        "landed foot at every touchdown, a last state component, or in it the grade of the "
+        "ground from the landed foot to 0.3 m ahead (next-step: the next step's rise)",
     )  # fmt: skip
     learn.add_argument(
         "--controller-terrain-knowledge", default=None, choices=CONTROLLER_KNOWLEDGE_CHOICES,

@@ -87,8 +87,10 @@ def learned_controller(
     speed_mps : float
         The ankle control's desired speed v_d (m/s); the agent learned at its config's.
     known_slope_rad : callable, optional
-        The slope of the ground walked on at x (rad), for an agent of the terrain knowledge
-        "local-slope" (required for one; ignored by the others, which know nothing of it).
+        What the agent is told of the ground walked on at x (rad), for an agent of the terrain
+        knowledge "local-slope" or "next-step" (required for one:
+        :func:`~biped.tasks.twrl.known_ground_rad` of that ground; ignored by the others, which
+        know nothing of it).
     """
     saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
@@ -99,7 +101,8 @@ def learned_controller(
     slope = knows_slope(saved.config)
     if slope and known_slope_rad is None:
         raise ValueError(
-            "the agent learned with terrain_knowledge 'local-slope': give the ground's slope"
+            f"the agent learned with terrain_knowledge {saved.config.terrain_knowledge!r}: give "
+            "what it knows of the ground (known_ground_rad)"
         )
     placement = learned_placement(saved.progress.learner, action_set(saved.config), slope)
     return TurkeyWalking(

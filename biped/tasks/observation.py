@@ -24,8 +24,11 @@ one more component, last (index 3, or 4 with speed commands):
 =====  ================================  ===========================================  ======
 
 What the robot knows of the terrain is an explicit option (:data:`TERRAIN_KNOWLEDGE`):
-``"none"`` (the default, the seed's), or ``"local-slope"``, the slope under the foot that has
-just landed, positive uphill (the ground the next stance rolls over).
+``"none"`` (the default, the seed's), ``"local-slope"``, the slope under the foot that has
+just landed, positive uphill (the ground the next stance rolls over), or ``"next-step"``, in the
+same component the grade of the ground from the landed ankle to 0.3 m ahead,
+``atan((h(x + 0.3) - h(x)) / 0.3)`` (the next step's rise over its run: a stair's riser shows
+here, where the slope under the foot is a tread's 0; :func:`biped.tasks.twrl.known_ground_rad`).
 
 The reward is the seed's: 0 while the walk goes on (which means -0.1 < v_x < 1.3 m/s and nothing
 but a foot on the ground), -1 on a failure. It is returned with its named terms, one per kind of
@@ -51,7 +54,7 @@ COMMAND_STATE_NAME = "desired_speed_mps"
 #: The name of the last component, with the terrain knowledge "local-slope".
 SLOPE_STATE_NAME = "ground_slope_rad"
 #: What the robot may know of the terrain: nothing, or the slope under the landed foot.
-TERRAIN_KNOWLEDGE = ("none", "local-slope")
+TERRAIN_KNOWLEDGE = ("none", "local-slope", "next-step")
 #: The rewards a run may learn from: the seed's 0 / -1, or with the speed-error term.
 REWARDS = ("seed", "speed")
 

@@ -18,6 +18,7 @@ them; learning and the evaluation of a frozen policy share both.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
@@ -197,14 +198,38 @@ SLOPE_TABLE_CELLS = 3
 SLOPE_GRBF_CENTRES = 3
 
 
+#: With the terrain knowledge "next-step": how far ahead of the landed ankle the ground's grade
+#: is taken (m), about a step.
+NEXT_STEP_AHEAD_M = 0.3
+
+
 def knows_slope(config: TWRLConfig) -> bool:
-    """Whether the robot of ``config`` knows the slope under its landed foot."""
-    return config.terrain_knowledge == "local-slope"
+    """Whether the learner of ``config`` sees the ground (a last state component: the slope
+    under its landed foot, or the grade of the next step)."""
+    return config.terrain_knowledge != "none"
+
+
+def known_ground_rad(config: TWRLConfig, terrain: Terrain) -> Callable[[float], float] | None:
+    """What the learner of ``config`` is told of ``terrain`` at a landed ankle's x (rad): the
+    slope there ("local-slope"), or the grade of the ground from there to
+    :data:`NEXT_STEP_AHEAD_M` ahead, ``atan((h(x + L) - h(x)) / L)`` ("next-step": a step's rise
+    over that run); None for "none"."""
+    if config.terrain_knowledge == "local-slope":
+        return terrain.slope_rad
+    if config.terrain_knowledge == "next-step":
+        height = terrain.height_m
+
+        def grade_ahead_rad(x_m: float) -> float:
+            rise = height(x_m + NEXT_STEP_AHEAD_M) - height(x_m)
+            return math.atan2(rise, NEXT_STEP_AHEAD_M)
+
+        return grade_ahead_rad
+    return None
 
 
 def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
     """The approximators' state box: the config's, then the command's range with commands,
-    then +-``SLOPE_STATE_MAX_RAD`` with the terrain knowledge "local-slope"."""
+    then +-``SLOPE_STATE_MAX_RAD`` with the terrain knowledge "local-slope" or "next-step"."""
     lower, upper = list(config.state_lower), list(config.state_upper)
     if config.speed_command_mps:
         low, high = config.speed_command_mps
@@ -637,9 +662,8 @@ class WalkingTask:
             if start_trial is not None:
                 start_trial(self.start_touchdown(start, params))
             return EpisodePlan(conditions, controller)
-        known_slope = None
-        if knows_slope(self.config):
-            known_slope = conditions.terrain.slope_rad
+        known_slope = known_ground_rad(self.config, conditions.terrain)
+        if known_slope is not None:
             stance_x_m = float(start.q[0]) + observation.landed_ankle_ahead_of_hip_m
             observation = replace(observation, ground_slope_rad=known_slope(stance_x_m))
         tick_knows = self.config.controller_terrain_knowledge

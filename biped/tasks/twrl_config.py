@@ -200,7 +200,9 @@ class TWRLConfig:
         What the robot knows of the ground (:data:`~biped.tasks.observation.TERRAIN_KNOWLEDGE`):
         "none" (the default, the seed's: heights from the stance foot, nothing more), or
         "local-slope": the slope under the landed ankle at every touchdown, a last state
-        component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres). The
+        component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres); or
+        "next-step": in that component, the grade of the ground from the landed ankle to 0.3 m
+        ahead (a step's rise over its run; :func:`~biped.tasks.twrl.known_ground_rad`). The
         learner's knowledge; the controller's tick is ``controller_terrain_knowledge``.
     controller_terrain_knowledge : str
         What Turkey Walking's tick knows of the ground of every trial
@@ -556,7 +558,7 @@ def _check_size(c: TWRLConfig) -> None:
     else:
         box = zip(c.state_lower, c.state_upper, c.cmac_tile_width, strict=True)
         tiles = math.prod(math.ceil(min((hi - lo) / w, 2.0**62)) + 1 for lo, hi, w in box)
-        if c.terrain_knowledge == "local-slope":
+        if c.terrain_knowledge != "none":
             extent = 2.0 * SLOPE_STATE_MAX_RAD / c.slope_tile_width_rad
             tiles *= math.ceil(min(extent, 2.0**62)) + 1
         what, n_features, remedy = "cmac_tile_width", c.cmac_tilings * tiles, "widen the tiles"
