@@ -112,3 +112,26 @@ def _fixed(task):
     from biped.tasks.evaluate import baseline_policy
 
     return baseline_policy("raibert", task.config)
+
+
+@pytest.mark.parametrize("physics", ["stack", "batch"])
+def test_diverging_episodes_end_in_their_slot_alone(monkeypatch, physics):
+    """A robot too light for the time step diverges in every episode; in a batch each ends as
+    a fall at its own tick, as alone, and its slot takes the next episode."""
+    import biped.tasks.evaluate as evaluation
+
+    if physics == "batch" and not batch_physics_available():
+        pytest.skip("no BatchSimulator")
+    monkeypatch.setattr(evaluation, "batch_physics", lambda config: physics)
+    light = TWRLConfig(
+        random_start=True,
+        robot_params=("foot_mass_kg=0.001", "foot_inertia_kgm2=1e-7"),
+        success_walk_s=1.0,
+    )
+    alone = evaluate(light, "raibert", episodes=3, seed=0)
+    batched = evaluate(light, "raibert", episodes=3, seed=0, batch=2)
+    assert len(alone["diverged_episodes"]) == 3
+    _same_walks(batched, alone)
+    assert batched["diverged_episodes"] == alone["diverged_episodes"]
+    if physics == "stack":
+        assert batched == alone
