@@ -20,7 +20,7 @@ the single ``pin.aba`` to about 1e-13, which a walk's contacts may amplify).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numba
@@ -32,7 +32,8 @@ from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
 from biped.dynamics.simulator_stack import SimulatorStack
 from biped.tasks.failure import BatchMeanSpeed, Failure, ring_mean_update
-from biped.tasks.twrl import CHECK_EVERY_TICKS, Episode, WalkingTask
+from biped.tasks.twrl import CHECK_EVERY_TICKS, Episode, Progress, WalkingTask
+from biped.tasks.validation import validate
 
 #: The physics of a batch: ``"batch"`` (one BatchSimulator) or ``"stack"`` (single simulators).
 PHYSICS = ("batch", "stack")
@@ -224,27 +225,37 @@ class BatchEpisodes:
         pending = iter(jobs)
         done: dict[object, Episode] = {}
 
-        def finish(slot: int, walk_s: float, failure: Failure | None) -> None:
-            key, episode = self._end(slot, walk_s, failure)
+        def keep(key: object, episode: Episode) -> None:
             done[key] = episode
             if on_episode is not None:
                 on_episode(key, episode)
 
-        exhausted = False
+        self.run_source(lambda: next(pending, None), keep)
+        return done
+
+    def run_source(
+        self,
+        next_job: Callable[[], EpisodeJob | None],
+        on_episode: Callable[[object, Episode], None],
+    ) -> None:
+        """Walk the jobs ``next_job()`` gives whenever a slot is free (None: none now; it is
+        asked again when an episode ends), calling ``on_episode(key, episode)`` as each ends;
+        return when no episode is walking and ``next_job()`` gives None."""
+
+        def finish(slot: int, walk_s: float, failure: Failure | None) -> None:
+            on_episode(*self._end(slot, walk_s, failure))
+
         self._ended = 1  # (slots to fill: look for them)
         while True:
-            if self._ended and not exhausted:
+            if self._ended:
                 self._ended = 0
                 for slot in np.flatnonzero(~self._active).tolist():
-                    job = next(pending, None)
+                    job = next_job()
                     if job is None:
-                        exhausted = True
                         break
                     self._begin(slot, job)
                 if not self._active.any():
-                    return done
-            elif self._ended and not self._active.any():
-                return done
+                    return
             self._tick_all(finish)
 
     def _tick_all(self, finish: Callable[[int, float, Failure | None], None]) -> None:
@@ -370,6 +381,51 @@ def lockstep_checks(
     return events
 
 
+def learn_lockstep(
+    task: WalkingTask,
+    progresses: Sequence[Progress],
+    n_slots: int | None = None,
+    physics: str = "batch",
+    on_trial: Callable[[int, Progress], None] | None = None,
+) -> list[Progress]:
+    """:func:`~biped.tasks.twrl.learn` of several runs (seeds) of one task at once: each run's
+    trials one after the other, as alone, its next trial started as its last ends, the runs'
+    trials walked in lockstep in ``n_slots`` slots (one per run by default).
+
+    A run's trials are its own: its generator draws its conditions and its learners' choices,
+    its learners learn only from its trials, so each run ends as it would on the batch alone
+    (N = 1) whatever the other runs do (the batch simulator's determinism). ``on_trial(index,
+    progress)`` is called after each trial of run ``index``.
+    """
+    config = task.config
+    runs = list(progresses)
+    queue = list(range(len(runs)))  # the runs whose next trial may start
+    policies: dict[int, FootPlacementPolicy] = {}
+
+    def next_job() -> EpisodeJob | None:
+        while queue:
+            index = queue.pop(0)
+            progress = runs[index]
+            if progress.validation_due(config):
+                progress.validation = (progress.trials, validate(task, progress.learners))
+            if progress.learned(config) or progress.trials >= config.max_trials:
+                continue
+            policies[index] = task.trial_policy(progress)
+            return EpisodeJob(index, policies[index], progress.rng)
+        return None
+
+    def trial_done(index: object, episode: Episode) -> None:
+        progress = runs[index]
+        task.record_trial(progress, policies.pop(index), episode)
+        if on_trial is not None:
+            on_trial(index, progress)
+        queue.append(index)
+
+    size = n_slots if n_slots is not None else max(1, len(runs))
+    BatchEpisodes(task, size, physics).run_source(next_job, trial_done)
+    return runs
+
+
 def _slot_reason(exc: SimulationDiverged, slot: int) -> str:
     """The reason of a batch's divergence of ``slot`` (its message names the slot first)."""
     reason = exc.reason
@@ -390,4 +446,11 @@ def run_batched(
     return BatchEpisodes(task, min(n_slots, len(jobs)), physics).run(jobs)
 
 
-__all__ = ["PHYSICS", "BatchEpisodes", "EpisodeJob", "batch_physics_available", "run_batched"]
+__all__ = [
+    "PHYSICS",
+    "BatchEpisodes",
+    "EpisodeJob",
+    "batch_physics_available",
+    "learn_lockstep",
+    "run_batched",
+]

@@ -543,21 +543,31 @@ class WalkingTask:
 
     def run_trial(self, progress: Progress) -> TrialRecord:
         """Run and learn from one trial; append its record to ``progress`` and return it."""
+        policy = self.trial_policy(progress)
+        return self.record_trial(progress, policy, self.run_episode(policy, progress.rng))
+
+    def trial_policy(self, progress: Progress) -> FootPlacementPolicy:
+        """The learning placement of the next trial of ``progress`` (its learners, learning
+        from its generator at every touchdown)."""
         c = self.config
         weight = c.speed_error_weight_per_mps if c.reward == "speed" else None
         if self.spatial:
-            policy = self.plane_policy(progress.learners, progress.rng, progress.touchdown_states)
-        else:
-            policy = LearnedPlacement(
-                progress.learner,
-                self.actions,
-                progress.rng,
-                speed_command=bool(c.speed_command_mps),
-                ground_slope=knows_slope(c),
-                speed_error_weight_per_mps=weight,
-                visited=progress.touchdown_states,
-            )
-        episode = self.run_episode(policy, progress.rng)
+            return self.plane_policy(progress.learners, progress.rng, progress.touchdown_states)
+        return LearnedPlacement(
+            progress.learner,
+            self.actions,
+            progress.rng,
+            speed_command=bool(c.speed_command_mps),
+            ground_slope=knows_slope(c),
+            speed_error_weight_per_mps=weight,
+            visited=progress.touchdown_states,
+        )
+
+    def record_trial(
+        self, progress: Progress, policy: FootPlacementPolicy, episode: Episode
+    ) -> TrialRecord:
+        """The end of a trial walked by ``policy`` (:meth:`trial_policy`): the failure's
+        lesson to the learners, the record appended to ``progress`` and returned."""
         failure = episode.failure
         if failure is not None:
             policy.fail(failure.kind)

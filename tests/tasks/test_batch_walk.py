@@ -5,10 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped.tasks.batch_walk import BatchEpisodes, EpisodeJob, batch_physics_available
+from biped.tasks.batch_walk import (
+    BatchEpisodes,
+    EpisodeJob,
+    batch_physics_available,
+    learn_lockstep,
+)
 from biped.tasks.evaluate import episode_generator, evaluate
 from biped.tasks.failure import BatchMeanSpeed, MeanSpeed
-from biped.tasks.twrl import WalkingTask, new_learners
+from biped.tasks.twrl import WalkingTask, learn, new_learners, new_progress
 from biped.tasks.twrl_config import TWRLConfig, task_defaults
 
 #: Spring Flamingo episodes that differ in everything an episode draws: start, ground, pushes,
@@ -135,3 +140,33 @@ def test_diverging_episodes_end_in_their_slot_alone(monkeypatch, physics):
     assert batched["diverged_episodes"] == alone["diverged_episodes"]
     if physics == "stack":
         assert batched == alone
+
+
+#: Short learning runs: a few trials of 2 s from random starts.
+LEARNING = TWRLConfig(random_start=True, success_walk_s=2.0, max_trials=6)
+
+
+def _records(progress):
+    return [(r.walk_s, r.failure, r.steps, r.distance_m, r.posture) for r in progress.records]
+
+
+def test_lockstep_learning_of_two_seeds_is_each_seed_alone():
+    """Two seeds learning in lockstep: on single simulators each run is bit for bit
+    ``learn``'s; on the batch simulator each is bit for bit the same seed learning alone in
+    a batch of one, and the two runs' Q tables too."""
+    task = WalkingTask(LEARNING)
+    stacked = learn_lockstep(task, [new_progress(LEARNING, s) for s in (0, 1)], physics="stack")
+    for seed, run in zip((0, 1), stacked, strict=True):
+        alone = learn(task, new_progress(LEARNING, seed))
+        assert _records(run) == _records(alone)
+        assert run.trials >= 2
+    if not batch_physics_available():
+        return
+    together = learn_lockstep(task, [new_progress(LEARNING, s) for s in (0, 1)])
+    for seed, run in zip((0, 1), together, strict=True):
+        (alone,) = learn_lockstep(task, [new_progress(LEARNING, seed)])
+        assert _records(run) == _records(alone)
+        assert np.array_equal(
+            run.learner.state_dict()["approximator.weights"],
+            alone.learner.state_dict()["approximator.weights"],
+        )
