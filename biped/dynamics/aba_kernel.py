@@ -13,6 +13,10 @@ whose motion subspace is one column of the identity, and a free flyer at the roo
 subspace is the identity: none has a bias acceleration). Spatial vectors are Pinocchio's:
 motion (linear, angular), force (force, moment).
 
+A tree planar in x-z (Spring Flamingo) gets :func:`planar_aba`, the same algorithm on 3-vectors
+and 3x3 inertias, about a quarter of the work; :func:`tree_aba` picks by the constants
+(:func:`tree_constants`).
+
 Arrays: ``dyn`` holds the model's constants (:func:`dynamics_constants`): the root's
 acceleration (minus gravity, 3) and each joint's spatial inertia as a row-major 6x6 in its
 frame (nj rows of 36). ``scratch`` (:func:`scratch_size`) is overwritten by every call.
@@ -391,3 +395,287 @@ def _solve6(s: np.ndarray, ia: int, rhs: int, w: int) -> None:
         for m in range(i + 1, 6):
             acc -= s[L + 6 * m + i] * s[w + m]
         s[w + i] = acc / s[L + 6 * i + i]
+
+
+# -- the planar tree: everything in the x-z plane -------------------------------------------------
+#
+# A tree whose joints are all revolute about y or prismatic along x or z, whose joint placements
+# rotate about y only and whose gravity lies in x-z (Spring Flamingo) moves in the x-z plane:
+# the planar blocks of every spatial quantity, motion (vx, vz, wy) and force (fx, fz, ny), close
+# on themselves (a transform about y maps planar motion to planar motion; the lateral offsets of
+# the legs enter only the blocks no joint can move), so the ABA runs on 3-vectors and 3x3
+# inertias: the same accelerations as the spatial one to round-off, at a fraction of the work.
+
+PLANAR_REVOLUTE_Y, PLANAR_PRISMATIC_X, PLANAR_PRISMATIC_Z = 2, 4, 6
+#: The rows and columns of the 6x6 spatial quantities kept in the plane: vx, vz, wy.
+_PLANAR_AXES = (0, 2, 4)
+
+_PM = 0  # cos, sin of the placement angle about y, then its x and z (4)
+_PV = 4  # planar velocity (3)
+_PC = 7  # bias acceleration (3)
+_PIA = 10  # articulated inertia 3x3 (9)
+_PPA = 19  # articulated bias force (3)
+_PAC = 22  # acceleration (3)
+_PU = 25  # IA S (3)
+_PD = 28  # 1 / D
+_PUU = 29  # tau - S^T pA
+_PWIDTH = 30
+
+
+def planar_scratch_size(n_joints: int) -> int:
+    """Floats of the ``scratch`` array :func:`planar_aba` needs."""
+    return n_joints * _PWIDTH
+
+
+def planar_constants(model: pin.Model) -> np.ndarray:
+    """``dyn`` of a planar tree for :func:`planar_aba`: minus gravity in x and z (2), then per
+    joint the angle about y of its placement, its x and z (3) and its planar inertia (3x3
+    row-major: the (vx, vz, wy) block of the 6x6 spatial inertia).
+
+    Raises
+    ------
+    ValueError
+        If a joint is not revolute about y or prismatic along x or z, a placement turns about
+        another axis, or gravity has a y component: the tree is not planar in x-z.
+    """
+    kinds = {"JointModelRY", "JointModelPX", "JointModelPZ"}
+    gravity = np.asarray(model.gravity.linear, dtype=float)
+    if gravity[1] != 0.0 or np.any(model.gravity.angular != 0.0):
+        raise ValueError(f"gravity {gravity} is not in the x-z plane")
+    rows = [-gravity[[0, 2]]]
+    keep = list(_PLANAR_AXES)
+    for j in range(model.njoints):
+        if j > 0 and model.joints[j].shortname() not in kinds:
+            raise ValueError(
+                f"joint {model.names[j]!r} of type {model.joints[j].shortname()} is not planar"
+            )
+        rotation = model.jointPlacements[j].rotation
+        angle = float(np.arctan2(rotation[0, 2], rotation[0, 0]))
+        if not np.allclose(rotation, pin.utils.rotate("y", angle), atol=1e-12):
+            raise ValueError(f"the placement of joint {model.names[j]!r} does not turn about y")
+        t = model.jointPlacements[j].translation
+        inertia = np.asarray(model.inertias[j].matrix())[np.ix_(keep, keep)]
+        rows.append(np.concatenate([[angle, t[0], t[2]], inertia.ravel()]))
+    return np.concatenate(rows)
+
+
+@numba.njit(cache=True)
+def planar_aba(
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    joints: np.ndarray,
+    dyn: np.ndarray,
+    s: np.ndarray,
+    ddq: np.ndarray,
+) -> None:
+    """ddq = ABA(q, v, tau) of a planar tree (``joints`` flat, ``dyn`` of
+    :func:`planar_constants`, ``s`` of :func:`planar_scratch_size`).
+
+    Planar motion (vx, vz, w), force (fx, fz, n). Parent -> child motion transform of a
+    placement (angle a, x, z): X = [[c, -s, c z + s x], [s, c, s z - c x], [0, 0, 1]].
+    """
+    nj = joints.shape[0] // 4
+    for j in range(1, nj):
+        b = j * _PWIDTH
+        jt = joints[4 * j]
+        par = joints[4 * j + 1]
+        iq = joints[4 * j + 2]
+        iv = joints[4 * j + 3]
+        d = 2 + 12 * j
+        angle = dyn[d]
+        px = dyn[d + 1]
+        pz = dyn[d + 2]
+        ct = math.cos(angle)
+        st = math.sin(angle)
+        vjx = 0.0
+        vjz = 0.0
+        wj = 0.0
+        if jt == PLANAR_REVOLUTE_Y:
+            angle += q[iq]
+            wj = v[iv]
+        elif jt == PLANAR_PRISMATIC_X:
+            # R_y(a) e_x = (cos a, -sin a) in (x, z)
+            px += ct * q[iq]
+            pz -= st * q[iq]
+            vjx = v[iv]
+        else:
+            # R_y(a) e_z = (sin a, cos a)
+            px += st * q[iq]
+            pz += ct * q[iq]
+            vjz = v[iv]
+        c = math.cos(angle) if jt == PLANAR_REVOLUTE_Y else ct
+        sn = math.sin(angle) if jt == PLANAR_REVOLUTE_Y else st
+        s[b + _PM] = c
+        s[b + _PM + 1] = sn
+        s[b + _PM + 2] = px
+        s[b + _PM + 3] = pz
+        if par > 0:
+            pb = par * _PWIDTH + _PV
+            pvx = s[pb]
+            pvz = s[pb + 1]
+            pw = s[pb + 2]
+            ux = pvx + pz * pw
+            uz = pvz - px * pw
+            vx = c * ux - sn * uz + vjx
+            vz = sn * ux + c * uz + vjz
+            w = pw + wj
+        else:
+            vx = vjx
+            vz = vjz
+            w = wj
+        s[b + _PV] = vx
+        s[b + _PV + 1] = vz
+        s[b + _PV + 2] = w
+        # c = v x vJ: (w vJz - vz wJ, -w vJx + vx wJ, 0)
+        s[b + _PC] = w * vjz - vz * wj
+        s[b + _PC + 1] = vx * wj - w * vjx
+        s[b + _PC + 2] = 0.0
+        ib = d + 3
+        for i in range(9):
+            s[b + _PIA + i] = dyn[ib + i]
+        fx = dyn[ib] * vx + dyn[ib + 1] * vz + dyn[ib + 2] * w
+        fz = dyn[ib + 3] * vx + dyn[ib + 4] * vz + dyn[ib + 5] * w
+        # v x* f: (w fz, -w fx, vz fx - vx fz)
+        s[b + _PPA] = w * fz
+        s[b + _PPA + 1] = -w * fx
+        s[b + _PPA + 2] = vz * fx - vx * fz
+    for j in range(nj - 1, 0, -1):
+        b = j * _PWIDTH
+        jt = joints[4 * j]
+        par = joints[4 * j + 1]
+        iv = joints[4 * j + 3]
+        col = 2 if jt == PLANAR_REVOLUTE_Y else (0 if jt == PLANAR_PRISMATIC_X else 1)
+        u0 = s[b + _PIA + col]
+        u1 = s[b + _PIA + 3 + col]
+        u2 = s[b + _PIA + 6 + col]
+        s[b + _PU] = u0
+        s[b + _PU + 1] = u1
+        s[b + _PU + 2] = u2
+        dinv = 1.0 / s[b + _PU + col]
+        s[b + _PD] = dinv
+        u = tau[iv] - s[b + _PPA + col]
+        s[b + _PUU] = u
+        if par == 0:
+            continue
+        a = b + _PIA
+        i00 = s[a] - u0 * dinv * u0
+        i01 = s[a + 1] - u0 * dinv * u1
+        i02 = s[a + 2] - u0 * dinv * u2
+        i10 = s[a + 3] - u1 * dinv * u0
+        i11 = s[a + 4] - u1 * dinv * u1
+        i12 = s[a + 5] - u1 * dinv * u2
+        i20 = s[a + 6] - u2 * dinv * u0
+        i21 = s[a + 7] - u2 * dinv * u1
+        i22 = s[a + 8] - u2 * dinv * u2
+        c0 = s[b + _PC]
+        c1 = s[b + _PC + 1]
+        uu = u * dinv
+        f0 = s[b + _PPA] + i00 * c0 + i01 * c1 + u0 * uu
+        f1 = s[b + _PPA + 1] + i10 * c0 + i11 * c1 + u1 * uu
+        f2 = s[b + _PPA + 2] + i20 * c0 + i21 * c1 + u2 * uu
+        c = s[b + _PM]
+        sn = s[b + _PM + 1]
+        px = s[b + _PM + 2]
+        pz = s[b + _PM + 3]
+        # X = [[c, -sn, e], [sn, c, g], [0, 0, 1]]
+        e = c * pz + sn * px
+        g = sn * pz - c * px
+        # Y = Ia X
+        y00 = i00 * c + i01 * sn
+        y01 = -i00 * sn + i01 * c
+        y02 = i00 * e + i01 * g + i02
+        y10 = i10 * c + i11 * sn
+        y11 = -i10 * sn + i11 * c
+        y12 = i10 * e + i11 * g + i12
+        y20 = i20 * c + i21 * sn
+        y21 = -i20 * sn + i21 * c
+        y22 = i20 * e + i21 * g + i22
+        # IA_par += X^T Y, X^T = [[c, sn, 0], [-sn, c, 0], [e, g, 1]]
+        pa = par * _PWIDTH + _PIA
+        s[pa] += c * y00 + sn * y10
+        s[pa + 1] += c * y01 + sn * y11
+        s[pa + 2] += c * y02 + sn * y12
+        s[pa + 3] += -sn * y00 + c * y10
+        s[pa + 4] += -sn * y01 + c * y11
+        s[pa + 5] += -sn * y02 + c * y12
+        s[pa + 6] += e * y00 + g * y10 + y20
+        s[pa + 7] += e * y01 + g * y11 + y21
+        s[pa + 8] += e * y02 + g * y12 + y22
+        pp = par * _PWIDTH + _PPA
+        s[pp] += c * f0 + sn * f1
+        s[pp + 1] += -sn * f0 + c * f1
+        s[pp + 2] += e * f0 + g * f1 + f2
+    for j in range(1, nj):
+        b = j * _PWIDTH
+        jt = joints[4 * j]
+        par = joints[4 * j + 1]
+        iv = joints[4 * j + 3]
+        c = s[b + _PM]
+        sn = s[b + _PM + 1]
+        px = s[b + _PM + 2]
+        pz = s[b + _PM + 3]
+        if par > 0:
+            pb = par * _PWIDTH + _PAC
+            ax = s[pb]
+            az = s[pb + 1]
+            aw = s[pb + 2]
+        else:
+            ax = dyn[0]
+            az = dyn[1]
+            aw = 0.0
+        ux = ax + pz * aw
+        uz = az - px * aw
+        a0 = c * ux - sn * uz + s[b + _PC]
+        a1 = sn * ux + c * uz + s[b + _PC + 1]
+        a2 = aw
+        qdd = (s[b + _PUU] - s[b + _PU] * a0 - s[b + _PU + 1] * a1 - s[b + _PU + 2] * a2) * s[
+            b + _PD
+        ]
+        ddq[iv] = qdd
+        if jt == PLANAR_REVOLUTE_Y:
+            a2 += qdd
+        elif jt == PLANAR_PRISMATIC_X:
+            a0 += qdd
+        else:
+            a1 += qdd
+        s[b + _PAC] = a0
+        s[b + _PAC + 1] = a1
+        s[b + _PAC + 2] = a2
+
+
+# -- either, by the tree ----------------------------------------------------------------------
+
+SPATIAL, PLANAR = 0, 1
+
+
+def tree_constants(model: pin.Model) -> np.ndarray:
+    """``dyn`` for :func:`tree_aba`: :data:`PLANAR` then :func:`planar_constants` for a tree
+    planar in x-z, else :data:`SPATIAL` then :func:`dynamics_constants`."""
+    try:
+        return np.concatenate([[PLANAR], planar_constants(model)])
+    except ValueError:
+        return np.concatenate([[SPATIAL], dynamics_constants(model)])
+
+
+def tree_scratch_size(n_joints: int) -> int:
+    """Floats of the ``scratch`` array :func:`tree_aba` needs (either algorithm)."""
+    return max(scratch_size(n_joints), planar_scratch_size(n_joints))
+
+
+@numba.njit(cache=True, inline="always")
+def tree_aba(
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    dyn: np.ndarray,
+    s: np.ndarray,
+    ddq: np.ndarray,
+) -> None:
+    """:func:`planar_aba` or :func:`aba`, as ``dyn`` (:func:`tree_constants`) says."""
+    if dyn[0] == PLANAR:
+        planar_aba(q, v, tau, joints, dyn[1:], s, ddq)
+    else:
+        aba(q, v, tau, joints, placements, dyn[1:], s, ddq)

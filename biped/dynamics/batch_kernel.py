@@ -28,7 +28,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from biped.dynamics.aba_kernel import aba
+from biped.dynamics.aba_kernel import tree_aba
 from biped.dynamics.step_kernel import (
     ACTUATE,
     EXTERNAL,
@@ -202,7 +202,7 @@ def _robot_period(
     tau = xr[nq + nv : nq + 2 * nv]
     k = 0
     while s == OK and k < n_steps:
-        aba(q, v, tau, joints, placements, dyn, scratch, ar)
+        tree_aba(q, v, tau, joints, placements, dyn, scratch, ar)
         mode = _HELD if k < n_steps - 1 else _LAST
         if ext_count[r]:
             mode |= _fill_external(
@@ -235,7 +235,7 @@ def batch_period(
     scratch: np.ndarray,
 ) -> int:
     """A whole control period of ``n_steps`` physics steps for every live row, robot by robot,
-    the ABA in Numba (:func:`~biped.dynamics.aba_kernel.aba`); the number of rows that died.
+    the ABA in Numba (:func:`~biped.dynamics.aba_kernel.tree_aba`); the number of rows that died.
 
     ``joints``, ``placements`` (flat) and ``dyn`` are the tree's, shared by all rows;
     ``scratch`` (threads, size) the ABA's, row 0 used here (each ABA overwrites it before

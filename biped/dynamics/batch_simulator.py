@@ -26,7 +26,7 @@ import numba
 import numpy as np
 import pinocchio as pin
 
-from biped.dynamics.aba_kernel import dynamics_constants, scratch_size
+from biped.dynamics.aba_kernel import tree_constants, tree_scratch_size
 from biped.dynamics.batch_kernel import (
     MAX_SCHEDULED,
     direct_batch_kernels,
@@ -285,8 +285,8 @@ class BatchSimulator:
         self._tree_args = (
             np.ascontiguousarray(tree.joints.ravel()),
             np.ascontiguousarray(tree.placements.ravel()),
-            dynamics_constants(self.model),
-            np.zeros((self.threads, scratch_size(self.model.njoints))),
+            tree_constants(self.model),
+            np.zeros((self.threads, tree_scratch_size(self.model.njoints))),
         )
         self._kernel_arrays = (self._x, self._flags, self._fp, self._ip)
         self._exports = (self._q_aba, self._v_aba, self._tau_aba, self._live, self._status)

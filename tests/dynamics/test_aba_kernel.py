@@ -4,7 +4,17 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from biped.dynamics.aba_kernel import aba, dynamics_constants, scratch_size
+from biped.dynamics.aba_kernel import (
+    PLANAR,
+    SPATIAL,
+    aba,
+    dynamics_constants,
+    planar_aba,
+    planar_constants,
+    planar_scratch_size,
+    scratch_size,
+    tree_constants,
+)
 from biped.dynamics.kinematics import TreeArrays
 
 
@@ -64,3 +74,34 @@ def test_a_free_flyer_below_the_root_is_refused():
     model.appendBodyToJoint(flyer, pin.Inertia.Random(), pin.SE3.Identity())
     with pytest.raises(ValueError, match="free flyer must be the root"):
         dynamics_constants(model)
+
+
+@pytest.mark.parametrize("gravity", [True, False])
+def test_planar_aba_equals_pinocchio_aba(spring_flamingo, gravity):
+    """The planar ABA (3-vectors, 3x3 inertias) on Spring Flamingo, whose legs sit 0.12 m to
+    the sides: every acceleration within 1e-10 relative of pin.aba's at 50 seeded states."""
+    model = spring_flamingo.model.copy()
+    if not gravity:
+        model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    joints = TreeArrays.from_model(model).joints.ravel()
+    dyn = planar_constants(model)
+    scratch = np.full(planar_scratch_size(model.njoints), np.nan)
+    ddq = np.zeros(model.nv)
+    rng = np.random.default_rng(12)
+    for _ in range(50):
+        q, v, tau = _random_state(spring_flamingo, rng)
+        planar_aba(q, v, tau, joints, dyn, scratch, ddq)
+        expected = pin.aba(model, data, q, v, tau)
+        assert np.all(np.abs(ddq - expected) <= 1e-10 * np.maximum(1.0, np.abs(expected)))
+
+
+def test_the_tree_picks_the_planar_algorithm_only_for_a_planar_tree(spring_flamingo, m2):
+    assert tree_constants(spring_flamingo.model)[0] == PLANAR
+    assert tree_constants(m2.model)[0] == SPATIAL
+    with pytest.raises(ValueError, match="not planar"):
+        planar_constants(m2.model)
+    tilted = spring_flamingo.model.copy()
+    tilted.gravity = pin.Motion(np.array([0.0, 1.0, -9.81]), np.zeros(3))
+    with pytest.raises(ValueError, match="gravity"):
+        planar_constants(tilted)
