@@ -277,11 +277,14 @@ class BatchSimulator:
             pin.abaInParallel, self.threads, self._pool,
             self._q_aba.T, self._v_aba.T, self._tau_aba.T, self._ddq.T,
         )  # fmt: skip
-        self._physics, self._actuate = direct_batch_kernels()
+        # Only the kernels this engine calls (each is a compile of a minute or more on a fresh
+        # install, before Numba's cache holds it).
+        if aba == "numba":
+            self._period = direct_period_kernel(parallel=self.threads > 1)
+        else:
+            self._period = None
+            self._physics, self._actuate = direct_batch_kernels()
         tree = TreeArrays.from_model(self.model)
-        self._period = (
-            direct_period_kernel(parallel=self.threads > 1) if aba == "numba" else None
-        )
         self._tree_args = (
             np.ascontiguousarray(tree.joints.ravel()),
             np.ascontiguousarray(tree.placements.ravel()),
