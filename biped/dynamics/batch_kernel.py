@@ -25,6 +25,8 @@ other robots finish the control period and the simulator raises for the dead one
 
 from __future__ import annotations
 
+import os
+
 import numba
 import numpy as np
 
@@ -352,3 +354,13 @@ def direct_batch_kernels():
         batch_physics.compile(BATCH_PHYSICS_SIGNATURE),
         batch_actuate.compile(BATCH_ACTUATE_SIGNATURE),
     )
+
+
+def batch_kernels_compiled() -> bool:
+    """True when Numba's on-disk cache holds :func:`batch_period`, the kernel a default
+    :class:`~biped.dynamics.batch_simulator.BatchSimulator` compiles first (over a minute on a
+    fresh install): for a command to say so instead of sitting silent."""
+    try:
+        return os.path.exists(batch_period._cache._cache_file._index_path)
+    except AttributeError:  # another Numba's internals: assume the worst, say it may compile
+        return False

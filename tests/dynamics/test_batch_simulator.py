@@ -347,3 +347,10 @@ def test_bad_commands_and_resets_are_refused_naming_the_field(spring_flamingo, m
     q3[3:7] = (0.0, 0.0, 0.0, 2.0)
     with pytest.raises(ValueError, match="quaternion"):
         batch3.reset(0, q3)
+
+
+def test_the_compiled_kernel_is_in_the_cache_once_a_batch_has_stepped(spring_flamingo):
+    from biped.dynamics.batch_kernel import batch_kernels_compiled
+
+    BatchSimulator(spring_flamingo, 1).step(np.zeros((1, 6)))
+    assert batch_kernels_compiled()
