@@ -5,16 +5,20 @@ terrain's profile (:class:`biped.dynamics.terrain.Terrain`) the tick may read:
 
 - ``"none"`` (the default): nothing. Heights are measured from the stance sole, the swing ends
   at the standing sole height below the hip, the foot lands level. Flat-ground walking is this.
-- ``"local-slope"``: the slope under each foot (:func:`known_slope_rad`, at the ankle, clipped
-  to :data:`MAX_KNOWN_SLOPE_RAD`), nothing of where the ground is. The height spring measures
-  the hip above the ground under the hip, extrapolated along the stance foot's slope
-  (:func:`hip_above_ground_m`); the swing ends on that slope (:func:`slope_rise_m`) with the
-  sole pitched to it; the stance ankle's centre-of-pressure interval is taken in the slope's
+- ``"local-slope"``: the slope under each foot (:func:`known_slope_rad` at the ankle; a stair's
+  riser, steeper than :data:`MAX_KNOWN_SLOPE_RAD`, counts as level), nothing of where the ground
+  is. The height spring measures the hip above the ground under the hip, extrapolated along the
+  stance foot's slope (:func:`hip_above_ground_m`), holds it ``|tan s|`` times a run lower
+  (:func:`slope_crouch_m`: the legs' reach on the slope's lower side) and damps its speed
+  against the slope's, ``v tan s``; the swing ends on that slope (:func:`slope_rise_m`) with the
+  sole pitched to it; the stance ankle's centre-of-pressure interval is taken in the sole's
   frame (:func:`slope_frame_forces`).
-- ``"next-step"``: the profile itself, as a map with the robot on it: what ``local-slope``
-  knows, and the ground where the swing foot will land (the highest point under the sole there,
-  :func:`ground_max_m`) and under its way; the swing ends on that ground with the sole pitched
-  to its slope, and keeps the sole above the highest ground under and ahead of it
+- ``"next-step"``: the profile itself, as a map with the robot on it. The ground under the hip
+  is the map's smoothed over a step (:func:`smooth_ground`: a staircase becomes the ramp of
+  its mean slope), which the height spring follows as ``"local-slope"`` follows the slope; the
+  swing ends on the line a sole lands on where the foot will land (:func:`sole_chord`, through
+  the ground under its heel and its toe: on a tread, or across a stair's edge), pitched to it,
+  and keeps the sole above the ground all along it and ahead of its toe by the clearance bump
   (:func:`swing_floor_m`), so that it clears a riser and reaches down a step.
 
 Every law here is one ``@numba.njit`` function on the terrain's knots (the (2, n) array of
@@ -41,6 +45,9 @@ MAX_KNOWN_SLOPE_RAD = 0.5
 #: How far ahead of the toe the swing's floor looks for a rise (m): the foot starts to lift
 #: before its toe reaches a riser.
 SWING_LOOKAHEAD_M = 0.08
+#: The width over which ``next-step`` smooths the ground under the hip (m, about a step and a
+#: tread; :func:`smooth_ground`).
+GROUND_WINDOW_M = 0.3
 
 
 def knowledge_code(terrain_knowledge: str, name: str = "terrain_knowledge") -> int:
@@ -67,30 +74,21 @@ def ground_knots(terrain: Terrain | None) -> np.ndarray:
 
 @numba.njit(cache=True)
 def known_slope_rad(ground: np.ndarray, x_m: float) -> float:
-    """The slope of the ground at ``x_m`` (rad, positive uphill), clipped to
-    +-:data:`MAX_KNOWN_SLOPE_RAD`."""
+    """The slope of the ground at ``x_m`` (rad, positive uphill) that a sole stands on: a
+    segment steeper than :data:`MAX_KNOWN_SLOPE_RAD` is a stair's riser, between two treads,
+    and counts as level."""
     _, nx, nz = terrain_height_normal(ground[0], ground[1], x_m)
     s = math.atan2(-nx, nz)
     limit = 0.5  # MAX_KNOWN_SLOPE_RAD
-    return -limit if s < -limit else limit if s > limit else s
+    return 0.0 if s < -limit or s > limit else s
 
 
 @numba.njit(cache=True)
-def ground_height_m(ground: np.ndarray, x_m: float) -> float:
-    """The ground's height at ``x_m`` (m)."""
-    return terrain_height_normal(ground[0], ground[1], x_m)[0]
-
-
-@numba.njit(cache=True)
-def ground_max_m(ground: np.ndarray, x0_m: float, x1_m: float) -> float:
-    """The highest ground over ``[x0_m, x1_m]`` (m): the ends and every knot between (the
-    profile is linear between knots)."""
+def ground_mean_m(ground: np.ndarray, x0_m: float, x1_m: float) -> float:
+    """The ground's mean height over ``[x0_m, x1_m]`` (m, ``x0_m < x1_m``): the profile's
+    integral, trapezoid by trapezoid between its knots, over the width."""
     xk = ground[0]
     zk = ground[1]
-    h = terrain_height_normal(xk, zk, x0_m)[0]
-    h1 = terrain_height_normal(xk, zk, x1_m)[0]
-    if h1 > h:
-        h = h1
     n = xk.shape[0]
     lo = 0
     hi = n
@@ -100,12 +98,47 @@ def ground_max_m(ground: np.ndarray, x0_m: float, x1_m: float) -> float:
             lo = mid + 1
         else:
             hi = mid
+    x = x0_m
+    h = terrain_height_normal(xk, zk, x0_m)[0]
+    area = 0.0
     i = lo
     while i < n and xk[i] < x1_m:
-        if zk[i] > h:
-            h = zk[i]
+        area += 0.5 * (h + zk[i]) * (xk[i] - x)
+        x = xk[i]
+        h = zk[i]
         i += 1
-    return h
+    h1 = terrain_height_normal(xk, zk, x1_m)[0]
+    area += 0.5 * (h + h1) * (x1_m - x)
+    return area / (x1_m - x0_m)
+
+
+@numba.njit(cache=True)
+def smooth_ground(ground: np.ndarray, x_m: float, width_m: float) -> tuple[float, float]:
+    """The ground at ``x_m`` seen over a step: its mean height over ``width_m`` about
+    ``x_m`` (m), and the slope (rad) of that mean between ``x_m - width_m / 2`` and ``x_m +
+    width_m / 2``. A constant slope's own height and slope; on stairs whose tread is
+    ``width_m``, the ramp through the middles of the treads' edges."""
+    w = 0.5 * width_m
+    middle = ground_mean_m(ground, x_m - w, x_m + w)
+    behind = ground_mean_m(ground, x_m - 2.0 * w, x_m)
+    ahead = ground_mean_m(ground, x_m, x_m + 2.0 * w)
+    return middle, math.atan2(ahead - behind, width_m)
+
+
+@numba.njit(cache=True)
+def sole_chord(
+    ground: np.ndarray, ankle_x_m: float, heel_behind_ankle_m: float, toe_ahead_of_ankle_m: float
+) -> tuple[float, float]:
+    """The line a sole lands on with its ankle at ``ankle_x_m``: through the ground under the
+    heel and under the toe (the points the foot touches the ground with). Returns its height
+    under the ankle (m) and its slope (rad): the ground's own on a slope, on a stair's edge the
+    tilt of a foot with its heel on the lower tread and its toe on the upper."""
+    xk = ground[0]
+    zk = ground[1]
+    run = heel_behind_ankle_m + toe_ahead_of_ankle_m
+    h_heel = terrain_height_normal(xk, zk, ankle_x_m - heel_behind_ankle_m)[0]
+    h_toe = terrain_height_normal(xk, zk, ankle_x_m + toe_ahead_of_ankle_m)[0]
+    return h_heel + (h_toe - h_heel) * heel_behind_ankle_m / run, math.atan2(h_toe - h_heel, run)
 
 
 @numba.njit(cache=True)
@@ -114,6 +147,15 @@ def hip_above_ground_m(hip_above_sole_m: float, hip_ahead_of_ankle_m: float, slo
     height above the sole less the ground's rise, ``tan(slope)`` times the hip's lead over the
     ankle (the ground under the hip is higher uphill)."""
     return hip_above_sole_m - math.tan(slope) * hip_ahead_of_ankle_m
+
+
+@numba.njit(cache=True)
+def slope_crouch_m(slope: float, run_m: float) -> float:
+    """How much lower the hip is held on ``slope`` (rad) than on level ground (m):
+    ``|tan(slope)| run_m``, so that a foot ``run_m`` from the hip on the lower side of the slope
+    is as far below the hip as on level ground (the legs' reach, downhill ahead and uphill
+    behind)."""
+    return abs(math.tan(slope)) * run_m
 
 
 @numba.njit(cache=True)
@@ -140,23 +182,48 @@ def swing_floor_m(
     heel_behind_ankle_m: float,
     toe_ahead_of_ankle_m: float,
     ankle_above_sole_m: float,
+    sole_slope: float,
     lift_m: float,
 ) -> float:
-    """The lowest the swing ankle may go (world height, m): ``lift_m`` above the highest ground
-    under its sole and :data:`SWING_LOOKAHEAD_M` ahead of the toe, plus the ankle's height
-    above its sole."""
-    top = ground_max_m(
-        ground, ankle_x_m - heel_behind_ankle_m, ankle_x_m + toe_ahead_of_ankle_m + 0.08
-    )
+    """The lowest the swing ankle may go (world height, m): a sole tilted by ``sole_slope``
+    (rad) ``lift_m`` above the ground all along it and :data:`SWING_LOOKAHEAD_M` ahead of its
+    toe (the profile and the sole are straight between knots: the ends and the knots between
+    decide), plus the ankle's height above its sole."""
+    xk = ground[0]
+    zk = ground[1]
+    t = math.tan(sole_slope)
+    x0 = ankle_x_m - heel_behind_ankle_m
+    x1 = ankle_x_m + toe_ahead_of_ankle_m + 0.08  # SWING_LOOKAHEAD_M
+    top = terrain_height_normal(xk, zk, x0)[0] - t * (x0 - ankle_x_m)
+    end = terrain_height_normal(xk, zk, x1)[0] - t * (x1 - ankle_x_m)
+    if end > top:
+        top = end
+    n = xk.shape[0]
+    lo = 0
+    hi = n
+    while lo < hi:  # the first knot beyond x0
+        mid = (lo + hi) // 2
+        if xk[mid] <= x0:
+            lo = mid + 1
+        else:
+            hi = mid
+    i = lo
+    while i < n and xk[i] < x1:
+        h = zk[i] - t * (xk[i] - ankle_x_m)
+        if h > top:
+            top = h
+        i += 1
     return top + ankle_above_sole_m + lift_m
 
 
 #: The laws as plain Python (each one's ``py_func``), for the readable Python ticks.
 python = SimpleNamespace(
     known_slope_rad=known_slope_rad.py_func,
-    ground_height_m=ground_height_m.py_func,
-    ground_max_m=ground_max_m.py_func,
     hip_above_ground_m=hip_above_ground_m.py_func,
+    ground_mean_m=ground_mean_m.py_func,
+    smooth_ground=smooth_ground.py_func,
+    slope_crouch_m=slope_crouch_m.py_func,
+    sole_chord=sole_chord.py_func,
     slope_rise_m=slope_rise_m.py_func,
     slope_frame_forces=slope_frame_forces.py_func,
     swing_floor_m=swing_floor_m.py_func,
@@ -164,15 +231,18 @@ python = SimpleNamespace(
 
 __all__ = [
     "MAX_KNOWN_SLOPE_RAD",
+    "GROUND_WINDOW_M",
     "SWING_LOOKAHEAD_M",
     "TERRAIN_KNOWLEDGE",
-    "ground_height_m",
     "ground_knots",
-    "ground_max_m",
     "hip_above_ground_m",
     "knowledge_code",
     "known_slope_rad",
     "python",
+    "ground_mean_m",
+    "smooth_ground",
+    "slope_crouch_m",
+    "sole_chord",
     "slope_frame_forces",
     "slope_rise_m",
     "swing_floor_m",

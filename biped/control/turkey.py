@@ -48,6 +48,7 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target, clearance_bump, swing_end_height_m
+from biped.control.terrain_sense import GROUND_WINDOW_M
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
@@ -98,6 +99,13 @@ class PlanarLegGeometry(NamedTuple):
     sole_load_n, sole_force_x_n : float
         The ground's force on the foot along the sole's normal and along the sole (N): the
         world's vertical and horizontal force turned by ``slope_rad``.
+    crouch_m : float
+        How much lower the hip is held on this foot's slope
+        (:func:`~biped.control.terrain_sense.slope_crouch_m`; 0 without knowledge).
+    grade_rad : float
+        The slope the height spring follows (rad): ``slope_rad`` with ``"local-slope"``, the
+        map's smoothed over a step about the hip with ``"next-step"``
+        (:func:`~biped.control.terrain_sense.smooth_ground`), 0 without knowledge.
     """
 
     hip_rad: float
@@ -115,6 +123,8 @@ class PlanarLegGeometry(NamedTuple):
     hip_above_ground_m: float = 0.0
     sole_load_n: float = 0.0
     sole_force_x_n: float = 0.0
+    crouch_m: float = 0.0
+    grade_rad: float = 0.0
 
 
 class PlanarTick(NamedTuple):
@@ -179,6 +189,10 @@ class TurkeyParameters:
     support_load_n : float
         A SUPPORT leg takes part in the virtual wrench only while its foot carries more than
         this (N).
+    slope_crouch_run_m : float
+        With terrain knowledge, on a slope ``s`` the hip is held ``|tan s|`` times this lower
+        (m; :func:`~biped.control.terrain_sense.slope_crouch_m`): a foot this far from the hip
+        on the slope's lower side is then as far below it as on level ground, within reach.
     """
 
     desired_speed_mps: float = 0.5
@@ -200,6 +214,7 @@ class TurkeyParameters:
     compensate_swing_hip: bool = True
     split_eps_m2: float = 1e-4
     support_load_n: float = 5.0
+    slope_crouch_run_m: float = 0.25
 
     def __post_init__(self) -> None:
         if self.speed_mode not in SPEED_MODES:
@@ -434,6 +449,9 @@ class TurkeyWalking(TurkeyWalkingCore):
 
         # Leg geometry: hip relative to ankle (x_rel, z_rel), link angles, foot loads.
         geo = []
+        smooth_h = smooth_grade = 0.0
+        if self._know == 2:  # the map, smoothed over a step about the hip
+            smooth_h, smooth_grade = sense.smooth_ground(self._ground, qs[0], GROUND_WINDOW_M)
         for leg in (0, 1):
             i = self._q_leg[leg]
             hip, knee, ankle_angle = qs[i], qs[i + 1], qs[i + 2]
@@ -457,11 +475,22 @@ class TurkeyWalking(TurkeyWalkingCore):
             # What the terrain knowledge adds: the slope under the ankle, the hip above the
             # ground under it, the ground's force in the sole's frame (the sensed ones without).
             if self._know == 0:
-                slope, above, sole_load, sole_fx = 0.0, height, load, fx_foot
+                slope, above, sole_load, sole_fx, crouch, grade = (
+                    0.0, height, load, fx_foot, 0.0, 0.0,
+                )  # fmt: skip
             else:
                 slope = sense.known_slope_rad(self._ground, qs[0] - (s1 + s2))
-                above = sense.hip_above_ground_m(height, s1 + s2, slope)
+                if self._know == 1:
+                    grade = slope
+                    above = sense.hip_above_ground_m(height, s1 + s2, slope)
+                else:
+                    under = sense.sole_chord(
+                        self._ground, qs[0] - (s1 + s2), self.heel_m, self.toe_m
+                    )[0]
+                    grade = smooth_grade
+                    above = height + under - smooth_h
                 sole_load, sole_fx = sense.slope_frame_forces(load, fx_foot, slope)
+                crouch = sense.slope_crouch_m(grade, self.params.slope_crouch_run_m)
             geo.append(
                 PlanarLegGeometry(
                     hip,
@@ -479,7 +508,9 @@ class TurkeyWalking(TurkeyWalkingCore):
                     above,
                     sole_load,
                     sole_fx,
-                )  # fmt: skip
+                    crouch,
+                    grade,
+                )
             )
 
         tick = PlanarTick(geo, qs[0], vx, pitch, pitch_rate, qs[1], vz)
@@ -516,7 +547,12 @@ class TurkeyWalking(TurkeyWalkingCore):
         z = law.support_height_m(
             support[0], support[1], geo[0].hip_above_ground_m, geo[1].hip_above_ground_m
         )
-        hs, hd, hf = P.height.parts(z, vz, P.hip_height_m)
+        crouch = law.support_height_m(support[0], support[1], geo[0].crouch_m, geo[1].crouch_m)
+        vz_set = 0.0
+        if self._know > 0:  # the ground under the hip moves with it: rises or falls along it
+            slope = law.support_height_m(support[0], support[1], geo[0].grade_rad, geo[1].grade_rad)
+            vz_set = sense.slope_rise_m(slope, vx)
+        hs, hd, hf = P.height.parts(z, vz, P.hip_height_m - crouch, vz_set)
         ps, pd, pf = P.pitch.parts(pitch, pitch_rate, P.pitch_desired_rad)
         fz = hs + hd + hf
         my = ps + (pd + pf)  # summed as the kernel sums it, so the two agree to the bit
@@ -707,22 +743,28 @@ class TurkeyWalking(TurkeyWalkingCore):
         t = t_s - self._left_support_s[leg]
         z_end = swing_end_height_m.py_func(P.hip_height_m, self.sole_m, G.end_below_sole_m)
         # With terrain knowledge: where the swing ends, and the slope the sole lands on.
+        end_x = sp.end_ahead_of_hip_m
         foot = 0.0
         if self._know == 1:
-            foot = tick.geo[1 - leg].slope_rad
-            z_end += sense.slope_rise_m(foot, sp.end_ahead_of_hip_m)
+            foot = tick.geo[1 - leg].grade_rad
+            z_end += sense.slope_rise_m(foot, end_x) + tick.geo[1 - leg].crouch_m
         elif self._know == 2:
-            x_land = tick.x_m + sp.end_ahead_of_hip_m
-            foot = sense.known_slope_rad(self._ground, x_land)
-            top = sense.ground_max_m(self._ground, x_land - self.heel_m, x_land + self.toe_m)
-            z_end = top + self.sole_m - tick.z_m - G.end_below_sole_m
+            # Where the foot will land (the hip carried on at its speed to the swing's end):
+            # the swing ends on the sole's line there, as far above or below the ground under
+            # the hip (smoothed over a step) as that line is.
+            left_s = sp.swing_time_s - t
+            hip_end = tick.x_m + tick.vx_mps * (left_s if left_s > 0.0 else 0.0)
+            x_land = hip_end + end_x
+            chord, foot = sense.sole_chord(self._ground, x_land, self.heel_m, self.toe_m)
+            under_hip = sense.smooth_ground(self._ground, hip_end, GROUND_WINDOW_M)[0]
+            z_end += tick.geo[1 - leg].crouch_m + chord - under_hip
         dt = self.dt_s
         xa, za = ankle_target(
             t,
             sp.swing_time_s,
             x0,
             z0,
-            sp.end_ahead_of_hip_m,
+            end_x,
             z_end,
             G.clearance_m,
             G.extend_rate_mps,
@@ -732,17 +774,17 @@ class TurkeyWalking(TurkeyWalkingCore):
             sp.swing_time_s,
             x0,
             z0,
-            sp.end_ahead_of_hip_m,
+            end_x,
             z_end,
             G.clearance_m,
             G.extend_rate_mps,
         )
         if self._know == 2 and t < sp.swing_time_s:
             # Above the highest ground under and ahead of the sole, by the clearance bump.
-            za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s)
+            za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s, foot)
             zb = self._above_floor(
                 tick.x_m + tick.vx_mps * dt + xb, tick.z_m + tick.vz_mps * dt, zb, t + dt,
-                sp.swing_time_s,
+                sp.swing_time_s, foot,
             )  # fmt: skip
         (h0, k0, a0), (h1, k1, a1) = self.swing_joint_targets(leg, tick, (xa, za), (xb, zb))
         a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)
@@ -776,14 +818,21 @@ class TurkeyWalking(TurkeyWalkingCore):
         )
 
     def _above_floor(
-        self, ankle_x_m: float, hip_z_m: float, z_m: float, t_s: float, swing_time_s: float
+        self,
+        ankle_x_m: float,
+        hip_z_m: float,
+        z_m: float,
+        t_s: float,
+        swing_time_s: float,
+        sole_slope: float,
     ) -> float:
         """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised
         to :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the
         floor's lift the clearance bump at ``t_s`` into the swing."""
-        lift = self.params.swing.clearance_m * clearance_bump.py_func(t_s / swing_time_s)
+        G = self.params.swing
+        lift = G.clearance_m * clearance_bump.py_func(t_s / swing_time_s) - G.end_below_sole_m
         floor = sense.swing_floor_m(
-            self._ground, ankle_x_m, self.heel_m, self.toe_m, self.sole_m, lift
+            self._ground, ankle_x_m, self.heel_m, self.toe_m, self.sole_m, sole_slope, lift
         )
         low = floor - hip_z_m
         return low if z_m < low else z_m
@@ -914,6 +963,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         fp[kernel.F_EXTEND], fp[kernel.F_DT] = G.extend_rate_mps, self.dt_s
         fp[kernel.F_LIMIT : kernel.F_LIMIT + len(self._limit)] = self._limit
         fp[kernel.F_KNOWLEDGE] = self._know
+        fp[kernel.F_CROUCH_RUN] = P.slope_crouch_run_m
         ip = np.zeros(kernel.N_INT_PARAMS, dtype=np.int64)
         ip[kernel.I_QHIP : kernel.I_QHIP + 2] = self._q_leg
         ip[kernel.I_HEEL : kernel.I_HEEL + 2] = self._heel

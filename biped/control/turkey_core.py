@@ -28,7 +28,12 @@ import numpy as np
 
 from biped.control.gait import LegState, enter_leg_state, next_leg_state
 from biped.control.placement import SwingParameters, TouchdownState
-from biped.control.terrain_sense import TERRAIN_KNOWLEDGE, ground_knots, knowledge_code
+from biped.control.terrain_sense import (
+    GROUND_WINDOW_M,
+    TERRAIN_KNOWLEDGE,
+    ground_knots,
+    knowledge_code,
+)
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey_laws import python as law
 
@@ -170,10 +175,15 @@ class TurkeyWalkingCore(ABC):
         self.params = self.params  # the kernel's parameters carry the knowledge
 
     def _known_slope_at(self, x_m: float) -> float:
-        """The slope under ``x_m`` (rad) as the tick knows it: 0 without knowledge."""
+        """The slope at ``x_m`` (rad) as the tick knows it: 0 without knowledge, the slope
+        under the foot with ``"local-slope"``, the map's smoothed over a step with
+        ``"next-step"`` (a staircase's mean slope; :func:`~biped.control.terrain_sense.
+        smooth_ground`)."""
         if self._know == 0:
             return 0.0
-        return float(sense.known_slope_rad(self._ground, float(x_m)))
+        if self._know == 1:
+            return float(sense.known_slope_rad(self._ground, float(x_m)))
+        return float(sense.smooth_ground(self._ground, float(x_m), GROUND_WINDOW_M)[1])
 
     # -- the gait ----------------------------------------------------------------------------
 

@@ -39,7 +39,8 @@ F_HIP_KP, F_HIP_KD, F_KNEE_KP, F_KNEE_KD, F_ANK_KP, F_ANK_KD = range(30, 36)
 F_CLEARANCE, F_END_BELOW, F_EXTEND, F_DT = range(36, 40)
 F_LIMIT = 40  # six torque limits, actuated order
 F_KNOWLEDGE = 46  # the terrain knowledge's code (biped.control.terrain_sense.TERRAIN_KNOWLEDGE)
-N_FLOAT_PARAMS = 47
+F_CROUCH_RUN = 47  # TurkeyParameters.slope_crouch_run_m
+N_FLOAT_PARAMS = 48
 
 # -- int parameters: q index of each hip, heel and toe point of each foot, actuator indices -------
 I_QHIP, I_HEEL, I_TOE, I_ACT = 0, 2, 4, 6  # I_ACT + 3 * leg + (0 hip, 1 knee, 2 ankle)
@@ -72,8 +73,8 @@ G_HIP = 0
 G_HIP_AHEAD_OF_KNEE, G_HIP_ABOVE_KNEE, G_KNEE_AHEAD_OF_ANKLE, G_KNEE_ABOVE_ANKLE = 3, 4, 5, 6
 G_HEEL_LOAD, G_FOOT_LOAD, G_HIP_ABOVE_SOLE, G_GROUND_FORCE_X = 7, 8, 9, 10
 # What the terrain knowledge adds (without it: 0, the hip above the sole, the world's forces).
-G_SLOPE, G_HIP_ABOVE_GROUND, G_SOLE_LOAD, G_SOLE_FORCE_X = 11, 12, 13, 14
-N_GEOMETRY = 15
+G_SLOPE, G_HIP_ABOVE_GROUND, G_SOLE_LOAD, G_SOLE_FORCE_X, G_CROUCH, G_GRADE = range(11, 17)
+N_GEOMETRY = 17
 
 
 _clip = law.clip_symmetric
@@ -109,12 +110,15 @@ def _above_floor(
     z_m: float,
     t_s: float,
     swing_time_s: float,
+    sole_slope: float,
 ) -> float:
     """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised to
     :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the floor's lift
-    the clearance bump at ``t_s`` into the swing."""
-    lift = fp[F_CLEARANCE] * clearance_bump(t_s / swing_time_s)
-    floor = sense.swing_floor_m(ground, ankle_x_m, fp[F_HEEL], fp[F_TOE], fp[F_SOLE], lift)
+    the clearance bump at ``t_s`` into the swing, the sole tilted by ``sole_slope``."""
+    lift = fp[F_CLEARANCE] * clearance_bump(t_s / swing_time_s) - fp[F_END_BELOW]
+    floor = sense.swing_floor_m(
+        ground, ankle_x_m, fp[F_HEEL], fp[F_TOE], fp[F_SOLE], sole_slope, lift
+    )
     low = floor - hip_z_m
     return low if z_m < low else z_m
 
@@ -155,6 +159,10 @@ def turkey_tick(
     l1 = fp[F_L1]
     l2 = fp[F_L2]
     geo = np.empty((2, N_GEOMETRY))
+    ground_h = 0.0
+    grade = 0.0
+    if know == 2:  # the map, smoothed over a step about the hip
+        ground_h, grade = sense.smooth_ground(ground, q[0], sense.GROUND_WINDOW_M)
     for leg in range(2):
         i = ip[I_QHIP + leg]
         th1 = pitch + q[i]
@@ -186,17 +194,26 @@ def turkey_tick(
             geo[leg, G_HIP_ABOVE_GROUND] = geo[leg, G_HIP_ABOVE_SOLE]
             geo[leg, G_SOLE_LOAD] = geo[leg, G_FOOT_LOAD]
             geo[leg, G_SOLE_FORCE_X] = geo[leg, G_GROUND_FORCE_X]
+            geo[leg, G_CROUCH] = 0.0
+            geo[leg, G_GRADE] = 0.0
         else:
             slope = sense.known_slope_rad(ground, q[0] - (s1 + s2))
             geo[leg, G_SLOPE] = slope
-            geo[leg, G_HIP_ABOVE_GROUND] = sense.hip_above_ground_m(
-                geo[leg, G_HIP_ABOVE_SOLE], s1 + s2, slope
-            )
+            if know == 1:
+                geo[leg, G_GRADE] = slope
+                geo[leg, G_HIP_ABOVE_GROUND] = sense.hip_above_ground_m(
+                    geo[leg, G_HIP_ABOVE_SOLE], s1 + s2, slope
+                )
+            else:
+                under = sense.sole_chord(ground, q[0] - (s1 + s2), fp[F_HEEL], fp[F_TOE])[0]
+                geo[leg, G_GRADE] = grade
+                geo[leg, G_HIP_ABOVE_GROUND] = geo[leg, G_HIP_ABOVE_SOLE] + under - ground_h
             fn, ft = sense.slope_frame_forces(
                 geo[leg, G_FOOT_LOAD], geo[leg, G_GROUND_FORCE_X], slope
             )
             geo[leg, G_SOLE_LOAD] = fn
             geo[leg, G_SOLE_FORCE_X] = ft
+            geo[leg, G_CROUCH] = sense.slope_crouch_m(geo[leg, G_GRADE], fp[F_CROUCH_RUN])
 
     # State machine.
     landed = -1
@@ -265,21 +282,27 @@ def turkey_tick(
             z0 = st[S_START_Z + leg]
             ts = t - st[S_LEFT_SUPPORT + leg]
             z_end = swing_end_height_m(fp[F_ZD], fp[F_SOLE], fp[F_END_BELOW])
+            end_x = st[S_END_X + leg]
             foot = 0.0
             if know == 1:
-                foot = geo[1 - leg, G_SLOPE]
-                z_end += sense.slope_rise_m(foot, st[S_END_X + leg])
+                foot = geo[1 - leg, G_GRADE]
+                z_end += sense.slope_rise_m(foot, end_x) + geo[1 - leg, G_CROUCH]
             elif know == 2:
-                x_land = q[0] + st[S_END_X + leg]
-                foot = sense.known_slope_rad(ground, x_land)
-                top = sense.ground_max_m(ground, x_land - fp[F_HEEL], x_land + fp[F_TOE])
-                z_end = top + fp[F_SOLE] - q[1] - fp[F_END_BELOW]
+                # Where the foot will land (the hip carried on at its speed to the swing's end):
+                # the swing ends on the sole's line there, as far above or below the ground
+                # under the hip (smoothed over a step) as that line is.
+                left_s = st[S_SWING_T + leg] - ts
+                hip_end = q[0] + vx * (left_s if left_s > 0.0 else 0.0)
+                x_land = hip_end + end_x
+                chord, foot = sense.sole_chord(ground, x_land, fp[F_HEEL], fp[F_TOE])
+                under_hip = sense.smooth_ground(ground, hip_end, sense.GROUND_WINDOW_M)[0]
+                z_end += geo[1 - leg, G_CROUCH] + chord - under_hip
             xa, za = ankle_target(
                 ts,
                 st[S_SWING_T + leg],
                 x0,
                 z0,
-                st[S_END_X + leg],
+                end_x,
                 z_end,
                 fp[F_CLEARANCE],
                 fp[F_EXTEND],
@@ -289,14 +312,14 @@ def turkey_tick(
                 st[S_SWING_T + leg],
                 x0,
                 z0,
-                st[S_END_X + leg],
+                end_x,
                 z_end,
                 fp[F_CLEARANCE],
                 fp[F_EXTEND],
             )
             if know == 2 and ts < st[S_SWING_T + leg]:
                 # Above the highest ground under and ahead of the sole, by the clearance bump.
-                za = _above_floor(fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg])
+                za = _above_floor(fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg], foot)
                 zb = _above_floor(
                     fp,
                     ground,
@@ -305,6 +328,7 @@ def turkey_tick(
                     zb,
                     ts + dt,
                     st[S_SWING_T + leg],
+                    foot,
                 )
             h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
             h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)
@@ -335,7 +359,13 @@ def turkey_tick(
     z = law.support_height_m(
         support0, support1, geo[0, G_HIP_ABOVE_GROUND], geo[1, G_HIP_ABOVE_GROUND]
     )
-    hs, hd, hf = law.spring_damper_parts(fp[F_KZ], fp[F_BZ], fp[F_FFZ], z, vz, fp[F_ZD], 0.0)
+    crouch = law.support_height_m(support0, support1, geo[0, G_CROUCH], geo[1, G_CROUCH])
+    z_set = fp[F_ZD] - crouch
+    vz_set = 0.0
+    if know > 0:  # the ground under the hip moves with it: rises or falls along the slope
+        slope = law.support_height_m(support0, support1, geo[0, G_GRADE], geo[1, G_GRADE])
+        vz_set = sense.slope_rise_m(slope, vx)
+    hs, hd, hf = law.spring_damper_parts(fp[F_KZ], fp[F_BZ], fp[F_FFZ], z, vz, z_set, vz_set)
     ps, pd, pf = law.spring_damper_parts(fp[F_KP], fp[F_BP], fp[F_FFP], pitch, rate, fp[F_PD], 0.0)
     pd = pd + pf  # reported with the damper
     fz = hs + hd + hf

@@ -1,0 +1,71 @@
+"""Spring Flamingo's Raibert walking with and without knowing the terrain (issue 12's bars).
+
+The controller option ``terrain_knowledge`` (biped.control.terrain_sense): down a 0.15 rad slope
+the robot that knows the slope under its feet holds its hip at the set point above the ground
+under it and walks on; the blind one falls. Knowing where the next step lands, it climbs
+5 cm stairs it falls on blind."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from biped.control.presets import make_controller
+from biped.control.turkey import TurkeyParameters
+from biped.dynamics.terrain import parse_terrain_spec
+from biped.tasks.walking import walk
+
+
+def _walk(robot, spec: str, knowledge: str, duration_s: float):
+    ground = parse_terrain_spec(spec).make(np.random.default_rng(0))
+    controller = make_controller(robot, "raibert", 0.5)
+    if knowledge != "none":
+        controller.set_terrain(ground, knowledge)
+    result = walk(robot, controller, duration_s, terrain=ground, record=True, record_every=10)
+    return ground, result
+
+
+def _hip_above_ground_m(ground, result, from_x_m: float) -> np.ndarray:
+    """The hip's height above the ground under it (m), ticks with the hip beyond ``from_x_m``."""
+    x, z = result.record.q[:, 0], result.record.q[:, 1]
+    keep = x > from_x_m
+    return z[keep] - np.array([ground.height_m(xi) for xi in x[keep]])
+
+
+def test_knowing_the_slope_walks_down_0_15_rad_at_the_height_set_point(spring_flamingo):
+    _, blind = _walk(spring_flamingo, "slope:-0.15", "none", 10.0)
+    assert blind.fell  # measured: at 7.0 s
+    ground, knowing = _walk(spring_flamingo, "slope:-0.15", "local-slope", 10.0)
+    assert not knowing.fell, knowing.fall_reason
+    assert knowing.distance_m > 5.0  # well onto the slope, which starts at x = 1 m
+    # The hip rides above the ground under it at the set point less the slope's crouch.
+    P = TurkeyParameters()
+    set_point = P.hip_height_m - P.slope_crouch_run_m * math.tan(0.15)
+    above = _hip_above_ground_m(ground, knowing, 2.0)
+    assert abs(float(np.mean(above)) - set_point) < 0.02
+    assert float(np.min(above)) > set_point - 0.06
+
+
+def test_knowing_the_next_step_climbs_5_cm_stairs_the_blind_robot_falls_on(spring_flamingo):
+    _, blind = _walk(spring_flamingo, "stairs:0.05:0.3", "none", 10.0)
+    assert blind.fell  # measured: at 6.5 s
+    ground, knowing = _walk(spring_flamingo, "stairs:0.05:0.3", "next-step", 10.0)
+    assert not knowing.fell, knowing.fall_reason
+    x_end = float(knowing.record.q[-1, 0])
+    assert ground.height_m(x_end) >= 0.3  # six steps up and more
+    # Above the staircase's ramp (the treads' mean slope) the hip holds its crouched set point.
+    above = _hip_above_ground_m(ground, knowing, 1.5)
+    assert 0.70 < float(np.mean(above)) < 0.86
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("spec", ["slope:0.15", "slope:-0.15"])
+@pytest.mark.parametrize("knowledge", ["local-slope", "next-step"])
+def test_raibert_walks_100_s_up_and_down_0_15_rad_knowing_the_terrain(
+    spring_flamingo, spec, knowledge
+):
+    ground, result = _walk(spring_flamingo, spec, knowledge, 100.0)
+    assert not result.fell, result.fall_reason
+    assert abs(ground.height_m(result.distance_m)) > 5.0  # 100 s along the slope, not stalled
