@@ -76,10 +76,15 @@ def test_batched_evaluation_on_single_simulators_is_the_unbatched_one_exactly(mo
 
 
 @pytest.mark.skipif(not batch_physics_available(), reason="no BatchSimulator")
-@pytest.mark.parametrize("config", [PLANAR.replace(pushes_max_ns=0.0), SPATIAL], ids=["sf", "m2"])
+@pytest.mark.parametrize(
+    "config",
+    [PLANAR.replace(pushes_max_ns=0.0), PLANAR, SPATIAL],
+    ids=["sf", "sf-pushed", "m2"],
+)
 def test_batched_evaluation_walks_the_same_episodes(config):
     """On the batch simulator each episode walks as long, fails the same way and steps as often
-    as alone (the batch's physics agrees with the single simulator's to round-off)."""
+    as alone (the batch's physics agrees with the single simulator's to round-off), pushed
+    episodes too (their pushes on the batch's slots)."""
     policy = "raibert"
     alone = evaluate(config, policy, episodes=4, seed=5)
     batched = evaluate(config, policy, episodes=4, seed=5, batch=3)
