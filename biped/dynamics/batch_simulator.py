@@ -50,7 +50,6 @@ from biped.dynamics.step_kernel import (
     ACTUATE,
     ANCHOR,
     APPLIED,
-    CMD,
     DEEP_PENETRATION,
     DEPTH,
     EXTERNAL,
@@ -270,13 +269,6 @@ class BatchSimulator:
         self._external: list[list[ExternalForce]] = [[] for _ in range(n)]
         self._ext_args = (self._ext_ints, self._ext_floats, self._ext_count)
         self._command_shape = (n, na)
-        self._pool = pin.ModelPool(self.model, self.threads)
-        # (nq, N) column-major views of the C-ordered (N, nq) buffers: what abaInParallel reads
-        # and writes without a copy.
-        self._aba_args = (
-            pin.abaInParallel, self.threads, self._pool,
-            self._q_aba.T, self._v_aba.T, self._tau_aba.T, self._ddq.T,
-        )  # fmt: skip
         # Only the kernels this engine calls (each is a compile of a minute or more on a fresh
         # install, before Numba's cache holds it).
         if aba == "numba":
@@ -284,6 +276,12 @@ class BatchSimulator:
         else:
             self._period = None
             self._physics, self._actuate = direct_batch_kernels()
+            # (nq, N) column-major views of the C-ordered (N, nq) buffers: what abaInParallel
+            # reads and writes without a copy.
+            self._aba_args = (
+                pin.abaInParallel, self.threads, pin.ModelPool(self.model, self.threads),
+                self._q_aba.T, self._v_aba.T, self._tau_aba.T, self._ddq.T,
+            )  # fmt: skip
         tree = TreeArrays.from_model(self.model)
         self._tree_args = (
             np.ascontiguousarray(tree.joints.ravel()),
@@ -297,15 +295,12 @@ class BatchSimulator:
         f = self.layout.flag_slices()
         self._slot_forces = self._x[:, s["external"]]
         self._slot_joints = self._flags[:, f["external_joint"]]
-        s = self.layout.state_slices()
         self._all_depths = self._x[:, s["points"]].reshape(n, -1, POINT_COLUMNS)[:, :, DEPTH]
         self._anchors = self._x[:, s["points"]].reshape(n, -1, POINT_COLUMNS)[
             :, : self._n_feet, ANCHOR : ANCHOR + 3
         ]
         actuators = self._x[:, s["actuators"]].reshape(n, 2, na)
-        self._tau_cmd = actuators[:, CMD, :]
         self._tau_applied = actuators[:, APPLIED, :]
-        f = self.layout.flag_slices()
         self._events = self._flags[:, f["touchdowns"].start : f["liftoffs"].stop]
         self._contact_flags = self._flags[:, f["contact"]][:, : self._n_feet]
         self.batch_sensors = BatchSensors(
