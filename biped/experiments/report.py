@@ -307,6 +307,11 @@ def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
                 f"(Raibert {_rate(h['raibert'])}, capture point {_rate(h['capture_point'])}, best "
                 f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'} |"
             )
+    lines.append(
+        "| M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
+        "on at least 80 % of held-out courses | not run: M2's tick does not read the terrain yet, "
+        "and M2's learning on flat ground takes a median of 57 trials (docs/learning.md) | - |"
+    )
     zero = found.get(("init-agent-slopes", "from zero knowledge"))
     flat = found.get(("init-agent-slopes", "from the flat agent"))
     bar = "learning from the flat agent (`--init-agent`) needs fewer trials on 0.15 rad slopes"
@@ -439,6 +444,28 @@ def _notes(summary: dict) -> list[str]:
     return [*lines, ""] if lines else []
 
 
+#: What was run of issue 12's studies, and when: the page says it under each one's table.
+RUN_NOTES = {
+    "init-agent-slopes": "Run over seeds 0..9, learning only (`biped sweep --protocol "
+    "init-agent-slopes --seeds 10 --no-evaluation`), at commit 763e274. The flat agent "
+    "(`docs/results-data/agents/spring-flamingo-flat-seed0`, seed 0 of the defaults) took 3 "
+    "trials on flat ground (103 s of walking) before: counted in, learning through it takes a "
+    "median of 3 + 1 trials, as many as from zero knowledge; what it saves is the trials on the "
+    "slopes, for every run that follows it. With the ankle control the flat agent already walks "
+    "these slopes (by hand: 10 of 10 held-out courses of evaluation seed 1000).",
+    "terrain-slopes": "Run over seeds 0..2 (not the issue's ten: CPU was scarce), 10 held-out "
+    "episodes of evaluation seed 1, at commit 90d7656. The variant whose tick knows the slope "
+    "walked on Turkey Walking's terrain sensing before commit caadf87 (the terrain-aware tick's "
+    "later changes): `biped sweep --protocol terrain-slopes` reruns it on today's. Raibert, the "
+    "capture point and the constants are the task's placements (placement mode, swing time "
+    "0.35 s), blind in the blind variant, knowing the slope in the other.",
+    "terrain-stairs": "Run over seeds 0..1 (not the issue's ten: CPU was scarce), 10 held-out "
+    "episodes of evaluation seed 1, at commit 17179e9 (Turkey Walking's terrain sensing of "
+    "commit caadf87). Raibert, the capture point "
+    "and the constants are the task's placements with each variant's terrain knowledge.",
+}
+
+
 def _figure(protocol: str, summary: dict, docs: Path) -> str:
     name = f"figures/learning-{protocol}.png"
     panels = [(v["label"], v["walk_s_per_trial"]) for v in summary["variants"]]
@@ -539,6 +566,7 @@ def write_report(
         figure = _figure(protocol, summary, docs)
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += _stale_note(protocol, summary) + _notes(summary)
+        lines += [RUN_NOTES[protocol], ""] if protocol in RUN_NOTES else []
         lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)
