@@ -194,15 +194,10 @@ def _run_episodes(
 
 
 def batch_physics(config: TWRLConfig) -> str:
-    """The physics of a batched evaluation (:data:`~biped.tasks.batch_walk.PHYSICS`): the
-    batch simulator, or single simulators in a stack where the batch cannot go (pushes, or no
-    batch simulator installed)."""
-    pushes = config.pushes_max_ns > 0.0 or config.lateral_pushes_max_ns > 0.0
-    if not batch_physics_available():
-        return "stack"
-    from biped.dynamics.batch_simulator import BatchSimulator
-
-    return "stack" if pushes and not hasattr(BatchSimulator, "apply_push") else "batch"
+    """The physics of a batched evaluation of ``config``
+    (:data:`~biped.tasks.batch_walk.PHYSICS`): the batch simulator, pushes included (scheduled
+    on its slots); a stack of single simulators only where it is not installed."""
+    return "batch" if batch_physics_available() else "stack"
 
 
 def _run_batched(
