@@ -1169,8 +1169,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--terrain-knowledge", default="none", choices=TERRAIN_KNOWLEDGE_CHOICES,
         help="what the controller's tick knows of the ground: nothing (default: heights from "
         "the stance sole, the foot lands level), the slope under each foot (local-slope), or "
-        "also the ground where the swing foot lands and under its way (next-step); Spring "
-        "Flamingo",
+        "also the ground where the swing foot lands and under its way (next-step)",
     )  # fmt: skip
     walk.add_argument(
         "--push", action="append", default=[], metavar="T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]",

@@ -101,11 +101,13 @@ def test_walk_with_terrain_knowledge_reports_it(capsys):
     assert not report["fell"] and report["distance_m"] > 1.0  # onto the slope, from x = 1 m
 
 
-def test_walk_refuses_terrain_knowledge_m2_cannot_read(capsys):
-    with pytest.raises(SystemExit) as info:
-        main(["walk", "m2", "--terrain-knowledge", "next-step", "--duration", "1"])
-    assert info.value.code == 2
-    assert "TurkeyWalking3D reads only none" in capsys.readouterr().err
+def test_walk_m2_with_terrain_knowledge_reports_it(capsys):
+    code, out, _ = run(
+        capsys, "walk", "m2", "--controller", "raibert", "--terrain", "stairs:-0.03:0.3",
+        "--terrain-knowledge", "next-step", "--duration", "2", "--json",
+    )  # fmt: skip
+    report = json.loads(out)
+    assert code == 0 and report["terrain_knowledge"] == "next-step" and not report["fell"]
 
 
 def test_walk_refuses_a_planar_controller_for_a_3d_robot(capsys):

@@ -216,11 +216,43 @@ def swing_floor_m(
     return top + ankle_above_sole_m + lift_m
 
 
+@numba.njit(cache=True)
+def ground_view(
+    ground: np.ndarray,
+    knowledge: int,
+    ankle_x_m: float,
+    hip_x_m: float,
+    hip_above_sole_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+    crouch_run_m: float,
+    smooth_height_m: float,
+    smooth_slope: float,
+) -> tuple[float, float, float, float]:
+    """What a stance foot at world ``ankle_x_m`` tells the height spring of a hip at world
+    ``hip_x_m``, ``hip_above_sole_m`` above the sole, under the terrain knowledge's code
+    ``knowledge``: (the slope under the foot, the hip above the ground under it (m), the slope
+    the spring follows, the crouch (m)). Without knowledge (0, ``hip_above_sole_m``, 0, 0); with
+    ``"local-slope"`` (1) the ground extrapolated along the foot's slope
+    (:func:`hip_above_ground_m`); with ``"next-step"`` (2) the map smoothed over a step,
+    ``smooth_height_m`` and ``smooth_slope`` (:func:`smooth_ground` at the hip)."""
+    if knowledge == 0:
+        return 0.0, hip_above_sole_m, 0.0, 0.0
+    slope = known_slope_rad(ground, ankle_x_m)
+    if knowledge == 1:
+        above = hip_above_ground_m(hip_above_sole_m, hip_x_m - ankle_x_m, slope)
+        return slope, above, slope, slope_crouch_m(slope, crouch_run_m)
+    under = sole_chord(ground, ankle_x_m, heel_behind_ankle_m, toe_ahead_of_ankle_m)[0]
+    above = hip_above_sole_m + under - smooth_height_m
+    return slope, above, smooth_slope, slope_crouch_m(smooth_slope, crouch_run_m)
+
+
 #: The laws as plain Python (each one's ``py_func``), for the readable Python ticks.
 python = SimpleNamespace(
     known_slope_rad=known_slope_rad.py_func,
     hip_above_ground_m=hip_above_ground_m.py_func,
     ground_mean_m=ground_mean_m.py_func,
+    ground_view=ground_view.py_func,
     smooth_ground=smooth_ground.py_func,
     slope_crouch_m=slope_crouch_m.py_func,
     sole_chord=sole_chord.py_func,
@@ -240,6 +272,7 @@ __all__ = [
     "known_slope_rad",
     "python",
     "ground_mean_m",
+    "ground_view",
     "smooth_ground",
     "slope_crouch_m",
     "sole_chord",

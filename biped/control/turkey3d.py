@@ -64,7 +64,9 @@ from biped.control.spatial_leg import (
     ankle_torque_bounds_into,
     single_support_into,
 )
-from biped.control.swing import ankle_target, minimum_jerk, swing_end_height_m
+from biped.control.swing import ankle_target, clearance_bump, minimum_jerk, swing_end_height_m
+from biped.control.terrain_sense import GROUND_WINDOW_M
+from biped.control.terrain_sense import python as sense
 from biped.control.turkey3d_kernel import (
     base_motion_into,
     predicted_rotation_into,
@@ -257,6 +259,7 @@ class Turkey3DParameters:
     yaw_friction_coefficient: float = 0.4
     velocity_filter_s: float = 0.05
     ground_speed_matching: bool = True
+    slope_crouch_run_m: float = 0.25
 
     def __post_init__(self) -> None:
         for name in (
@@ -315,8 +318,10 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         the tick read it.
     terrain_knowledge : str
         What the tick knows of ``terrain``
-        (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`); M2's tick reads nothing of it
-        yet: only ``"none"``, the default.
+        (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`): as Spring Flamingo's tick
+        (:mod:`biped.control.terrain_sense`) for the height spring, the swing's end and its
+        floor; the sole stays level in the swing (its centre-of-pressure bound is the foot's
+        frame's already).
 
     Attributes
     ----------
@@ -338,9 +343,6 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         (2, 2) the centre of pressure each stance foot's last ankle torques demand, in the sole
         frame (x forward, y left, from below the ankle; m); NaN for a leg not in stance.
     """
-
-    #: What this tick can know of the ground (the rest is Spring Flamingo's so far).
-    terrain_knowledge_levels = ("none",)
 
     def __init__(
         self,
@@ -404,6 +406,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self._t6 = np.zeros(6)
         self._hip = np.zeros(3)
         self._sole = SoleRectangle.from_spec(spec).array
+        self._toe_m, self._heel_m = float(self._sole[0]), float(self._sole[1])
         self._bounds = np.zeros(4)
         self.params = params if params is not None else Turkey3DParameters()
         self.reset()
@@ -472,6 +475,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             "hip_half_m": self.hip_half_m,
             "com_lever_m": spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg,
             "terrain_knowledge": float(self._know),
+            "slope_crouch_run_m": P.slope_crouch_run_m,
         }
         for name in ("pitch", "roll", "yaw"):
             component = getattr(P, name)
@@ -746,10 +750,14 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         if n_support == 0:
             self.wrench[:] = 0.0
             return tau
-        z = law.support_height_m(
-            support[0], support[1], geo[0]["body_above_sole_m"], geo[1]["body_above_sole_m"]
-        )
-        fz = P.height.force(z, b["vertical_speed_mps"], P.hip_height_m)
+        views = self._ground_views(q, tick)
+        z = law.support_height_m(support[0], support[1], views[0][1], views[1][1])
+        crouch = law.support_height_m(support[0], support[1], views[0][3], views[1][3])
+        vz_set = 0.0
+        if self._know > 0:  # the ground under the body moves with it along the slope
+            grade = law.support_height_m(support[0], support[1], views[0][2], views[1][2])
+            vz_set = sense.slope_rise_m(grade, vx)
+        fz = P.height.force(z, b["vertical_speed_mps"], P.hip_height_m - crouch, vz_set)
         m_roll = P.roll.moment(roll, roll_rate, 0.0)
         m_pitch = P.pitch.moment(pitch, pitch_rate, P.pitch_desired_rad)
         m_yaw = P.yaw.moment(yaw, omega[2], P.yaw_desired_rad)
@@ -1019,6 +1027,35 @@ class TurkeyWalking3D(TurkeyWalkingCore):
                 tau[ia[j]] = law.clip_symmetric(t6[j], lim[ia[j]])
             self._record_cop(leg, g, tau[ia[4]], tau[ia[5]])
 
+    def _ground_views(self, q, tick: SpatialTick) -> list[tuple[float, float, float, float]]:
+        """Each leg's :func:`~biped.control.terrain_sense.ground_view`: (the slope under its
+        foot, the body above the ground under it, the slope the height spring follows, the
+        crouch), the foot's world x from its place ahead of and beside the body along the
+        heading."""
+        smooth_h = smooth_slope = 0.0
+        if self._know == 2:
+            smooth_h, smooth_slope = sense.smooth_ground(self._ground, q[0], GROUND_WINDOW_M)
+        cy, sy = math.cos(tick.yaw_rad), math.sin(tick.yaw_rad)
+        views = []
+        for leg in (0, 1):
+            g = tick.geo[leg]
+            ankle_x = q[0] + (cy * g["ankle_ahead_of_body_m"] - sy * g["ankle_left_of_body_m"])
+            views.append(
+                sense.ground_view(
+                    self._ground,
+                    self._know,
+                    ankle_x,
+                    q[0],
+                    g["body_above_sole_m"],
+                    self._heel_m,
+                    self._toe_m,
+                    self.params.slope_crouch_run_m,
+                    smooth_h,
+                    smooth_slope,
+                )  # fmt: skip
+            )
+        return views
+
     def _swing_torques(self, leg, t_s, tick: SpatialTick, q, v) -> np.ndarray:
         P = self.params
         G = P.swing
@@ -1038,12 +1075,31 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         z_end = swing_end_height_m.py_func(
             P.hip_height_m, self.ankle_above_sole_m, G.end_below_sole_m
         )
+        end_x = sp.end_ahead_of_hip_m
+        if self._know > 0:  # the swing ends on the ground the robot knows
+            stance = self._ground_views(q, tick)[1 - leg]
+            if self._know == 1:
+                z_end += sense.slope_rise_m(stance[2], end_x) + stance[3]
+            else:
+                left_s = T - t
+                hip_end = q[0] + tick.vx_mps * (left_s if left_s > 0.0 else 0.0)
+                under = sense.sole_chord(self._ground, hip_end + end_x, self._heel_m, self._toe_m)
+                smooth = sense.smooth_ground(self._ground, hip_end, GROUND_WINDOW_M)[0]
+                z_end += stance[3] + under[0] - smooth
         yaw_joint = P.yaw_desired_rad - tick.yaw_rad
         traj = (np.empty(3), np.empty(3))
         for k, tk in enumerate((t, t + dt)):
-            xa, za = ankle_target(
-                tk, T, x0, z0, sp.end_ahead_of_hip_m, z_end, G.clearance_m, G.extend_rate_mps
-            )
+            xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, G.clearance_m, G.extend_rate_mps)
+            if self._know == 2 and tk < T:
+                # The sole above the ground under and ahead of it, by the clearance bump.
+                lift = G.clearance_m * clearance_bump.py_func(tk / T) - G.end_below_sole_m
+                ahead = tk - t
+                floor = sense.swing_floor_m(
+                    self._ground, q[0] + tick.vx_mps * ahead + xa, self._heel_m, self._toe_m,
+                    self.ankle_above_sole_m, 0.0, lift,
+                )  # fmt: skip
+                low = floor - q[2]
+                za = low if za < low else za
             if P.ground_speed_matching and tk > T:
                 xa -= self._v_filt[0] * (tk - T)
             traj[k][0] = xa

@@ -46,6 +46,7 @@ import math
 import numba
 import numpy as np
 
+from biped.control import terrain_sense as sense
 from biped.control import turkey_laws as law
 from biped.control.double_support import split_wrench_spatial
 from biped.control.gait import enter_leg_state, leg_state_after
@@ -57,7 +58,7 @@ from biped.control.spatial_leg import (
     single_support_into,
     swing_ik_rotation_into,
 )
-from biped.control.swing import ankle_target, minimum_jerk, swing_end_height_m
+from biped.control.swing import ankle_target, clearance_bump, minimum_jerk, swing_end_height_m
 from biped.robots.build import GRAVITY_MPS2
 
 #: :class:`~biped.control.gait.LegState` as plain ints.
@@ -140,6 +141,7 @@ _SCALARS = (
     "m2ref_heel_inset_m",
     # What the tick knows of the ground: the code of biped.control.terrain_sense.
     "terrain_knowledge",
+    "slope_crouch_run_m",
 )
 #: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral.
 LATERAL_FIXED, LATERAL_RAIBERT, LATERAL_M2_REFERENCE = 0, 1, 2
@@ -696,8 +698,39 @@ def _record_cop(p, s, leg: int, tau_p: float, tau_r: float) -> None:
 
 
 @numba.njit(cache=True)
+def ground_views(p, s, q: np.ndarray, ground: np.ndarray, out: np.ndarray) -> None:
+    """TurkeyWalking3D._ground_views into ``out`` (2, 4)."""
+    know = int(p.terrain_knowledge)
+    smooth_h = 0.0
+    smooth_slope = 0.0
+    if know == 2:
+        smooth_h, smooth_slope = sense.smooth_ground(ground, q[0], sense.GROUND_WINDOW_M)
+    yaw = s.body[0].yaw_rad
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    for leg in range(2):
+        g = s.legs[leg]
+        ankle_x = q[0] + (cy * g.ankle_ahead_of_body_m - sy * g.ankle_left_of_body_m)
+        a, b, c, d = sense.ground_view(
+            ground,
+            know,
+            ankle_x,
+            q[0],
+            g.body_above_sole_m,
+            p.sole[1],
+            p.sole[0],
+            p.slope_crouch_run_m,
+            smooth_h,
+            smooth_slope,
+        )
+        out[leg, 0] = a
+        out[leg, 1] = b
+        out[leg, 2] = c
+        out[leg, 3] = d
+
+
+@numba.njit(cache=True)
 def swing_torques(
-    p, s, leg: int, t_s: float, q: np.ndarray, v: np.ndarray, out: np.ndarray
+    p, s, leg: int, t_s: float, q: np.ndarray, v: np.ndarray, out: np.ndarray, ground: np.ndarray
 ) -> None:
     """TurkeyWalking3D._swing_torques: the PD torques (6,) of a leg out of SUPPORT."""
     g = s.legs[leg]
@@ -713,6 +746,19 @@ def swing_torques(
     T = s.swing_time_s[leg]
     dt = p.dt_s
     z_end = swing_end_height_m(p.hip_height_m, p.ankle_above_sole_m, p.end_below_sole_m)
+    know = int(p.terrain_knowledge)
+    end_x = s.swing_end_x_m[leg]
+    if know > 0:  # the swing ends on the ground the robot knows
+        views = np.empty((2, 4))
+        ground_views(p, s, q, ground, views)
+        if know == 1:
+            z_end += sense.slope_rise_m(views[1 - leg, 2], end_x) + views[1 - leg, 3]
+        else:
+            left_s = T - t
+            hip_end = q[0] + s.v_filt_mps[0] * (left_s if left_s > 0.0 else 0.0)
+            under = sense.sole_chord(ground, hip_end + end_x, p.sole[1], p.sole[0])[0]
+            smooth = sense.smooth_ground(ground, hip_end, sense.GROUND_WINDOW_M)[0]
+            z_end += views[1 - leg, 3] + under - smooth
     yaw_joint = p.yaw_desired_rad - yaw
     R_now = s.work_rotation[0]
     R_next = s.work_rotation[1]
@@ -723,9 +769,21 @@ def swing_torques(
     for k in range(2):
         tk = t if k == 0 else t + dt
         yk = yaw if k == 0 else yaw + s.omega_radps[2] * dt
-        xa, za = ankle_target(
-            tk, T, x0, z0, s.swing_end_x_m[leg], z_end, p.clearance_m, p.extend_rate_mps
-        )
+        xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, p.clearance_m, p.extend_rate_mps)
+        if know == 2 and tk < T:
+            # The sole above the ground under and ahead of it, by the clearance bump.
+            lift = p.clearance_m * clearance_bump(tk / T) - p.end_below_sole_m
+            floor = sense.swing_floor_m(
+                ground,
+                q[0] + s.v_filt_mps[0] * (tk - t) + xa,
+                p.sole[1],
+                p.sole[0],
+                p.ankle_above_sole_m,
+                0.0,
+                lift,
+            )
+            low = floor - q[2]
+            za = low if za < low else za
         if p.ground_speed_matching and tk > T:
             xa -= s.v_filt_mps[0] * (tk - T)
         traj[0] = xa
@@ -786,7 +844,7 @@ def tick_end(
             for j in range(6):
                 t6[j] = law.joint_damping_nm(p.kd[j], v[p.v_index[leg, j]])
         else:
-            swing_torques(p, s, leg, t_s, q, v, t6)
+            swing_torques(p, s, leg, t_s, q, v, t6, ground)
         for j in range(6):
             tau[p.act[leg, j]] = _clip(t6[j], lim[p.act[leg, j]])
         # Row j of J_rel^T ends in -a_j: the joint's axis, world axes (the hip yaw and pitch,
@@ -802,9 +860,14 @@ def tick_end(
     if n_support == 0:
         W[:] = 0.0
         return
-    z = law.support_height_m(
-        support0, support1, s.legs[0].body_above_sole_m, s.legs[1].body_above_sole_m
-    )
+    views = np.empty((2, 4))
+    ground_views(p, s, q, ground, views)
+    z = law.support_height_m(support0, support1, views[0, 1], views[1, 1])
+    crouch = law.support_height_m(support0, support1, views[0, 3], views[1, 3])
+    vz_set = 0.0
+    if p.terrain_knowledge > 0.0:  # the ground under the body moves with it along the slope
+        grade = law.support_height_m(support0, support1, views[0, 2], views[1, 2])
+        vz_set = sense.slope_rise_m(grade, b.forward_speed_mps)
     roll, pitch, yaw = b.roll_rad, b.pitch_rad, b.yaw_rad
     hs, hd, hf = law.spring_damper_parts(
         p.height_stiffness_n_per_m,
@@ -812,8 +875,8 @@ def tick_end(
         p.height_feedforward_n,
         z,
         b.vertical_speed_mps,
-        p.hip_height_m,
-        0.0,
+        p.hip_height_m - crouch,
+        vz_set,
     )
     rs, rd, rf = law.spring_damper_parts(
         p.roll_stiffness_nm_per_rad,

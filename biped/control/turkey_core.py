@@ -28,12 +28,7 @@ import numpy as np
 
 from biped.control.gait import LegState, enter_leg_state, next_leg_state
 from biped.control.placement import SwingParameters, TouchdownState
-from biped.control.terrain_sense import (
-    GROUND_WINDOW_M,
-    TERRAIN_KNOWLEDGE,
-    ground_knots,
-    knowledge_code,
-)
+from biped.control.terrain_sense import GROUND_WINDOW_M, ground_knots, knowledge_code
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey_laws import python as law
 
@@ -145,19 +140,10 @@ class TurkeyWalkingCore(ABC):
 
     # -- the ground --------------------------------------------------------------------------
 
-    #: The terrain knowledge this robot's tick reads (:data:`~biped.control.terrain_sense.
-    #: TERRAIN_KNOWLEDGE`, or the first of them).
-    terrain_knowledge_levels: tuple[str, ...] = TERRAIN_KNOWLEDGE
-
     def _set_ground(self, terrain, terrain_knowledge: str) -> None:
         """Remember ``terrain`` and what the tick knows of it (:mod:`biped.control.terrain_sense`):
         its knots for the kernel, the knowledge's code."""
         code = knowledge_code(terrain_knowledge)
-        if terrain_knowledge not in self.terrain_knowledge_levels:
-            raise ValueError(
-                f"terrain_knowledge {terrain_knowledge!r}: {type(self).__name__} reads only "
-                f"{', '.join(self.terrain_knowledge_levels)}"
-            )
         if code > 0 and terrain is None:
             raise ValueError(
                 f"terrain_knowledge {terrain_knowledge!r} needs the terrain: give terrain="

@@ -41,9 +41,9 @@ class _FollowingCapturePoint(InstantaneousCapturePoint):
     """The capture point as a policy the kernel does not know: asked from Python each tick."""
 
 
-def _record(robot, controller, duration_s: float) -> list[tuple]:
+def _record(robot, controller, duration_s: float, terrain=None) -> list[tuple]:
     """Sensor readings of a closed-loop walk under ``controller`` (until it falls)."""
-    sim = Simulator(robot)
+    sim = Simulator(robot, terrain=terrain)
     sensors = sim.reset(*start_state_3d(robot, START_SPEED_3D_MPS))
     controller.reset(0.0)
     readings = []
@@ -86,6 +86,26 @@ def test_kernel_tick_equals_the_python_tick_over_a_walk(m2, name, duration_s, mi
     assert fast.fast
     assert _replay_both(slow, fast, readings) > 1500
     assert fast.steps >= min_steps  # the walk stepped: both gait transitions were exercised
+
+
+@pytest.mark.parametrize(
+    ("spec", "knowledge"),
+    [("slope:-0.1", "local-slope"), ("stairs:0.03:0.3", "next-step")],
+)
+def test_kernel_tick_equals_the_python_tick_knowing_the_terrain(m2, spec, knowledge):
+    """With terrain knowledge (the height above the ground under the body, the swing's end on
+    the known ground and its floor) too, onto the terrain from x = 1 m."""
+    from biped.dynamics.terrain import parse_terrain_spec
+
+    ground = parse_terrain_spec(spec).make()
+    slow = make_controller_3d(m2, "raibert", 0.5)
+    slow.fast = False
+    slow.set_terrain(ground, knowledge)
+    readings = _record(m2, slow, 4.0, terrain=ground)
+    assert readings[-1][1][0] > 1.4  # onto the terrain
+    fast = make_controller_3d(m2, "raibert", 0.5)
+    fast.set_terrain(ground, knowledge)
+    assert _replay_both(slow, fast, readings) > 3500
 
 
 def test_a_policy_the_kernel_does_not_know_is_asked_from_python_each_tick(m2):

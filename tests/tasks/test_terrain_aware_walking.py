@@ -69,3 +69,46 @@ def test_raibert_walks_100_s_up_and_down_0_15_rad_knowing_the_terrain(
     ground, result = _walk(spring_flamingo, spec, knowledge, 100.0)
     assert not result.fell, result.fall_reason
     assert abs(ground.height_m(result.distance_m)) > 5.0  # 100 s along the slope, not stalled
+
+
+def _walk_m2(robot, spec: str, knowledge: str, duration_s: float):
+    from biped.control.presets import make_controller_3d
+
+    ground = parse_terrain_spec(spec).make(np.random.default_rng(0))
+    controller = make_controller_3d(robot, "raibert", 0.5)
+    if knowledge != "none":
+        controller.set_terrain(ground, knowledge)
+    result = walk(robot, controller, duration_s, terrain=ground, record=True, record_every=10)
+    return ground, result
+
+
+def test_m2_knowing_the_slope_walks_down_0_1_rad_at_its_height_set_point(m2):
+    from biped.control.turkey3d import Turkey3DParameters
+
+    ground, result = _walk_m2(m2, "slope:-0.1", "local-slope", 8.0)
+    assert not result.fell, result.fall_reason
+    assert 0.45 < result.mean_speed_last_half_mps < 0.55  # the 0.5 m/s asked, downhill too
+    x, z = result.record.q[:, 0], result.record.q[:, 2]
+    keep = x > 2.0
+    above = z[keep] - np.array([ground.height_m(xi) for xi in x[keep]])
+    P = Turkey3DParameters()
+    set_point = P.hip_height_m - P.slope_crouch_run_m * math.tan(0.1)
+    assert abs(float(np.mean(above)) - set_point) < 0.03
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("spec", "knowledge", "duration_s"),
+    [
+        ("slope:0.1", "local-slope", 100.0),
+        ("slope:-0.1", "local-slope", 100.0),
+        ("random-slopes:0.1", "local-slope", 100.0),
+        ("stairs:-0.03:0.3", "next-step", 60.0),
+    ],
+)
+def test_m2_raibert_walks_slopes_and_stairs_down_knowing_the_terrain(
+    m2, spec, knowledge, duration_s
+):
+    _, result = _walk_m2(m2, spec, knowledge, duration_s)
+    assert not result.fell, result.fall_reason
+    assert result.distance_m > 0.4 * duration_s  # walking on at about the 0.5 m/s asked
