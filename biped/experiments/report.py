@@ -18,7 +18,7 @@ from pathlib import Path
 from biped.experiments.files import read_json, write_text
 from biped.experiments.protocols import PROTOCOLS, STUDIES
 from biped.experiments.speed_tracking import FILE_NAME as SPEED_TRACKING_FILE
-from biped.experiments.speed_tracking import SPEED_STUDIES
+from biped.experiments.speed_tracking import SPEED_STUDIES, tracks
 from biped.experiments.state_use import FLAT_SLOPE_S
 from biped.experiments.timing import q_update_us_by_approximator
 from biped.tasks.twrl import action_set
@@ -335,6 +335,8 @@ def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str
         return []
     result = read_json(path)
     option = "" if study == "speed-commands" else f" --study {study}"
+    has_constants = all("constants" in row for row in result["by_command"].values())
+    constants_header = " constants walking 100 s within it (end positions) |" * has_constants
     lines = [
         "Each seed's final agent, frozen, and the baselines walk from the fixed start with one "
         "command held for the whole walk (`python -m biped.experiments.speed_tracking "
@@ -344,8 +346,9 @@ def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str
         "walks the whole 100 s within the tolerance. Nothing is random, so each is one walk.",
         "",
         "| command | agents: mean speed, median [min, max] | agents walking 100 s within "
-        f"{result['tolerance_mps']:g} m/s | agents walking 100 s | Raibert | capture point |",
-        "|---|---|---|---|---|---|",
+        f"{result['tolerance_mps']:g} m/s | agents walking 100 s | Raibert | capture point |"
+        + constants_header,
+        "|---|---|---|---|---|---|" + "---|" * bool(constants_header),
     ]
     for v, row in result["by_command"].items():
         speeds = [a["mean_speed_mps"] for a in row["agents"]]
@@ -355,10 +358,15 @@ def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str
             fell = "" if b["success_rate"] == 1.0 else " (fell)"
             return f"{b['mean_speed_mps']:.2f} m/s{fell}"
 
+        constants = ""
+        if has_constants:
+            tracking = [c for c in row["constants"] if tracks(c, float(v))]
+            ends = ", ".join(f"{c['end_m']:.2f}" for c in tracking) or "none"
+            constants = f" {len(tracking)}/{len(row['constants'])} ({ends} m) |"
         lines.append(
             f"| {v} m/s | {row['median_speed_mps']:.2f} [{min(speeds):.2f}, {max(speeds):.2f}] "
             f"| {row['within']}/{len(speeds)} | {walked}/{len(speeds)} "
-            f"| {baseline(row['raibert'])} | {baseline(row['capture_point'])} |"
+            f"| {baseline(row['raibert'])} | {baseline(row['capture_point'])} |{constants}"
         )
     return [*lines, ""]
 

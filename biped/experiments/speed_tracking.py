@@ -30,6 +30,7 @@ from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json, write_json
 from biped.experiments.protocols import _slug, protocol_variants
 from biped.tasks.evaluate import evaluate
+from biped.tasks.twrl import action_set
 from biped.tasks.twrl_config import TWRLConfig
 
 #: The commands of the bar (m/s).
@@ -55,6 +56,17 @@ def _walk(config: TWRLConfig, policy, command_mps: float, episodes: int, seed: i
     return {k: result[k] for k in ("mean_speed_mps", "success_rate", "mean_walk_s")}
 
 
+def _constants(config: TWRLConfig, command_mps: float, episodes: int, seed: int) -> list[dict]:
+    """Every action of the action set held every step, at ``command_mps``: its end position
+    (``end_m``, m ahead of the hip) and walk."""
+    actions = action_set(config)
+    rows = []
+    for i in range(actions.n_actions):
+        walk = _walk(config, f"action:{i}", command_mps, episodes, seed)
+        rows.append({"end_m": actions.swing(i).end_ahead_of_hip_m, **walk})
+    return rows
+
+
 def speed_tracking(
     config: TWRLConfig,
     run_dirs: Sequence[str | os.PathLike[str]],
@@ -73,8 +85,9 @@ def speed_tracking(
     dict
         ``commands_mps``, ``tolerance_mps``, and per command (its text as the key) ``agents``
         (per seed: ``mean_speed_mps``, ``success_rate``, ``mean_walk_s``), ``within`` (how many
-        agents :func:`tracks` the command), ``median_speed_mps`` and the baselines ``raibert``
-        and ``capture_point``.
+        agents :func:`tracks` the command), ``median_speed_mps`` and the baselines ``raibert``,
+        ``capture_point`` and ``constants`` (every action of the action set held every step,
+        each with its ``end_m``).
     """
     learners = [load_checkpoint(Path(d) / "checkpoint.npz").progress.learner for d in run_dirs]
     by_command = {}
@@ -90,6 +103,7 @@ def speed_tracking(
             by_command[f"{v:g}"].update(
                 raibert=_walk(config, "raibert", v, episodes, seed),
                 capture_point=_walk(config, "capture-point", v, episodes, seed),
+                constants=_constants(config, v, episodes, seed),
             )
     return {
         "commands_mps": [float(v) for v in commands_mps],
@@ -162,6 +176,8 @@ def _merge(baselines: dict, per_seed: Sequence[dict]) -> dict:
             "raibert": first["raibert"],
             "capture_point": first["capture_point"],
         }
+        if "constants" in first:
+            merged["by_command"][v]["constants"] = first["constants"]
     return merged
 
 

@@ -31,3 +31,17 @@ def test_each_agent_and_baseline_walks_at_each_command_and_raibert_follows_it(tm
     assert alone["0.3"]["agents"] == slow["agents"] and "raibert" not in alone["0.3"]
     with pytest.raises(ValueError, match="speed_command_mps"):
         speed_tracking(SHORT, [run], commands_mps=(1.5,))
+
+
+def test_the_constants_of_the_action_set_walk_beside_the_agents(tmp_path):
+    """Every action held every step is a baseline too; a constant that walks further ahead of
+    the hip walks slower (the ankle control tracks the same set point from each)."""
+    run = tmp_path / "seed-000"
+    run_learning(SHORT.replace(max_trials=30), 0, run)
+    row = speed_tracking(SHORT, [run], commands_mps=(0.6,))["by_command"]["0.6"]
+    ends = [c["end_m"] for c in row["constants"]]
+    assert ends == pytest.approx([-0.05 + 0.04 * i for i in range(11)])
+    walked = [c for c in row["constants"] if c["success_rate"] == 1.0]
+    assert len(walked) >= 2
+    speeds = [c["mean_speed_mps"] for c in walked]
+    assert speeds == sorted(speeds, reverse=True)
