@@ -45,6 +45,24 @@ untried action looks worse than one that tracks within 0.1 m/s) and three succes
 ``validation-slopes`` holds ``stopping-slopes``' base and stops learning only when, after a
 trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses
 (:mod:`biped.tasks.validation`).
+
+M2's studies (issue 10), each from M2's own learning task (:func:`~biped.tasks.twrl_config.
+task_defaults`: both planes by two agents, sideways pushes up to 5 N s, M2's sagittal actions):
+
+=====================  ==================================================================
+study                  variants
+=====================  ==================================================================
+``m2-planes``          what is learned: frontal only, sagittal only, both (two agents),
+                       joint (one agent)
+``m2-random-start``    the first stance foot, a forward speed and a sway drawn each trial
+``m2-approximators``   CMAC / Gaussian RBF
+``m2-ankle``           the stance ankle's pitch and roll controls on / off
+``m2-generality``      the same config, untouched, on M2, on M2 with feet 1.5x wider, and on
+                       M2 with legs twice as heavy
+=====================  ==================================================================
+
+Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
+``episodes=None``, and ``variants`` picks which of their variants run.
 """
 
 from __future__ import annotations
@@ -58,8 +76,8 @@ from pathlib import Path
 from biped.experiments.baselines import variant_baselines
 from biped.experiments.files import write_json
 from biped.experiments.seeds import run_seeds, seed_dir
-from biped.robots.specs import SpringFlamingoSpec
-from biped.tasks.twrl_config import TWRLConfig
+from biped.robots.specs import M2Spec, SpringFlamingoSpec
+from biped.tasks.twrl_config import TASK_DEFAULTS_3D, TWRLConfig
 
 
 def heavy_legged_params() -> tuple[str, ...]:
@@ -72,6 +90,18 @@ def heavy_legged_params() -> tuple[str, ...]:
         f"thigh_length_m={1.15 * s.thigh_length_m:.6g}",
         f"shin_length_m={1.15 * s.shin_length_m:.6g}",
     )
+
+
+def wide_footed_m2_params() -> tuple[str, ...]:
+    """M2's feet 1.5 times wider."""
+    return (f"foot_width_m={1.5 * M2Spec().foot_width_m:.6g}",)
+
+
+def heavy_legged_m2_params() -> tuple[str, ...]:
+    """M2's legs twice as heavy (thigh, shin, ankle link and foot)."""
+    s = M2Spec()
+    names = ("thigh_mass_kg", "shin_mass_kg", "ankle_link_mass_kg", "foot_mass_kg")
+    return tuple(f"{name}={2.0 * getattr(s, name):.6g}" for name in names)
 
 
 def protocol_variants(name: str, base: TWRLConfig | None = None) -> list[tuple[str, TWRLConfig]]:
@@ -123,6 +153,9 @@ STAIRS_UP = "stairs:0.03..0.08:0.25..0.4"
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
 FLAT_AGENT = "docs/results-data/agents/spring-flamingo-flat-seed0/checkpoint.npz"
 
+#: M2's learning task, as changes of :class:`TWRLConfig` (``task_defaults("m2")``).
+M2_TASK = {"robot": "m2", **TASK_DEFAULTS_3D}
+
 #: The studies of what makes the learner use its state: the base of each.
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
@@ -155,6 +188,11 @@ STUDIES = {
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
+    "m2-planes": M2_TASK,
+    "m2-random-start": {**M2_TASK, "random_start": True},
+    "m2-approximators": M2_TASK,
+    "m2-ankle": M2_TASK,
+    "m2-generality": M2_TASK,
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -192,7 +230,24 @@ STUDY_CHANGES = {
         ("from zero knowledge", {}),
         ("from the flat agent", {"init_agent": FLAT_AGENT}),
     ),
+    "m2-planes": (
+        ("frontal", {"learn_planes": "frontal"}),
+        ("sagittal", {"learn_planes": "sagittal"}),
+        ("both", {}),
+        ("joint", {"learn_planes": "joint"}),
+    ),
+    "m2-random-start": (("random start", {}),),
+    "m2-approximators": (("cmac", {}), ("grbf", {"approximator": "grbf"})),
+    "m2-ankle": (("ankle control", {}), ("no ankle control", {"ankle_control": False})),
+    "m2-generality": (
+        ("m2", {}),
+        ("feet 1.5x wider", {"robot_params": wide_footed_m2_params()}),
+        ("legs 2x heavier", {"robot_params": heavy_legged_m2_params()}),
+    ),
 }
+
+#: M2's studies (issue 10); their held-out evaluation is not the planar baselines'.
+M2_STUDIES = tuple(name for name in STUDIES if name.startswith("m2-"))
 
 #: The variants of a study that runs only some of :data:`STATE_USE_CHANGES` (the others: all).
 STUDY_LABELS = {
@@ -257,17 +312,33 @@ def run_protocol(
     base: TWRLConfig | None = None,
     episodes: int | None = 20,
     evaluation_seed: int = 0,
+    variants: Sequence[str] | None = None,
 ) -> dict:
     """Run every variant of protocol ``name`` over ``seeds``; write and return its summary.
 
     With ``episodes`` (None: no evaluation), each variant's summary also holds ``held_out``,
     its seeds' frozen agents on ``episodes`` held-out episodes of ``evaluation_seed``, and
     ``baselines`` on the same episodes (:mod:`biped.experiments.baselines`), cached under
-    ``root/evaluations``.
+    ``root/evaluations``; M2's studies (:data:`M2_STUDIES`) take ``episodes=None``.
+    ``variants`` (labels) runs only those; the summary then holds only them.
     """
+    chosen = protocol_variants(name, base)
+    labels = [label for label, _ in chosen]
+    if variants is not None:
+        unknown = [v for v in variants if v not in labels]
+        if unknown:
+            raise ValueError(
+                f"variants of {name!r} are {', '.join(labels)}; got {', '.join(unknown)}"
+            )
+        chosen = [(label, config) for label, config in chosen if label in variants]
+    if name in M2_STUDIES and episodes is not None:
+        raise ValueError(
+            f"protocol {name!r} is M2's: run it with episodes=None and evaluate its agents "
+            "with `biped evaluate` (the planar baselines are not M2's)"
+        )
     out = Path(root) / name
     result = {"protocol": name, "seeds": list(seeds), "variants": []}
-    for label, config in protocol_variants(name, base):
+    for label, config in chosen:
         summaries = run_seeds(config, seeds, out / _slug(label), max_workers)
         evaluation = None
         if episodes is not None:

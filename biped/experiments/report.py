@@ -16,7 +16,7 @@ import statistics
 from pathlib import Path
 
 from biped.experiments.files import read_json, write_text
-from biped.experiments.protocols import PROTOCOLS, STUDIES
+from biped.experiments.protocols import M2_STUDIES, PROTOCOLS, STUDIES, protocol_variants
 from biped.experiments.speed_tracking import FILE_NAME as SPEED_TRACKING_FILE
 from biped.experiments.speed_tracking import SPEED_STUDIES, tracks
 from biped.experiments.state_use import FLAT_SLOPE_S
@@ -69,6 +69,14 @@ TITLES = {
     "(one rise and tread drawn per course) with it; fixed start, ankle control",
     "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
     "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
+    "m2-planes": "M2 in 3D: what is learned (frontal, sagittal, both planes as two agents, one "
+    "joint agent); fixed start, sideways pushes up to 5 N s",
+    "m2-random-start": "M2 in 3D, both planes: random start (first stance foot, forward speed, "
+    "sway); sideways pushes up to 5 N s",
+    "m2-approximators": "M2 in 3D, both planes: CMAC and Gaussian RBF",
+    "m2-ankle": "M2 in 3D, both planes: the stance ankle's local controls on and off",
+    "m2-generality": "M2 in 3D, both planes: the same config on M2 with feet 1.5x wider and with "
+    "legs twice as heavy",
 }
 
 
@@ -436,6 +444,12 @@ def _no_evaluation_note(protocol: str) -> list[str]:
 
 def _notes(summary: dict) -> list[str]:
     lines = []
+    ran = {v["label"] for v in summary["variants"]}
+    missing = []
+    if summary["protocol"] in M2_STUDIES:  # run a variant at a time (the planar: all at once)
+        missing = [label for label, _ in protocol_variants(summary["protocol"]) if label not in ran]
+    if missing:
+        lines.append("Not run: " + ", ".join(f"*{label}*" for label in missing) + ".")
     runs = {v["label"]: v["statistics"]["runs"] for v in summary["variants"]}
     if len(set(runs.values())) > 1:
         lines.append(
@@ -472,6 +486,47 @@ RUN_NOTES = {
     "commit caadf87). Raibert, the capture point "
     "and the constants are the task's placements with each variant's terrain knowledge.",
 }
+
+
+def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
+    """An M2 study's held-out tables (``VARIANT/held-out.json`` of
+    :mod:`biped.experiments.m2_evaluation`), where they were run."""
+    lines = []
+    for v in summary["variants"]:
+        path = runs / protocol / v["dir"] / "held-out.json"
+        if not path.exists():
+            lines += [f"*{v['label']}*: no held-out evaluation run.", ""]
+            continue
+        h = read_json(path)
+        c = h["config"]
+        start = "random starts" if c["random_start"] else "the fixed start"
+        lines += [
+            f"*{v['label']}*, held out: {h['episodes']} episodes of evaluation seed {h['seed']}, "
+            f"{_number(c['success_walk_s'])} s each, from {start}, sideways pushes up to "
+            f"{c['lateral_pushes_max_ns']:g} N s; the frozen agent of every seed, learned or "
+            "not (learned: walked 100 s within the trial limit).",
+            "",
+            "| policy | walked the whole episode | mean walk (s) | mean lateral drift (m) "
+            "| mean roll RMS (rad) |",
+            "|---|---|---|---|---|",
+        ]
+        trials = v["trials_to_success"]
+        for seed, a in zip(summary["seeds"], h["agents"], strict=False):
+            learned = "learned" if trials[summary["seeds"].index(seed)] is not None else "not"
+            lines.append(_m2_row(f"agent, seed {seed} ({learned})", a))
+        lines.append(f"| **agents: median** | {_rate(h['success_rate_median'])} | | | |")
+        for name, b in h["baselines"].items():
+            best = " (best)" if name == h["best_baseline"] else ""
+            lines.append(_m2_row(f"`{name}`{best}", b))
+        lines.append("")
+    return lines
+
+
+def _m2_row(label: str, r: dict) -> str:
+    return (
+        f"| {label} | {_rate(r['success_rate'])} | {_number(r['mean_walk_s'], 1)} "
+        f"| {_number(r['mean_lateral_drift_m'], 2)} | {_number(r['mean_roll_rms_rad'], 3)} |"
+    )
 
 
 def _figure(protocol: str, summary: dict, docs: Path) -> str:
@@ -575,7 +630,10 @@ def write_report(
         lines += [f"## {TITLES[protocol]}", "", *_table(protocol, summary), ""]
         lines += _stale_note(protocol, summary) + _notes(summary)
         lines += [RUN_NOTES[protocol], ""] if protocol in RUN_NOTES else []
-        lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
+        if protocol in M2_STUDIES:
+            lines += _m2_held_out_lines(runs, protocol, summary)
+        else:
+            lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]

@@ -38,7 +38,7 @@ from biped.experiments.config_file import (
     read_config_file,
     read_toml,
 )
-from biped.experiments.protocols import _slug, protocol_variants
+from biped.experiments.protocols import M2_STUDIES, _slug, protocol_variants
 from biped.tasks.twrl_config import TWRLConfig
 from biped.validation import check_seed
 
@@ -85,6 +85,11 @@ def protocol_spec(
     base: TWRLConfig | None = None,
 ) -> SweepSpec:
     """The sweep of a named protocol, as :func:`~biped.experiments.protocols.run_protocol` runs."""
+    if protocol in M2_STUDIES and episodes is not None:
+        raise ValueError(
+            f"--protocol {protocol} is M2's: give --no-evaluation (its held-out evaluation is "
+            "`biped evaluate`, not the planar baselines)"
+        )
     variants = tuple((label, _slug(label), c) for label, c in protocol_variants(protocol, base))
     return _checked(
         SweepSpec(protocol, variants, tuple(seeds), episodes, evaluation_seed), "--protocol"

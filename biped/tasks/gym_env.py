@@ -21,10 +21,32 @@ optional dependency (the ``gym`` extra)::
 
     import gymnasium
     env = gymnasium.make("biped.tasks.gym_env:biped/FootPlacement-v0")
+
+A 3D robot (``robot="m2"``) walks its own learning task (:func:`~biped.tasks.twrl_config.
+task_defaults`: sideways pushes up to 5 N s) under 3D Turkey Walking, and the agent places the
+foot in both planes at once, the joint action of ``learn_planes`` "joint" (whatever the config's
+``learn_planes`` says):
+
+=============  ==================================================================  ==========
+space          components                                                          unit
+=============  ==================================================================  ==========
+observation    the sagittal three, then the lateral hip speed towards the swing    m/s, m, m,
+               side v_hip_y+ and the landed ankle towards the swing side of the    m/s, m
+               hip d_ha_y+ (:mod:`biped.tasks.frontal`; the body roll last with    (rad)
+               ``frontal_roll_state``)
+action         the sagittal part as above, then the swing ankle's lateral end       m, (s), m
+               outward of the body origin, clipped to ``lateral_range_m``
+=============  ==================================================================  ==========
+
+Its failures add the 3D robot's: the body rolled or pitched past ``max_tilt_rad``, the mean
+lateral speed out of ``lateral_speed_window_mps``. One step is one touchdown as the learning
+task counts them; when a leg leaves support without a step of the other (the controller decides
+again, for the other leg), the agent's last action holds, on that leg's side.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import gymnasium
@@ -35,9 +57,11 @@ from biped.control.placement import SwingParameters, TouchdownState
 from biped.control.turkey import TurkeyWalking
 from biped.dynamics.simulator import SimulationDiverged
 from biped.tasks.failure import Failure
+from biped.tasks.frontal import swing_side
 from biped.tasks.observation import Observation, reward
+from biped.tasks.planes import joint_observer
 from biped.tasks.twrl import CHECK_EVERY_TICKS, WalkingTask
-from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.twrl_config import TWRLConfig, task_defaults
 
 ENV_ID = "biped/FootPlacement-v0"
 
@@ -61,21 +85,46 @@ class _AgentPlacement:
         return self.swing
 
 
+class _AgentPlacement3D:
+    """:class:`_AgentPlacement` of a 3D robot: the agent's lateral end is outward of the body
+    origin, turned into the world's frame on the side of the leg about to swing."""
+
+    def __init__(self, first: SwingParameters, outward_m: float) -> None:
+        self.sagittal = first
+        self.outward_m = outward_m
+        self.touchdown: TouchdownState | None = None
+
+    def swing_for(self, state: TouchdownState) -> SwingParameters:
+        """The held action as the swing of the leg that swings next after ``state``."""
+        return replace(self.sagittal, end_left_of_hip_m=swing_side(state) * self.outward_m)
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        self.touchdown = state
+        return self.swing_for(state)
+
+
 class FootPlacementEnv(gymnasium.Env):
     """Turkey Walking whose foot placement an agent chooses (see the module docstring).
 
     Parameters
     ----------
     config : TWRLConfig, optional
-        The task (robot, start, ranges, failure thresholds); the package's defaults otherwise.
+        The task (robot, start, ranges, failure thresholds); otherwise the learning task of
+        ``changes["robot"]`` (Spring Flamingo by default), :func:`~biped.tasks.twrl_config.
+        task_defaults`.
     **changes
-        Fields of :class:`~biped.tasks.twrl_config.TWRLConfig` to change.
+        Fields of :class:`~biped.tasks.twrl_config.TWRLConfig` to change (``robot="m2"``: the
+        3D robot, its action in both planes; see the module).
     """
 
     metadata: dict[str, Any] = {"render_modes": []}
 
     def __init__(self, config: TWRLConfig | None = None, **changes: Any) -> None:
-        base = config if config is not None else TWRLConfig()
+        if config is None:
+            # A robot's own learning task (a 3D robot's has sideways pushes), then the changes.
+            base = task_defaults(changes.pop("robot", TWRLConfig.robot))
+        else:
+            base = config
         self.config = base.replace(**changes) if changes else base
         c = self.config
         if c.speed_command_mps or c.reward != "seed" or c.terrain_knowledge != "none":
@@ -100,12 +149,22 @@ class FootPlacementEnv(gymnasium.Env):
             )
         self._fixed = ranges[:, 0].copy()
         self._low, self._high = ranges[self._learned, 0], ranges[self._learned, 1]
-        self.action_space = spaces.Box(self._low, self._high, dtype=np.float64)
+        #: A 3D robot: the agent's last action component is the lateral end (m, outward).
+        self.spatial = self.task.spatial
+        low, high = self._low, self._high
+        if self.spatial:
+            lateral = self.task.frontal_actions.outward_m
+            low, high = np.append(low, min(lateral)), np.append(high, max(lateral))
+        self.action_space = spaces.Box(low, high, dtype=np.float64)
         # Bounds no observation can leave: the speed window's failure ends the episode long
         # before 10 m/s, and a foot is never farther from the hip than the leg is long.
         leg_m = self.task.robot.spec.thigh_length_m + self.task.robot.spec.shin_length_m
-        bound = np.array([MAX_SPEED_MPS, leg_m, 2.0 * leg_m])
-        self.observation_space = spaces.Box(-bound, bound, dtype=np.float64)
+        bound = [MAX_SPEED_MPS, leg_m, 2.0 * leg_m]
+        if self.spatial:
+            # The roll, when observed, is within the fall check's tilt limit (< pi / 2).
+            bound += [MAX_SPEED_MPS, leg_m] + [np.pi / 2.0] * c.frontal_roll_state
+            self._observe = joint_observer(c.frontal_roll_state)
+        self.observation_space = spaces.Box(-np.array(bound), np.array(bound), dtype=np.float64)
         self._controller: TurkeyWalking | None = None
         self._needs_reset = True
 
@@ -122,7 +181,13 @@ class FootPlacementEnv(gymnasium.Env):
         self._last_touchdown_s = 0.0
         self._needs_reset = False
         info = {"posture": self._start.posture, "start_speed_mps": self._start.speed_mps}
-        return self._start.observation().vector(), info
+        return self._start_observation(), info
+
+    def _start_observation(self) -> np.ndarray:
+        """The start as the agent's first state (a 3D robot's: its synthetic touchdown)."""
+        if self.spatial:
+            return self._observe(self.task.start_touchdown(self._start, self.task.params))
+        return self._start.observation().vector()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Walk one step with the swing ``action`` (see the module's table).
@@ -143,16 +208,19 @@ class FootPlacementEnv(gymnasium.Env):
             a = np.asarray(action, dtype=float)
         except (TypeError, ValueError):
             raise ValueError(f"action must be numbers, got {action!r}") from None
-        if a.size != self._learned.size or not np.all(np.isfinite(a)):
+        n = self.action_space.shape[0]
+        if a.size != n or not np.all(np.isfinite(a)):
             raise ValueError(
-                f"action must be {self._learned.size} finite number(s) of shape "
+                f"action must be {n} finite number(s) of shape "
                 f"{self.action_space.shape}, got {np.array2string(a)} of shape {a.shape}"
             )
-        a = a.reshape(self._learned.size)
+        a = np.clip(a.reshape(n), self.action_space.low, self.action_space.high)
         params = self._fixed.copy()
-        params[self._learned] = np.clip(a, self._low, self._high)
+        params[self._learned] = a[: self._learned.size]
         swing = SwingParameters(float(params[0]), float(params[1]))
-        if self._controller is None:
+        if self.spatial:
+            self._place_3d(swing, float(a[-1]))
+        elif self._controller is None:
             self._policy = _AgentPlacement(swing)
             self._controller = TurkeyWalking(
                 self.task.robot,
@@ -166,11 +234,12 @@ class FootPlacementEnv(gymnasium.Env):
             self._controller.swing_params = swing
         failure, truncated = self._walk_to_touchdown()
         td = self._policy.touchdown
-        obs = (
-            Observation.from_touchdown(td).vector()
-            if td is not None
-            else self._start.observation().vector()
-        )
+        if td is None:
+            obs = self._start_observation()
+        elif self.spatial:
+            obs = self._observe(td)
+        else:
+            obs = Observation.from_touchdown(td).vector()
         r, terms = reward(failure.kind if failure else None)
         info = {
             "reward_terms": terms,
@@ -181,6 +250,21 @@ class FootPlacementEnv(gymnasium.Env):
         self._needs_reset = failure is not None or truncated
         return obs, r, failure is not None, truncated, info
 
+    def _place_3d(self, swing: SwingParameters, outward_m: float) -> None:
+        """The agent's swing for a 3D robot: the task's one controller, started at the first
+        step of an episode, its next swing set at every later one."""
+        if self._controller is None:
+            self._policy = _AgentPlacement3D(swing, outward_m)
+            controller = self.task.controller_3d
+            controller.params = self.task.params
+            controller.placement = self._policy
+            controller.reset(0.0, first_swing=self._start.first_swing)
+            self.task.check.reset_measures()
+            self._controller = controller
+        else:
+            self._policy.sagittal, self._policy.outward_m = swing, outward_m
+            self._controller.swing_params = self._policy.swing_for(self._policy.touchdown)
+
     def _walk_to_touchdown(self) -> tuple[Failure | None, bool]:
         """Tick until the next touchdown, a failure, or the end of the episode's time."""
         period = self.task.sim.control_period_s
@@ -189,6 +273,7 @@ class FootPlacementEnv(gymnasium.Env):
         control, step = self._controller.control, self.task.sim.step
         sensors = self._sensors
         steps_before = self._controller.steps
+        lateral = self.task.mean_lateral_speed
         while self._tick < n_ticks:
             tau = control(self._tick * period, sensors.q, sensors.v, sensors.point_force_n)
             self._tick += 1
@@ -201,6 +286,10 @@ class FootPlacementEnv(gymnasium.Env):
             speed = self.task.mean_speed.update(sensors.q[0])
             if not check.low_mps < speed < check.high_mps:
                 return check.speed(speed), False
+            if lateral is not None:
+                vy = lateral.update(sensors.q[1])
+                if not check.lateral_low_mps < vy < check.lateral_high_mps:
+                    return check.lateral_speed(vy), False
             if self._controller.steps != steps_before:
                 self._last_touchdown_s = t
                 return None, False

@@ -141,3 +141,39 @@ def test_the_validation_study_changes_only_when_learning_stops():
     first = dict(protocol_variants("stopping-slopes"))["first success"]
     (_, validated), = protocol_variants("validation-slopes")
     assert validated == first.replace(validation_courses=5, validation_min_success=0.8)
+
+
+def test_m2_studies_are_m2s_task_with_one_change_each():
+    from biped.experiments.protocols import (
+        M2_STUDIES,
+        heavy_legged_m2_params,
+        run_protocol,
+        wide_footed_m2_params,
+    )
+    from biped.robots.specs import M2Spec
+    from biped.tasks.twrl_config import task_defaults
+
+    m2 = task_defaults("m2")
+    assert set(M2_STUDIES) == {
+        "m2-planes", "m2-random-start", "m2-approximators", "m2-ankle", "m2-generality"
+    }  # fmt: skip
+    planes = dict(protocol_variants("m2-planes"))
+    assert planes["both"] == m2
+    assert {c.learn_planes for c in planes.values()} == {"frontal", "sagittal", "both", "joint"}
+    assert dict(protocol_variants("m2-random-start"))["random start"] == m2.replace(
+        random_start=True
+    )
+    assert dict(protocol_variants("m2-approximators"))["grbf"] == m2.replace(approximator="grbf")
+    assert dict(protocol_variants("m2-ankle"))["no ankle control"] == m2.replace(
+        ankle_control=False
+    )
+    wide = make_robot("m2", list(wide_footed_m2_params())).spec
+    heavy = make_robot("m2", list(heavy_legged_m2_params())).spec
+    assert wide.foot_width_m == pytest.approx(1.5 * M2Spec().foot_width_m)
+    assert heavy.shin_mass_kg == pytest.approx(2.0 * M2Spec().shin_mass_kg)
+    assert heavy.foot_width_m == M2Spec().foot_width_m
+    # Their evaluation is M2's own (biped.experiments.m2_evaluation), and a variant is by label.
+    with pytest.raises(ValueError, match="episodes=None"):
+        run_protocol("m2-planes", "unused", [0], max_workers=1, episodes=20)
+    with pytest.raises(ValueError, match="variants of 'm2-planes' are frontal"):
+        run_protocol("m2-planes", "unused", [0], episodes=None, variants=["both planes"])

@@ -83,3 +83,35 @@ def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
         "| random start | 3.0 | 0.75 [0.50, 1.00] | 1/3 | 0.11 m (0.90) | 0/11 "
         "| 2.0 [1.5, never] | 0.95 | 0.80 |" in page
     )
+
+
+def test_report_shows_an_m2_study_its_held_out_table_and_what_was_not_run(tmp_path):
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    variant = _variant("both", [12, None, 30])
+    variant["config"] = task_defaults("m2").to_dict()
+    summary = {"protocol": "m2-planes", "seeds": [0, 1, 2], "variants": [variant]}
+    (runs / "m2-planes" / "both").mkdir(parents=True)
+    write_json(runs / "m2-planes" / "summary.json", summary)
+    row = {
+        "success_rate": 0.8, "mean_walk_s": 27.5, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.61, "mean_roll_rms_rad": 0.0213, "failures": {},
+    }  # fmt: skip
+    config = task_defaults("m2").replace(success_walk_s=30.0, random_start=True).to_dict()
+    held_out = {
+        "episodes": 10, "seed": 0, "config": config,
+        "agents": [row, {**row, "success_rate": 0.4}, row], "success_rate_median": 0.8,
+        "baselines": {"raibert": {**row, "success_rate": 1.0}, "lateral:0.08": row},
+        "best_baseline": "raibert",
+    }  # fmt: skip
+    write_json(runs / "m2-planes" / "both" / "held-out.json", held_out)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "## M2 in 3D: what is learned" in page
+    assert "| both | 3 | 2 |" in page
+    assert "Not run: *frontal*, *sagittal*, *joint*." in page
+    assert "10 episodes of evaluation seed 0, 30 s each, from random starts" in page
+    assert "| agent, seed 1 (not) | 0.40 | 27.5 | 0.61 | 0.021 |" in page
+    assert "| agent, seed 2 (learned) | 0.80 |" in page
+    assert "| **agents: median** | 0.80 |" in page
+    assert "| `raibert` (best) | 1.00 |" in page

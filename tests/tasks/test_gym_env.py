@@ -97,3 +97,55 @@ def test_stepping_without_a_running_episode_or_with_a_bad_action_is_refused():
 def test_the_env_refuses_a_state_it_does_not_observe():
     with pytest.raises(ValueError, match="terrain_knowledge = 'none'"):
         FootPlacementEnv(terrain_knowledge="local-slope")
+
+
+def test_m2_env_passes_the_checker_and_acts_in_both_planes():
+    """robot="m2": the joint action (end ahead of the hip, lateral end outward), the joint state."""
+    env = FootPlacementEnv(robot="m2")
+    assert env.config.lateral_pushes_max_ns == 5.0  # M2's own learning task
+    assert env.action_space.shape == (2,) and env.observation_space.shape == (5,)
+    assert env.action_space.low[1] == pytest.approx(min(env.config.lateral_range_m[:2]))
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(env, skip_render_check=True)
+
+
+def m2_rollout(seed: int, n_steps: int = 8):
+    env = FootPlacementEnv(robot="m2")
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    observations = [obs]
+    for _ in range(n_steps):
+        obs, r, terminated, truncated, info = env.step(env.action_space.sample())
+        observations.append(np.append(obs, r))
+        if terminated or truncated:
+            break
+    return observations
+
+
+def test_m2_seeded_rollout_is_reproducible():
+    a, b = m2_rollout(5), m2_rollout(5)
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+
+
+def test_m2_lateral_end_lands_the_foot_on_its_side_and_a_crossing_one_falls():
+    """Without pushes, a foot 0.08 m outward walks 20 steps, each landing on its own side of the
+    body (the mirrored frontal state keeps the landed ankle inward of the swing side); the feet
+    put 0.04 m outward under a long step 0.35 m ahead fail."""
+    env = FootPlacementEnv(robot="m2", lateral_pushes_max_ns=0.0)
+    env.reset(seed=0)
+    for _ in range(20):
+        obs, r, terminated, truncated, info = env.step(np.array([0.07, 0.08]))
+        assert not terminated and r == 0.0
+        assert obs[4] < 0.0  # the landed foot is on the other side from the leg to swing
+    assert info["steps"] == 20 and 0.2 < obs[0] < 1.3
+    controller = env.task.controller_3d
+    lateral = [abs(td.landed_ankle_left_of_hip_m) for td in controller.touchdowns[-10:]]
+    assert 0.04 < np.median(lateral) < 0.12  # near the 0.08 m asked, the body between the feet
+    env.reset(seed=0)
+    terminated = False
+    for _ in range(20):
+        *_, terminated, truncated, info = env.step(np.array([0.35, 0.04]))
+        if terminated:
+            break
+    assert terminated and info["failure"]

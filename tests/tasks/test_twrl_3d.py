@@ -201,11 +201,11 @@ def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
     assert result.walked_s == 0.5 and result.steps >= 1
 
 
-#: Measured by hand (docs/learning.md): seeds 0 to 9 walked 100 s at trials 38, 46, 68, -, -,
-#: -, 6, 6, 5, - (-: not within 150). Issue 10's bar (median at most 50, every seed within 150)
-#: is not met yet, so the protocol stays a known failure until it is.
+#: Measured (docs/results.md, study m2-planes): seeds 0 to 9 walked 100 s at trials 21, 9, 4,
+#: 67, 29, 28, -, 3, 39, 37 (-: not within 150); the median (28.5) meets issue 10's bar, seed 6
+#: does not (every seed within 150), so the protocol stays a known failure until it does.
 _BAR_NOT_MET = pytest.mark.xfail(
-    strict=True, reason="M2, both planes: 4 of 10 seeds do not walk 100 s in 150 trials (issue 10)"
+    strict=True, reason="M2, both planes: seed 6 does not walk 100 s in 150 trials (issue 10)"
 )
 
 

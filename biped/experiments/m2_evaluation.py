@@ -1,0 +1,120 @@
+"""M2's learned agents and its baselines on the same held-out episodes, for the results page.
+
+``python -m biped.experiments.m2_evaluation RUNS_DIR [--episodes N] [--success-s S]
+[--random-start] [--seed S]`` walks the frozen agents of every ``RUNS_DIR/seed-NNN`` (one variant
+of an M2 study, :data:`~biped.experiments.protocols.M2_STUDIES`) and the baselines of
+:data:`M2_BASELINES` on the same episodes of :func:`~biped.tasks.evaluate.evaluate` (the run's
+own task: its start, its sideways pushes), and writes ``RUNS_DIR/held-out.json``, which
+:mod:`biped.experiments.report` shows beside the study's table.
+
+The baselines are the issue's: Raibert's rule and the capture point in both planes, the
+reference M2 rule (lateral, Raibert sagittal), constant sagittal ends with the reference
+lateral rule (``constant:END_M``), constant lateral ends with Raibert's sagittal rule
+(``lateral:OUT_M``) and a constant in both planes; each constant band is the one that walks
+from M2's start (docs/learning.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.files import write_json
+from biped.tasks.evaluate import evaluate
+from biped.tasks.twrl_config import TWRLConfig
+
+#: The baselines beside M2's agents (:data:`~biped.tasks.evaluate.BASELINES_3D`).
+M2_BASELINES = (
+    "raibert",
+    "capture-point",
+    "m2-reference",
+    "constant:0.02",
+    "constant:0.05",
+    "constant:0.08",
+    "constant:0.11",
+    "lateral:0.04",
+    "lateral:0.06",
+    "lateral:0.08",
+    "lateral:0.10",
+    "lateral:0.12",
+    "constant:0.05:0.08",
+)
+
+#: What the file keeps of each evaluation.
+KEYS = (
+    "success_rate",
+    "mean_walk_s",
+    "mean_speed_mps",
+    "mean_lateral_drift_m",
+    "mean_roll_rms_rad",
+    "failures",
+)
+
+
+def _kept(result: dict) -> dict:
+    return {key: result[key] for key in KEYS}
+
+
+def m2_held_out(
+    run_dirs: Sequence[str | Path],
+    changes: dict | None = None,
+    episodes: int = 10,
+    seed: int = 0,
+    baselines: Sequence[str] = M2_BASELINES,
+) -> dict:
+    """The frozen agents of ``run_dirs`` and ``baselines`` on the same held-out episodes.
+
+    ``changes`` (config fields, e.g. ``success_walk_s``, ``random_start``) apply to the runs'
+    config, which must be one config for all of them. Returns ``episodes``, ``seed``,
+    ``config``, ``agents`` (per run: its ``run_dir`` and the :data:`KEYS`),
+    ``success_rate_median``, ``baselines`` (by name) and ``best_baseline``.
+    """
+    if not run_dirs:
+        raise ValueError("m2_held_out needs at least one run directory")
+    saved = [load_checkpoint(Path(d) / "checkpoint.npz") for d in run_dirs]
+    config: TWRLConfig = saved[0].config
+    if any(s.config != config for s in saved[1:]):
+        raise ValueError("the runs of m2_held_out must share one config (one study variant)")
+    config = config.replace(**(changes or {}))
+    agents = [
+        {"run_dir": str(d), **_kept(evaluate(config, s.progress.learners, episodes, seed))}
+        for d, s in zip(run_dirs, saved, strict=True)
+    ]
+    named = {name: _kept(evaluate(config, name, episodes, seed)) for name in baselines}
+    best = max(named, key=lambda n: (named[n]["success_rate"], named[n]["mean_walk_s"]))
+    return {
+        "episodes": episodes,
+        "seed": seed,
+        "config": config.to_dict(),
+        "agents": agents,
+        "success_rate_median": statistics.median(a["success_rate"] for a in agents),
+        "baselines": named,
+        "best_baseline": best,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command of the module's docstring."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs_dir", help="a study variant's directory of seed-NNN runs")
+    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=0, help="the evaluation seed")
+    parser.add_argument("--success-s", type=float, default=None, help="episode length (s)")
+    parser.add_argument("--random-start", action="store_true")
+    args = parser.parse_args(argv)
+    root = Path(args.runs_dir)
+    run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
+    changes: dict = {"random_start": True} if args.random_start else {}
+    if args.success_s is not None:
+        changes["success_walk_s"] = args.success_s
+    result = m2_held_out(run_dirs, changes, args.episodes, args.seed)
+    write_json(root / "held-out.json", result)
+    print(root / "held-out.json")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
