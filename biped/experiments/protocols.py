@@ -47,7 +47,8 @@ trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation cou
 (:mod:`biped.tasks.validation`).
 
 M2's studies (issue 10), each from M2's own learning task (:func:`~biped.tasks.twrl_config.
-task_defaults`: both planes by two agents, sideways pushes up to 5 N s, M2's sagittal actions):
+task_defaults`: both planes by two agents, sideways pushes up to 5 N s, M2's actions), at most
+150 trials a run:
 
 =====================  ==================================================================
 study                  variants
@@ -153,8 +154,9 @@ STAIRS_UP = "stairs:0.03..0.08:0.25..0.4"
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
 FLAT_AGENT = "docs/results-data/agents/spring-flamingo-flat-seed0/checkpoint.npz"
 
-#: M2's learning task, as changes of :class:`TWRLConfig` (``task_defaults("m2")``).
-M2_TASK = {"robot": "m2", **TASK_DEFAULTS_3D}
+#: M2's learning task, as changes of :class:`TWRLConfig` (``task_defaults("m2")``), at most
+#: 150 trials a run: issue 10's bar is every seed within 150.
+M2_TASK = {"robot": "m2", **TASK_DEFAULTS_3D, "max_trials": 150}
 
 #: The studies of what makes the learner use its state: the base of each.
 STUDIES = {

@@ -518,8 +518,19 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
         for name, b in h["baselines"].items():
             best = " (best)" if name == h["best_baseline"] else ""
             lines.append(_m2_row(f"`{name}`{best}", b))
-        lines.append("")
+        lines += ["", *_M2_BASELINE_LINES]
     return lines
+
+
+_M2_BASELINE_LINES = [
+    "The baselines (`biped evaluate --policy NAME m2`): `raibert` and `capture-point` in both "
+    "planes and `m2-reference` (the reference M2 lateral rule, Raibert sagittal), each asked "
+    "again at every tick of a swing; `constant:END_M`, the swing end held END_M ahead of the "
+    "hip with the reference lateral rule; `lateral:OUT_M`, the lateral end held OUT_M outward "
+    "of the body with Raibert's sagittal rule; `constant:END_M:OUT_M`, both held. An agent "
+    "decides once per touchdown in both planes.",
+    "",
+]
 
 
 def _m2_row(label: str, r: dict) -> str:
@@ -621,9 +632,12 @@ def write_report(
         *_BASELINE_LINES,
     ]
     summaries = {}
+    m2_not_run = []
     for protocol in (*PROTOCOLS, *STUDIES):
         path = runs / protocol / "summary.json"
         if not path.exists():
+            if protocol in M2_STUDIES:
+                m2_not_run.append(protocol)
             continue
         summary = summaries[protocol] = read_json(path)
         figure = _figure(protocol, summary, docs)
@@ -637,6 +651,11 @@ def write_report(
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]
+    if m2_not_run and len(m2_not_run) < len(M2_STUDIES):
+        lines += [
+            "M2's studies not run: " + "; ".join(f"*{TITLES[p]}* (`{p}`)" for p in m2_not_run),
+            "",
+        ]
     lines += _state_use(summaries) + _verdicts(runs) + _config_lines() + _bench_lines(runs)
     lines += [
         "## Cost of one Q update",

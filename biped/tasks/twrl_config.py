@@ -358,12 +358,13 @@ class TWRLConfig:
 #: What the TW-RL task of a 3D robot changes from :class:`TWRLConfig`'s defaults
 #: (:func:`task_defaults`): both planes learned, as two agents; sideways pushes, without which a
 #: constant lateral placement already walks; and M2's own sagittal actions. Spring Flamingo's
-#: -0.05..0.35 m every 0.04 m are 11 end positions of which M2 walks 6 s from its start on 3
-#: (0.03..0.11 m held constant, whatever the lateral end; 0.15 m and beyond fall or run off
-#: within 3 s), so 8 of the 11 actions its agent tries at every new state are lost trials, and
+#: -0.05..0.35 m every 0.04 m are 11 end positions of which M2 walks 6 s from its start on 2
+#: to 4 (held constant without pushes: 0.03 and 0.07 m with any of the 7 lateral ends, -0.01
+#: and 0.11 m with some; 0.15 m and beyond fall or run off within 3 s), so 7 to 9 of the 11
+#: actions its agent tries at every new state are lost trials, and
 #: a failure anywhere (the CMAC's tiles span the state box) sends it back to them; M2's
 #: -0.04..0.20 m every 0.03 m are 9 actions around its band, 5 of them in it (docs/learning.md:
-#: 6 of 10 seeds walked 100 s within 150 trials with the planar range, 10 of 10 with this).
+#: 6 of 10 seeds walked 100 s within 150 trials with the planar range, 9 of 10 with this).
 TASK_DEFAULTS_3D = {
     "learn_planes": "both",
     "lateral_pushes_max_ns": 5.0,

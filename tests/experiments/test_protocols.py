@@ -153,7 +153,7 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     from biped.robots.specs import M2Spec
     from biped.tasks.twrl_config import task_defaults
 
-    m2 = task_defaults("m2")
+    m2 = task_defaults("m2").replace(max_trials=150)  # the bar: every seed within 150
     assert set(M2_STUDIES) == {
         "m2-planes", "m2-random-start", "m2-approximators", "m2-ankle", "m2-generality"
     }  # fmt: skip
@@ -177,3 +177,8 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
         run_protocol("m2-planes", "unused", [0], max_workers=1, episodes=20)
     with pytest.raises(ValueError, match="variants of 'm2-planes' are frontal"):
         run_protocol("m2-planes", "unused", [0], episodes=None, variants=["both planes"])
+    from biped.experiments.sweep_spec import protocol_spec
+
+    assert [v[0] for v in protocol_spec("m2-planes", range(2), None).variants] == list(planes)
+    with pytest.raises(ValueError, match="--no-evaluation"):
+        protocol_spec("m2-planes", range(2), 20)

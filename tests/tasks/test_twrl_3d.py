@@ -88,11 +88,12 @@ def test_a_following_placement_holds_the_agent_and_follows_the_rule():
 def test_each_learn_planes_has_its_agents_and_partners():
     m2 = task_defaults("m2")
     assert m2.learn_planes == "both" and m2.lateral_pushes_max_ns > 0.0
+    assert m2.end_range_m == (-0.04, 0.20, 0.03)  # M2's own 9 sagittal actions
     expected = {
-        "sagittal": (("sagittal",), FollowingPlanePlacement, 11),
+        "sagittal": (("sagittal",), FollowingPlanePlacement, 9),
         "frontal": (("frontal",), FollowingPlanePlacement, 7),
-        "both": (("sagittal", "frontal"), PlanePlacement, 11),
-        "joint": (("joint",), PlanePlacement, 11 * 7),
+        "both": (("sagittal", "frontal"), PlanePlacement, 9),
+        "joint": (("joint",), PlanePlacement, 9 * 7),
     }
     for planes, (names, kind, n_first) in expected.items():
         config = m2.replace(learn_planes=planes)
@@ -157,7 +158,8 @@ QUICK = task_defaults("m2").replace(success_walk_s=20.0, max_trials=30)
 
 
 def test_m2_learns_both_planes_from_zero_knowledge_seeded():
-    """Seed 0: the two agents walk 20 s, through the pushes, within 30 trials (measured: 22);
+    """Seed 0: the two agents walk 20 s, through the pushes, within 30 trials (measured: 3;
+    22 with Spring Flamingo's sagittal actions);
     the first trial fails (zero knowledge is no walking)."""
     task = WalkingTask(QUICK)
     progress = learn(task, new_progress(QUICK, 0))

@@ -1,0 +1,28 @@
+"""M2's held-out table: its agents and the 3D baselines on the same episodes."""
+
+import pytest
+
+from biped.experiments.m2_evaluation import m2_held_out
+from biped.experiments.run import run_learning
+from biped.tasks.twrl_config import task_defaults
+
+
+def test_m2_agents_and_baselines_walk_the_same_held_out_episodes(tmp_path):
+    config = task_defaults("m2").replace(max_trials=1, success_walk_s=2.0)
+    run_learning(config, 0, tmp_path / "seed-000")
+    result = m2_held_out(
+        [tmp_path / "seed-000"], {"success_walk_s": 1.5}, episodes=2,
+        baselines=("raibert", "constant:0.35:0.04"),
+    )  # fmt: skip
+    assert result["config"]["success_walk_s"] == 1.5 and result["episodes"] == 2
+    [agent] = result["agents"]
+    assert 0.0 <= agent["success_rate"] <= 1.0 and agent["mean_roll_rms_rad"] > 0.0
+    # Raibert's rule walks the first 1.5 s (no push yet); feet 0.35 m ahead and 0.04 m out fall
+    # within about 1 s (docs/learning.md).
+    assert result["baselines"]["raibert"]["success_rate"] == 1.0
+    assert result["baselines"]["constant:0.35:0.04"]["success_rate"] == 0.0
+    assert result["best_baseline"] == "raibert"
+    other = task_defaults("m2").replace(max_trials=1, success_walk_s=2.0, alpha=0.25)
+    run_learning(other, 0, tmp_path / "seed-001")
+    with pytest.raises(ValueError, match="one config"):
+        m2_held_out([tmp_path / "seed-000", tmp_path / "seed-001"], episodes=1)
