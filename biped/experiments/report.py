@@ -485,6 +485,12 @@ RUN_NOTES = {
     "episodes of evaluation seed 1, at commit 17179e9 (Turkey Walking's terrain sensing of "
     "commit caadf87). Raibert, the capture point "
     "and the constants are the task's placements with each variant's terrain knowledge.",
+    "m2-planes": "Run over seeds 0..9, the variant *both* only (the default task; `biped sweep "
+    "--protocol m2-planes --no-evaluation` runs all four), at commit ec3aa98; the same trials "
+    "to the last digit on commit 9e24cfc's code (seeds 2 and 7 rerun). Held out by `python -m "
+    "biped.experiments.m2_evaluation RUNS/m2-planes/both --episodes 10 --success-s 30 "
+    "--random-start`: 10 random starts of 30 s, not the issue's 20 of 100 s (CPU was scarce), "
+    "the agents learned from the fixed start.",
 }
 
 
