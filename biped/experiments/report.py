@@ -481,7 +481,7 @@ RUN_NOTES = {
     "later changes): `biped sweep --protocol terrain-slopes` reruns it on today's. Raibert, the "
     "capture point and the constants are the task's placements (placement mode, swing time "
     "0.35 s), blind in the blind variant, knowing the slope in the other.",
-    "terrain-stairs": "Run over seeds 0..1 (not the issue's ten: CPU was scarce), 10 held-out "
+    "terrain-stairs": "Run over seed 0 alone (not the issue's ten: CPU was scarce), 10 held-out "
     "episodes of evaluation seed 1, at commit 17179e9 (Turkey Walking's terrain sensing of "
     "commit caadf87). Raibert, the capture point "
     "and the constants are the task's placements with each variant's terrain knowledge.",
