@@ -47,13 +47,13 @@ def planar_batch_tick(
     tau: np.ndarray,
     out: np.ndarray,
     event: np.ndarray,
-    ground: np.ndarray,
+    grounds,
 ) -> int:
     """:func:`~biped.control.turkey_kernel.turkey_tick` of every active slot ``i``, at its own
     time ``t_s[i]`` on its own row of each stack; the landed leg (or -1) into ``event[i]``;
-    returns how many slots landed.
-    ``ground``: the terrain's (2, n) knots, one for all slots (unread: a batched controller
-    knows nothing of the terrain, see :meth:`BatchTurkeyWalking.attach`)."""
+    returns how many slots landed. ``grounds``: each slot's terrain knots as its controller
+    knows them ((2, n) arrays in a ``numba.typed.List``,
+    :attr:`~biped.control.turkey_core.TurkeyWalkingCore.ground_knots`)."""
     events = 0
     for i in range(t_s.shape[0]):
         if active[i]:
@@ -68,7 +68,7 @@ def planar_batch_tick(
                 ist[i],
                 tau[i],
                 out[i],
-                ground,
+                grounds[i],
             )
         else:
             event[i] = NO_EVENT
@@ -87,16 +87,16 @@ def spatial_batch_tick(
     params_bytes: np.ndarray,
     state_bytes: np.ndarray,
     event: np.ndarray,
-    ground: np.ndarray,
+    grounds,
 ) -> int:
     """:func:`~biped.control.turkey3d_kernel.tick` of every active slot ``i`` on row ``i`` of
-    the (N, record size) byte stacks; its event (or -1) into ``event[i]``; ``ground`` as in
+    the (N, record size) byte stacks; its event (or -1) into ``event[i]``; ``grounds`` as in
     :func:`planar_batch_tick`; returns how many slots had an event."""
     events = 0
     for i in range(t_s.shape[0]):
         if active[i]:
             event[i] = turkey3d_kernel.tick(
-                t_s[i], q[i], v[i], point_force_n[i], params_bytes[i], state_bytes[i], ground
+                t_s[i], q[i], v[i], point_force_n[i], params_bytes[i], state_bytes[i], grounds[i]
             )
         else:
             event[i] = NO_EVENT
@@ -136,7 +136,9 @@ class BatchTurkeyWalking:
         self._one_call = np.zeros(n_slots, dtype=np.uint8)
         self.event = np.full(n_slots, NO_EVENT, dtype=np.int64)
         self._python_slots: list[int] = []
-        self._ground = ground_knots(None)
+        # Each slot's terrain knots, as its controller knows them (level ground while empty).
+        self._no_ground = ground_knots(None)
+        self._grounds = numba.typed.List([self._no_ground] * n_slots)
         if self.planar:
             k = turkey_kernel
             self._fp = np.zeros((n_slots, k.N_FLOAT_PARAMS))
@@ -158,11 +160,6 @@ class BatchTurkeyWalking:
         self._check_slot(slot)
         if not getattr(controller, "fast", False):
             raise ValueError("a batched controller needs fast=True (its kernel's tick)")
-        if controller.terrain_knowledge != "none":
-            raise ValueError(
-                "a batched controller knows nothing of the terrain: terrain_knowledge must be "
-                f"'none', got {controller.terrain_knowledge!r}"
-            )
         self.detach(slot)
         if self.planar:
             if not isinstance(controller, TurkeyWalking):
@@ -182,6 +179,8 @@ class BatchTurkeyWalking:
                 raise ValueError(f"controller must be a TurkeyWalking3D, got {type(controller)}")
             controller.move_kernel_records(self._P[slot : slot + 1], self._S[slot : slot + 1])
         self.controllers[slot] = controller
+        self._grounds[slot] = controller.ground_knots
+        controller.on_ground_change = lambda knots: self._grounds.__setitem__(slot, knots)
         self._active[slot] = 1
         self.refresh(slot)
 
@@ -206,7 +205,9 @@ class BatchTurkeyWalking:
             controller.move_kernel_arrays(tuple(a.copy() for a in controller.kernel_arrays()))
         else:
             controller.move_kernel_records(*(r.copy() for r in controller.kernel_records()))
+        controller.on_ground_change = None
         self.controllers[slot] = None
+        self._grounds[slot] = self._no_ground
         self._active[slot] = 0
         self.refresh(slot)
 
@@ -220,7 +221,7 @@ class BatchTurkeyWalking:
         if self.planar:
             landed = planar_batch_tick(
                 t_s, self._active, q, v, point_force_n, self._fp, self._ip, self._st,
-                self._ist, self.tau_nm, self._out, event, self._ground,
+                self._ist, self.tau_nm, self._out, event, self._grounds,
             )  # fmt: skip
             if landed:
                 for i in np.flatnonzero(event >= 0).tolist():
@@ -228,7 +229,7 @@ class BatchTurkeyWalking:
             return self.tau_nm
         events = spatial_batch_tick(
             t_s, self._one_call, q, v, point_force_n, self._P_bytes, self._S_bytes, event,
-            self._ground,
+            self._grounds,
         )  # fmt: skip
         if events:
             for i in np.flatnonzero(event >= 0).tolist():

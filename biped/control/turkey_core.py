@@ -152,6 +152,18 @@ class TurkeyWalkingCore(ABC):
         self.terrain_knowledge = terrain_knowledge
         self._know = code
         self._ground = ground_knots(terrain)
+        notify = self.on_ground_change
+        if notify is not None:
+            notify(self._ground)
+
+    #: Called with the new knots when the terrain changes (a batch holding this controller
+    #: keeps its slot's copy so; None: nobody).
+    on_ground_change = None
+
+    @property
+    def ground_knots(self) -> np.ndarray:
+        """The (2, n) terrain knots the fast tick reads (level ground without a terrain)."""
+        return self._ground
 
     def set_terrain(self, terrain, terrain_knowledge: str) -> None:
         """Walk on ``terrain`` (a :class:`~biped.dynamics.terrain.Terrain`, or None) knowing

@@ -41,7 +41,7 @@ def _spatial_slots(robot):
 def _alone(robot, controller, start, n_ticks, reset_at):
     """The torques of ``controller`` ticked alone on its own simulator; at tick ``reset_at``
     the walk starts again from ``start`` (simulator and controller reset)."""
-    sim = Simulator(robot, control_period_s=PERIOD_S)
+    sim = Simulator(robot, terrain=controller.terrain, control_period_s=PERIOD_S)
     sensors = sim.reset(*start)
     controller.reset(0.0)
     taus = []
@@ -64,7 +64,7 @@ def _batched(robot, slots, n_ticks, reset_slot, reset_at):
     batch = BatchTurkeyWalking(robot, len(slots) + 1)  # one slot stays empty
     sims = []
     for i, (controller, start) in enumerate(slots):
-        sim = Simulator(robot, control_period_s=PERIOD_S)
+        sim = Simulator(robot, terrain=controller.terrain, control_period_s=PERIOD_S)
         sim.reset(*start)
         controller.reset(0.0)
         batch.attach(i, controller)
@@ -108,6 +108,37 @@ def test_batched_ticks_equal_single_ticks_bit_for_bit(kind, spring_flamingo, m2)
         assert np.array_equal(q_end[i], q_alone), f"slot {i}"
         # The walks stepped: the policy was asked in the batch (since the restart, once).
         assert controller.steps >= (1 if i == reset_slot else 3)
+
+
+@pytest.mark.parametrize("kind", ["spring-flamingo", "m2"])
+def test_batched_ticks_knowing_their_terrains_equal_single_ticks(kind, spring_flamingo, m2):
+    """Slots on different terrains, each controller knowing its own (a slope, stairs, flat
+    ground; one told its terrain after it was attached): each slot's torques bit for bit its
+    controller's alone."""
+    from biped.dynamics.terrain import slope, steps
+
+    robot = spring_flamingo if kind == "spring-flamingo" else m2
+
+    def make():
+        slots = _planar_slots(robot)[:2] if robot.planar else _spatial_slots(robot)[:2]
+        slots[0][0].set_terrain(slope(-0.12, start_m=0.3), "local-slope")
+        slots[1][0].set_terrain(steps(0.03, 0.3, 10, start_m=0.4), "next-step")
+        return slots
+
+    n_ticks = 2000
+    taus, _ = _batched(robot, make(), n_ticks, 0, -1)
+    for i, (controller, start) in enumerate(make()):
+        alone, _ = _alone(robot, controller, start, n_ticks, -1)
+        assert np.array_equal(taus[i], alone), f"slot {i}"
+    # Told after attaching: the batch reads the new terrain.
+    batch = BatchTurkeyWalking(robot, 1)
+    controller = make()[1][0]
+    batch.attach(0, make_controller(robot, "raibert", 0.5) if robot.planar else controller)
+    held = batch.controllers[0]
+    held.set_terrain(steps(-0.03, 0.3, 10), "next-step")
+    assert batch._grounds[0] is held.ground_knots
+    batch.detach(0)
+    assert held.on_ground_change is None
 
 
 def test_detached_controller_keeps_its_state(spring_flamingo):
