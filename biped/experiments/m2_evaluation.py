@@ -1,9 +1,10 @@
 """M2's learned agents and its baselines on the same held-out episodes, for the results page.
 
 ``python -m biped.experiments.m2_evaluation RUNS_DIR [--episodes N] [--success-s S]
-[--random-start] [--seed S]`` walks the frozen agents of every ``RUNS_DIR/seed-NNN`` (one variant
-of an M2 study, :data:`~biped.experiments.protocols.M2_STUDIES`) and the baselines of
-:data:`M2_BASELINES` on the same episodes of :func:`~biped.tasks.evaluate.evaluate` (the run's
+[--random-start] [--seed S] [--no-baselines]`` walks the frozen agents of every
+``RUNS_DIR/seed-NNN`` (one variant of an M2 study,
+:data:`~biped.experiments.protocols.M2_STUDIES`) and the baselines of :data:`M2_BASELINES`
+on the same episodes of :func:`~biped.tasks.evaluate.evaluate` (the run's
 own task: its start, its sideways pushes), and writes ``RUNS_DIR/held-out.json``, which
 :mod:`biped.experiments.report` shows beside the study's table.
 
@@ -70,7 +71,8 @@ def m2_held_out(
     ``changes`` (config fields, e.g. ``success_walk_s``, ``random_start``) apply to the runs'
     config, which must be one config for all of them. Returns ``episodes``, ``seed``,
     ``config``, ``agents`` (per run: its ``run_dir`` and the :data:`KEYS`),
-    ``success_rate_median``, ``baselines`` (by name) and ``best_baseline``.
+    ``success_rate_median``, ``baselines`` (by name) and ``best_baseline`` (None without
+    baselines).
     """
     if not run_dirs:
         raise ValueError("m2_held_out needs at least one run directory")
@@ -84,7 +86,8 @@ def m2_held_out(
         for d, s in zip(run_dirs, saved, strict=True)
     ]
     named = {name: _kept(evaluate(config, name, episodes, seed)) for name in baselines}
-    best = max(named, key=lambda n: (named[n]["success_rate"], named[n]["mean_walk_s"]))
+    key = lambda n: (named[n]["success_rate"], named[n]["mean_walk_s"])  # noqa: E731
+    best = max(named, key=key) if named else None
     return {
         "episodes": episodes,
         "seed": seed,
@@ -104,13 +107,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="the evaluation seed")
     parser.add_argument("--success-s", type=float, default=None, help="episode length (s)")
     parser.add_argument("--random-start", action="store_true")
+    parser.add_argument(
+        "--no-baselines", action="store_true", help="the agents only (the baselines elsewhere)"
+    )
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
     run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
     changes: dict = {"random_start": True} if args.random_start else {}
     if args.success_s is not None:
         changes["success_walk_s"] = args.success_s
-    result = m2_held_out(run_dirs, changes, args.episodes, args.seed)
+    baselines = () if args.no_baselines else M2_BASELINES
+    result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines)
     write_json(root / "held-out.json", result)
     print(root / "held-out.json")
     return 0

@@ -55,7 +55,8 @@ study                  variants
 =====================  ==================================================================
 ``m2-planes``          what is learned: frontal only, sagittal only, both (two agents),
                        joint (one agent)
-``m2-random-start``    the first stance foot, a forward speed and a sway drawn each trial
+``m2-random-start``    the first stance foot, a forward speed and a sway drawn each trial (at
+                       most 200 trials: the issue's bar for a random start)
 ``m2-approximators``   CMAC / Gaussian RBF
 ``m2-ankle``           the stance ankle's pitch and roll controls on / off
 ``m2-generality``      the same config, untouched, on M2, on M2 with feet 1.5x wider, and on
@@ -191,7 +192,7 @@ STUDIES = {
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "m2-planes": M2_TASK,
-    "m2-random-start": {**M2_TASK, "random_start": True},
+    "m2-random-start": {**M2_TASK, "random_start": True, "max_trials": 200},  # its bar: 200
     "m2-approximators": M2_TASK,
     "m2-ankle": M2_TASK,
     "m2-generality": M2_TASK,

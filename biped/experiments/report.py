@@ -491,6 +491,12 @@ RUN_NOTES = {
     "biped.experiments.m2_evaluation RUNS/m2-planes/both --episodes 10 --success-s 30 "
     "--random-start`: 10 random starts of 30 s, not the issue's 20 of 100 s (CPU was scarce), "
     "the agents learned from the fixed start.",
+    "m2-random-start": "Run over seeds 0..9 on commit 0ce7862 with this study's 200 trials, "
+    "learning only (`biped sweep --protocol m2-random-start --no-evaluation`). Held out by "
+    "`python -m "
+    "biped.experiments.m2_evaluation RUNS/m2-random-start/random-start --episodes 10 "
+    "--success-s 30 --random-start --no-baselines`: the same 10 episodes as *m2-planes*' table "
+    "(the same task, evaluation seed and draws), so its baselines are those.",
 }
 
 
@@ -524,7 +530,10 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
         for name, b in h["baselines"].items():
             best = " (best)" if name == h["best_baseline"] else ""
             lines.append(_m2_row(f"`{name}`{best}", b))
-        lines += ["", *_M2_BASELINE_LINES]
+        if h["baselines"]:
+            lines += ["", *_M2_BASELINE_LINES]
+        else:
+            lines += ["", "No baselines were walked with this table (`--no-baselines`).", ""]
     return lines
 
 

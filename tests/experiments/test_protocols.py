@@ -161,7 +161,7 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     assert planes["both"] == m2
     assert {c.learn_planes for c in planes.values()} == {"frontal", "sagittal", "both", "joint"}
     assert dict(protocol_variants("m2-random-start"))["random start"] == m2.replace(
-        random_start=True
+        random_start=True, max_trials=200
     )
     assert dict(protocol_variants("m2-approximators"))["grbf"] == m2.replace(approximator="grbf")
     assert dict(protocol_variants("m2-ankle"))["no ankle control"] == m2.replace(
