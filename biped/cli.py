@@ -289,7 +289,7 @@ def _walk(args: argparse.Namespace) -> int:
         seed=args.seed,
         pushes=pushes,
         engine=args.engine,
-        terrain_knowledge=args.terrain_knowledge,
+        controller_terrain_knowledge=args.controller_terrain_knowledge,
     )
     report["wall_s"] = round(time.perf_counter() - t0, 3)
     _print_report(report, args.json)
@@ -808,8 +808,6 @@ def _report(args: argparse.Namespace) -> int:
 #: parser is built without importing the physics (a test checks that the two agree).
 ENGINE_CHOICES = ("ours", "mujoco")
 
-#: What ``walk --terrain-knowledge`` may name (biped.control.terrain_sense.TERRAIN_KNOWLEDGE).
-TERRAIN_KNOWLEDGE_CHOICES = ("none", "local-slope", "next-step")
 #: What Turkey Walking's tick may know of the ground (biped.control.terrain_sense's
 #: TERRAIN_KNOWLEDGE, spelt out so that the parser is built without importing the physics).
 CONTROLLER_KNOWLEDGE_CHOICES = ("none", "local-slope", "next-step")
@@ -1166,10 +1164,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     walk.add_argument("--seed", type=int, default=0, help="seeds the random terrain (default 0)")
     walk.add_argument(
-        "--terrain-knowledge", default="none", choices=TERRAIN_KNOWLEDGE_CHOICES,
-        help="what the controller's tick knows of the ground: nothing (default: heights from "
-        "the stance sole, the foot lands level), the slope under each foot (local-slope), or "
-        "also the ground where the swing foot lands and under its way (next-step)",
+        "--controller-terrain-knowledge", default="none", choices=CONTROLLER_KNOWLEDGE_CHOICES,
+        help="what the controller's tick knows of the ground (as for learn and evaluate): "
+        "nothing (default: heights from the stance sole, the foot lands level), the slope under "
+        "each foot (local-slope), or also the ground where the swing foot lands and under its "
+        "way (next-step)",
     )  # fmt: skip
     walk.add_argument(
         "--push", action="append", default=[], metavar="T_S:IMPULSE_X_NS[:IMPULSE_Y_NS]",

@@ -94,20 +94,21 @@ def test_walk_reports_a_walk(capsys):
 def test_walk_with_terrain_knowledge_reports_it(capsys):
     code, out, _ = run(
         capsys, "walk", "spring-flamingo", "--controller", "raibert", "--terrain", "slope:0.1",
-        "--terrain-knowledge", "local-slope", "--duration", "3", "--json",
+        "--controller-terrain-knowledge", "local-slope", "--duration", "3", "--json",
     )  # fmt: skip
     report = json.loads(out)
-    assert code == 0 and report["terrain_knowledge"] == "local-slope"
+    assert code == 0 and report["controller_terrain_knowledge"] == "local-slope"
     assert not report["fell"] and report["distance_m"] > 1.0  # onto the slope, from x = 1 m
 
 
 def test_walk_m2_with_terrain_knowledge_reports_it(capsys):
     code, out, _ = run(
         capsys, "walk", "m2", "--controller", "raibert", "--terrain", "stairs:-0.03:0.3",
-        "--terrain-knowledge", "next-step", "--duration", "2", "--json",
+        "--controller-terrain-knowledge", "next-step", "--duration", "2", "--json",
     )  # fmt: skip
     report = json.loads(out)
-    assert code == 0 and report["terrain_knowledge"] == "next-step" and not report["fell"]
+    assert code == 0 and not report["fell"]
+    assert report["controller_terrain_knowledge"] == "next-step"
 
 
 def test_walk_refuses_a_planar_controller_for_a_3d_robot(capsys):

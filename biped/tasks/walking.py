@@ -412,7 +412,7 @@ def run_walk_command(
     seed: int = 0,
     pushes: Sequence[Push] = (),
     engine: str = "ours",
-    terrain_knowledge: str = "none",
+    controller_terrain_knowledge: str = "none",
 ) -> dict:
     """Walk a named controller (see :data:`~biped.control.presets.CONTROLLER_NAMES`, and
     :data:`~biped.control.presets.CONTROLLER_NAMES_3D` for a 3D robot).
@@ -423,7 +423,7 @@ def run_walk_command(
     ``numpy.random.default_rng(seed)``. ``pushes`` push the trunk during the walk. ``engine``
     is the physics: ``"ours"`` or ``"mujoco"``
     (:class:`~biped.dynamics.mujoco_engine.MujocoSimulator`, MuJoCo's contact; the terrain as
-    boxes). ``terrain_knowledge`` is what the controller's tick knows of the ground
+    boxes). ``controller_terrain_knowledge`` is what the controller's tick knows of the ground
     (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`; the controller is given the ground
     unless it is ``"none"``).
 
@@ -432,7 +432,8 @@ def run_walk_command(
     dict
         ``walked_s``, ``fell``, ``fall_reason``, ``mean_speed_mps`` (over the whole walk),
         ``mean_speed_last_half_mps`` (over its second half), ``distance_m``, ``steps``,
-        ``desired_speed_mps``, ``controller``, ``engine``, ``terrain``, ``terrain_knowledge``,
+        ``desired_speed_mps``, ``controller``, ``engine``, ``terrain``,
+        ``controller_terrain_knowledge``,
         ``pushes``, and
         ``figures`` (paths) when ``plot_dir`` is given; for 3D robots also ``lateral_drift_m``,
         ``heading_change_rad``, ``roll_rms_rad``, ``pitch_rms_rad``.
@@ -455,8 +456,8 @@ def run_walk_command(
         else:
             controller = make_controller_3d(robot, controller_name, speed_mps)
     ground = spec.make(np.random.default_rng(seed))
-    if terrain_knowledge != "none":
-        controller.set_terrain(ground, terrain_knowledge)
+    if controller_terrain_knowledge != "none":
+        controller.set_terrain(ground, controller_terrain_knowledge)
     result = walk(
         robot,
         controller,
@@ -472,7 +473,7 @@ def run_walk_command(
         "controller": controller_name,
         "engine": engine,
         "terrain": spec.text,
-        "terrain_knowledge": terrain_knowledge,
+        "controller_terrain_knowledge": controller_terrain_knowledge,
         "pushes": [push.to_dict() for push in pushes],
         "desired_speed_mps": float(speed_mps),
         "walked_s": result.walked_s,
