@@ -1,10 +1,11 @@
 """M2's learned agents and its baselines on the same held-out episodes, for the results page.
 
 ``python -m biped.experiments.m2_evaluation RUNS_DIR [--episodes N] [--success-s S]
-[--random-start] [--seed S] [--no-baselines]`` walks the frozen agents of every
-``RUNS_DIR/seed-NNN`` (one variant of an M2 study,
+[--random-start] [--seed S] [--no-baselines | --baselines NAME,NAME,...]`` walks the
+frozen agents of every ``RUNS_DIR/seed-NNN`` (one variant of an M2 study,
 :data:`~biped.experiments.protocols.M2_STUDIES`) and the baselines of :data:`M2_BASELINES`
-on the same episodes of :func:`~biped.tasks.evaluate.evaluate` (the run's
+(or those named by ``--baselines``) on the same episodes of
+:func:`~biped.tasks.evaluate.evaluate` (the run's
 own task: its start, its sideways pushes), and writes ``RUNS_DIR/held-out.json``, which
 :mod:`biped.experiments.report` shows beside the study's table.
 
@@ -110,6 +111,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--no-baselines", action="store_true", help="the agents only (the baselines elsewhere)"
     )
+    parser.add_argument(
+        "--baselines",
+        default=None,
+        metavar="NAMES",
+        help="comma-separated baselines to walk instead of all of M2_BASELINES",
+    )
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
     run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
@@ -117,6 +124,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.success_s is not None:
         changes["success_walk_s"] = args.success_s
     baselines = () if args.no_baselines else M2_BASELINES
+    if args.baselines is not None:
+        if args.no_baselines:
+            raise ValueError("--baselines and --no-baselines exclude each other")
+        baselines = tuple(name for name in args.baselines.split(",") if name)
     result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines)
     write_json(root / "held-out.json", result)
     print(root / "held-out.json")

@@ -270,6 +270,7 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
                 f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
             )
+    lines += _m2_verdicts(runs, found)
     lines += _terrain_verdicts(runs, found, held_out)
     for study in SPEED_STUDIES:
         tracking = runs / study / SPEED_TRACKING_FILE
@@ -289,6 +290,97 @@ def _verdicts(runs: Path) -> list[str]:
             f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
         )
     return [*lines, ""]
+
+
+#: Issue 10's learning bars for M2: (study, variant), the bar, its test on the statistics.
+M2_LEARNING_BARS = (
+    (
+        ("m2-planes", "both"),
+        "M2, both planes (two agents), fixed start: median <= 50 trials, every seed within 150",
+        lambda s: s["trials_median"] <= 50 and s["trials_max"] <= 150,
+    ),
+    (
+        ("m2-random-start", "random start"),
+        "M2, both planes, random start: every seed within 200 trials",
+        lambda s: s["trials_max"] <= 200,
+    ),
+)
+
+#: What makes two M2 held-out files walk the same episodes (with their seed and count).
+_M2_EPISODE_FIELDS = ("random_start", "success_walk_s", "lateral_pushes_max_ns", "robot")
+
+
+def _m2_held_out_files(runs: Path) -> dict[tuple[str, str], dict]:
+    """Every M2 study variant's ``held-out.json``, by (study, variant label)."""
+    files = {}
+    for protocol in M2_STUDIES:
+        path = runs / protocol / "summary.json"
+        if not path.exists():
+            continue
+        for v in read_json(path)["variants"]:
+            held = runs / protocol / v["dir"] / "held-out.json"
+            if held.exists():
+                files[(protocol, v["label"])] = read_json(held)
+    return files
+
+
+def _same_episodes(a: dict, b: dict) -> bool:
+    return (a["episodes"], a["seed"]) == (b["episodes"], b["seed"]) and all(
+        a["config"][f] == b["config"][f] for f in _M2_EPISODE_FIELDS
+    )
+
+
+def _m2_baselines_on(h: dict, files: dict[tuple[str, str], dict]) -> dict[str, dict]:
+    """The baselines walked on ``h``'s episodes, in any M2 held-out file (the same episodes:
+    the same seed, count, start, length and pushes)."""
+    pooled = {}
+    for other in files.values():
+        if _same_episodes(h, other):
+            pooled.update(other["baselines"])
+    return pooled
+
+
+def _m2_verdicts(runs: Path, found: dict) -> list[str]:
+    """Issue 10's bars: M2's trials to 100 s, and its frozen agents on 20 held-out random
+    starts of 100 s with sideways pushes up to 5 N s, against the best baseline there."""
+    lines = []
+    for key, text, test in M2_LEARNING_BARS:
+        if key in found:
+            s = found[key]
+            measured = (
+                f"median {_number(s['trials_median'], 1)}, worst {_number(s['trials_max'])}, "
+                f"{s['successes']}/{s['runs']} succeeded"
+            )
+            lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
+    files = _m2_held_out_files(runs)
+    for (protocol, label), h in files.items():
+        c = h["config"]
+        full = (
+            h["episodes"] >= 20
+            and c["success_walk_s"] >= 100.0
+            and c["random_start"]
+            and c["lateral_pushes_max_ns"] >= 5.0
+        )
+        pooled = _m2_baselines_on(h, files)
+        if not pooled:
+            continue
+        best = max(pooled, key=lambda n: (pooled[n]["success_rate"], pooled[n]["mean_walk_s"]))
+        rate, best_rate = h["success_rate_median"], pooled[best]["success_rate"]
+        size = (
+            f"{h['episodes']} held-out random starts of {_number(c['success_walk_s'])} s"
+            if c["random_start"]
+            else f"{h['episodes']} held-out episodes from the fixed start"
+        )
+        met = rate >= 0.8 and rate >= best_rate
+        lines.append(
+            "| M2: the frozen greedy agents walk 100 s on at least 80 % of 20 held-out random "
+            "starts with sideways pushes up to 5 N s (median over seeds), and at least as often "
+            f"as the best baseline: *{protocol}, {label}* | median {_rate(rate)} over "
+            f"{len(h['agents'])} seeds on {size}, evaluation seed {h['seed']} (best baseline "
+            f"`{best}` {_rate(best_rate)} of {len(pooled)} walked) "
+            f"| {('yes' if met else 'no') if full else 'not at full size'} |"
+        )
+    return lines
 
 
 #: Issue 12's terrain studies, each with what its bar asks.
@@ -487,16 +579,18 @@ RUN_NOTES = {
     "and the constants are the task's placements with each variant's terrain knowledge.",
     "m2-planes": "Run over seeds 0..9, the variant *both* only (the default task; `biped sweep "
     "--protocol m2-planes --no-evaluation` runs all four), at commit ec3aa98; the same trials "
-    "to the last digit on commit 9e24cfc's code (seeds 2 and 7 rerun). Held out by `python -m "
-    "biped.experiments.m2_evaluation RUNS/m2-planes/both --episodes 10 --success-s 30 "
-    "--random-start`: 10 random starts of 30 s, not the issue's 20 of 100 s (CPU was scarce), "
-    "the agents learned from the fixed start.",
+    "to the last digit on commit 9e24cfc's code (seeds 2 and 7 rerun). Held out at the issue's "
+    "full size by `python -m biped.experiments.m2_evaluation RUNS/m2-planes/both --episodes 20 "
+    "--success-s 100 --random-start --seed 1000 --baselines "
+    "raibert,capture-point,m2-reference,constant:0.08`: 20 random starts of 100 s, evaluation "
+    "seed 1000 (no learning seed's), unbatched, the agents learned from the fixed start; the "
+    "constants 0.05 and 0.11 walked the same episodes with *m2-random-start*'s agents (two "
+    "processes; CPU was scarce), the lateral constants (all at or below 0.20 on 30 s) not.",
     "m2-random-start": "Run over seeds 0..9 on commit 0ce7862 with this study's 200 trials, "
     "learning only (`biped sweep --protocol m2-random-start --no-evaluation`). Held out by "
-    "`python -m "
-    "biped.experiments.m2_evaluation RUNS/m2-random-start/random-start --episodes 10 "
-    "--success-s 30 --random-start --no-baselines`: the same 10 episodes as *m2-planes*' table "
-    "(the same task, evaluation seed and draws), so its baselines are those.",
+    "`python -m biped.experiments.m2_evaluation RUNS/m2-random-start/random-start --episodes "
+    "20 --success-s 100 --random-start --seed 1000 --baselines constant:0.05,constant:0.11`: "
+    "the same 20 episodes as *m2-planes*' table (the same task, evaluation seed and draws).",
 }
 
 
@@ -504,6 +598,7 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     """An M2 study's held-out tables (``VARIANT/held-out.json`` of
     :mod:`biped.experiments.m2_evaluation`), where they were run."""
     lines = []
+    files = _m2_held_out_files(runs)
     for v in summary["variants"]:
         path = runs / protocol / v["dir"] / "held-out.json"
         if not path.exists():
@@ -530,10 +625,28 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
         for name, b in h["baselines"].items():
             best = " (best)" if name == h["best_baseline"] else ""
             lines.append(_m2_row(f"`{name}`{best}", b))
+        pooled = _m2_baselines_on(h, files)
+        elsewhere = [
+            f"*{TITLES[p]}* (*{label}*)"
+            for (p, label), other in files.items()
+            if (p, label) != (protocol, v["label"])
+            and _same_episodes(h, other)
+            and set(other["baselines"]) - set(h["baselines"])
+        ]
+        if elsewhere and pooled:
+            best = max(pooled, key=lambda n: (pooled[n]["success_rate"], pooled[n]["mean_walk_s"]))
+            lines += [
+                "",
+                "More baselines walked these same episodes (the same evaluation seed, starts, "
+                "length and pushes) in the held-out table of " + "; ".join(elsewhere) + f"; the "
+                f"best of all {len(pooled)}: `{best}`, {_rate(pooled[best]['success_rate'])}.",
+            ]
         if h["baselines"]:
             lines += ["", *_M2_BASELINE_LINES]
-        else:
+        elif not elsewhere:
             lines += ["", "No baselines were walked with this table (`--no-baselines`).", ""]
+        else:
+            lines += [""]
     return lines
 
 

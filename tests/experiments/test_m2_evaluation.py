@@ -29,3 +29,18 @@ def test_m2_agents_and_baselines_walk_the_same_held_out_episodes(tmp_path):
     run_learning(other, 0, tmp_path / "seed-001")
     with pytest.raises(ValueError, match="one config"):
         m2_held_out([tmp_path / "seed-000", tmp_path / "seed-001"], episodes=1)
+
+
+def test_the_command_walks_the_baselines_it_is_given(tmp_path):
+    from biped.experiments.files import read_json
+    from biped.experiments.m2_evaluation import main
+
+    config = task_defaults("m2").replace(max_trials=1, success_walk_s=2.0)
+    run_learning(config, 0, tmp_path / "seed-000")
+    argv = [str(tmp_path), "--episodes", "1", "--success-s", "1.0", "--seed", "1000"]
+    assert main([*argv, "--baselines", "raibert,constant:0.35:0.04"]) == 0
+    held_out = read_json(tmp_path / "held-out.json")
+    assert list(held_out["baselines"]) == ["raibert", "constant:0.35:0.04"]
+    assert held_out["seed"] == 1000 and held_out["config"]["success_walk_s"] == 1.0
+    with pytest.raises(ValueError, match="--no-baselines"):
+        main([*argv, "--baselines", "raibert", "--no-baselines"])

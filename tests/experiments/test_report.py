@@ -115,3 +115,42 @@ def test_report_shows_an_m2_study_its_held_out_table_and_what_was_not_run(tmp_pa
     assert "| agent, seed 2 (learned) | 0.80 |" in page
     assert "| **agents: median** | 0.80 |" in page
     assert "| `raibert` (best) | 1.00 |" in page
+
+
+def test_report_checks_m2s_held_out_bar_against_every_baseline_on_the_same_episodes(tmp_path):
+    """Two M2 studies' agents walked the same 20 random starts of 100 s, each table with some
+    of the baselines: the bar compares each study's median with the best baseline of both
+    tables, and each table names the other's baselines."""
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    config = task_defaults("m2").replace(success_walk_s=100.0, random_start=True).to_dict()
+    row = {
+        "success_rate": 0.85, "mean_walk_s": 90.0, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.61, "mean_roll_rms_rad": 0.0213, "failures": {},
+    }  # fmt: skip
+    studies = (
+        ("m2-planes", "both", 0.85, {"raibert": {**row, "success_rate": 0.7}}),
+        ("m2-random-start", "random start", 0.8, {"constant:0.08": {**row, "success_rate": 0.9}}),
+    )
+    for study, label, median, baselines in studies:
+        variant = _variant(label, [12, 20, 30])
+        variant["config"] = task_defaults("m2").to_dict()
+        variant["statistics"] = {**variant["statistics"], "trials_median": 20.0, "trials_max": 30}
+        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        (runs / study / label).mkdir(parents=True)
+        write_json(runs / study / "summary.json", summary)
+        held_out = {
+            "episodes": 20, "seed": 1000, "config": config,
+            "agents": [row, row, row], "success_rate_median": median,
+            "baselines": baselines, "best_baseline": next(iter(baselines)),
+        }  # fmt: skip
+        write_json(runs / study / label / "held-out.json", held_out)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    bar = "as often as the best baseline: *{}* | median {} over 3 seeds on 20 held-out random "
+    assert bar.format("m2-planes, both", "0.85") in page
+    # Both medians clear 80 %, neither clears the other table's best constant (0.90).
+    assert "(best baseline `constant:0.08` 0.90 of 2 walked) | no |" in page
+    assert "| M2, both planes (two agents), fixed start: median <= 50 trials, every seed " in page
+    assert "median 20.0, worst 30, 3/3 succeeded | yes |" in page
+    assert "the best of all 2: `constant:0.08`, 0.90." in page
