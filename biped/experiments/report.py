@@ -585,7 +585,9 @@ RUN_NOTES = {
     "raibert,capture-point,m2-reference,constant:0.08`: 20 random starts of 100 s, evaluation "
     "seed 1000 (no learning seed's), unbatched, the agents learned from the fixed start; the "
     "constants 0.05 and 0.11 walked the same episodes with *m2-random-start*'s agents (two "
-    "processes; CPU was scarce), the lateral constants (all at or below 0.20 on 30 s) not.",
+    "processes; CPU was scarce); the rest of `M2_BASELINES` (`constant:0.02`, the `lateral:` "
+    "constants, `constant:0.05:0.08`: at most 0.80 on the 10 starts of 30 s of this page at "
+    "commit 091d897) not.",
     "m2-random-start": "Run over seeds 0..9 on commit 0ce7862 with this study's 200 trials, "
     "learning only (`biped sweep --protocol m2-random-start --no-evaluation`). Held out by "
     "`python -m biped.experiments.m2_evaluation RUNS/m2-random-start/random-start --episodes "
