@@ -192,22 +192,12 @@ class BatchEpisodes:
         self.sim.freeze(slot)
         plan = self._plans[slot]
         controller = plan.controller
-        end = self.sim.sensors(slot).q
-        x0, y0 = (float(x) for x in self._start_xy[slot])
-        start = plan.conditions.start
-        if self.task.spatial:
-            check = self._checks[slot]
-            episode = Episode(
-                start,
-                walk_s,
-                failure,
-                int(controller.steps),
-                float(end[0]) - x0,
-                abs(float(end[1]) - y0),
-                check.roll_rms_rad(),
-            )
-        else:
-            episode = Episode(start, walk_s, failure, int(controller.steps), float(end[0]) - x0)
+        start_xy_m = tuple(float(x) for x in self._start_xy[slot])
+        check = self._checks[slot] if self.task.spatial else None
+        episode = Episode.ended(
+            plan.conditions.start, walk_s, failure, controller.steps, start_xy_m,
+            self.sim.sensors(slot).q, check,
+        )  # fmt: skip
         self.controllers.detach(slot)
         key = self._jobs[slot].key
         self._jobs[slot] = self._plans[slot] = None

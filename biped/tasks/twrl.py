@@ -100,6 +100,27 @@ class Episode:
     lateral_drift_m: float | None = None
     roll_rms_rad: float | None = None
 
+    @classmethod
+    def ended(
+        cls,
+        start: Start,
+        walk_s: float,
+        failure: Failure | None,
+        steps: int,
+        start_xy_m: tuple[float, float],
+        end_q: np.ndarray,
+        check=None,
+    ) -> Episode:
+        """The episode of a walk that began with the base at ``start_xy_m`` (m) and ended at
+        the configuration ``end_q``; a 3D robot's ``check`` (its posture check) gives the roll
+        RMS, and the lateral drift is measured, only when it is given."""
+        x0, y0 = start_xy_m
+        distance_m = float(end_q[0]) - x0
+        if check is None:
+            return cls(start, walk_s, failure, int(steps), distance_m)
+        drift_m = abs(float(end_q[1]) - y0)
+        return cls(start, walk_s, failure, int(steps), distance_m, drift_m, check.roll_rms_rad())
+
 
 @dataclass(frozen=True)
 class EpisodePlan:
@@ -628,19 +649,11 @@ class WalkingTask:
         controller.reset(0.0, first_swing=start.first_swing)
         if self.spatial:
             self.check.reset_measures()
-        x0, y0 = float(sensors.q[0]), float(sensors.q[1])
+        start_xy_m = float(sensors.q[0]), float(sensors.q[1])
         walk_s, failure = self._walk(controller, sensors)
-        end = self.sim.sensors.q
-        if not self.spatial:
-            return Episode(start, walk_s, failure, int(controller.steps), float(end[0]) - x0)
-        return Episode(
-            start,
-            walk_s,
-            failure,
-            int(controller.steps),
-            float(end[0]) - x0,
-            abs(float(end[1]) - y0),
-            self.check.roll_rms_rad(),
+        check = self.check if self.spatial else None
+        return Episode.ended(
+            start, walk_s, failure, controller.steps, start_xy_m, self.sim.sensors.q, check
         )
 
     def plan_episode(
