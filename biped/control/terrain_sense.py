@@ -90,18 +90,10 @@ def ground_mean_m(ground: np.ndarray, x0_m: float, x1_m: float) -> float:
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    lo = 0
-    hi = n
-    while lo < hi:  # the first knot beyond x0
-        mid = (lo + hi) // 2
-        if xk[mid] <= x0_m:
-            lo = mid + 1
-        else:
-            hi = mid
+    i = np.searchsorted(xk, x0_m, side="right")  # the first knot beyond x0
     x = x0_m
     h = terrain_height_normal(xk, zk, x0_m)[0]
     area = 0.0
-    i = lo
     while i < n and xk[i] < x1_m:
         area += 0.5 * (h + zk[i]) * (xk[i] - x)
         x = xk[i]
@@ -199,15 +191,7 @@ def swing_floor_m(
     if end > top:
         top = end
     n = xk.shape[0]
-    lo = 0
-    hi = n
-    while lo < hi:  # the first knot beyond x0
-        mid = (lo + hi) // 2
-        if xk[mid] <= x0:
-            lo = mid + 1
-        else:
-            hi = mid
-    i = lo
+    i = np.searchsorted(xk, x0, side="right")  # the first knot beyond x0
     while i < n and xk[i] < x1:
         h = zk[i] - t * (xk[i] - ankle_x_m)
         if h > top:
