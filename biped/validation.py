@@ -70,6 +70,20 @@ def check_duration_s(value: object, name: str, max_s: float = MAX_DURATION_S) ->
     return float(value)  # type: ignore[arg-type]
 
 
+def check_whole_number(value: object, name: str, low: int, high: int, note: str = "") -> int:
+    """``value`` as an int, a whole number (not a bool) in [low, high] (``note`` follows the
+    range in the message).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the allowed range.
+    """
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool) and low <= value <= high:
+        return int(value)
+    raise ValueError(f"{name} must be a whole number in [{low}, {high}]{note}, got {value!r}")
+
+
 def check_in_range(value: object, name: str, low: float, high: float, unit: str = "") -> float:
     """``value`` as a finite number in [low, high] (``unit`` for the message).
 

@@ -63,6 +63,7 @@ from biped.dynamics.step_kernel import (
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
+from biped.validation import check_whole_number
 
 #: The most robots in one batch (a million robots is a typo).
 MAX_ROBOTS = 100_000
@@ -204,23 +205,9 @@ class BatchSimulator:
         aba: str = "numba",
         threads: int = 1,
     ) -> None:
-        if not (
-            isinstance(n_robots, (int, np.integer))
-            and not isinstance(n_robots, bool)
-            and 1 <= n_robots <= MAX_ROBOTS
-        ):
-            raise ValueError(
-                f"n_robots must be a whole number in [1, {MAX_ROBOTS}], got {n_robots!r}"
-            )
+        check_whole_number(n_robots, "n_robots", 1, MAX_ROBOTS)
         most = numba.config.NUMBA_NUM_THREADS
-        if not (
-            isinstance(threads, (int, np.integer))
-            and not isinstance(threads, bool)
-            and 1 <= threads <= most
-        ):
-            raise ValueError(
-                f"threads must be a whole number in [1, {most}] (Numba's threads), got {threads!r}"
-            )
+        check_whole_number(threads, "threads", 1, most, " (Numba's threads)")
         if aba not in ABA_ENGINES:
             raise ValueError(f"aba must be one of {', '.join(ABA_ENGINES)}, got {aba!r}")
         n = int(n_robots)
@@ -405,13 +392,7 @@ class BatchSimulator:
         self._live[self._slot(slot)] = 0
 
     def _slot(self, slot) -> int:
-        if (
-            isinstance(slot, (int, np.integer))
-            and not isinstance(slot, bool)
-            and 0 <= slot < self.n_robots
-        ):
-            return int(slot)
-        raise ValueError(f"slot must be a whole number in [0, {self.n_robots - 1}], got {slot!r}")
+        return check_whole_number(slot, "slot", 0, self.n_robots - 1)
 
     # -- reset and step ---------------------------------------------------------------------------
 

@@ -82,7 +82,7 @@ from biped.dynamics.step_kernel import BLOW_UP_SPEED
 from biped.dynamics.terrain import Terrain, flat, terrain_height_normal
 from biped.robots.mujoco_compat import state_map
 from biped.robots.robot import Robot
-from biped.validation import MAX_DURATION_S, is_number
+from biped.validation import MAX_DURATION_S, check_whole_number, is_number
 
 #: The engines :func:`make_simulator` builds.
 ENGINES = ("ours", "mujoco")
@@ -353,15 +353,9 @@ class MujocoSimulator(StateReadout):
 
     def step(self, tau_nm: np.ndarray, n_steps: int | None = None) -> Sensors:
         """Hold ``tau_nm`` (n_act,) for one control period (or ``n_steps`` physics steps)."""
-        n = self.steps_per_control if n_steps is None else n_steps
-        if not (
-            isinstance(n, (int, np.integer))
-            and not isinstance(n, bool)
-            and 1 <= n <= MAX_STEPS_PER_CONTROL
-        ):
-            raise ValueError(
-                f"n_steps must be a whole number in [1, {MAX_STEPS_PER_CONTROL}], got {n_steps!r}"
-            )
+        n = self.steps_per_control
+        if n_steps is not None:
+            n = check_whole_number(n_steps, "n_steps", 1, MAX_STEPS_PER_CONTROL)
         try:
             tau = np.asarray(tau_nm, dtype=float)
         except (TypeError, ValueError):

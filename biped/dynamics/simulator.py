@@ -53,7 +53,7 @@ from biped.dynamics.step_kernel import (
 )
 from biped.dynamics.terrain import Terrain, flat
 from biped.robots.robot import Robot
-from biped.validation import MAX_DURATION_S, is_number
+from biped.validation import MAX_DURATION_S, check_whole_number, is_number
 
 _FOOT_CODES = {"left": 0, "right": 1, "body": 2}
 
@@ -715,15 +715,7 @@ class Simulator(StateReadout):
 def _whole_steps(n_steps) -> int:
     """``n_steps`` as an int, or a ``ValueError`` if it is not a whole number in
     [1, :data:`MAX_STEPS_PER_CONTROL`]."""
-    if (
-        isinstance(n_steps, (int, np.integer))
-        and not isinstance(n_steps, bool)
-        and 1 <= n_steps <= MAX_STEPS_PER_CONTROL
-    ):
-        return int(n_steps)
-    raise ValueError(
-        f"n_steps must be a whole number in [1, {MAX_STEPS_PER_CONTROL}], got {n_steps!r}"
-    )
+    return check_whole_number(n_steps, "n_steps", 1, MAX_STEPS_PER_CONTROL)
 
 
 def _overlap(a: ExternalForce, b: ExternalForce) -> bool:
