@@ -31,10 +31,12 @@ from pathlib import Path
 
 import numpy as np
 
-from biped.control.placement import FixedPlacement
+from biped.control.placement import FixedPlacement, FootPlacementPolicy
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json, write_json
 from biped.tasks.evaluate import evaluate
+from biped.tasks.frontal import OutwardLateral
+from biped.tasks.planes import PlanePlacement
 from biped.tasks.twrl import WalkingTask
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -55,21 +57,27 @@ EVALUATION_KEYS = (
 def constant_dropping(config: TWRLConfig, seed: int) -> dict:
     """The constant-dropping baseline's run of ``seed`` (see the module).
 
+    A 3D robot's constants are in both planes: every pair of a sagittal end (the config's
+    action set) and a lateral end outward of the body (its lateral actions), held every step
+    (the baseline ``constant:END_M:OUT_M``); constant ``a`` is the pair
+    ``divmod(a, n_lateral)``, the order a permutation of all of them.
+
     Returns
     -------
     dict
         ``success``, ``trials_to_success`` (None if every constant failed), ``trials``,
         ``order`` (action indices in the order tried), ``final_action`` (the one that walked,
-        or None), ``walk_s_per_trial`` and ``sim_s``.
+        or None), ``walk_s_per_trial`` and ``sim_s``; for a 3D robot also ``n_constants`` and
+        ``final_constant`` (its ``end_ahead_of_hip_m`` and ``outward_m``, or None).
     """
     task = WalkingTask(config)
+    constants = _constants(task)
     rng = np.random.default_rng(seed)
-    order = [int(a) for a in rng.permutation(task.actions.n_actions)]
+    order = [int(a) for a in rng.permutation(len(constants))]
     walks: list[float] = []
     final = None
     for action in order:
-        swing = task.actions.swing(action)
-        policy = FixedPlacement(swing.end_ahead_of_hip_m, swing.swing_time_s)
+        policy = constants[action][0]
         in_a_row = 0
         while final is None and len(walks) < config.max_trials:
             episode = task.run_episode(policy, rng)
@@ -81,7 +89,7 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
                 final = action
         if final is not None or len(walks) >= config.max_trials:
             break
-    return {
+    result = {
         "seed": seed,
         "success": final is not None,
         "trials_to_success": len(walks) if final is not None else None,
@@ -91,6 +99,28 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
         "walk_s_per_trial": walks,
         "sim_s": sum(walks),
     }
+    if task.spatial:
+        result["n_constants"] = len(constants)
+        result["final_constant"] = None if final is None else constants[final][1]
+    return result
+
+
+def _constants(task: WalkingTask) -> list[tuple[FootPlacementPolicy, dict]]:
+    """Constant dropping's constants, by action index: each a policy and what it holds."""
+    actions = task.actions
+    sagittal = [actions.swing(a) for a in range(actions.n_actions)]
+    if not task.spatial:
+        return [(FixedPlacement(s.end_ahead_of_hip_m, s.swing_time_s), {}) for s in sagittal]
+    constants = []
+    for s in sagittal:
+        for outward_m in task.frontal_actions.outward_m:
+            policy = PlanePlacement(
+                FixedPlacement(s.end_ahead_of_hip_m, s.swing_time_s),
+                lateral_rule=OutwardLateral(outward_m),
+            )
+            held = {"end_ahead_of_hip_m": s.end_ahead_of_hip_m, "outward_m": outward_m}
+            constants.append((policy, held))
+    return constants
 
 
 def _key(*parts: object) -> str:

@@ -134,10 +134,10 @@ def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
 def _policy(source: str | dict | list, task: WalkingTask) -> FootPlacementPolicy:
     """A baseline by name, or the frozen policy of a learner's :meth:`QLearner.state_dict`
     (of a 3D robot's learners' state dicts, a list)."""
-    return _policy_maker(source, task)()
+    return policy_maker(source, task)()
 
 
-def _policy_maker(
+def policy_maker(
     source: str | dict | list, task: WalkingTask
 ) -> Callable[[], FootPlacementPolicy]:
     """What makes :func:`_policy`'s policy, each call a new one; the learners are read once
@@ -205,7 +205,7 @@ def _run_batched(
 ) -> list[tuple[dict, bool]]:
     """:func:`_run_episodes` in lockstep (:mod:`biped.tasks.batch_walk`): a policy and a
     generator per episode, the episodes ``batch`` at a time."""
-    make_policy = _policy_maker(source, task)
+    make_policy = policy_maker(source, task)
     jobs, before = [], {}
     for index in indices:
         rng = episode_generator(seed, index)

@@ -1,20 +1,33 @@
 """The largest push a walking robot survives, per direction: larger pushes until it falls.
 
-Each trial walks a preset controller from the standard start for the same time, with one push
-on the trunk at the same moment (:class:`~biped.tasks.conditions.Push`, 0.1 s long); the
-impulse starts at :data:`START_NS` and grows by :data:`STEP_NS` until a walk falls. The largest
-impulse walked through is the answer for that direction. One push time means one phase of the
-gait: a robot pushed at another instant of its step may take more or less.
+Each trial walks from the standard start for the same time, with one push on the trunk at the
+same moment (:class:`~biped.tasks.conditions.Push`, 0.1 s long); the impulse starts at
+:data:`START_NS` and grows by :data:`STEP_NS` until a walk falls. The largest impulse walked
+through is the answer for that direction. One push time means one phase of the gait: a robot
+pushed at another instant of its step may take more or less.
+
+:func:`push_search` walks a preset controller (``biped walk --push-search``);
+:func:`policy_push_search` walks a placement policy of a learning task (a frozen agent or a
+baseline of :mod:`biped.tasks.evaluate`) in the task's own walk and failure checks, from the
+config's fixed start with no other push: :func:`largest_lateral_push` is its ``left`` and
+``right`` searches, the column of M2's held-out tables.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
 
 from biped.control.presets import make_controller, make_controller_3d
+from biped.learning import QLearner
 from biped.robots.robot import Robot
 from biped.tasks.conditions import MAX_PUSH_NS, Push
+from biped.tasks.evaluate import policy_maker
+from biped.tasks.twrl import WalkingTask
+from biped.tasks.twrl_config import TWRLConfig
 from biped.tasks.walking import walk
 
 #: Unit impulse of each direction, (x, y): forward is +x, left is +y.
@@ -29,6 +42,11 @@ START_NS = 5.0
 STEP_NS = 1.0
 #: When the push comes (s of the walk): the start's transient has passed by then.
 PUSH_AT_S = 5.0
+#: A policy's search (:func:`policy_push_search`): the first impulse and the growth (N s), and
+#: each trial's walk (s), 5 s past the push: M2's sideways falls come within 2 s of it.
+POLICY_START_NS = 1.0
+POLICY_STEP_NS = 1.0
+POLICY_DURATION_S = 10.0
 
 
 def directions_of(robot: Robot, name: str, field: str = "direction") -> tuple[str, ...]:
@@ -87,6 +105,17 @@ def push_search(
         ``fall_reason``.
     """
     (direction,) = directions_of(robot, direction)
+    _check_search(duration_s, push_at_s, start_ns, step_ns)
+    make = make_controller if robot.planar else make_controller_3d
+
+    def walked(push: Push) -> tuple[bool, float, str]:
+        result = walk(robot, make(robot, controller_name, speed_mps), duration_s, pushes=[push])
+        return result.fell, result.walked_s, result.fall_reason
+
+    return _search(walked, direction, push_at_s, start_ns, step_ns, on_trial)
+
+
+def _check_search(duration_s: float, push_at_s: float, start_ns: float, step_ns: float) -> None:
     if not (math.isfinite(duration_s) and duration_s > push_at_s >= 0.0):
         raise ValueError(
             f"duration_s must be longer than the push's time {push_at_s} s, got {duration_s!r}"
@@ -95,25 +124,34 @@ def push_search(
         raise ValueError(f"start_ns must be in (0, {MAX_PUSH_NS:g}] N s, got {start_ns!r}")
     if not (math.isfinite(step_ns) and step_ns > 0.0):
         raise ValueError(f"step_ns must be a positive impulse (N s), got {step_ns!r}")
+
+
+def _search(
+    walked: Callable[[Push], tuple[bool, float, str]],
+    direction: str,
+    push_at_s: float,
+    start_ns: float,
+    step_ns: float,
+    on_trial: Callable[[dict], None] | None,
+) -> dict:
+    """The search itself: ``walked(push)`` is one trial's (fell, walked_s, fall_reason)."""
     ux, uy = DIRECTIONS[direction]
-    make = make_controller if robot.planar else make_controller_3d
     trials: list[dict] = []
     largest = None
     fell_at = None
     n = 0
     while (impulse := start_ns + n * step_ns) <= MAX_PUSH_NS + 1e-9:
-        push = Push(push_at_s, ux * impulse, uy * impulse)
-        result = walk(robot, make(robot, controller_name, speed_mps), duration_s, pushes=[push])
+        fell, walked_s, reason = walked(Push(push_at_s, ux * impulse, uy * impulse))
         trial = {
             "impulse_ns": impulse,
-            "fell": result.fell,
-            "walked_s": round(result.walked_s, 3),
-            "fall_reason": result.fall_reason,
+            "fell": fell,
+            "walked_s": round(walked_s, 3),
+            "fall_reason": reason,
         }
         trials.append(trial)
         if on_trial is not None:
             on_trial({"direction": direction, **trial})
-        if result.fell:
+        if fell:
             fell_at = impulse
             break
         largest = impulse
@@ -123,4 +161,82 @@ def push_search(
         "largest_survived_ns": largest,
         "fell_at_ns": fell_at,
         "trials": trials,
+    }
+
+
+def policy_push_search(
+    config: TWRLConfig,
+    policy: str | list[QLearner],
+    direction: str,
+    duration_s: float = POLICY_DURATION_S,
+    push_at_s: float = PUSH_AT_S,
+    start_ns: float = POLICY_START_NS,
+    step_ns: float = POLICY_STEP_NS,
+    on_trial: Callable[[dict], None] | None = None,
+) -> dict:
+    """:func:`push_search` for a placement policy of the learning task of ``config``.
+
+    Each trial is :meth:`~biped.tasks.twrl.WalkingTask.run_episode` of ``config`` with a fixed
+    start (``random_start`` off), ``success_walk_s = duration_s`` and no drawn pushes: the one
+    push is the only one; surviving is walking ``duration_s`` without any of the task's
+    failures. Nothing is random, so the search is the same on every call.
+
+    Parameters
+    ----------
+    config : TWRLConfig
+        The task (robot, controller, failure checks) whose walk is pushed.
+    policy : str or list of QLearner
+        A baseline's name (:func:`~biped.tasks.evaluate.baseline_policy`) or a run's learners,
+        walked frozen greedy; a new policy each trial.
+    direction : str
+        One of :data:`DIRECTIONS` (``left``/``right`` for 3D robots only).
+    duration_s, push_at_s, start_ns, step_ns, on_trial
+        As for :func:`push_search`.
+
+    Returns
+    -------
+    dict
+        As :func:`push_search`'s.
+    """
+    config = config.replace(
+        random_start=False,
+        success_walk_s=float(duration_s),
+        pushes_max_ns=0.0,
+        lateral_pushes_max_ns=0.0,
+    )
+    task = WalkingTask(config)
+    (direction,) = directions_of(task.robot, direction)
+    _check_search(duration_s, push_at_s, start_ns, step_ns)
+    source = [p.state_dict() for p in policy] if isinstance(policy, list) else str(policy)
+    make_policy = policy_maker(source, task)
+    rng = np.random.default_rng(0)  # drawn from by nothing: the start is fixed, the push given
+    pushless = task.conditions(rng)
+
+    def walked(push: Push) -> tuple[bool, float, str]:
+        conditions = replace(pushless, pushes=(push,))
+        episode = task.run_episode(make_policy(), rng, conditions=conditions)
+        failure = episode.failure
+        return failure is not None, episode.walk_s, failure.reason if failure else ""
+
+    return _search(walked, direction, push_at_s, start_ns, step_ns, on_trial)
+
+
+def largest_lateral_push(config: TWRLConfig, policy: str | list[QLearner], **search: float) -> dict:
+    """The largest sideways push the policy survives, each way (:func:`policy_push_search`).
+
+    Returns
+    -------
+    dict
+        ``left_ns`` and ``right_ns`` (each the largest survived, None when the first push
+        fells it), ``largest_lateral_push_ns`` (the smaller of the two: survived either way;
+        None when either is None) and ``trials`` per direction.
+    """
+    out = {d: policy_push_search(config, policy, d, **search) for d in ("left", "right")}
+    left, right = (out[d]["largest_survived_ns"] for d in ("left", "right"))
+    both = None if left is None or right is None else min(left, right)
+    return {
+        "left_ns": left,
+        "right_ns": right,
+        "largest_lateral_push_ns": both,
+        "trials": {d: out[d]["trials"] for d in out},
     }

@@ -634,15 +634,21 @@ class WalkingTask:
             swing_hip_left_of_hip_m=side * half,
         )
 
-    def run_episode(self, policy: FootPlacementPolicy, rng: np.random.Generator) -> Episode:
+    def run_episode(
+        self,
+        policy: FootPlacementPolicy,
+        rng: np.random.Generator,
+        conditions: TrialConditions | None = None,
+    ) -> Episode:
         """Draw the conditions (start, terrain, ...) from ``rng`` and walk ``policy`` until a
         failure or ``success_walk_s``.
 
         The one walk that learning (:meth:`run_trial`) and the evaluation of a frozen policy
         (:mod:`biped.tasks.evaluate`) share: the same conditions, controller and failure checks.
         A policy with a ``start_trial(observation)`` method is told the start's state first.
+        ``conditions``, when given, are walked instead of drawn (a push search's one push).
         """
-        plan = self.plan_episode(policy, rng)
+        plan = self.plan_episode(policy, rng, conditions=conditions)
         conditions, controller = plan.conditions, plan.controller
         start = conditions.start
         sensors = self.begin(conditions)
@@ -661,13 +667,16 @@ class WalkingTask:
         policy: FootPlacementPolicy,
         rng: np.random.Generator,
         controller_3d: TurkeyWalking3D | None = None,
+        conditions: TrialConditions | None = None,
     ) -> EpisodePlan:
-        """What :meth:`run_episode` does before the walk: the conditions drawn from ``rng``,
-        the controller of ``policy`` built (a 3D robot's: ``controller_3d``, by default the
-        task's own, given this walk's parameters and policy) and the policy told the start
+        """What :meth:`run_episode` does before the walk: the conditions drawn from ``rng``
+        (or ``conditions``, then nothing is drawn), the controller of ``policy`` built (a 3D
+        robot's: ``controller_3d``, by default the task's own, given this walk's parameters and
+        policy) and the policy told the start
         (``start_trial``). The walk itself is the caller's: :meth:`begin`, the controller's
         reset at ``first_swing``, the ticks (a batch of them: :mod:`biped.tasks.batch_walk`)."""
-        conditions = self.conditions(rng)
+        if conditions is None:
+            conditions = self.conditions(rng)
         start = conditions.start
         observation = start.observation()
         params = self.params
