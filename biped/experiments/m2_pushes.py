@@ -59,13 +59,15 @@ def m2_pushes(
     run_dirs: Sequence[str | Path],
     baselines: Sequence[str] = M2_BASELINES,
     config: TWRLConfig | None = None,
+    start_ns: float = POLICY_START_NS,
 ) -> dict:
     """The lateral push searches of the agents of ``run_dirs`` and of ``baselines``.
 
     The runs must share one config (one study variant); with no runs, ``config`` is the task.
-    Returns ``config``, the search's ``push_at_s``, ``duration_s``, ``start_ns`` and
-    ``step_ns``, ``agents`` (per run: ``run_dir``, ``left_ns``, ``right_ns``,
-    ``largest_lateral_push_ns``) and ``baselines`` (by name, the same three).
+    ``start_ns`` is the first push tried (N s). Returns ``config``, the search's
+    ``push_at_s``, ``duration_s``, ``start_ns`` and ``step_ns``, ``agents`` (per run:
+    ``run_dir``, ``left_ns``, ``right_ns``, ``largest_lateral_push_ns``) and ``baselines``
+    (by name, the same three).
     """
     saved = [load_checkpoint(Path(d) / "checkpoint.npz") for d in run_dirs]
     if saved:
@@ -75,15 +77,20 @@ def m2_pushes(
     if any(s.config != config for s in saved[1:]):
         raise ValueError("the runs of m2_pushes must share one config (one study variant)")
     agents = [
-        {"run_dir": str(d), **_kept(largest_lateral_push(config, s.progress.learners))}
+        {
+            "run_dir": str(d),
+            **_kept(largest_lateral_push(config, s.progress.learners, start_ns=start_ns)),
+        }
         for d, s in zip(run_dirs, saved, strict=True)
     ]
-    named = {name: _kept(largest_lateral_push(config, name)) for name in baselines}
+    named = {
+        name: _kept(largest_lateral_push(config, name, start_ns=start_ns)) for name in baselines
+    }
     return {
         "config": config.to_dict(),
         "push_at_s": PUSH_AT_S,
         "duration_s": POLICY_DURATION_S,
-        "start_ns": POLICY_START_NS,
+        "start_ns": start_ns,
         "step_ns": POLICY_STEP_NS,
         "agents": agents,
         "baselines": named,

@@ -61,3 +61,29 @@ def test_a_protocol_summary_holds_held_out_agents_and_baselines_that_agree(tmp_p
     assert len(list((tmp_path / "evaluations").iterdir())) == cached
     for before, after in zip(summary["variants"], again["variants"], strict=True):
         assert (before["held_out"], before["baselines"]) == (after["held_out"], after["baselines"])
+
+
+def test_m2s_constant_dropping_holds_constants_in_both_planes_as_the_baselines_do():
+    """M2's constants are the 9 x 7 pairs (sagittal end, lateral end); with no pushes every
+    trial from the fixed start is that pair's held-out episode (``constant:END_M:OUT_M``)."""
+    from biped.tasks.evaluate import evaluate
+    from biped.tasks.twrl import action_set, frontal_action_set
+    from biped.tasks.twrl_config import task_defaults
+
+    config = task_defaults("m2").replace(
+        success_walk_s=3.0, max_trials=10, lateral_pushes_max_ns=0.0
+    )
+    run = constant_dropping(config, 1)
+    ends = [s.end_ahead_of_hip_m for s in map(action_set(config).swing, range(9))]
+    outs = frontal_action_set(config).outward_m
+    assert run["n_constants"] == len(ends) * len(outs) == 63
+    assert run["order"] == np.random.default_rng(1).permutation(63).tolist()
+    assert run["success"] and run["walk_s_per_trial"][-1] == 3.0
+    tried = run["order"][: run["trials"]]
+    for action, walk_s in zip(tried, run["walk_s_per_trial"], strict=True):
+        i_end, i_out = divmod(action, len(outs))
+        held = evaluate(config, f"constant:{ends[i_end]}:{outs[i_out]}", episodes=1)
+        assert held["walk_s_per_episode"] == [walk_s]
+    i_end, i_out = divmod(run["final_action"], len(outs))
+    assert run["final_constant"] == {"end_ahead_of_hip_m": ends[i_end], "outward_m": outs[i_out]}
+    assert run["trials_to_success"] >= 2  # seed 1's first constant falls: something dropped

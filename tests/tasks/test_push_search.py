@@ -89,3 +89,38 @@ def test_walk_push_search_refuses_what_it_cannot_do(argv, message, capsys):
         main(["walk", "spring-flamingo", *argv])
     assert exc.value.code != 0
     assert message in capsys.readouterr().err
+
+
+def test_a_policys_search_finds_a_push_it_survives_and_one_0_6_n_s_larger_it_does_not():
+    """The reference M2 rule in M2's learning task: the largest sideways push survived is
+    walked through again, and the next, 0.6 N s (a tenth of the first) larger, fails it
+    sideways after the push."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from biped.tasks.evaluate import baseline_policy
+    from biped.tasks.push_search import policy_push_search
+    from biped.tasks.twrl import WalkingTask
+    from biped.tasks.twrl_config import task_defaults
+
+    config = task_defaults("m2")
+    out = policy_push_search(config, "m2-reference", "right", start_ns=6.0, step_ns=0.6)
+    largest, fell_at = out["largest_survived_ns"], out["fell_at_ns"]
+    assert largest is not None and fell_at == pytest.approx(largest + 0.6)
+    trials = out["trials"]
+    assert all(t["walked_s"] == 10.0 and not t["fell"] for t in trials[:-1])
+    assert trials[-1]["fell"] and trials[-1]["walked_s"] > 5.0  # after the push at 5 s
+    assert "lateral" in trials[-1]["fall_reason"] or "roll" in trials[-1]["fall_reason"]
+    # The same walk built by hand: the task's fixed start, no drawn pushes, the one push.
+    task = WalkingTask(
+        config.replace(success_walk_s=10.0, lateral_pushes_max_ns=0.0, random_start=False)
+    )
+    rng = np.random.default_rng(0)
+    pushless = task.conditions(rng)
+    for impulse, fell in ((largest, False), (fell_at, True)):
+        pushed = replace(pushless, pushes=(Push(5.0, 0.0, -impulse),))
+        episode = task.run_episode(baseline_policy("m2-reference", config), rng, pushed)
+        assert (episode.failure is not None) == fell
+    with pytest.raises(ValueError, match="direction must be one of"):
+        policy_push_search(config, "m2-reference", "up")
