@@ -25,6 +25,48 @@ from biped.tasks.twrl_config import TWRLConfig
 #: The file a variant's runs are written to.
 FILE_NAME = "constant-dropping.json"
 
+#: The fields of a config that decide constant dropping's runs (not how an agent learns):
+#: equal in two variants, one variant's runs hold for the other.
+DROPPING_TASK_FIELDS = (
+    "robot",
+    "robot_params",
+    "engine",
+    "learn",
+    "ankle_control",
+    "ankle_gain_nms_per_m",
+    "desired_speed_mps",
+    "random_start",
+    "start_speed_mps",
+    "random_speed_range_mps",
+    "start_sway_mps",
+    "random_sway_range_mps",
+    "end_range_m",
+    "swing_time_range_s",
+    "fixed_end_m",
+    "fixed_swing_time_s",
+    "lateral_range_m",
+    "success_walk_s",
+    "max_trials",
+    "success_trials",
+    "max_step_interval_s",
+    "min_hip_height_m",
+    "max_tilt_rad",
+    "lateral_speed_window_mps",
+    "speed_averaging_s",
+    "terrain",
+    "pushes_max_ns",
+    "lateral_pushes_max_ns",
+    "push_interval_s",
+    "speed_command_mps",
+    "speed_command_interval_s",
+    "controller_terrain_knowledge",
+)
+
+
+def same_dropping_task(a: dict, b: dict) -> bool:
+    """Whether configs ``a`` and ``b`` (``to_dict()``) give constant dropping the same runs."""
+    return all(a.get(f) == b.get(f) for f in DROPPING_TASK_FIELDS)
+
 
 def m2_dropping(config: TWRLConfig, seeds: Sequence[int]) -> dict:
     """Constant dropping's runs of ``seeds`` on ``config``.

@@ -8,6 +8,10 @@ named), the largest sideways push survived each way
 5 s, 1 N s more each trial until a walk fails within 10 s), and writes
 ``RUNS_DIR/lateral-pushes.json``, which :mod:`biped.experiments.report` shows as a column of
 the variant's held-out table. Nothing in a search is random.
+
+The pushed walks take an agent through states it did not see from its start alone; the
+touchdown decisions it makes over them tell whether it only found a constant
+(:func:`placements_chosen` is 1).
 """
 
 from __future__ import annotations
@@ -51,8 +55,32 @@ PUSH_TASK_FIELDS = (
 )
 
 
+def same_push_task(a: dict, b: dict) -> bool:
+    """Whether configs ``a`` and ``b`` (``to_dict()``) give a baseline the same searches."""
+    return all(a.get(f) == b.get(f) for f in PUSH_TASK_FIELDS)
+
+
 def _kept(result: dict) -> dict:
     return {k: result[k] for k in ("left_ns", "right_ns", "largest_lateral_push_ns")}
+
+
+def placements_chosen(choices: Sequence[Sequence[float]], learn_planes: str) -> int:
+    """How many distinct placements an agent chose in the planes it learns (``choices`` of
+    :func:`~biped.tasks.push_search.largest_lateral_push`): the end ahead of the hip for
+    ``sagittal``, the end outward for ``frontal``, the pair for ``both`` and ``joint``. One
+    is a learner that found only a constant."""
+    index = {"sagittal": (0,), "frontal": (1,)}.get(learn_planes, (0, 1))
+    return len({tuple(c[i] for i in index) for c in choices})
+
+
+def _agent(config: TWRLConfig, run_dir: str | Path, learners: list, start_ns: float) -> dict:
+    result = largest_lateral_push(config, learners, start_ns=start_ns)
+    return {
+        "run_dir": str(run_dir),
+        **_kept(result),
+        "placements_chosen": placements_chosen(result["choices"], config.learn_planes),
+        "choices": result["choices"],
+    }
 
 
 def m2_pushes(
@@ -77,10 +105,7 @@ def m2_pushes(
     if any(s.config != config for s in saved[1:]):
         raise ValueError("the runs of m2_pushes must share one config (one study variant)")
     agents = [
-        {
-            "run_dir": str(d),
-            **_kept(largest_lateral_push(config, s.progress.learners, start_ns=start_ns)),
-        }
+        _agent(config, d, s.progress.learners, start_ns)
         for d, s in zip(run_dirs, saved, strict=True)
     ]
     named = {

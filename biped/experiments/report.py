@@ -16,6 +16,10 @@ import statistics
 from pathlib import Path
 
 from biped.experiments.files import read_json, write_text
+from biped.experiments.m2_dropping import FILE_NAME as DROPPING_FILE
+from biped.experiments.m2_dropping import same_dropping_task
+from biped.experiments.m2_pushes import FILE_NAME as PUSHES_FILE
+from biped.experiments.m2_pushes import same_push_task
 from biped.experiments.protocols import M2_STUDIES, PROTOCOLS, STUDIES, protocol_variants
 from biped.experiments.speed_tracking import FILE_NAME as SPEED_TRACKING_FILE
 from biped.experiments.speed_tracking import SPEED_STUDIES, tracks
@@ -596,37 +600,106 @@ RUN_NOTES = {
 }
 
 
+def _m2_variant_files(runs: Path, name: str) -> dict[tuple[str, str], dict]:
+    """Every M2 study variant's file ``name`` (beside its runs), by (study, variant label)."""
+    files = {}
+    for protocol in M2_STUDIES:
+        path = runs / protocol / "summary.json"
+        if not path.exists():
+            continue
+        for v in read_json(path)["variants"]:
+            found = runs / protocol / v["dir"] / name
+            if found.exists():
+                files[(protocol, v["label"])] = read_json(found)
+    return files
+
+
+def _m2_pushes(runs: Path, protocol: str, v: dict) -> tuple[dict, dict]:
+    """A variant's lateral push searches (:mod:`biped.experiments.m2_pushes`): its agents' by
+    run directory name, and the baselines' of any variant with the same push task."""
+    files = _m2_variant_files(runs, PUSHES_FILE)
+    own = files.get((protocol, v["label"]), {})
+    agents = {Path(a["run_dir"]).name: a for a in own.get("agents", [])}
+    baselines: dict = {}
+    for key, other in files.items():
+        if key != (protocol, v["label"]) and same_push_task(other["config"], v["config"]):
+            baselines.update(other["baselines"])
+    baselines.update(own.get("baselines", {}))
+    return agents, baselines
+
+
+def _push_cell(r: dict | None) -> str:
+    """Both ways [left, right]; "<1" where the search's first push (1 N s) already fells it."""
+    if r is None:
+        return "-"
+    cells = [
+        "<1" if r[k] is None else _number(r[k])
+        for k in ("largest_lateral_push_ns", "left_ns", "right_ns")
+    ]
+    return f"{cells[0]} [{cells[1]}, {cells[2]}]"
+
+
 def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     """An M2 study's held-out tables (``VARIANT/held-out.json`` of
-    :mod:`biped.experiments.m2_evaluation`), where they were run."""
+    :mod:`biped.experiments.m2_evaluation`, the pushes of ``VARIANT/lateral-pushes.json``),
+    where they were run."""
     lines = []
     files = _m2_held_out_files(runs)
     for v in summary["variants"]:
         path = runs / protocol / v["dir"] / "held-out.json"
-        if not path.exists():
+        pushed_agents, pushed = _m2_pushes(runs, protocol, v)
+        if not path.exists() and not pushed_agents:
             lines += [f"*{v['label']}*: no held-out evaluation run.", ""]
             continue
-        h = read_json(path)
-        c = h["config"]
-        start = "random starts" if c["random_start"] else "the fixed start"
+        h = read_json(path) if path.exists() else None
+        if h is not None:
+            c = h["config"]
+            start = "random starts" if c["random_start"] else "the fixed start"
+            lines += [
+                f"*{v['label']}*, held out: {h['episodes']} episodes of evaluation seed "
+                f"{h['seed']}, {_number(c['success_walk_s'])} s each, from {start}, sideways "
+                f"pushes up to {c['lateral_pushes_max_ns']:g} N s; the frozen agent of every "
+                "seed, learned or not (learned: walked 100 s within the trial limit).",
+            ]
+        else:
+            lines += [
+                f"*{v['label']}*: no held-out evaluation run; the lateral push searches only."
+            ]
         lines += [
-            f"*{v['label']}*, held out: {h['episodes']} episodes of evaluation seed {h['seed']}, "
-            f"{_number(c['success_walk_s'])} s each, from {start}, sideways pushes up to "
-            f"{c['lateral_pushes_max_ns']:g} N s; the frozen agent of every seed, learned or "
-            "not (learned: walked 100 s within the trial limit).",
             "",
             "| policy | walked the whole episode | mean walk (s) | mean lateral drift (m) "
-            "| mean roll RMS (rad) |",
-            "|---|---|---|---|---|",
+            "| mean roll RMS (rad) | largest lateral push survived, both ways [left, right] "
+            "(N s) |",
+            "|---|---|---|---|---|---|",
         ]
         trials = v["trials_to_success"]
-        for seed, a in zip(summary["seeds"], h["agents"], strict=False):
-            learned = "learned" if trials[summary["seeds"].index(seed)] is not None else "not"
-            lines.append(_m2_row(f"agent, seed {seed} ({learned})", a))
-        lines.append(f"| **agents: median** | {_rate(h['success_rate_median'])} | | | |")
-        for name, b in h["baselines"].items():
-            best = " (best)" if name == h["best_baseline"] else ""
-            lines.append(_m2_row(f"`{name}`{best}", b))
+        held_agents = {
+            Path(a["run_dir"]).name if "run_dir" in a else f"seed-{summary['seeds'][i]:03d}": a
+            for i, a in enumerate(h["agents"] if h else [])
+        }
+        for i, seed in enumerate(summary["seeds"][: len(trials)]):
+            name = f"seed-{seed:03d}"
+            if name not in held_agents and name not in pushed_agents:
+                continue
+            learned = "learned" if trials[i] is not None else "not"
+            push = pushed_agents.get(name)
+            if push is not None and push.get("placements_chosen") == 1:
+                learned += ", only a constant"
+            label = f"agent, seed {seed} ({learned})"
+            lines.append(_m2_row(label, held_agents.get(name), push))
+        if h is not None:
+            lines.append(f"| **agents: median** | {_rate(h['success_rate_median'])} | | | | |")
+        names = list(h["baselines"]) if h else []
+        names += [n for n in pushed if n not in names]
+        for name in names:
+            best = " (best)" if h is not None and name == h["best_baseline"] else ""
+            held = h["baselines"].get(name) if h else None
+            lines.append(_m2_row(f"`{name}`{best}", held, pushed.get(name)))
+        if pushed_agents or pushed:
+            lines += ["", *_M2_PUSH_LINES]
+        if h is None:
+            lines += [""]
+            continue
         pooled = _m2_baselines_on(h, files)
         elsewhere = [
             f"*{TITLES[p]}* (*{label}*)"
@@ -652,6 +725,67 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     return lines
 
 
+_M2_PUSH_LINES = [
+    "The pushes (`python -m biped.experiments.m2_pushes RUNS/STUDY/VARIANT`): from the task's "
+    "fixed start with no other push, one push sideways at 5 s, 1 N s, 2 N s, ... until the walk "
+    "fails (any of the task's failures) within 10 s; the largest walked through, left and "
+    "right, and the smaller of the two. One push time is one phase of each policy's gait. An "
+    "agent that chose one placement (in the planes it learns) at every touchdown of all these "
+    "walks is marked *only a constant*.",
+]
+
+
+def _m2_dropping_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
+    """Each seed's trials to 100 s: TW-RL's per variant, and constant dropping's
+    (:mod:`biped.experiments.m2_dropping`) on each variant's task where it was run."""
+    files = _m2_variant_files(runs, DROPPING_FILE)
+    seeds = summary["seeds"]
+    rows, tasks = [], []
+    for v in summary["variants"]:
+        cells = [_number(math.inf if t is None else t) for t in v["trials_to_success"]]
+        rows.append(f"| TW-RL, *{v['label']}* | " + " | ".join(cells) + " |")
+        own = files.get((protocol, v["label"]))
+        found = own or next(
+            (f for f in files.values() if same_dropping_task(f["config"], v["config"])), None
+        )
+        if found is not None and not any(found is t for _, t in tasks):
+            tasks.append((v["label"], found))
+    if not tasks:
+        return []
+    header = "| trials to 100 s | " + " | ".join(f"seed {s}" for s in seeds) + " |"
+    lines = [
+        "Trials to 100 s, seed by seed, and constant dropping's on the same task and seeds "
+        "(`python -m biped.experiments.m2_dropping RUNS/STUDY/VARIANT`: one constant in both "
+        "planes per trial, a sagittal end of M2's action set and a lateral end outward of the "
+        "body, held every step, in the seed's order of all of them, dropped when its trial "
+        "fails; never = not within the trial limit):",
+        "",
+        header,
+        "|---|" + "---|" * len(seeds),
+        *rows,
+    ]
+    notes = []
+    for label, data in tasks:
+        by_seed = {r["seed"]: r for r in data["runs"]}
+        cells = [
+            _number(math.inf if r["trials_to_success"] is None else r["trials_to_success"])
+            if (r := by_seed.get(s)) is not None
+            else "-"
+            for s in seeds
+        ]
+        n = data["runs"][0].get("n_constants", "?") if data["runs"] else "?"
+        lines.append(
+            f"| constant dropping ({n} constants), *{label}*'s task | " + " | ".join(cells) + " |"
+        )
+        st = data["statistics"]
+        notes.append(
+            f"Constant dropping on *{label}*'s task: {st['successes']}/{st['runs']} succeeded, "
+            f"median {_number(st['trials_median'], 1)} [{_number(st['trials_q1'], 1)}, "
+            f"{_number(st['trials_q3'], 1)}] trials, worst {_number(st['trials_max'])}."
+        )
+    return [*lines, "", *notes, ""]
+
+
 _M2_BASELINE_LINES = [
     "The baselines (`biped evaluate --policy NAME m2`): `raibert` and `capture-point` in both "
     "planes and `m2-reference` (the reference M2 lateral rule, Raibert sagittal), each asked "
@@ -663,10 +797,13 @@ _M2_BASELINE_LINES = [
 ]
 
 
-def _m2_row(label: str, r: dict) -> str:
+def _m2_row(label: str, r: dict | None, push: dict | None = None) -> str:
+    if r is None:
+        return f"| {label} | - | - | - | - | {_push_cell(push)} |"
     return (
         f"| {label} | {_rate(r['success_rate'])} | {_number(r['mean_walk_s'], 1)} "
-        f"| {_number(r['mean_lateral_drift_m'], 2)} | {_number(r['mean_roll_rms_rad'], 3)} |"
+        f"| {_number(r['mean_lateral_drift_m'], 2)} | {_number(r['mean_roll_rms_rad'], 3)} "
+        f"| {_push_cell(push)} |"
     )
 
 
@@ -775,6 +912,7 @@ def write_report(
         lines += _stale_note(protocol, summary) + _notes(summary)
         lines += [RUN_NOTES[protocol], ""] if protocol in RUN_NOTES else []
         if protocol in M2_STUDIES:
+            lines += _m2_dropping_lines(runs, protocol, summary)
             lines += _m2_held_out_lines(runs, protocol, summary)
         else:
             lines += _evaluation_table(summary) or _no_evaluation_note(protocol)

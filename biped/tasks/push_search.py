@@ -21,6 +21,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from biped.control.placement import FootPlacementPolicy, SwingParameters, TouchdownState
 from biped.control.presets import make_controller, make_controller_3d
 from biped.learning import QLearner
 from biped.robots.robot import Robot
@@ -196,7 +197,9 @@ def policy_push_search(
     Returns
     -------
     dict
-        As :func:`push_search`'s.
+        As :func:`push_search`'s; for agents also ``choices``: every distinct touchdown
+        decision over all the trials, (end ahead of the hip, end outward of the body) in m,
+        sorted (a rule's part, for the plane it decides, is its value at the touchdown).
     """
     config = config.replace(
         random_start=False,
@@ -207,18 +210,44 @@ def policy_push_search(
     task = WalkingTask(config)
     (direction,) = directions_of(task.robot, direction)
     _check_search(duration_s, push_at_s, start_ns, step_ns)
-    source = [p.state_dict() for p in policy] if isinstance(policy, list) else str(policy)
+    agents = isinstance(policy, list)
+    source = [p.state_dict() for p in policy] if agents else str(policy)
     make_policy = policy_maker(source, task)
     rng = np.random.default_rng(0)  # drawn from by nothing: the start is fixed, the push given
     pushless = task.conditions(rng)
+    chosen: set[tuple[float, float]] = set()
 
     def walked(push: Push) -> tuple[bool, float, str]:
         conditions = replace(pushless, pushes=(push,))
-        episode = task.run_episode(make_policy(), rng, conditions=conditions)
+        placement = _ChoiceLog(make_policy(), chosen) if agents else make_policy()
+        episode = task.run_episode(placement, rng, conditions=conditions)
         failure = episode.failure
         return failure is not None, episode.walk_s, failure.reason if failure else ""
 
-    return _search(walked, direction, push_at_s, start_ns, step_ns, on_trial)
+    out = _search(walked, direction, push_at_s, start_ns, step_ns, on_trial)
+    if agents:
+        out["choices"] = sorted(chosen)
+    return out
+
+
+class _ChoiceLog:
+    """A placement policy that is ``policy`` and keeps, in ``chosen``, every touchdown decision
+    it makes as (end ahead of the hip, end outward of the body), in m rounded to 1e-6 (an
+    agent's action grid is far coarser). Only for agents: a baseline the controller's kernel
+    runs itself must keep its type."""
+
+    def __init__(self, policy: FootPlacementPolicy, chosen: set[tuple[float, float]]) -> None:
+        self._policy = policy
+        self._chosen = chosen
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        swing = self._policy.choose(state)
+        ends = (swing.end_ahead_of_hip_m, abs(swing.end_left_of_hip_m))
+        self._chosen.add(tuple(round(float(x), 6) for x in ends))
+        return swing
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._policy, name)
 
 
 def largest_lateral_push(config: TWRLConfig, policy: str | list[QLearner], **search: float) -> dict:
@@ -229,14 +258,19 @@ def largest_lateral_push(config: TWRLConfig, policy: str | list[QLearner], **sea
     dict
         ``left_ns`` and ``right_ns`` (each the largest survived, None when the first push
         fells it), ``largest_lateral_push_ns`` (the smaller of the two: survived either way;
-        None when either is None) and ``trials`` per direction.
+        None when either is None) and ``trials`` per direction; for agents ``choices``, of
+        both directions' searches together.
     """
     out = {d: policy_push_search(config, policy, d, **search) for d in ("left", "right")}
     left, right = (out[d]["largest_survived_ns"] for d in ("left", "right"))
     both = None if left is None or right is None else min(left, right)
-    return {
+    result = {
         "left_ns": left,
         "right_ns": right,
         "largest_lateral_push_ns": both,
         "trials": {d: out[d]["trials"] for d in out},
     }
+    if "choices" in out["left"]:
+        pairs = {tuple(c) for d in out for c in out[d]["choices"]}
+        result["choices"] = [list(c) for c in sorted(pairs)]
+    return result

@@ -3,7 +3,7 @@
 import pytest
 
 from biped.experiments.files import read_json
-from biped.experiments.m2_pushes import m2_pushes
+from biped.experiments.m2_pushes import m2_pushes, placements_chosen
 from biped.experiments.run import run_learning
 from biped.tasks.twrl_config import task_defaults
 
@@ -22,11 +22,23 @@ def test_a_push_too_large_for_every_policy_is_survived_by_none(one_run):
     out = m2_pushes([one_run / "seed-000"], ("m2-reference",), start_ns=40.0)
     [agent] = out["agents"]
     assert agent.pop("run_dir") == str(one_run / "seed-000")
+    choices = agent.pop("choices")  # (end ahead, end outward) of every touchdown decision
+    assert agent.pop("placements_chosen") == len({tuple(c) for c in choices}) >= 1
+    assert all(-0.04 - 1e-9 <= x <= 0.2 + 1e-9 and 0.04 - 1e-9 <= y <= 0.16 + 1e-9
+               for x, y in choices)  # fmt: skip
     for result in (agent, out["baselines"]["m2-reference"]):
         assert result == {"left_ns": None, "right_ns": None, "largest_lateral_push_ns": None}
     assert out["start_ns"] == 40.0 and out["config"]["robot"] == "m2"
     with pytest.raises(ValueError, match="run directories or a config"):
         m2_pushes([], ("m2-reference",))
+
+
+def test_placements_chosen_counts_the_learned_planes_only():
+    choices = [[0.05, 0.08], [0.05, 0.1], [0.08, 0.1]]
+    assert placements_chosen(choices, "both") == placements_chosen(choices, "joint") == 3
+    assert placements_chosen(choices, "sagittal") == 2  # the lateral rule's part not counted
+    assert placements_chosen(choices, "frontal") == 2
+    assert placements_chosen([[0.05, 0.08]] * 4, "both") == 1  # a constant
 
 
 def test_constant_dropping_runs_the_seeds_of_the_variants_runs(one_run):

@@ -154,3 +154,56 @@ def test_report_checks_m2s_held_out_bar_against_every_baseline_on_the_same_episo
     assert "| M2, both planes (two agents), fixed start: median <= 50 trials, every seed " in page
     assert "median 20.0, worst 30, 3/3 succeeded | yes |" in page
     assert "the best of all 2: `constant:0.08`, 0.90." in page
+
+
+def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(tmp_path):
+    """A variant with no held-out evaluation shows its agents' push searches; the baselines'
+    come from another variant of the same push task; constant dropping's trials sit under the
+    learners' seed by seed; an agent that chose one placement is marked a constant."""
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    variants = [_variant("frontal", [12, None, 30]), _variant("both", [5, 6, 7])]
+    for v in variants:
+        v["config"] = task_defaults("m2").replace(max_trials=150).to_dict()
+        (runs / "m2-planes" / v["dir"]).mkdir(parents=True)
+    variants[0]["config"]["learn_planes"] = "frontal"
+    summary = {"protocol": "m2-planes", "seeds": [0, 1, 2], "variants": variants}
+    write_json(runs / "m2-planes" / "summary.json", summary)
+    push = {"left_ns": 5.0, "right_ns": 7.0, "largest_lateral_push_ns": 5.0}
+    write_json(
+        runs / "m2-planes" / "frontal" / "lateral-pushes.json",
+        {
+            "config": variants[0]["config"],
+            "agents": [
+                {"run_dir": f"x/seed-00{s}", **push, "placements_chosen": n}
+                for s, n in ((0, 3), (2, 1))
+            ],
+            "baselines": {},
+        },
+    )
+    nothing = {"left_ns": None, "right_ns": 2.0, "largest_lateral_push_ns": None}
+    write_json(
+        runs / "m2-planes" / "both" / "lateral-pushes.json",
+        {"config": variants[1]["config"], "agents": [], "baselines": {"raibert": nothing}},
+    )
+    runs_of = [
+        {"seed": 0, "success": True, "trials_to_success": 20, "n_constants": 63},
+        {"seed": 1, "success": False, "trials_to_success": None, "n_constants": 63},
+    ]
+    stats = {"runs": 2, "successes": 1, "trials_median": float("inf"), "trials_q1": 20.0,
+             "trials_q3": float("inf"), "trials_min": 20, "trials_max": float("inf")}  # fmt: skip
+    write_json(
+        runs / "m2-planes" / "both" / "constant-dropping.json",
+        {"config": variants[1]["config"], "runs": runs_of, "statistics": stats},
+    )
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "| TW-RL, *frontal* | 12 | never | 30 |" in page
+    assert "| TW-RL, *both* | 5 | 6 | 7 |" in page
+    # One dropping file serves both variants (the same task but for what is learned): once.
+    dropping = "| constant dropping (63 constants), *frontal*'s task | 20 | never | - |"
+    assert page.count(dropping) == 1
+    assert "*frontal*: no held-out evaluation run; the lateral push searches only." in page
+    assert "| agent, seed 0 (learned) | - | - | - | - | 5 [5, 7] |" in page
+    assert "| agent, seed 2 (learned, only a constant) | - | - | - | - | 5 [5, 7] |" in page
+    assert "| `raibert` | - | - | - | - | <1 [<1, 2] |" in page
