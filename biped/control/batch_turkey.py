@@ -133,6 +133,7 @@ class BatchTurkeyWalking:
         n_act = len(robot.actuated_joints)
         self.controllers: list[TurkeyWalking | TurkeyWalking3D | None] = [None] * n_slots
         self._active = np.zeros(n_slots, dtype=np.uint8)
+        self._paused = np.zeros(n_slots, dtype=bool)
         self._one_call = np.zeros(n_slots, dtype=np.uint8)
         self.event = np.full(n_slots, NO_EVENT, dtype=np.int64)
         self._python_slots: list[int] = []
@@ -181,7 +182,7 @@ class BatchTurkeyWalking:
         self.controllers[slot] = controller
         self._grounds[slot] = controller.ground_knots
         controller.on_ground_change = lambda knots: self._grounds.__setitem__(slot, knots)
-        self._active[slot] = 1
+        self._paused[slot] = False
         self.refresh(slot)
 
     def refresh(self, slot: int) -> None:
@@ -189,11 +190,28 @@ class BatchTurkeyWalking:
         Python every tick, by its own :meth:`control`: read at :meth:`attach`, and again here
         (call it after giving an attached controller another placement policy)."""
         controller = self.controllers[slot]
-        one_call = controller is not None and (self.planar or controller.ticks_in_one_call)
-        self._one_call[slot] = one_call
+        ticking = controller is not None and not self._paused[slot]
+        self._active[slot] = ticking
+        self._one_call[slot] = ticking and (self.planar or controller.ticks_in_one_call)
         self._python_slots = [
-            i for i, c in enumerate(self.controllers) if c is not None and not self._one_call[i]
+            i
+            for i, c in enumerate(self.controllers)
+            if c is not None and not self._paused[i] and not self._one_call[i]
         ]
+
+    def pause(self, slot: int) -> None:
+        """Stop ticking ``slot``'s controller (its robot waits while the others walk on): its
+        gait state, decisions and row of :attr:`tau_nm` stay as they are until :meth:`resume`,
+        so that it then goes on as if it had never stopped."""
+        self._check_slot(slot)
+        self._paused[slot] = True
+        self.refresh(slot)
+
+    def resume(self, slot: int) -> None:
+        """Tick ``slot``'s controller again (see :meth:`pause`)."""
+        self._check_slot(slot)
+        self._paused[slot] = False
+        self.refresh(slot)
 
     def detach(self, slot: int) -> None:
         """Empty ``slot``; its controller gets its kernel state back in arrays of its own."""
@@ -208,7 +226,7 @@ class BatchTurkeyWalking:
         controller.on_ground_change = None
         self.controllers[slot] = None
         self._grounds[slot] = self._no_ground
-        self._active[slot] = 0
+        self._paused[slot] = False
         self.refresh(slot)
 
     def control(

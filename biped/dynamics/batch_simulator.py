@@ -385,11 +385,35 @@ class BatchSimulator:
         return self._contact_flags.copy()
 
     def freeze(self, slot: int) -> None:
-        """Stop advancing robot ``slot`` (a finished episode) until its next :meth:`reset`.
+        """Stop advancing robot ``slot`` (a finished episode) until its next :meth:`reset`
+        (or :meth:`resume`).
 
-        A frozen robot's state and time stay as they are; its torque command is ignored.
+        A frozen robot's state and time stay as they are, bit for bit (the kernels skip its
+        rows); its torque command is ignored.
         """
         self._live[self._slot(slot)] = 0
+
+    def pause(self, slot: int) -> None:
+        """Stop advancing robot ``slot`` for now (it waits for the others): :meth:`freeze`,
+        to be undone by :meth:`resume`."""
+        self.freeze(slot)
+
+    def resume(self, slot: int) -> None:
+        """Advance robot ``slot`` again from the state where it was paused, as if it had never
+        stopped: its next :meth:`step` is the one it would have taken (its time, its scheduled
+        pushes counted in its own steps, its actuators' and contacts' state all as they were).
+
+        Raises
+        ------
+        ValueError
+            If the slot diverged (or its reset was refused): only :meth:`reset` revives it.
+        """
+        r = self._slot(slot)
+        if self._status[r] != OK:
+            raise ValueError(
+                f"slot {r} diverged (or its reset was refused); only reset() can start it again"
+            )
+        self._live[r] = 1
 
     def _slot(self, slot) -> int:
         return check_whole_number(slot, "slot", 0, self.n_robots - 1)

@@ -87,6 +87,7 @@ class SimulatorStack:
         self.control_period_s = self.sims[0].control_period_s
         self.dt_s = self.sims[0].dt_s
         self._live = np.ones(n_robots, dtype=bool)
+        self._diverged = np.zeros(n_robots, dtype=bool)
         n_points = len(robot.contact_points)
         self.batch_sensors = StackSensors(
             np.zeros((n_robots, robot.nq)),
@@ -119,6 +120,7 @@ class SimulatorStack:
             sim.set_terrain(terrain)
         sensors = sim.reset(q, v)
         self._live[slot] = True
+        self._diverged[slot] = False
         self._gather(slot)
         return sensors
 
@@ -129,8 +131,25 @@ class SimulatorStack:
         self.sims[slot].apply_push(body, impulse_ns, start_s, duration_s)
 
     def freeze(self, slot: int) -> None:
-        """Stop advancing robot ``slot`` until its next :meth:`reset`."""
+        """Stop advancing robot ``slot`` until its next :meth:`reset` (or :meth:`resume`)."""
         self._live[slot] = False
+
+    def pause(self, slot: int) -> None:
+        """:meth:`freeze`, to be undone by :meth:`resume`."""
+        self.freeze(slot)
+
+    def resume(self, slot: int) -> None:
+        """Advance robot ``slot`` again from where it was paused (its own simulator was not
+        touched meanwhile).
+
+        Raises
+        ------
+        ValueError
+            If the slot diverged: only :meth:`reset` revives it.
+        """
+        if self._diverged[slot]:
+            raise ValueError(f"slot {slot} diverged; only reset() can start it again")
+        self._live[slot] = True
 
     def step(self, tau_nm: np.ndarray) -> StackSensors:
         """Hold ``tau_nm[r]`` on each active robot r for one control period.
@@ -147,6 +166,7 @@ class SimulatorStack:
             except SimulationDiverged as exc:
                 errors[r] = exc
                 self._live[r] = False
+                self._diverged[r] = True
             self._gather(r)
         if errors:
             slots = tuple(errors)

@@ -57,7 +57,7 @@ def batch_physics_available() -> bool:
     return True
 
 
-class _SlotPushes:
+class SlotPushes:
     """What :meth:`~biped.tasks.conditions.Push.apply` calls, for one slot of a batch."""
 
     def __init__(self, sim, slot: int) -> None:
@@ -167,7 +167,7 @@ class BatchEpisodes:
         self.mean_speed.reset(slot, float(sensors.q[0]), start.speed_mps)
         if self.lateral_speed is not None:
             self.lateral_speed.reset(slot, float(sensors.q[1]), float(start.v[1]))
-        pushes = _SlotPushes(self.sim, slot)
+        pushes = SlotPushes(self.sim, slot)
         for push in conditions.pushes:
             push.apply(pushes)
         changes = iter(task.speed_changes(conditions))
@@ -263,7 +263,7 @@ class BatchEpisodes:
         except SimulationDiverged as exc:
             errors = getattr(exc, "errors", {})
             for slot in exc.slots:
-                reason = errors[slot].reason if slot in errors else _slot_reason(exc, slot)
+                reason = errors[slot].reason if slot in errors else slot_reason(exc, slot)
                 t = (int(tick[slot]) + 1) * period
                 finish(slot, t, Failure("fall", f"simulation diverged: {reason}"))
             sensors = self.sim.batch_sensors
@@ -416,7 +416,7 @@ def learn_lockstep(
     return runs
 
 
-def _slot_reason(exc: SimulationDiverged, slot: int) -> str:
+def slot_reason(exc: SimulationDiverged, slot: int) -> str:
     """The reason of a batch's divergence of ``slot`` (its message names the slot first)."""
     reason = exc.reason
     prefix = f"slot {slot}: "
@@ -440,7 +440,9 @@ __all__ = [
     "PHYSICS",
     "BatchEpisodes",
     "EpisodeJob",
+    "SlotPushes",
     "batch_physics_available",
     "learn_lockstep",
     "run_batched",
+    "slot_reason",
 ]

@@ -46,6 +46,7 @@ again, for the other leg), the agent's last action holds, on that leg's side.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any
 
@@ -60,6 +61,7 @@ from biped.tasks.failure import Failure
 from biped.tasks.frontal import swing_side
 from biped.tasks.observation import Observation, reward
 from biped.tasks.planes import joint_observer
+from biped.tasks.starts import Start
 from biped.tasks.twrl import CHECK_EVERY_TICKS, WalkingTask
 from biped.tasks.twrl_config import TWRLConfig, task_defaults
 
@@ -69,7 +71,7 @@ ENV_ID = "biped/FootPlacement-v0"
 MAX_SPEED_MPS = 10.0
 
 
-class _AgentPlacement:
+class AgentPlacement:
     """A placement policy whose choices come from outside: it records each touchdown.
 
     The controller asks at a touchdown; the swing it returns is latched only at the next
@@ -85,8 +87,8 @@ class _AgentPlacement:
         return self.swing
 
 
-class _AgentPlacement3D:
-    """:class:`_AgentPlacement` of a 3D robot: the agent's lateral end is outward of the body
+class AgentPlacement3D:
+    """:class:`AgentPlacement` of a 3D robot: the agent's lateral end is outward of the body
     origin, turned into the world's frame on the side of the leg about to swing."""
 
     def __init__(self, first: SwingParameters, outward_m: float) -> None:
@@ -181,13 +183,7 @@ class FootPlacementEnv(gymnasium.Env):
         self._last_touchdown_s = 0.0
         self._needs_reset = False
         info = {"posture": self._start.posture, "start_speed_mps": self._start.speed_mps}
-        return self._start_observation(), info
-
-    def _start_observation(self) -> np.ndarray:
-        """The start as the agent's first state (a 3D robot's: its synthetic touchdown)."""
-        if self.spatial:
-            return self._observe(self.task.start_touchdown(self._start, self.task.params))
-        return self._start.observation().vector()
+        return self.start_observation(self._start), info
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Walk one step with the swing ``action`` (see the module's table).
@@ -204,6 +200,37 @@ class FootPlacementEnv(gymnasium.Env):
             raise gymnasium.error.ResetNeeded(
                 "call reset() before step(): no episode is running (not started, or ended)"
             )
+        swing, outward_m = self.swing_of(action)
+        if self.spatial:
+            self._place_3d(swing, outward_m)
+        elif self._controller is None:
+            self._policy = AgentPlacement(swing)
+            self._controller = TurkeyWalking(
+                self.task.robot,
+                self.task.params,
+                self._policy,
+                control_period_s=self.task.sim.control_period_s,
+            )
+            self._controller.reset(0.0, first_swing=self._start.first_swing)
+        else:
+            self._policy.swing = swing
+            self._controller.swing_params = swing
+        failure, truncated = self._walk_to_touchdown()
+        obs, r, info = self.outcome(
+            self._policy.touchdown, self._start, failure, self._tick, self._controller.steps
+        )
+        self._needs_reset = failure is not None or truncated
+        return obs, r, failure is not None, truncated, info
+
+    def swing_of(self, action: np.ndarray) -> tuple[SwingParameters, float]:
+        """The swing an ``action`` asks for, clipped to the action space, and (a 3D robot)
+        its lateral end outward of the body origin (m; NaN for a planar robot).
+
+        Raises
+        ------
+        ValueError
+            If the action is not ``action_space.shape`` finite numbers.
+        """
         try:
             a = np.asarray(action, dtype=float)
         except (TypeError, ValueError):
@@ -218,43 +245,46 @@ class FootPlacementEnv(gymnasium.Env):
         params = self._fixed.copy()
         params[self._learned] = a[: self._learned.size]
         swing = SwingParameters(float(params[0]), float(params[1]))
+        return swing, float(a[-1]) if self.spatial else math.nan
+
+    def start_observation(self, start: Start) -> np.ndarray:
+        """The ``start`` of a walk as the agent's first state (a 3D robot's: its synthetic
+        touchdown)."""
         if self.spatial:
-            self._place_3d(swing, float(a[-1]))
-        elif self._controller is None:
-            self._policy = _AgentPlacement(swing)
-            self._controller = TurkeyWalking(
-                self.task.robot,
-                self.task.params,
-                self._policy,
-                control_period_s=self.task.sim.control_period_s,
-            )
-            self._controller.reset(0.0, first_swing=self._start.first_swing)
-        else:
-            self._policy.swing = swing
-            self._controller.swing_params = swing
-        failure, truncated = self._walk_to_touchdown()
-        td = self._policy.touchdown
-        if td is None:
-            obs = self._start_observation()
+            return self._observe(self.task.start_touchdown(start, self.task.params))
+        return start.observation().vector()
+
+    def outcome(
+        self,
+        touchdown: TouchdownState | None,
+        start: Start,
+        failure: Failure | None,
+        tick: int,
+        steps: int,
+    ) -> tuple[np.ndarray, float, dict[str, Any]]:
+        """The observation, reward and info of a step that ended at ``touchdown`` (None: none
+        yet, the start's state) or ``failure``, ``tick`` control periods and ``steps`` steps
+        into the walk."""
+        if touchdown is None:
+            obs = self.start_observation(start)
         elif self.spatial:
-            obs = self._observe(td)
+            obs = self._observe(touchdown)
         else:
-            obs = Observation.from_touchdown(td).vector()
+            obs = Observation.from_touchdown(touchdown).vector()
         r, terms = reward(failure.kind if failure else None)
         info = {
             "reward_terms": terms,
-            "walk_s": self._tick * self.task.sim.control_period_s,
-            "steps": self._controller.steps,
+            "walk_s": tick * self.task.sim.control_period_s,
+            "steps": steps,
             "failure": failure.reason if failure else "",
         }
-        self._needs_reset = failure is not None or truncated
-        return obs, r, failure is not None, truncated, info
+        return obs, r, info
 
     def _place_3d(self, swing: SwingParameters, outward_m: float) -> None:
         """The agent's swing for a 3D robot: the task's one controller, started at the first
         step of an episode, its next swing set at every later one."""
         if self._controller is None:
-            self._policy = _AgentPlacement3D(swing, outward_m)
+            self._policy = AgentPlacement3D(swing, outward_m)
             controller = self.task.controller_3d
             controller.params = self.task.params
             controller.placement = self._policy
@@ -301,9 +331,15 @@ class FootPlacementEnv(gymnasium.Env):
 
 
 def register() -> None:
-    """Register :data:`ENV_ID` with Gymnasium (done on import of this module)."""
+    """Register :data:`ENV_ID` with Gymnasium (done on import of this module): ``make`` gives
+    a :class:`FootPlacementEnv`, ``make_vec`` a
+    :class:`~biped.tasks.gym_vector_env.FootPlacementVectorEnv` (its robots on one batch)."""
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point=FootPlacementEnv)
+        gymnasium.register(
+            id=ENV_ID,
+            entry_point=FootPlacementEnv,
+            vector_entry_point="biped.tasks.gym_vector_env:FootPlacementVectorEnv",
+        )
 
 
 register()

@@ -354,3 +354,75 @@ def test_the_compiled_kernel_is_in_the_cache_once_a_batch_has_stepped(spring_fla
 
     BatchSimulator(spring_flamingo, 1).step(np.zeros((1, 6)))
     assert batch_kernels_compiled()
+
+
+def _paused_state(batch: BatchSimulator, slot: int) -> list[np.ndarray]:
+    s = batch.sensors(slot)
+    return [
+        np.array(a, copy=True)
+        for a in (s.q, s.v, s.tau_applied_nm, s.point_force_n, s.foot_contact, s.touchdowns,
+                  batch.anchors_m[slot], batch.point_in_contact[slot], [batch.t_s(slot)])
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize("engine", ABA_ENGINES)
+def test_a_paused_robot_is_untouched_and_resumes_as_if_never_stopped(spring_flamingo, engine):
+    """Slot 0 pauses for 80 ticks mid-walk, a push scheduled in its own time, while slot 1
+    walks on: its state stays bit for bit as it was, and once resumed both robots walk the
+    walks of a batch that never paused, to the last bit."""
+    robot, ticks, pause_at, paused_ticks = spring_flamingo, 300, 120, 80
+    push = {0: ((0.2, (4.0, 0.0, 0.0)),)}
+    plain = _walk_batch(robot, BatchSimulator(robot, 2, aba=engine), (0, 1), (0.3, 0.5), ticks,
+                        pushes=push)  # fmt: skip
+    batch = BatchSimulator(robot, 2, aba=engine)
+    controllers = {}
+    for slot, speed in ((0, 0.3), (1, 0.5)):
+        batch.reset(slot, *_start(robot, speed))
+        controllers[slot] = _controller(robot, speed)
+        controllers[slot].reset(0.0)
+    batch.apply_push(0, "body", push[0][0][1], push[0][0][0])
+    tau = np.zeros((2, len(robot.actuated_joints)))
+    trace = {0: [], 1: []}
+    tick = 0
+    while len(trace[0]) < ticks:
+        paused = pause_at <= tick < pause_at + paused_ticks
+        if tick == pause_at:
+            batch.pause(0)
+            held = _paused_state(batch, 0)
+        if tick == pause_at + paused_ticks:
+            now = _paused_state(batch, 0)
+            assert all(np.array_equal(a, b) for a, b in zip(held, now, strict=True))
+            batch.resume(0)
+        walking = (1,) if paused else (0, 1)
+        for slot in walking:
+            s = batch.sensors(slot)
+            tau[slot] = controllers[slot].control(batch.t_s(slot), s.q, s.v, s.point_force_n)
+        tau[0] = np.nan if paused else tau[0]  # a paused robot's command is not read
+        batch.step(tau)
+        for slot in walking:
+            if len(trace[slot]) < ticks:
+                trace[slot].append(batch.sensors(slot).q.copy())
+        tick += 1
+    assert list(batch.active) == [True, True]
+    assert np.array_equal(np.array(trace[0]), plain[:, 0])
+    assert np.array_equal(np.array(trace[1]), plain[:, 1])
+    assert plain[-1, 0, 0] - plain[0, 0, 0] > 0.1  # it walked, through its push
+
+
+def test_a_diverged_robot_cannot_be_resumed(spring_flamingo):
+    """Only a reset brings back a robot that diverged; a paused healthy one resumes."""
+    batch = BatchSimulator(spring_flamingo, 1)
+    q, v = start_state(spring_flamingo)
+    slam = v.copy()
+    slam[1] = -200.0
+    batch.reset(0, q, slam)
+    with pytest.raises(BatchSimulationDiverged):
+        for _ in range(10):
+            batch.step(np.zeros((1, 6)))
+    with pytest.raises(ValueError, match="only reset"):
+        batch.resume(0)
+    batch.reset(0, q, v)
+    batch.pause(0)
+    assert list(batch.active) == [False]
+    batch.resume(0)
+    assert list(batch.active) == [True]
