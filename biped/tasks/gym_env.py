@@ -22,6 +22,9 @@ optional dependency (the ``gym`` extra)::
     import gymnasium
     env = gymnasium.make("biped.tasks.gym_env:biped/FootPlacement-v0")
 
+and ``gymnasium.make_vec`` of the id gives its vector form, N walks on one batch simulator
+(:mod:`biped.tasks.gym_vector_env`).
+
 A 3D robot (``robot="m2"``) walks its own learning task (:func:`~biped.tasks.twrl_config.
 task_defaults`: sideways pushes up to 5 N s) under 3D Turkey Walking, and the agent places the
 foot in both planes at once, the joint action of ``learn_planes`` "joint" (whatever the config's
