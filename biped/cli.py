@@ -734,7 +734,12 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
 def _sweep_specs(args: argparse.Namespace) -> list:
     """The sweeps of ``biped sweep``: a sweep file's, or the named protocols'."""
     from biped.experiments.protocols import PROTOCOLS
-    from biped.experiments.sweep_spec import DEFAULT_SEEDS, protocol_spec, read_sweep_spec
+    from biped.experiments.sweep_spec import (
+        DEFAULT_SEEDS,
+        check_spec,
+        protocol_spec,
+        read_sweep_spec,
+    )
 
     if (args.spec is None) == (not args.protocol):
         raise ValueError("give a SPEC.toml sweep file or --protocol NAME, not both or neither")
@@ -749,12 +754,17 @@ def _sweep_specs(args: argparse.Namespace) -> list:
             changes["episodes"] = args.episodes
         if args.evaluation_seed is not None:
             changes["evaluation_seed"] = args.evaluation_seed
-        return [dataclasses.replace(spec, **changes)]
+        if args.lockstep is not None:
+            changes["lockstep"] = args.lockstep
+        if args.lockstep_physics is not None:
+            changes["lockstep_physics"] = args.lockstep_physics
+        return [check_spec(dataclasses.replace(spec, **changes), "--lockstep")]
     names = [n for name in args.protocol for n in (PROTOCOLS if name == "all" else (name,))]
     episodes = None if args.no_evaluation else args.episodes if args.episodes is not None else 20
     seeds = range(args.seeds if args.seeds is not None else DEFAULT_SEEDS)
+    lockstep = (args.lockstep or 1, args.lockstep_physics or "stack")
     return [
-        protocol_spec(name, seeds, episodes, args.evaluation_seed or 0)
+        protocol_spec(name, seeds, episodes, args.evaluation_seed or 0, None, *lockstep)
         for name in dict.fromkeys(names)
     ]
 
@@ -1120,6 +1130,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--workers", type=int, default=None,
         help="worker processes on this machine (default the cpu count; 1 runs in this process); "
         "without Dask installed, a process pool",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--lockstep", type=int, default=None, metavar="N",
+        help="learn each variant's seeds in groups of N, each group's trials walked together in "
+        "N slots (default 1: each seed alone, or the sweep file's lockstep)",
+    )  # fmt: skip
+    sweep.add_argument(
+        "--lockstep-physics", choices=("stack", "batch"), default=None,
+        help="the slots' physics: stack (single simulators, every run bit for bit the run alone; "
+        "default) or batch (the batch simulator, faster: each run its seed's alone on the batch)",
     )  # fmt: skip
     sweep.add_argument(
         "--retries", type=int, default=2,

@@ -316,8 +316,13 @@ def run_protocol(
     episodes: int | None = 20,
     evaluation_seed: int = 0,
     variants: Sequence[str] | None = None,
+    lockstep: int = 1,
+    lockstep_physics: str = "stack",
 ) -> dict:
     """Run every variant of protocol ``name`` over ``seeds``; write and return its summary.
+
+    ``lockstep`` > 1 learns each variant's seeds in groups of that many in lockstep slots on
+    ``lockstep_physics`` (:func:`~biped.experiments.seeds.run_seeds`).
 
     With ``episodes`` (None: no evaluation), each variant's summary also holds ``held_out``,
     its seeds' frozen agents on ``episodes`` held-out episodes of ``evaluation_seed``, and
@@ -342,7 +347,9 @@ def run_protocol(
     out = Path(root) / name
     result = {"protocol": name, "seeds": list(seeds), "variants": []}
     for label, config in chosen:
-        summaries = run_seeds(config, seeds, out / _slug(label), max_workers)
+        summaries = run_seeds(
+            config, seeds, out / _slug(label), max_workers, lockstep, lockstep_physics
+        )
         evaluation = None
         if episodes is not None:
             run_dirs = [seed_dir(out / _slug(label), s) for s in seeds]

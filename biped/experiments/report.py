@@ -133,6 +133,16 @@ _REGENERATE_LINES = [
     "`docs/results-data` are each `runs/results/NAME/summary.json`, copied to",
     "`docs/results-data/NAME/`, and `biped report docs/results-data --docs docs` wrote it.",
     "",
+    "With `--lockstep N` (a sweep file's `lockstep = N`) each variant's seeds learn N at a time",
+    "in one task, their trials walked together in N slots, each seed's next trial started as",
+    "its last ends (`biped.experiments.lockstep`): on single simulators (`--lockstep-physics",
+    "stack`, the default) every run, checkpoint and summary is bit for bit the serial one, so",
+    "this page's summaries come back the same, and a lockstep cut short resumes as exactly; with",
+    "`--lockstep-physics batch` the slots walk on the batch simulator, each run then its seed's",
+    'alone on the batch (whatever the other seeds do), recorded as `"physics": "batch"` in',
+    "its `config.json` and summary and resumed only on the batch: not this page's runs to the",
+    "last digit (the batch's round-off, amplified over a run's contacts).",
+    "",
 ]
 
 

@@ -31,7 +31,7 @@ from pathlib import Path
 from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
 from biped.experiments.init_agent import start_progress
-from biped.experiments.run_dir import claim_run_dir
+from biped.experiments.run_dir import check_physics, claim_run_dir
 from biped.experiments.state_use import placement_slope
 from biped.tasks.twrl import (
     Progress,
@@ -46,8 +46,9 @@ from biped.tasks.twrl_config import TWRLConfig
 RECORD_COLUMNS = tuple(f.name for f in dataclasses.fields(TrialRecord))
 
 
-class _Interrupted(Exception):
-    """Raised by the trial hook to stop a run early (tests of resuming)."""
+class Interrupted(Exception):
+    """Raised by the trial hook to stop a run early (``stop_after_trials``: tests of
+    resuming)."""
 
 
 def state_use(progress: Progress, config: TWRLConfig) -> dict:
@@ -113,12 +114,25 @@ def _validation(progress: Progress, config: TWRLConfig) -> dict:
     }
 
 
-def _write_trials(path: Path, progress: Progress) -> None:
+def write_trials(path: Path, progress: Progress) -> None:
+    """``trials.csv``: one row per trial of ``progress``."""
     rows = [[getattr(r, name) for name in RECORD_COLUMNS] for r in progress.records]
     write_csv(path, RECORD_COLUMNS, rows)
 
 
-def _resume(out: Path, config: TWRLConfig, seed: int) -> tuple[Progress, float]:
+def resume_progress(
+    out: Path, config: TWRLConfig, seed: int, physics: str | None = None
+) -> tuple[Progress, float]:
+    """The progress of the run in ``out`` and its wall time so far, from its checkpoint (a
+    new run's start if there is none), to go on on ``physics`` (None: the single simulator).
+
+    Raises
+    ------
+    ValueError
+        If the checkpoint is of another config or seed, or its run was learned on other
+        physics (:func:`~biped.experiments.run_dir.check_physics`).
+    """
+    check_physics(out, physics)
     checkpoint = out / "checkpoint.npz"
     if not checkpoint.exists():
         return start_progress(config, seed), 0.0
@@ -173,7 +187,7 @@ def _run(
     started = time.perf_counter()
     task = WalkingTask(config)
     if out is not None:
-        progress, wall_before = _resume(out, config, seed)
+        progress, wall_before = resume_progress(out, config, seed)
         write_json(out / "config.json", {"seed": seed, "config": config.to_dict()})
     else:
         progress, wall_before = start_progress(config, seed), 0.0
@@ -182,18 +196,18 @@ def _run(
         if out is not None:
             wall = wall_before + time.perf_counter() - started
             save_checkpoint(out / "checkpoint.npz", p, config, seed, wall)
-            _write_trials(out / "trials.csv", p)
+            write_trials(out / "trials.csv", p)
         if on_trial is not None:
             on_trial(p)
         if stop_after_trials is not None and p.trials >= stop_after_trials:
-            raise _Interrupted
+            raise Interrupted
 
     interrupted = False
     try:
         if stop_after_trials is not None and progress.trials >= stop_after_trials:
-            raise _Interrupted
+            raise Interrupted
         learn(task, progress, after_trial)
-    except _Interrupted:
+    except Interrupted:
         interrupted = True
     summary = summarise(progress, config, seed, wall_before + time.perf_counter() - started)
     summary["interrupted"] = interrupted

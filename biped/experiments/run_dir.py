@@ -147,3 +147,31 @@ def claim_run_dir(path: str | os.PathLike[str], config: TWRLConfig, seed: int) -
         yield path
     finally:
         os.close(fd)  # closing the descriptor releases the lock
+
+
+def recorded_physics(physics: str | None) -> str | None:
+    """What a run of ``physics`` records ("batch"; None for the single simulator's results:
+    a lone run's, or a stack's, which are the same bit for bit)."""
+    return "batch" if physics == "batch" else None
+
+
+def check_physics(run_dir: str | os.PathLike[str], physics: str | None) -> None:
+    """Refuse to resume the run in ``run_dir`` on physics other than it was learned on.
+
+    Raises
+    ------
+    ValueError
+        If its ``config.json`` records another physics (a run learned in lockstep on the
+        batch simulator records ``"physics": "batch"``: :mod:`biped.experiments.lockstep`).
+    """
+    path = Path(run_dir) / "config.json"
+    if not path.is_file():
+        return
+    saved = read_json(path).get("physics")
+    if saved != recorded_physics(physics):
+        was = saved or "the single simulator (or a stack)"
+        now = recorded_physics(physics) or "the single simulator (or a stack)"
+        raise ValueError(
+            f"{run_dir}: its run was learned on {was}; it cannot be resumed on {now} "
+            "(give the same --lockstep-physics, or another directory)"
+        )

@@ -5,6 +5,8 @@ A sweep (:class:`~biped.experiments.sweep_spec.SweepSpec`) is split into tasks:
 - one per (variant, seed): the learning run, in its own run directory
   ``OUT/NAME/VARIANT/seed-NNN``, then (with an evaluation) its frozen agent on the held-out
   episodes and constant dropping's run of the seed;
+- with ``lockstep`` N > 1, one per (variant, group of N seeds) instead: the group's runs
+  learning in lockstep slots (:mod:`biped.experiments.lockstep`), then each one's evaluation;
 - one per variant and baseline (every action held constant, Raibert, the capture point) on the
   held-out episodes, shared by the variants of equal config.
 
@@ -39,9 +41,11 @@ from biped.experiments.baselines import (
 )
 from biped.experiments.executors import TaskCounts, choose_backend, run_tasks
 from biped.experiments.files import read_json, write_json
+from biped.experiments.lockstep import run_learning_lockstep
 from biped.experiments.protocols import variant_summary
 from biped.experiments.run import run_learning
-from biped.experiments.seeds import seed_dir
+from biped.experiments.run_dir import recorded_physics
+from biped.experiments.seeds import lockstep_groups, seed_dir
 from biped.experiments.sweep_spec import SweepSpec
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -53,7 +57,7 @@ class SweepTask:
     Attributes
     ----------
     kind : str
-        ``"learn"`` or ``"baseline"``.
+        ``"learn"``, ``"lockstep"`` (several seeds' learning runs) or ``"baseline"``.
     config : dict
         The run's config (:meth:`TWRLConfig.to_dict`).
     seed : int
@@ -69,6 +73,10 @@ class SweepTask:
         Their seed.
     cache : str
         The evaluation cache directory.
+    seeds, run_dirs : tuple
+        ``"lockstep"``: its runs' seeds and directories.
+    physics : str
+        ``"lockstep"``: the slots' physics (``"stack"`` or ``"batch"``).
     """
 
     kind: str
@@ -79,6 +87,9 @@ class SweepTask:
     episodes: int | None = None
     evaluation_seed: int = 0
     cache: str = ""
+    seeds: tuple[int, ...] = ()
+    run_dirs: tuple[str, ...] = ()
+    physics: str = ""
 
 
 def _same_config(recorded: object, config: TWRLConfig) -> bool:
@@ -92,8 +103,12 @@ def _same_config(recorded: object, config: TWRLConfig) -> bool:
         return False
 
 
-def finished_summary(run_dir: str | os.PathLike[str], config: TWRLConfig, seed: int) -> dict | None:
-    """The summary of the run of ``config`` and ``seed`` finished in ``run_dir``, or None."""
+def finished_summary(
+    run_dir: str | os.PathLike[str], config: TWRLConfig, seed: int, physics: str | None = None
+) -> dict | None:
+    """The summary of the run of ``config`` and ``seed`` (on ``physics``: None for the single
+    simulator, see :func:`~biped.experiments.run_dir.recorded_physics`) finished in
+    ``run_dir``, or None."""
     path = Path(run_dir) / "summary.json"
     if not path.exists():
         return None
@@ -101,6 +116,12 @@ def finished_summary(run_dir: str | os.PathLike[str], config: TWRLConfig, seed: 
     if summary.get("seed") != seed or not _same_config(summary.get("config"), config):
         raise ValueError(
             f"{run_dir}: it holds a finished run of another config or seed; use another --out"
+        )
+    if summary.get("physics") != recorded_physics(physics):
+        raise ValueError(
+            f"{run_dir}: it holds a finished run on other physics "
+            f"({summary.get('physics') or 'single simulators'}); give the same "
+            "--lockstep-physics, or another --out"
         )
     return summary
 
@@ -113,7 +134,8 @@ def run_sweep_task(task: SweepTask) -> dict:
     dict
         ``"learn"``: ``summary`` (the run's), ``agent`` and ``drop`` (its evaluation and
         constant dropping's run, None without an evaluation) and ``computed`` (False when the
-        run had already finished); ``"baseline"``: ``result`` and ``computed``.
+        run had already finished); ``"lockstep"``: ``runs`` (each its run's result as a
+        ``"learn"`` task's) and ``computed``; ``"baseline"``: ``result`` and ``computed``.
     """
     config = TWRLConfig.from_dict(task.config)
     cache = task.cache or None
@@ -121,19 +143,59 @@ def run_sweep_task(task: SweepTask) -> dict:
         job = baseline_job(config, task.baseline, task.episodes, task.evaluation_seed, cache)
         computed = cache is None or not (Path(cache) / f"{job[2]}.json").exists()
         return {"result": run_job(job), "computed": computed}
+    if task.kind == "lockstep":
+        return _run_lockstep_task(task, config, cache)
     summary = finished_summary(task.run_dir, config, task.seed)
     computed = summary is None
     if summary is None:
         summary = run_learning(config, task.seed, task.run_dir)
+    return _evaluated(task, config, cache, task.seed, task.run_dir, summary, computed)
+
+
+def _evaluated(
+    task: SweepTask,
+    config: TWRLConfig,
+    cache: str | None,
+    seed: int,
+    run_dir: str,
+    summary: dict,
+    computed: bool,
+) -> dict:
+    """A learning run's result: its summary, and its evaluation if the sweep has one."""
     agent = drop = None
     if task.episodes is not None:
-        agent = run_job(agent_job(config, task.run_dir, task.episodes, task.evaluation_seed, cache))
-        drop = run_job(drop_job(config, task.seed, cache))
+        agent = run_job(agent_job(config, run_dir, task.episodes, task.evaluation_seed, cache))
+        drop = run_job(drop_job(config, seed, cache))
     return {"summary": summary, "agent": agent, "drop": drop, "computed": computed}
+
+
+def _run_lockstep_task(task: SweepTask, config: TWRLConfig, cache: str | None) -> dict:
+    """A group's runs in lockstep (those not finished yet), then each one's evaluation;
+    ``runs``: each run's result as a ``"learn"`` task's, in the group's order."""
+    summaries = [
+        finished_summary(d, config, s, task.physics)
+        for s, d in zip(task.seeds, task.run_dirs, strict=True)
+    ]
+    todo = [i for i, summary in enumerate(summaries) if summary is None]
+    if todo:
+        learned = run_learning_lockstep(
+            config, [task.seeds[i] for i in todo], [task.run_dirs[i] for i in todo], task.physics
+        )
+        for i, summary in zip(todo, learned, strict=True):
+            summaries[i] = summary
+    runs = [
+        _evaluated(task, config, cache, s, d, summary, i in todo)
+        for i, (s, d, summary) in enumerate(zip(task.seeds, task.run_dirs, summaries, strict=True))
+    ]
+    return {"runs": runs, "computed": bool(todo)}
 
 
 def _learn_key(spec: SweepSpec, folder: str, seed: int) -> str:
     return f"{spec.name}/{folder}/seed-{seed:03d}"
+
+
+def _lockstep_key(spec: SweepSpec, folder: str, seeds: Sequence[int]) -> str:
+    return f"{spec.name}/{folder}/lockstep-" + "-".join(f"{s:03d}" for s in seeds)
 
 
 def _baseline_key(config: TWRLConfig, name: str, spec: SweepSpec, cache: str) -> str:
@@ -150,7 +212,16 @@ def sweep_tasks(
     for spec in specs:
         for _, folder, config in spec.variants:
             data = config.to_dict()
-            for seed in spec.seeds:
+            if spec.lockstep > 1:
+                for group in lockstep_groups(spec.seeds, spec.lockstep):
+                    dirs = tuple(str(seed_dir(root / spec.name / folder, s)) for s in group)
+                    task = SweepTask(
+                        "lockstep", data, episodes=spec.episodes,
+                        evaluation_seed=spec.evaluation_seed, cache=cache, seeds=tuple(group),
+                        run_dirs=dirs, physics=spec.lockstep_physics,
+                    )  # fmt: skip
+                    learning.append((_lockstep_key(spec, folder, group), task))
+            for seed in spec.seeds if spec.lockstep == 1 else ():
                 run_dir = str(seed_dir(root / spec.name / folder, seed))
                 task = SweepTask(
                     "learn", data, seed, run_dir, "", spec.episodes, spec.evaluation_seed, cache
@@ -166,8 +237,26 @@ def sweep_tasks(
     return learning + list(baselines.items())
 
 
+def run_results(specs: Sequence[SweepSpec], results: dict) -> dict:
+    """``results`` with each finished lockstep task's runs also under their own runs' keys
+    (as ``"learn"`` tasks report them), which :func:`sweep_summary` reads."""
+    expanded = dict(results)
+    for spec in specs:
+        if spec.lockstep == 1:
+            continue
+        for _, folder, _ in spec.variants:
+            for group in lockstep_groups(spec.seeds, spec.lockstep):
+                result = results.get(_lockstep_key(spec, folder, group))
+                if result is None:
+                    continue
+                for seed, run in zip(group, result["runs"], strict=True):
+                    expanded[_learn_key(spec, folder, seed)] = run
+    return expanded
+
+
 def sweep_summary(spec: SweepSpec, out: str | os.PathLike[str], results: dict) -> dict:
-    """The summary of ``spec`` from its tasks' ``results`` (by key), as the protocols write it."""
+    """The summary of ``spec`` from its tasks' ``results`` (by key, lockstep tasks expanded
+    by :func:`run_results`), as the protocols write it."""
     cache = str(Path(out).resolve() / "evaluations")
     summary = {"protocol": spec.name, "seeds": list(spec.seeds), "variants": []}
     for label, folder, config in spec.variants:
@@ -235,11 +324,12 @@ def run_sweep(
     tasks = sweep_tasks(specs, out)
     (Path(out) / "evaluations").mkdir(parents=True, exist_ok=True)
     outcome = run_tasks(run_sweep_task, tasks, workers, scheduler, retries, on_progress, backend)
+    results = run_results(specs, outcome.results)
     summaries = {}
     for spec in specs:
         if any(key in outcome.errors for key, _ in sweep_tasks([spec], out)):
             continue  # an incomplete sweep writes no summary; running it again completes it
-        summary = sweep_summary(spec, out, outcome.results)
+        summary = sweep_summary(spec, out, results)
         write_json(Path(out) / spec.name / "summary.json", summary)
         summaries[spec.name] = summary
     counts = dataclasses.replace(

@@ -16,6 +16,11 @@ A sweep file is TOML::
     ankle_gain_nms_per_m = [20.0, 40.0, 80.0]
     cmac_tilings = [4, 8]
 
+``lockstep = N`` (default 1: each seed alone) learns each variant's seeds in groups of N, each
+group's trials walked together in N slots (:mod:`biped.experiments.lockstep`), on
+``lockstep_physics = "stack"`` (single simulators: every run bit for bit the run alone; the
+default) or ``"batch"`` (the batch simulator: every run its seed's alone on the batch).
+
 Instead of ``[grid]``, ``protocol = "ankle"`` takes the variants of a named protocol
 (:mod:`biped.experiments.protocols`) on the base config; its directory is then the protocol's
 name, as the results page (:mod:`biped.experiments.report`) expects. A base file's ``seed`` is
@@ -38,12 +43,17 @@ from biped.experiments.config_file import (
     read_config_file,
     read_toml,
 )
+from biped.experiments.lockstep import LOCKSTEP_PHYSICS
 from biped.experiments.protocols import M2_STUDIES, _slug, protocol_variants
+from biped.experiments.seeds import MAX_LOCKSTEP
 from biped.tasks.twrl_config import TWRLConfig
-from biped.validation import check_seed
+from biped.validation import check_seed, check_whole_number
 
 #: The keys of a sweep file.
-SPEC_KEYS = ("name", "seeds", "episodes", "evaluation_seed", "base", "protocol", "grid")
+SPEC_KEYS = (
+    "name", "seeds", "episodes", "evaluation_seed", "base", "protocol", "grid", "lockstep",
+    "lockstep_physics",
+)  # fmt: skip
 #: Held-out episodes of each agent and baseline when a sweep file gives none (as the protocols).
 DEFAULT_EPISODES = 20
 #: Seeds 0..N-1 when a sweep file gives none (as the results page).
@@ -68,6 +78,11 @@ class SweepSpec:
         Held-out episodes of each agent and baseline; None: no evaluation.
     evaluation_seed : int
         The held-out episodes' seed.
+    lockstep : int
+        1: each seed's run alone; N > 1: a variant's seeds in groups of N, each group's runs
+        learning in lockstep slots (:mod:`biped.experiments.lockstep`).
+    lockstep_physics : str
+        The slots' physics, ``"stack"`` or ``"batch"`` (with ``lockstep`` > 1).
     """
 
     name: str
@@ -75,6 +90,8 @@ class SweepSpec:
     seeds: tuple[int, ...]
     episodes: int | None = DEFAULT_EPISODES
     evaluation_seed: int = 0
+    lockstep: int = 1
+    lockstep_physics: str = "stack"
 
 
 def protocol_spec(
@@ -83,6 +100,8 @@ def protocol_spec(
     episodes: int | None = DEFAULT_EPISODES,
     evaluation_seed: int = 0,
     base: TWRLConfig | None = None,
+    lockstep: int = 1,
+    lockstep_physics: str = "stack",
 ) -> SweepSpec:
     """The sweep of a named protocol, as :func:`~biped.experiments.protocols.run_protocol` runs."""
     if protocol in M2_STUDIES and episodes is not None:
@@ -91,9 +110,13 @@ def protocol_spec(
             "`biped evaluate`, not the planar baselines)"
         )
     variants = tuple((label, _slug(label), c) for label, c in protocol_variants(protocol, base))
-    return _checked(
-        SweepSpec(protocol, variants, tuple(seeds), episodes, evaluation_seed), "--protocol"
-    )
+    return check_spec(
+        SweepSpec(
+            protocol, variants, tuple(seeds), episodes, evaluation_seed, lockstep,
+            lockstep_physics,
+        ),
+        "--protocol",
+    )  # fmt: skip
 
 
 def read_sweep_spec(path: str | os.PathLike[str]) -> SweepSpec:
@@ -146,8 +169,10 @@ def spec_from_mapping(
         seeds=_seeds(data.get("seeds", DEFAULT_SEEDS), source),
         episodes=episodes or None,
         evaluation_seed=data.get("evaluation_seed", 0),
+        lockstep=data.get("lockstep", 1),
+        lockstep_physics=data.get("lockstep_physics", "stack"),
     )
-    return _checked(spec, source)
+    return check_spec(spec, source)
 
 
 def _check_int(value: object, what: str, low: int) -> None:
@@ -155,7 +180,14 @@ def _check_int(value: object, what: str, low: int) -> None:
         raise ValueError(f"{what} must be an integer >= {low}, got {value!r}")
 
 
-def _checked(spec: SweepSpec, source: str) -> SweepSpec:
+def check_spec(spec: SweepSpec, source: str) -> SweepSpec:
+    """``spec`` if every field is valid (``source`` names where it came from in the message).
+
+    Raises
+    ------
+    ValueError
+        Naming the field and the allowed values.
+    """
     if not isinstance(spec.name, str) or _slug(spec.name) != spec.name or not spec.name:
         raise ValueError(
             f"{source}: name must be a directory name of lower-case letters, digits and '-', "
@@ -170,6 +202,14 @@ def _checked(spec: SweepSpec, source: str) -> SweepSpec:
         check_seed(seed, f"{source}: every seed")
     if len(set(spec.seeds)) != len(spec.seeds):
         raise ValueError(f"{source}: seeds must be distinct, got {list(spec.seeds)}")
+    check_whole_number(spec.lockstep, f"{source}: lockstep", 1, MAX_LOCKSTEP)
+    if spec.lockstep_physics not in LOCKSTEP_PHYSICS:
+        raise ValueError(
+            f"{source}: lockstep_physics must be one of {', '.join(LOCKSTEP_PHYSICS)}, got "
+            f"{spec.lockstep_physics!r}"
+        )
+    if spec.lockstep > 1 and any(c.engine != "ours" for _, _, c in spec.variants):
+        raise ValueError(f"{source}: lockstep walks on engine 'ours' only (not mujoco)")
     return spec
 
 
