@@ -23,6 +23,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from biped.bare_views import bare_bytes, bare_floats, bare_ints
 from biped.control import turkey3d_kernel, turkey_kernel
 from biped.control.terrain_sense import ground_knots
 from biped.control.turkey import TurkeyWalking
@@ -54,6 +55,9 @@ def planar_batch_tick(
     returns how many slots landed. ``grounds``: each slot's terrain knots as its controller
     knows them ((2, n) arrays in a ``numba.typed.List``,
     :attr:`~biped.control.turkey_core.TurkeyWalkingCore.ground_knots`)."""
+    # Rows of bare stacks: no reference counting of each view (a quarter of a step's time).
+    fp, ip, st, ist = bare_floats(fp), bare_ints(ip), bare_floats(st), bare_ints(ist)
+    tau, out = bare_floats(tau), bare_floats(out)
     events = 0
     for i in range(t_s.shape[0]):
         if active[i]:
@@ -92,6 +96,7 @@ def spatial_batch_tick(
     """:func:`~biped.control.turkey3d_kernel.tick` of every active slot ``i`` on row ``i`` of
     the (N, record size) byte stacks; its event (or -1) into ``event[i]``; ``grounds`` as in
     :func:`planar_batch_tick`; returns how many slots had an event."""
+    params_bytes, state_bytes = bare_bytes(params_bytes), bare_bytes(state_bytes)
     events = 0
     for i in range(t_s.shape[0]):
         if active[i]:

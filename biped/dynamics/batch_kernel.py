@@ -30,6 +30,7 @@ import os
 import numba
 import numpy as np
 
+from biped.bare_views import bare_floats, bare_ints
 from biped.dynamics.aba_kernel import tree_aba
 from biped.dynamics.step_kernel import (
     ACTUATE,
@@ -216,6 +217,22 @@ def _robot_period(
     return s
 
 
+@numba.njit(cache=True, inline="always")
+def _bare_period_arrays(
+    command, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats, ext_count,
+    joints, placements, dyn, scratch,
+):  # fmt: skip
+    """The arrays of a period kernel as views without reference counts
+    (:func:`~biped.dynamics.step_kernel.bare_floats`): the rows and blocks the robots' steps
+    take of them then cost no atomic counting (a quarter of the period's time)."""
+    return (
+        bare_floats(command), bare_floats(x), bare_ints(flags), bare_floats(fp), bare_ints(ip),
+        bare_floats(ddq), bare_ints(live), bare_ints(status), bare_ints(steps),
+        bare_ints(ext_ints), bare_floats(ext_floats), bare_ints(ext_count), bare_ints(joints),
+        bare_floats(placements), bare_floats(dyn), bare_floats(scratch),
+    )  # fmt: skip
+
+
 @numba.njit(cache=True)
 def batch_period(
     command: np.ndarray,
@@ -244,6 +261,13 @@ def batch_period(
     reading it, so no row sees another's). A row whose status is not OK gets ``live[r] = 0``
     and ``status[r]`` set.
     """
+    (
+        command, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats, ext_count,
+        joints, placements, dyn, scratch,
+    ) = _bare_period_arrays(
+        command, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats, ext_count,
+        joints, placements, dyn, scratch,
+    )  # fmt: skip
     died = 0
     for r in range(x.shape[0]):
         if not live[r]:
@@ -283,6 +307,13 @@ def batch_period_parallel(
     """:func:`batch_period` with the robots shared among Numba's threads (``prange``), each
     thread its own row of ``scratch``. The same arithmetic robot by robot: bit for bit the same
     results whatever the number of threads."""
+    (
+        command, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats, ext_count,
+        joints, placements, dyn, scratch,
+    ) = _bare_period_arrays(
+        command, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats, ext_count,
+        joints, placements, dyn, scratch,
+    )  # fmt: skip
     died = 0
     for r in numba.prange(x.shape[0]):
         if live[r]:

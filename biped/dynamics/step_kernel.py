@@ -31,9 +31,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from numba import types
-from numba.extending import intrinsic
 
+from biped.bare_views import float_pointer, int_pointer
 from biped.dynamics.contact import contact_force
 from biped.dynamics.kinematics import add_point_force, forward_kinematics, integrate, point_velocity
 from biped.dynamics.terrain import terrain_height_normal
@@ -439,36 +438,14 @@ def address_table(
     return np.array(rows, dtype=np.int64).ravel()
 
 
-@intrinsic
-def _float_pointer(typingctx, address):
-    """The int64 ``address`` as a float64 pointer (for ``numba.carray``)."""
-    pointer = types.CPointer(types.float64)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(pointer))
-
-    return pointer(types.int64), codegen
-
-
-@intrinsic
-def _int_pointer(typingctx, address):
-    """The int64 ``address`` as an int64 pointer (for ``numba.carray``)."""
-    pointer = types.CPointer(types.int64)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(pointer))
-
-    return pointer(types.int64), codegen
-
-
 @numba.njit(cache=True, inline="always")
 def _arrays(table: np.ndarray):
     """The five arrays of an :func:`address_table`, as views without a reference count."""
-    x = numba.carray(_float_pointer(table[_TABLE_X]), table[_TABLE_X + 1])
-    flags = numba.carray(_int_pointer(table[_TABLE_FLAGS]), table[_TABLE_FLAGS + 1])
-    fp = numba.carray(_float_pointer(table[_TABLE_FP]), table[_TABLE_FP + 1])
-    ip = numba.carray(_int_pointer(table[_TABLE_IP]), table[_TABLE_IP + 1])
-    ddq = numba.carray(_float_pointer(table[_TABLE_DDQ]), table[_TABLE_DDQ + 1])
+    x = numba.carray(float_pointer(table[_TABLE_X]), table[_TABLE_X + 1])
+    flags = numba.carray(int_pointer(table[_TABLE_FLAGS]), table[_TABLE_FLAGS + 1])
+    fp = numba.carray(float_pointer(table[_TABLE_FP]), table[_TABLE_FP + 1])
+    ip = numba.carray(int_pointer(table[_TABLE_IP]), table[_TABLE_IP + 1])
+    ddq = numba.carray(float_pointer(table[_TABLE_DDQ]), table[_TABLE_DDQ + 1])
     return x, flags, fp, ip, ddq
 
 
