@@ -22,14 +22,17 @@ times the steps alone. Fields:
 ``closed-loop`` rows: N episodes of ``--walk-s`` (the default task's fixed start, Raibert's
 rule) walked in lockstep by :class:`~biped.tasks.batch_walk.BatchEpisodes` (the batch
 simulator and the batched Turkey Walking tick, the failure checks included), against one
-episode walked alone by ``WalkingTask.run_episode``: ``us_per_robot_step`` and ``us_per_step``
-per physics step of one robot, ``floor_us_per_step`` as above, ``speedup`` (median over
-``--loop-blocks`` alternating blocks). Then ``biped evaluate``'s 20 episodes of 100 s on 2
+episode walked alone by ``WalkingTask.run_episode`` (the median of ``--single-repeats`` walks
+in each block): ``us_per_robot_step`` and ``us_per_step`` per physics step of one robot,
+``floor_us_per_step`` as above, ``speedup`` (median over ``--loop-blocks`` interleaved blocks,
+with its range), and the same in CPU time (``cpu_us_per_robot_step``, ``cpu_us_per_step``,
+``speedup_cpu``). Then ``biped evaluate``'s 20 episodes of 100 s on 2
 processes, unbatched and batched: ``evaluate_20_episodes_wall_s``,
 ``evaluate_20_episodes_batched_wall_s`` (and whether the two walked the same episodes).
 
 Run: ``python benchmarks/bench_batch.py [--blocks N] [--periods N] [--sizes 1,8,32,128]
-[--kinds physics,closed-loop] [--threads 1] [--walk-s 1] [--evaluate-batch 32]``. Numbers
+[--kinds physics,closed-loop] [--threads 1] [--walk-s 1] [--loop-blocks 5]
+[--single-repeats 5] [--evaluate-batch 32]``. Numbers
 from a loaded machine scatter; rerun idle.
 """
 
@@ -143,44 +146,68 @@ def _closed_loop_task(robot: Robot, walk_s: float) -> WalkingTask:
 def closed_loop_row(robot: Robot, n_robots: int, args: argparse.Namespace) -> dict:
     """The closed loop, physics and controller: N episodes of ``--walk-s`` in lockstep
     (:class:`~biped.tasks.batch_walk.BatchEpisodes`) against one episode walked alone
-    (:meth:`~biped.tasks.twrl.WalkingTask.run_episode`), per robot and physics step."""
+    (:meth:`~biped.tasks.twrl.WalkingTask.run_episode`), per robot and physics step.
+
+    The single baseline is measured robustly, in the same process as the batch: each of
+    ``--loop-blocks`` blocks walks ``--single-repeats`` single episodes, then the batch, then
+    the floor, and keeps the median of the single walks; the speedup is the median over the
+    blocks of (the block's single median / its batch), so the load of a shared machine falls
+    on both alike. The same in the thread's CPU time (``cpu_*``, ``speedup_cpu``), steadier on
+    a loaded machine; ``speedup_range`` the least and the most of the blocks' ratios."""
     task = _closed_loop_task(robot, args.walk_s)
     policy = baseline_policy(CLOSED_LOOP_POLICY, task.config)
     steps = int(round(args.walk_s / task.sim.dt_s))
     episodes = BatchEpisodes(task, n_robots)
 
-    def batched() -> float:
+    def batched() -> tuple[float, float]:
         jobs = [EpisodeJob(i, policy, np.random.default_rng(0)) for i in range(n_robots)]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         done = episodes.run(jobs)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
         if any(e.failure is not None for e in done.values()):
             raise RuntimeError(f"{robot.name}: a closed-loop episode fell; the timing is off")
-        return wall / (n_robots * steps) * 1e6
+        return wall / (n_robots * steps) * 1e6, cpu / (n_robots * steps) * 1e6
 
-    def single() -> float:
-        t0 = time.perf_counter()
+    def single() -> tuple[float, float]:
+        t0, c0 = time.perf_counter(), time.thread_time()
         task.run_episode(policy, np.random.default_rng(0))
-        return (time.perf_counter() - t0) / steps * 1e6
+        wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+        return wall / steps * 1e6, cpu / steps * 1e6
 
     batched(), single()  # compile and warm up
-    q, v = task.start(np.random.default_rng(0)).q, task.start(np.random.default_rng(0)).v
-    times: dict[str, list[float]] = {"batched": [], "single": [], "floor": []}
+    start = task.start(np.random.default_rng(0))
+    names = ("batched", "single", "floor")
+    times: dict[str, list[float]] = {name: [] for name in names}
+    cpu: dict[str, list[float]] = {name: [] for name in names}
     for _ in range(args.loop_blocks):
-        times["single"].append(single())
-        times["batched"].append(batched())
-        times["floor"].append(time_floor(robot, q, v, steps)[0])
+        singles = np.array([single() for _ in range(args.single_repeats)])
+        timed = {
+            "single": tuple(np.median(singles, axis=0)),
+            "batched": batched(),
+            "floor": time_floor(robot, start.q, start.v, steps),
+        }
+        for name, (wall_us, cpu_us) in timed.items():
+            times[name].append(wall_us)
+            cpu[name].append(cpu_us)
     ratio = np.array(times["single"]) / np.array(times["batched"])
+    ratio_cpu = np.array(cpu["single"]) / np.array(cpu["batched"])
     return {
         "kind": "closed-loop",
         "robot": robot.name,
         "n_robots": n_robots,
         "walk_s": args.walk_s,
+        "blocks": args.loop_blocks,
+        "single_repeats": args.single_repeats,
         "us_per_robot_step": _median(times["batched"]),
         "us_per_step": _median(times["single"]),
         "floor_us_per_step": _median(times["floor"]),
         "speedup": _median(list(ratio)),
+        "speedup_range": [round(float(ratio.min()), 3), round(float(ratio.max()), 3)],
         "single_ratio_to_floor": _median(list(np.array(times["single"]) / times["floor"])),
+        "cpu_us_per_robot_step": _median(cpu["batched"]),
+        "cpu_us_per_step": _median(cpu["single"]),
+        "speedup_cpu": _median(list(ratio_cpu)),
+        "speedup_cpu_range": [round(float(ratio_cpu.min()), 3), round(float(ratio_cpu.max()), 3)],
     }
 
 
@@ -233,7 +260,11 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--threads", type=int, default=1, help="threads of pin.abaInParallel")
     parser.add_argument("--walk-s", type=float, default=1.0, help="closed-loop episode (s)")
-    parser.add_argument("--loop-blocks", type=int, default=3, help="closed-loop blocks (median)")
+    parser.add_argument("--loop-blocks", type=int, default=5, help="closed-loop blocks (median)")
+    parser.add_argument(
+        "--single-repeats", type=int, default=5,
+        help="single closed-loop episodes per block (their median is the block's baseline)",
+    )  # fmt: skip
     parser.add_argument(
         "--evaluate-batch", type=int, default=DEFAULT_BATCH,
         help="time biped evaluate (20 x 100 s) unbatched and at this batch; 0 skips it",

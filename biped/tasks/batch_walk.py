@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -31,7 +32,12 @@ from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
 from biped.dynamics.simulator_stack import SimulatorStack
-from biped.tasks.failure import BatchMeanSpeed, Failure, ring_mean_update
+from biped.tasks.failure import (
+    BatchMeanSpeed,
+    Failure,
+    planar_periodic_failed,
+    ring_mean_update,
+)
 from biped.tasks.twrl import CHECK_EVERY_TICKS, Episode, Progress, WalkingTask
 from biped.tasks.validation import validate
 
@@ -149,6 +155,22 @@ class BatchEpisodes:
             if self.lateral_speed is not None
             else (np.zeros((n_slots, 1)), np.zeros(n_slots, dtype=np.int64))
         )
+        planar = not task.spatial
+        self._slot_knots = [single.terrain.knots.ravel()] * n_slots
+        self._planar = PlanarChecks(
+            on=planar,
+            event=self.controllers.event,
+            stepped=np.zeros(n_slots, dtype=np.int64),
+            last_touchdown_s=self._last_touchdown_s,
+            body_contact=self.sim.batch_sensors.body_contact,
+            knots=np.zeros(0),
+            knot_start=np.zeros(n_slots, dtype=np.int64),
+            knot_count=np.zeros(n_slots, dtype=np.int64),
+            hip_q=np.array(check.hip_q if planar else [0, 0], dtype=np.int64),
+            limits=check.periodic_limits if planar else np.zeros(4),
+            period_s=self.period_s,
+        )
+        self._set_knots(0, single.terrain)
 
     # -- a slot's episode ----------------------------------------------------------------------
 
@@ -183,7 +205,18 @@ class BatchEpisodes:
         self._tick[slot] = 0
         self._steps_seen[slot] = 0
         self._last_touchdown_s[slot] = 0.0
+        self._planar.stepped[slot] = 0
+        self._set_knots(slot, conditions.terrain)
         self._active[slot] = True
+
+    def _set_knots(self, slot: int, terrain) -> None:
+        """Slot ``slot`` walks on ``terrain``: its knots into the planar checks' flat array."""
+        self._slot_knots[slot] = terrain.knots.ravel()
+        counts = np.array([k.size // 2 for k in self._slot_knots], dtype=np.int64)
+        starts = np.concatenate([[0], np.cumsum(2 * counts)[:-1]]).astype(np.int64)
+        self._planar.knot_count[:] = counts
+        self._planar.knot_start[:] = starts
+        self._planar = self._planar._replace(knots=np.concatenate(self._slot_knots))
 
     def _end(self, slot: int, walk_s: float, failure: Failure | None) -> tuple[object, Episode]:
         """The slot's episode as :meth:`WalkingTask.run_episode` returns it; the slot empties."""
@@ -271,7 +304,7 @@ class BatchEpisodes:
         events = lockstep_checks(
             active, tick, sensors.q, *self.mean_speed.ring, *self._lateral_ring,
             self.mean_speed.window_s, self._window, self.lateral_speed is not None,
-            CHECK_EVERY_TICKS, self.n_ticks, code, speed, lateral,
+            CHECK_EVERY_TICKS, self.n_ticks, code, speed, lateral, *self._planar,
         )  # fmt: skip
         if not events:
             return
@@ -284,6 +317,14 @@ class BatchEpisodes:
                 failure = self._checks[slot].lateral_speed(lateral[slot])
                 finish(slot, (int(tick[slot]) + 1) * period, failure)
                 continue
+            if c & CHECK_FAILED:  # the kernel found a failure: the check's own Failure
+                t = int(tick[slot]) * period
+                failure = self._checks[slot].periodic(
+                    self.sim.sensors(slot), t, float(self._last_touchdown_s[slot])
+                )
+                if failure is not None:
+                    finish(slot, t, failure)
+                    continue
             if c & CHECK_DUE:
                 t = int(tick[slot]) * period  # (the tick already advanced)
                 steps = self.controllers.controllers[slot].steps
@@ -301,8 +342,8 @@ class BatchEpisodes:
 
 #: :func:`lockstep_checks`' codes: the mean speed (or the lateral one) out of its window (the
 #: tick not advanced); bits of a tick that advanced: the periodic checks are due, the walk is
-#: done.
-SPEED_OUT, LATERAL_OUT, CHECK_DUE, WALKED = 1, 2, 4, 8
+#: done, the periodic checks (run in the kernel) found a failure.
+SPEED_OUT, LATERAL_OUT, CHECK_DUE, WALKED, CHECK_FAILED = 1, 2, 4, 8, 16
 
 
 @numba.njit(cache=True)
@@ -317,6 +358,24 @@ def tick_times(
         if active[i] and tick[i] == change_tick[i]:
             due += 1
     return due
+
+
+class PlanarChecks(NamedTuple):
+    """What :func:`lockstep_checks` needs to run a planar robot's periodic checks itself
+    (passed as separate arguments: Numba types a named tuple argument in about 100 us, a typed
+    list in 4 us; hence the knots flat)."""
+
+    on: bool  # run them (a planar robot); else flag CHECK_DUE for Python's checks
+    event: np.ndarray  # (N,) the controllers' last events (>= 0: a touchdown)
+    stepped: np.ndarray  # (N,) 1 where a touchdown came since the last check
+    last_touchdown_s: np.ndarray  # (N,) the walk's time at the check that saw the last step
+    body_contact: np.ndarray  # (N, 1) the body points on the ground (the sensors')
+    knots: np.ndarray  # every slot's terrain knots, flat: slot r's x then z at knot_start[r]
+    knot_start: np.ndarray  # (N,)
+    knot_count: np.ndarray  # (N,)
+    hip_q: np.ndarray  # the hips' q indices
+    limits: np.ndarray  # FailureCheck.periodic_limits
+    period_s: float
 
 
 @numba.njit(cache=True)
@@ -336,13 +395,30 @@ def lockstep_checks(
     code: np.ndarray,
     speed: np.ndarray,
     lateral_speed: np.ndarray,
+    planar_on: bool,
+    event: np.ndarray,
+    stepped: np.ndarray,
+    last_touchdown_s: np.ndarray,
+    body_contact: np.ndarray,
+    knots: np.ndarray,
+    knot_start: np.ndarray,
+    knot_count: np.ndarray,
+    hip_q: np.ndarray,
+    limits: np.ndarray,
+    period_s: float,
 ) -> int:
     """After a physics period: each active slot's mean speeds updated
     (:func:`~biped.tasks.failure.ring_mean_update`, the hip's x and, when ``lateral``, its y)
     and tested against ``bounds`` (low, high, lateral low, lateral high; open windows); a slot
     whose speeds pass advances its tick and is flagged when its periodic checks are due (its
     tick before advancing a multiple of ``check_every``) or its walk is done. Returns how many
-    slots have a code."""
+    slots have a code.
+
+    With ``planar_on`` (a planar robot) the periodic checks run here
+    (:func:`~biped.tasks.failure.planar_periodic_failed`, the last touchdown time kept as the
+    Python walk keeps it; the arguments after ``planar_on`` are the fields of
+    :class:`PlanarChecks`) and a slot is flagged ``CHECK_FAILED`` only where they find a failure,
+    instead of ``CHECK_DUE`` whenever they are due."""
     events = 0
     for i in range(tick.shape[0]):
         code[i] = 0
@@ -361,8 +437,26 @@ def lockstep_checks(
                 code[i] = LATERAL_OUT
                 events += 1
                 continue
-        c = CHECK_DUE if tick[i] % check_every == 0 else 0
+        due = tick[i] % check_every == 0
         tick[i] += 1
+        c = 0
+        if planar_on:
+            if event[i] >= 0:
+                stepped[i] = 1
+            if due:
+                t = tick[i] * period_s
+                if stepped[i]:
+                    stepped[i] = 0
+                    last_touchdown_s[i] = t
+                k = knot_start[i]
+                n = knot_count[i]
+                if planar_periodic_failed(
+                    body_contact[i, 0], q[i], knots[k : k + n], knots[k + n : k + 2 * n], hip_q,
+                    limits, t, last_touchdown_s[i],
+                ):  # fmt: skip
+                    c = CHECK_FAILED
+        elif due:
+            c = CHECK_DUE
         if tick[i] == n_ticks:
             c |= WALKED
         if c:

@@ -25,7 +25,7 @@ import numba
 import numpy as np
 
 from biped.control.spatial_leg import base_rpy
-from biped.dynamics.terrain import Terrain
+from biped.dynamics.terrain import Terrain, terrain_height_normal
 from biped.robots.robot import Robot
 
 #: The seed's window of the horizontal hip speed (m/s), open at both ends.
@@ -82,6 +82,14 @@ class FailureCheck:
         self.low_mps, self.high_mps = (float(x) for x in speed_window_mps)
         self.max_step_interval_s = float(max_step_interval_s)
 
+    @property
+    def periodic_limits(self) -> np.ndarray:
+        """The ``limits`` of :func:`planar_periodic_failed` (thigh, trunk, minimum hip height,
+        maximum step interval)."""
+        return np.array(
+            [self.thigh_m, self.trunk_m, self.min_hip_height_m, self.max_step_interval_s]
+        )
+
     def speed(self, speed_mps: float) -> Failure | None:
         """The hip speed (its mean over the last ticks, :class:`MeanSpeed`) outside the window."""
         vx = float(speed_mps)
@@ -127,6 +135,43 @@ class FailureCheck:
         if t_s - last_touchdown_s <= self.max_step_interval_s:
             return None
         return Failure("stall", f"no step for {t_s - last_touchdown_s:.2f} s")
+
+
+@numba.njit(cache=True)
+def planar_periodic_failed(
+    body_contact: int,
+    q: np.ndarray,
+    x_knots: np.ndarray,
+    z_knots: np.ndarray,
+    hip_q: np.ndarray,
+    limits: np.ndarray,
+    t_s: float,
+    last_touchdown_s: float,
+) -> bool:
+    """Whether :meth:`FailureCheck.periodic` finds a failure: its arithmetic, compiled, for a
+    batch of walks to test every slot in one call (and ask the Python check for the
+    :class:`Failure` only where one is found). ``limits``: the check's thigh length, trunk
+    length, ``min_hip_height_m`` and ``max_step_interval_s``; ``hip_q``: the hips' q
+    indices; the terrain's knots (:attr:`~biped.dynamics.terrain.Terrain.knots`' rows)."""
+    if body_contact > 0:
+        return True
+    x = q[0]
+    z = q[1]
+    pitch = q[2]
+    thigh_m = limits[0]
+    trunk_m = limits[1]
+    if z - terrain_height_normal(x_knots, z_knots, x)[0] < limits[2]:
+        return True
+    top_x = x + trunk_m * math.sin(pitch)
+    if z + trunk_m * math.cos(pitch) < terrain_height_normal(x_knots, z_knots, top_x)[0] + 0.05:
+        return True
+    for k in range(hip_q.shape[0]):
+        th1 = pitch + q[hip_q[k]]
+        kx = x - thigh_m * math.sin(th1)
+        kz = z - thigh_m * math.cos(th1)
+        if kz < terrain_height_normal(x_knots, z_knots, kx)[0] + 0.02:
+            return True
+    return t_s - last_touchdown_s > limits[3]
 
 
 class MeanSpeed:

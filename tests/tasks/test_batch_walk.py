@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
+from biped.dynamics.terrain import random_slopes
+from biped.robots import make_robot
 from biped.tasks.batch_walk import (
     BatchEpisodes,
     EpisodeJob,
@@ -12,7 +16,7 @@ from biped.tasks.batch_walk import (
     learn_lockstep,
 )
 from biped.tasks.evaluate import episode_generator, evaluate
-from biped.tasks.failure import BatchMeanSpeed, MeanSpeed
+from biped.tasks.failure import BatchMeanSpeed, FailureCheck, MeanSpeed, planar_periodic_failed
 from biped.tasks.twrl import WalkingTask, learn, new_learners, new_progress
 from biped.tasks.twrl_config import TWRLConfig, task_defaults
 
@@ -54,6 +58,33 @@ def test_batched_mean_speeds_are_the_single_ones_bit_for_bit():
             batch.reset(1, float(x[1]), 0.5)
         means = batch.update(x)
         assert means.tolist() == [s.update(float(xi)) for s, xi in zip(singles, x, strict=True)]
+
+
+def test_the_compiled_periodic_check_fails_exactly_where_the_python_one_does():
+    """The batch's planar periodic checks (body contact, posture, stall, compiled) against
+    :meth:`FailureCheck.periodic`, at seeded states around every threshold on rough ground."""
+    robot = make_robot("spring-flamingo")
+    terrain = random_slopes(np.random.default_rng(0), max_angle_rad=0.2)
+    check = FailureCheck(robot, terrain, min_hip_height_m=0.5, max_step_interval_s=2.0)
+    rng = np.random.default_rng(1)
+    q0 = robot.neutral_configuration()
+    failed = 0
+    for _ in range(3000):
+        q = q0.copy()
+        q[0] = rng.uniform(-1.0, 8.0)
+        q[1] = terrain.height_m(q[0]) + rng.uniform(0.3, 1.0)
+        q[2] = rng.uniform(-2.0, 2.0)
+        q[check.hip_q] = rng.uniform(-2.5, 2.5, size=2)
+        body, t_s, last_s = int(rng.random() < 0.05), rng.uniform(0, 10), rng.uniform(0, 10)
+        sensors = SimpleNamespace(q=q, body_contact=np.array([body]))
+        expected = check.periodic(sensors, t_s, last_s) is not None
+        got = planar_periodic_failed(
+            body, q, terrain.x_m, terrain.z_m, np.array(check.hip_q), check.periodic_limits,
+            t_s, last_s,
+        )  # fmt: skip
+        assert got == expected
+        failed += expected
+    assert 300 < failed < 2700  # both outcomes, many times
 
 
 def test_batched_evaluation_on_single_simulators_is_the_unbatched_one_exactly(monkeypatch):
