@@ -38,16 +38,18 @@ def _run(envs, seed, actions) -> tuple[list, dict]:
     return out, infos
 
 
-def test_each_env_is_the_single_env_bit_for_bit_autoresets_included():
-    """Two envs, 14 steps of random swings: observations, rewards, terminations, truncations
-    and infos equal SyncVectorEnv's of single envs to the last bit, through episodes that fail,
-    are truncated and are reset on the next step."""
-    n, steps = 2, 14
-    vector = FootPlacementVectorEnv(n, physics="stack", **TASK)
-    sync = gymnasium.vector.SyncVectorEnv([lambda: FootPlacementEnv(**TASK) for _ in range(n)])
+@pytest.mark.parametrize("robot, steps, seed", [("spring-flamingo", 14, 5), ("m2", 8, 4)])
+def test_each_env_is_the_single_env_bit_for_bit_autoresets_included(robot, steps, seed):
+    """Two envs, a few steps of random swings: observations, rewards, terminations,
+    truncations and infos equal SyncVectorEnv's of single envs to the last bit, through
+    episodes that fail, are truncated (Spring Flamingo) and are reset on the next step."""
+    n = 2
+    task = TASK if robot == "spring-flamingo" else {"robot": robot, "success_walk_s": 2.0}
+    vector = FootPlacementVectorEnv(n, physics="stack", **task)
+    sync = gymnasium.vector.SyncVectorEnv([lambda: FootPlacementEnv(**task) for _ in range(n)])
     actions = _actions(vector.action_space, np.random.default_rng(0), steps)
-    got, got_info = _run(vector, 5, actions)
-    want, want_info = _run(sync, 5, actions)
+    got, got_info = _run(vector, seed, actions)
+    want, want_info = _run(sync, seed, actions)
     for mine, theirs in zip(got, want, strict=True):
         assert all(np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True))
     for key in got_info:
@@ -55,7 +57,9 @@ def test_each_env_is_the_single_env_bit_for_bit_autoresets_included():
             assert (a is None and b is None) or np.array_equal(a, b), key
     terminated = np.array([s[2] for s in got[1:]])
     truncated = np.array([s[3] for s in got[1:]])
-    assert terminated.any() and truncated.any()  # both kinds of end, and their autoresets
+    assert terminated.any() or truncated.any()  # episodes ended, and were reset
+    if robot == "spring-flamingo":
+        assert terminated.any() and truncated.any()  # both kinds of end
 
 
 @pytest.mark.parametrize("robot", ["spring-flamingo", "m2"])
