@@ -41,6 +41,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from biped.control.batch_turkey import BatchTurkeyWalking
+from biped.control.placement import SwingParameters
 from biped.control.turkey import TurkeyWalking
 from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
@@ -48,6 +49,7 @@ from biped.dynamics.simulator_stack import SimulatorStack
 from biped.tasks.batch_walk import PHYSICS, SlotPushes, slot_reason
 from biped.tasks.failure import Failure, MeanSpeed
 from biped.tasks.gym_env import AgentPlacement, AgentPlacement3D, FootPlacementEnv
+from biped.tasks.starts import Start
 from biped.tasks.twrl import CHECK_EVERY_TICKS
 from biped.tasks.twrl_config import TWRLConfig
 from biped.validation import check_whole_number
@@ -69,7 +71,7 @@ class _Walk:
         self.controller_3d = controller_3d
         self.controller: TurkeyWalking | TurkeyWalking3D | None = None
         self.policy: AgentPlacement | AgentPlacement3D | None = None
-        self.start = None
+        self.start: Start | None = None
         self.tick = 0
         self.last_touchdown_s = 0.0
         self.steps_before = 0
@@ -268,7 +270,7 @@ class FootPlacementVectorEnv(VectorEnv):
         self._autoreset = terminated | truncated
         return self._observations.copy(), rewards, terminated, truncated, infos
 
-    def _place(self, slot: int, swing, outward_m: float) -> None:
+    def _place(self, slot: int, swing: SwingParameters, outward_m: float) -> None:
         """Env ``slot``'s swing, as :meth:`FootPlacementEnv.step` sets it: at its first step
         its controller built (a 3D robot's: its own, given the task's parameters), reset and
         put in the batch; at a later one its next swing set."""
