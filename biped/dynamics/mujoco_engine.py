@@ -67,7 +67,7 @@ from biped.dynamics.mujoco_kernel import (
     soft_stop_forces,
     state_status,
 )
-from biped.dynamics.mujoco_terrain import BOX_PREFIX, add_terrain_geoms, is_flat
+from biped.dynamics.mujoco_terrain import add_terrain_geoms, is_flat, with_contact_pairs
 from biped.dynamics.simulator import (
     DEFAULT_CONTROL_PERIOD_S,
     DEFAULT_DT_S,
@@ -91,7 +91,14 @@ GROUND_MODES = ("mujoco", "ours")
 #: MuJoCo's contact impedance d (constant over depth), see the module docstring.
 CONTACT_IMPEDANCE = 0.001
 #: Ratio of frictional to normal impedance (MuJoCo's ``impratio``), see the module docstring.
-FRICTION_IMPRATIO = 100.0
+FRICTION_IMPRATIO = 1.0e4
+
+
+def friction_damping(dt_s: float, impedance: float = CONTACT_IMPEDANCE) -> float:
+    """The frictional rows' ``solreffriction`` damping (direct form, 1/s before MuJoCo divides
+    it by the impedance) that stops a sliding point in one step: ``B dt = 1`` with
+    ``B = b / d`` (module docstring)."""
+    return impedance / dt_s
 
 
 def mujoco_contact_parameters(
@@ -118,6 +125,28 @@ def mujoco_contact_parameters(
         raise ValueError(f"impedance must be in (0, 1), got {impedance!r}")
     scale = (1.0 - impedance) * inverse_weight
     return contact.normal_stiffness_n_per_m * scale, contact.normal_damping_ns_per_m * scale
+
+
+def set_pair_parameters(m, contact: GroundContact, dt_s: float) -> None:
+    """Set every contact pair of the compiled model ``m`` (a sphere and a ground geom) to our
+    ground: ``condim`` 3, friction ``mu``, constant impedance, the normal's ``solref`` derived for
+    the sphere's body (:func:`mujoco_contact_parameters`) and the frictional rows'
+    ``solreffriction`` (:func:`friction_damping`); module docstring."""
+    d = CONTACT_IMPEDANCE
+    mu = contact.friction_coefficient
+    for p in range(m.npair):
+        # MuJoCo orders a pair's geoms by type (the plane first): the sphere is the one on a body
+        sphere = max(int(m.pair_geom1[p]), int(m.pair_geom2[p]),
+                     key=lambda g: int(m.geom_bodyid[g]))  # fmt: skip
+        inverse_weight = float(m.body_invweight0[m.geom_bodyid[sphere], 0])
+        k, b = mujoco_contact_parameters(contact, inverse_weight, d)
+        m.pair_dim[p] = 3
+        m.pair_friction[p] = (mu, mu, 0.0, 0.0, 0.0)
+        m.pair_solimp[p] = (d, d, 0.001, 0.5, 2.0)
+        m.pair_solref[p] = (-k, -b)
+        m.pair_solreffriction[p] = (-k, -friction_damping(dt_s, d))
+        m.pair_margin[p] = 0.0
+        m.pair_gap[p] = 0.0
 
 
 class MujocoSimulator(StateReadout):
@@ -231,8 +260,10 @@ class MujocoSimulator(StateReadout):
         from biped.robots.export import to_mjcf
 
         mjcf = to_mjcf(robot, self.dt_s, floor=self.ground == "mujoco")
-        if self.ground == "mujoco" and not is_flat(self.terrain):
-            mjcf = add_terrain_geoms(mjcf, self.terrain)
+        if self.ground == "mujoco":
+            if not is_flat(self.terrain):
+                mjcf = add_terrain_geoms(mjcf, self.terrain)
+            mjcf = with_contact_pairs(mjcf, [f"{c.name}_sphere" for c in robot.contact_points])
         m = mujoco.MjModel.from_xml_string(mjcf)
         self.mjcf = mjcf  # what was compiled, before the contact parameters set below
         self.mj_model = m
@@ -281,28 +312,7 @@ class MujocoSimulator(StateReadout):
             # ignore geom_pos: unmark it, so that the plane can be moved.
             m.geom_sameframe[floor] = 0
             m.geom_pos[floor, 2] = float(self.terrain.z_m[0])
-            grounds = [floor]
-        else:  # the boxes are the ground (they replace the plane)
-            grounds = [
-                g for g in range(m.ngeom)
-                if (mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g) or "").startswith(BOX_PREFIX)
-            ]  # fmt: skip
-        d = CONTACT_IMPEDANCE
-        for geom in grounds:
-            m.geom_condim[geom] = 3
-            m.geom_friction[geom] = (self.contact.friction_coefficient, 0.0, 0.0)
-            m.geom_solimp[geom] = (d, d, 0.001, 0.5, 2.0)
-            m.geom_solmix[geom] = 0.0  # the sphere's own parameters rule each contact
-            m.geom_solref[geom] = (-1.0, -1.0)
-        for c in self._feet:
-            g = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
-            inverse_weight = float(m.body_invweight0[m.geom_bodyid[g], 0])
-            k, b = mujoco_contact_parameters(self.contact, inverse_weight, d)
-            m.geom_condim[g] = 3
-            m.geom_friction[g] = (self.contact.friction_coefficient, 0.0, 0.0)
-            m.geom_solimp[g] = (d, d, 0.001, 0.5, 2.0)
-            m.geom_solref[g] = (-k, -b)
-            m.geom_solmix[g] = 1.0
+        set_pair_parameters(m, self.contact, self.dt_s)
 
     # -- the interface ---------------------------------------------------------------------------
 

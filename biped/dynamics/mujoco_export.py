@@ -29,15 +29,17 @@ from biped.dynamics.contact import GroundContact
 from biped.dynamics.mujoco_engine import (
     FRICTION_IMPRATIO,
     MujocoSimulator,
-    mujoco_contact_parameters,
+    set_pair_parameters,
 )
+from biped.dynamics.mujoco_terrain import with_contact_pairs
 from biped.dynamics.simulator import DEFAULT_DT_S
 from biped.dynamics.terrain import Terrain
 from biped.robots.export import MJCF_CONTACT_SPHERE_RADIUS_M
 from biped.robots.robot import Robot
 
-#: The geom attributes copied from the adapter's compiled model onto the colliding geoms.
-_CONTACT_ATTRIBUTES = ("condim", "friction", "solimp", "solref", "solmix")
+#: The pair attributes copied from the compiled model onto the ``<pair>`` elements (MJCF's
+#: ``condim`` is the compiled ``pair_dim``).
+_PAIR_ATTRIBUTES = ("friction", "solimp", "solref", "solreffriction", "margin", "gap")
 
 
 def mjcf_with_ground(
@@ -73,32 +75,37 @@ def mjcf_with_ground(
     option = doc.find("option")
     option.set("cone", "elliptic")
     option.set("impratio", repr(FRICTION_IMPRATIO))
-    for geom in doc.iter("geom"):
-        gid = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, geom.get("name") or "")
-        if gid < 0 or not m.geom_contype[gid]:
-            continue
-        if geom.get("name") == "floor":
-            geom.set("pos", " ".join(repr(float(x)) for x in m.geom_pos[gid]))
-        for name in _CONTACT_ATTRIBUTES:
-            value = np.atleast_1d(getattr(m, f"geom_{name}")[gid])
-            geom.set(name, " ".join(repr(v.item()) for v in value))
-    # Body spheres with the foot spheres' contact law (their solref derived for their own body),
-    # so that a fallen robot rests on the floor.
+    floor = doc.find(".//geom[@name='floor']")
+    if floor is not None:
+        gid = mj.mj_name2id(m, mj.mjtObj.mjOBJ_GEOM, "floor")
+        floor.set("pos", " ".join(repr(float(x)) for x in m.geom_pos[gid]))
+    # Body spheres in contact pairs with the ground as the foot spheres are (each pair's
+    # parameters derived for its sphere's own body), so that a fallen robot rests on the floor.
     first = robot.contact_points[0].name + "_sphere"
     sphere = doc.find(f".//geom[@name='{first}']")
     for point in robot.body_points:
         body = doc.find(f".//body/site[@name='{point.name}']/..")
         if body is None:
             raise ValueError(f"body point {point.name!r} has no site")
-        site = mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, point.name)
-        k, b = mujoco_contact_parameters(
-            sim.contact, float(m.body_invweight0[m.site_bodyid[site], 0])
-        )
         ball = ET.SubElement(body, "geom", dict(sphere.attrib))
         ball.set("name", f"{point.name}_sphere")
         ball.set("pos", " ".join(repr(float(x)) for x in point.local_position_m))
         ball.set("size", repr(MJCF_CONTACT_SPHERE_RADIUS_M))
-        ball.set("solref", f"{-k!r} {-b!r}")
+    names = [f"{point.name}_sphere" for point in robot.body_points]
+    doc = ET.fromstring(with_contact_pairs(ET.tostring(doc, encoding="unicode"), names))
+    compiled = mj.MjModel.from_xml_string(ET.tostring(doc, encoding="unicode"))
+    set_pair_parameters(compiled, sim.contact, dt_s)
+    # The compiler orders the pairs its own way: match them by their geoms' names.
+    geom_name = lambda g: mj.mj_id2name(compiled, mj.mjtObj.mjOBJ_GEOM, int(g))  # noqa: E731
+    index = {
+        frozenset((geom_name(g1), geom_name(g2))): p
+        for p, (g1, g2) in enumerate(zip(compiled.pair_geom1, compiled.pair_geom2))
+    }
+    for pair in doc.iter("pair"):
+        p = index[frozenset((pair.get("geom1"), pair.get("geom2")))]
+        for name in _PAIR_ATTRIBUTES:
+            value = np.atleast_1d(getattr(compiled, f"pair_{name}")[p])
+            pair.set(name, " ".join(repr(v.item()) for v in value))
     qpos, _ = sim._map.to_mujoco(np.asarray(q_stand, dtype=float), np.zeros(robot.nv))
     keyframe = ET.SubElement(doc, "keyframe")
     ET.SubElement(keyframe, "key", name="stand", qpos=" ".join(repr(float(x)) for x in qpos))

@@ -95,3 +95,35 @@ def add_terrain_geoms(mjcf: str, terrain: Terrain) -> str:
             rgba="0.5 0.6 0.5 1",
         )
     return ET.tostring(doc, encoding="unicode")
+
+
+def with_contact_pairs(mjcf: str, spheres: list[str]) -> str:
+    """The MJCF document ``mjcf`` with one explicit contact ``<pair>`` of each named sphere with
+    each ground geom (the plane ``floor`` or the boxes :data:`BOX_PREFIX` i), the spheres taken
+    out of MuJoCo's automatic contacts (``contype`` = ``conaffinity`` = 0).
+
+    Why pairs: only a pair has its own reference for the frictional rows (``solreffriction``),
+    which the engine needs apart from the normal's (``biped.dynamics.mujoco_engine``); the pairs'
+    parameters are set on the compiled model. Left out of the automatic contacts, the spheres
+    touch the ground and nothing else, as our contact points do.
+    """
+    doc = ET.fromstring(mjcf)
+    world = doc.find("worldbody")
+    if world is None:
+        raise ValueError("the MJCF document has no worldbody")
+    grounds = [
+        g.get("name") for g in world.findall("geom")
+        if g.get("name") == "floor" or (g.get("name") or "").startswith(BOX_PREFIX)
+    ]  # fmt: skip
+    contact = doc.find("contact")
+    if contact is None:
+        contact = ET.SubElement(doc, "contact")
+    for name in spheres:
+        geom = doc.find(f".//geom[@name='{name}']")
+        if geom is None:
+            raise ValueError(f"the MJCF document has no geom {name!r}")
+        geom.set("contype", "0")
+        geom.set("conaffinity", "0")
+        for ground in grounds:
+            ET.SubElement(contact, "pair", geom1=name, geom2=ground, condim="3")
+    return ET.tostring(doc, encoding="unicode")

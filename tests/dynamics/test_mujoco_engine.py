@@ -76,19 +76,8 @@ def test_a_stiffer_ground_gives_proportionally_more_force(spring_flamingo):
     assert hard == pytest.approx(2.0 * soft, rel=0.05)
 
 
-#: Measured: the capture point at 0.4 m/s falls at 62.0 s on MuJoCo's contact (ours walks the
-#: 100 s); issue 13 asks for 100 s, so it stays a known failure until the cause is found.
-_FALLS_AT_62_S = pytest.mark.xfail(
-    strict=True, reason="capture point at 0.4 m/s falls at 62.0 s on MuJoCo (issue 13, open)"
-)
 _SLOW_WALKS = [
-    pytest.param(
-        name,
-        speed,
-        100.0,
-        marks=[pytest.mark.slow]
-        + ([_FALLS_AT_62_S] if (name, speed) == ("capture-point", 0.4) else []),
-    )
+    pytest.param(name, speed, 100.0, marks=pytest.mark.slow)
     for name in ("raibert", "capture-point", "double-support")
     for speed in (0.4, 0.7)
 ]

@@ -34,7 +34,8 @@ def test_the_exported_file_rests_on_its_floor(capsys, tmp_path, robot):
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "stand"))
     mujoco.mj_forward(m, d)
-    spheres = [g for g in range(m.ngeom) if m.geom_contype[g] and m.geom_type[g] == 2]
+    spheres = {int(max(g1, g2)) for g1, g2 in zip(m.pair_geom1, m.pair_geom2)}  # the colliding
+    spheres = sorted(spheres)
     names = {f"{c.name}_sphere" for c in make_robot(robot).contact_points}
     feet = [g for g in spheres if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) in names]
     assert len(feet) == len(names)
@@ -62,13 +63,21 @@ def test_the_file_holds_the_engines_contact_parameters(capsys, tmp_path, spring_
     m = mujoco.MjModel.from_xml_path(str(path))
     sim = MujocoSimulator(spring_flamingo)
     assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert m.opt.impratio == sim.mj_model.opt.impratio
+    def pair_of(model, name):  # the pair of the sphere ``name`` with the floor
+        g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+        return g, next(p for p in range(model.npair) if g in model.pair_geom1[p : p + 1]
+                       or g in model.pair_geom2[p : p + 1])  # fmt: skip
+
     for c in spring_flamingo.contact_points:
-        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
+        g, p = pair_of(m, f"{c.name}_sphere")
+        _, p_sim = pair_of(sim.mj_model, f"{c.name}_sphere")
         k, b = mujoco_contact_parameters(GroundContact(), m.body_invweight0[m.geom_bodyid[g], 0])
-        np.testing.assert_allclose(m.geom_solref[g], (-k, -b), rtol=1e-12)
-        g_sim = mujoco.mj_name2id(sim.mj_model, mujoco.mjtObj.mjOBJ_GEOM, f"{c.name}_sphere")
-        np.testing.assert_array_equal(m.geom_solref[g], sim.mj_model.geom_solref[g_sim])
-        assert m.geom_friction[g, 0] == GroundContact().friction_coefficient
+        np.testing.assert_allclose(m.pair_solref[p], (-k, -b), rtol=1e-12)
+        np.testing.assert_array_equal(m.pair_solref[p], sim.mj_model.pair_solref[p_sim])
+        np.testing.assert_array_equal(m.pair_solreffriction[p], sim.mj_model.pair_solreffriction[p_sim])
+        assert m.pair_friction[p, 0] == GroundContact().friction_coefficient
+        assert m.geom_contype[g] == 0  # the sphere touches the floor through its pair alone
     with pytest.raises(SystemExit):
         main(["export", "spring-flamingo", "--format", "urdf", "--floor", "-o", f"{path}.urdf"])
     assert "--floor goes with --format mjcf" in capsys.readouterr().err
