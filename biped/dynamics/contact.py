@@ -7,12 +7,20 @@ Tangential: a spring-damper that pulls the point towards its anchor, the place w
 down: ``f_t = -k_t (p - a)_t - b_t v_t``. When ``|f_t| > mu f_n`` the point slips: the force is
 scaled back onto the friction cone and the anchor is dragged so that the spring alone would give
 that force. When the point leaves the ground, its anchor is forgotten.
+
+Damping ratio: ``zeta = b / (2 sqrt(k m))`` against the mass ``m`` each point carries, the ratio
+of a body of mass ``n m`` bouncing on ``n`` points (each with k and b in parallel, the mode
+``n k`` on ``n m``). For a robot, ``m`` is the foot's: the mass of the body that holds one
+foot's contact points, over their number (:func:`foot_mass_per_point_kg`; Spring Flamingo
+0.3466 kg over 2 points, M2 0.415 kg over 4): the mode that rings on an underdamped ground is a
+foot bouncing on its points. The default ground (150 N s/m) is 1.04 for Spring Flamingo's foot
+and 1.35 for M2's; the whole robot bouncing on its four points is 0.23 (Spring Flamingo).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numba
 import numpy as np
@@ -53,6 +61,28 @@ class GroundContact:
     def __post_init__(self) -> None:
         check_non_negative_fields(self, positive=("normal_stiffness_n_per_m", "max_penetration_m"))
 
+    def damping_ratio(self, mass_per_point_kg: float) -> float:
+        """The normal law's damping ratio ``b_n / (2 sqrt(k_n m))`` against the mass each
+        point carries (kg; module docstring)."""
+        _check_mass(mass_per_point_kg)
+        return self.normal_damping_ns_per_m / (
+            2.0 * math.sqrt(self.normal_stiffness_n_per_m * mass_per_point_kg)
+        )
+
+    def with_damping_ratio(self, damping_ratio: float, mass_per_point_kg: float) -> GroundContact:
+        """This ground with both dampers set to ``damping_ratio`` against ``mass_per_point_kg``
+        (kg): ``b_n = 2 zeta sqrt(k_n m)``, ``b_t = 2 zeta sqrt(k_t m)``."""
+        _check_mass(mass_per_point_kg)
+        if not (isinstance(damping_ratio, (int, float)) and 0.0 <= damping_ratio <= 100.0):
+            raise ValueError(f"damping_ratio must be a number in [0, 100], got {damping_ratio!r}")
+        return replace(
+            self,
+            normal_damping_ns_per_m=2.0 * damping_ratio
+            * math.sqrt(self.normal_stiffness_n_per_m * mass_per_point_kg),
+            tangential_damping_ns_per_m=2.0 * damping_ratio
+            * math.sqrt(self.tangential_stiffness_n_per_m * mass_per_point_kg),
+        )  # fmt: skip
+
     def as_array(self) -> np.ndarray:
         """(k_n, b_n, k_t, b_t, mu, max_penetration), the layout :func:`contact_force` takes."""
         return np.array(
@@ -65,6 +95,20 @@ class GroundContact:
                 self.max_penetration_m,
             ]
         )
+
+
+def _check_mass(mass_kg: float) -> None:
+    if not (isinstance(mass_kg, (int, float)) and math.isfinite(mass_kg) and mass_kg > 0.0):
+        raise ValueError(f"mass_per_point_kg must be a positive finite number, got {mass_kg!r}")
+
+
+def foot_mass_per_point_kg(robot) -> float:
+    """The mass each of a foot's contact points carries for :meth:`GroundContact.damping_ratio`:
+    the mass of the body that holds the first contact point over the number of points on it
+    (kg; Spring Flamingo 0.1733, M2 0.1037)."""
+    first = robot.contact_points[0]
+    n_points = sum(1 for c in robot.contact_points if c.joint_id == first.joint_id)
+    return float(robot.model.inertias[first.joint_id].mass) / n_points
 
 
 @numba.njit(cache=True)

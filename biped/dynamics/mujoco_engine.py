@@ -12,8 +12,9 @@ Two ground modes (``ground=``):
 ``"mujoco"``
     MuJoCo's own contact: a plane at the ground height on flat terrain, one box per segment on
     any other (slopes, random slopes, stairs; :mod:`biped.dynamics.mujoco_terrain`), and the
-    exporter's 5 mm spheres at the contact points, elliptic friction cone, ``condim`` 3, contact
-    parameters derived from :class:`~biped.dynamics.contact.GroundContact` (below).
+    exporter's 5 mm spheres at the contact points, each in an explicit contact pair with each
+    ground geom, elliptic friction cone, ``condim`` 3, contact parameters derived from
+    :class:`~biped.dynamics.contact.GroundContact` (below).
 ``"ours"``
     MuJoCo's contact disabled; our ground law (:func:`~biped.dynamics.contact.contact_force`,
     anchors, slip and all, any terrain) evaluated at MuJoCo's site positions and velocities and
@@ -46,11 +47,22 @@ plus a term ``d / (1 - d) m_eff a0`` of relative size about ``d``. Equating with
 
 ``tests/dynamics/test_mujoco_engine.py`` checks the standing forces against ours.
 
-Friction: MuJoCo's frictional dimensions have no spring (``a_ref = -b v_t``), so there is no
-anchor; ``impratio`` makes them stiffer than the normal by that ratio, so a foot under a
-tangential force ``F`` inside the cone creeps at ``F / (impratio b_n)``; with ``impratio = 100``
-and ``b_n = 150`` N s/m, 50 N gives 3 mm/s, where ours holds still. ``friction`` is ``mu``, the
-cone elliptic, as ours is (a circle |f_t| <= mu f_n).
+Friction: MuJoCo's frictional rows have no spring (``a_ref = -B v_t``), so there is no anchor,
+and their regulariser is the normal's divided by ``impratio``, ``R_f = R / impratio``. With the
+normal's damping on them (``B = b / d``, about 1.6e5 1/s) and ``impratio = 100`` they were
+integrated as an explicit damper with ``B_eff dt = B A / (A + R_f) dt`` of about 7, beyond the
+2 at which explicit damping goes unstable (the same limit as our ground's ``dt b / m < 2``): a
+loaded foot's friction flipped between ``+mu f_n`` and ``-mu f_n`` every physics step (165 N
+from one step to the next on Spring Flamingo's heel), the mean force right but the feet
+jittering, and walks drifted from ours (the capture point at 0.4 m/s fell at 62 s). So the
+frictional rows get their own reference, which only an explicit contact ``<pair>`` carries
+(``solreffriction``; :func:`~biped.dynamics.mujoco_terrain.with_contact_pairs` pairs each
+sphere with each ground geom and takes the spheres out of the automatic contacts): damping
+``B = 1 / dt`` (:func:`friction_damping`), which stops a sliding point in one step, and
+``impratio = 1e4`` (``R_f`` about a tenth of ``A``), so that a foot under a tangential force
+``F`` inside the cone creeps at ``F R_f / B``, about 0.2 mm/s at 50 N (measured), where ours holds
+still on its anchor. ``friction`` is ``mu``, the cone elliptic, as ours is (a circle
+``|f_t| <= mu f_n``).
 """
 
 from __future__ import annotations

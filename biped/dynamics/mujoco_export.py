@@ -4,13 +4,15 @@
 :func:`biped.robots.export.to_mjcf` with ``floor=True`` is the rigid-body twin with a plane and
 contact spheres at MuJoCo's default contact. :func:`mjcf_with_ground` writes into it what
 :class:`~biped.dynamics.mujoco_engine.MujocoSimulator` sets on the compiled model: the elliptic
-cone and ``impratio``, each sphere's ``solref`` derived from our ground
-(:func:`~biped.dynamics.mujoco_engine.mujoco_contact_parameters`), ``solimp``, ``condim`` and the
-friction coefficient on the spheres and the ground (a plane, or the terrain's boxes), so that a
+cone and ``impratio``, and on each contact pair of a sphere with the ground (a plane, or the
+terrain's boxes) the ``solref`` derived from our ground for the sphere's body
+(:func:`~biped.dynamics.mujoco_engine.mujoco_contact_parameters`), the frictional rows'
+``solreffriction``, ``solimp``, ``condim`` and the friction coefficient, so that a
 person opening the file in ``python -m mujoco.viewer`` sees our ground's stiffness, damping and
 friction. It adds what a file alone needs and the adapter does in Python: 5 mm spheres on the
-body points (knees, trunk), so that a robot that falls lies on the floor instead of sinking
-through it, and a keyframe ``stand`` at a given posture (the feet on the floor).
+body points (knees, trunk), paired with the ground as the foot spheres are, so that a robot
+that falls lies on the floor instead of sinking through it, and a keyframe ``stand`` at a given
+posture (the feet on the floor).
 
 What the file cannot hold: the knee soft stops (our spring-damper law; the adapter applies it as
 generalized forces) and a controller. Unpowered, the robot folds up and comes to rest on its
@@ -99,7 +101,7 @@ def mjcf_with_ground(
     geom_name = lambda g: mj.mj_id2name(compiled, mj.mjtObj.mjOBJ_GEOM, int(g))  # noqa: E731
     index = {
         frozenset((geom_name(g1), geom_name(g2))): p
-        for p, (g1, g2) in enumerate(zip(compiled.pair_geom1, compiled.pair_geom2))
+        for p, (g1, g2) in enumerate(zip(compiled.pair_geom1, compiled.pair_geom2, strict=True))
     }
     for pair in doc.iter("pair"):
         p = index[frozenset((pair.get("geom1"), pair.get("geom2")))]

@@ -12,6 +12,7 @@ import pytest
 
 from biped.control.presets import make_controller
 from biped.dynamics import GroundContact, Simulator, slope
+from biped.dynamics.contact import foot_mass_per_point_kg
 from biped.dynamics.engine import PhysicsEngine
 from biped.dynamics.mujoco_engine import MujocoSimulator, make_simulator
 from biped.tasks.conditions import Push
@@ -76,6 +77,33 @@ def test_a_stiffer_ground_gives_proportionally_more_force(spring_flamingo):
     assert hard == pytest.approx(2.0 * soft, rel=0.05)
 
 
+def test_a_loaded_foot_neither_chatters_nor_creeps_on_mujocos_contact(spring_flamingo):
+    """The frictional rows' own damping (``solreffriction``, B dt = 1): a loaded stance foot's
+    friction changes smoothly from one physics step to the next and the foot stays put (creep
+    ``F R_f / B`` of about 0.2 mm/s). With the normal's damping on them (B dt = 7 at impratio
+    100) it flipped between +mu f_n and -mu f_n every step and the walks drifted from ours."""
+    sim = MujocoSimulator(spring_flamingo)
+    controller = make_controller(spring_flamingo, "capture-point", 0.4)
+    controller.reset(0.0)
+    q0, v0 = start_state(spring_flamingo)
+    sensors = sim.reset(q0, v0)
+    fx, fz, x = [], [], []
+    for k in range(300):  # 0.3 s: the left foot carries the robot from the first tick on
+        tau = controller.control(k * sim.control_period_s, sensors.q, sensors.v,
+                                 sensors.point_force_n)  # fmt: skip
+        for _ in range(sim.steps_per_control):
+            sensors = sim.step(tau, n_steps=1)
+            fx.append(sensors.point_force_n[0, 0])  # the left heel
+            fz.append(sensors.point_force_n[0, 2])
+            x.append(sensors.point_position_m[0, 0])
+    fx, fz, x = np.array(fx[100:]), np.array(fz[100:]), np.array(x[100:])  # after the landing
+    assert np.all(fz > 50.0)  # loaded throughout
+    assert np.max(np.abs(np.diff(fx))) < 0.01 * np.min(fz)  # N per 0.5 ms step: no chatter
+    assert np.all(np.abs(fx) < 0.5 * GroundContact().friction_coefficient * fz)  # inside the cone
+    creep_mps = abs(x[-1] - x[0]) / (len(x) * sim.dt_s)
+    assert creep_mps < 1e-3
+
+
 _SLOW_WALKS = [
     pytest.param(name, speed, 100.0, marks=pytest.mark.slow)
     for name in ("raibert", "capture-point", "double-support")
@@ -122,27 +150,27 @@ def test_our_ground_law_on_mujoco_walks_a_slope_like_ours(spring_flamingo):
 
 
 def _underdamped_ground(robot, damping_ratio: float) -> GroundContact:
-    """Our ground with the damping ratio ``damping_ratio`` against the foot's effective mass
-    (MuJoCo's convention for a contact: ``1 / A_hat`` of the foot body, 0.95 kg on Spring
-    Flamingo, where the default 150 N s/m is 0.44): ``b = 2 zeta sqrt(k m)``."""
-    import mujoco
+    """Our ground at ``damping_ratio`` against the foot's mass per contact point (the definition
+    of :meth:`GroundContact.damping_ratio`; 0.1733 kg on Spring Flamingo, where the default
+    150 N s/m is 1.04): 0.2 is b = 28.8 N s/m."""
+    return GroundContact().with_damping_ratio(damping_ratio, foot_mass_per_point_kg(robot))
 
-    sim = MujocoSimulator(robot)
-    m = sim.mj_model
-    geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, robot.contact_points[0].name + "_sphere")
-    mass_kg = 1.0 / m.body_invweight0[m.geom_bodyid[geom], 0]
-    k = GroundContact().normal_stiffness_n_per_m
-    b = 2.0 * damping_ratio * np.sqrt(k * mass_kg)
-    return GroundContact(normal_damping_ns_per_m=b, tangential_damping_ns_per_m=b)
+
+def _walk_on_underdamped_ground(robot, engine, duration_s):
+    sim = make_simulator(engine, robot, contact=_underdamped_ground(robot, 0.2))
+    return walk(robot, make_controller(robot, "raibert", 0.5), duration_s, simulator=sim)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("engine", ["ours", "mujoco"])
 def test_raibert_walks_100_s_on_underdamped_ground(spring_flamingo, engine):
-    """Damping ratio 0.2 (b = 67.6 N s/m): 0.518 m/s on ours, 0.515 on MuJoCo."""
-    contact = _underdamped_ground(spring_flamingo, 0.2)
-    sim = make_simulator(engine, spring_flamingo, contact=contact)
-    result = walk(spring_flamingo, make_controller(spring_flamingo, "raibert", 0.5), 100.0,
-                  simulator=sim)  # fmt: skip
+    """Damping ratio 0.2 (b = 28.8 N s/m): MEASURED_UNDERDAMPED."""
+    result = _walk_on_underdamped_ground(spring_flamingo, engine, 100.0)
     assert not result.fell and result.walked_s == 100.0
     assert abs(result.mean_speed_mps - 0.5) < 0.05
+
+
+def test_raibert_walks_on_underdamped_ground_quick(spring_flamingo):
+    """The slow test's first 10 s on our engine."""
+    result = _walk_on_underdamped_ground(spring_flamingo, "ours", 10.0)
+    assert not result.fell and result.walked_s == 10.0

@@ -34,8 +34,8 @@ def test_the_exported_file_rests_on_its_floor(capsys, tmp_path, robot):
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "stand"))
     mujoco.mj_forward(m, d)
-    spheres = {int(max(g1, g2)) for g1, g2 in zip(m.pair_geom1, m.pair_geom2)}  # the colliding
-    spheres = sorted(spheres)
+    # the colliding spheres: each in its pairs with the floor
+    spheres = sorted({int(max(g1, g2)) for g1, g2 in zip(m.pair_geom1, m.pair_geom2, strict=True)})
     names = {f"{c.name}_sphere" for c in make_robot(robot).contact_points}
     feet = [g for g in spheres if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) in names]
     assert len(feet) == len(names)
@@ -75,7 +75,8 @@ def test_the_file_holds_the_engines_contact_parameters(capsys, tmp_path, spring_
         k, b = mujoco_contact_parameters(GroundContact(), m.body_invweight0[m.geom_bodyid[g], 0])
         np.testing.assert_allclose(m.pair_solref[p], (-k, -b), rtol=1e-12)
         np.testing.assert_array_equal(m.pair_solref[p], sim.mj_model.pair_solref[p_sim])
-        np.testing.assert_array_equal(m.pair_solreffriction[p], sim.mj_model.pair_solreffriction[p_sim])
+        friction = sim.mj_model.pair_solreffriction[p_sim]
+        np.testing.assert_array_equal(m.pair_solreffriction[p], friction)
         assert m.pair_friction[p, 0] == GroundContact().friction_coefficient
         assert m.geom_contype[g] == 0  # the sphere touches the floor through its pair alone
     with pytest.raises(SystemExit):

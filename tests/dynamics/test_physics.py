@@ -206,3 +206,45 @@ def test_a_limp_robot_falls_and_lies_on_its_body_points(spring_flamingo):
     # At rest on the ground, hip far below its standing 0.88 m, and nothing moves.
     assert sim.q[1] < 0.5
     assert np.abs(sim.v).max() < 0.05
+
+
+def test_a_block_bounces_on_its_points_with_the_grounds_damping_ratio():
+    """The damping ratio's definition (``GroundContact.damping_ratio``, against the mass each
+    point carries): a block of mass m on n points, pressed down and released, rings with
+    zeta = b / (2 sqrt(k m / n)); measured by the logarithmic decrement of its vertical bounce,
+    which stays in contact (amplitude 0.06 mm, static depth 0.33 mm)."""
+    spec = BlockSpec(mass_kg=2.0, planar=True)
+    block = build_block(spec)
+    n = len(block.contact_points)
+    contact = GroundContact().with_damping_ratio(0.2, spec.mass_kg / n)
+    assert contact.damping_ratio(spec.mass_kg / n) == pytest.approx(0.2, rel=1e-12)
+    sim = Simulator(block, contact=contact, control_period_s=5e-4)
+    q, v = block.neutral_configuration(), np.zeros(block.nv)
+    z_rest = q[1] - spec.mass_kg * G / (n * contact.normal_stiffness_n_per_m)
+    q[1], v[1] = z_rest, -0.01
+    sim.reset(q, v)
+    z = np.array([sim.step(np.zeros(0)).q[1] - z_rest for _ in range(800)])
+    troughs = [i for i in range(1, len(z) - 1) if z[i] < z[i - 1] and z[i] <= z[i + 1]][:4]
+    amplitude = np.abs(z[troughs])
+    decrement = np.log(amplitude[:-1] / amplitude[1:])
+    zeta = decrement / np.sqrt(4.0 * np.pi**2 + decrement**2)
+    np.testing.assert_allclose(zeta, 0.2, rtol=0.02)  # the integrator's error is about 1 %
+    with pytest.raises(ValueError, match="damping_ratio must be"):
+        contact.with_damping_ratio(-0.1, 1.0)
+    with pytest.raises(ValueError, match="mass_per_point_kg must be"):
+        contact.damping_ratio(0.0)
+
+
+def test_the_default_ground_about_critically_damps_a_foots_bounce(robot):
+    """The foot's mass per point (``foot_mass_per_point_kg``) is the mass of the damping ratio
+    for a robot: the default 150 N s/m is about critical for both feet (Spring Flamingo 1.04,
+    M2 1.34); ratio 0.2, the underdamped ground of issue 13, is 28.8 N s/m on Spring Flamingo."""
+    from biped.dynamics.contact import foot_mass_per_point_kg
+
+    mass_kg = foot_mass_per_point_kg(robot)
+    foot = robot.model.inertias[robot.contact_points[0].joint_id].mass
+    assert mass_kg == pytest.approx(foot / (2 if robot.nq == 9 else 4), rel=1e-12)
+    assert 1.0 < GroundContact().damping_ratio(mass_kg) < 1.4
+    if robot.nq == 9:
+        b = GroundContact().with_damping_ratio(0.2, mass_kg).normal_damping_ns_per_m
+        assert b == pytest.approx(2.0 * 0.2 * np.sqrt(3.0e4 * 0.3466 / 2), rel=1e-12)
