@@ -264,11 +264,6 @@ def _walk(args: argparse.Namespace) -> int:
         raise ValueError("--controller m2-reference is the frontal rule of a 3D robot")
     _terrain_of(args.terrain, args.seed)  # refuses a bad --terrain or --seed before any work
     pushes = _pushes_of(args.push, robot)
-    if args.engine == "mujoco" and args.push_search is not None:
-        raise ValueError(
-            "--engine mujoco walks without --push-search so far; drop --push-search or use "
-            "--engine ours"
-        )
     if args.push_search is not None:
         return _push_search(args, robot)
     _compile_note()
@@ -322,12 +317,14 @@ def _push_search(args: argparse.Namespace, robot: Robot) -> int:
 
     t0 = time.perf_counter()
     searches = [
-        push_search(robot, args.controller, args.speed, d, args.duration, on_trial=progress)
+        push_search(robot, args.controller, args.speed, d, args.duration, on_trial=progress,
+                    engine=args.engine)  # fmt: skip
         for d in directions
     ]
     report = {
         "robot": robot.name,
         "controller": args.controller,
+        "engine": args.engine,
         "desired_speed_mps": float(args.speed),
         "duration_s": float(args.duration),
         "push_at_s": PUSH_AT_S,

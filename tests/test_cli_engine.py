@@ -29,11 +29,9 @@ def test_walk_on_mujoco_reports_its_engine_and_walks_like_ours(capsys):
     assert "mean_speed_last_half_mps" in theirs
 
 
-@pytest.mark.parametrize("argv", [["--push-search", "forward"], ["--engine", "bullet"]])
-def test_walk_on_mujoco_refuses_what_it_cannot_do_yet(capsys, argv):
-    engine = [] if "--engine" in argv else ["--engine", "mujoco"]
+def test_walk_refuses_an_engine_it_does_not_have(capsys):
     with pytest.raises(SystemExit) as info:
-        main(["walk", "spring-flamingo", *engine, *argv])
+        main(["walk", "spring-flamingo", "--engine", "bullet"])
     err = capsys.readouterr().err
     assert info.value.code == 2 and "Traceback" not in err
     assert "--engine" in err

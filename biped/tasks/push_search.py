@@ -23,6 +23,7 @@ import numpy as np
 
 from biped.control.placement import FootPlacementPolicy, SwingParameters, TouchdownState
 from biped.control.presets import make_controller, make_controller_3d
+from biped.dynamics.mujoco_engine import ENGINES, make_simulator
 from biped.learning import QLearner
 from biped.robots.robot import Robot
 from biped.tasks.conditions import MAX_PUSH_NS, Push
@@ -76,6 +77,7 @@ def push_search(
     start_ns: float = START_NS,
     step_ns: float = STEP_NS,
     on_trial: Callable[[dict], None] | None = None,
+    engine: str = "ours",
 ) -> dict:
     """Push harder, ``step_ns`` at a time from ``start_ns``, until the walk falls.
 
@@ -96,6 +98,9 @@ def push_search(
         When the push comes (s), the first impulse and the growth (N s).
     on_trial : callable, optional
         Called with each trial's dict as soon as it is walked (to print it).
+    engine : str
+        The physics of the trials: ``"ours"`` or ``"mujoco"``
+        (:func:`~biped.dynamics.mujoco_engine.make_simulator`).
 
     Returns
     -------
@@ -107,10 +112,15 @@ def push_search(
     """
     (direction,) = directions_of(robot, direction)
     _check_search(duration_s, push_at_s, start_ns, step_ns)
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}; got {engine!r}")
     make = make_controller if robot.planar else make_controller_3d
+    # One simulator for all trials (walk resets it); None walks on a fresh one of ours.
+    simulator = None if engine == "ours" else make_simulator(engine, robot)
 
     def walked(push: Push) -> tuple[bool, float, str]:
-        result = walk(robot, make(robot, controller_name, speed_mps), duration_s, pushes=[push])
+        controller = make(robot, controller_name, speed_mps)
+        result = walk(robot, controller, duration_s, pushes=[push], simulator=simulator)
         return result.fell, result.walked_s, result.fall_reason
 
     return _search(walked, direction, push_at_s, start_ns, step_ns, on_trial)

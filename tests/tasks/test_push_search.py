@@ -124,3 +124,20 @@ def test_a_policys_search_finds_a_push_it_survives_and_one_0_6_n_s_larger_it_doe
         assert (episode.failure is not None) == fell
     with pytest.raises(ValueError, match="direction must be one of"):
         policy_push_search(config, "m2-reference", "up")
+
+
+def test_the_search_runs_on_mujoco(spring_flamingo):
+    """``engine="mujoco"``: the trials walk on MuJoCo (here one: the largest push, 50 N s
+    backward, fells the robot in either engine, within a second of the push)."""
+    pytest.importorskip("mujoco")
+    runs = {
+        engine: push_search(spring_flamingo, "raibert", 0.5, "backward", 6.5, start_ns=50.0,
+                            engine=engine)  # fmt: skip
+        for engine in ("ours", "mujoco")
+    }
+    for out in runs.values():
+        (trial,) = out["trials"]
+        assert trial["fell"] and 5.0 < trial["walked_s"] < 6.0
+        assert out["largest_survived_ns"] is None and out["fell_at_ns"] == 50.0
+    with pytest.raises(ValueError, match="engine must be one of"):
+        push_search(spring_flamingo, "raibert", 0.5, "backward", 6.5, engine="bullet")
