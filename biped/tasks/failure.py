@@ -30,6 +30,8 @@ from biped.robots.robot import Robot
 
 #: The seed's window of the horizontal hip speed (m/s), open at both ends.
 SPEED_WINDOW_MPS = (-0.1, 1.3)
+#: The planes a 3D robot's failure may belong to (:attr:`Failure.plane`); "" is both.
+FAILURE_PLANES = ("", "sagittal", "frontal")
 
 
 @dataclass(frozen=True)
@@ -42,10 +44,16 @@ class Failure:
         One of :data:`~biped.tasks.observation.FAILURE_KINDS`.
     reason : str
         In words, with the numbers.
+    plane : str
+        A 3D robot's plane of the failure (:data:`FAILURE_PLANES`): "sagittal" (the forward
+        speed out of its window, the body pitched past its limit), "frontal" (the lateral
+        speed out of its window, the body rolled past its limit), or "" (both, or neither
+        alone: the hip too low, a body part on the ground, a stall, a planar robot's).
     """
 
     kind: str
     reason: str
+    plane: str = ""
 
 
 class FailureCheck:
@@ -314,13 +322,17 @@ class FailureCheck3D:
         """RMS of the body roll over the posture checks since :meth:`reset_measures` (rad)."""
         return math.sqrt(self.roll_sq / self.n_checks) if self.n_checks else 0.0
 
-    speed = FailureCheck.speed
     body_contact = FailureCheck.body_contact
     stall = FailureCheck.stall
     periodic = FailureCheck.periodic
 
+    def speed(self, speed_mps: float) -> Failure | None:
+        """The mean forward hip speed outside its window: a failure of the sagittal plane."""
+        failure = FailureCheck.speed(self, speed_mps)
+        return None if failure is None else Failure(failure.kind, failure.reason, "sagittal")
+
     def lateral_speed(self, speed_mps: float) -> Failure | None:
-        """The mean lateral hip speed outside its window."""
+        """The mean lateral hip speed outside its window: a failure of the frontal plane."""
         vy = float(speed_mps)
         if self.lateral_low_mps < vy < self.lateral_high_mps:
             return None
@@ -328,6 +340,7 @@ class FailureCheck3D:
             "speed",
             f"mean lateral hip speed {vy:.3f} m/s outside "
             f"({self.lateral_low_mps}, {self.lateral_high_mps})",
+            "frontal",
         )
 
     def posture(self, q: np.ndarray) -> Failure | None:
@@ -338,10 +351,13 @@ class FailureCheck3D:
         roll, pitch, _ = base_rpy(q, 3)
         self.n_checks += 1
         self.roll_sq += roll * roll
-        if abs(roll) > self.max_tilt_rad or abs(pitch) > self.max_tilt_rad:
+        rolled, pitched = abs(roll) > self.max_tilt_rad, abs(pitch) > self.max_tilt_rad
+        if rolled or pitched:
+            plane = "" if rolled and pitched else "frontal" if rolled else "sagittal"
             return Failure(
                 "fall",
                 f"body tipped over (roll {roll:.2f} rad, pitch {pitch:.2f} rad, "
                 f"limit {self.max_tilt_rad} rad)",
+                plane,
             )
         return None

@@ -140,6 +140,13 @@ class LearnedPlacement:
             return reward(None)
         return reward(None, state.step_mean_speed_mps - state.desired_speed_mps, weight)
 
+    def truncate(self) -> None:
+        """The walk ended for a reason that is not this agent's to learn (another plane's
+        failure): the step waiting for its update is dropped, as at the end of a walk that
+        lasted ``success_walk_s``; nothing is updated."""
+        self._previous = None
+        self.learner.end_episode()
+
     def fail(self, kind: str) -> float:
         """The walk failed (``kind`` in FAILURE_KINDS): terminal update; return the reward.
 

@@ -104,6 +104,10 @@ class PlanePlacement:
         An agent whose swing's ``end_left_of_hip_m`` is the lateral end.
     lateral_rule : LateralRule, optional
         A rule for the lateral end instead (not with ``frontal``).
+    blame_by_plane : bool
+        :meth:`fail` tells each plane's part only the failures of its plane and of both
+        (``TWRLConfig.blame_by_plane``); a joint agent (no frontal part, no lateral rule) is
+        told every failure.
     """
 
     def __init__(
@@ -111,12 +115,14 @@ class PlanePlacement:
         sagittal: FootPlacementPolicy,
         frontal: FootPlacementPolicy | None = None,
         lateral_rule: LateralRule | None = None,
+        blame_by_plane: bool = False,
     ) -> None:
         if frontal is not None and lateral_rule is not None:
             raise ValueError("PlanePlacement takes a frontal agent or a lateral rule, not both")
         self.sagittal = sagittal
         self.frontal = frontal
         self.lateral_rule = lateral_rule
+        self.blame_by_plane = bool(blame_by_plane)
         self._held: SwingParameters | None = None
 
     @property
@@ -151,10 +157,25 @@ class PlanePlacement:
         self._held = swing
         return swing
 
-    def fail(self, kind: str) -> float:
-        """The walk failed: every learning part makes its terminal update; the reward."""
+    @property
+    def part_planes(self) -> tuple[str, ...]:
+        """The plane of each of :attr:`parts`: "sagittal", then "frontal"; a joint agent's is
+        "" (both)."""
+        joint = self.frontal is None and self.lateral_rule is None
+        return ("",) if joint else ("sagittal", "frontal")[: len(self.parts)]
+
+    def fail(self, kind: str, plane: str = "") -> float:
+        """The walk failed, of kind ``kind`` in the plane ``plane`` ("" for both: see
+        :attr:`~biped.tasks.failure.Failure.plane`): every learning part makes its terminal
+        update, but with :attr:`blame_by_plane` a part of the other plane only ends its walk
+        (``truncate``); return the reward."""
         reward = 0.0
-        for part in self.parts:
+        for part, own in zip(self.parts, self.part_planes, strict=True):
+            if self.blame_by_plane and plane and own and plane != own:
+                truncate = getattr(part, "truncate", None)
+                if truncate is not None:
+                    truncate()
+                continue
             fail = getattr(part, "fail", None)
             if fail is not None:
                 reward = fail(kind)
@@ -186,9 +207,11 @@ class FollowingPlanePlacement(PlanePlacement):
 def plane_placement(
     learn_planes: str,
     parts: Sequence[FootPlacementPolicy],
+    blame_by_plane: bool = False,
 ) -> PlanePlacement:
     """The placement of ``learn_planes`` from its agents' policies ``parts`` (learning or
-    frozen, in the order of :data:`PLANE_AGENTS`), with the rules it needs."""
+    frozen, in the order of :data:`PLANE_AGENTS`), with the rules it needs; ``blame_by_plane``
+    as :class:`PlanePlacement`'s."""
     names = PLANE_AGENTS.get(learn_planes)
     if names is None:
         raise ValueError(
@@ -196,12 +219,13 @@ def plane_placement(
         )
     if len(parts) != len(names):
         raise ValueError(f"learn_planes {learn_planes!r} has {len(names)} agents, got {len(parts)}")
+    blame = blame_by_plane
     if learn_planes == "sagittal":
-        return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule())
+        return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule(), blame_by_plane=blame)
     if learn_planes == "frontal":
-        return FollowingPlanePlacement(sagittal_rule(), frontal=parts[0])
+        return FollowingPlanePlacement(sagittal_rule(), frontal=parts[0], blame_by_plane=blame)
     if learn_planes == "both":
-        return PlanePlacement(parts[0], frontal=parts[1])
+        return PlanePlacement(parts[0], frontal=parts[1], blame_by_plane=blame)
     return PlanePlacement(parts[0])
 
 

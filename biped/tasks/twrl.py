@@ -591,7 +591,10 @@ class WalkingTask:
         lesson to the learners, the record appended to ``progress`` and returned."""
         failure = episode.failure
         if failure is not None:
-            policy.fail(failure.kind)
+            if self.spatial:
+                policy.fail(failure.kind, failure.plane)
+            else:
+                policy.fail(failure.kind)
         record = TrialRecord(
             trial=progress.trials + 1,
             walk_s=episode.walk_s,
@@ -813,7 +816,7 @@ def plane_policy(
                 learner, actions, rng, visited=first, observe=observe, swing_of=swing_of
             )
         parts.append(part)
-    return plane_placement(config.learn_planes, parts)
+    return plane_placement(config.learn_planes, parts, config.blame_by_plane)
 
 
 @dataclass(frozen=True)

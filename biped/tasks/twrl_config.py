@@ -74,6 +74,7 @@ FIELDS_3D = (
     "lateral_pushes_max_ns",
     "start_sway_mps",
     "random_sway_range_mps",
+    "blame_by_plane",
 )
 
 
@@ -257,6 +258,12 @@ class TWRLConfig:
     random_sway_range_mps : tuple of float
         (low, high) of the random start's uniform lateral speed towards its first stance foot
         (m/s); the random start also draws which foot stands first.
+    blame_by_plane : bool
+        A plane's agent is told, as the -1 of a failure, only the failures of its own plane and
+        those of both (:attr:`~biped.tasks.failure.Failure.plane`); a failure of the other plane
+        ends its walk as a time limit would, without a lesson. False (the class's default, every
+        run before it existed): every agent learns every failure. The 3D task's default is True
+        (:data:`TASK_DEFAULTS_3D`). A joint agent is told every failure either way.
     """
 
     robot: str = "spring-flamingo"
@@ -317,6 +324,7 @@ class TWRLConfig:
     lateral_pushes_max_ns: float = 0.0
     start_sway_mps: float = 0.15
     random_sway_range_mps: tuple[float, float] = (0.0, 0.3)
+    blame_by_plane: bool = False
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -365,10 +373,16 @@ class TWRLConfig:
 #: a failure anywhere (the CMAC's tiles span the state box) sends it back to them; M2's
 #: -0.04..0.20 m every 0.03 m are 9 actions around its band, 5 of them in it (docs/learning.md:
 #: 6 of 10 seeds walked 100 s within 150 trials with the planar range, 9 of 10 with this).
+#: Each agent is told only the failures of its own plane (and of both): told every failure, the
+#: frontal agent of seed 6 learned a narrow stance that walked 60 s by trial 22, then lost it to
+#: the next trials' sagittal failures (walking backwards, pitching over) and never found it
+#: again in 150 trials; the sagittal agent likewise took the blame for 108 lateral failures
+#: (docs/learning.md).
 TASK_DEFAULTS_3D = {
     "learn_planes": "both",
     "lateral_pushes_max_ns": 5.0,
     "end_range_m": (-0.04, 0.20, 0.03),
+    "blame_by_plane": True,
 }
 
 
@@ -410,7 +424,7 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
     if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
         _fail("learn_planes", "must be 'sagittal' for a planar robot", c.learn_planes)
-    for name in ("ankle_control", "random_start", "frontal_roll_state"):
+    for name in ("ankle_control", "random_start", "frontal_roll_state", "blame_by_plane"):
         if not isinstance(getattr(c, name), bool):
             _fail(name, "must be true or false", getattr(c, name))
     if not isinstance(c.robot, str) or not c.robot:

@@ -144,6 +144,60 @@ def test_the_3d_failure_checks(m2):
     assert check.lateral_speed(0.59) is None
     assert check.lateral_speed(-0.61).kind == "speed"
     assert check.speed(1.31).kind == "speed"
+    # Whose failure each is: a roll and the lateral speed the frontal plane's, a pitch and the
+    # forward speed the sagittal plane's, the hip too low both planes'.
+    pitched = start.q.copy()
+    pitched[3:7] = [0.0, math.sin(0.3), 0.0, math.cos(0.3)]
+    assert "pitch 0.60" in check.posture(pitched).reason
+    planes = [check.posture(tipped), check.lateral_speed(-0.61), check.posture(pitched)]
+    planes += [check.speed(1.31), check.posture(low)]
+    assert [f.plane for f in planes] == ["frontal", "frontal", "sagittal", "sagittal", ""]
+
+
+def _weights(learners) -> list[np.ndarray]:
+    return [learner.approximator.weights.copy() for learner in learners]
+
+
+@pytest.mark.parametrize("blame_by_plane", [True, False])
+@pytest.mark.parametrize("plane", ["frontal", "sagittal", ""])
+def test_a_failure_teaches_the_agents_of_its_plane(blame_by_plane, plane):
+    """With ``blame_by_plane`` (M2's default), a failure of one plane lowers the Q of that
+    plane's agent only; the other agent's last step is dropped, as at the end of a walk that
+    succeeded. A failure of both planes, or any failure without it, teaches both."""
+    config = task_defaults("m2").replace(blame_by_plane=blame_by_plane)
+    assert task_defaults("m2").blame_by_plane and not TWRLConfig().blame_by_plane
+    learners = new_learners(config)
+    policy = plane_policy(config, learners, np.random.default_rng(0))
+    policy.reset()
+    policy.start_trial(_touchdown(1.0, -0.15, -0.092))
+    policy.choose(_touchdown(1.0, -0.15, -0.092))
+    policy.choose(_touchdown(-1.0, -0.2, -0.1))  # a step landed: reward 0 for both agents
+    before = _weights(learners)
+    assert policy.fail("speed", plane) == -1.0
+    after = _weights(learners)
+    taught = [not np.array_equal(b, a) for b, a in zip(before, after, strict=True)]
+    if blame_by_plane and plane:
+        assert taught == [plane == "sagittal", plane == "frontal"]
+    else:
+        assert taught == [True, True]
+    assert all((a <= 0.0).all() for a in after)
+    # The dropped step is gone: a second failure teaches nobody.
+    policy.fail("speed", "")
+    assert all(np.array_equal(a, b) for a, b in zip(after, _weights(learners), strict=True))
+
+
+def test_a_joint_agent_learns_every_failure():
+    config = task_defaults("m2").replace(learn_planes="joint")
+    learners = new_learners(config)
+    policy = plane_policy(config, learners, np.random.default_rng(0))
+    assert policy.part_planes == ("",)
+    policy.reset()
+    policy.start_trial(_touchdown(1.0, -0.15, -0.092))
+    policy.choose(_touchdown(1.0, -0.15, -0.092))
+    policy.choose(_touchdown(-1.0, -0.2, -0.1))
+    before = _weights(learners)
+    policy.fail("speed", "frontal")
+    assert not np.array_equal(before[0], learners[0].approximator.weights)
 
 
 def test_the_3d_start_moves_towards_its_first_stance_foot(m2):
@@ -203,19 +257,12 @@ def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
     assert result.walked_s == 0.5 and result.steps >= 1
 
 
-#: Measured (docs/results.md, study m2-planes): seeds 0 to 9 walked 100 s at trials 21, 9, 4,
-#: 67, 29, 28, -, 3, 39, 37 (-: not within 150); the median (28.5) meets issue 10's bar, seed 6
-#: does not (every seed within 150), so the protocol stays a known failure until it does.
-_BAR_NOT_MET = pytest.mark.xfail(
-    strict=True, reason="M2, both planes: seed 6 does not walk 100 s in 150 trials (issue 10)"
-)
-
-
 @pytest.mark.slow
-@_BAR_NOT_MET
 def test_m2_learns_both_planes_over_ten_seeds_within_the_issues_bar():
     """Issue 10: two agents from zero knowledge walk 100 s through the sideways pushes in a
-    median of at most 50 trials over 10 seeds, every seed within 150."""
+    median of at most 50 trials over 10 seeds, every seed within 150 (measured, each agent
+    told only its plane's failures: 22, 37, 32, 66, 18, 39, 118, 13, 27, 24; told every
+    failure, seed 6 did not learn within 150; docs/learning.md, study m2-planes)."""
     config = task_defaults("m2").replace(max_trials=150)
     task = WalkingTask(config)
     trials = []
