@@ -234,6 +234,18 @@ class BatchTurkeyWalking:
         self._paused[slot] = False
         self.refresh(slot)
 
+    def planar_tick_arguments(self) -> tuple:
+        """What :func:`planar_batch_tick` takes after the sensors, up to ``grounds``: for a
+        compiled caller that ticks a planar batch itself (then calls
+        :meth:`TurkeyWalking.after_kernel_touchdown` for the slots whose :attr:`event` is a
+        leg, as :meth:`control` does); preceded by the slots' activity."""
+        if not self.planar:
+            raise ValueError(f"{self.robot.name} is not planar: its tick is spatial_batch_tick")
+        return (
+            self._active, self._fp, self._ip, self._st, self._ist, self.tau_nm, self._out,
+            self.event, self._grounds,
+        )  # fmt: skip
+
     def control(
         self, t_s: np.ndarray, q: np.ndarray, v: np.ndarray, point_force_n: np.ndarray
     ) -> np.ndarray:

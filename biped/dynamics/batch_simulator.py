@@ -627,6 +627,26 @@ class BatchSimulator:
             )
         return np.ascontiguousarray(tau)
 
+    def period_arguments(self) -> tuple | None:
+        """What :func:`~biped.dynamics.batch_kernel.batch_period` takes after the command:
+        the steps per control period and the batch's arrays, for a compiled caller that runs a
+        control period itself (then :meth:`raise_divergences` if it reports a divergence); valid
+        until the next :meth:`reset` (a wider terrain widens an array). None unless the batch
+        runs that kernel (``aba="numba"`` on one thread)."""
+        if self._period is None or self.threads != 1:
+            return None
+        x, flags, fp, ip = self._kernel_arrays
+        return (
+            self.steps_per_control, x, flags, fp, ip, self._ddq, self._live, self._status,
+            self._steps, *self._ext_args, *self._tree_args,
+        )  # fmt: skip
+
+    def raise_divergences(self) -> None:
+        """Raise :class:`BatchSimulationDiverged` for the robots a period run by a caller of
+        :meth:`period_arguments` reported diverged, as :meth:`step` would have."""
+        if np.any(self._status > 0):
+            self._raise_new_divergences()
+
     def _raise_new_divergences(self) -> None:
         """Raise for the slots that diverged since the last check (``status > 0``), marking
         them reported (``status < 0``) so that the next check does not raise for them again."""

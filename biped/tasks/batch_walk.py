@@ -20,6 +20,7 @@ the single ``pin.aba`` to about 1e-13, which a walk's contacts may amplify).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -27,9 +28,10 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from biped.control.batch_turkey import BatchTurkeyWalking
+from biped.control.batch_turkey import BatchTurkeyWalking, planar_batch_tick
 from biped.control.placement import FootPlacementPolicy
 from biped.control.turkey3d import TurkeyWalking3D
+from biped.dynamics.batch_kernel import batch_period
 from biped.dynamics.simulator import SimulationDiverged
 from biped.dynamics.simulator_stack import SimulatorStack
 from biped.tasks.failure import (
@@ -171,6 +173,14 @@ class BatchEpisodes:
             period_s=self.period_s,
         )
         self._set_knots(0, single.terrain)
+        # A planar robot on the batch simulator ticks in one compiled call
+        # (planar_lockstep_tick); its arguments are gathered anew after each reset.
+        self._fused = planar and physics == "batch" and self.sim.period_arguments() is not None
+        self._fused_args: tuple | None = None
+        self._fused_entry = None
+        nq, nv = robot.model.nq, robot.model.nv
+        self._seen = np.zeros((n_slots, nq)), np.zeros((n_slots, nv))
+        self._counts = np.zeros(3, dtype=np.int64)
 
     # -- a slot's episode ----------------------------------------------------------------------
 
@@ -207,6 +217,7 @@ class BatchEpisodes:
         self._last_touchdown_s[slot] = 0.0
         self._planar.stepped[slot] = 0
         self._set_knots(slot, conditions.terrain)
+        self._fused_args = None
         self._active[slot] = True
 
     def _set_knots(self, slot: int, terrain) -> None:
@@ -283,31 +294,99 @@ class BatchEpisodes:
 
     def _tick_all(self, finish: Callable[[int, float, Failure | None], None]) -> None:
         """One control tick of every active slot (:meth:`WalkingTask._walk`'s body)."""
+        if self._fused:
+            self._tick_fused(finish)
+            return
         period, active, tick, t_s = self.period_s, self._active, self._tick, self._t_s
         if tick_times(active, tick, self._change_tick, period, t_s):
-            for slot in np.flatnonzero(active & (tick == self._change_tick)).tolist():
-                self.controllers.controllers[slot].set_desired_speed(float(self._change_mps[slot]))
-                changes = self._changes[slot]
-                self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
+            self._set_speed_commands()
         sensors = self.sim.batch_sensors
         tau = self.controllers.control(t_s, sensors.q, sensors.v, sensors.point_force_n)
         try:
-            sensors = self.sim.step(tau)
+            self.sim.step(tau)
         except SimulationDiverged as exc:
-            errors = getattr(exc, "errors", {})
-            for slot in exc.slots:
-                reason = errors[slot].reason if slot in errors else slot_reason(exc, slot)
-                t = (int(tick[slot]) + 1) * period
-                finish(slot, t, Failure("fall", f"simulation diverged: {reason}"))
-            sensors = self.sim.batch_sensors
-        code, speed, lateral = self._code, self._speed, self._lateral
-        events = lockstep_checks(
-            active, tick, sensors.q, *self.mean_speed.ring, *self._lateral_ring,
-            self.mean_speed.window_s, self._window, self.lateral_speed is not None,
-            CHECK_EVERY_TICKS, self.n_ticks, code, speed, lateral, *self._planar,
+            self._diverged(exc, finish)
+        self._after_checks(self._checks_now(), finish)
+
+    def _tick_fused(self, finish: Callable[[int, float, Failure | None], None]) -> None:
+        """:meth:`_tick_all` in one compiled call (:func:`planar_lockstep_tick`), Python only
+        where the tick needs it: speed commands, the placement policy at touchdowns, the
+        episodes that end."""
+        args = self._fused_args
+        if args is None:
+            args = self._fused_args = self._fused_arguments()
+        entry = self._fused_entry
+        if entry is None:
+            # The compiled function itself: no matching of the 60 arguments' types each tick.
+            signature = tuple(numba.typeof(a) for a in (False, *args))
+            entry = self._fused_entry = planar_lockstep_tick.compile(signature)
+        outcome = entry(False, *args)
+        if outcome == SPEED_DUE:
+            self._set_speed_commands()
+            outcome = entry(True, *args)
+        if self._counts[0]:
+            t_s, controllers, q, v = self._t_s, self.controllers.controllers, *self._seen
+            for i in np.flatnonzero(self.controllers.event >= 0).tolist():
+                controllers[i].after_kernel_touchdown(float(t_s[i]), q[i], v[i])
+        if outcome == BAD_TORQUE:
+            # The simulator's step refuses the command with its own ValueError (naming the row).
+            self.sim.step(self.controllers.tau_nm)
+            self._after_checks(self._checks_now(), finish)
+            return
+        if outcome == DIVERGED:
+            try:
+                self.sim.raise_divergences()
+            except SimulationDiverged as exc:
+                self._diverged(exc, finish)
+            self._after_checks(self._checks_now(), finish)
+            return
+        self._after_checks(int(self._counts[2]), finish)
+
+    def _fused_arguments(self) -> tuple:
+        """:func:`planar_lockstep_tick`'s arguments after ``skip_due``."""
+        sensors = self.sim.batch_sensors
+        active, *controls = self.controllers.planar_tick_arguments()
+        return (
+            self._active, self._tick, self._change_tick, self.period_s, self._t_s, active,
+            sensors.q, sensors.v, sensors.point_force_n, *controls, *self._seen,
+            *self.sim.period_arguments(), *self._check_arguments(), self._counts,
         )  # fmt: skip
+
+    def _check_arguments(self) -> tuple:
+        """:func:`lockstep_checks`' arguments after ``active, tick, q``."""
+        return (
+            *self.mean_speed.ring, *self._lateral_ring, self.mean_speed.window_s, self._window,
+            self.lateral_speed is not None, CHECK_EVERY_TICKS, self.n_ticks, self._code,
+            self._speed, self._lateral, *self._planar,
+        )  # fmt: skip
+
+    def _checks_now(self) -> int:
+        """:func:`lockstep_checks` of this tick; how many slots have a code."""
+        q = self.sim.batch_sensors.q
+        return lockstep_checks(self._active, self._tick, q, *self._check_arguments())
+
+    def _set_speed_commands(self) -> None:
+        """The speed commands due this tick, each slot's controller told its own."""
+        active, tick = self._active, self._tick
+        for slot in np.flatnonzero(active & (tick == self._change_tick)).tolist():
+            self.controllers.controllers[slot].set_desired_speed(float(self._change_mps[slot]))
+            changes = self._changes[slot]
+            self._change_tick[slot], self._change_mps[slot] = next(changes, (-1, 0.0))
+
+    def _diverged(self, exc: SimulationDiverged, finish) -> None:
+        """The slots of a divergence end their episodes: a fall."""
+        errors = getattr(exc, "errors", {})
+        for slot in exc.slots:
+            reason = errors[slot].reason if slot in errors else slot_reason(exc, slot)
+            t = (int(self._tick[slot]) + 1) * self.period_s
+            finish(slot, t, Failure("fall", f"simulation diverged: {reason}"))
+
+    def _after_checks(self, events: int, finish) -> None:
+        """The episodes the tick's checks (``events`` slots with a code) end."""
         if not events:
             return
+        period, tick = self.period_s, self._tick
+        code, speed, lateral = self._code, self._speed, self._lateral
         for slot in np.flatnonzero(code).tolist():
             c = int(code[slot])
             if c == SPEED_OUT:
@@ -463,6 +542,118 @@ def lockstep_checks(
             code[i] = c
             events += 1
     return events
+
+
+#: :func:`planar_lockstep_tick`'s outcomes: the tick done; a speed command due (nothing done,
+#: Python sets the commands and calls again); a torque not finite (no physics done); a robot
+#: diverged (the physics done, the checks not).
+TICK_DONE, SPEED_DUE, BAD_TORQUE, DIVERGED = 0, 1, 2, 3
+
+
+@numba.njit(cache=True)
+def planar_lockstep_tick(
+    skip_due: bool,
+    active: np.ndarray,
+    tick: np.ndarray,
+    change_tick: np.ndarray,
+    period_s: float,
+    t_s: np.ndarray,
+    control_active: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    point_force_n: np.ndarray,
+    cfp: np.ndarray,
+    cip: np.ndarray,
+    cst: np.ndarray,
+    cist: np.ndarray,
+    tau: np.ndarray,
+    out: np.ndarray,
+    event: np.ndarray,
+    grounds,
+    q_seen: np.ndarray,
+    v_seen: np.ndarray,
+    n_steps: int,
+    x: np.ndarray,
+    flags: np.ndarray,
+    fp: np.ndarray,
+    ip: np.ndarray,
+    ddq: np.ndarray,
+    live: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+    ext_ints: np.ndarray,
+    ext_floats: np.ndarray,
+    ext_count: np.ndarray,
+    joints: np.ndarray,
+    placements: np.ndarray,
+    dyn: np.ndarray,
+    scratch: np.ndarray,
+    ring_x: np.ndarray,
+    index_x: np.ndarray,
+    ring_y: np.ndarray,
+    index_y: np.ndarray,
+    window_s: float,
+    bounds: np.ndarray,
+    lateral: bool,
+    check_every: int,
+    n_ticks: int,
+    code: np.ndarray,
+    speed: np.ndarray,
+    lateral_speed: np.ndarray,
+    planar_on: bool,
+    check_event: np.ndarray,
+    stepped: np.ndarray,
+    last_touchdown_s: np.ndarray,
+    body_contact: np.ndarray,
+    knots: np.ndarray,
+    knot_start: np.ndarray,
+    knot_count: np.ndarray,
+    hip_q: np.ndarray,
+    limits: np.ndarray,
+    check_period_s: float,
+    counts: np.ndarray,
+) -> int:
+    """A whole lockstep tick of planar robots on a batch simulator, in one call: the slots'
+    times (:func:`tick_times`), Turkey Walking of every slot
+    (:func:`~biped.control.batch_turkey.planar_batch_tick`; the sensors' q and v of the slots
+    that landed kept in ``q_seen``, ``v_seen`` for the placement policy, which Python asks
+    afterwards: its decision is for the next swing, so it may come after the physics), the
+    control period's physics (:func:`~biped.dynamics.batch_kernel.batch_period`) and the
+    failure bookkeeping (:func:`lockstep_checks`, its arguments from ``ring_x`` on): the very
+    calls, in the order, of the tick Python strings together,
+    without the Python between them. ``counts`` gets (landed, died, events). Returns
+    :data:`TICK_DONE`, or where it stopped (:data:`SPEED_DUE`, :data:`BAD_TORQUE`,
+    :data:`DIVERGED`)."""
+    if not skip_due and tick_times(active, tick, change_tick, period_s, t_s):
+        return SPEED_DUE
+    landed = planar_batch_tick(
+        t_s, control_active, q, v, point_force_n, cfp, cip, cst, cist, tau, out, event, grounds
+    )
+    counts[0] = landed
+    if landed:
+        for i in range(event.shape[0]):
+            if event[i] >= 0:
+                q_seen[i] = q[i]
+                v_seen[i] = v[i]
+    for i in range(tau.shape[0]):
+        if live[i]:
+            for a in range(tau.shape[1]):
+                if not math.isfinite(tau[i, a]):
+                    return BAD_TORQUE
+    died = batch_period(
+        tau, n_steps, x, flags, fp, ip, ddq, live, status, steps, ext_ints, ext_floats,
+        ext_count, joints, placements, dyn, scratch,
+    )  # fmt: skip
+    counts[1] = died
+    if died:
+        return DIVERGED
+    counts[2] = lockstep_checks(
+        active, tick, q, ring_x, index_x, ring_y, index_y, window_s, bounds, lateral,
+        check_every, n_ticks, code, speed, lateral_speed, planar_on, check_event, stepped,
+        last_touchdown_s, body_contact, knots, knot_start, knot_count, hip_q, limits,
+        check_period_s,
+    )  # fmt: skip
+    return TICK_DONE
 
 
 def learn_lockstep(

@@ -133,6 +133,27 @@ def test_a_batch_refuses_what_it_cannot_walk():
         BatchEpisodes(WalkingTask(TWRLConfig()), 0)
 
 
+@pytest.mark.skipif(not batch_physics_available(), reason="no BatchSimulator")
+def test_a_torque_that_is_not_finite_is_refused_as_the_simulator_refuses_it():
+    """The one-call tick checks the torques before the physics, as ``BatchSimulator.step``
+    does, and raises the simulator's own error (a controller whose height gain is NaN)."""
+    from biped.control import turkey_kernel
+    from biped.tasks.evaluate import baseline_policy
+
+    task = WalkingTask(TWRLConfig(success_walk_s=0.5))
+    episodes = BatchEpisodes(task, 2)
+    jobs = iter([EpisodeJob(0, baseline_policy("raibert", task.config), np.random.default_rng(0))])
+
+    def next_job():
+        job = next(jobs, None)
+        if job is None:  # slot 0 is attached: spoil its gain
+            episodes.controllers.controllers[0].kernel_arrays()[0][turkey_kernel.F_KZ] = np.nan
+        return job
+
+    with pytest.raises(ValueError, match="tau_nm must be finite for every active robot; row 0"):
+        episodes.run_source(next_job, lambda key, episode: None)
+
+
 def test_a_batch_returns_each_job_under_its_key():
     task = WalkingTask(TWRLConfig(success_walk_s=0.5))
     jobs = [EpisodeJob(f"e{i}", _fixed(task), episode_generator(0, i)) for i in range(3)]
