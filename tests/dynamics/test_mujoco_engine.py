@@ -10,7 +10,7 @@ ours within what the derivation allows.
 import numpy as np
 import pytest
 
-from biped.control.presets import make_controller
+from biped.control.presets import make_controller, make_controller_3d
 from biped.dynamics import GroundContact, Simulator, slope
 from biped.dynamics.contact import foot_mass_per_point_kg
 from biped.dynamics.engine import PhysicsEngine
@@ -105,19 +105,31 @@ def test_a_loaded_foot_neither_chatters_nor_creeps_on_mujocos_contact(spring_fla
 
 
 _SLOW_WALKS = [
-    pytest.param(name, speed, 100.0, marks=pytest.mark.slow)
-    for name in ("raibert", "capture-point", "double-support")
+    pytest.param(robot, name, speed, 100.0, marks=pytest.mark.slow)
+    for robot, names in (
+        ("spring-flamingo", ("raibert", "capture-point", "double-support")),
+        ("m2", ("capture-point", "raibert", "m2-reference")),
+    )
+    for name in names
     for speed in (0.4, 0.7)
 ]
 
 
-@pytest.mark.parametrize("name, speed, duration_s", [("raibert", 0.4, 20.0), *_SLOW_WALKS])
-def test_presets_walk_on_mujoco_at_our_engines_speed(spring_flamingo, name, speed, duration_s):
+@pytest.mark.parametrize(
+    "robot_name, name, speed, duration_s",
+    [("spring-flamingo", "raibert", 0.4, 20.0), ("m2", "capture-point", 0.4, 3.0), *_SLOW_WALKS],
+)
+def test_presets_walk_on_mujoco_at_our_engines_speed(
+    spring_flamingo, m2, robot_name, name, speed, duration_s
+):
+    """The bar of issue 13: 100 s on MuJoCo's contact within 0.05 m/s of our engine's speed
+    (measured: docs/simulation.md's tables, within 0.003 m/s on Spring Flamingo)."""
+    robot = spring_flamingo if robot_name == "spring-flamingo" else m2
+    make = make_controller if robot.planar else make_controller_3d
     results = {}
     for engine in ("ours", "mujoco"):
-        controller = make_controller(spring_flamingo, name, speed)
-        sim = make_simulator(engine, spring_flamingo)
-        results[engine] = walk(spring_flamingo, controller, duration_s, simulator=sim)
+        sim = make_simulator(engine, robot)
+        results[engine] = walk(robot, make(robot, name, speed), duration_s, simulator=sim)
     assert not results["mujoco"].fell and results["mujoco"].walked_s == duration_s
     for speed in ("mean_speed_mps", "mean_speed_last_half_mps"):
         ours, theirs = getattr(results["ours"], speed), getattr(results["mujoco"], speed)

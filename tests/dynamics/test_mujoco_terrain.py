@@ -89,10 +89,11 @@ def test_a_new_terrain_rebuilds_the_ground(spring_flamingo):
     assert _ray_down(sim, 1.5, 1.0, prefix="floor")[0] == pytest.approx(-0.02, abs=1e-12)
 
 
-# On 3 cm stairs up Raibert falls at 4.5 s on MuJoCo's contact (hip too low), not with our ground
-# law in MuJoCo (ground="ours"): a difference of the contact models at the stairs' edges. 3 cm
-# down is a stumbling walk in both engines (touchdowns of up to 450 N, the speed between 0.3 and
-# 1.2 m/s), where two engines part as two round-offs would; 2 cm down is a regular one.
+# On 3 cm stairs up Raibert falls at 4.5 s on MuJoCo's contact, not with our ground law in MuJoCo
+# (ground="ours"): MuJoCo's 5 mm toe sphere, reaching 5 mm ahead of our point, stubs a riser our
+# point passes (docs/simulation.md). 3 cm down is a stumbling walk in both engines (touchdowns of
+# up to 450 N, the speed between 0.3 and 1.2 m/s), where two engines part as two round-offs
+# would; 2 cm down is a regular one.
 @pytest.mark.parametrize("spec", ["slope:0.05", "stairs:0.02:0.3", "stairs:-0.02:0.3"])
 def test_raibert_walks_onto_a_slope_and_stairs_on_mujoco_at_our_speed(spring_flamingo, spec):
     terrain = parse_terrain_spec(spec).make()
