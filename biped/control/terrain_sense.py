@@ -45,6 +45,9 @@ MAX_KNOWN_SLOPE_RAD = 0.5
 #: How far ahead of the toe the swing's floor looks for a rise (m): the foot starts to lift
 #: before its toe reaches a riser.
 SWING_LOOKAHEAD_M = 0.08
+#: How much further ahead of the hip ``next-step`` puts a swing foot going downhill (m per unit
+#: of the grade's ``-tan``, :func:`downhill_reach_m`): the steps brake what the descent adds.
+DOWNHILL_REACH_M = 0.2
 #: The width over which ``next-step`` smooths the ground under the hip (m, about a step and a
 #: tread; :func:`smooth_ground`).
 GROUND_WINDOW_M = 0.3
@@ -131,6 +134,34 @@ def sole_chord(
     h_heel = terrain_height_normal(xk, zk, ankle_x_m - heel_behind_ankle_m)[0]
     h_toe = terrain_height_normal(xk, zk, ankle_x_m + toe_ahead_of_ankle_m)[0]
     return h_heel + (h_toe - h_heel) * heel_behind_ankle_m / run, math.atan2(h_toe - h_heel, run)
+
+
+@numba.njit(cache=True)
+def downhill_reach_m(grade_rad: float) -> float:
+    """How much further ahead of the hip a swing foot lands on a grade (rad, negative
+    downhill) than Turkey Walking's placement asks (m): :data:`DOWNHILL_REACH_M` times
+    ``-tan(grade_rad)`` downhill, 0 level and uphill. Each step down turns height into speed;
+    a foot further ahead brakes it on the step, where the stance ankle alone cannot (its torque
+    is bounded by the sole)."""
+    down = -math.tan(grade_rad)
+    return 0.2 * down if down > 0.0 else 0.0  # DOWNHILL_REACH_M
+
+
+@numba.njit(cache=True)
+def landing_end_m(
+    landing_height_m: float,
+    ankle_above_sole_m: float,
+    end_below_sole_m: float,
+    hip_height_at_end_m: float,
+) -> float:
+    """Where the swing's ankle trajectory ends above the hip (m, negative), given in the world:
+    the ankle its height above the sole over the ground it lands on (``landing_height_m``,
+    the sole's line there, :func:`sole_chord`), ``end_below_sole_m`` lower so that the foot
+    reaches for it, below the hip's height ``hip_height_at_end_m`` (world, m) as the swing
+    ends. Unlike the blind end (the set point's height below the hip), it does not lean on the
+    hip being where the height spring wants it: a hip still high above a lower tread, or low
+    before a higher one, does not leave the foot in the air or push it into the riser."""
+    return landing_height_m + ankle_above_sole_m - end_below_sole_m - hip_height_at_end_m
 
 
 @numba.njit(cache=True)
@@ -236,7 +267,9 @@ python = SimpleNamespace(
     known_slope_rad=known_slope_rad.py_func,
     hip_above_ground_m=hip_above_ground_m.py_func,
     ground_mean_m=ground_mean_m.py_func,
+    downhill_reach_m=downhill_reach_m.py_func,
     ground_view=ground_view.py_func,
+    landing_end_m=landing_end_m.py_func,
     smooth_ground=smooth_ground.py_func,
     slope_crouch_m=slope_crouch_m.py_func,
     sole_chord=sole_chord.py_func,
@@ -250,6 +283,9 @@ __all__ = [
     "GROUND_WINDOW_M",
     "SWING_LOOKAHEAD_M",
     "TERRAIN_KNOWLEDGE",
+    "DOWNHILL_REACH_M",
+    "downhill_reach_m",
+    "landing_end_m",
     "ground_knots",
     "hip_above_ground_m",
     "knowledge_code",

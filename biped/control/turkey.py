@@ -749,15 +749,17 @@ class TurkeyWalking(TurkeyWalkingCore):
             foot = tick.geo[1 - leg].grade_rad
             z_end += sense.slope_rise_m(foot, end_x) + tick.geo[1 - leg].crouch_m
         elif self._know == 2:
-            # Where the foot will land (the hip carried on at its speed to the swing's end):
-            # the swing ends on the sole's line there, as far above or below the ground under
-            # the hip (smoothed over a step) as that line is.
+            # Where the foot will land (the hip carried on at its speed to the swing's end,
+            # the foot further ahead downhill): the swing ends on the sole's line there, in
+            # the world, below the hip's height then.
             left_s = sp.swing_time_s - t
-            hip_end = tick.x_m + tick.vx_mps * (left_s if left_s > 0.0 else 0.0)
-            x_land = hip_end + end_x
-            chord, foot = sense.sole_chord(self._ground, x_land, self.heel_m, self.toe_m)
-            under_hip = sense.smooth_ground(self._ground, hip_end, GROUND_WINDOW_M)[0]
-            z_end += tick.geo[1 - leg].crouch_m + chord - under_hip
+            left_s = left_s if left_s > 0.0 else 0.0
+            hip_end = tick.x_m + tick.vx_mps * left_s
+            end_x += sense.downhill_reach_m(tick.geo[1 - leg].grade_rad)
+            chord, foot = sense.sole_chord(self._ground, hip_end + end_x, self.heel_m, self.toe_m)
+            z_end = sense.landing_end_m(
+                chord, self.sole_m, G.end_below_sole_m, tick.z_m + tick.vz_mps * left_s
+            )
         dt = self.dt_s
         xa, za = ankle_target(
             t,

@@ -288,15 +288,15 @@ def turkey_tick(
                 foot = geo[1 - leg, G_GRADE]
                 z_end += sense.slope_rise_m(foot, end_x) + geo[1 - leg, G_CROUCH]
             elif know == 2:
-                # Where the foot will land (the hip carried on at its speed to the swing's end):
-                # the swing ends on the sole's line there, as far above or below the ground
-                # under the hip (smoothed over a step) as that line is.
+                # Where the foot will land (the hip carried on at its speed to the swing's end,
+                # the foot further ahead downhill): the swing ends on the sole's line there,
+                # in the world, below the hip's height then.
                 left_s = st[S_SWING_T + leg] - ts
-                hip_end = q[0] + vx * (left_s if left_s > 0.0 else 0.0)
-                x_land = hip_end + end_x
-                chord, foot = sense.sole_chord(ground, x_land, fp[F_HEEL], fp[F_TOE])
-                under_hip = sense.smooth_ground(ground, hip_end, sense.GROUND_WINDOW_M)[0]
-                z_end += geo[1 - leg, G_CROUCH] + chord - under_hip
+                left_s = left_s if left_s > 0.0 else 0.0
+                hip_end = q[0] + vx * left_s
+                end_x += sense.downhill_reach_m(geo[1 - leg, G_GRADE])
+                chord, foot = sense.sole_chord(ground, hip_end + end_x, fp[F_HEEL], fp[F_TOE])
+                z_end = sense.landing_end_m(chord, fp[F_SOLE], fp[F_END_BELOW], q[1] + vz * left_s)
             xa, za = ankle_target(
                 ts,
                 st[S_SWING_T + leg],

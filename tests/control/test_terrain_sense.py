@@ -90,6 +90,26 @@ def test_the_hip_on_a_slope_is_held_lower_by_the_reach_it_needs_and_measured_fro
     )
 
 
+def test_downhill_the_foot_reaches_further_by_the_grade_and_not_at_all_level_or_uphill():
+    for grade in (-0.3, -0.15, -0.02):
+        expected = sense.DOWNHILL_REACH_M * math.tan(-grade)
+        assert sense.downhill_reach_m(grade) == pytest.approx(expected, rel=1e-15)
+    assert sense.downhill_reach_m(0.0) == 0.0
+    assert sense.downhill_reach_m(0.2) == 0.0
+
+
+def test_the_landing_end_puts_the_sole_on_the_ground_below_the_hip_wherever_the_hip_is():
+    # The ankle target, added to the hip's world height, is the ground under the landing
+    # plus the ankle's height above its sole, less the reach below the sole.
+    for ground_m, hip_m in ((-0.05, 0.85), (0.3, 1.1), (0.3, 1.2)):
+        end = sense.landing_end_m(ground_m, SOLE_M, 0.01, hip_m)
+        assert hip_m + end == pytest.approx(ground_m + SOLE_M - 0.01, abs=1e-15)
+    # A hip 5 cm higher ends the swing 5 cm further below it: the foot is not left in the air.
+    assert sense.landing_end_m(0.0, SOLE_M, 0.01, 0.95) - sense.landing_end_m(
+        0.0, SOLE_M, 0.01, 0.9
+    ) == pytest.approx(-0.05, abs=1e-15)
+
+
 @pytest.mark.parametrize(
     "terrain", [flat(), slope(0.12, start_m=1.0), steps(-0.05, 0.3, 8, start_m=1.0)]
 )
@@ -104,6 +124,8 @@ def test_each_law_compiled_is_its_python_source(terrain):
             ("sole_chord", (ground, x, HEEL_M, TOE_M)),
             ("ground_mean_m", (ground, x - 0.1, x + 0.25)),
             ("swing_floor_m", (ground, x, HEEL_M, TOE_M, SOLE_M, 0.05, 0.03)),
+            ("downhill_reach_m", (0.3 * math.sin(x),)),
+            ("landing_end_m", (0.1 * x, SOLE_M, 0.01, 0.9 + 0.05 * x)),
         ):
             assert getattr(sense, name)(*args) == getattr(sense.python, name)(*args)
 

@@ -60,6 +60,22 @@ def test_knowing_the_next_step_climbs_5_cm_stairs_the_blind_robot_falls_on(sprin
     assert 0.70 < float(np.mean(above)) < 0.86
 
 
+def test_knowing_the_next_step_climbs_5_cm_stairs_for_40_s(spring_flamingo):
+    # Measured: 52.7 s (the swing ending on the tread in the world); before, with the swing's
+    # end set from the ground under the hip, 20.6 s.
+    ground, result = _walk(spring_flamingo, "stairs:0.05:0.3", "next-step", 40.0)
+    assert not result.fell, result.fall_reason
+    assert ground.height_m(float(result.record.q[-1, 0])) >= 2.5  # fifty steps up and more
+
+
+def test_knowing_the_next_step_brakes_down_0_15_rad_nearer_the_speed_asked(spring_flamingo):
+    # The foot further ahead downhill (terrain_sense.downhill_reach_m): measured 0.85 m/s over
+    # the second half, where the foot at Raibert's place ran away to 1.48 m/s.
+    _, result = _walk(spring_flamingo, "slope:-0.15", "next-step", 20.0)
+    assert not result.fell, result.fall_reason
+    assert result.mean_speed_last_half_mps < 1.0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("spec", ["slope:0.15", "slope:-0.15"])
 @pytest.mark.parametrize("knowledge", ["local-slope", "next-step"])
