@@ -44,7 +44,11 @@ the speed reward), both from the fixed start with the ankle control;
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
 ``validation-slopes`` holds ``stopping-slopes``' base and stops learning only when, after a
 trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses
-(:mod:`biped.tasks.validation`).
+(:mod:`biped.tasks.validation`). ``speed-tiles-slopes`` is ``validation-slopes`` with CMAC
+tiles half as wide along the hip speed (0.6 m/s, not 1.2): tiles as wide as the whole speed
+range let one failure at one speed lower the action at every speed, so the greedy end position
+hardly changes with the speed, and the robot without its ankle control has nothing else to
+hold its speed with on the slopes.
 
 M2's studies (issue 10), each from M2's own learning task (:func:`~biped.tasks.twrl_config.
 task_defaults`: both planes by two agents, sideways pushes up to 5 N s, M2's actions), at most
@@ -188,6 +192,12 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
         "terrain_knowledge": "local-slope",
     },
+    "speed-tiles-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+        "terrain_knowledge": "local-slope",
+    },
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -216,6 +226,16 @@ STUDY_CHANGES = {
         (
             "5 validation courses, 4 needed",
             {"validation_courses": 5, "validation_min_success": 0.8},
+        ),
+    ),
+    "speed-tiles-slopes": (
+        (
+            "speed tiles 0.6 m/s, 5 validation courses, 4 needed",
+            {
+                "validation_courses": 5,
+                "validation_min_success": 0.8,
+                "cmac_tile_width": (0.6, 0.5, 0.8),
+            },
         ),
     ),
     "terrain-slopes": (

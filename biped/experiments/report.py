@@ -60,6 +60,10 @@ TITLES = {
     "that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses; random "
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m",
+    "speed-tiles-slopes": "Speed tiles half as wide: validation-slopes with CMAC tiles 0.6 m/s "
+    "wide along the hip speed (1.2 m/s before); random slopes up to 0.1 rad, no ankle control, "
+    "the slope under the landed foot known, end positions 0.15..0.31 m every 0.02 m, learning "
+    "ends when the frozen policy also walks 4 of 5 validation courses",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -214,6 +218,13 @@ def _evaluation_table(summary: dict) -> list[str]:
     return [*lines, ""]
 
 
+#: The studies on random slopes up to 0.1 rad without the ankle control, checked against the
+#: held-out bar.
+SLOPE_STUDIES = (
+    "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes"
+)
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -252,6 +263,12 @@ def _verdicts(runs: Path) -> list[str]:
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials",
             lambda s: s["successes"] >= 0.9 * s["runs"],
         ),
+        (
+            ("speed-tiles-slopes", "speed tiles 0.6 m/s, 5 validation courses, 4 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*speed-tiles-slopes*, learning ended by the validation courses)",
+            lambda s: s["successes"] >= 0.9 * s["runs"],
+        ),
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
     for key, text, test in bars:
@@ -267,12 +284,14 @@ def _verdicts(runs: Path) -> list[str]:
         "least 80 % of held-out terrains (median over seeds)"
     )
     for key in held_out:
-        slopes = key[0] in ("terrain-knowledge-slopes", "stopping-slopes", "validation-slopes")
+        slopes = key[0] in SLOPE_STUDIES
         if slopes and key[1] != "no terrain knowledge":
             rate = held_out[key]["median"]
             lines.append(
                 f"| {slope_bar}: *{key[0]}, {key[1]}* | median {_rate(rate)} over "
-                f"{held_out[key]['runs']} seeds (Raibert {_rate(held_out[key]['raibert'])}) "
+                f"{held_out[key]['runs']} seeds (Raibert {_rate(held_out[key]['raibert'])}, "
+                f"capture point {_rate(held_out[key]['capture_point'])}, best constant "
+                f"{_rate(held_out[key]['best_constant'])}) "
                 f"| {'yes' if rate >= 0.8 else 'no'} |"
             )
     for key in held_out:

@@ -143,6 +143,13 @@ def test_the_validation_study_changes_only_when_learning_stops():
     assert validated == first.replace(validation_courses=5, validation_min_success=0.8)
 
 
+def test_the_speed_tile_study_changes_only_the_tiles_along_the_hip_speed():
+    (_, validated), = protocol_variants("validation-slopes")
+    (_, narrow), = protocol_variants("speed-tiles-slopes")
+    assert validated.cmac_tile_width == (1.2, 0.5, 0.8)
+    assert narrow == validated.replace(cmac_tile_width=(0.6, 0.5, 0.8))
+
+
 def test_m2_studies_are_m2s_task_with_one_change_each():
     from biped.experiments.protocols import (
         M2_STUDIES,
