@@ -610,6 +610,16 @@ RUN_NOTES = {
     "episodes of evaluation seed 1, at commit 17179e9 (Turkey Walking's terrain sensing of "
     "commit caadf87). Raibert, the capture point "
     "and the constants are the task's placements with each variant's terrain knowledge.",
+    "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
+    "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
+    "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
+    "`run_learning`, what `biped sweep --protocol speed-tiles-slopes --seeds 7 "
+    "--no-evaluation` runs), at commit 6243b4e. Each frozen "
+    "agent then walked the 20 held-out episodes of evaluation seed 0 (`biped.tasks.evaluate."
+    "evaluate`, 20 episodes in lockstep on the batch simulator), the episodes of the tables "
+    "above; the baselines are *terrain-knowledge-slopes*' *local slope*'s (the same config but "
+    "for the stopping rule and the tiles, which no baseline reads), constant dropping over "
+    "seeds 0..6 of it and with the seed's stopping rule (no validation courses).",
     "m2-planes": "Run over seeds 0..9, the variant *both* only (the default task; `biped sweep "
     "--protocol m2-planes --no-evaluation` runs all four), at commit ec3aa98; the same trials "
     "to the last digit on commit 9e24cfc's code (seeds 2 and 7 rerun). Held out at the issue's "
