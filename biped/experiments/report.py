@@ -621,21 +621,26 @@ RUN_NOTES = {
     "for the stopping rule and the tiles, which no baseline reads), constant dropping over "
     "seeds 0..6 of it and with the seed's stopping rule (no validation courses).",
     "m2-planes": "Run over seeds 0..9, the variant *both* only (the default task; `biped sweep "
-    "--protocol m2-planes --no-evaluation` runs all four), at commit ec3aa98; the same trials "
-    "to the last digit on commit 9e24cfc's code (seeds 2 and 7 rerun). Held out at the issue's "
-    "full size by `python -m biped.experiments.m2_evaluation RUNS/m2-planes/both --episodes 20 "
-    "--success-s 100 --random-start --seed 1000 --baselines "
-    "raibert,capture-point,m2-reference,constant:0.08`: 20 random starts of 100 s, evaluation "
-    "seed 1000 (no learning seed's), unbatched, the agents learned from the fixed start; the "
-    "constants 0.05 and 0.11 walked the same episodes with *m2-random-start*'s agents (two "
-    "processes; CPU was scarce); the rest of `M2_BASELINES` (`constant:0.02`, the `lateral:` "
-    "constants, `constant:0.05:0.08`: at most 0.80 on the 10 starts of 30 s of this page at "
-    "commit 091d897) not.",
-    "m2-random-start": "Run over seeds 0..9 on commit 0ce7862 with this study's 200 trials, "
-    "learning only (`biped sweep --protocol m2-random-start --no-evaluation`). Held out by "
-    "`python -m biped.experiments.m2_evaluation RUNS/m2-random-start/random-start --episodes "
-    "20 --success-s 100 --random-start --seed 1000 --baselines constant:0.05,constant:0.11`: "
-    "the same 20 episodes as *m2-planes*' table (the same task, evaluation seed and draws).",
+    "--protocol m2-planes --no-evaluation` runs all four), on the code of commit 410cada (each "
+    "plane's agent told only its own plane's failures, `blame_by_plane`, M2's default since "
+    "then; told every failure, at commit ec3aa98: 21, 9, 4, 67, 29, 28, never, 3, 39, 37, "
+    "docs/learning.md). These agents are not held out yet (CPU was scarce): the held-out "
+    "table of the agents told every failure (20 random starts of 100 s, evaluation seed 1000: "
+    "median 0.90, seed 6 0.00; capture point 0.75, Raibert 0.70, the reference M2 rule 0.65, "
+    "the constant 0.08 m 0.75) is in docs/learning.md, and its baselines' rows are in "
+    "*m2-random-start*'s file. `python -m biped.experiments.m2_evaluation RUNS/m2-planes/both "
+    "--episodes 20 --success-s 100 --random-start --seed 1000 --no-baselines` holds them out.",
+    "m2-random-start": "Run over seeds 0..9 on the code of commit 410cada (`blame_by_plane`; "
+    "told every failure, at commit 0ce7862: 15, 4, 47, 8, 5, 7, 6, 13, 15, 28) with this study's "
+    "200 trials, learning only (`biped sweep --protocol m2-random-start --no-evaluation`). Held "
+    "out by `python -m biped.experiments.m2_evaluation RUNS/m2-random-start/random-start "
+    "--episodes 20 --success-s 100 --random-start --seed 1000 --no-baselines`: the same 20 "
+    "episodes as *m2-planes*' (the same task, evaluation seed and draws). The baselines walked "
+    "them at commit bca210c (`raibert`, `capture-point`, `m2-reference`, `constant:0.08` beside "
+    "*m2-planes*' agents then; `constant:0.05`, `constant:0.11` beside this study's), their rows "
+    "copied from then into this file: `blame_by_plane` changes learning, not a baseline's walk; "
+    "the rest of `M2_BASELINES` not (at most 0.80 on the 10 starts of 30 s of this page at "
+    "commit 091d897).",
 }
 
 
