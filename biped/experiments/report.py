@@ -620,8 +620,13 @@ RUN_NOTES = {
     "above; the baselines are *terrain-knowledge-slopes*' *local slope*'s (the same config but "
     "for the stopping rule and the tiles, which no baseline reads), constant dropping over "
     "seeds 0..6 of it and with the seed's stopping rule (no validation courses).",
-    "m2-planes": "Run over seeds 0..9, the variant *both* only (the default task; `biped sweep "
-    "--protocol m2-planes --no-evaluation` runs all four), on the code of commit 410cada (each "
+    "m2-planes": "Run over seeds 0..9. *joint* at commit 9a7412d, before `blame_by_plane` (a "
+    "joint agent learns every failure either way: seed 2 rerun on 410cada wrote the same "
+    "trials.csv byte for byte), not held out (CPU), its push searches only; *frontal* and "
+    "*sagittal* not run: their rule part is asked again at every tick from Python (2.3 "
+    "simulated s per wall s here; frontal's seed 0 had not walked 100 s in 32 trials when CPU "
+    "ran out). *both* (`biped sweep --protocol m2-planes --no-evaluation` runs all four) on the "
+    "code of commit 410cada (each "
     "plane's agent told only its own plane's failures, `blame_by_plane`, M2's default since "
     "then; told every failure, at commit ec3aa98: 21, 9, 4, 67, 29, 28, never, 3, 39, 37, "
     "docs/learning.md). These agents are not held out yet (CPU was scarce): the held-out "
@@ -641,6 +646,10 @@ RUN_NOTES = {
     "copied from then into this file: `blame_by_plane` changes learning, not a baseline's walk; "
     "the rest of `M2_BASELINES` not (at most 0.80 on the 10 starts of 30 s of this page at "
     "commit 091d897).",
+    "m2-approximators": "Run over seeds 0..9 on commit 410cada (`blame_by_plane` on, M2's "
+    "default). *cmac* is *m2-planes*' *both* with that default (the same config: its runs, made "
+    "for commit 410cada, are this variant's). No held-out evaluation or push searches of these "
+    "agents (CPU).",
 }
 
 
