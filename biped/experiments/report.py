@@ -616,7 +616,9 @@ RUN_NOTES = {
     "`run_learning`, what `biped sweep --protocol speed-tiles-slopes --seeds 7 "
     "--no-evaluation` runs), at commit 6243b4e. Each frozen "
     "agent then walked the 20 held-out episodes of evaluation seed 0 (`biped.tasks.evaluate."
-    "evaluate`, 20 episodes in lockstep on the batch simulator), the episodes of the tables "
+    "evaluate`, one at a time, as the baselines did: in lockstep on the batch simulator the "
+    "round-off changes some of these walks, and seeds 3 and 4 walked 0.75 and 0.15 there, not "
+    "0.65 and 0.10), the episodes of the tables "
     "above; the baselines are *terrain-knowledge-slopes*' *local slope*'s (the same config but "
     "for the stopping rule and the tiles, which no baseline reads), constant dropping over "
     "seeds 0..6 of it and with the seed's stopping rule (no validation courses).",
