@@ -20,6 +20,7 @@ from biped.experiments.baselines import constant_dropping
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import write_json
 from biped.experiments.protocols import trial_quantiles
+from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.twrl_config import TWRLConfig
 
 #: The file a variant's runs are written to.
@@ -98,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the runs')")
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
-    run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
+    run_dirs = seed_run_dirs(root)
     if not run_dirs:
         parser.error(f"no seed-NNN/checkpoint.npz under {root}")
     config = load_checkpoint(run_dirs[0] / "checkpoint.npz").config

@@ -25,6 +25,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import write_json
+from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -44,6 +45,9 @@ M2_BASELINES = (
     "lateral:0.12",
     "constant:0.05:0.08",
 )
+
+#: The file beside a variant's runs that holds their held-out evaluation.
+FILE_NAME = "held-out.json"
 
 #: What the file keeps of each evaluation.
 KEYS = (
@@ -119,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
-    run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
+    run_dirs = seed_run_dirs(root)
     changes: dict = {"random_start": True} if args.random_start else {}
     if args.success_s is not None:
         changes["success_walk_s"] = args.success_s
@@ -129,8 +133,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError("--baselines and --no-baselines exclude each other")
         baselines = tuple(name for name in args.baselines.split(",") if name)
     result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines)
-    write_json(root / "held-out.json", result)
-    print(root / "held-out.json")
+    write_json(root / FILE_NAME, result)
+    print(root / FILE_NAME)
     return 0
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import write_json
 from biped.experiments.m2_evaluation import M2_BASELINES
+from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.push_search import (
     POLICY_DURATION_S,
     POLICY_START_NS,
@@ -136,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
-    run_dirs = sorted(p for p in root.glob("seed-*") if (p / "checkpoint.npz").exists())
+    run_dirs = seed_run_dirs(root)
     if not run_dirs:
         parser.error(f"no seed-NNN/checkpoint.npz under {root}")
     config = load_checkpoint(run_dirs[0] / "checkpoint.npz").config

@@ -18,6 +18,7 @@ from pathlib import Path
 from biped.experiments.files import read_json, write_text
 from biped.experiments.m2_dropping import FILE_NAME as DROPPING_FILE
 from biped.experiments.m2_dropping import same_dropping_task
+from biped.experiments.m2_evaluation import FILE_NAME as HELD_OUT_FILE
 from biped.experiments.m2_pushes import FILE_NAME as PUSHES_FILE
 from biped.experiments.m2_pushes import same_push_task
 from biped.experiments.protocols import M2_STUDIES, PROTOCOLS, STUDIES, protocol_variants
@@ -343,20 +344,6 @@ M2_LEARNING_BARS = (
 _M2_EPISODE_FIELDS = ("random_start", "success_walk_s", "lateral_pushes_max_ns", "robot")
 
 
-def _m2_held_out_files(runs: Path) -> dict[tuple[str, str], dict]:
-    """Every M2 study variant's ``held-out.json``, by (study, variant label)."""
-    files = {}
-    for protocol in M2_STUDIES:
-        path = runs / protocol / "summary.json"
-        if not path.exists():
-            continue
-        for v in read_json(path)["variants"]:
-            held = runs / protocol / v["dir"] / "held-out.json"
-            if held.exists():
-                files[(protocol, v["label"])] = read_json(held)
-    return files
-
-
 def _same_episodes(a: dict, b: dict) -> bool:
     return (a["episodes"], a["seed"]) == (b["episodes"], b["seed"]) and all(
         a["config"][f] == b["config"][f] for f in _M2_EPISODE_FIELDS
@@ -385,7 +372,7 @@ def _m2_verdicts(runs: Path, found: dict) -> list[str]:
                 f"{s['successes']}/{s['runs']} succeeded"
             )
             lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
-    files = _m2_held_out_files(runs)
+    files = _m2_variant_files(runs, HELD_OUT_FILE)
     for (protocol, label), h in files.items():
         c = h["config"]
         full = (
@@ -699,9 +686,9 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     :mod:`biped.experiments.m2_evaluation`, the pushes of ``VARIANT/lateral-pushes.json``),
     where they were run."""
     lines = []
-    files = _m2_held_out_files(runs)
+    files = _m2_variant_files(runs, HELD_OUT_FILE)
     for v in summary["variants"]:
-        path = runs / protocol / v["dir"] / "held-out.json"
+        path = runs / protocol / v["dir"] / HELD_OUT_FILE
         pushed_agents, pushed = _m2_pushes(runs, protocol, v)
         if not path.exists() and not pushed_agents:
             lines += [f"*{v['label']}*: no held-out evaluation run.", ""]

@@ -48,6 +48,12 @@ class RunDirRefused(ValueError):
     """A directory a run may not write into (in use, or holding something else)."""
 
 
+def seed_run_dirs(root: str | os.PathLike[str]) -> list[Path]:
+    """The ``seed-NNN`` run directories under ``root`` that hold an agent (a
+    ``checkpoint.npz``), in seed order: one study variant's runs, as a sweep writes them."""
+    return sorted(p for p in Path(root).glob("seed-*") if (p / "checkpoint.npz").exists())
+
+
 def config_hash(config: TWRLConfig) -> str:
     """A short stable hash of the fields of ``config`` that differ from the defaults ("" if none).
 
