@@ -45,8 +45,11 @@ from biped.dynamics.step_kernel import (
     physics_kernel,
 )
 
-#: External forces one robot may have scheduled (not yet ended) at one time.
-MAX_SCHEDULED = 16
+#: External forces one robot may have scheduled (not yet ended) at one time. A task schedules
+#: all of an episode's pushes at its start: a 100 s episode pushed forward and sideways, each
+#: every 2 s at the soonest (``push_interval_s``), holds up to 100. Each physics step scans only
+#: the forces a robot has, so the bound costs memory (9 kB a robot), not time.
+MAX_SCHEDULED = 128
 
 _HELD = INTEGRATE | PASSIVE | ACTUATE
 _LAST = INTEGRATE | PASSIVE

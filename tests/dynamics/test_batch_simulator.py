@@ -11,6 +11,7 @@ import pytest
 
 from biped.control.presets import make_controller, make_controller_3d
 from biped.dynamics import SimulationDiverged, Simulator, flat, random_slopes
+from biped.dynamics.batch_kernel import MAX_SCHEDULED
 from biped.dynamics.batch_simulator import ABA_ENGINES, BatchSimulationDiverged, BatchSimulator
 from biped.tasks.walking import start_state
 from biped.tasks.walking3d import start_state_3d
@@ -233,6 +234,23 @@ def test_bad_pushes_are_refused_naming_the_field(spring_flamingo):
     assert len(batch.external_forces(1)) == 4 and batch.external_forces(0) == ()
     batch.reset(1, *start_state(spring_flamingo))
     assert batch.external_forces(1) == ()
+
+
+def test_a_slot_holds_every_push_of_a_long_pushed_episode(spring_flamingo):
+    """A task schedules an episode's pushes at its start: 100 pushes 1 s apart (a 100 s episode
+    pushed forward and sideways every 2 s) are all held, in time order; one more than
+    MAX_SCHEDULED is refused by name."""
+    batch = BatchSimulator(spring_flamingo, 2)
+    for k in range(100):
+        batch.apply_push(1, "body", (1.0, 0.0, 0.0), 1.0 + k)
+    held = batch.external_forces(1)
+    assert len(held) == 100
+    assert [f.start_step for f in held] == sorted(f.start_step for f in held)
+    for k in range(100, MAX_SCHEDULED):
+        batch.apply_push(1, "body", (1.0, 0.0, 0.0), 1.0 + k)
+    with pytest.raises(ValueError, match=f"at most {MAX_SCHEDULED}"):
+        batch.apply_push(1, "body", (1.0, 0.0, 0.0), 1.0 + MAX_SCHEDULED)
+    assert batch.external_forces(0) == ()
 
 
 def test_sensors_of_a_slot_are_the_rows_of_the_batch_sensors(m2):

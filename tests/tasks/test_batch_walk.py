@@ -122,6 +122,20 @@ def test_batched_evaluation_walks_the_same_episodes(config):
     _same_walks(batched, alone)
 
 
+@pytest.mark.slow
+@pytest.mark.skipif(not batch_physics_available(), reason="no BatchSimulator")
+@pytest.mark.parametrize("robot", ["spring-flamingo", "m2"])
+def test_100_s_walks_on_the_batch_are_the_walks_alone(robot):
+    """The issue's 100 s: each of 4 random starts of the robot's default task (M2's with its
+    sideways pushes), walked 100 s by Raibert's rule in 4 slots, walks as long, fails the same
+    way (or not at all) and steps as often as alone."""
+    config = task_defaults(robot).replace(random_start=True, success_walk_s=100.0)
+    alone = evaluate(config, "raibert", episodes=4, seed=5)
+    batched = evaluate(config, "raibert", episodes=4, seed=5, batch=4)
+    _same_walks(batched, alone)
+    assert max(alone["walk_s_per_episode"]) == 100.0  # at least one walks the whole 100 s
+
+
 def test_a_batch_refuses_what_it_cannot_walk():
     with pytest.raises(ValueError, match="engine"):
         BatchEpisodes(WalkingTask(TWRLConfig(engine="mujoco")), 2)
