@@ -623,7 +623,8 @@ RUN_NOTES = {
     "--no-baselines` (unbatched): median 0.17, every failure the speed window's. The agents "
     "told every failure held out 0.90 on the same episodes (seed 6 0.00; capture point 0.75, "
     "Raibert 0.70, the reference M2 rule 0.65, the constant 0.08 m 0.75; docs/learning.md), "
-    "and walk them as well on today's code (batched at 1ad79ab: 0.90, 1.00, 0.90, 0.10, 0.95, 0.75, 0.00, 1.00, 0.25, 1.00, median 0.90): `blame_by_plane` makes every seed "
+    "and walk them as well on today's code (batched at 1ad79ab: 0.90, 1.00, 0.90, 0.10, 0.95, "
+    "0.75, 0.00, 1.00, 0.25, 1.00, median 0.90): `blame_by_plane` makes every seed "
     "learn within 150 trials, and its frozen agents hold out far worse. The baselines' rows "
     "are in *m2-random-start*'s file.",
     "m2-random-start": "Run over seeds 0..9 on the code of commit 410cada (`blame_by_plane`; "
