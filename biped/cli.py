@@ -553,6 +553,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "validation_min_success": args.validation_min_success,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
+        "speed_window_mps": _speed_range(args.speed_window, "--speed-window"),
         "speed_command_mps": _speed_range(args.speed_command),
         "reward": args.reward,
         "trace_decay": args.trace_decay,
@@ -567,15 +568,15 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
     }
 
 
-def _speed_range(text: str | None) -> tuple[float, float] | None:
-    """The (low, high) of ``--speed-command LOW:HIGH`` (m/s); None if not given."""
+def _speed_range(text: str | None, option: str = "--speed-command") -> tuple[float, float] | None:
+    """The (low, high) of ``--speed-command LOW:HIGH`` (or ``option``'s; m/s); None if not given."""
     if text is None:
         return None
     parts = text.split(":")
     try:
         low, high = (float(x) for x in parts)
     except ValueError:
-        raise ValueError(f"--speed-command must be LOW:HIGH in m/s, got {text!r}") from None
+        raise ValueError(f"{option} must be LOW:HIGH in m/s, got {text!r}") from None
     return (low, high)
 
 
@@ -722,6 +723,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
         "lateral_pushes_max_ns": args.lateral_pushes,
+        "speed_window_mps": _speed_range(args.speed_window, "--speed-window"),
         "speed_command_mps": _speed_range(args.speed_command),
         "engine": args.engine,
         "controller_terrain_knowledge": args.controller_terrain_knowledge,
@@ -929,6 +931,11 @@ def build_parser() -> argparse.ArgumentParser:
         "[-MAX_NS, MAX_NS] N s over 0.1 s, every 2 to 6 s (config push_interval_s); default none",
     )  # fmt: skip
     learn.add_argument(
+        "--speed-window", default=None, metavar="LOW:HIGH",
+        help="the open interval of the hip's mean speed (m/s) outside which a trial fails "
+        "(config speed_window_mps); default the seed's -0.1:1.3",
+    )  # fmt: skip
+    learn.add_argument(
         "--speed-command", default=None, metavar="LOW:HIGH",
         help="command a speed uniform in [LOW, HIGH] m/s each trial, changed every 20 to 40 s "
         "(config speed_command_interval_s): the controller's set point and a 4th state "
@@ -1058,6 +1065,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="3D robots: push the trunk sideways during every episode, impulses uniform in "
         "[-MAX_NS, MAX_NS] N s at random times drawn from the episode's stream; default the "
         "config's",
+    )  # fmt: skip
+    evaluate.add_argument(
+        "--speed-window", default=None, metavar="LOW:HIGH",
+        help="the open interval of the hip's mean speed (m/s) outside which an episode fails; "
+        "default the config's (the seed's -0.1:1.3)",
     )  # fmt: skip
     evaluate.add_argument(
         "--speed-command", default=None, metavar="LOW:HIGH",

@@ -502,6 +502,7 @@ class WalkingTask:
                 terrain,
                 min_hip_height_m=config.min_hip_height_m,
                 max_tilt_rad=config.max_tilt_rad,
+                speed_window_mps=config.speed_window_mps,
                 lateral_speed_window_mps=config.lateral_speed_window_mps,
                 max_step_interval_s=config.max_step_interval_s,
             )
@@ -509,6 +510,7 @@ class WalkingTask:
             self.robot,
             terrain,
             min_hip_height_m=config.min_hip_height_m,
+            speed_window_mps=config.speed_window_mps,
             max_step_interval_s=config.max_step_interval_s,
         )
 

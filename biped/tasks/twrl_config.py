@@ -34,6 +34,7 @@ MAX_VALIDATION_COURSES = 100
 
 _TUPLE_LENGTHS = {
     "random_speed_range_mps": 2,
+    "speed_window_mps": 2,
     "push_interval_s": 2,
     "speed_command_interval_s": 2,
     "end_range_m": 3,
@@ -165,6 +166,12 @@ class TWRLConfig:
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
         The hip below this is a fall (m).
+    speed_window_mps : tuple of float
+        (low, high): the open interval the hip's mean forward speed must stay in (m/s); outside
+        it is a failure of kind "speed". The default is the seed's -0.1..1.3 m/s. A push study
+        may widen it, so that a failure tests the walk rather than a speed a push imposed (a
+        10 N s push changes Spring Flamingo's speed by 0.7 m/s). Left out of :meth:`to_dict`
+        when it is the default (a run's record is what it was before the field existed).
     speed_averaging_s : float
         The speed a failure tests is the hip's mean over this long (s), so that the
         millisecond jump of the hip's velocity at a foot strike is no failure.
@@ -298,6 +305,7 @@ class TWRLConfig:
     validation_min_success: float = 1.0
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
+    speed_window_mps: tuple[float, float] = SPEED_WINDOW_MPS
     speed_averaging_s: float = 0.1
     terrain: str = "flat"
     pushes_max_ns: float = 0.0
@@ -340,9 +348,11 @@ class TWRLConfig:
 
     def to_dict(self) -> dict:
         """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`; without
-        ``init_agent`` when it is "" (a run from zero knowledge records what it always did)."""
+        ``init_agent`` when it is "" (a run from zero knowledge records what it always did); without
+        ``speed_window_mps`` when it is the seed's."""
         skip = () if is_3d(self.robot) else FIELDS_3D
         skip += () if self.init_agent else ("init_agent",)
+        skip += () if self.speed_window_mps != SPEED_WINDOW_MPS else ("speed_window_mps",)
         return {
             f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
             for f in fields(self)
@@ -474,10 +484,11 @@ def _check_numbers(c: TWRLConfig) -> None:
         isinstance(command, tuple) and len(command) in (0, 2) and all(map(_is_number, command))
     ):
         _fail("speed_command_mps", "must be [] (none) or [low, high] in m/s", command)
-    if command and not 0.0 < command[0] <= command[1] < SPEED_WINDOW_MPS[1]:
+    window_high = c.speed_window_mps[1]  # two finite numbers: checked above
+    if command and not 0.0 < command[0] <= command[1] < window_high:
         _fail(
             "speed_command_mps",
-            f"must be (low, high) with 0 < low <= high < {SPEED_WINDOW_MPS[1]} m/s",
+            f"must be (low, high) with 0 < low <= high < {window_high:g} m/s (speed_window_mps)",
             command,
         )
     if c.ankle_gain_nms_per_m < 0.0:
@@ -539,6 +550,14 @@ def _check_ranges(c: TWRLConfig) -> None:
     lower, upper = c.frontal_state_lower, c.frontal_state_upper
     if not all(lo < hi for lo, hi in zip(lower, upper, strict=True)):
         _fail("frontal_state_upper", f"must exceed frontal_state_lower {lower}", upper)
+    low, high = c.speed_window_mps
+    if not -MAX_SPEED_MPS <= low < 0.0 < high <= MAX_SPEED_MPS:
+        _fail(
+            "speed_window_mps",
+            f"must be (low, high) with -{MAX_SPEED_MPS:g} <= low < 0 < high "
+            f"<= {MAX_SPEED_MPS:g} m/s",
+            (low, high),
+        )
     low, high = c.lateral_speed_window_mps
     if not low < 0.0 < high:
         _fail(

@@ -112,6 +112,21 @@ def test_the_evaluation_applies_the_configs_failure_thresholds():
     assert falls["failures"]["fall"] == 2 and max(falls["walk_s_per_episode"]) < 0.02
 
 
+def test_the_speed_window_is_the_configs_alone_and_batched():
+    """A window whose top the fixed start's walk (0.4 m/s, set point 0.5) crosses ends every
+    episode as a speed failure, one at a time and on the batch simulator; the seed's does not."""
+    pushed = TWRLConfig(pushes_max_ns=1.0, success_walk_s=3.0)
+    for batch in (1, 2):
+        seed_window = evaluate(pushed, "raibert", episodes=2, batch=batch)
+        assert seed_window["success_rate"] == 1.0
+        tight = evaluate(pushed.replace(speed_window_mps=(-0.1, 0.42)), "raibert", episodes=2,
+                         batch=batch)  # fmt: skip
+        assert tight["failures"]["speed"] == 2 and max(tight["walk_s_per_episode"]) < 3.0
+    assert "speed_window_mps" not in pushed.to_dict()
+    wide = pushed.replace(speed_window_mps=(-1.0, 2.0))
+    assert TWRLConfig.from_dict(wide.to_dict()) == wide
+
+
 def test_the_frozen_tie_break_is_the_middle_of_the_action_set():
     assert frozen_action(np.zeros(11)) == 5
     assert frozen_action(np.zeros(4)) == 1  # indices 1 and 2 equally near 1.5: the lower

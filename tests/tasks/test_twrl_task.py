@@ -194,6 +194,9 @@ def test_controller_set_points_scale_with_the_robot(spring_flamingo):
         ("random_speed_range_mps", (0.6, 0.2)),
         ("ankle_gain_nms_per_m", -1.0),
         ("start_speed_mps", math.nan),
+        ("speed_window_mps", (0.1, 1.3)),
+        ("speed_window_mps", (-0.1, 2.5)),
+        ("speed_window_mps", (-0.1,)),
     ],
 )
 def test_bad_config_values_name_the_field(field, value):
