@@ -176,6 +176,8 @@ def test_plot_draws_curves_value_map_and_a_trials_gait(capsys, short_run, tmp_pa
     for name in names:
         with Image.open(tmp_path / name) as image:
             assert min(image.size) > 200
+    with Image.open(tmp_path / "value_map.png") as image:  # the value, the map, the visited states
+        assert image.size[0] > 3 * image.size[1]
 
 
 def test_animate_a_runs_trial(capsys, short_run, tmp_path):

@@ -21,6 +21,7 @@ from pathlib import Path
 from biped.console import note
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import record_trial, run_config
+from biped.experiments.state_use import HIP_SPEED_INDEX, greedy_end_positions, placement_slope
 from biped.tasks.twrl import (
     action_set,
     agent_box,
@@ -131,6 +132,10 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
             actions = action_set(config)
             ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
             lower, upper = state_box(config)
+            states = saved.progress.visited_states()
+            fit = placement_slope(learner.values, actions, states)
+            greedy = greedy_end_positions(learner.values, actions, states)
+            visited = (states[:, HIP_SPEED_INDEX], greedy, fit.slope_s, fit.intercept_m)
             written.append(
                 plot_value_map(
                     learner.values,
@@ -140,6 +145,7 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
                     ends,
                     out / "value_map.png",
                     title=title,
+                    visited=visited,
                 )
             )
         elif name == "frontal":

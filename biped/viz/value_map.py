@@ -4,6 +4,10 @@ Left: the state value ``V(s) = max_a Q(s, a)``. With optimistic initial values (
 <= 0) a state whose every action is untried keeps V = 0, and the map shows, in the negative
 values, where learning found that every choice tried so far fails. Right: where the greedy
 policy would place the foot, the mean of the best actions' end positions (ties averaged).
+Given the touchdown states a run visited, a third panel plots the greedy end position at each
+of them against its hip speed, with the least-squares line of
+:func:`~biped.experiments.state_use.placement_slope` and its slope: whether the agent puts the
+foot further ahead the faster it goes, over the states it met rather than a slice of the box.
 """
 
 from __future__ import annotations
@@ -57,6 +61,7 @@ def plot_value_map(
     fixed: Sequence[float] | None = None,
     title: str = "",
     action_label: str = "swing end ahead of the hip (m)",
+    visited: tuple[np.ndarray, np.ndarray, float, float] | None = None,
 ) -> Path:
     """Write the value map of a Q function (see the module docstring) to a PNG file.
 
@@ -81,6 +86,10 @@ def plot_value_map(
         The figure's title.
     action_label : str
         What ``action_end_m`` measures, with its unit (the placement colour bar's label).
+    visited : tuple, optional
+        ``(hip_speed_mps, greedy_end_m, slope_s, intercept_m)``: the visited touchdown states'
+        hip speeds and greedy end positions (arrays of one length) and the fitted line; draws
+        the third panel.
     """
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
     fixed = (lower + upper) / 2 if fixed is None else np.asarray(fixed, float)
@@ -90,7 +99,9 @@ def plot_value_map(
     ends = np.asarray(action_end_m, float)
     placement = (best * ends).sum(axis=2) / best.sum(axis=2)
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    n_panels = 2 if visited is None else 3
+    fig, axs = plt.subplots(1, n_panels, figsize=(5 * n_panels, 4))
+    ax1, ax2 = axs[0], axs[1]
     extent = (xs[0], xs[-1], ys[0], ys[-1])
     im1 = ax1.imshow(v, origin="lower", extent=extent, aspect="auto", cmap="viridis", vmax=0.0)
     fig.colorbar(im1, ax=ax1, label="V(s) = max_a Q(s, a)")
@@ -103,6 +114,19 @@ def plot_value_map(
     for ax in (ax1, ax2):
         ax.set_xlabel(state_names[axes[0]])
         ax.set_ylabel(state_names[axes[1]])
+    if visited is not None:
+        speed, end, slope_s, intercept_m = visited
+        speed, end = np.asarray(speed, float), np.asarray(end, float)
+        ax3 = axs[2]
+        ax3.plot(speed, end, ".", ms=3, alpha=0.4, color="tab:blue", label="visited touchdowns")
+        if len(speed) and np.isfinite(slope_s):
+            line = np.array([speed.min(), speed.max()])
+            ax3.plot(line, intercept_m + slope_s * line, "-", color="tab:red",
+                     label=f"fit: slope {slope_s:+.3f} s")  # fmt: skip
+        ax3.set_xlabel("hip speed at the touchdown (m/s)")
+        ax3.set_ylabel(f"greedy {action_label}")
+        ax3.set_title(f"greedy placement at the {len(speed)} visited states", fontsize=10)
+        ax3.legend(fontsize=8, loc="best")
     fig.suptitle(f"{title}  ({held})" if title and held else title or held, fontsize=10)
     fig.tight_layout()
     path = Path(path)
