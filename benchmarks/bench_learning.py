@@ -20,6 +20,9 @@
   default task of ``biped learn m2``), seed 0, at most :data:`M2_MAX_TRIALS` trials: simulated
   seconds per wall second against the bar :data:`M2_FLOOR_SIM_OVER_WALL`, and as a ratio to the
   planar run of the same process.
+- M2's *frontal* and *sagittal* (``--learn-planes``: one agent, the other plane by a rule that
+  follows the body through the swing, in the compiled tick), seed 0, at most
+  :data:`M2_RULE_PART_TRIALS` trials each: simulated seconds per wall and per CPU second.
 
 Run: ``python benchmarks/bench_learning.py`` (one core, two for the evaluation; the first run
 compiles Numba kernels, which is done before anything is timed).
@@ -166,6 +169,32 @@ def m2_figures(planar_sim_over_wall: float) -> dict:
     )
 
 
+#: Trials of each timed M2 run with a rule part.
+M2_RULE_PART_TRIALS = 10
+
+
+def m2_rule_part_figures() -> dict:
+    """Time M2's learning of one plane with the other by a rule, followed in the kernel."""
+    figures = {}
+    for planes in ("frontal", "sagittal"):
+        config = task_defaults("m2").replace(learn_planes=planes, max_trials=M2_RULE_PART_TRIALS)
+        run_learning(config.replace(max_trials=1, success_walk_s=1.0), 0)  # compile
+        started, cpu_started = time.perf_counter(), time.process_time()
+        summary = run_learning(config, 0)
+        wall = time.perf_counter() - started
+        cpu = time.process_time() - cpu_started
+        figures[planes] = {
+            "config": f"M2, --learn-planes {planes}, seed 0, at most {M2_RULE_PART_TRIALS} trials",
+            "trials": summary["trials"],
+            "wall_s": round(wall, 2),
+            "sim_s": round(summary["sim_s"], 1),
+            "sim_over_wall": round(summary["sim_s"] / wall, 1),
+            "cpu_s": round(cpu, 2),
+            "sim_over_cpu": round(summary["sim_s"] / cpu, 1),
+        }
+    return figures
+
+
 def main() -> None:
     """Print the benchmark's JSON."""
     config = TWRLConfig()
@@ -191,6 +220,7 @@ def main() -> None:
         },
         "random_slopes_learning_run": slopes,
         "m2_learning_run": m2_figures(summary["sim_s"] / wall),
+        "m2_rule_part_runs": m2_rule_part_figures(),
         "q_update_us": (costs := q_update_us_by_approximator(config)),
         **dense_trace_figures(config, costs),
         "evaluation": evaluation,

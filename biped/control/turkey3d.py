@@ -487,8 +487,13 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         p["capture_point"] = icp is not None
         following = self._kernel_following(scalars, p)
         p["following"] = following
+        p["sagittal_held"] = following and bool(p["sagittal_held"])
         #: The kernel follows the body through the swing itself (no Python per tick).
         self._kernel_follows = icp is not None or following
+        #: ... holding a part of the policy's decision, which a decision in the tick changes.
+        self._kernel_holds = following and (
+            bool(p["sagittal_held"]) or int(p["lateral_kind"]) == kernel.LATERAL_HELD
+        )
         update = getattr(self.placement, "update", None)
         self._python_update = None if self._kernel_follows else update
         if icp is not None:
@@ -574,14 +579,29 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         st["cop_m"] = np.nan
 
     def _kernel_following(self, scalars: dict, p) -> bool:
-        """Whether the placement is a FollowingPlacement the kernel runs itself (Raibert's
-        sagittal rule, a fixed, Raibert-on-the-speed-now or reference M2 lateral rule, exactly
-        these classes); if so, put its fields in ``scalars`` and its lateral kind in ``p``."""
+        """Whether the placement is one the kernel follows itself, and if so, put its fields in
+        ``scalars`` and its lateral kind in ``p``: a FollowingPlacement of Raibert's sagittal
+        rule and a fixed, Raibert-on-the-speed-now or reference M2 lateral rule (exactly these
+        classes), or a placement whose ``followed_rules()`` names such rules for some of its
+        planes and None for the others, whose part of each decision it holds through the swing
+        (:meth:`biped.tasks.planes.FollowingPlanePlacement.followed_rules`)."""
         policy = self.placement
-        if type(policy) is not FollowingPlacement or type(policy.sagittal) is not RaibertPlacement:
+        p["sagittal_held"] = False
+        if type(policy) is FollowingPlacement:
+            sagittal, lateral = policy.sagittal, policy.lateral
+        else:
+            followed_rules = getattr(policy, "followed_rules", None)
+            rules = followed_rules() if followed_rules is not None else None
+            if rules is None:
+                return False
+            sagittal, lateral = rules
+        if sagittal is None:
+            p["sagittal_held"] = True
+        elif type(sagittal) is not RaibertPlacement:
             return False
-        lateral = policy.lateral
-        if type(lateral) is FixedLateral:
+        if lateral is None:
+            p["lateral_kind"] = kernel.LATERAL_HELD
+        elif type(lateral) is FixedLateral:
             p["lateral_kind"] = kernel.LATERAL_FIXED
             scalars["lateral_extra_width_m"] = lateral.extra_width_m
         elif type(lateral) is RaibertLateral and not lateral.use_step_mean_speed:
@@ -596,15 +616,15 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             scalars["m2ref_heel_inset_m"] = lateral.heel_inset_m
         else:
             return False
-        if p["lateral_kind"] != kernel.LATERAL_FIXED:
+        if lateral is not None and p["lateral_kind"] != kernel.LATERAL_FIXED:
             scalars["lateral_min_outward_m"] = lateral.min_outward_m
             scalars["lateral_max_outward_m"] = lateral.max_outward_m
-        raibert = policy.sagittal
-        scalars["raibert_gain_s"] = raibert.gain_s
-        scalars["raibert_stance_time_s"] = raibert.stance_time_s
-        scalars["raibert_swing_time_s"] = raibert.swing_time_s
-        scalars["raibert_min_end_m"] = raibert.min_end_m
-        scalars["raibert_max_end_m"] = raibert.max_end_m
+        if sagittal is not None:
+            scalars["raibert_gain_s"] = sagittal.gain_s
+            scalars["raibert_stance_time_s"] = sagittal.stance_time_s
+            scalars["raibert_swing_time_s"] = sagittal.swing_time_s
+            scalars["raibert_min_end_m"] = sagittal.min_end_m
+            scalars["raibert_max_end_m"] = sagittal.max_end_m
         return True
 
     def _write_swing(self, leg: int, swing: SwingParameters) -> None:
@@ -623,7 +643,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         # The summed step errors of the policy the kernel follows with (its sagittal rule's).
         policy = self.placement
         if self._P[0]["following"]:
-            policy = policy.sagittal
+            policy = None if self._P[0]["sagittal_held"] else policy.sagittal
         integral = getattr(policy, "integral", None)
         summed = integral.gain * integral.total if integral is not None else 0.0
         st["icp_summed_m"] = summed if self._kernel_follows else 0.0
@@ -802,6 +822,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         if event >= kernel.REDECIDE and not self._kernel_follows:
             # The swing changed after the tick's torques: the torques again.
             kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes, self._ground)
+        elif event >= kernel.REDECIDE and self._kernel_holds:
+            # The held part of the swing changed after the tick's update: both again.
+            kernel.follow_and_end(t_s, q, v, self._P_bytes, self._S_bytes, self._ground)
 
     def kernel_records(self) -> tuple[np.ndarray, np.ndarray]:
         """The fast tick's (1,) parameter and state records

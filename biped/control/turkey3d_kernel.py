@@ -19,7 +19,9 @@ of a swing that the kernel knows run inside the tick:
 :class:`~biped.control.lateral_placement.InstantaneousCapturePoint`
 (:func:`capture_point_update`), and a
 :class:`~biped.control.lateral_placement.FollowingPlacement` of Raibert's sagittal rule with a
-fixed, a Raibert or the reference M2 lateral rule (:func:`following_update`); any other policy
+fixed, a Raibert or the reference M2 lateral rule (:func:`following_update`), and a
+:class:`~biped.tasks.planes.FollowingPlanePlacement` whose rule part is one of those (its
+agent's part of the last decision held: ``sagittal_held``, :data:`LATERAL_HELD`); any other policy
 with an ``update`` method is asked from Python between :func:`tick_begin` and :func:`tick_end`.
 
 The laws this tick shares with Spring Flamingo's (:mod:`biped.control.turkey_kernel`) are
@@ -143,8 +145,10 @@ _SCALARS = (
     "terrain_knowledge",
     "slope_crouch_run_m",
 )
-#: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral.
-LATERAL_FIXED, LATERAL_RAIBERT, LATERAL_M2_REFERENCE = 0, 1, 2
+#: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral, or the
+#: lateral end of the policy's last decision held (``next_end_y_m``: a learned frontal part of
+#: :class:`~biped.tasks.planes.FollowingPlanePlacement`).
+LATERAL_FIXED, LATERAL_RAIBERT, LATERAL_M2_REFERENCE, LATERAL_HELD = 0, 1, 2, 3
 
 #: What a touchdown hands to the placement policy: the fields of
 #: :class:`~biped.control.placement.TouchdownState`, each stored as ``td_<field>``.
@@ -178,7 +182,9 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
 
     Besides the scalars (:data:`_SCALARS`, named as in
     :class:`~biped.control.turkey3d.Turkey3DParameters`): the flags ``compensate_swing_hip``,
-    ``ground_speed_matching``, ``capture_point``; the state machine's ``gait_thresholds`` (7,)
+    ``ground_speed_matching``, ``capture_point``, ``following`` (with ``sagittal_held``: the
+    sagittal end and swing time of the last decision held, not Raibert's) and its
+    ``lateral_kind``; the state machine's ``gait_thresholds`` (7,)
     (:attr:`~biped.control.gait.GaitParameters.thresholds`); the swing PD gains ``kp``,
     ``kd`` (6,); the
     torque limits ``limit_nm`` (n_actuated,); per leg (first index 0 left, 1 right) the
@@ -195,6 +201,7 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
         ("ground_speed_matching", np.bool_),
         ("capture_point", np.bool_),
         ("following", np.bool_),
+        ("sagittal_held", np.bool_),
         ("lateral_kind", np.int64),
         ("gait_thresholds", np.float64, (7,)),
         ("kp", np.float64, (6,)),
@@ -587,7 +594,9 @@ def _update_swings(p, s) -> None:
     """Each leg in the air: its swing's end from the per-tick rule of the state now, the
     capture point's (:func:`capture_point_update`, TurkeyWalking3D._update_swings with its
     _policy_view) when ``p.capture_point`` is set, else the following rule's
-    (:func:`following_update`)."""
+    (:func:`following_update`; with ``p.sagittal_held`` the sagittal end and swing time, with
+    ``p.lateral_kind`` :data:`LATERAL_HELD` the lateral end, of the policy's last decision,
+    ``next_*``, held as :class:`~biped.tasks.planes.FollowingPlanePlacement` holds its agent's)."""
     vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
     for leg in range(2):
         if s.leg_state[leg] == SUPPORT:
@@ -618,6 +627,10 @@ def _update_swings(p, s) -> None:
                 s.icp_summed_m,
             )
             swing_time_s = p.raibert_swing_time_s
+            if p.sagittal_held:  # a learned sagittal part: its decision holds
+                x, swing_time_s = s.next_end_x_m, s.next_swing_time_s
+            if p.lateral_kind == LATERAL_HELD:  # a learned frontal part: its decision holds
+                y = s.next_end_y_m
         s.swing_end_x_m[leg] = x
         s.swing_end_y_m[leg] = y
         s.swing_time_s[leg] = swing_time_s
@@ -637,13 +650,16 @@ def following_update(
     """:meth:`~biped.control.lateral_placement.FollowingPlacement.update` of a
     :class:`~biped.control.placement.RaibertPlacement` (its ``follow``: ``summed_m`` its
     integral's gain times total) and the lateral rule ``p.lateral_kind``: the swing's end
-    (ahead of, left of the hip), m."""
+    (ahead of, left of the hip), m; of kind :data:`LATERAL_HELD`, the lateral end is the
+    caller's (0 here)."""
     t_st = p.raibert_stance_time_s if p.raibert_stance_time_s > 0.0 else last_stance_time_s
     v = hip_speed_mps
     x = v * t_st / 2.0 + p.raibert_gain_s * (v - p.desired_speed_mps) + summed_m
     low, high = p.raibert_min_end_m, p.raibert_max_end_m
     x = low if x < low else high if x > high else x
     side = 1.0 if swing_hip_left_of_hip_m >= 0.0 else -1.0
+    if p.lateral_kind == LATERAL_HELD:
+        return x, 0.0
     if p.lateral_kind == LATERAL_FIXED:
         return x, swing_hip_left_of_hip_m + side * p.lateral_extra_width_m
     if p.lateral_kind == LATERAL_RAIBERT:
@@ -979,6 +995,25 @@ def _double_support(p, s, vx, vy, bounds) -> None:
         for j in range(6):
             tau[p.act[leg, j]] = _clip(t6[j], lim[p.act[leg, j]])
         _record_cop(p, s, leg, tau[p.act[leg, 4]], tau[p.act[leg, 5]])
+
+
+@numba.njit(cache=True)
+def follow_and_end(
+    t_s: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    params_bytes: np.ndarray,
+    state_bytes: np.ndarray,
+    ground: np.ndarray,
+) -> None:
+    """The second half of :func:`tick` again, after the caller changed the decision in the
+    tick (a :data:`REDECIDE`): the per-tick swing update of :func:`_update_swings`, then
+    :func:`tick_end`, so that a swing holding that decision holds the new one from this tick,
+    as the Python tick has it."""
+    p = params_bytes.view(PARAMS_DTYPE)[0]
+    if p.capture_point or p.following:
+        _update_swings(p, state_bytes.view(STATE_DTYPE)[0])
+    tick_end(t_s, q, v, params_bytes, state_bytes, ground)
 
 
 @numba.njit(cache=True)

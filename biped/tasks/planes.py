@@ -19,7 +19,10 @@ learn_planes    sagittal part                      frontal part
 An agent decides once per touchdown and its decision holds through the swing; a rule is the
 3D preset's (:func:`~biped.control.presets.placement_policy_3d`), which follows the body through
 the swing: decided once at a touchdown, the presets fell within 2 to 4 s (see there). When a part
-is a rule, the placement is a :class:`FollowingPlanePlacement`, asked again at every tick.
+is a rule, the placement is a :class:`FollowingPlanePlacement`, whose rule part follows the body
+at every tick: inside the compiled tick of :mod:`biped.control.turkey3d_kernel` (its
+:meth:`~FollowingPlanePlacement.followed_rules`), which holds the agent's part of the last
+decision, so that Python is asked only at touchdowns, as for ``both``.
 """
 
 from __future__ import annotations
@@ -187,8 +190,20 @@ class FollowingPlanePlacement(PlanePlacement):
 
     :meth:`update` (asked at every tick for each leg in the air) keeps the agent's decision of
     the last touchdown and redoes the rule's part for the state now: Raibert's ``follow`` for the
-    sagittal rule, the lateral rule for the frontal one.
+    sagittal rule, the lateral rule for the frontal one. A
+    :class:`~biped.control.turkey3d.TurkeyWalking3D` runs the rules it knows inside its compiled
+    tick instead (:meth:`followed_rules`), with the same arithmetic.
     """
+
+    def followed_rules(self) -> tuple[FootPlacementPolicy | None, LateralRule | None] | None:
+        """The rules :meth:`update` follows, (sagittal, lateral), None for a plane whose part
+        of the last decision it holds (an agent's), for a controller that follows them itself
+        and holds the rest of its last decision (the swing it was handed by :meth:`choose`);
+        None when :meth:`update` is not this class's own (a subclass's)."""
+        if type(self).update is not FollowingPlanePlacement.update:
+            return None
+        sagittal = self.sagittal if getattr(self.sagittal, "follow", None) is not None else None
+        return sagittal, self.lateral_rule
 
     def update(self, state: TouchdownState) -> SwingParameters:
         """The swing for the state now: the agent's part held, the rule's part followed."""

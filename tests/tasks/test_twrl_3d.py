@@ -285,3 +285,45 @@ def test_m2_learns_both_planes_from_random_starts_within_the_issues_bar():
         progress = learn(task, new_progress(config, seed))
         trials.append(progress.trials if progress.succeeded else math.inf)
     assert max(trials) <= 200
+
+
+def _walk_trials(config: TWRLConfig, seed: int, n_trials: int) -> tuple[list, list, list, bool]:
+    """The first ``n_trials`` learning trials of ``config``: each trial's record, the touchdowns
+    its controller saw, the body's end state (q, v), and whether the kernel followed the rule."""
+    task = WalkingTask(config)
+    progress = new_progress(config, seed)
+    records, touchdowns, ends = [], [], []
+    for _ in range(n_trials):
+        records.append(task.run_trial(progress))
+        touchdowns.append(list(task.controller_3d.touchdowns))
+        ends.append(np.concatenate((task.sim.sensors.q, task.sim.sensors.v)))
+    return records, touchdowns, ends, task.controller_3d.ticks_in_one_call
+
+
+@pytest.mark.parametrize("learn_planes", ["frontal", "sagittal"])
+def test_the_kernel_follows_the_rule_part_as_the_python_update_does(learn_planes, monkeypatch):
+    """*frontal* (Raibert's sagittal rule followed) and *sagittal* (the reference M2 lateral
+    rule followed): with the rule part followed in the compiled tick, the first learning trials
+    (zero knowledge, exploring: several seconds of walking and falling, trials cut at 5 s) land
+    the same touchdowns and end in the same state as with the rule asked from Python at every
+    tick, to round-off."""
+    config = task_defaults("m2").replace(learn_planes=learn_planes, success_walk_s=5.0)
+    records, touchdowns, ends, one_call = _walk_trials(config, 4, 3)
+    assert one_call  # the kernel follows: Python only at touchdowns
+    monkeypatch.setattr(FollowingPlanePlacement, "followed_rules", lambda self: None)
+    records_py, touchdowns_py, ends_py, one_call_py = _walk_trials(config, 4, 3)
+    assert not one_call_py  # the rule asked from Python every tick, as before
+    assert sum(len(t) for t in touchdowns) >= 6 and sum(r.walk_s for r in records) > 3.0
+    for a, b in zip(records, records_py, strict=True):
+        assert (a.walk_s, a.steps, a.failure) == (b.walk_s, b.steps, b.failure)
+    for a, b in zip(touchdowns, touchdowns_py, strict=True):
+        assert len(a) == len(b)
+        for x, y in zip(a, b, strict=True):
+            np.testing.assert_allclose(
+                np.array(list(x.__dict__.values()), dtype=float),
+                np.array(list(y.__dict__.values()), dtype=float),
+                rtol=0.0,
+                atol=1e-9,
+            )
+    for a, b in zip(ends, ends_py, strict=True):
+        np.testing.assert_allclose(a, b, rtol=0.0, atol=1e-9)
