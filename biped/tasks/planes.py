@@ -111,6 +111,10 @@ class PlanePlacement:
         :meth:`fail` tells each plane's part only the failures of its plane and of both
         (``TWRLConfig.blame_by_plane``); a joint agent (no frontal part, no lateral rule) is
         told every failure.
+    sagittal_learns_frontal_failures : bool
+        With ``blame_by_plane``, the sagittal part is told the frontal plane's failures too
+        (``TWRLConfig.sagittal_learns_frontal_failures``): only the frontal part is spared the
+        other plane's.
     """
 
     def __init__(
@@ -119,6 +123,7 @@ class PlanePlacement:
         frontal: FootPlacementPolicy | None = None,
         lateral_rule: LateralRule | None = None,
         blame_by_plane: bool = False,
+        sagittal_learns_frontal_failures: bool = False,
     ) -> None:
         if frontal is not None and lateral_rule is not None:
             raise ValueError("PlanePlacement takes a frontal agent or a lateral rule, not both")
@@ -126,6 +131,7 @@ class PlanePlacement:
         self.frontal = frontal
         self.lateral_rule = lateral_rule
         self.blame_by_plane = bool(blame_by_plane)
+        self.sagittal_learns_frontal_failures = bool(sagittal_learns_frontal_failures)
         self._held: SwingParameters | None = None
 
     @property
@@ -171,10 +177,12 @@ class PlanePlacement:
         """The walk failed, of kind ``kind`` in the plane ``plane`` ("" for both: see
         :attr:`~biped.tasks.failure.Failure.plane`): every learning part makes its terminal
         update, but with :attr:`blame_by_plane` a part of the other plane only ends its walk
-        (``truncate``); return the reward."""
+        (``truncate``), unless it is the sagittal part, the failure the frontal plane's and
+        :attr:`sagittal_learns_frontal_failures` on; return the reward."""
         reward = 0.0
         for part, own in zip(self.parts, self.part_planes, strict=True):
-            if self.blame_by_plane and plane and own and plane != own:
+            told = self.sagittal_learns_frontal_failures and (own, plane) == ("sagittal", "frontal")
+            if self.blame_by_plane and plane and own and plane != own and not told:
                 truncate = getattr(part, "truncate", None)
                 if truncate is not None:
                     truncate()
@@ -223,10 +231,11 @@ def plane_placement(
     learn_planes: str,
     parts: Sequence[FootPlacementPolicy],
     blame_by_plane: bool = False,
+    sagittal_learns_frontal_failures: bool = False,
 ) -> PlanePlacement:
     """The placement of ``learn_planes`` from its agents' policies ``parts`` (learning or
     frozen, in the order of :data:`PLANE_AGENTS`), with the rules it needs; ``blame_by_plane``
-    as :class:`PlanePlacement`'s."""
+    and ``sagittal_learns_frontal_failures`` as :class:`PlanePlacement`'s."""
     names = PLANE_AGENTS.get(learn_planes)
     if names is None:
         raise ValueError(
@@ -234,13 +243,16 @@ def plane_placement(
         )
     if len(parts) != len(names):
         raise ValueError(f"learn_planes {learn_planes!r} has {len(names)} agents, got {len(parts)}")
-    blame = blame_by_plane
+    blame = {
+        "blame_by_plane": blame_by_plane,
+        "sagittal_learns_frontal_failures": sagittal_learns_frontal_failures,
+    }
     if learn_planes == "sagittal":
-        return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule(), blame_by_plane=blame)
+        return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule(), **blame)
     if learn_planes == "frontal":
-        return FollowingPlanePlacement(sagittal_rule(), frontal=parts[0], blame_by_plane=blame)
+        return FollowingPlanePlacement(sagittal_rule(), frontal=parts[0], **blame)
     if learn_planes == "both":
-        return PlanePlacement(parts[0], frontal=parts[1], blame_by_plane=blame)
+        return PlanePlacement(parts[0], frontal=parts[1], **blame)
     return PlanePlacement(parts[0])
 
 

@@ -818,7 +818,12 @@ def plane_policy(
                 learner, actions, rng, visited=first, observe=observe, swing_of=swing_of
             )
         parts.append(part)
-    return plane_placement(config.learn_planes, parts, config.blame_by_plane)
+    return plane_placement(
+        config.learn_planes,
+        parts,
+        config.blame_by_plane,
+        config.sagittal_learns_frontal_failures,
+    )
 
 
 @dataclass(frozen=True)

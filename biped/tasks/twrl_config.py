@@ -76,6 +76,7 @@ FIELDS_3D = (
     "start_sway_mps",
     "random_sway_range_mps",
     "blame_by_plane",
+    "sagittal_learns_frontal_failures",
 )
 
 
@@ -271,6 +272,14 @@ class TWRLConfig:
         ends its walk as a time limit would, without a lesson. False (the class's default, every
         run before it existed): every agent learns every failure. The 3D task's default is True
         (:data:`TASK_DEFAULTS_3D`). A joint agent is told every failure either way.
+    sagittal_learns_frontal_failures : bool
+        With ``blame_by_plane``, the sagittal agent is told the frontal plane's failures too,
+        as its own: only the frontal agent is spared the other plane's. The sagittal placement
+        moves the lateral motion (a step's time and length set how far the sideways sway
+        grows), so a sagittal agent never told of the lateral failures it causes learns
+        placements that walk the fixed start and fail elsewhere by the lateral speed window
+        (docs/learning.md). False (the class's default, every run before it existed); the 3D
+        task's default is True (:data:`TASK_DEFAULTS_3D`).
     """
 
     robot: str = "spring-flamingo"
@@ -333,6 +342,7 @@ class TWRLConfig:
     start_sway_mps: float = 0.15
     random_sway_range_mps: tuple[float, float] = (0.0, 0.3)
     blame_by_plane: bool = False
+    sagittal_learns_frontal_failures: bool = False
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -383,16 +393,21 @@ class TWRLConfig:
 #: a failure anywhere (the CMAC's tiles span the state box) sends it back to them; M2's
 #: -0.04..0.20 m every 0.03 m are 9 actions around its band, 5 of them in it (docs/learning.md:
 #: 6 of 10 seeds walked 100 s within 150 trials with the planar range, 9 of 10 with this).
-#: Each agent is told only the failures of its own plane (and of both): told every failure, the
-#: frontal agent of seed 6 learned a narrow stance that walked 60 s by trial 22, then lost it to
-#: the next trials' sagittal failures (walking backwards, pitching over) and never found it
-#: again in 150 trials; the sagittal agent likewise took the blame for 108 lateral failures
-#: (docs/learning.md).
+#: The frontal agent is told only the failures of its own plane (and of both): told every
+#: failure, the frontal agent of seed 6 learned a narrow stance that walked 60 s by trial 22,
+#: then lost it to the next trials' sagittal failures (walking backwards, pitching over) and
+#: never found it again in 150 trials. The sagittal agent is told every failure
+#: (``sagittal_learns_frontal_failures``): spared the frontal ones, it learned placements that
+#: walked the fixed start and fell out of the lateral speed window on held-out random starts
+#: (median 0.17 of 20 over seeds 0..9; seed 2's sagittal agent with the frontal agent learned
+#: told every failure 0.05, the converse pair 1.00). With both: trials to 100 s 36, 63, 6, 21,
+#: 12, 41, 16, 3, 6, 26, held out median 0.80 (docs/learning.md).
 TASK_DEFAULTS_3D = {
     "learn_planes": "both",
     "lateral_pushes_max_ns": 5.0,
     "end_range_m": (-0.04, 0.20, 0.03),
     "blame_by_plane": True,
+    "sagittal_learns_frontal_failures": True,
 }
 
 
@@ -434,7 +449,13 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
     if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
         _fail("learn_planes", "must be 'sagittal' for a planar robot", c.learn_planes)
-    for name in ("ankle_control", "random_start", "frontal_roll_state", "blame_by_plane"):
+    for name in (
+        "ankle_control",
+        "random_start",
+        "frontal_roll_state",
+        "blame_by_plane",
+        "sagittal_learns_frontal_failures",
+    ):
         if not isinstance(getattr(c, name), bool):
             _fail(name, "must be true or false", getattr(c, name))
     if not isinstance(c.robot, str) or not c.robot:

@@ -118,6 +118,8 @@ def test_the_config_refuses_bad_3d_fields_by_name():
         TWRLConfig(robot="m2", max_tilt_rad=2.0)
     with pytest.raises(ValueError, match="lateral_pushes_max_ns"):
         TWRLConfig(robot="m2", lateral_pushes_max_ns=-1.0)
+    with pytest.raises(ValueError, match="sagittal_learns_frontal_failures"):
+        TWRLConfig(robot="m2", sagittal_learns_frontal_failures=1)
 
 
 def test_a_planar_record_has_no_3d_fields_and_a_3d_one_round_trips():
@@ -158,28 +160,58 @@ def _weights(learners) -> list[np.ndarray]:
     return [learner.approximator.weights.copy() for learner in learners]
 
 
-@pytest.mark.parametrize("blame_by_plane", [True, False])
+#: (blame_by_plane, sagittal_learns_frontal_failures): M2's default, each agent its own
+#: plane's, every agent every failure.
+BLAME_RULES = [(True, True), (True, False), (False, False)]
+
+
+@pytest.mark.parametrize(("blame_by_plane", "sagittal_learns"), BLAME_RULES)
 @pytest.mark.parametrize("plane", ["frontal", "sagittal", ""])
-def test_a_failure_teaches_the_agents_of_its_plane(blame_by_plane, plane):
-    """With ``blame_by_plane`` (M2's default), a failure of one plane lowers the Q of that
-    plane's agent only; the other agent's last step is dropped, as at the end of a walk that
-    succeeded. A failure of both planes, or any failure without it, teaches both."""
-    config = task_defaults("m2").replace(blame_by_plane=blame_by_plane)
-    assert task_defaults("m2").blame_by_plane and not TWRLConfig().blame_by_plane
+def test_a_failure_teaches_the_agents_of_its_plane(blame_by_plane, sagittal_learns, plane):
+    """M2's default: a failure of the sagittal plane lowers the sagittal agent's Q only (the
+    frontal agent's last step is dropped, as at the end of a walk that succeeded); one of the
+    frontal plane teaches both agents. With ``blame_by_plane`` alone each plane's failure
+    teaches its own agent only; without it, or for a failure of both planes, both learn. An
+    agent that learns a failure learns it as the terminal -1 of its own traced Q(lambda)
+    update."""
+    config = task_defaults("m2").replace(
+        blame_by_plane=blame_by_plane, sagittal_learns_frontal_failures=sagittal_learns
+    )
+    m2, planar = task_defaults("m2"), TWRLConfig()
+    assert m2.blame_by_plane and m2.sagittal_learns_frontal_failures
+    assert not planar.blame_by_plane and not planar.sagittal_learns_frontal_failures
     learners = new_learners(config)
     policy = plane_policy(config, learners, np.random.default_rng(0))
     policy.reset()
     policy.start_trial(_touchdown(1.0, -0.15, -0.092))
     policy.choose(_touchdown(1.0, -0.15, -0.092))
+    steps = [[part._previous] for part in policy.parts]
     policy.choose(_touchdown(-1.0, -0.2, -0.1))  # a step landed: reward 0 for both agents
+    for part, taken in zip(policy.parts, steps, strict=True):
+        taken.append(part._previous)
     before = _weights(learners)
+    assert all((b == 0.0).all() for b in before)  # Q(0) = 0, and the step's reward was 0
+    # The -1 of a failure, learned: Q(s2, a2) moves by alpha (-1 - 0) along the replacing
+    # traces, those of the first step (s1, a1) decayed by gamma lambda (a1 was greedy: a tie).
+    expected = []
+    for learner, ((s1, a1), (s2, a2)) in zip(learners, steps, strict=True):
+        traces = np.zeros_like(before[0] if learner is learners[0] else before[1])
+        rows, coefficients = learner.approximator.update_direction(s1)
+        traces[rows, a1] = config.gamma * config.trace_decay * coefficients
+        rows, coefficients = learner.approximator.update_direction(s2)
+        traces[rows, a2] = np.maximum(traces[rows, a2], coefficients)
+        expected.append(config.alpha * -1.0 * traces)
     assert policy.fail("speed", plane) == -1.0
     after = _weights(learners)
     taught = [not np.array_equal(b, a) for b, a in zip(before, after, strict=True)]
-    if blame_by_plane and plane:
-        assert taught == [plane == "sagittal", plane == "frontal"]
-    else:
+    if not blame_by_plane or not plane:
         assert taught == [True, True]
+    elif plane == "sagittal":
+        assert taught == [True, False]
+    else:
+        assert taught == [sagittal_learns, True]
+    for learnt, a, b, e in zip(taught, after, before, expected, strict=True):
+        np.testing.assert_array_equal(a, e if learnt else b)
     assert all((a <= 0.0).all() for a in after)
     # The dropped step is gone: a second failure teaches nobody.
     policy.fail("speed", "")
@@ -260,9 +292,10 @@ def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
 @pytest.mark.slow
 def test_m2_learns_both_planes_over_ten_seeds_within_the_issues_bar():
     """Issue 10: two agents from zero knowledge walk 100 s through the sideways pushes in a
-    median of at most 50 trials over 10 seeds, every seed within 150 (measured, each agent
-    told only its plane's failures: 22, 37, 32, 66, 18, 39, 118, 13, 27, 24; told every
-    failure, seed 6 did not learn within 150; docs/learning.md, study m2-planes)."""
+    median of at most 50 trials over 10 seeds, every seed within 150 (measured, M2's default,
+    the frontal agent told only its plane's failures, the sagittal agent every failure: 36,
+    63, 6, 21, 12, 41, 16, 3, 6, 26; told every failure, seed 6 did not learn within 150;
+    docs/learning.md, study m2-planes)."""
     config = task_defaults("m2").replace(max_trials=150)
     task = WalkingTask(config)
     trials = []
