@@ -38,7 +38,10 @@ the flat-ground agent :data:`FLAT_AGENT` (``init_agent``).
 
 Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes on the trunk of
 up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
-the speed reward), both from the fixed start with the ankle control;
+the speed reward), both from the fixed start with the ankle control; ``pushes-5`` is the push
+study at up to 5 N s, where Raibert's rule walks 0.30 of the held-out episodes (at 10 N s every
+baseline walks almost none: a backward push of 5 to 10 N s stops the robot or topples it
+backwards, whatever the speed window; docs/learning.md);
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
@@ -174,6 +177,7 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
     },
     "pushes": {"pushes_max_ns": 10.0},
+    "pushes-5": {"pushes_max_ns": 5.0},
     "speed-commands": {"speed_command_mps": (0.3, 0.9), "reward": "speed"},
     "speed-commands-q0": {
         "speed_command_mps": (0.3, 0.9),
@@ -216,6 +220,7 @@ STUDY_CHANGES = {
         ("no terrain knowledge", {}),
     ),
     "pushes": (("pushes up to 10 N s", {}),),
+    "pushes-5": (("pushes up to 5 N s", {}),),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
     "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),
     "stopping-slopes": (

@@ -55,6 +55,8 @@ TITLES = {
     "0.15..0.31 m every 0.02 m",
     "pushes": "Pushes on the trunk up to 10 N s, forward or backward, every 2 to 6 s; fixed start, "
     "ankle control",
+    "pushes-5": "Pushes on the trunk up to 5 N s, forward or backward, every 2 to 6 s; fixed "
+    "start, ankle control",
     "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
     "20 to 40 s), the speed reward; fixed start, ankle control",
     "validation-slopes": "Stopping on validation courses: learning ends when, after a trial "
@@ -226,6 +228,39 @@ SLOPE_STUDIES = (
 )
 
 
+#: The push studies, checked against the bar "the held-out success at least Raibert's".
+PUSH_STUDIES = ("pushes", "pushes-5")
+#: Issue 8's tasks (random slopes, pushes, speed commands), checked against the bar "the learned
+#: greedy end position rises with the hip speed over the visited states".
+TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0")
+
+
+def _slope_verdicts(runs: Path) -> list[str]:
+    """Per task study and variant: the fitted greedy slope of every seed; met if all > 0."""
+    lines = []
+    for protocol in TASK_STUDIES:
+        path = runs / protocol / "summary.json"
+        if not path.exists():
+            continue
+        summary = read_json(path)
+        for v in summary["variants"]:
+            slopes = v.get("greedy_slope_s")
+            if not slopes:
+                continue
+            per_seed = ", ".join(
+                f"{seed}: " + ("-" if x is None else f"{x:+.3f}")
+                for seed, x in zip(summary["seeds"], slopes, strict=True)
+            )
+            rising = sum(1 for x in slopes if x is not None and x > FLAT_SLOPE_S)
+            lines.append(
+                "| the learned greedy end position rises with the hip speed over the visited "
+                f"states (a fitted slope > 0 on every seed): *{protocol}, {v['label']}* "
+                f"| {rising} of {len(slopes)} > 0 (s, per seed {per_seed}) "
+                f"| {'yes' if rising == len(slopes) else 'no'} |"
+            )
+    return lines
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -296,14 +331,15 @@ def _verdicts(runs: Path) -> list[str]:
                 f"| {'yes' if rate >= 0.8 else 'no'} |"
             )
     for key in held_out:
-        if key[0] == "pushes":
+        if key[0] in PUSH_STUDIES:
             rate, raibert = held_out[key]["median"], held_out[key]["raibert"]
             lines.append(
-                "| pushes up to 10 N s, ankle control: the frozen policies' held-out success "
-                f"(median over seeds) at least Raibert's | {_rate(rate)} over "
+                f"| {key[1]}, ankle control: the frozen policies' held-out success "
+                f"(median over seeds) at least Raibert's (*{key[0]}*) | {_rate(rate)} over "
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
                 f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
             )
+    lines += _slope_verdicts(runs)
     lines += _m2_verdicts(runs, found)
     lines += _terrain_verdicts(runs, found, held_out)
     for study in SPEED_STUDIES:

@@ -85,6 +85,37 @@ def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
     )
 
 
+def test_report_checks_a_push_study_against_raibert_and_every_seeds_greedy_slope(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "pushes-5").mkdir(parents=True)
+    variant = _variant("pushes up to 5 N s", [2, 3, None])
+    variant["config"] = TWRLConfig(pushes_max_ns=5.0).to_dict()
+    variant["held_out"] = {
+        "episodes": 20, "seed": 0, "distinct_episodes": 20,
+        "success_rate": [0.5, 1.0, 0.25], "success_rate_median": 0.5,
+    }  # fmt: skip
+    variant["baselines"] = {
+        "best_constant": {"end_ahead_of_hip_m": 0.15, "swing_time_s": 0.35, "success_rate": 1.0},
+        "constants_walking_every_episode": 1,
+        "n_constants": 11,
+        "constant_dropping": {"statistics": {"trials_median": 2.0, "trials_q1": 1.5,
+                                             "trials_q3": 3.0}},
+        "raibert": {"success_rate": 0.3},
+        "capture_point": {"success_rate": 0.25},
+    }  # fmt: skip
+    summary = {"protocol": "pushes-5", "seeds": [0, 1, 2], "variants": [variant]}
+    write_json(runs / "pushes-5" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert (
+        "| pushes up to 5 N s, ankle control: the frozen policies' held-out success (median over "
+        "seeds) at least Raibert's (*pushes-5*) | 0.50 over 3 seeds, Raibert 0.30 | yes |" in page
+    )
+    assert (
+        "(a fitted slope > 0 on every seed): *pushes-5, pushes up to 5 N s* | 1 of 3 > 0 (s, per "
+        "seed 0: +0.100, 1: -0.050, 2: -) | no |" in page
+    )
+
+
 def test_report_shows_an_m2_study_its_held_out_table_and_what_was_not_run(tmp_path):
     from biped.tasks.twrl_config import task_defaults
 
