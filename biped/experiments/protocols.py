@@ -41,7 +41,8 @@ up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial 
 the speed reward), both from the fixed start with the ankle control; ``pushes-5`` is the push
 study at up to 5 N s, where Raibert's rule walks 0.30 of the held-out episodes (at 10 N s every
 baseline walks almost none: a backward push of 5 to 10 N s stops the robot or topples it
-backwards, whatever the speed window; docs/learning.md);
+backwards, whatever the speed window; docs/learning.md); ``pushes-8`` at up to 8 N s, where
+Raibert's rule and the capture point walk none and the best constant 0.40;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
@@ -178,6 +179,7 @@ STUDIES = {
     },
     "pushes": {"pushes_max_ns": 10.0},
     "pushes-5": {"pushes_max_ns": 5.0},
+    "pushes-8": {"pushes_max_ns": 8.0},
     "speed-commands": {"speed_command_mps": (0.3, 0.9), "reward": "speed"},
     "speed-commands-q0": {
         "speed_command_mps": (0.3, 0.9),
@@ -221,6 +223,7 @@ STUDY_CHANGES = {
     ),
     "pushes": (("pushes up to 10 N s", {}),),
     "pushes-5": (("pushes up to 5 N s", {}),),
+    "pushes-8": (("pushes up to 8 N s", {}),),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
     "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),
     "stopping-slopes": (
