@@ -51,6 +51,24 @@ DOWNHILL_REACH_M = 0.2
 #: The width over which ``next-step`` smooths the ground under the hip (m, about a step and a
 #: tread; :func:`smooth_ground`).
 GROUND_WINDOW_M = 0.3
+#: On stairs (``next-step``, :func:`tread_step`) a sole lands this far inside a tread's ends
+#: at least (m).
+TREAD_PAD_M = 0.02
+#: The shortest and the longest swing :func:`tread_step` times to land on a tread (s); and
+#: the fastest the ankle is asked to travel relative to the hip (m/s), which may lengthen
+#: the shortest.
+TREAD_MIN_SWING_S = 0.3
+TREAD_MAX_SWING_S = 0.6
+TREAD_SWING_SPEED_MPS = 1.2
+#: On stairs the swing's horizontal profile runs in this part of its time, so that the foot
+#: is over its foothold before it comes down (:mod:`biped.control.turkey`).
+TREAD_X_LEAD = 0.8
+#: The rate of the linear inverted pendulum by which :func:`tread_step` predicts the hip
+#: (1/s, ``sqrt(g / 0.8 m)``).
+TREAD_PENDULUM_RATE_PER_S = 3.5
+#: What a second of swing time changed from the placement's costs :func:`tread_step`, in
+#: metres of landing away from the placement's wish (m/s).
+TREAD_TIME_COST_MPS = 0.1
 
 
 def knowledge_code(terrain_knowledge: str, name: str = "terrain_knowledge") -> int:
@@ -145,6 +163,208 @@ def downhill_reach_m(grade_rad: float) -> float:
     is bounded by the sole)."""
     down = -math.tan(grade_rad)
     return 0.2 * down if down > 0.0 else 0.0  # DOWNHILL_REACH_M
+
+
+@numba.njit(cache=True)
+def _next_forbidden(
+    xk: np.ndarray, zk: np.ndarray, i: int, heel_m: float, toe_m: float
+) -> tuple[float, float, int]:
+    """From segment ``i`` on, the next interval of ankle positions a sole may not take (m):
+    the risers' (segments steeper than :data:`MAX_KNOWN_SLOPE_RAD`) ``(r0 - toe, r1 + heel)``,
+    overlapping ones merged; and the segment to go on from. ``(inf, inf, n)`` if none."""
+    n = xk.shape[0]
+    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    lo = math.inf
+    hi = math.inf
+    while i < n - 1:
+        x0 = xk[i]
+        x1 = xk[i + 1]
+        if abs(zk[i + 1] - zk[i]) > steep * (x1 - x0):
+            if lo == math.inf:
+                lo = x0 - toe_m
+                hi = x1 + heel_m
+            elif x0 - toe_m < hi:
+                hi = x1 + heel_m
+            else:
+                break
+        elif lo < math.inf and xk[i + 1] - toe_m >= hi:
+            # Past the interval's end with no riser overlapping it.
+            break
+        i += 1
+    return lo, hi, i
+
+
+@numba.njit(cache=True)
+def _in_gap(x_m: float, lo_m: float, hi_m: float, pad_m: float) -> float:
+    """``x_m`` clamped ``pad_m`` inside the gap ``(lo_m, hi_m)`` (its middle if narrower)."""
+    if hi_m - lo_m < 2.0 * pad_m:
+        return 0.5 * (lo_m + hi_m)
+    if x_m < lo_m + pad_m:
+        return lo_m + pad_m
+    if x_m > hi_m - pad_m:
+        return hi_m - pad_m
+    return x_m
+
+
+@numba.njit(cache=True)
+def tread_footholds(
+    ground: np.ndarray,
+    ankle_x_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+    pad_m: float,
+    search_m: float,
+) -> tuple[float, float, bool]:
+    """Where a sole lies wholly on one tread, near an ankle wanted at world ``ankle_x_m``.
+
+    A riser is a segment of the profile steeper than :data:`MAX_KNOWN_SLOPE_RAD`; the sole
+    (``heel_behind_ankle_m`` behind the ankle to ``toe_ahead_of_ankle_m`` ahead) must not
+    overlap one. The ankle positions it may take are the gaps between the risers' forbidden
+    intervals (a riser ``[r0, r1]`` forbids ``(r0 - toe, r1 + heel)``); in a gap the foothold
+    is kept ``pad_m`` inside its ends (in a gap narrower than ``2 pad_m``, its middle).
+
+    Returns
+    -------
+    behind, ahead, stairs : float, float, bool
+        The nearest footholds at or behind and at or ahead of ``ankle_x_m``: both the one of
+        the gap ``ankle_x_m`` lies in (clamped ``pad_m`` inside it), or the ends of the
+        forbidden interval it lies in, each clamped into its gap. ``stairs`` is False when no
+        riser's interval comes within ``search_m`` of ``ankle_x_m``: the ground is no
+        staircase there, and both are ``ankle_x_m``.
+    """
+    xk = ground[0]
+    zk = ground[1]
+    heel = heel_behind_ankle_m
+    toe = toe_ahead_of_ankle_m
+    i = np.searchsorted(xk, ankle_x_m - search_m - heel, side="right") - 1
+    if i < 0:
+        i = 0
+    prev_hi = -math.inf
+    lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
+    while hi <= ankle_x_m:
+        prev_hi = hi
+        lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
+    near = prev_hi > ankle_x_m - search_m or lo < ankle_x_m + search_m
+    if not near:
+        return ankle_x_m, ankle_x_m, False
+    if ankle_x_m <= lo:
+        a = _in_gap(ankle_x_m, prev_hi, lo, pad_m)
+        return a, a, True
+    next_lo = _next_forbidden(xk, zk, i, heel, toe)[0]
+    return _in_gap(lo, prev_hi, lo, pad_m), _in_gap(hi, hi, next_lo, pad_m), True
+
+
+@numba.njit(cache=True)
+def next_tread_foothold(
+    ground: np.ndarray,
+    stance_x_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+    pad_m: float,
+) -> float:
+    """The furthest foothold on the tread after the one a stance ankle at world
+    ``stance_x_m`` stands on (m; :func:`tread_footholds`' gaps, ``pad_m`` inside): one tread
+    a step. Inf if no riser lies ahead."""
+    xk = ground[0]
+    zk = ground[1]
+    heel = heel_behind_ankle_m
+    toe = toe_ahead_of_ankle_m
+    i = np.searchsorted(xk, stance_x_m - heel, side="right") - 1
+    if i < 0:
+        i = 0
+    lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
+    while lo <= stance_x_m:
+        lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
+    if lo == math.inf:
+        return math.inf
+    end = _next_forbidden(xk, zk, i, heel, toe)[0]
+    return _in_gap(end, hi, end, pad_m)
+
+
+@numba.njit(cache=True)
+def tread_step(
+    ground: np.ndarray,
+    hip_x_m: float,
+    hip_speed_mps: float,
+    since_s: float,
+    swing_time_s: float,
+    end_ahead_of_hip_m: float,
+    start_ahead_of_hip_m: float,
+    stance_x_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+) -> tuple[float, float, bool]:
+    """A swing's foothold on stairs and its time, chosen as the swing starts (``since_s`` into
+    it): the foot wholly on a tread, and landing when the hip is where the placement wanted it.
+
+    The placement asked for the ankle ``end_ahead_of_hip_m`` ahead of the hip as the swing ends
+    at ``swing_time_s``, the hip carried on at ``hip_speed_mps``: at world ``want``. On stairs
+    (:func:`tread_footholds`) the foot goes to the foothold behind or ahead of it that lies on
+    a tread, :data:`TREAD_PAD_M` from its ends, and the swing ends when the hip, at its speed,
+    is ``end_ahead_of_hip_m`` behind that foothold (a foothold further ahead, a longer swing):
+    the speed is controlled by when the foot lands, not where. The swing's time is held
+    between :data:`TREAD_MIN_SWING_S` and :data:`TREAD_MAX_SWING_S`; of the two footholds the
+    one whose landing is nearer the placement's wish wins, a changed swing time counting
+    :data:`TREAD_TIME_COST_MPS` m per second.
+
+    Returns
+    -------
+    foot_x, swing_time, stairs : float, float, bool
+        The foothold (world ankle x, m), the swing's time (s) and whether the ground is a
+        staircase there (False: ``want`` and ``swing_time_s`` unchanged).
+    """
+    left = swing_time_s - since_s
+    left = left if left > 0.0 else 0.0
+    want = hip_x_m + hip_speed_mps * left + end_ahead_of_hip_m
+    pad = 0.02  # TREAD_PAD_M
+    behind, ahead, stairs = tread_footholds(
+        ground, want, heel_behind_ankle_m, toe_ahead_of_ankle_m, pad, 0.45
+    )
+    if not stairs:
+        return want, swing_time_s, False
+    low = 0.3  # TREAD_MIN_SWING_S
+    high = 0.6  # TREAD_MAX_SWING_S
+    if low < since_s:
+        low = since_s
+    if high < low:
+        high = low
+    # No further than the tread after the stance foot's.
+    limit = next_tread_foothold(ground, stance_x_m, heel_behind_ankle_m, toe_ahead_of_ankle_m, pad)
+    best_x = limit
+    best_t = low
+    best_cost = math.inf
+    # The hip as a linear inverted pendulum on the stance ankle.
+    w = 3.5  # TREAD_PENDULUM_RATE_PER_S
+    x0 = hip_x_m - stance_x_m
+    a = 0.5 * (x0 + hip_speed_mps / w)
+    b = 0.5 * (x0 - hip_speed_mps / w)
+    for k in range(3):
+        x = behind if k == 0 else ahead if k == 1 else limit
+        if x > limit + 1e-9 or x < stance_x_m + 0.05:  # forward, one tread a step
+            continue
+        t = swing_time_s
+        target = x - end_ahead_of_hip_m - stance_x_m
+        if target <= x0:
+            t = since_s
+        elif a > 0.0:
+            u = (target + math.sqrt(target * target - 4.0 * a * b)) / (2.0 * a)
+            t = since_s + math.log(u) / w
+        t = low if t < low else high if t > high else t
+        for _ in range(3):
+            # No faster than the swing can carry the foot there relative to the hip.
+            u = math.exp(w * (t - since_s))
+            need = abs(x - (stance_x_m + a * u + b / u) - start_ahead_of_hip_m) / 1.2
+            if need <= t:  # TREAD_SWING_SPEED_MPS
+                break
+            t = need if need < high else high
+        u = math.exp(w * (t - since_s))
+        miss = x - (stance_x_m + a * u + b / u + end_ahead_of_hip_m)
+        cost = abs(miss) + 0.1 * abs(t - swing_time_s)  # TREAD_TIME_COST_MPS
+        if cost < best_cost:
+            best_cost = cost
+            best_x = x
+            best_t = t
+    return best_x, best_t, True
 
 
 @numba.njit(cache=True)
@@ -276,6 +496,9 @@ python = SimpleNamespace(
     slope_rise_m=slope_rise_m.py_func,
     slope_frame_forces=slope_frame_forces.py_func,
     swing_floor_m=swing_floor_m.py_func,
+    tread_footholds=tread_footholds.py_func,
+    tread_step=tread_step.py_func,
+    next_tread_foothold=next_tread_foothold.py_func,
 )
 
 __all__ = [
@@ -299,4 +522,14 @@ __all__ = [
     "slope_frame_forces",
     "slope_rise_m",
     "swing_floor_m",
+    "tread_footholds",
+    "tread_step",
+    "next_tread_foothold",
+    "TREAD_PAD_M",
+    "TREAD_MIN_SWING_S",
+    "TREAD_MAX_SWING_S",
+    "TREAD_TIME_COST_MPS",
+    "TREAD_SWING_SPEED_MPS",
+    "TREAD_X_LEAD",
+    "TREAD_PENDULUM_RATE_PER_S",
 ]

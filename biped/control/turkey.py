@@ -48,7 +48,7 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target, clearance_bump, swing_end_height_m
-from biped.control.terrain_sense import GROUND_WINDOW_M
+from biped.control.terrain_sense import GROUND_WINDOW_M, TREAD_X_LEAD
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
@@ -350,6 +350,8 @@ class TurkeyWalking(TurkeyWalkingCore):
         """
         swing = self._reset_gait(t_s, first_swing, 0.5)
         self._swing_start = [(0.0, -0.8), (0.0, -0.8)]
+        self._foot_x = [0.0, 0.0]  # the swings' footholds on stairs, world ankle x (m)
+        self._on_tread = [False, False]  # whether each is (the swing to it and the stance)
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=self.params.desired_speed_mps,
@@ -557,11 +559,10 @@ class TurkeyWalking(TurkeyWalkingCore):
         fz = hs + hd + hf
         my = ps + (pd + pf)  # summed as the kernel sums it, so the two agree to the bit
         if n_support == 2:
-            fx = (
-                P.speed_damper.force(vx, P.desired_speed_mps)
-                if P.speed_mode == SPEED_MODES[0]
-                else 0.0
-            )
+            fx = 0.0
+            # The damper of double support; with next-step on stairs too.
+            if P.speed_mode == SPEED_MODES[0] or self._on_tread[0] or self._on_tread[1]:
+                fx = P.speed_damper.force(vx, P.desired_speed_mps)
             self._parts = (hs, hd, hf, ps, pd + pf, fx, 0.0)
             self._double_support(tick, fx, fz, my, vx)
         else:
@@ -738,6 +739,26 @@ class TurkeyWalking(TurkeyWalkingCore):
                 -(g.hip_above_knee_m + g.knee_above_ankle_m),
             )
             self._need_start[leg] = False
+            self._on_tread[leg] = False
+            if self._know == 2:  # on stairs: a foothold on a tread, the swing timed to it
+                sp = self._swing_of_leg[leg]
+                other = tick.geo[1 - leg]
+                foot_x, swing_t, on_stairs = sense.tread_step(
+                    self._ground,
+                    tick.x_m,
+                    tick.vx_mps,
+                    t_s - self._left_support_s[leg],
+                    sp.swing_time_s,
+                    sp.end_ahead_of_hip_m + sense.downhill_reach_m(tick.geo[1 - leg].grade_rad),
+                    self._swing_start[leg][0],
+                    tick.x_m - (other.hip_ahead_of_knee_m + other.knee_ahead_of_ankle_m),
+                    self.heel_m,
+                    self.toe_m,
+                )
+                if on_stairs:
+                    self._on_tread[leg] = True
+                    self._foot_x[leg] = foot_x
+                    self._swing_of_leg[leg] = SwingParameters(sp.end_ahead_of_hip_m, swing_t)
         x0, z0 = self._swing_start[leg]
         sp = self._swing_of_leg[leg]
         t = t_s - self._left_support_s[leg]
@@ -745,6 +766,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         # With terrain knowledge: where the swing ends, and the slope the sole lands on.
         end_x = sp.end_ahead_of_hip_m
         foot = 0.0
+        on_tread = self._on_tread[leg]
         if self._know == 1:
             foot = tick.geo[1 - leg].grade_rad
             z_end += sense.slope_rise_m(foot, end_x) + tick.geo[1 - leg].crouch_m
@@ -755,7 +777,10 @@ class TurkeyWalking(TurkeyWalkingCore):
             left_s = sp.swing_time_s - t
             left_s = left_s if left_s > 0.0 else 0.0
             hip_end = tick.x_m + tick.vx_mps * left_s
-            end_x += sense.downhill_reach_m(tick.geo[1 - leg].grade_rad)
+            if on_tread:  # a foothold on a tread, in the world
+                end_x = self._foot_x[leg] - hip_end
+            else:
+                end_x += sense.downhill_reach_m(tick.geo[1 - leg].grade_rad)
             chord, foot = sense.sole_chord(self._ground, hip_end + end_x, self.heel_m, self.toe_m)
             z_end = sense.landing_end_m(
                 chord, self.sole_m, G.end_below_sole_m, tick.z_m + tick.vz_mps * left_s
@@ -781,6 +806,17 @@ class TurkeyWalking(TurkeyWalkingCore):
             G.clearance_m,
             G.extend_rate_mps,
         )
+        if on_tread:
+            # To a tread: the foot over its foothold before it comes down (the horizontal
+            # profile run in a part of the swing's time), so that its heel clears the edge.
+            lead_s = sp.swing_time_s * TREAD_X_LEAD
+            xa = ankle_target(t, lead_s, x0, z0, end_x, z_end, 0.0, 0.0)[0]
+            # A tick on, the end relative to the hip a tick on (after the swing's time the
+            # foothold stays in the world as the hip moves on).
+            left_b = sp.swing_time_s - t - dt
+            left_b = left_b if left_b > 0.0 else 0.0
+            end_b = self._foot_x[leg] - (tick.x_m + tick.vx_mps * (dt + left_b))
+            xb = ankle_target(t + dt, lead_s, x0, z0, end_b, z_end, 0.0, 0.0)[0]
         if self._know == 2 and t < sp.swing_time_s:
             # Above the highest ground under and ahead of the sole, by the clearance bump.
             za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s, foot)

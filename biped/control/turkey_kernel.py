@@ -57,11 +57,16 @@ S_ENTERED, S_LEFT_SUPPORT, S_SUPPORT_SINCE, S_START_X, S_START_Z, S_END_X, S_SWI
     12,
 )
 S_NEXT_END, S_NEXT_T, S_LAST_STANCE, S_TD_LANDED_X, S_TD_OTHER_X, S_TD_HEIGHT = range(14, 20)
-N_FLOAT_STATE = 20
+#: With ``next-step`` on stairs, each swing's foothold (world ankle x, m, while its
+#: ``J_ON_TREAD`` is 1; :func:`biped.control.terrain_sense.tread_step`).
+S_FOOT_X = 20
+N_FLOAT_STATE = 22
 
 # -- int state ----------------------------------------------------------------------------------
 J_STATE, J_NEED_START = 0, 2
-N_INT_STATE = 4
+#: 1 while a leg's swing (and the support after it) is to a foothold on a tread, else 0.
+J_ON_TREAD = 4
+N_INT_STATE = 6
 
 # -- outputs: the seven wrench parts, then the wrench -------------------------------------------
 N_OUT = 10
@@ -278,12 +283,32 @@ def turkey_tick(
                 )
                 st[S_START_Z + leg] = -(geo[leg, G_HIP_ABOVE_KNEE] + geo[leg, G_KNEE_ABOVE_ANKLE])
                 ist[J_NEED_START + leg] = 0
+                ist[J_ON_TREAD + leg] = 0
+                if know == 2:  # on stairs: a foothold on a tread, the swing timed to it
+                    o = 1 - leg
+                    foot_x, swing_t, on_stairs = sense.tread_step(
+                        ground,
+                        q[0],
+                        vx,
+                        t - st[S_LEFT_SUPPORT + leg],
+                        st[S_SWING_T + leg],
+                        st[S_END_X + leg] + sense.downhill_reach_m(geo[1 - leg, G_GRADE]),
+                        st[S_START_X + leg],
+                        q[0] - (geo[o, G_HIP_AHEAD_OF_KNEE] + geo[o, G_KNEE_AHEAD_OF_ANKLE]),
+                        fp[F_HEEL],
+                        fp[F_TOE],
+                    )
+                    if on_stairs:
+                        ist[J_ON_TREAD + leg] = 1
+                        st[S_FOOT_X + leg] = foot_x
+                        st[S_SWING_T + leg] = swing_t
             x0 = st[S_START_X + leg]
             z0 = st[S_START_Z + leg]
             ts = t - st[S_LEFT_SUPPORT + leg]
             z_end = swing_end_height_m(fp[F_ZD], fp[F_SOLE], fp[F_END_BELOW])
             end_x = st[S_END_X + leg]
             foot = 0.0
+            on_tread = ist[J_ON_TREAD + leg] == 1
             if know == 1:
                 foot = geo[1 - leg, G_GRADE]
                 z_end += sense.slope_rise_m(foot, end_x) + geo[1 - leg, G_CROUCH]
@@ -294,7 +319,10 @@ def turkey_tick(
                 left_s = st[S_SWING_T + leg] - ts
                 left_s = left_s if left_s > 0.0 else 0.0
                 hip_end = q[0] + vx * left_s
-                end_x += sense.downhill_reach_m(geo[1 - leg, G_GRADE])
+                if on_tread:  # a foothold on a tread, in the world
+                    end_x = st[S_FOOT_X + leg] - hip_end
+                else:
+                    end_x += sense.downhill_reach_m(geo[1 - leg, G_GRADE])
                 chord, foot = sense.sole_chord(ground, hip_end + end_x, fp[F_HEEL], fp[F_TOE])
                 z_end = sense.landing_end_m(chord, fp[F_SOLE], fp[F_END_BELOW], q[1] + vz * left_s)
             xa, za = ankle_target(
@@ -317,6 +345,14 @@ def turkey_tick(
                 fp[F_CLEARANCE],
                 fp[F_EXTEND],
             )
+            if on_tread:
+                # To a tread: the foot over its foothold before it comes down.
+                lead_s = st[S_SWING_T + leg] * sense.TREAD_X_LEAD
+                xa = ankle_target(ts, lead_s, x0, z0, end_x, z_end, 0.0, 0.0)[0]
+                left_b = st[S_SWING_T + leg] - ts - dt
+                left_b = left_b if left_b > 0.0 else 0.0
+                end_b = st[S_FOOT_X + leg] - (q[0] + vx * (dt + left_b))
+                xb = ankle_target(ts + dt, lead_s, x0, z0, end_b, z_end, 0.0, 0.0)[0]
             if know == 2 and ts < st[S_SWING_T + leg]:
                 # Above the highest ground under and ahead of the sole, by the clearance bump.
                 za = _above_floor(fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg], foot)
@@ -372,7 +408,11 @@ def turkey_tick(
     my = ps + pd
     vd = fp[F_VD]
     if n_support == 2:
-        fx = fp[F_BX] * (vd - vx) if fp[F_DS_DAMPER] > 0.0 else 0.0
+        fx = 0.0
+        if fp[F_DS_DAMPER] > 0.0 or (
+            ist[J_ON_TREAD] == 1 or ist[J_ON_TREAD + 1] == 1
+        ):  # the damper of double support; with next-step on stairs too
+            fx = fp[F_BX] * (vd - vx)
         out[5] = fx
         out[6] = 0.0
         wl = law.support_weight_left(geo[0, G_FOOT_LOAD], geo[1, G_FOOT_LOAD])

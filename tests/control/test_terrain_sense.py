@@ -110,6 +110,65 @@ def test_the_landing_end_puts_the_sole_on_the_ground_below_the_hip_wherever_the_
     ) == pytest.approx(-0.05, abs=1e-15)
 
 
+def _on_one_tread(ground, ankle_x_m: float) -> bool:
+    """Whether a sole with its ankle at ``ankle_x_m`` lies on level ground all along."""
+    xs = np.linspace(ankle_x_m - HEEL_M, ankle_x_m + TOE_M, 200)
+    heights = [float(np.interp(x, ground[0], ground[1])) for x in xs]
+    return max(heights) - min(heights) < 1e-12
+
+
+def test_on_stairs_the_footholds_put_the_whole_sole_on_one_tread_nearest_the_wish():
+    rise, tread, run = -0.05, 0.3, 0.002
+    ground = _knots(steps(rise, tread, 10, start_m=1.0, riser_run_m=run))
+    pad = 0.02
+    # On the tread from 1.3 + run to 1.6 the ankle may stand from 1.3 + run + heel to
+    # 1.6 - toe: these, pad inside, are the footholds either side of an edge.
+    lo, hi = 1.3 + run + HEEL_M, 1.6 - TOE_M
+    for wish in (1.55, 1.6, 1.62, lo - 0.001):  # the sole across the edge at 1.6 or 1.3
+        behind, ahead, stairs = sense.tread_footholds(ground, wish, HEEL_M, TOE_M, pad, 0.45)
+        assert stairs
+        assert behind <= wish <= ahead
+        assert _on_one_tread(ground, behind) and _on_one_tread(ground, ahead)
+    behind, ahead, _ = sense.tread_footholds(ground, 1.6, HEEL_M, TOE_M, pad, 0.45)
+    assert behind == pytest.approx(hi - pad) and ahead == pytest.approx(1.6 + run + HEEL_M + pad)
+    # A wish that fits is kept, within pad of the tread's usable ends.
+    x = 0.5 * (lo + hi)
+    assert sense.tread_footholds(ground, x, HEEL_M, TOE_M, pad, 0.45) == (x, x, True)
+    behind, ahead, _ = sense.tread_footholds(ground, lo + 0.005, HEEL_M, TOE_M, pad, 0.45)
+    assert behind == ahead == pytest.approx(lo + pad)
+    # One tread a step: no further than the tread after the stance foot's.
+    assert sense.next_tread_foothold(ground, 1.4, HEEL_M, TOE_M, pad) == pytest.approx(
+        1.9 - TOE_M - pad
+    )
+    # No riser near: no staircase, the wish unchanged; slopes have none.
+    assert sense.tread_footholds(ground, 5.0, HEEL_M, TOE_M, pad, 0.45) == (5.0, 5.0, False)
+    down = _knots(slope(-0.15, start_m=1.0))
+    assert sense.tread_footholds(down, 2.0, HEEL_M, TOE_M, pad, 0.45) == (2.0, 2.0, False)
+    kept = sense.tread_step(down, 2.0, 0.6, 0.0, 0.35, 0.2, -0.25, 2.1, HEEL_M, TOE_M)
+    assert kept == (2.0 + 0.6 * 0.35 + 0.2, 0.35, False)
+
+
+def test_on_stairs_the_swing_is_timed_for_the_pendulum_to_bring_the_hip_to_the_wish():
+    ground = _knots(steps(0.05, 0.3, 10, start_m=1.0))
+    stance, hip, speed, end = 1.40, 1.30, 0.5, 0.18
+    foot, swing_s, stairs = sense.tread_step(
+        ground, hip, speed, 0.0, 0.35, end, -0.25, stance, HEEL_M, TOE_M
+    )
+    assert stairs and _on_one_tread(ground, foot)
+    # The foothold nearest the wish on the next tread (wished 1.655 m, 1.6 the edge).
+    assert foot == pytest.approx(1.6 + 0.002 + HEEL_M + sense.TREAD_PAD_M)
+    # As the swing ends the linear inverted pendulum on the stance ankle has carried the hip
+    # to `end` behind the foothold.
+    w = sense.TREAD_PENDULUM_RATE_PER_S
+    x0 = hip - stance
+    x_end = x0 * math.cosh(w * swing_s) + speed / w * math.sinh(w * swing_s)
+    assert sense.TREAD_MIN_SWING_S < swing_s < sense.TREAD_MAX_SWING_S
+    assert stance + x_end + end == pytest.approx(foot, abs=1e-9)
+    # Faster, the hip gets there sooner: a shorter swing.
+    fast = sense.tread_step(ground, hip, 0.52, 0.0, 0.35, end, -0.25, stance, HEEL_M, TOE_M)
+    assert fast[0] == foot and fast[1] < swing_s
+
+
 @pytest.mark.parametrize(
     "terrain", [flat(), slope(0.12, start_m=1.0), steps(-0.05, 0.3, 8, start_m=1.0)]
 )
@@ -126,6 +185,9 @@ def test_each_law_compiled_is_its_python_source(terrain):
             ("swing_floor_m", (ground, x, HEEL_M, TOE_M, SOLE_M, 0.05, 0.03)),
             ("downhill_reach_m", (0.3 * math.sin(x),)),
             ("landing_end_m", (0.1 * x, SOLE_M, 0.01, 0.9 + 0.05 * x)),
+            ("tread_footholds", (ground, x, HEEL_M, TOE_M, 0.02, 0.45)),
+            ("next_tread_foothold", (ground, x, HEEL_M, TOE_M, 0.02)),
+            ("tread_step", (ground, x, 0.55, 0.001, 0.35, 0.2, -0.25, x + 0.05, HEEL_M, TOE_M)),
         ):
             assert getattr(sense, name)(*args) == getattr(sense.python, name)(*args)
 

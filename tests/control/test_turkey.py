@@ -116,7 +116,12 @@ def test_numba_tick_is_the_python_tick(robot, name, speed, pitch_feedforward_nm)
 
 @pytest.mark.parametrize(
     ("terrain", "knowledge"),
-    [("slope:-0.15", "local-slope"), ("slope:0.15", "next-step"), ("stairs:0.05:0.3", "next-step")],
+    [
+        ("slope:-0.15", "local-slope"),
+        ("slope:0.15", "next-step"),
+        ("stairs:0.05:0.3", "next-step"),
+        ("stairs:-0.05:0.3", "next-step"),
+    ],
 )
 def test_numba_tick_is_the_python_tick_knowing_the_terrain(robot, terrain, knowledge):
     """With terrain knowledge too (the slope-frame sole bound, the height above the ground,

@@ -60,12 +60,39 @@ def test_knowing_the_next_step_climbs_5_cm_stairs_the_blind_robot_falls_on(sprin
     assert 0.70 < float(np.mean(above)) < 0.86
 
 
-def test_knowing_the_next_step_climbs_5_cm_stairs_for_40_s(spring_flamingo):
-    # Measured: 52.7 s (the swing ending on the tread in the world); before, with the swing's
-    # end set from the ground under the hip, 20.6 s.
-    ground, result = _walk(spring_flamingo, "stairs:0.05:0.3", "next-step", 40.0)
+def _touchdown_ankles_m(robot, result) -> list[float]:
+    """The world x of each landed ankle, at the first recorded tick in SUPPORT after a swing."""
+    spec = robot.spec
+    q, states = result.record.q, result.record.leg_state
+    ankles = []
+    for leg, side in enumerate(("left", "right")):
+        j = robot.joint_q_index(f"{side}_hip")
+        for i in np.nonzero((states[1:, leg] == 0) & (states[:-1, leg] >= 2))[0] + 1:
+            th1 = q[i, 2] + q[i, j]
+            th2 = th1 + q[i, j + 1]
+            reach = spec.thigh_length_m * np.sin(th1) + spec.shin_length_m * np.sin(th2)
+            ankles.append(float(q[i, 0] - reach))
+    return ankles
+
+
+@pytest.mark.parametrize("rise_m", [0.05, -0.05])
+def test_knowing_the_next_step_walks_5_cm_stairs_up_and_down_for_60_s(spring_flamingo, rise_m):
+    # Measured: 100 s up (0.57 m/s over the second half) and down (0.58 m/s), one tread a
+    # step, the swing timed to land the foot on the tread (terrain_sense.tread_step); before
+    # it, 52.7 s up and 2.9 s down.
+    ground, result = _walk(spring_flamingo, f"stairs:{rise_m}:0.3", "next-step", 60.0)
     assert not result.fell, result.fall_reason
-    assert ground.height_m(float(result.record.q[-1, 0])) >= 2.5  # fifty steps up and more
+    # A hundred steps and more, at about the speed asked.
+    assert abs(ground.height_m(float(result.record.q[-1, 0]))) >= 5.0
+    assert 0.45 < result.mean_speed_last_half_mps < 0.65
+    # Nearly every foot lands wholly on one tread: the heel past the edge behind it, the toe
+    # short of the edge ahead (the treads begin at 1 m, every 0.3 m; 2 mm risers).
+    spec = spring_flamingo.spec
+    on_stairs = [x for x in _touchdown_ankles_m(spring_flamingo, result) if x > 1.2]
+    heel = np.array(on_stairs) - spec.heel_behind_ankle_m
+    into_tread = (heel - 1.002) % 0.3
+    whole = into_tread + spec.heel_behind_ankle_m + spec.toe_ahead_of_ankle_m < 0.298
+    assert len(on_stairs) > 100 and np.mean(whole) > 0.95
 
 
 def test_knowing_the_next_step_brakes_down_0_15_rad_nearer_the_speed_asked(spring_flamingo):
