@@ -235,10 +235,13 @@ PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8")
 #: Issue 8's tasks (random slopes, pushes, speed commands), checked against the bar "the learned
 #: greedy end position rises with the hip speed over the visited states".
 TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0")
+#: The issue's seeds per bar.
+MIN_SEEDS = 10
 
 
 def _slope_verdicts(runs: Path) -> list[str]:
-    """Per task study and variant: the fitted greedy slope of every seed; met if all > 0."""
+    """Per task study and variant: the fitted greedy slope of every seed. Met if it is > 0 on
+    every seed, every seed learned, and there are the issue's 10 seeds at least."""
     lines = []
     for protocol in TASK_STUDIES:
         path = runs / protocol / "summary.json"
@@ -254,11 +257,13 @@ def _slope_verdicts(runs: Path) -> list[str]:
                 for seed, x in zip(summary["seeds"], slopes, strict=True)
             )
             rising = sum(1 for x in slopes if x is not None and x > FLAT_SLOPE_S)
+            learned = sum(1 for t in v["trials_to_success"] if t is not None)
+            met = rising == len(slopes) == learned and len(slopes) >= MIN_SEEDS
             lines.append(
                 "| the learned greedy end position rises with the hip speed over the visited "
-                f"states (a fitted slope > 0 on every seed): *{protocol}, {v['label']}* "
-                f"| {rising} of {len(slopes)} > 0 (s, per seed {per_seed}) "
-                f"| {'yes' if rising == len(slopes) else 'no'} |"
+                f"states (a fitted slope > 0 on every seed; {MIN_SEEDS} seeds, each learned): "
+                f"*{protocol}, {v['label']}* | {rising} of {len(slopes)} > 0, {learned} of "
+                f"{len(slopes)} learned (s, per seed {per_seed}) | {'yes' if met else 'no'} |"
             )
     return lines
 
@@ -618,6 +623,15 @@ def _notes(summary: dict) -> list[str]:
 
 #: What was run of issue 12's studies, and when: the page says it under each one's table.
 RUN_NOTES = {
+    "pushes": "Seed 0 only. At 10 N s every baseline walks almost none of the held-out episodes, "
+    "with the seed's speed window or one widened to -1..2 m/s: every failure follows a backward "
+    "push of 4 to 10 N s, which stops the robot or tips it over backwards "
+    "(`docs/results-data/pushes/push_levels.json`, docs/learning.md). The study *pushes-5* is "
+    "the push study that tests the foot placement.",
+    "pushes-5": "Run over seeds 0..9 on the code of commit 0b95807. 5 N s is the largest push level at which "
+    "Raibert's rule walks some held-out episodes (`python -m biped.experiments.push_levels`: "
+    "4 N s 0.80, 5 N s 0.30, 6 N s 0.05, batched). The learned agents are constants (greedy "
+    "slopes 0 on 5 seeds, 2 of 10 above 0), as are the 4 constants that walk every episode.",
     "init-agent-slopes": "Run over seeds 0..9, learning only (`biped sweep --protocol "
     "init-agent-slopes --seeds 10 --no-evaluation`), at commit 763e274. The flat agent "
     "(`docs/results-data/agents/spring-flamingo-flat-seed0`, seed 0 of the defaults) took 3 "

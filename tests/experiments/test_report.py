@@ -111,7 +111,7 @@ def test_report_checks_a_push_study_against_raibert_and_every_seeds_greedy_slope
         "seeds) at least Raibert's (*pushes-5*) | 0.50 over 3 seeds, Raibert 0.30 | yes |" in page
     )
     assert (
-        "(a fitted slope > 0 on every seed): *pushes-5, pushes up to 5 N s* | 1 of 3 > 0 (s, per "
+        "each learned): *pushes-5, pushes up to 5 N s* | 1 of 3 > 0, 2 of 3 learned (s, per "
         "seed 0: +0.100, 1: -0.050, 2: -) | no |" in page
     )
 
