@@ -624,14 +624,15 @@ def _notes(summary: dict) -> list[str]:
 #: What was run of issue 12's studies, and when: the page says it under each one's table.
 RUN_NOTES = {
     "pushes": "Seed 0 only. At 10 N s every baseline walks almost none of the held-out episodes, "
-    "with the seed's speed window or one widened to -1..2 m/s: every failure follows a backward "
-    "push of 4 to 10 N s, which stops the robot or tips it over backwards "
+    "with the seed's speed window or one widened to -1..2 m/s: each of Raibert's failures "
+    "follows a backward push of 4 to 10 N s, which stops the robot or tips it over backwards "
     "(`docs/results-data/pushes/push_levels.json`, docs/learning.md). The study *pushes-5* is "
     "the push study that tests the foot placement.",
-    "pushes-5": "Run over seeds 0..9 on the code of commit 0b95807. 5 N s is the largest push level at which "
-    "Raibert's rule walks some held-out episodes (`python -m biped.experiments.push_levels`: "
-    "4 N s 0.80, 5 N s 0.30, 6 N s 0.05, batched). The learned agents are constants (greedy "
-    "slopes 0 on 5 seeds, 2 of 10 above 0), as are the 4 constants that walk every episode.",
+    "pushes-5": "Run over seeds 0..9 on the code of commit 0b95807. 5 N s is the largest "
+    "push level at which Raibert's rule walks some held-out episodes (`python -m "
+    "biped.experiments.push_levels`: 4 N s 0.80, 5 N s 0.30, 6 N s 0.05, batched). The "
+    "learned agents are constants (greedy slopes 0 on 5 seeds, 2 of 10 above 0), as are the 4 "
+    "constants that walk every episode.",
     "init-agent-slopes": "Run over seeds 0..9, learning only (`biped sweep --protocol "
     "init-agent-slopes --seeds 10 --no-evaluation`), at commit 763e274. The flat agent "
     "(`docs/results-data/agents/spring-flamingo-flat-seed0`, seed 0 of the defaults) took 3 "
