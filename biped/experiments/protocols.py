@@ -69,6 +69,9 @@ study                  variants
 ``m2-ankle``           the stance ankle's pitch and roll controls on / off
 ``m2-generality``      the same config, untouched, on M2, on M2 with feet 1.5x wider, and on
                        M2 with legs twice as heavy
+``m2-terrain-slopes``  issue 12: random slopes up to 0.1 rad, the tick knowing the slope
+                       under each foot (``controller_terrain_knowledge = "local-slope"``),
+                       from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`
 =====================  ==================================================================
 
 Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
@@ -166,6 +169,12 @@ FLAT_AGENT = "docs/results-data/agents/spring-flamingo-flat-seed0/checkpoint.npz
 #: M2's learning task, as changes of :class:`TWRLConfig` (``task_defaults("m2")``), at most
 #: 150 trials a run: issue 10's bar is every seed within 150.
 M2_TASK = {"robot": "m2", **TASK_DEFAULTS_3D, "max_trials": 150}
+#: Issue 12's random slopes for M2 (rad).
+M2_TERRAIN_MAX_SLOPE_RAD = 0.1
+#: The flat-ground agent ``m2-terrain-slopes`` starts from, relative to the repository: seed 0
+#: of M2's task on flat ground (:data:`M2_TASK`), what ``biped learn m2 --max-trials 150 --out
+#: DIR`` writes.
+M2_FLAT_AGENT = "docs/results-data/agents/m2-flat-seed0/checkpoint.npz"
 
 #: The studies of what makes the learner use its state: the base of each.
 STUDIES = {
@@ -212,6 +221,11 @@ STUDIES = {
     "m2-approximators": M2_TASK,
     "m2-ankle": M2_TASK,
     "m2-generality": M2_TASK,
+    "m2-terrain-slopes": {
+        **M2_TASK,
+        "terrain": f"random-slopes:{M2_TERRAIN_MAX_SLOPE_RAD}",
+        "controller_terrain_knowledge": "local-slope",
+    },
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -270,6 +284,10 @@ STUDY_CHANGES = {
     "m2-random-start": (("random start", {}),),
     "m2-approximators": (("cmac", {}), ("grbf", {"approximator": "grbf"})),
     "m2-ankle": (("ankle control", {}), ("no ankle control", {"ankle_control": False})),
+    "m2-terrain-slopes": (
+        ("from zero knowledge", {}),
+        ("from the flat agent", {"init_agent": M2_FLAT_AGENT}),
+    ),
     "m2-generality": (
         ("m2", {}),
         ("feet 1.5x wider", {"robot_params": wide_footed_m2_params()}),

@@ -90,6 +90,8 @@ TITLES = {
     "m2-ankle": "M2 in 3D, both planes: the stance ankle's local controls on and off",
     "m2-generality": "M2 in 3D, both planes: the same config on M2 with feet 1.5x wider and with "
     "legs twice as heavy",
+    "m2-terrain-slopes": "M2 in 3D, both planes, on random slopes up to 0.1 rad, the tick knowing "
+    "the slope under each foot: from zero knowledge and from the flat agent",
 }
 
 
