@@ -386,12 +386,25 @@ M2_LEARNING_BARS = (
 )
 
 #: What makes two M2 held-out files walk the same episodes (with their seed and count).
-_M2_EPISODE_FIELDS = ("random_start", "success_walk_s", "lateral_pushes_max_ns", "robot")
+_M2_EPISODE_FIELDS = (
+    "random_start",
+    "success_walk_s",
+    "lateral_pushes_max_ns",
+    "robot",
+    "terrain",
+    "controller_terrain_knowledge",
+)
+#: The defaults of the fields an older held-out file may lack.
+_M2_EPISODE_DEFAULTS = {"terrain": "flat", "controller_terrain_knowledge": "none"}
+#: M2's studies on terrain (issue 12), whose held-out courses are not issue 10's episodes.
+M2_TERRAIN_STUDIES = ("m2-terrain-slopes",)
 
 
 def _same_episodes(a: dict, b: dict) -> bool:
     return (a["episodes"], a["seed"]) == (b["episodes"], b["seed"]) and all(
-        a["config"][f] == b["config"][f] for f in _M2_EPISODE_FIELDS
+        a["config"].get(f, _M2_EPISODE_DEFAULTS.get(f))
+        == b["config"].get(f, _M2_EPISODE_DEFAULTS.get(f))
+        for f in _M2_EPISODE_FIELDS
     )
 
 
@@ -419,6 +432,8 @@ def _m2_verdicts(runs: Path, found: dict) -> list[str]:
             lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
     files = _m2_variant_files(runs, HELD_OUT_FILE)
     for (protocol, label), h in files.items():
+        if protocol in M2_TERRAIN_STUDIES:
+            continue  # issue 12's bar, in _terrain_verdicts
         c = h["config"]
         full = (
             h["episodes"] >= 20
@@ -455,6 +470,38 @@ TERRAIN_BARS = {
 }
 
 
+def _m2_terrain_verdicts(runs: Path) -> list[str]:
+    """Issue 12's bar for M2: the frozen agents of ``m2-terrain-slopes`` on held-out random
+    slopes (median over seeds) beside the baselines on the same courses; the stairs, which
+    M2's Raibert placement does not walk up, not run."""
+    bar = (
+        "M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
+        "on at least 80 % of held-out courses"
+    )
+    files = _m2_variant_files(runs, HELD_OUT_FILE)
+    lines = []
+    for (protocol, label), h in files.items():
+        if protocol not in M2_TERRAIN_STUDIES:
+            continue
+        pooled = _m2_baselines_on(h, files)
+        rates = ", ".join(f"`{n}` {_rate(b['success_rate'])}" for n, b in sorted(pooled.items()))
+        best = max((b["success_rate"] for b in pooled.values()), default=0.0)
+        rate = h["success_rate_median"]
+        lines.append(
+            f"| {bar}: *random slopes, {label}* | median {_rate(rate)} over {len(h['agents'])} "
+            f"seeds on {h['episodes']} held-out courses, evaluation seed {h['seed']} "
+            f"({rates or 'no baseline walked'}) | {'yes' if rate >= 0.8 else 'no'}"
+            f"{'' if rate >= best else ', below a baseline'} |"
+        )
+    if not lines:
+        lines.append(f"| {bar}: *random slopes* | not run | - |")
+    lines.append(
+        f"| {bar}: *3 cm stairs* | not run: M2's Raibert placement falls on 3 cm stairs up "
+        "(8.6 s of 60, docs/turkey-walking-3d.md) | - |"
+    )
+    return lines
+
+
 def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
     """Issue 12's bars: the learned policies walk 100 s on at least 80 % of held-out courses
     (median over seeds), beside the baselines on the same courses; and what a flat agent saves.
@@ -472,11 +519,7 @@ def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
                 f"(Raibert {_rate(h['raibert'])}, capture point {_rate(h['capture_point'])}, best "
                 f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'} |"
             )
-    lines.append(
-        "| M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
-        "on at least 80 % of held-out courses | not run: M2's tick does not read the terrain yet, "
-        "and M2's learning on flat ground takes a median of 57 trials (docs/learning.md) | - |"
-    )
+    lines += _m2_terrain_verdicts(runs)
     zero = found.get(("init-agent-slopes", "from zero knowledge"))
     flat = found.get(("init-agent-slopes", "from the flat agent"))
     bar = "learning from the flat agent (`--init-agent`) needs fewer trials on 0.15 rad slopes"

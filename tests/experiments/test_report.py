@@ -187,6 +187,48 @@ def test_report_checks_m2s_held_out_bar_against_every_baseline_on_the_same_episo
     assert "the best of all 2: `constant:0.08`, 0.90." in page
 
 
+def test_report_keeps_m2s_terrain_courses_apart_from_its_flat_episodes(tmp_path):
+    """M2's agents on held-out random slopes (issue 12) and on flat ground (issue 10), the same
+    evaluation seed, count, start and pushes: each is compared with the baselines of its own
+    ground only, and the terrain study's agents are issue 12's bar, not issue 10's."""
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    row = {
+        "success_rate": 0.9, "mean_walk_s": 95.0, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.3, "mean_roll_rms_rad": 0.02, "failures": {},
+    }  # fmt: skip
+    slopes = {"terrain": "random-slopes:0.1", "controller_terrain_knowledge": "local-slope"}
+    studies = (
+        ("m2-planes", "both", {}, 0.85, {"raibert": {**row, "success_rate": 0.95}}),
+        ("m2-terrain-slopes", "from zero knowledge", slopes, 0.9,
+         {"capture-point": {**row, "success_rate": 0.6}}),
+    )  # fmt: skip
+    for study, label, ground, median, baselines in studies:
+        variant = _variant(label, [12, 20, 30])
+        variant["config"] = task_defaults("m2").replace(**ground).to_dict()
+        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        (runs / study / variant["dir"]).mkdir(parents=True)
+        write_json(runs / study / "summary.json", summary)
+        config = task_defaults("m2").replace(success_walk_s=100.0, **ground).to_dict()
+        held_out = {
+            "episodes": 20, "seed": 1000, "config": config,
+            "agents": [row, row, row], "success_rate_median": median,
+            "baselines": baselines, "best_baseline": next(iter(baselines)),
+        }  # fmt: skip
+        write_json(runs / study / variant["dir"] / "held-out.json", held_out)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert (
+        "and on 3 cm stairs: the learned policies walk 100 s on at least 80 % of held-out "
+        "courses: *random slopes, from zero knowledge* | median 0.90 over 3 seeds on 20 held-out "
+        "courses, evaluation seed 1000 (`capture-point` 0.60) | yes |" in page
+    )
+    assert "*3 cm stairs* | not run: M2's Raibert placement falls on 3 cm stairs up" in page
+    # Issue 10's bar: the flat agents against the flat baseline alone; no terrain row there.
+    assert "(best baseline `raibert` 0.95 of 1 walked)" in page
+    assert "as the best baseline: *m2-terrain-slopes" not in page
+
+
 def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(tmp_path):
     """A variant with no held-out evaluation shows its agents' push searches; the baselines'
     come from another variant of the same push task; constant dropping's trials sit under the
