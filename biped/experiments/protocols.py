@@ -42,7 +42,8 @@ the speed reward), both from the fixed start with the ankle control; ``pushes-5`
 study at up to 5 N s, where Raibert's rule walks 0.30 of the held-out episodes (at 10 N s every
 baseline walks almost none: a backward push of 5 to 10 N s stops the robot or topples it
 backwards, whatever the speed window; docs/learning.md); ``pushes-8`` at up to 8 N s, where
-Raibert's rule and the capture point walk none and the best constant 0.40;
+Raibert's rule and the capture point walk none of the held-out episodes and the best constant
+(0.11 m) 0.45;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.

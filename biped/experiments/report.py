@@ -241,6 +241,15 @@ TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands
 MIN_SEEDS = 10
 
 
+def _push_verdict(rate: float, raibert: float) -> str:
+    """The push bar: the learned median at least Raibert's; vacuous when both are 0."""
+    if rate < raibert:
+        return "no"
+    if raibert == 0:
+        return "only as 0 >= 0" if rate == 0 else "yes, but Raibert's rule walks none"
+    return "yes"
+
+
 def _slope_verdicts(runs: Path) -> list[str]:
     """Per task study and variant: the fitted greedy slope of every seed. Met if it is > 0 on
     every seed, every seed learned, and there are the issue's 10 seeds at least."""
@@ -346,7 +355,7 @@ def _verdicts(runs: Path) -> list[str]:
                 f"| {key[1]}, ankle control: the frozen policies' held-out success "
                 f"(median over seeds) at least Raibert's (*{key[0]}*) | {_rate(rate)} over "
                 f"{held_out[key]['runs']} seeds, Raibert {_rate(raibert)} "
-                f"| {'no' if rate < raibert else 'only as 0 >= 0' if raibert == 0 else 'yes'} |"
+                f"| {_push_verdict(rate, raibert)} |"
             )
     lines += _slope_verdicts(runs)
     lines += _m2_verdicts(runs, found)
@@ -673,6 +682,12 @@ RUN_NOTES = {
     "follows a backward push of 4 to 10 N s, which stops the robot or tips it over backwards "
     "(`docs/results-data/pushes/push_levels.json`, docs/learning.md). The study *pushes-5* is "
     "the push study that tests the foot placement.",
+    "pushes-8": "Run over seeds 0..2 only (CPU; seeds 3 and 4 of a longer run, cut short, "
+    "learned in 41 and 4 trials, not held out), on the code of commit 0b95807. At 8 N s "
+    "Raibert's rule and the capture point walk none of the held-out episodes and no constant "
+    "walks every one (0.11 m: 0.45, 0.15 m: 0.40); constant dropping finds a constant that "
+    "walks 100 s within 200 trials on 1 of 3 seeds, the learner on 3 of 3, and its frozen "
+    "agents walk as many episodes as the best constant.",
     "pushes-5": "Run over seeds 0..9 on the code of commit 0b95807. 5 N s is the largest "
     "push level at which Raibert's rule walks some held-out episodes (`python -m "
     "biped.experiments.push_levels`: 4 N s 0.80, 5 N s 0.30, 6 N s 0.05, batched). The "
