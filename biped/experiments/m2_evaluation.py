@@ -1,8 +1,8 @@
 """M2's learned agents and its baselines on the same held-out episodes, for the results page.
 
 ``python -m biped.experiments.m2_evaluation RUNS_DIR [--episodes N] [--success-s S]
-[--random-start] [--seed S] [--no-baselines | --baselines NAME,NAME,...]`` walks the
-frozen agents of every ``RUNS_DIR/seed-NNN`` (one variant of an M2 study,
+[--random-start] [--seed S] [--batch N] [--no-baselines | --baselines NAME,NAME,...]``
+walks the frozen agents of every ``RUNS_DIR/seed-NNN`` (one variant of an M2 study,
 :data:`~biped.experiments.protocols.M2_STUDIES`) and the baselines of :data:`M2_BASELINES`
 (or those named by ``--baselines``) on the same episodes of
 :func:`~biped.tasks.evaluate.evaluate` (the run's
@@ -70,6 +70,7 @@ def m2_held_out(
     episodes: int = 10,
     seed: int = 0,
     baselines: Sequence[str] = M2_BASELINES,
+    batch: int = 1,
 ) -> dict:
     """The frozen agents of ``run_dirs`` and ``baselines`` on the same held-out episodes.
 
@@ -77,7 +78,8 @@ def m2_held_out(
     config, which must be one config for all of them. Returns ``episodes``, ``seed``,
     ``config``, ``agents`` (per run: its ``run_dir`` and the :data:`KEYS`),
     ``success_rate_median``, ``baselines`` (by name) and ``best_baseline`` (None without
-    baselines).
+    baselines); with ``batch``, the episodes walked in lockstep that many at a time (1: one at a
+    time; see :func:`~biped.tasks.evaluate.evaluate`), and ``batch`` in the result.
     """
     if not run_dirs:
         raise ValueError("m2_held_out needs at least one run directory")
@@ -87,15 +89,19 @@ def m2_held_out(
         raise ValueError("the runs of m2_held_out must share one config (one study variant)")
     config = config.replace(**(changes or {}))
     agents = [
-        {"run_dir": str(d), **_kept(evaluate(config, s.progress.learners, episodes, seed))}
+        {
+            "run_dir": str(d),
+            **_kept(evaluate(config, s.progress.learners, episodes, seed, batch=batch)),
+        }
         for d, s in zip(run_dirs, saved, strict=True)
     ]
-    named = {name: _kept(evaluate(config, name, episodes, seed)) for name in baselines}
+    named = {name: _kept(evaluate(config, name, episodes, seed, batch=batch)) for name in baselines}
     key = lambda n: (named[n]["success_rate"], named[n]["mean_walk_s"])  # noqa: E731
     best = max(named, key=key) if named else None
     return {
         "episodes": episodes,
         "seed": seed,
+        "batch": batch,
         "config": config.to_dict(),
         "agents": agents,
         "success_rate_median": statistics.median(a["success_rate"] for a in agents),
@@ -112,6 +118,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="the evaluation seed")
     parser.add_argument("--success-s", type=float, default=None, help="episode length (s)")
     parser.add_argument("--random-start", action="store_true")
+    parser.add_argument(
+        "--batch",
+        type=int,
+        default=1,
+        help="episodes walked in lockstep on the batch simulator (default 1: one at a time)",
+    )
     parser.add_argument(
         "--no-baselines", action="store_true", help="the agents only (the baselines elsewhere)"
     )
@@ -132,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.no_baselines:
             raise ValueError("--baselines and --no-baselines exclude each other")
         baselines = tuple(name for name in args.baselines.split(",") if name)
-    result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines)
+    result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines, args.batch)
     write_json(root / FILE_NAME, result)
     print(root / FILE_NAME)
     return 0

@@ -42,5 +42,10 @@ def test_the_command_walks_the_baselines_it_is_given(tmp_path):
     held_out = read_json(tmp_path / "held-out.json")
     assert list(held_out["baselines"]) == ["raibert", "constant:0.35:0.04"]
     assert held_out["seed"] == 1000 and held_out["config"]["success_walk_s"] == 1.0
+    assert held_out["batch"] == 1
+    # In lockstep on the batch simulator: the same episodes, the same outcomes.
+    assert main([*argv, "--episodes", "2", "--batch", "2", "--baselines", "raibert"]) == 0
+    batched = read_json(tmp_path / "held-out.json")
+    assert batched["batch"] == 2 and batched["baselines"]["raibert"]["success_rate"] == 1.0
     with pytest.raises(ValueError, match="--no-baselines"):
         main([*argv, "--baselines", "raibert", "--no-baselines"])
