@@ -53,7 +53,12 @@ trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation cou
 tiles half as wide along the hip speed (0.6 m/s, not 1.2): tiles as wide as the whole speed
 range let one failure at one speed lower the action at every speed, so the greedy end position
 hardly changes with the speed, and the robot without its ankle control has nothing else to
-hold its speed with on the slopes.
+hold its speed with on the slopes. ``speed-reward-slopes`` is ``speed-tiles-slopes`` learning
+from the speed reward (``reward = "speed"``, ``-0.1 |v_step - v_d|`` per step, -1 on a failure:
+the seed's 0/-1 ranks every action that survives equal, so the frozen policy's choice among them
+is a tie-break; this term ranks them by how well they hold the speed) from Q0 = -0.3 (an untried
+action looks worse than one holding the speed within 0.3 m/s; from Q0 = 0 every action tried
+looks worse than every untried one, and learning kept exploring: see docs/learning.md).
 
 M2's studies (issue 10), each from M2's own learning task (:func:`~biped.tasks.twrl_config.
 task_defaults`: both planes by two agents, sideways pushes up to 5 N s, M2's actions), at most
@@ -214,6 +219,12 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
         "terrain_knowledge": "local-slope",
     },
+    "speed-reward-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+        "terrain_knowledge": "local-slope",
+    },
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -227,6 +238,14 @@ STUDIES = {
         "terrain": f"random-slopes:{M2_TERRAIN_MAX_SLOPE_RAD}",
         "controller_terrain_knowledge": "local-slope",
     },
+}
+
+#: ``speed-tiles-slopes``' changes: CMAC tiles 0.6 m/s wide along the hip speed, learning ended
+#: by 4 of 5 validation courses.
+SPEED_TILES_VALIDATION = {
+    "validation_courses": 5,
+    "validation_min_success": 0.8,
+    "cmac_tile_width": (0.6, 0.5, 0.8),
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -258,6 +277,17 @@ STUDY_CHANGES = {
                 "validation_courses": 5,
                 "validation_min_success": 0.8,
                 "cmac_tile_width": (0.6, 0.5, 0.8),
+            },
+        ),
+    ),
+    "speed-reward-slopes": (
+        (
+            "speed reward w 0.1, Q0 -0.3",
+            {
+                **SPEED_TILES_VALIDATION,
+                "reward": "speed",
+                "speed_error_weight_per_mps": 0.1,
+                "initial_value": -0.3,
             },
         ),
     ),

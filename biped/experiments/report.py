@@ -69,6 +69,12 @@ TITLES = {
     "wide along the hip speed (1.2 m/s before); random slopes up to 0.1 rad, no ankle control, "
     "the slope under the landed foot known, end positions 0.15..0.31 m every 0.02 m, learning "
     "ends when the frozen policy also walks 4 of 5 validation courses",
+    "speed-reward-slopes": "A reward that sees the speed: speed-tiles-slopes with the speed "
+    "reward, -0.1 |v_step - 0.5 m/s| per step (w = 0.1 per m/s) and -1 on a failure, and Q0 = "
+    "-0.3 (an untried action looks worse than one holding the speed within 0.3 m/s); random "
+    "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
+    "positions 0.15..0.31 m every 0.02 m, CMAC tiles 0.6 m/s wide along the hip speed, learning "
+    "ends when the frozen policy also walks 4 of 5 validation courses",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -228,7 +234,8 @@ def _evaluation_table(summary: dict) -> list[str]:
 #: The studies on random slopes up to 0.1 rad without the ankle control, checked against the
 #: held-out bar.
 SLOPE_STUDIES = (
-    "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes"
+    "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
+    "speed-reward-slopes",
 )
 
 
@@ -321,6 +328,12 @@ def _verdicts(runs: Path) -> list[str]:
             ("speed-tiles-slopes", "speed tiles 0.6 m/s, 5 validation courses, 4 needed"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*speed-tiles-slopes*, learning ended by the validation courses)",
+            lambda s: s["successes"] >= 0.9 * s["runs"],
+        ),
+        (
+            ("speed-reward-slopes", "speed reward w 0.1, Q0 -0.3"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*speed-reward-slopes*, the speed reward, learning ended by the validation courses)",
             lambda s: s["successes"] >= 0.9 * s["runs"],
         ),
     ]

@@ -150,6 +150,16 @@ def test_the_speed_tile_study_changes_only_the_tiles_along_the_hip_speed():
     assert narrow == validated.replace(cmac_tile_width=(0.6, 0.5, 0.8))
 
 
+def test_the_speed_reward_study_changes_the_reward_and_the_start_of_the_speed_tile_study():
+    (_, narrow), = protocol_variants("speed-tiles-slopes")
+    (label, rewarded), = protocol_variants("speed-reward-slopes")
+    assert narrow.reward == "seed" and narrow.initial_value == 0.0
+    assert label == "speed reward w 0.1, Q0 -0.3"
+    assert rewarded == narrow.replace(
+        reward="speed", speed_error_weight_per_mps=0.1, initial_value=-0.3
+    )
+
+
 def test_m2_studies_are_m2s_task_with_one_change_each():
     from biped.experiments.protocols import (
         M2_STUDIES,
