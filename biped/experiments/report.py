@@ -334,7 +334,10 @@ def _verdicts(runs: Path) -> list[str]:
             ("speed-reward-slopes", "speed reward w 0.1, Q0 -0.3"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*speed-reward-slopes*, the speed reward, learning ended by the validation courses)",
-            lambda s: s["successes"] >= 0.9 * s["runs"],
+            lambda s: "yes" if s["successes"] >= 9 else (
+                f"not shown: {s['runs']} of the 10 seeds run"
+                if s["successes"] + 10 - s["runs"] >= 9 else "no"
+            ),
         ),
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
@@ -345,7 +348,9 @@ def _verdicts(runs: Path) -> list[str]:
                 f"median {_number(s['trials_median'], 1)}, worst {_number(s['trials_max'])}, "
                 f"{s['successes']}/{s['runs']} succeeded"
             )
-            lines.append(f"| {text} | {measured} | {'yes' if test(s) else 'no'} |")
+            verdict = test(s)
+            met = verdict if isinstance(verdict, str) else ("yes" if verdict else "no")
+            lines.append(f"| {text} | {measured} | {met} |")
     slope_bar = (
         "random slopes up to 0.1 rad, no ankle control: the frozen policies walk 100 s on at "
         "least 80 % of held-out terrains (median over seeds)"
@@ -735,6 +740,15 @@ RUN_NOTES = {
     "above; the baselines are *terrain-knowledge-slopes*' *local slope*'s (the same config but "
     "for the stopping rule and the tiles, which no baseline reads), constant dropping over "
     "seeds 0..6 of it and with the seed's stopping rule (no validation courses).",
+    "speed-reward-slopes": "Run over seeds 0..8 (not the issue's ten: CPU was scarce), "
+    "learning only, one run at a time on the shared machine (each seed's `run_learning`, what "
+    "`biped sweep --protocol speed-reward-slopes --seeds 9 --no-evaluation` runs), at commit "
+    "548500e. Each frozen agent then walked the 20 held-out episodes of evaluation seed 0 one "
+    "at a time (`biped evaluate RUN --batch 1`), the episodes of the tables above; the "
+    "baselines are *terrain-knowledge-slopes*' *local slope*'s (the same task: no baseline "
+    "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
+    "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
+    "screened) is in docs/learning.md.",
     "m2-planes": "Run over seeds 0..9. *joint* at commit 9a7412d, before `blame_by_plane` (a "
     "joint agent learns every failure either way: seed 2 rerun on 410cada wrote the same "
     "trials.csv byte for byte), not held out (CPU), its push searches only; *frontal* and "
