@@ -187,3 +187,28 @@ def test_the_flat_agent_of_the_init_agent_study_is_seed_0_of_the_defaults(tmp_pa
     assert np.array_equal(
         stored.progress.learner.approximator.weights, fresh.progress.learner.approximator.weights
     )
+
+
+def test_m2s_flat_agent_of_the_terrain_study_is_seed_0_of_m2s_task():
+    """``m2-terrain-slopes`` starts from M2's flat agent in the repository: seed 0 of M2's task
+    (:data:`~biped.experiments.protocols.M2_TASK`) on flat ground, learned in 36 trials."""
+    from biped.experiments.protocols import M2_FLAT_AGENT, M2_TASK
+
+    stored = load_checkpoint(Path(__file__).resolve().parents[2] / M2_FLAT_AGENT)
+    assert stored.config == TWRLConfig().replace(**M2_TASK) and stored.seed == 0
+    assert stored.config.terrain == "flat"
+    assert len(stored.progress.records) == 36 and stored.progress.records[-1].walk_s == 100.0
+
+
+@pytest.mark.slow
+def test_m2s_flat_agent_is_what_the_code_learns(tmp_path):
+    """The stored M2 agent is what M2's task learns from seed 0 today, bit for bit (about 260
+    simulated seconds)."""
+    from biped.experiments.protocols import M2_FLAT_AGENT, M2_TASK
+
+    run_learning(TWRLConfig().replace(**M2_TASK), 0, tmp_path / "flat")
+    fresh = load_checkpoint(tmp_path / "flat" / "checkpoint.npz")
+    stored = load_checkpoint(Path(__file__).resolve().parents[2] / M2_FLAT_AGENT)
+    assert [r.walk_s for r in stored.progress.records] == [r.walk_s for r in fresh.progress.records]
+    for a, b in zip(stored.progress.learners, fresh.progress.learners, strict=True):
+        assert np.array_equal(a.approximator.weights, b.approximator.weights)
