@@ -53,12 +53,20 @@ PUSH_TASK_FIELDS = (
     "lateral_speed_window_mps",
     "max_step_interval_s",
     "speed_averaging_s",
+    "terrain",
+    "controller_terrain_knowledge",
 )
+#: What a field an older file lacks stood for.
+PUSH_TASK_DEFAULTS = {"terrain": "flat", "controller_terrain_knowledge": "none"}
 
 
 def same_push_task(a: dict, b: dict) -> bool:
-    """Whether configs ``a`` and ``b`` (``to_dict()``) give a baseline the same searches."""
-    return all(a.get(f) == b.get(f) for f in PUSH_TASK_FIELDS)
+    """Whether configs ``a`` and ``b`` (``to_dict()``) give a baseline the same searches (on
+    the same ground, as the tick knows it: a search on flat ground is not one on slopes)."""
+    return all(
+        a.get(f, PUSH_TASK_DEFAULTS.get(f)) == b.get(f, PUSH_TASK_DEFAULTS.get(f))
+        for f in PUSH_TASK_FIELDS
+    )
 
 
 def _kept(result: dict) -> dict:

@@ -1,6 +1,6 @@
 """The results page is made from protocol summaries: tables, figures, update costs."""
 
-from biped.experiments.files import write_json
+from biped.experiments.files import read_json, write_json
 from biped.experiments.report import write_report
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -227,6 +227,15 @@ def test_report_keeps_m2s_terrain_courses_apart_from_its_flat_episodes(tmp_path)
     # Issue 10's bar: the flat agents against the flat baseline alone; no terrain row there.
     assert "(best baseline `raibert` 0.95 of 1 walked)" in page
     assert "as the best baseline: *m2-terrain-slopes" not in page
+    # A flat variant's push searches are not the slopes' baselines.
+    push = {"left_ns": 5.0, "right_ns": 7.0, "largest_lateral_push_ns": 5.0}
+    flat = read_json(runs / "m2-planes" / "summary.json")["variants"][0]["config"]
+    write_json(
+        runs / "m2-planes" / "both" / "lateral-pushes.json",
+        {"config": flat, "agents": [], "baselines": {"constant:0.05": push}},
+    )
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert page.count("| `constant:0.05` | - | - | - | - | 5 [5, 7] |") == 1
 
 
 def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(tmp_path):
