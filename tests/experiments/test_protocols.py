@@ -172,8 +172,19 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
 
     m2 = task_defaults("m2").replace(max_trials=150)  # the bar: every seed within 150
     assert set(M2_STUDIES) == {
-        "m2-planes", "m2-random-start", "m2-approximators", "m2-ankle", "m2-generality"
+        "m2-planes", "m2-random-start", "m2-approximators", "m2-ankle", "m2-generality",
+        "m2-terrain-slopes",
     }  # fmt: skip
+    from biped.experiments.protocols import M2_FLAT_AGENT, M2_TERRAIN_MAX_SLOPE_RAD
+
+    terrain = dict(protocol_variants("m2-terrain-slopes"))
+    assert terrain["from zero knowledge"] == m2.replace(
+        terrain=f"random-slopes:{M2_TERRAIN_MAX_SLOPE_RAD}",
+        controller_terrain_knowledge="local-slope",
+    )
+    assert terrain["from the flat agent"] == terrain["from zero knowledge"].replace(
+        init_agent=M2_FLAT_AGENT
+    )
     planes = dict(protocol_variants("m2-planes"))
     assert planes["both"] == m2
     assert {c.learn_planes for c in planes.values()} == {"frontal", "sagittal", "both", "joint"}
