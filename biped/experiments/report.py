@@ -928,6 +928,8 @@ def _m2_dropping_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     """Each seed's trials to 100 s: TW-RL's per variant, and constant dropping's
     (:mod:`biped.experiments.m2_dropping`) on each variant's task where it was run."""
     files = _m2_variant_files(runs, DROPPING_FILE)
+    # A file is named after the variant whose runs it was run beside, when that one is here.
+    owners = {id(f): label for (p, label), f in files.items() if p == protocol}
     seeds = summary["seeds"]
     rows, tasks = [], []
     for v in summary["variants"]:
@@ -938,7 +940,7 @@ def _m2_dropping_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
             (f for f in files.values() if same_dropping_task(f["config"], v["config"])), None
         )
         if found is not None and not any(found is t for _, t in tasks):
-            tasks.append((v["label"], found))
+            tasks.append((owners.get(id(found), v["label"]), found))
     if not tasks:
         return []
     header = "| trials to 100 s | " + " | ".join(f"seed {s}" for s in seeds) + " |"
