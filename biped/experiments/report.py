@@ -761,7 +761,12 @@ RUN_NOTES = {
     "that the lateral speed window ended. Both held out by `python -m "
     "biped.experiments.m2_evaluation RUNS/m2-planes/VARIANT --episodes 10 --success-s 100 "
     "--random-start --seed 1000 --no-baselines` (batched): 10 episodes, not 20 (CPU), the "
-    "first 10 of *both*'s 20; the baselines' rates beside them are of all 20. *joint* at "
+    "first 10 of *both*'s 20 (the baselines' rates in *m2-random-start*'s table are of all "
+    "20). The baselines on these 10 (`biped.tasks.evaluate.evaluate`, batched, by hand; "
+    "baselines-first-10-episodes.json): `capture-point` 0.80, `m2-reference` 0.80, "
+    "`constant:0.08` 0.80 (mean walk 86.4 s, lateral drift 0.37 m: the row of *sagittal*'s "
+    "agents of seeds 1, 2, 4, 5 and 7, which chose that one end), `raibert` 0.70. "
+    "*joint* at "
     "commit 9a7412d, before `blame_by_plane` (a "
     "joint agent learns every failure either way: seed 2 rerun on 410cada wrote the same "
     "trials.csv byte for byte), not held out (its runs were not kept; learning them again and "
@@ -806,8 +811,8 @@ RUN_NOTES = {
     "20 s from the fixed start with the task's pushes, evaluation seed 0) the constants 0.02 m "
     "and 0.08 m ahead fell within 1 s, while the rules followed through the swing walked "
     "(Raibert and the reference M2 rule 2 of 4, the capture point 4 of 4). *ankle control* is "
-    "*m2-planes*' *both* on the same default, not run here. Not held out: an agent that never "
-    "walked 3 s.",
+    "*m2-planes*' *both* on the same default (the same config: its runs are this variant's, "
+    "held out there). *no ankle control* not held out: no agent walked 3 s.",
     "m2-generality": "*feet 1.5x wider* and *legs 2x heavier* run over seeds 0..9 at commit "
     "be5edd0 (M2's default blame rule), the config untouched, learning only (`biped sweep "
     "--protocol m2-generality --no-evaluation` runs all three): no seed walked 100 s within 150 "
@@ -816,7 +821,8 @@ RUN_NOTES = {
     "the fixed start with the task's pushes, evaluation seed 0) Raibert, the capture point and "
     "the reference M2 rule fell out of a speed window within 1.7 to 4.3 s on every episode on "
     "both robots; only the constant 0.02 m ahead walked, 3 of 4, on the wide feet. *m2* is "
-    "*m2-planes*' *both*, not run here. Not held out.",
+    "*m2-planes*' *both* (the same config: its runs are this variant's, held out there). The "
+    "two robots' agents not held out: none walked 55 s.",
 }
 
 

@@ -282,8 +282,9 @@ def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(t
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "| TW-RL, *frontal* | 12 | never | 30 |" in page
     assert "| TW-RL, *both* | 5 | 6 | 7 |" in page
-    # One dropping file serves both variants (the same task but for what is learned): once.
-    dropping = "| constant dropping (63 constants), *frontal*'s task | 20 | never | - |"
+    # One dropping file serves both variants (the same task but for what is learned): once,
+    # named after the variant it was run beside.
+    dropping = "| constant dropping (63 constants), *both*'s task | 20 | never | - |"
     assert page.count(dropping) == 1
     assert "*frontal*: no held-out evaluation run; the lateral push searches only." in page
     assert "| agent, seed 0 (learned) | - | - | - | - | 5 [5, 7] |" in page
