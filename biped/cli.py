@@ -24,6 +24,7 @@ import numpy as np
 
 from biped.interruption import on_interrupt
 from biped.robots import Robot, build_robot, get_spec, parse_params, robot_names, vary
+from biped.validation import parse_speed_range
 
 
 def _robot_from_args(args: argparse.Namespace) -> Robot:
@@ -553,8 +554,8 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "validation_min_success": args.validation_min_success,
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
-        "speed_window_mps": _speed_range(args.speed_window, "--speed-window"),
-        "speed_command_mps": _speed_range(args.speed_command),
+        "speed_window_mps": parse_speed_range(args.speed_window, "--speed-window"),
+        "speed_command_mps": parse_speed_range(args.speed_command, "--speed-command"),
         "reward": args.reward,
         "trace_decay": args.trace_decay,
         "initial_value": args.initial_value,
@@ -566,18 +567,6 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "lateral_pushes_max_ns": args.lateral_pushes,
         "seed": args.seed,
     }
-
-
-def _speed_range(text: str | None, option: str = "--speed-command") -> tuple[float, float] | None:
-    """The (low, high) of ``--speed-command LOW:HIGH`` (or ``option``'s; m/s); None if not given."""
-    if text is None:
-        return None
-    parts = text.split(":")
-    try:
-        low, high = (float(x) for x in parts)
-    except ValueError:
-        raise ValueError(f"{option} must be LOW:HIGH in m/s, got {text!r}") from None
-    return (low, high)
 
 
 def _run_in_a_free_dir(args: argparse.Namespace, config, seed: int, on_trial, where: dict):
@@ -723,8 +712,8 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "terrain": args.terrain,
         "pushes_max_ns": args.pushes,
         "lateral_pushes_max_ns": args.lateral_pushes,
-        "speed_window_mps": _speed_range(args.speed_window, "--speed-window"),
-        "speed_command_mps": _speed_range(args.speed_command),
+        "speed_window_mps": parse_speed_range(args.speed_window, "--speed-window"),
+        "speed_command_mps": parse_speed_range(args.speed_command, "--speed-command"),
         "engine": args.engine,
         "controller_terrain_knowledge": args.controller_terrain_knowledge,
     }

@@ -96,3 +96,15 @@ def check_in_range(value: object, name: str, low: float, high: float, unit: str 
         suffix = f" {unit}" if unit else ""
         raise ValueError(f"{name} must be in [{low:g}, {high:g}]{suffix}, got {value!r}")
     return float(value)  # type: ignore[arg-type]
+
+
+def parse_speed_range(text: str | None, option: str) -> tuple[float, float] | None:
+    """The (low, high) of a command-line ``option``'s ``LOW:HIGH`` in m/s (``--speed-command``,
+    ``--speed-window``); None if not given."""
+    if text is None:
+        return None
+    try:
+        low, high = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ValueError(f"{option} must be LOW:HIGH in m/s, got {text!r}") from None
+    return (low, high)

@@ -51,3 +51,16 @@ def write_csv(
     writer.writerow(header)
     writer.writerows(rows)
     return write_text(path, buffer.getvalue())
+
+
+#: What a config field that result files written before it existed lack stood for.
+OLD_CONFIG_DEFAULTS = {"terrain": "flat", "controller_terrain_knowledge": "none"}
+
+
+def same_config_fields(a: dict, b: dict, fields: Sequence[str]) -> bool:
+    """Whether the configs ``a`` and ``b`` (``TWRLConfig.to_dict()``, as a result file holds
+    them) agree on ``fields``; a field a file lacks counts as :data:`OLD_CONFIG_DEFAULTS` has
+    it (None if not there)."""
+    return all(
+        a.get(f, OLD_CONFIG_DEFAULTS.get(f)) == b.get(f, OLD_CONFIG_DEFAULTS.get(f)) for f in fields
+    )

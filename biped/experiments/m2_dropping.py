@@ -18,7 +18,7 @@ from pathlib import Path
 
 from biped.experiments.baselines import constant_dropping
 from biped.experiments.checkpoint import load_checkpoint
-from biped.experiments.files import write_json
+from biped.experiments.files import same_config_fields, write_json
 from biped.experiments.protocols import trial_quantiles
 from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.twrl_config import TWRLConfig
@@ -66,7 +66,7 @@ DROPPING_TASK_FIELDS = (
 
 def same_dropping_task(a: dict, b: dict) -> bool:
     """Whether configs ``a`` and ``b`` (``to_dict()``) give constant dropping the same runs."""
-    return all(a.get(f) == b.get(f) for f in DROPPING_TASK_FIELDS)
+    return same_config_fields(a, b, DROPPING_TASK_FIELDS)
 
 
 def m2_dropping(config: TWRLConfig, seeds: Sequence[int]) -> dict:

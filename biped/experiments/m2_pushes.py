@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
-from biped.experiments.files import write_json
+from biped.experiments.files import same_config_fields, write_json
 from biped.experiments.m2_evaluation import M2_BASELINES
 from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.push_search import (
@@ -56,17 +56,12 @@ PUSH_TASK_FIELDS = (
     "terrain",
     "controller_terrain_knowledge",
 )
-#: What a field an older file lacks stood for.
-PUSH_TASK_DEFAULTS = {"terrain": "flat", "controller_terrain_knowledge": "none"}
 
 
 def same_push_task(a: dict, b: dict) -> bool:
     """Whether configs ``a`` and ``b`` (``to_dict()``) give a baseline the same searches (on
     the same ground, as the tick knows it: a search on flat ground is not one on slopes)."""
-    return all(
-        a.get(f, PUSH_TASK_DEFAULTS.get(f)) == b.get(f, PUSH_TASK_DEFAULTS.get(f))
-        for f in PUSH_TASK_FIELDS
-    )
+    return same_config_fields(a, b, PUSH_TASK_FIELDS)
 
 
 def _kept(result: dict) -> dict:

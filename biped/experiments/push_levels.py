@@ -20,6 +20,7 @@ from pathlib import Path
 from biped.experiments.files import write_json
 from biped.tasks.evaluate import evaluate
 from biped.tasks.twrl_config import TWRLConfig
+from biped.validation import parse_speed_range
 
 
 def push_level_rows(
@@ -67,12 +68,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         levels = [float(x) for x in args.levels.split(",")]
-        window = None
-        if args.speed_window is not None:
-            low, high = (float(x) for x in args.speed_window.split(":"))
-            window = (low, high)
-    except ValueError:
-        parser.error("--levels are numbers, --speed-window LOW:HIGH in m/s")
+        window = parse_speed_range(args.speed_window, "--speed-window")
+    except ValueError as err:
+        parser.error(f"--levels are numbers, --speed-window LOW:HIGH in m/s ({err})")
     rows = push_level_rows(
         levels, args.policies.split(","), window, args.episodes, args.seed, args.batch
     )

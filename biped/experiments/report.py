@@ -15,7 +15,7 @@ import platform
 import statistics
 from pathlib import Path
 
-from biped.experiments.files import read_json, write_text
+from biped.experiments.files import read_json, same_config_fields, write_text
 from biped.experiments.m2_dropping import FILE_NAME as DROPPING_FILE
 from biped.experiments.m2_dropping import same_dropping_task
 from biped.experiments.m2_evaluation import FILE_NAME as HELD_OUT_FILE
@@ -421,17 +421,13 @@ _M2_EPISODE_FIELDS = (
     "terrain",
     "controller_terrain_knowledge",
 )
-#: The defaults of the fields an older held-out file may lack.
-_M2_EPISODE_DEFAULTS = {"terrain": "flat", "controller_terrain_knowledge": "none"}
 #: M2's studies on terrain (issue 12), whose held-out courses are not issue 10's episodes.
 M2_TERRAIN_STUDIES = ("m2-terrain-slopes",)
 
 
 def _same_episodes(a: dict, b: dict) -> bool:
-    return (a["episodes"], a["seed"]) == (b["episodes"], b["seed"]) and all(
-        a["config"].get(f, _M2_EPISODE_DEFAULTS.get(f))
-        == b["config"].get(f, _M2_EPISODE_DEFAULTS.get(f))
-        for f in _M2_EPISODE_FIELDS
+    return (a["episodes"], a["seed"]) == (b["episodes"], b["seed"]) and same_config_fields(
+        a["config"], b["config"], _M2_EPISODE_FIELDS
     )
 
 
