@@ -1141,7 +1141,8 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     sweep.add_argument(
         "--retries", type=int, default=2,
-        help="resubmissions of a failed task (its worker died, or it raised), at most (default 2)",
+        help="resubmissions of a failed task (its worker died, or it raised), at most (default 2); "
+        "a refused input or a diverged simulation is not retried: it would fail again",
     )  # fmt: skip
     sweep.add_argument("--out", default="runs", metavar="DIR", help="where it goes (default runs)")
     sweep.add_argument("--quiet", action="store_true", help="no progress line")

@@ -4,7 +4,9 @@
 whatever runs them: the results never depend on where, or on how many workers. A task that
 fails (its worker died, or it raised) is submitted again, at most ``retries`` more times; a task
 that still fails is reported, not fatal to the others. Each task must be safe to run again
-(the sweep's tasks resume from their run directory's checkpoint).
+(the sweep's tasks resume from their run directory's checkpoint). A task that raised one of
+:data:`DETERMINISTIC_ERRORS` (its input refused, or its simulation diverged) is reported at
+once: its function is a pure function of the task, so another attempt would fail the same way.
 
 - ``workers=1`` without a scheduler: one after the other, in this process.
 - Dask distributed installed (``pip install biped[sweep]``): a ``LocalCluster`` of ``workers``
@@ -30,8 +32,16 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+from biped.dynamics.simulator import SimulationDiverged
+
 #: How often the progress is refreshed while nothing finishes (s).
 POLL_S = 1.0
+
+#: Errors that another attempt of the same task would raise again: a refused input (the
+#: package's ``ValueError`` / ``TypeError`` for a bad config, robot or run directory) and a
+#: diverged simulation (a run is bit for bit the same each time). A dead worker, a broken pool or
+#: any other error is retried.
+DETERMINISTIC_ERRORS: tuple[type[BaseException], ...] = (ValueError, TypeError, SimulationDiverged)
 
 #: The Dask settings of the cluster :func:`local_cluster` starts. Each of Dask's defaults wakes a
 #: worker's event loop thread, which then takes the GIL from the learning run in the task thread:
@@ -171,7 +181,7 @@ class _Book:
     def failed(self, key: Hashable, error: BaseException) -> bool:
         """Record a failed attempt; True if the task is to be submitted again."""
         self.attempts[key] += 1
-        if self.attempts[key] <= self.retries:
+        if self.attempts[key] <= self.retries and not isinstance(error, DETERMINISTIC_ERRORS):
             self.counts.retried += 1
             return True
         self.errors[key] = f"{type(error).__name__}: {error}"

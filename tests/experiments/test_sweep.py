@@ -156,6 +156,12 @@ def _always_raises(marker: str) -> str:
     raise RuntimeError("this task always fails")
 
 
+def _refuses_its_input(marker: str) -> str:
+    with Path(marker).open("a") as f:
+        f.write("x")
+    raise ValueError("unknown config key 'gama'")
+
+
 def test_the_process_pool_reruns_the_tasks_of_a_worker_that_died(tmp_path):
     tasks = [(f"t{i}", str(tmp_path / f"m{i}")) for i in range(3)]
     seen = []
@@ -175,6 +181,16 @@ def test_a_task_that_keeps_failing_is_tried_retries_plus_one_times_then_reported
     )
     assert outcome.results == {} and "always fails" in outcome.errors["bad"]
     assert marker.read_text() == "xxx"
+
+
+@pytest.mark.parametrize("backend", ["serial", "pool"])
+def test_a_task_whose_input_is_refused_is_reported_after_one_attempt(tmp_path, backend):
+    marker = tmp_path / "attempts"
+    outcome = run_tasks(
+        _refuses_its_input, [("bad", str(marker))], workers=2, retries=2, backend=backend
+    )
+    assert outcome.errors == {"bad": "ValueError: unknown config key 'gama'"}
+    assert marker.read_text() == "x"
 
 
 def test_the_progress_line_counts_tasks_and_estimates_the_time_left():
