@@ -111,6 +111,45 @@ def foot_mass_per_point_kg(robot) -> float:
     return float(robot.model.inertias[first.joint_id].mass) / n_points
 
 
+def foot_rocking_damping(robot, dt_s: float, contact: GroundContact | None = None) -> float:
+    """The largest ``dt b_n sum(l_i^2) / I`` of the robot's feet: each foot rocking about the
+    joint that carries its contact points (Spring Flamingo's ankle, M2's ankle roll), ``l_i``
+    each point's lever of a vertical force about the joint's axis and ``I`` the foot's inertia
+    about it, standing in the neutral configuration.
+
+    Explicit damping of that mode is stable only below 2 and leaves a sign-alternating error
+    ``1 - dt b / I`` per step (the spurious root), which the controller, a whole number of
+    physics steps apart, samples in phase: the foot chatters between its edges and its centre
+    of pressure is not the one its ankle torques ask for. Measured on M2 (0.94) with its feet
+    widened and their inertia kept: the rules walk at 0.12 m (1.70) and fall within 3 s at
+    0.125 m (1.85) and 0.133 m (2.11). Spring Flamingo 0.97 (pitch), M2's feet 1.5x wider with
+    the wider sole's inertia 1.37.
+    """
+    import pinocchio as pin
+
+    contact = contact if contact is not None else GroundContact()
+    model = robot.model
+    data = model.createData()
+    pin.forwardKinematics(model, data, robot.neutral_configuration())
+    worst = 0.0
+    for joint in sorted({c.joint_id for c in robot.contact_points if c.foot != "body"}):
+        axis = np.asarray(data.joints[joint].S).reshape(6, -1)[3:, 0]
+        inertia = model.inertias[joint]
+        c = np.asarray(inertia.lever)
+        shift = inertia.mass * (c @ c * np.eye(3) - np.outer(c, c))
+        about_joint = np.asarray(inertia.inertia) + shift
+        moment_kgm2 = float(axis @ about_joint @ axis)
+        up = data.oMi[joint].rotation.T @ np.array([0.0, 0.0, 1.0])
+        levers = [
+            float(np.cross(p.local_position_m, up) @ axis)
+            for p in robot.contact_points
+            if p.joint_id == joint
+        ]
+        value = dt_s * contact.normal_damping_ns_per_m * sum(x * x for x in levers) / moment_kgm2
+        worst = max(worst, value)
+    return worst
+
+
 @numba.njit(cache=True)
 def contact_force(
     px: float,

@@ -111,9 +111,33 @@ def heavy_legged_params() -> tuple[str, ...]:
     )
 
 
+def sole_box_inertia_kgm2(spec: M2Spec, foot_width_m: float) -> tuple[float, float, float]:
+    """The principal inertia of a uniform box of M2's foot mass, its sole's length and depth and
+    ``foot_width_m`` wide (kg m^2): M2's own ``foot_inertia_kgm2`` is this box's at its own
+    width, to the 6 digits it is given with."""
+    m, length, depth = spec.foot_mass_kg, spec.foot_length_m, spec.sole_below_ankle_m
+    w = foot_width_m
+    return (
+        m * (w * w + depth * depth) / 12.0,
+        m * (length * length + depth * depth) / 12.0,
+        m * (length * length + w * w) / 12.0,
+    )
+
+
 def wide_footed_m2_params() -> tuple[str, ...]:
-    """M2's feet 1.5 times wider."""
-    return (f"foot_width_m={1.5 * M2Spec().foot_width_m:.6g}",)
+    """M2's feet 1.5 times wider, their inertia that of the wider sole (the mass kept).
+
+    With the narrow foot's inertia (the study before commit of this line) the wide foot's roll
+    about the ankle was a mode the simulator's explicit contact damping cannot hold: ``dt b_n
+    sum(y_i^2) / I_roll`` = 2.11 at dt = 0.5 ms, b_n = 150 N s/m (0.94 on M2's own feet; 2 is
+    the explicit damper's stability bound, :func:`biped.dynamics.contact.foot_rocking_damping`):
+    the stance foot chattered from edge to edge, its centre of pressure nowhere near the one
+    the ankle torques asked for, and every rule fell within 3 s of the learning task's start.
+    """
+    s = M2Spec()
+    width = 1.5 * s.foot_width_m
+    inertia = ",".join(f"{x:.6g}" for x in sole_box_inertia_kgm2(s, width))
+    return (f"foot_width_m={width:.6g}", f"foot_inertia_kgm2={inertia}")
 
 
 def heavy_legged_m2_params() -> tuple[str, ...]:

@@ -248,3 +248,35 @@ def test_the_default_ground_about_critically_damps_a_foots_bounce(robot):
     if robot.nq == 9:
         b = GroundContact().with_damping_ratio(0.2, mass_kg).normal_damping_ns_per_m
         assert b == pytest.approx(2.0 * 0.2 * np.sqrt(3.0e4 * 0.3466 / 2), rel=1e-12)
+
+
+def test_a_foots_rocking_damping_is_the_explicit_dampers_number_about_its_last_joint():
+    """``foot_rocking_damping``: dt b_n sum(l^2) / I about the joint that carries the points, by
+    hand. M2 rolls on 4 points +-w/2 from its ankle roll axis, its foot's inertia about that axis
+    I_xx + m z_c^2; Spring Flamingo pitches on its heel and toe. A foot 1.5x wider with the narrow
+    foot's inertia is past the explicit damper's stability bound 2; with its own box's, not."""
+    from biped.dynamics.contact import foot_rocking_damping
+    from biped.experiments.protocols import sole_box_inertia_kgm2, wide_footed_m2_params
+    from biped.robots import make_robot
+    from biped.robots.specs import M2Spec
+
+    s, dt, b = M2Spec(), 5e-4, GroundContact().normal_damping_ns_per_m
+
+    def by_hand(width_m: float, inertia_xx: float) -> float:
+        moment = inertia_xx + s.foot_mass_kg * s.foot_com_below_ankle_m**2
+        return dt * b * 4.0 * (width_m / 2.0) ** 2 / moment
+
+    m2 = make_robot("m2")
+    assert foot_rocking_damping(m2, dt) == pytest.approx(by_hand(s.foot_width_m, 0.00036326))
+    wide_m = 1.5 * s.foot_width_m
+    narrow_inertia = make_robot("m2", [f"foot_width_m={wide_m}"])
+    assert foot_rocking_damping(narrow_inertia, dt) == pytest.approx(by_hand(wide_m, 0.00036326))
+    assert foot_rocking_damping(narrow_inertia, dt) > 2.0
+    wide = make_robot("m2", list(wide_footed_m2_params()))
+    box_xx = sole_box_inertia_kgm2(s, wide_m)[0]
+    assert foot_rocking_damping(wide, dt) == pytest.approx(by_hand(wide_m, box_xx), rel=1e-5)
+    assert foot_rocking_damping(wide, dt) < 1.5
+    assert sole_box_inertia_kgm2(s, s.foot_width_m) == pytest.approx(s.foot_inertia_kgm2, rel=1e-5)
+    sf = make_robot("spring-flamingo")
+    assert foot_rocking_damping(sf, dt / 2.0) == pytest.approx(foot_rocking_damping(sf, dt) / 2.0)
+    assert 0.9 < foot_rocking_damping(sf, dt) < 1.0  # the GroundContact docstring's 0.97

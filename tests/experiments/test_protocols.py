@@ -210,3 +210,24 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     assert [v[0] for v in protocol_spec("m2-planes", range(2), None).variants] == list(planes)
     with pytest.raises(ValueError, match="--no-evaluation"):
         protocol_spec("m2-planes", range(2), 20)
+
+
+def test_a_rule_walks_the_wide_footed_m2_from_the_learning_tasks_start():
+    """The generality study's M2 with feet 1.5x wider: Raibert's rule walks 5 s from the learning
+    task's fixed start (its 0.15 m/s sway, no pushes). With the narrow foot's inertia it fell by
+    the lateral speed window at 2.2 s: the foot chattered on its edges (the explicit contact
+    damping of its roll past its stability bound, ``foot_rocking_damping`` 2.11)."""
+    import numpy as np
+
+    from biped.experiments.protocols import wide_footed_m2_params
+    from biped.tasks.evaluate import baseline_policy
+    from biped.tasks.twrl import WalkingTask
+    from biped.tasks.twrl_config import task_defaults
+
+    config = task_defaults("m2").replace(
+        robot_params=wide_footed_m2_params(), lateral_pushes_max_ns=0.0, success_walk_s=5.0
+    )
+    task = WalkingTask(config)
+    episode = task.run_episode(baseline_policy("raibert", config), np.random.default_rng(0))
+    assert episode.failure is None and episode.walk_s == pytest.approx(5.0)
+    assert episode.steps >= 10
