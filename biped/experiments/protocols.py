@@ -206,6 +206,20 @@ M2_TERRAIN_MAX_SLOPE_RAD = 0.1
 #: DIR`` writes.
 M2_FLAT_AGENT = "docs/results-data/agents/m2-flat-seed0/checkpoint.npz"
 
+#: ``pushes-10-fast``'s task: pushes up to 10 N s (0.70 m/s of Spring Flamingo's 14.2 kg) on a
+#: walk commanded at 1.0 m/s (the ankle control's set point and the rules' v_d), failing only
+#: outside -1..1.8 m/s (a 10 N s push alone takes a walk at 1.0 m/s to 0.3 or 1.7 m/s), with the
+#: learner's hip-speed state over the same window (the default box, -0.1..1.3 m/s, would clip
+#: the speeds a push leaves). At the seed's 0.5 m/s and window no walk survives a 10 N s push:
+#: the window is 1.4 m/s wide, a push moves the speed by 0.7 m/s either way (docs/learning.md).
+PUSHES_10_FAST = {
+    "pushes_max_ns": 10.0,
+    "desired_speed_mps": 1.0,
+    "speed_window_mps": (-1.0, 1.8),
+    "state_lower": (-1.0, -0.1, -0.1),
+    "state_upper": (1.8, 0.4, 0.7),
+}
+
 #: The studies of what makes the learner use its state: the base of each.
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
@@ -219,6 +233,7 @@ STUDIES = {
     "pushes": {"pushes_max_ns": 10.0},
     "pushes-5": {"pushes_max_ns": 5.0},
     "pushes-8": {"pushes_max_ns": 8.0},
+    "pushes-10-fast": PUSHES_10_FAST,
     "speed-commands": {"speed_command_mps": (0.3, 0.9), "reward": "speed"},
     "speed-commands-q0": {
         "speed_command_mps": (0.3, 0.9),
@@ -282,6 +297,10 @@ STUDY_CHANGES = {
     "pushes": (("pushes up to 10 N s", {}),),
     "pushes-5": (("pushes up to 5 N s", {}),),
     "pushes-8": (("pushes up to 8 N s", {}),),
+    "pushes-10-fast": (
+        ("pushes up to 10 N s, 1.0 m/s, window -1..1.8 m/s", {}),
+        ("the same, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),
+    ),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
     "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),
     "stopping-slopes": (

@@ -59,6 +59,9 @@ TITLES = {
     "start, ankle control",
     "pushes-8": "Pushes on the trunk up to 8 N s, forward or backward, every 2 to 6 s; fixed "
     "start, ankle control",
+    "pushes-10-fast": "Pushes on the trunk up to 10 N s, forward or backward, every 2 to 6 s, "
+    "on a walk commanded at 1.0 m/s, failing outside -1..1.8 m/s (the hip-speed state over the "
+    "same range); fixed start, ankle control",
     "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
     "20 to 40 s), the speed reward; fixed start, ankle control",
     "validation-slopes": "Stopping on validation courses: learning ends when, after a trial "
@@ -240,7 +243,7 @@ SLOPE_STUDIES = (
 
 
 #: The push studies, checked against the bar "the held-out success at least Raibert's".
-PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8")
+PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8", "pushes-10-fast")
 #: Issue 8's tasks (random slopes, pushes, speed commands), checked against the bar "the learned
 #: greedy end position rises with the hip speed over the visited states".
 TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0")

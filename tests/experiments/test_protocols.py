@@ -130,6 +130,22 @@ def test_the_push_and_speed_studies_are_the_defaults_with_the_issues_conditions(
     assert commands == TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed")
 
 
+def test_the_10_ns_push_study_widens_the_window_and_the_state_to_what_a_push_does():
+    (_, task), (_, tiles) = protocol_variants("pushes-10-fast")
+    assert task == TWRLConfig(
+        pushes_max_ns=10.0, desired_speed_mps=1.0, speed_window_mps=(-1.0, 1.8),
+        state_lower=(-1.0, -0.1, -0.1), state_upper=(1.8, 0.4, 0.7),
+    )  # fmt: skip
+    # 10 N s moves 14.2 kg by 0.70 m/s: a walk at the command stays inside the window, and the
+    # learner's state box holds every speed the window lets a walk reach.
+    mass_kg = 14.2
+    low, high = task.speed_window_mps
+    assert low < task.desired_speed_mps - 10.0 / mass_kg
+    assert task.desired_speed_mps + 10.0 / mass_kg < high
+    assert (task.state_lower[0], task.state_upper[0]) == task.speed_window_mps
+    assert tiles == task.replace(cmac_tile_width=(0.6, 0.5, 0.8))
+
+
 def test_the_pessimistic_speed_study_changes_the_start_and_the_stopping_rule_only():
     (_, commands), = protocol_variants("speed-commands")
     (label, pessimistic), = protocol_variants("speed-commands-q0")
