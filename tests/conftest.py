@@ -1,4 +1,6 @@
-"""Shared fixtures: the two robots, built once per session."""
+"""Shared fixtures: the two robots, built once per session; the foot guard lifted."""
+
+import math
 
 import pytest
 
@@ -18,3 +20,15 @@ def m2():
 @pytest.fixture(scope="session", params=["spring-flamingo", "m2"])
 def robot(request):
     return make_robot(request.param)
+
+
+@pytest.fixture
+def foot_guard_lifted(monkeypatch):
+    """Simulators accept feet that rock past the explicit contact damping's bound.
+
+    For the tests of what a diverging simulation reports: their robot of 1 g feet (which blows
+    up in the air within ms) is refused by every ``Simulator`` otherwise
+    (:func:`biped.dynamics.contact.check_foot_rocking_damping`)."""
+    import biped.dynamics.contact as contact
+
+    monkeypatch.setattr(contact, "MAX_FOOT_ROCKING_DAMPING", math.inf)

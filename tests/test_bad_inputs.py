@@ -15,7 +15,8 @@ import pytest
 from biped.cli import main
 
 SF = "spring-flamingo"
-# A foot of 1 g with a tiny inertia: legal parameters whose simulation blows up within ms.
+# A foot of 1 g with a tiny inertia: legal parameters, refused by every Simulator (its feet would
+# chatter on the ground) and, with that guard lifted, a simulation that blows up within ms.
 DIVERGING = ["--param", "foot_mass_kg=0.001", "--param", "foot_inertia_kgm2=1e-7"]
 DIVERGING_M2 = ["--param", "foot_mass_kg=0.001", "--param", "foot_inertia_kgm2=1e-8,1e-8,1e-8"]
 
@@ -63,8 +64,8 @@ TABLE = [
     (["simulate", SF, "--hold", "nan"], 2, ["--hold"]),
     (["simulate", SF, "--hold", "5"], 2, ["--hold"]),
     (["simulate", SF, "--hold", "-1"], 2, ["--hold"]),
-    (["simulate", SF, *DIVERGING], 2, ["simulation diverged at t = ", "blow-up", "q = ["]),
-    (["simulate", "m2", *DIVERGING_M2], 2, ["simulation diverged at t = ", "blow-up"]),
+    (["simulate", SF, *DIVERGING], 2, ["feet of 'spring-flamingo' rock", "foot_inertia_kgm2"]),
+    (["simulate", "m2", *DIVERGING_M2], 2, ["feet of 'm2' rock on the ground"]),
     # -- walk
     (["walk", SF, "--speed", "0"], 2, ["--speed", "(0, 2] m/s"]),
     (["walk", SF, "--speed", "-1"], 2, ["--speed"]),
@@ -97,8 +98,8 @@ TABLE = [
     (["walk", "m2", "--controller", "double-support"], 2, ["--controller double-support", "3D"]),
     (["walk", "m2", "--controller", "learned"], 2, ["--controller learned needs --agent"]),
     (["walk", SF, "--controller", "m2-reference"], 2, ["--controller m2-reference"]),
-    (["walk", "m2", *DIVERGING_M2, "--duration", "1"], 2, ["simulation diverged at t = "]),
-    (["walk", SF, *DIVERGING, "--duration", "1"], 2, ["simulation diverged at t = ", "blow-up"]),
+    (["walk", "m2", *DIVERGING_M2, "--duration", "1"], 2, ["feet of 'm2' rock"]),
+    (["walk", SF, *DIVERGING, "--duration", "1"], 2, ["feet of 'spring-flamingo' rock"]),
     # -- learn: options
     (["learn", SF, "--seed", str(2**63), "--out", "{tmp}/never"], 2, ["--seed", "2**63 - 1"]),
     (["learn", SF, "--seed", "-1", "--out", "{tmp}/never"], 2, ["--seed", "non-negative"]),
@@ -177,10 +178,8 @@ TABLE = [
     (["animate", "--robot", SF, "-o", "{tmp}/a.avi"], 2, [".gif or .mp4", "a.avi"]),
     (["animate", "--robot", SF, "--duration", "inf", "-o", "{tmp}/a.gif"], 2, ["--duration"]),
     (["animate", "--robot", SF, "--speed", "nan", "-o", "{tmp}/a.gif"], 2, ["--speed"]),
-    (["animate", "--robot", SF, *DIVERGING, "-o", "{tmp}/a.gif"], 2,
-     ["simulation diverged at t = "]),
-    (["animate", "--robot", "m2", *DIVERGING_M2, "-o", "{tmp}/a.gif"], 2,
-     ["simulation diverged at t = "]),
+    (["animate", "--robot", SF, *DIVERGING, "-o", "{tmp}/a.gif"], 2, ["rock on the ground"]),
+    (["animate", "--robot", "m2", *DIVERGING_M2, "-o", "{tmp}/a.gif"], 2, ["rock on the ground"]),
     (["animate", "{tmp}/run_ok", "--param", "thigh_mass_kg=1", "-o", "{tmp}/a.gif"], 2,
      ["--param goes with --robot"]),
     (["animate", "{tmp}/run_ok", "--trial", "0", "-o", "{tmp}/a.gif"], 2, ["--trial"]),
@@ -345,6 +344,25 @@ def bad_files(tmp_path_factory):
     _write_run_copy(ok, tmp / "run_bad_trials", trials_csv=b"trial,walk\n1,x\n")
     _write_run_copy(ok, tmp / "run_binary_trials", trials_csv=noise)
     return tmp
+
+
+DIVERGING_TABLE = [
+    (["simulate", SF, *DIVERGING], ["simulation diverged at t = ", "blow-up", "q = ["]),
+    (["simulate", "m2", *DIVERGING_M2], ["simulation diverged at t = ", "blow-up"]),
+    (["walk", "m2", *DIVERGING_M2, "--duration", "1"], ["simulation diverged at t = "]),
+    (["walk", SF, *DIVERGING, "--duration", "1"], ["simulation diverged at t = ", "blow-up"]),
+    (["animate", "--robot", SF, *DIVERGING, "-o", "{tmp}/a.gif"], ["simulation diverged at t = "]),
+    (["animate", "--robot", "m2", *DIVERGING_M2, "-o", "{tmp}/a.gif"], ["simulation diverged"]),
+]
+
+
+@pytest.mark.parametrize(
+    "argv, words", DIVERGING_TABLE, ids=[" ".join(row[0])[:70] for row in DIVERGING_TABLE]
+)
+def test_a_diverging_simulation_gets_one_line_with_its_time_and_reason(
+    bad_files, capsys, foot_guard_lifted, argv, words
+):
+    test_a_bad_input_gets_one_line_naming_the_culprit(bad_files, capsys, argv, 2, words)
 
 
 @pytest.mark.parametrize(

@@ -541,7 +541,7 @@ def test_a_param_given_overrides_the_config_files_by_name(capsys, tmp_path):
     assert json.loads(out)["config"]["robot_params"] == ["shin_mass_kg=0.4", "thigh_mass_kg=0.7"]
 
 
-def test_learn_reports_trials_that_diverged_as_divergences(capsys, tmp_path):
+def test_learn_reports_trials_that_diverged_as_divergences(capsys, tmp_path, foot_guard_lifted):
     """A robot whose simulation blows up: every trial is a divergence, and the report says so."""
     argv = ["learn", "spring-flamingo", "--param", "foot_mass_kg=0.001",
             "--param", "foot_inertia_kgm2=1e-7", "--max-trials", "2",
@@ -554,7 +554,7 @@ def test_learn_reports_trials_that_diverged_as_divergences(capsys, tmp_path):
     assert trials.count("simulation diverged") == 2 and "blow-up" in trials
 
 
-def test_evaluate_reports_episodes_that_diverged(capsys):
+def test_evaluate_reports_episodes_that_diverged(capsys, foot_guard_lifted):
     code, out, _ = run(capsys, "evaluate", "--policy", "raibert", "spring-flamingo",
                        "--param", "foot_mass_kg=0.001", "--param", "foot_inertia_kgm2=1e-7",
                        "--episodes", "2", "--success-s", "1", "--workers", "1")  # fmt: skip

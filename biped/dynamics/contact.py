@@ -123,7 +123,8 @@ def foot_rocking_damping(robot, dt_s: float, contact: GroundContact | None = Non
     of pressure is not the one its ankle torques ask for. Measured on M2 (0.94) with its feet
     widened and their inertia kept: the rules walk at 0.12 m (1.70) and fall within 3 s at
     0.125 m (1.85) and 0.133 m (2.11). Spring Flamingo 0.97 (pitch), M2's feet 1.5x wider with
-    the wider sole's inertia 1.37.
+    the wider sole's inertia 1.37. Only points carried by a one-degree-of-freedom joint count;
+    0 if there are none.
     """
     import pinocchio as pin
 
@@ -133,6 +134,8 @@ def foot_rocking_damping(robot, dt_s: float, contact: GroundContact | None = Non
     pin.forwardKinematics(model, data, robot.neutral_configuration())
     worst = 0.0
     for joint in sorted({c.joint_id for c in robot.contact_points if c.foot != "body"}):
+        if model.joints[joint].nv != 1:  # a floating body on its points (the test block): its
+            continue  # rotation is not one foot's rocking about a joint
         axis = np.asarray(data.joints[joint].S).reshape(6, -1)[3:, 0]
         inertia = model.inertias[joint]
         c = np.asarray(inertia.lever)
@@ -148,6 +151,34 @@ def foot_rocking_damping(robot, dt_s: float, contact: GroundContact | None = Non
         value = dt_s * contact.normal_damping_ns_per_m * sum(x * x for x in levers) / moment_kgm2
         worst = max(worst, value)
     return worst
+
+
+#: The largest :func:`foot_rocking_damping` a :class:`~biped.dynamics.simulator.Simulator`
+#: accepts. The explicit damper's spurious root ``1 - x`` alternates in sign each physics step;
+#: at 2 it no longer decays, and already at 1.85 (M2's feet 1.5x wider with the narrow foot's
+#: inertia) the stance foot chattered and every rule fell within 3 s. At 1.5 the alternating
+#: error at least halves each step. Spring Flamingo 0.97, M2 0.94 at the default 0.5 ms.
+MAX_FOOT_ROCKING_DAMPING = 1.5
+
+
+def check_foot_rocking_damping(robot, dt_s: float, contact: GroundContact) -> None:
+    """Refuse a robot, time step and ground whose feet rock past :data:`MAX_FOOT_ROCKING_DAMPING`.
+
+    Raises
+    ------
+    ValueError
+        Naming the value, the bound and what lowers it (a smaller ``dt_s``, a softer normal
+        damping, a foot inertia that matches its sole: ``foot_inertia_kgm2``).
+    """
+    value = foot_rocking_damping(robot, dt_s, contact)  # about 1 ms: once per Simulator
+    if not value <= MAX_FOOT_ROCKING_DAMPING:
+        raise ValueError(
+            f"the feet of {robot.name!r} rock on the ground at dt_s b_n sum(l^2) / I = {value:.3g} "
+            f"(dt_s = {dt_s} s, normal damping {contact.normal_damping_ns_per_m} N s/m), above "
+            f"{MAX_FOOT_ROCKING_DAMPING}: the explicit contact damping would make the stance foot "
+            "chatter from edge to edge. Use a smaller dt_s or a softer normal damping, or give a "
+            "wider or longer foot the inertia of its sole (foot_inertia_kgm2)"
+        )
 
 
 @numba.njit(cache=True)

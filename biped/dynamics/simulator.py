@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from biped.dynamics.contact import GroundContact
+from biped.dynamics.contact import GroundContact, check_foot_rocking_damping
 from biped.dynamics.kinematics import TreeArrays
 from biped.dynamics.step_kernel import (
     ACTUATE,
@@ -305,6 +305,7 @@ class Simulator(StateReadout):
         self.robot = robot
         self.terrain = terrain if terrain is not None else flat()
         self.contact = contact if contact is not None else GroundContact()
+        check_foot_rocking_damping(robot, float(dt_s), self.contact)
         self.dt_s = float(dt_s)
         self.control_period_s = float(control_period_s)
         self.steps_per_control = int(round(ratio))

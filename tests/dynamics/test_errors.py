@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from biped.dynamics import SimulationDiverged, Simulator
+from biped.dynamics import GroundContact, SimulationDiverged, Simulator
 
 
 def test_control_period_must_be_whole_steps(spring_flamingo):
@@ -97,7 +97,9 @@ def test_a_slam_into_the_ground_is_penetration_and_an_unstable_robot_a_blow_up(s
             sim.step(np.zeros(6))
     assert slam.value.kind == "penetration" and slam.value.reason.startswith("penetration")
     light = make_robot("spring-flamingo", ["foot_mass_kg=0.001", "foot_inertia_kgm2=1e-7"])
-    sim = Simulator(light)
+    with pytest.raises(ValueError, match="rock on the ground"):
+        Simulator(light)  # its feet on the default ground: refused before a step
+    sim = Simulator(light, contact=GroundContact(normal_damping_ns_per_m=0.0))  # no ground damper
     with pytest.raises(SimulationDiverged) as blow_up:
         for _ in range(100):
             sim.step(np.zeros(6))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from biped.dynamics import GroundContact, Simulator, flat, slope
+from biped.dynamics import DEFAULT_DT_S, GroundContact, Simulator, flat, slope
 from biped.robots import GRAVITY_MPS2
 from biped.robots.block import BlockSpec, build_block
 
@@ -280,3 +280,21 @@ def test_a_foots_rocking_damping_is_the_explicit_dampers_number_about_its_last_j
     sf = make_robot("spring-flamingo")
     assert foot_rocking_damping(sf, dt / 2.0) == pytest.approx(foot_rocking_damping(sf, dt) / 2.0)
     assert 0.9 < foot_rocking_damping(sf, dt) < 1.0  # the GroundContact docstring's 0.97
+
+
+def test_a_simulator_refuses_feet_that_the_explicit_contact_damping_would_make_chatter():
+    """M2's feet widened to 0.133 m with the narrow foot's inertia rock at 2.1 (the stance foot
+    chattered and every rule fell within 3 s): refused, naming the number and the remedy; the
+    same foot with its sole's inertia (1.37) and M2's own at a quarter of the step are accepted."""
+    from biped.dynamics.contact import MAX_FOOT_ROCKING_DAMPING, foot_rocking_damping
+    from biped.experiments.protocols import wide_footed_m2_params
+    from biped.robots import make_robot
+
+    narrow_inertia = make_robot("m2", ["foot_width_m=0.1333"])
+    assert foot_rocking_damping(narrow_inertia, DEFAULT_DT_S) > MAX_FOOT_ROCKING_DAMPING
+    with pytest.raises(ValueError, match=r"rock on the ground at .* = 2\.1.*foot_inertia_kgm2"):
+        Simulator(narrow_inertia)
+    Simulator(narrow_inertia, dt_s=DEFAULT_DT_S / 4)  # 0.53: accepted
+    Simulator(make_robot("m2", list(wide_footed_m2_params())))
+    soft = GroundContact(normal_damping_ns_per_m=50.0)
+    Simulator(narrow_inertia, contact=soft)  # 0.70

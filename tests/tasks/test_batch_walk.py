@@ -191,7 +191,7 @@ def _fixed(task):
 
 
 @pytest.mark.parametrize("physics", ["stack", "batch"])
-def test_diverging_episodes_end_in_their_slot_alone(monkeypatch, physics):
+def test_diverging_episodes_end_in_their_slot_alone(monkeypatch, physics, foot_guard_lifted):
     """A robot too light for the time step diverges in every episode; in a batch each ends as
     a fall at its own tick, as alone, and its slot takes the next episode."""
     import biped.tasks.evaluate as evaluation
