@@ -121,8 +121,9 @@ def foot_rocking_damping(robot, dt_s: float, contact: GroundContact | None = Non
     ``1 - dt b / I`` per step (the spurious root), which the controller, a whole number of
     physics steps apart, samples in phase: the foot chatters between its edges and its centre
     of pressure is not the one its ankle torques ask for. Measured on M2 (0.94) with its feet
-    widened and their inertia kept: the rules walk at 0.12 m (1.70) and fall within 3 s at
-    0.125 m (1.85) and 0.133 m (2.11). Spring Flamingo 0.97 (pitch), M2's feet 1.5x wider with
+    widened and their inertia kept, from the learning task's start: Raibert, the capture point
+    and the reference rule walk at 0.12 m (1.70); at 0.125 m (1.85) the first two fall, at
+    0.133 m (2.11) all three within 3 s. Spring Flamingo 0.97 (pitch), M2's feet 1.5x wider with
     the wider sole's inertia 1.37. Only points carried by a one-degree-of-freedom joint count;
     0 if there are none.
     """

@@ -415,12 +415,16 @@ M2_LEARNING_BARS = (
     ),
 )
 
-#: What makes two M2 held-out files walk the same episodes (with their seed and count).
+#: What makes two M2 held-out files walk the same episodes (with their seed and count): the
+#: robot's parameters and the ankle's control too, or the generality study's wide-footed M2
+#: would be shown M2's baselines.
 _M2_EPISODE_FIELDS = (
     "random_start",
     "success_walk_s",
     "lateral_pushes_max_ns",
     "robot",
+    "robot_params",
+    "ankle_control",
     "terrain",
     "controller_terrain_knowledge",
 )
@@ -814,17 +818,33 @@ RUN_NOTES = {
     "and 0.08 m ahead fell within 1 s, while the rules followed through the swing walked "
     "(Raibert and the reference M2 rule 2 of 4, the capture point 4 of 4). *ankle control* is "
     "*m2-planes*' *both* on the same default (the same config: its runs are this variant's, "
-    "held out there). *no ankle control* not held out: no agent walked 3 s.",
-    "m2-generality": "*feet 1.5x wider* and *legs 2x heavier* run over seeds 0..9 at commit "
-    "be5edd0 (M2's default blame rule), the config untouched, learning only (`biped sweep "
-    "--protocol m2-generality --no-evaluation` runs all three): no seed walked 100 s within 150 "
-    "trials on either robot (each seed's longest trial 3.8 to 54.4 s, and 2.3 to 8.9 s). The "
-    "controller, its gains M2's, does not walk them either: by hand (4 episodes of 20 s from "
-    "the fixed start with the task's pushes, evaluation seed 0) Raibert, the capture point and "
-    "the reference M2 rule fell out of a speed window within 1.7 to 4.3 s on every episode on "
-    "both robots; only the constant 0.02 m ahead walked, 3 of 4, on the wide feet. *m2* is "
-    "*m2-planes*' *both* (the same config: its runs are this variant's, held out there). The "
-    "two robots' agents not held out: none walked 55 s.",
+    "held out there). *no ankle control* not held out: no agent walked 3 s. Its baselines on "
+    "the issue's 20 held-out random starts of 100 s with sideways pushes up to 5 N s "
+    "(evaluation seed 1000; `m2-ankle/no-ankle-control/baselines-held-out.json`): Raibert "
+    "0.00 (mean walk 11.2 s), the capture point 0.05 (25.4 s), the reference rule 0.00 "
+    "(7.7 s), the constant 0.08 m ahead 0.00 (1.0 s), nearly every failure a speed window's: "
+    "without the ankle's controls the rules too fail this task, the learner only sooner.",
+    "m2-generality": "Run over seeds 0..9 at commit 42aeeea (M2's default: the frontal agent "
+    "told its own plane's failures, the sagittal agent every failure), the config untouched, "
+    "learning only (`biped sweep --protocol m2-generality --no-evaluation`); *m2* is *m2-planes*' "
+    "*both* (the same config, the same runs to the trial: held out there). *feet 1.5x wider* "
+    "has the wider sole's inertia (a uniform box, as M2's own foot; the mass kept): with the "
+    "narrow foot's inertia, as before commit 42aeeea (no seed learned then), the foot's roll "
+    "under the explicit contact damping was past its stability bound (`dt b_n sum(y^2) / I` "
+    "2.11, M2's own 0.94), the stance foot chattered from edge to edge and Raibert, the capture "
+    "point and the reference rule fell within 2.2 to 2.9 s of the task's start. Its frozen "
+    "agents on the issue's 20 held-out random starts of 100 s with sideways pushes up to 5 N s "
+    "(evaluation seed 1000): a median of 0.93, above the bar's 80 % but below the capture "
+    "point's 1.00 (Raibert 0.90, the reference rule 0.65, constants 0.55 to 0.70), drifting "
+    "0.4 to 2.3 m per 100 s against the rules' 0.22 to 0.25. Constant dropping found a "
+    "constant that walks 100 s in a median of 2.5 trials (every seed within 5), fewer than "
+    "the learners' 5.5. *legs 2x heavier* (masses doubled, the inertias M2's): the controller "
+    "does not carry over, the learner is not at fault: from the task's start without pushes "
+    "Raibert, the capture point and the reference rule leave the lateral speed window within "
+    "1.7, 4.3 and 2.3 s (the same with the inertias doubled too, or the height spring's "
+    "feed-forward the heavier robot's weight), and on the held-out episodes every baseline "
+    "walks 0 of 20 (mean walks 1.4 to 7.9 s), as do the agents (longest learning trial 2.3 to "
+    "8.9 s).",
 }
 
 

@@ -290,3 +290,39 @@ def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(t
     assert "| agent, seed 0 (learned) | - | - | - | - | 5 [5, 7] |" in page
     assert "| agent, seed 2 (learned, only a constant) | - | - | - | - | 5 [5, 7] |" in page
     assert "| `raibert` | - | - | - | - | <1 [<1, 2] |" in page
+
+
+def test_report_keeps_another_robots_baselines_apart_from_m2s_on_the_same_episodes(tmp_path):
+    """M2's agents and the generality study's wide-footed M2's walked the same 20 random starts
+    (the same seed, count, start and pushes) on two robots: each is compared with its own
+    robot's baselines only."""
+    from biped.experiments.protocols import wide_footed_m2_params
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    row = {
+        "success_rate": 0.9, "mean_walk_s": 95.0, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.3, "mean_roll_rms_rad": 0.02, "failures": {},
+    }  # fmt: skip
+    wide = {"robot_params": wide_footed_m2_params()}
+    studies = (
+        ("m2-planes", "both", {}, {"raibert": {**row, "success_rate": 0.7}}),
+        ("m2-generality", "feet 1.5x wider", wide, {"capture-point": {**row, "success_rate": 1.0}}),
+    )  # fmt: skip
+    for study, label, robot, baselines in studies:
+        variant = _variant(label, [12, 20, 30])
+        variant["config"] = task_defaults("m2").replace(**robot).to_dict()
+        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        (runs / study / variant["dir"]).mkdir(parents=True)
+        write_json(runs / study / "summary.json", summary)
+        config = task_defaults("m2").replace(success_walk_s=100.0, random_start=True, **robot)
+        held_out = {
+            "episodes": 20, "seed": 1000, "config": config.to_dict(),
+            "agents": [row, row, row], "success_rate_median": 0.9,
+            "baselines": baselines, "best_baseline": next(iter(baselines)),
+        }  # fmt: skip
+        write_json(runs / study / variant["dir"] / "held-out.json", held_out)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "*m2-planes, both* | median 0.90 over 3 seeds" in page
+    assert "(best baseline `raibert` 0.70 of 1 walked) | yes |" in page
+    assert "(best baseline `capture-point` 1.00 of 1 walked) | no |" in page
