@@ -401,8 +401,12 @@ class TWRLConfig:
 #: walked the fixed start and fell out of the lateral speed window on held-out random starts
 #: (median 0.17 of 20 over seeds 0..9; seed 2's sagittal agent with the frontal agent learned
 #: told every failure 0.05, the converse pair 1.00). With both: trials to 100 s 36, 63, 6, 21,
-#: 12, 41, 16, 3, 6, 26, held out median 0.80 (docs/learning.md).
+#: 12, 41, 16, 3, 6, 26, held out median 0.80 (docs/learning.md). The step size is half the
+#: planar one, 0.25: with 0.5, one failure after a long walk moved the walking actions' Q half
+#: way to -1 across the wide tiles, and from random starts seed 3 walked 89 s at trial 29, then
+#: 1 to 3 s trials to trial 200, from starts the capture point walks (docs/learning.md).
 TASK_DEFAULTS_3D = {
+    "alpha": 0.25,
     "learn_planes": "both",
     "lateral_pushes_max_ns": 5.0,
     "end_range_m": (-0.04, 0.20, 0.03),

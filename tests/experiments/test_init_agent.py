@@ -191,13 +191,13 @@ def test_the_flat_agent_of_the_init_agent_study_is_seed_0_of_the_defaults(tmp_pa
 
 def test_m2s_flat_agent_of_the_terrain_study_is_seed_0_of_m2s_task():
     """``m2-terrain-slopes`` starts from M2's flat agent in the repository: seed 0 of M2's task
-    (:data:`~biped.experiments.protocols.M2_TASK`) on flat ground, learned in 36 trials."""
+    (:data:`~biped.experiments.protocols.M2_TASK`) on flat ground, learned in 21 trials."""
     from biped.experiments.protocols import M2_FLAT_AGENT, M2_TASK
 
     stored = load_checkpoint(Path(__file__).resolve().parents[2] / M2_FLAT_AGENT)
     assert stored.config == TWRLConfig().replace(**M2_TASK) and stored.seed == 0
     assert stored.config.terrain == "flat"
-    assert len(stored.progress.records) == 36 and stored.progress.records[-1].walk_s == 100.0
+    assert len(stored.progress.records) == 21 and stored.progress.records[-1].walk_s == 100.0
 
 
 @pytest.mark.slow

@@ -25,7 +25,7 @@ def test_m2_agents_and_baselines_walk_the_same_held_out_episodes(tmp_path):
     alone = m2_held_out([tmp_path / "seed-000"], {"success_walk_s": 1.5}, 2, baselines=())
     assert alone["baselines"] == {} and alone["best_baseline"] is None
     assert alone["agents"] == result["agents"]  # the same episodes, walked again
-    other = task_defaults("m2").replace(max_trials=1, success_walk_s=2.0, alpha=0.25)
+    other = task_defaults("m2").replace(max_trials=1, success_walk_s=2.0, alpha=0.4)
     run_learning(other, 0, tmp_path / "seed-001")
     with pytest.raises(ValueError, match="one config"):
         m2_held_out([tmp_path / "seed-000", tmp_path / "seed-001"], episodes=1)

@@ -293,9 +293,10 @@ def test_a_saved_m2_agent_walks_frozen(tmp_path, m2):
 def test_m2_learns_both_planes_over_ten_seeds_within_the_issues_bar():
     """Issue 10: two agents from zero knowledge walk 100 s through the sideways pushes in a
     median of at most 50 trials over 10 seeds, every seed within 150 (measured, M2's default,
-    the frontal agent told only its plane's failures, the sagittal agent every failure: 36,
-    63, 6, 21, 12, 41, 16, 3, 6, 26; told every failure, seed 6 did not learn within 150;
-    docs/learning.md, study m2-planes)."""
+    the frontal agent told only its plane's failures, the sagittal agent every failure, step
+    size 0.25: 21, 24, 6, 39, 13, 35, 42, 3, 43, 13; with step size 0.5 36, 63, 6, 21, 12,
+    41, 16, 3, 6, 26; told every failure, seed 6 did not learn within 150; docs/learning.md,
+    study m2-planes)."""
     config = task_defaults("m2").replace(max_trials=150)
     task = WalkingTask(config)
     trials = []
@@ -307,18 +308,12 @@ def test_m2_learns_both_planes_over_ten_seeds_within_the_issues_bar():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 10's random-start bar is open: with M2's default blame rule seed 3 does not "
-    "learn within 200 trials; strict, so the suite says so once it does",
-)
 def test_m2_learns_both_planes_from_random_starts_within_the_issues_bar():
     """Issue 10: from random starts (first stance foot, forward speed and sway drawn each
-    trial), every seed of 10 walks 100 s within 200 trials. Measured with M2's default (the
-    sagittal agent told every failure): 15, 43, 6, never, 5, 7, 7, 50, 6, 69, seed 3 not
-    within 200, so this test fails (the bar is missed, marked as an expected failure); with
-    ``blame_by_plane`` alone 22, 44, 13, 7, 9, 5, 79, 42, 11, 11 (docs/results.md, study
-    m2-random-start)."""
+    trial), every seed of 10 walks 100 s within 200 trials. Measured with M2's default (step
+    size 0.25): 8, 30, 6, 40, 5, 7, 3, 26, 6, 68. With step size 0.5 15, 43, 6, never, 5, 7,
+    7, 50, 6, 69: seed 3 walked 89 s at trial 29, then 1 to 3 s trials to the end, from starts
+    the capture point walks (docs/learning.md, study m2-random-start)."""
     config = task_defaults("m2").replace(random_start=True, max_trials=200)
     task = WalkingTask(config)
     trials = []
