@@ -264,6 +264,12 @@ STUDIES = {
         "end_range_m": (0.15, 0.31, 0.02),
         "terrain_knowledge": "local-slope",
     },
+    "strict-validation-slopes": {
+        "ankle_control": False,
+        "terrain": "random-slopes:0.1",
+        "end_range_m": (0.15, 0.31, 0.02),
+        "terrain_knowledge": "local-slope",
+    },
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -285,6 +291,15 @@ SPEED_TILES_VALIDATION = {
     "validation_courses": 5,
     "validation_min_success": 0.8,
     "cmac_tile_width": (0.6, 0.5, 0.8),
+}
+
+#: ``speed-reward-slopes``' changes: those of ``speed-tiles-slopes`` and the speed reward,
+#: ``-0.1 |v_step - 0.5 m/s|`` per step, from Q0 = -0.3.
+SPEED_REWARD_SLOPES = {
+    **SPEED_TILES_VALIDATION,
+    "reward": "speed",
+    "speed_error_weight_per_mps": 0.1,
+    "initial_value": -0.3,
 }
 
 #: Studies whose variants are their own changes from the defaults (lambda 0.5, 200 trials),
@@ -323,15 +338,11 @@ STUDY_CHANGES = {
             },
         ),
     ),
-    "speed-reward-slopes": (
+    "speed-reward-slopes": (("speed reward w 0.1, Q0 -0.3", SPEED_REWARD_SLOPES),),
+    "strict-validation-slopes": (
         (
-            "speed reward w 0.1, Q0 -0.3",
-            {
-                **SPEED_TILES_VALIDATION,
-                "reward": "speed",
-                "speed_error_weight_per_mps": 0.1,
-                "initial_value": -0.3,
-            },
+            "speed reward, 10 validation courses, 9 needed",
+            {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9},
         ),
     ),
     "terrain-slopes": (

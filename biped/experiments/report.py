@@ -78,6 +78,11 @@ TITLES = {
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m, CMAC tiles 0.6 m/s wide along the hip speed, learning "
     "ends when the frozen policy also walks 4 of 5 validation courses",
+    "strict-validation-slopes": "Stricter validation: speed-reward-slopes with learning ended "
+    "only when the frozen policy walks 9 of 10 validation courses (4 of 5 before); random "
+    "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
+    "positions 0.15..0.31 m every 0.02 m, CMAC tiles 0.6 m/s wide along the hip speed, the "
+    "speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -238,7 +243,7 @@ def _evaluation_table(summary: dict) -> list[str]:
 #: held-out bar.
 SLOPE_STUDIES = (
     "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
-    "speed-reward-slopes",
+    "speed-reward-slopes", "strict-validation-slopes",
 )
 
 
@@ -289,6 +294,15 @@ def _slope_verdicts(runs: Path) -> list[str]:
     return lines
 
 
+def _nine_of_ten(s: dict) -> str:
+    """The bar "9 of 10 seeds within 200 trials", or why it is not shown."""
+    if s["successes"] >= 9:
+        return "yes"
+    if s["successes"] + 10 - s["runs"] >= 9:
+        return f"not shown: {s['runs']} of the 10 seeds run"
+    return "no"
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -337,10 +351,14 @@ def _verdicts(runs: Path) -> list[str]:
             ("speed-reward-slopes", "speed reward w 0.1, Q0 -0.3"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*speed-reward-slopes*, the speed reward, learning ended by the validation courses)",
-            lambda s: "yes" if s["successes"] >= 9 else (
-                f"not shown: {s['runs']} of the 10 seeds run"
-                if s["successes"] + 10 - s["runs"] >= 9 else "no"
-            ),
+            _nine_of_ten,
+        ),
+        (
+            ("strict-validation-slopes", "speed reward, 10 validation courses, 9 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*strict-validation-slopes*, the speed reward, learning ended by 9 of 10 "
+            "validation courses)",
+            _nine_of_ten,
         ),
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]

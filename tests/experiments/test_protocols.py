@@ -176,6 +176,14 @@ def test_the_speed_reward_study_changes_the_reward_and_the_start_of_the_speed_ti
     )
 
 
+def test_the_strict_validation_study_changes_only_the_validation_of_the_speed_reward_study():
+    (_, rewarded), = protocol_variants("speed-reward-slopes")
+    (label, strict), = protocol_variants("strict-validation-slopes")
+    assert label == "speed reward, 10 validation courses, 9 needed"
+    assert (rewarded.validation_courses, rewarded.validation_min_success) == (5, 0.8)
+    assert strict == rewarded.replace(validation_courses=10, validation_min_success=0.9)
+
+
 def test_m2_studies_are_m2s_task_with_one_change_each():
     from biped.experiments.protocols import (
         M2_STUDIES,
