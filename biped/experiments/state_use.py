@@ -14,7 +14,7 @@ tie-break that learning uses, and a deterministic number.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -96,3 +96,90 @@ def placement_slope(
     centred = speed - speed.mean()
     slope = float(centred @ (end - end.mean()) / (centred @ centred))
     return PlacementSlope(slope, float(end.mean() - slope * speed.mean()), len(end), span)
+
+
+#: The ground-slope bands of :func:`greedy_by_speed_and_slope` (rad, positive uphill): down,
+#: level, up.
+SLOPE_BANDS_RAD = ((-np.inf, -0.03), (-0.03, 0.03), (0.03, np.inf))
+
+
+def greedy_by_speed_and_slope(
+    values: Callable[[np.ndarray], np.ndarray],
+    actions: ActionSet,
+    states: ArrayLike,
+    speed_edges_mps: Sequence[float],
+    slope_bands_rad: Sequence[tuple[float, float]] = SLOPE_BANDS_RAD,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The mean greedy end position (m) over ``states`` in each (slope band, speed band).
+
+    The ground slope is the states' last component (an agent of the terrain knowledge
+    ``"local-slope"``); a band ``[low, high)`` of each; speed band ``j`` is
+    ``[speed_edges_mps[j], speed_edges_mps[j + 1])``.
+
+    Returns
+    -------
+    means, counts : ndarray
+        Shape (len(slope_bands_rad), len(speed_edges_mps) - 1); a mean is NaN where no state
+        falls in its cell.
+    """
+    states = np.asarray(states, dtype=np.float64)
+    if states.ndim != 2 or states.shape[1] < 2:
+        raise ValueError(f"states must have shape (n, dim >= 2), got {states.shape}")
+    edges = np.asarray(speed_edges_mps, dtype=np.float64)
+    if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0.0):
+        raise ValueError(f"speed_edges_mps must be at least 2 increasing numbers, got {edges}")
+    ends = greedy_end_positions(values, actions, states)
+    speed, slope = states[:, HIP_SPEED_INDEX], states[:, -1]
+    means = np.full((len(slope_bands_rad), edges.size - 1), np.nan)
+    counts = np.zeros(means.shape, dtype=np.int64)
+    for i, (low, high) in enumerate(slope_bands_rad):
+        for j in range(edges.size - 1):
+            cell = (slope >= low) & (slope < high) & (speed >= edges[j]) & (speed < edges[j + 1])
+            counts[i, j] = int(cell.sum())
+            if counts[i, j]:
+                means[i, j] = float(ends[cell].mean())
+    return means, counts
+
+
+def run_greedy_map(
+    run_dir: str, speed_edges_mps: Sequence[float] = (0.2, 0.5, 0.8, 1.1, 1.4)
+) -> dict:
+    """:func:`greedy_by_speed_and_slope` of a run's final agent over the touchdown states the
+    run visited (its ``checkpoint.npz`` and ``config.json``), as a dict."""
+    from pathlib import Path
+
+    from biped.experiments.checkpoint import load_checkpoint
+    from biped.experiments.files import read_json
+    from biped.tasks.twrl import action_set
+    from biped.tasks.twrl_config import TWRLConfig
+
+    config = TWRLConfig.from_dict(read_json(Path(run_dir) / "config.json")["config"])
+    progress = load_checkpoint(Path(run_dir) / "checkpoint.npz").progress
+    states = np.asarray(progress.visited_states())
+    means, counts = greedy_by_speed_and_slope(
+        progress.learner.values, action_set(config), states, speed_edges_mps
+    )
+    return {
+        "speed_edges_mps": list(speed_edges_mps),
+        "slope_bands_rad": [list(b) for b in SLOPE_BANDS_RAD],
+        "greedy_end_m": means.tolist(),
+        "touchdowns": counts.tolist(),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m biped.experiments.state_use RUN_DIR ...``: each run's greedy map as JSON."""
+    import json
+    import sys
+
+    runs = sys.argv[1:] if argv is None else argv
+    if not runs:
+        print("usage: python -m biped.experiments.state_use RUN_DIR ...", file=sys.stderr)
+        return 2
+    for run in runs:
+        print(json.dumps({"run": run, **run_greedy_map(run)}))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -50,3 +50,21 @@ def test_too_few_speeds_give_no_slope():
     assert np.isnan(placement_slope(raibert_like(0.2, 0.0), ACTIONS, np.zeros((0, 3))).slope_s)
     same = np.array([[0.5, 0.0, 0.2], [0.5, 0.1, 0.3]])
     assert np.isnan(placement_slope(raibert_like(0.2, 0.0), ACTIONS, same).slope_s)
+
+
+def test_the_greedy_map_bins_a_known_agent_by_speed_and_slope():
+    from biped.experiments.state_use import greedy_by_speed_and_slope
+
+    # Wanted end 0.03 + 0.2 v + 1.2 slope: on the grid at these states.
+    def agent(state):
+        return -np.abs(ENDS - (0.03 + 0.2 * state[0] + 1.2 * state[-1]))
+
+    states = np.array([[0.2, 0.0, 0.3, -0.1], [0.6, 0.0, 0.3, 0.0], [1.0, 0.0, 0.3, 0.1],
+                       [1.0, 0.0, 0.3, 0.0], [0.6, 0.0, 0.3, 0.0]])  # fmt: skip
+    means, counts = greedy_by_speed_and_slope(agent, ACTIONS, states, (0.0, 0.5, 1.5))
+    np.testing.assert_array_equal(counts, [[1, 0], [0, 3], [0, 1]])
+    assert means[0, 0] == pytest.approx(0.03 + 0.04 - 0.12)
+    assert means[1, 1] == pytest.approx((0.15 + 0.15 + 0.23) / 3)
+    assert means[2, 1] == pytest.approx(0.35) and np.isnan(means[0, 1])
+    with pytest.raises(ValueError, match="speed_edges_mps"):
+        greedy_by_speed_and_slope(agent, ACTIONS, states, (1.0, 0.5))
