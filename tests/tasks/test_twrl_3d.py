@@ -244,9 +244,9 @@ QUICK = task_defaults("m2").replace(success_walk_s=20.0, max_trials=30)
 
 
 def test_m2_learns_both_planes_from_zero_knowledge_seeded():
-    """Seed 0: the two agents walk 20 s, through the pushes, within 30 trials (measured: 3;
-    22 with Spring Flamingo's sagittal actions);
-    the first trial fails (zero knowledge is no walking)."""
+    """Seed 0: the two agents walk 20 s, through the pushes, within 30 trials (measured: 5;
+    3 at step size 0.5; 22 with Spring Flamingo's sagittal actions); the first trial fails
+    (zero knowledge is no walking)."""
     task = WalkingTask(QUICK)
     progress = learn(task, new_progress(QUICK, 0))
     assert progress.succeeded
