@@ -43,7 +43,10 @@ study at up to 5 N s, where Raibert's rule walks 0.30 of the held-out episodes (
 baseline walks almost none: a backward push of 5 to 10 N s stops the robot or topples it
 backwards, whatever the speed window; docs/learning.md); ``pushes-8`` at up to 8 N s, where
 Raibert's rule and the capture point walk none of the held-out episodes and the best constant
-(0.11 m) 0.45;
+(0.11 m) 0.45; ``pushes-10-fast`` at up to 10 N s on a walk commanded at 1.0 m/s, failing
+only outside -1..1.8 m/s, with the hip-speed state over that range (:data:`PUSHES_10_FAST`: at
+the seed's 0.5 m/s and window no walk survives a 10 N s push both ways), by the default CMAC
+and by tiles 0.6 m/s wide along the speed;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
 untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
