@@ -160,7 +160,8 @@ def run_job(job: tuple) -> dict:
     """One cached piece of work: an evaluation or a constant-dropping run.
 
     ``(kind, cache, key, config, *arguments)`` as :func:`agent_job`, :func:`baseline_job` and
-    :func:`drop_job` make them; a result already in the cache is read, not recomputed.
+    :func:`drop_job` make them; a result already in the cache is read, not recomputed. An
+    evaluation's arguments may end in a ``batch`` (episodes walked in lockstep, default 1).
     """
     kind, cache, key, config, *rest = job
     path = Path(cache) / f"{key}.json" if cache is not None else None
@@ -170,10 +171,11 @@ def run_job(job: tuple) -> dict:
     if kind == "drop":
         result = constant_dropping(config, rest[0])
     else:
-        policy, episodes, seed = rest
+        policy, episodes, seed, *more = rest
+        batch = int(more[0]) if more else 1
         if kind == "agent":
             policy = load_checkpoint(policy).progress.learner
-        full = evaluate(config, policy, episodes=episodes, seed=seed)
+        full = evaluate(config, policy, episodes=episodes, seed=seed, batch=batch)
         result = {k: full[k] for k in EVALUATION_KEYS}
     if path is not None:
         write_json(path, {"job": [kind, key], "result": result})
@@ -186,13 +188,22 @@ def agent_job(
     episodes: int,
     evaluation_seed: int,
     cache: str | None,
+    batch: int = 1,
 ) -> tuple:
-    """The held-out evaluation of the agent in ``run_dir`` (its ``checkpoint.npz``), as a job."""
+    """The held-out evaluation of the agent in ``run_dir`` (its ``checkpoint.npz``), as a job;
+    ``batch`` > 1 walks its episodes in lockstep (a key of its own: the batch simulator's
+    round-off may change a walk)."""
     data = config.to_dict()
     path = Path(run_dir) / "checkpoint.npz"
     digest = _agent_digest(load_checkpoint(path).progress.learner.state_dict())
-    key = _key("evaluate", _cache_dict(config), digest, episodes, evaluation_seed)
-    return ("agent", cache, key, data, str(path), episodes, evaluation_seed)
+    key = _key("evaluate", _cache_dict(config), digest, episodes, evaluation_seed, *_batched(batch))
+    return ("agent", cache, key, data, str(path), episodes, evaluation_seed, *_batched(batch))
+
+
+def _batched(batch: int) -> tuple[int, ...]:
+    """What a job and its cache key add for ``batch``: nothing at 1 (the keys of every run
+    before it), else the batch."""
+    return () if batch == 1 else (int(batch),)
 
 
 def baseline_names(config: TWRLConfig) -> list[str]:
@@ -202,12 +213,25 @@ def baseline_names(config: TWRLConfig) -> list[str]:
 
 
 def baseline_job(
-    config: TWRLConfig, name: str, episodes: int, evaluation_seed: int, cache: str | None
+    config: TWRLConfig,
+    name: str,
+    episodes: int,
+    evaluation_seed: int,
+    cache: str | None,
+    batch: int = 1,
 ) -> tuple:
-    """The held-out evaluation of the baseline ``name`` (of :func:`baseline_names`), as a job."""
+    """The held-out evaluation of the baseline ``name`` (of :func:`baseline_names`), as a job
+    (``batch`` as :func:`agent_job`'s)."""
     data = config.to_dict()
-    key = _key("evaluate", _cache_dict(config, learning=False), name, episodes, evaluation_seed)
-    return ("baseline", cache, key, data, name, episodes, evaluation_seed)
+    key = _key(
+        "evaluate",
+        _cache_dict(config, learning=False),
+        name,
+        episodes,
+        evaluation_seed,
+        *_batched(batch),
+    )
+    return ("baseline", cache, key, data, name, episodes, evaluation_seed, *_batched(batch))
 
 
 def drop_job(config: TWRLConfig, seed: int, cache: str | None) -> tuple:
@@ -224,6 +248,7 @@ def variant_baselines(
     evaluation_seed: int = 0,
     max_workers: int | None = None,
     cache_dir: str | os.PathLike[str] | None = None,
+    batch: int = 1,
 ) -> tuple[dict, dict]:
     """The held-out evaluation of each seed's agent, and the baselines, of one config.
 
@@ -239,6 +264,9 @@ def variant_baselines(
         Processes (the cpu count by default); the results are the same for any number.
     cache_dir : path, optional
         Where each evaluation is cached (see the module).
+    batch : int
+        Episodes each evaluation walks in lockstep on the batch simulator
+        (:func:`~biped.tasks.evaluate.evaluate`); 1 (the default) one at a time.
 
     Returns
     -------
@@ -248,9 +276,9 @@ def variant_baselines(
     cache = None if cache_dir is None else str(cache_dir)
     if cache is not None:
         Path(cache).mkdir(parents=True, exist_ok=True)
-    jobs = [agent_job(config, d, episodes, evaluation_seed, cache) for d in run_dirs]
+    jobs = [agent_job(config, d, episodes, evaluation_seed, cache, batch) for d in run_dirs]
     names = baseline_names(config)
-    jobs += [baseline_job(config, name, episodes, evaluation_seed, cache) for name in names]
+    jobs += [baseline_job(config, name, episodes, evaluation_seed, cache, batch) for name in names]
     jobs += [drop_job(config, seed, cache) for seed in seeds]
     workers = max_workers if max_workers is not None else os.cpu_count() or 1
     if workers == 1:

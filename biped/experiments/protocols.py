@@ -31,10 +31,12 @@ study's knowing robot and changes when learning stops: at the first trial that w
 
 Issue 12's terrain studies, from the defaults (fixed start, ankle control): ``terrain-slopes``
 on random slopes up to 0.15 rad, blind or with Turkey Walking's tick knowing the slope under
-each foot (``controller_terrain_knowledge``); ``terrain-stairs`` on courses of flights up and
-down (rises 3 to 8 cm, treads 0.25 to 0.4 m), blind or with the tick knowing the next step, and
-on stairs up with it; ``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from
-the flat-ground agent :data:`FLAT_AGENT` (``init_agent``).
+each foot (``controller_terrain_knowledge``); ``terrain-stairs`` with the tick knowing the next
+step, on stairs up and on stairs down (a rise of 3 to 8 cm and a tread of 0.25 to 0.4 m drawn
+per course), each with the learner's state blind to the ground or knowing the next step's grade
+too (``terrain_knowledge``), and on courses of flights up and down (drawn per flight);
+``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from the flat-ground agent
+:data:`FLAT_AGENT` (``init_agent``).
 
 Two studies measure the issue's other bars with the defaults: ``pushes`` (pushes on the trunk of
 up to 10 N s, every 2 to 6 s) and ``speed-commands`` (a command drawn per trial from 0.3..0.9 m/s,
@@ -194,6 +196,9 @@ PROTOCOLS = ("ankle", "random-start", "approximators", "learn", "resolution", "g
 TERRAIN_MAX_SLOPE_RAD = 0.15
 STAIRS_UP_AND_DOWN = "random-stairs:0.03..0.08:0.25..0.4"
 STAIRS_UP = "stairs:0.03..0.08:0.25..0.4"
+STAIRS_DOWN = "stairs:-0.08..-0.03:0.25..0.4"
+#: The next step as Turkey Walking's tick and the learner's state both know it.
+KNOWS_NEXT_STEP = {"controller_terrain_knowledge": "next-step", "terrain_knowledge": "next-step"}
 #: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
 #: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
@@ -353,11 +358,16 @@ STUDY_CHANGES = {
         ("the tick knows the slope", {"controller_terrain_knowledge": "local-slope"}),
     ),
     "terrain-stairs": (
-        ("up and down, blind", {}),
-        ("up and down, the tick knows the next step",
-         {"controller_terrain_knowledge": "next-step"}),
         ("up, the tick knows the next step",
          {"terrain": STAIRS_UP, "controller_terrain_knowledge": "next-step"}),
+        ("up, the tick and the learner know the next step",
+         {"terrain": STAIRS_UP, **KNOWS_NEXT_STEP}),
+        ("down, the tick knows the next step",
+         {"terrain": STAIRS_DOWN, "controller_terrain_knowledge": "next-step"}),
+        ("down, the tick and the learner know the next step",
+         {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP}),
+        ("up and down, the tick knows the next step",
+         {"controller_terrain_knowledge": "next-step"}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),
@@ -452,6 +462,7 @@ def run_protocol(
     variants: Sequence[str] | None = None,
     lockstep: int = 1,
     lockstep_physics: str = "stack",
+    batch: int = 1,
 ) -> dict:
     """Run every variant of protocol ``name`` over ``seeds``; write and return its summary.
 
@@ -462,7 +473,8 @@ def run_protocol(
     its seeds' frozen agents on ``episodes`` held-out episodes of ``evaluation_seed``, and
     ``baselines`` on the same episodes (:mod:`biped.experiments.baselines`), cached under
     ``root/evaluations``; M2's studies (:data:`M2_STUDIES`) take ``episodes=None``.
-    ``variants`` (labels) runs only those; the summary then holds only them.
+    ``variants`` (labels) runs only those; the summary then holds only them. ``batch`` > 1
+    walks each evaluation's episodes that many in lockstep on the batch simulator.
     """
     chosen = protocol_variants(name, base)
     labels = [label for label, _ in chosen]
@@ -489,7 +501,7 @@ def run_protocol(
             run_dirs = [seed_dir(out / _slug(label), s) for s in seeds]
             evaluation = variant_baselines(
                 config, seeds, run_dirs, episodes, evaluation_seed, max_workers,
-                Path(root) / "evaluations",
+                Path(root) / "evaluations", batch,
             )  # fmt: skip
         result["variants"].append(variant_summary(label, config, summaries, evaluation))
         write_json(out / "summary.json", result)
