@@ -91,9 +91,10 @@ TITLES = {
     "positions 0.15..0.31 m every 0.02 m",
     "terrain-slopes": "Random slopes up to 0.15 rad (issue 12): blind, or Turkey Walking's tick "
     "knowing the slope under each foot; fixed start, ankle control",
-    "terrain-stairs": "Stairs (issue 12): courses of flights up and down (rises 3 to 8 cm, treads "
-    "0.25 to 0.4 m, drawn per flight), blind or the tick knowing the next step; and stairs up "
-    "(one rise and tread drawn per course) with it; fixed start, ankle control",
+    "terrain-stairs": "Stairs (issue 12), Turkey Walking's tick knowing the next step (one tread "
+    "a step): stairs up and stairs down (a rise of 3 to 8 cm and a tread of 0.25 to 0.4 m drawn "
+    "per course), the learner's state blind to the ground or knowing the next step's grade; "
+    "fixed start, ankle control",
     "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
     "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
     "m2-planes": "M2 in 3D: what is learned (frontal, sagittal, both planes as two agents, one "
@@ -105,7 +106,8 @@ TITLES = {
     "m2-generality": "M2 in 3D, both planes: the same config on M2 with feet 1.5x wider and with "
     "legs twice as heavy",
     "m2-terrain-slopes": "M2 in 3D, both planes, on random slopes up to 0.1 rad, the tick knowing "
-    "the slope under each foot: from zero knowledge and from the flat agent",
+    "the slope under each foot: from zero knowledge and from the flat agent; and from zero "
+    "knowledge with the tick knowing the next step",
 }
 
 
@@ -562,10 +564,12 @@ def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
             lines.append(f"| {bar} | not run | - |")
         for key in keys:
             h = held_out[key]
+            best = max(h["raibert"], h["capture_point"], h["best_constant"])
             lines.append(
                 f"| {bar}: *{key[1]}* | median {_rate(h['median'])} over {h['runs']} seeds "
                 f"(Raibert {_rate(h['raibert'])}, capture point {_rate(h['capture_point'])}, best "
-                f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'} |"
+                f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'}"
+                f"{'' if h['median'] >= best else ', below a baseline'} |"
             )
     lines += _m2_terrain_verdicts(runs)
     zero = found.get(("init-agent-slopes", "from zero knowledge"))
@@ -756,10 +760,15 @@ RUN_NOTES = {
     "later changes): `biped sweep --protocol terrain-slopes` reruns it on today's. Raibert, the "
     "capture point and the constants are the task's placements (placement mode, swing time "
     "0.35 s), blind in the blind variant, knowing the slope in the other.",
-    "terrain-stairs": "Run over seed 0 alone (not the issue's ten: CPU was scarce), 10 held-out "
-    "episodes of evaluation seed 1, at commit 17179e9 (Turkey Walking's terrain sensing of "
-    "commit caadf87). Raibert, the capture point "
-    "and the constants are the task's placements with each variant's terrain knowledge.",
+    "terrain-stairs": "Run over seeds 0..9, 10 held-out courses of evaluation seed 1 walked in "
+    "lockstep on the batch simulator (`run_protocol('terrain-stairs', ..., episodes=10, "
+    "evaluation_seed=1, batch=32)`, three of the study's variants), at commit 08fd4ac (the "
+    "tick's one tread a step of 24129d0). Raibert, the capture point and the constants are the "
+    "task's placements (placement mode, swing time 0.35 s), the tick knowing the next step. Not "
+    "rerun: the flights up and down (at 17179e9, seed 0, blind and knowing the next step, every "
+    "learner and baseline walked none of 10 held-out courses); the stairs down with the "
+    "learner's state blind. Which courses the tick can walk at all, by rise and tread: "
+    "docs/learning.md.",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "

@@ -87,3 +87,19 @@ def test_m2s_constant_dropping_holds_constants_in_both_planes_as_the_baselines_d
     i_end, i_out = divmod(run["final_action"], len(outs))
     assert run["final_constant"] == {"end_ahead_of_hip_m": ends[i_end], "outward_m": outs[i_out]}
     assert run["trials_to_success"] >= 2  # seed 1's first constant falls: something dropped
+
+
+def test_a_batched_evaluation_is_its_own_cache_entry_and_walks_the_same_fixed_start():
+    """``batch`` > 1 keys its evaluations apart (the batch simulator's round-off may change a
+    walk) and leaves the keys of batch 1 as they were; from the fixed start, 2 s, the batched
+    held-out walks are the unbatched ones."""
+    from biped.experiments.baselines import _cache_dict, _key, baseline_job, run_job
+
+    config = SHORT.replace(random_start=True)
+    one = baseline_job(config, "raibert", 3, 0, None)
+    batched = baseline_job(config, "raibert", 3, 0, None, batch=3)
+    assert one[2] == _key("evaluate", _cache_dict(config, learning=False), "raibert", 3, 0)
+    assert batched[2] != one[2] and batched[-1] == 3 and len(batched) == len(one) + 1
+    a, b = run_job(one), run_job(batched)
+    assert a["successes"] == b["successes"] and a["distinct_episodes"] == 3
+    np.testing.assert_allclose(a["walk_s_per_episode"], b["walk_s_per_episode"], atol=1e-9)
