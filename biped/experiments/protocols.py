@@ -82,7 +82,9 @@ study                  variants
                        M2 with legs twice as heavy
 ``m2-terrain-slopes``  issue 12: random slopes up to 0.1 rad, the tick knowing the slope
                        under each foot (``controller_terrain_knowledge = "local-slope"``),
-                       from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`
+                       from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`;
+                       and from zero knowledge with the tick knowing the next step (the
+                       swing ending on the ground where the foot lands)
 =====================  ==================================================================
 
 Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
@@ -385,6 +387,10 @@ STUDY_CHANGES = {
     "m2-terrain-slopes": (
         ("from zero knowledge", {}),
         ("from the flat agent", {"init_agent": M2_FLAT_AGENT}),
+        (
+            "from zero knowledge, the tick knowing the next step",
+            {"controller_terrain_knowledge": "next-step"},
+        ),
     ),
     "m2-generality": (
         ("m2", {}),
