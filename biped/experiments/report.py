@@ -762,8 +762,9 @@ RUN_NOTES = {
     "0.35 s), blind in the blind variant, knowing the slope in the other.",
     "terrain-stairs": "Run over seeds 0..9, 10 held-out courses of evaluation seed 1 walked in "
     "lockstep on the batch simulator (`run_protocol('terrain-stairs', ..., episodes=10, "
-    "evaluation_seed=1, batch=32)`, three of the study's variants), at commit 2b31ae9 (the "
-    "tick's one tread a step of 24129d0). Raibert, the capture point and the constants are the "
+    "evaluation_seed=1, batch=32)`, three of the study's variants), on the code of commit "
+    "08fd4ac (branch s22-terrain-learn before its rebase; the tick's one tread a step of "
+    "24129d0). Raibert, the capture point and the constants are the "
     "task's placements (placement mode, swing time 0.35 s), the tick knowing the next step. Not "
     "rerun: the flights up and down (at 17179e9, seed 0, blind and knowing the next step, every "
     "learner and baseline walked none of 10 held-out courses); the stairs down with the "
