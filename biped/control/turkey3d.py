@@ -42,6 +42,8 @@ import numpy as np
 from biped.control import turkey3d_kernel as kernel
 from biped.control.components import LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench_spatial
+from biped.control.footholds import has_risers
+from biped.control.footholds import python as foothold
 from biped.control.gait import GaitParameters, LegState
 from biped.control.lateral_placement import (
     FixedLateral,
@@ -230,6 +232,25 @@ class Turkey3DParameters:
     ground_speed_matching : bool
         After the swing phase, move the ankle target back at the body's speed, so that the foot
         lands with little speed over the ground.
+    slope_crouch_run_m : float
+        With terrain knowledge, the hip is held ``|tan s|`` times this lower on a slope ``s``
+        (m; :func:`~biped.control.terrain_sense.slope_crouch_m`).
+    stair_margin_m, stair_keep_phase, stair_aim_back_m : float
+        On stairs going up (``terrain_knowledge`` ``"next-step"``, a riser near the landing,
+        the ground's smoothed slope there rising; :meth:`TurkeyWalking3D._stair_foothold`): no
+        corner of the sole lands within ``stair_margin_m`` of a riser (m; a riser may pass under
+        the sole's middle, the sole then pitched to the chord from tread to tread); the
+        foothold's interval and the landing itself are kept from ``stair_keep_phase`` of the
+        swing on; the swing's end is aimed ``stair_aim_back_m`` short of the landing (m, the
+        swing's overshoot: measured, it landed 2-7 cm past its place).
+    stair_lift_m, stair_lift_phase : float
+        There, the swing's floor keeps the sole at least ``stair_lift_m`` above every edge under
+        and ahead of it (m) until ``stair_lift_phase`` of the swing, then reaches down to the
+        swing's end.
+    stair_support_load_n : float
+        On a terrain with risers known with ``"next-step"``, ``support_load_n`` is this (N): a
+        foot landed on one edge carries a few newtons, and must take part in the wrench (and
+        let the other leg leave) rather than hang under joint damping.
     """
 
     desired_speed_mps: float = 0.5
@@ -260,6 +281,12 @@ class Turkey3DParameters:
     velocity_filter_s: float = 0.05
     ground_speed_matching: bool = True
     slope_crouch_run_m: float = 0.25
+    stair_margin_m: float = 0.03
+    stair_keep_phase: float = 0.5
+    stair_aim_back_m: float = 0.03
+    stair_lift_m: float = 0.015
+    stair_lift_phase: float = 0.85
+    stair_support_load_n: float = 1.0
 
     def __post_init__(self) -> None:
         for name in (
@@ -280,6 +307,11 @@ class Turkey3DParameters:
             "velocity_filter_s",
             "yaw_friction_m",
             "yaw_friction_coefficient",
+            "stair_margin_m",
+            "stair_keep_phase",
+            "stair_aim_back_m",
+            "stair_lift_m",
+            "stair_support_load_n",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -287,6 +319,11 @@ class Turkey3DParameters:
         if not 0.5 < self.hip_height_m < 1.0:
             raise ValueError(
                 f"Turkey3DParameters.hip_height_m must be in (0.5, 1.0) m, got {self.hip_height_m}"
+            )
+        if not 0.0 < self.stair_lift_phase < 1.0:
+            raise ValueError(
+                "Turkey3DParameters.stair_lift_phase must be in (0, 1), got "
+                f"{self.stair_lift_phase!r}"
             )
 
 
@@ -476,6 +513,13 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             "com_lever_m": spec.body_mass_kg * spec.body_com_above_hip_m / self.mass_kg,
             "terrain_knowledge": float(self._know),
             "slope_crouch_run_m": P.slope_crouch_run_m,
+            "has_risers": float(has_risers(self._ground)),
+            "stair_margin_m": P.stair_margin_m,
+            "stair_keep_phase": P.stair_keep_phase,
+            "stair_aim_back_m": P.stair_aim_back_m,
+            "stair_lift_m": P.stair_lift_m,
+            "stair_lift_phase": P.stair_lift_phase,
+            "stair_support_load_n": P.stair_support_load_n,
         }
         for name in ("pitch", "roll", "yaw"):
             component = getattr(P, name)
@@ -537,6 +581,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         """Start a walk at ``t_s``: the ``first_swing`` leg begins its swing, the other supports."""
         swing = self._reset_gait(t_s, first_swing, 0.4)
         self._swing_start = np.zeros((2, 3))
+        #: On stairs (``"next-step"``): each swing's ankle interval and landing (world x, m).
+        self._foothold = np.zeros((2, 2))
+        self._stair_land_x_m = np.zeros(2)
         P = self.params
         hip_y = (1.0 if swing == 0 else -1.0) * self.hip_half_m
         td = TouchdownState(
@@ -904,10 +951,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         ahead of the body, and the other leg's state, LANDING while its foot bounced off."""
         g = tick.geo[leg]
         other = old[1 - leg]
-        if (
-            other == LegState.SUPPORT
-            and tick.geo[1 - leg]["foot_load_n"] <= self.params.support_load_n
-        ):
+        if other == LegState.SUPPORT and tick.geo[1 - leg]["foot_load_n"] <= self._support_load_n():
             other = LegState.LANDING  # landed, but bounced off: not yet a support
         # A 3D foot may land on its toe or an edge: in the air, the whole foot's load is the
         # touchdown signal; on the ground, the heel's is the toe-off signal.
@@ -1083,7 +1127,8 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         P = self.params
         G = P.swing
         g = tick.geo[leg]
-        if self._need_start[leg]:
+        first = bool(self._need_start[leg])
+        if first:
             self._swing_start[leg] = (
                 g["pitch_axis_ahead_of_body_m"],
                 g["pitch_axis_left_of_body_m"],
@@ -1099,6 +1144,8 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             P.hip_height_m, self.ankle_above_sole_m, G.end_below_sole_m
         )
         end_x = sp.end_ahead_of_hip_m
+        pitch_end = 0.0  # the sole's pitch as the swing ends: level but across an edge
+        on_stairs = False  # a foothold kept on stairs going up
         if self._know > 0:  # the swing ends on the ground the robot knows
             stance = self._ground_views(q, tick)[1 - leg]
             if self._know == 1:
@@ -1106,20 +1153,30 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             else:
                 left_s = T - t
                 hip_end = q[0] + tick.vx_mps * (left_s if left_s > 0.0 else 0.0)
+                if self._has_risers:
+                    hip = q[0] + tick.vx_mps * left_s if P.ground_speed_matching else hip_end
+                    on_stairs, end_x, pitch_end = self._stair_foothold(leg, first, t, T, end_x, hip)
                 under = sense.sole_chord(self._ground, hip_end + end_x, self._heel_m, self._toe_m)
                 smooth = sense.smooth_ground(self._ground, hip_end, GROUND_WINDOW_M)[0]
                 z_end += stance[3] + under[0] - smooth
+                if on_stairs:  # aimed short by the swing's overshoot
+                    end_x -= P.stair_aim_back_m
         yaw_joint = P.yaw_desired_rad - tick.yaw_rad
         traj = (np.empty(3), np.empty(3))
+        pitches = [0.0, 0.0]
         for k, tk in enumerate((t, t + dt)):
             xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, G.clearance_m, G.extend_rate_mps)
+            if pitch_end != 0.0:
+                pitches[k] = pitch_end * minimum_jerk(tk / T if tk < T else 1.0)
             if self._know == 2 and tk < T:
                 # The sole above the ground under and ahead of it, by the clearance bump.
                 lift = G.clearance_m * clearance_bump.py_func(tk / T) - G.end_below_sole_m
+                if on_stairs:
+                    lift = self._stair_lift_m(tk / T, lift)
                 ahead = tk - t
                 floor = sense.swing_floor_m(
                     self._ground, q[0] + tick.vx_mps * ahead + xa, self._heel_m, self._toe_m,
-                    self.ankle_above_sole_m, 0.0, lift,
+                    self.ankle_above_sole_m, pitches[k], lift,
                 )  # fmt: skip
                 low = floor - q[2]
                 za = low if za < low else za
@@ -1129,6 +1186,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             traj[k][1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
             traj[k][2] = za
         out = self.swing_joint_targets(leg, tick, traj[0], traj[1])
+        for k in (0, 1):
+            if pitches[k] != 0.0:
+                out[k][4] -= pitches[k]  # (a positive ankle pitch turns the toe down)
         i = self._q_leg[leg]
         iv = self._v_leg[leg]
         q6 = q[i : i + 6]
@@ -1146,6 +1206,74 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             b = self.ankle_torque_bounds(leg, tick, g["foot_load_n"])
             t6[4] = law.clip_to(P.toe_off_ankle_torque_nm, b[0], b[1])
         return t6
+
+    def _stair_foothold(
+        self, leg: int, first: bool, t: float, T: float, end_x: float, hip_m: float
+    ) -> tuple[bool, float, float]:
+        """On stairs going up (the smoothed ground rising where the foot lands), the swing's
+        end ``end_x`` (ahead of the hip, m) moved into
+        :func:`~biped.control.footholds.foothold_window_m`'s interval: no corner of the sole
+        within ``stair_margin_m`` of a riser, a riser under its middle allowed; the interval
+        and then the landing itself (``hip_m`` the hip's x as the phase ends, carried on at its
+        speed) kept from ``stair_keep_phase`` of the swing on. Returns (whether on stairs, the
+        end, the sole's pitch as it lands: the chord's across an edge, else 0)."""
+        P = self.params
+        ground = self._ground
+        land = end_x + hip_m
+        if sense.smooth_ground(ground, land, GROUND_WINDOW_M)[1] <= 0.0:
+            return False, end_x, 0.0  # level or going down: the tick as it was
+        keep = P.stair_keep_phase * T
+        if first or t < keep:
+            self._foothold[leg] = foothold.foothold_window_m(
+                ground, land, self._heel_m, self._toe_m, P.stair_margin_m, True
+            )
+        low, high = self._foothold[leg]
+        shift = (low if land < low else high if land > high else land) - land
+        end_x += shift
+        land += shift
+        on_stairs = bool(low > -math.inf or high < math.inf)
+        if first or t < keep:
+            self._stair_land_x_m[leg] = land
+        else:
+            end_x += self._stair_land_x_m[leg] - land
+            land = self._stair_land_x_m[leg]
+        pitch = 0.0
+        if foothold.riser_between(ground, land - self._heel_m, land + self._toe_m):
+            # Across a stair's edge: the sole lands on the line from tread to tread.
+            pitch = sense.sole_chord(ground, land, self._heel_m, self._toe_m)[1]
+        return on_stairs, end_x, pitch
+
+    def _stair_lift_m(self, phase: float, lift_m: float) -> float:
+        """The swing floor's lift on stairs (m): at least ``stair_lift_m`` until
+        ``stair_lift_phase`` of the swing, then down to ``-end_below_sole_m`` at its end."""
+        P = self.params
+        held = P.stair_lift_m
+        a = P.stair_lift_phase
+        if phase >= a:
+            held += (-P.swing.end_below_sole_m - held) * (phase - a) / (1.0 - a)
+        return held if lift_m < held else lift_m
+
+    @property
+    def _has_risers(self) -> bool:
+        return bool(self._P[0]["has_risers"] > 0.0)
+
+    def _support_load_n(self) -> float:
+        """The load above which a foot in SUPPORT is one (N): ``stair_support_load_n`` on a
+        terrain with risers known with ``"next-step"``, else ``support_load_n``."""
+        P = self.params
+        if self._know == 2 and self._has_risers:
+            return P.stair_support_load_n
+        return P.support_load_n
+
+    def _supports(self, left_load_n: float, right_load_n: float) -> tuple[bool, bool]:
+        """Which legs take part in the body wrench (:func:`~biped.control.turkey_laws.
+        leg_supports` with :meth:`_support_load_n`)."""
+        state = self._leg_state
+        unloaded = self._support_load_n()
+        return (
+            bool(law.leg_supports(state[0], left_load_n, unloaded)),
+            bool(law.leg_supports(state[1], right_load_n, unloaded)),
+        )
 
     def _update_swings(self, update, t_s, geo, vx, vy, roll, roll_rate, pitch) -> None:
         """Ask a policy with an ``update`` method again for each leg in the air."""

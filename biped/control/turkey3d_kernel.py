@@ -51,6 +51,7 @@ import numpy as np
 from biped.control import terrain_sense as sense
 from biped.control import turkey_laws as law
 from biped.control.double_support import split_wrench_spatial
+from biped.control.footholds import foothold_window_m, riser_between
 from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.spatial_leg import (
     BODY_STATE_DTYPE,
@@ -144,6 +145,15 @@ _SCALARS = (
     # What the tick knows of the ground: the code of biped.control.terrain_sense.
     "terrain_knowledge",
     "slope_crouch_run_m",
+    # On stairs with "next-step" (Turkey3DParameters' stair_*; has_risers: the terrain has a
+    # riser, a segment steeper than terrain_sense.MAX_KNOWN_SLOPE_RAD).
+    "has_risers",
+    "stair_margin_m",
+    "stair_keep_phase",
+    "stair_aim_back_m",
+    "stair_lift_m",
+    "stair_lift_phase",
+    "stair_support_load_n",
 )
 #: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral, or the
 #: lateral end of the policy's last decision held (``next_end_y_m``: a learned frontal part of
@@ -228,7 +238,9 @@ def _state_dtype(n_actuated: int) -> np.dtype:
     Per leg (2,): ``leg_state`` (int, :class:`~biped.control.gait.LegState`), the times it
     ``entered_s`` its state, ``left_support_s`` and started its ``support_since_s``, the
     ``swing_start_m`` (2, 3) of its swing and ``need_start``, its swing's ``swing_end_x_m``,
-    ``swing_end_y_m`` and ``swing_time_s``, and the ``yaw_cap_nm`` of its stance hip. The next
+    ``swing_end_y_m`` and ``swing_time_s``, on stairs (``"next-step"``) the ankle's
+    ``foothold_m`` (2, 2) interval and the landing ``stair_land_x_m`` its swing keeps to, and
+    the ``yaw_cap_nm`` of its stance hip. The next
     swing (the policy's last decision) ``next_end_x_m``, ``next_end_y_m``, ``next_swing_time_s``
     and the leg it was made for, ``decided_for_leg``;
     ``last_stance_time_s``; the last touchdown's time and body position ``last_td_t_s``,
@@ -252,6 +264,8 @@ def _state_dtype(n_actuated: int) -> np.dtype:
         ("swing_end_x_m", np.float64, (2,)),
         ("swing_end_y_m", np.float64, (2,)),
         ("swing_time_s", np.float64, (2,)),
+        ("foothold_m", np.float64, (2, 2)),
+        ("stair_land_x_m", np.float64, (2,)),
         ("yaw_cap_nm", np.float64, (2,)),
         ("next_end_x_m", np.float64),
         ("next_end_y_m", np.float64),
@@ -486,6 +500,15 @@ def _touchdown(p, s, leg: int, t_s: float, q: np.ndarray, vx: float, vy: float) 
 
 
 @numba.njit(cache=True)
+def _support_load_n(p) -> float:
+    """The load above which a foot in SUPPORT is one (N): ``stair_support_load_n`` on stairs
+    known with ``"next-step"``, else ``support_load_n``."""
+    if p.terrain_knowledge == 2.0 and p.has_risers > 0.0:
+        return p.stair_support_load_n
+    return p.support_load_n
+
+
+@numba.njit(cache=True)
 def tick_begin(
     t_s: float,
     q: np.ndarray,
@@ -554,7 +577,7 @@ def tick_begin(
         g = s.legs[leg]
         old = old0 if leg == 0 else old1
         other = old1 if leg == 0 else old0
-        if other == SUPPORT and s.legs[1 - leg].foot_load_n <= p.support_load_n:
+        if other == SUPPORT and s.legs[1 - leg].foot_load_n <= _support_load_n(p):
             other = LANDING  # landed, but bounced off: not yet a support
         heel = g.heel_load_n if old == SUPPORT or old == TOE_OFF else g.foot_load_n
         new = leg_state_after(
@@ -745,6 +768,53 @@ def ground_views(p, s, q: np.ndarray, ground: np.ndarray, out: np.ndarray) -> No
 
 
 @numba.njit(cache=True)
+def _stair_foothold(
+    p, s, leg: int, ground: np.ndarray, first: bool, t: float, T: float, end_x: float, hip_m: float
+) -> tuple:
+    """TurkeyWalking3D._stair_foothold: on stairs going up, the swing's end ``end_x`` (ahead of
+    the hip, m) moved so that no corner of the sole lands within ``stair_margin_m`` of a riser
+    (:func:`~biped.control.footholds.foothold_window_m`, a riser may pass under the sole's
+    middle), the interval and then the landing itself (``hip_m`` the hip's x as the phase ends)
+    kept from ``stair_keep_phase`` of the swing on. Returns (whether on stairs, the end, the
+    sole's pitch as it lands: the chord's across an edge, else 0)."""
+    land = end_x + hip_m
+    if sense.smooth_ground(ground, land, sense.GROUND_WINDOW_M)[1] <= 0.0:
+        return False, end_x, 0.0  # level or going down: the tick as it was
+    keep = p.stair_keep_phase * T
+    if first or t < keep:
+        low, high = foothold_window_m(ground, land, p.sole[1], p.sole[0], p.stair_margin_m, True)
+        s.foothold_m[leg, 0] = low
+        s.foothold_m[leg, 1] = high
+    low, high = s.foothold_m[leg, 0], s.foothold_m[leg, 1]
+    shift = (low if land < low else high if land > high else land) - land
+    end_x += shift
+    land += shift
+    on_stairs = low > -math.inf or high < math.inf
+    if first or t < keep:
+        s.stair_land_x_m[leg] = land
+    else:
+        end_x += s.stair_land_x_m[leg] - land
+        land = s.stair_land_x_m[leg]
+    pitch = 0.0
+    if riser_between(ground, land - p.sole[1], land + p.sole[0]):
+        # Across a stair's edge: the sole lands on the line from tread to tread.
+        pitch = sense.sole_chord(ground, land, p.sole[1], p.sole[0])[1]
+    return on_stairs, end_x, pitch
+
+
+@numba.njit(cache=True)
+def _stair_lift_m(p, phase: float, lift_m: float) -> float:
+    """The swing floor's lift on stairs (m): at least ``stair_lift_m`` above every edge under
+    and ahead of the sole until ``stair_lift_phase`` of the swing, then down to the swing's
+    reach below the ground (``-end_below_sole_m``) as the phase ends."""
+    held = p.stair_lift_m
+    a = p.stair_lift_phase
+    if phase >= a:
+        held += (-p.end_below_sole_m - held) * (phase - a) / (1.0 - a)
+    return held if lift_m < held else lift_m
+
+
+@numba.njit(cache=True)
 def swing_torques(
     p, s, leg: int, t_s: float, q: np.ndarray, v: np.ndarray, out: np.ndarray, ground: np.ndarray
 ) -> None:
@@ -752,7 +822,8 @@ def swing_torques(
     g = s.legs[leg]
     b = s.body[0]
     yaw = b.yaw_rad
-    if s.need_start[leg]:
+    first = s.need_start[leg] != 0
+    if first:
         s.swing_start_m[leg, 0] = g.pitch_axis_ahead_of_body_m
         s.swing_start_m[leg, 1] = g.pitch_axis_left_of_body_m
         s.swing_start_m[leg, 2] = g.pitch_axis_above_body_m
@@ -764,6 +835,8 @@ def swing_torques(
     z_end = swing_end_height_m(p.hip_height_m, p.ankle_above_sole_m, p.end_below_sole_m)
     know = int(p.terrain_knowledge)
     end_x = s.swing_end_x_m[leg]
+    pitch_end = 0.0  # the sole's pitch as the swing ends (rad, toe up): level but across an edge
+    on_stairs = False  # a foothold kept on stairs going up
     if know > 0:  # the swing ends on the ground the robot knows
         views = np.empty((2, 4))
         ground_views(p, s, q, ground, views)
@@ -772,9 +845,16 @@ def swing_torques(
         else:
             left_s = T - t
             hip_end = q[0] + s.v_filt_mps[0] * (left_s if left_s > 0.0 else 0.0)
+            if p.has_risers > 0.0:
+                hip = q[0] + s.v_filt_mps[0] * left_s if p.ground_speed_matching else hip_end
+                on_stairs, end_x, pitch_end = _stair_foothold(
+                    p, s, leg, ground, first, t, T, end_x, hip
+                )
             under = sense.sole_chord(ground, hip_end + end_x, p.sole[1], p.sole[0])[0]
             smooth = sense.smooth_ground(ground, hip_end, sense.GROUND_WINDOW_M)[0]
             z_end += views[1 - leg, 3] + under - smooth
+            if on_stairs:  # aimed short by the swing's overshoot
+                end_x -= p.stair_aim_back_m
     yaw_joint = p.yaw_desired_rad - yaw
     R_now = s.work_rotation[0]
     R_next = s.work_rotation[1]
@@ -786,16 +866,19 @@ def swing_torques(
         tk = t if k == 0 else t + dt
         yk = yaw if k == 0 else yaw + s.omega_radps[2] * dt
         xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, p.clearance_m, p.extend_rate_mps)
+        pitch = pitch_end * minimum_jerk(tk / T if tk < T else 1.0) if pitch_end != 0.0 else 0.0
         if know == 2 and tk < T:
             # The sole above the ground under and ahead of it, by the clearance bump.
             lift = p.clearance_m * clearance_bump(tk / T) - p.end_below_sole_m
+            if on_stairs:
+                lift = _stair_lift_m(p, tk / T, lift)
             floor = sense.swing_floor_m(
                 ground,
                 q[0] + s.v_filt_mps[0] * (tk - t) + xa,
                 p.sole[1],
                 p.sole[0],
                 p.ankle_above_sole_m,
-                0.0,
+                pitch,
                 lift,
             )
             low = floor - q[2]
@@ -815,6 +898,8 @@ def swing_torques(
             s.work_hip,
             ik[k],
         )
+        if pitch != 0.0:
+            ik[k, 4] -= pitch  # (a positive ankle pitch turns the toe down)
     ik0, ik1 = ik[0], ik[1]
     scale = p.landing_gain_scale if s.leg_state[leg] == LANDING else 1.0
     for j in range(6):
@@ -848,8 +933,9 @@ def tick_end(
     b = s.body[0]
     tau = s.tau_nm
     lim = p.limit_nm
-    support0 = law.leg_supports(s.leg_state[0], s.legs[0].foot_load_n, p.support_load_n)
-    support1 = law.leg_supports(s.leg_state[1], s.legs[1].foot_load_n, p.support_load_n)
+    light = _support_load_n(p)
+    support0 = law.leg_supports(s.leg_state[0], s.legs[0].foot_load_n, light)
+    support1 = law.leg_supports(s.leg_state[1], s.legs[1].foot_load_n, light)
     swing_moment = s.work_moment
     swing_moment[:] = 0.0
     t6 = s.work_t6

@@ -155,3 +155,62 @@ def test_m2_raibert_walks_slopes_and_stairs_down_knowing_the_terrain(
     _, result = _walk_m2(m2, spec, knowledge, duration_s)
     assert not result.fell, result.fall_reason
     assert result.distance_m > 0.4 * duration_s  # walking on at about the 0.5 m/s asked
+
+
+def _touchdown_corners_x_m(robot, result) -> list[np.ndarray]:
+    """The x of each foot's contact points (m), its toe corners first, at every touchdown of a
+    recorded 3D walk."""
+    import pinocchio as pin
+
+    rec = result.record
+    data = robot.model.createData()
+    points = robot.contact_points
+    feet = [  # the toe corners first
+        sorted(
+            (i for i, c in enumerate(points) if c.foot == side),
+            key=lambda i: "front" not in points[i].name,
+        )
+        for side in ("left", "right")
+    ]
+    out = []
+    for i in range(1, len(rec.t_s)):
+        for leg in (0, 1):
+            if rec.leg_state[i, leg] == 0 and rec.leg_state[i - 1, leg] != 0:
+                pin.framesForwardKinematics(robot.model, data, rec.q[i])
+                out.append(
+                    np.array(
+                        [
+                            data.oMf[robot.contact_points[k].frame_id].translation[0]
+                            for k in feet[leg]
+                        ]
+                    )
+                )
+    return out
+
+
+def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(m2):
+    # The tick before the stair footholds fell at 8.6 s; at 6 of its 15 stair touchdowns a toe
+    # corner was within 5 mm of a riser (stopped at its face), at 2 a heel corner.
+    from biped.control.presets import make_controller_3d
+
+    ground = parse_terrain_spec("stairs:0.03:0.3").make()
+    controller = make_controller_3d(m2, "raibert", 0.5)
+    controller.set_terrain(ground, "next-step")
+    result = walk(m2, controller, 12.0, terrain=ground, record=True)
+    assert not result.fell, result.fall_reason
+    assert ground.height_m(result.record.q[-1, 0]) >= 0.27  # nine risers and more climbed
+    x, z = ground.knots
+    risers = x[:-1][np.abs(np.diff(z)) > 0.01]
+    on_stairs = [c for c in _touchdown_corners_x_m(m2, result) if c.max() > risers[0] - 0.01]
+    assert len(on_stairs) >= 20
+    # The toe corners (the first two) kept off the risers' faces (measured: 2 of 28).
+    toe_at_riser = sum(bool(np.any(np.abs(c[:2, None] - risers) < 0.005)) for c in on_stairs)
+    assert toe_at_riser <= 0.15 * len(on_stairs)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("spec", ["stairs:0.03:0.3", "stairs:-0.03:0.3"])
+def test_m2_raibert_walks_60_s_of_3_cm_stairs_knowing_the_next_step(m2, spec):
+    _, result = _walk_m2(m2, spec, "next-step", 60.0)
+    assert not result.fell, result.fall_reason
+    assert result.distance_m > 0.4 * 60.0

@@ -1,0 +1,147 @@
+"""Where M2's sole may land on stairs: no corner near a riser.
+
+M2's foot (0.203 m, 0.051 m behind the ankle and 0.152 m ahead) against its 0.19 m step puts
+about one foot in three across a 0.3 m tread's edge. Measured on 3 cm stairs up (the tick
+before these laws): the toe stopped at a riser's face at 6 of 15 touchdowns, and a foot landed
+across an edge on its toe corners alone at 6 (its heel 2-2.5 cm above the lower tread). With
+the map (``terrain_knowledge`` ``"next-step"``) M2's tick moves the swing's end into the
+interval :func:`foothold_window_m` gives: no corner of the sole within a margin of a riser (a
+segment of the profile steeper than :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`),
+a riser under the sole's middle allowed (:func:`riser_between`: the sole then lands pitched to
+the chord from tread to tread). On ground without risers (:func:`has_risers`) nothing changes.
+
+The laws are ``@numba.njit`` functions on the terrain's knots, called compiled by M2's kernel
+and as plain Python (:data:`python`) by its readable twin. (From session s21's attempt,
+``foothold_window_m`` and ``riser_between`` unchanged.)
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numba
+import numpy as np
+
+
+def has_risers(ground: np.ndarray) -> bool:
+    """Whether the (2, n) knots ``ground`` have a riser: a segment steeper than 0.5 rad
+    (:data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`)."""
+    dx = np.diff(ground[0])
+    dz = np.abs(np.diff(ground[1]))
+    return bool(np.any(dz > math.tan(0.5) * dx))
+
+
+@numba.njit(cache=True)
+def riser_between(ground: np.ndarray, x0_m: float, x1_m: float) -> bool:
+    """Whether a riser (a segment of the profile steeper than 0.5 rad, the
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`) reaches into ``[x0_m, x1_m]``."""
+    xk = ground[0]
+    zk = ground[1]
+    n = xk.shape[0]
+    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    i = np.searchsorted(xk, x0_m, side="right") - 1
+    if i < 0:
+        i = 0
+    while i < n - 1 and xk[i] < x1_m:
+        if xk[i + 1] > x0_m and abs(zk[i + 1] - zk[i]) > steep * (xk[i + 1] - xk[i]):
+            return True
+        i += 1
+    return False
+
+
+@numba.njit(cache=True)
+def foothold_window_m(
+    ground: np.ndarray,
+    ankle_x_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+    margin_m: float,
+    straddle: bool,
+) -> tuple[float, float]:
+    """The interval of ankle positions (m) nearest to ``ankle_x_m`` where the sole keeps clear
+    of the risers within 1 m (``-inf`` or ``inf`` where no riser bounds it: on ground without
+    risers the whole line, whatever ``ankle_x_m``).
+
+    Clear is: no riser within ``margin_m`` of the heel or of the toe (``straddle``: a riser
+    may pass under the sole between them, the level sole landing on one tread's edge and
+    settling across it), or none under the sole from ``margin_m`` behind the heel to
+    ``margin_m`` ahead of the toe (the sole whole on one tread). ``ankle_x_m`` itself, if
+    clear, lies in the interval; otherwise it is the nearer of the two clear intervals that
+    bound the forbidden stretch it lies in."""
+    xk = ground[0]
+    zk = ground[1]
+    n = xk.shape[0]
+    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    hb = heel_behind_ankle_m
+    ta = toe_ahead_of_ankle_m
+    m = margin_m
+    lows = np.empty(2 * n)
+    highs = np.empty(2 * n)
+    k = 0
+    i = np.searchsorted(xk, ankle_x_m - 1.0, side="right") - 1
+    if i < 0:
+        i = 0
+    while i < n - 1 and xk[i] < ankle_x_m + 1.0:
+        if abs(zk[i + 1] - zk[i]) > steep * (xk[i + 1] - xk[i]):
+            xs = xk[i]
+            xe = xk[i + 1]
+            if straddle:
+                lows[k] = xs - m + hb  # the heel near the riser
+                highs[k] = xe + m + hb
+                lows[k + 1] = xs - m - ta  # the toe near the riser
+                highs[k + 1] = xe + m - ta
+                k += 2
+            else:
+                lows[k] = xs - m - ta
+                highs[k] = xe + m + hb
+                k += 1
+        i += 1
+    # Sort the forbidden intervals by their start (few: insertion sort) and merge them.
+    for a in range(1, k):
+        lo = lows[a]
+        hi = highs[a]
+        b = a - 1
+        while b >= 0 and lows[b] > lo:
+            lows[b + 1] = lows[b]
+            highs[b + 1] = highs[b]
+            b -= 1
+        lows[b + 1] = lo
+        highs[b + 1] = hi
+    merged = 0
+    for a in range(k):
+        if merged > 0 and lows[a] <= highs[merged - 1]:
+            if highs[a] > highs[merged - 1]:
+                highs[merged - 1] = highs[a]
+        else:
+            lows[merged] = lows[a]
+            highs[merged] = highs[a]
+            merged += 1
+    # The clear interval about ankle_x_m, or the nearer one about the forbidden stretch.
+    x = ankle_x_m
+    for a in range(merged):
+        if lows[a] <= x <= highs[a]:
+            x = lows[a] if x - lows[a] <= highs[a] - x else highs[a]
+            break
+    low = -math.inf
+    high = math.inf
+    for a in range(merged):
+        if highs[a] <= x and highs[a] > low:
+            low = highs[a]
+        if lows[a] >= x and lows[a] < high:
+            high = lows[a]
+    return low, high
+
+
+#: The laws as plain Python (each one's ``py_func``), for the readable Python tick.
+python = SimpleNamespace(
+    foothold_window_m=foothold_window_m.py_func,
+    riser_between=riser_between.py_func,
+)
+
+__all__ = [
+    "foothold_window_m",
+    "has_risers",
+    "python",
+    "riser_between",
+]
