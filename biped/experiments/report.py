@@ -522,8 +522,7 @@ TERRAIN_BARS = {
 
 def _m2_terrain_verdicts(runs: Path) -> list[str]:
     """Issue 12's bar for M2: the frozen agents of ``m2-terrain-slopes`` on held-out random
-    slopes (median over seeds) beside the baselines on the same courses; the stairs, which
-    M2's Raibert placement does not walk up, not run."""
+    slopes (median over seeds) beside the baselines on the same courses; the stairs not run."""
     bar = (
         "M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
         "on at least 80 % of held-out courses"
@@ -546,8 +545,9 @@ def _m2_terrain_verdicts(runs: Path) -> list[str]:
     if not lines:
         lines.append(f"| {bar}: *random slopes* | not run | - |")
     lines.append(
-        f"| {bar}: *3 cm stairs* | not run: M2's Raibert placement falls on 3 cm stairs up "
-        "(8.6 s of 60, docs/turkey-walking-3d.md) | - |"
+        f"| {bar}: *3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm / "
+        "0.3 m stairs up 85 s of 100 and down 100 s since the stair path of s22, but 52.4 s up "
+        "on 0.25 m treads and under 19 s on 5 and 8 cm rises; docs/turkey-walking-3d.md) | - |"
     )
     return lines
 
