@@ -884,6 +884,16 @@ RUN_NOTES = {
     "0.00 (mean walk 11.2 s), the capture point 0.05 (25.4 s), the reference rule 0.00 "
     "(7.7 s), the constant 0.08 m ahead 0.00 (1.0 s), nearly every failure a speed window's: "
     "without the ankle's controls the rules too fail this task, the learner only sooner.",
+    "m2-terrain-slopes": "Run over seeds 0..4 (not the issue's ten: CPU was shared by seven "
+    "jobs). *from zero knowledge* and *from the flat agent* at commit fd0d8d8 (be5edd0 with the "
+    "study added), the tick knowing the slope under each foot; *from zero knowledge, the tick "
+    "knowing the next step* on the code of commit c87649d, learned in lockstep on the batch "
+    "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch')`), "
+    "the tick knowing the next step: the swing ending on the ground where the foot lands, "
+    "which takes Raibert's rule from 0.70 to 0.95 of these courses (docs/learning.md). Held "
+    "out by `python -m biped.experiments.m2_evaluation RUNS/m2-terrain-slopes/VARIANT "
+    "--episodes 20 --success-s 100 --seed 1000 --batch 32` with the baselines named in each "
+    "table, each variant's baselines with its own tick knowledge.",
     "m2-generality": "Run over seeds 0..9 at commit 42aeeea (M2's default then: the frontal "
     "agent told its own plane's failures, the sagittal agent every failure, step size 0.5; "
     "0.25 since session s22, not rerun here), the config untouched, learning only (`biped "
