@@ -34,7 +34,8 @@ on random slopes up to 0.15 rad, blind or with Turkey Walking's tick knowing the
 each foot (``controller_terrain_knowledge``); ``terrain-stairs`` with the tick knowing the next
 step, on stairs up and on stairs down (a rise of 3 to 8 cm and a tread of 0.25 to 0.4 m drawn
 per course), each with the learner's state blind to the ground or knowing the next step's grade
-too (``terrain_knowledge``), and on courses of flights up and down (drawn per flight);
+too (``terrain_knowledge``), down knowing it and learning until three trials in a row walk
+100 s, and on courses of flights up and down (drawn per flight);
 ``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from the flat-ground agent
 :data:`FLAT_AGENT` (``init_agent``).
 
@@ -368,6 +369,8 @@ STUDY_CHANGES = {
          {"terrain": STAIRS_DOWN, "controller_terrain_knowledge": "next-step"}),
         ("down, the tick and the learner know the next step",
          {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP}),
+        ("down, the tick and the learner know the next step, 3 in a row",
+         {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, "success_trials": 3}),
         ("up and down, the tick knows the next step",
          {"controller_terrain_knowledge": "next-step"}),
     ),  # fmt: skip

@@ -762,14 +762,15 @@ RUN_NOTES = {
     "0.35 s), blind in the blind variant, knowing the slope in the other.",
     "terrain-stairs": "Run over seeds 0..9, 10 held-out courses of evaluation seed 1 walked in "
     "lockstep on the batch simulator (`run_protocol('terrain-stairs', ..., episodes=10, "
-    "evaluation_seed=1, batch=32)`, three of the study's variants), on the code of commit "
+    "evaluation_seed=1, batch=32)`, four of the study's variants), on the code of commit "
     "08fd4ac (branch s22-terrain-learn before its rebase; the tick's one tread a step of "
     "24129d0). Raibert, the capture point and the constants are the "
     "task's placements (placement mode, swing time 0.35 s), the tick knowing the next step. Not "
     "rerun: the flights up and down (at 17179e9, seed 0, blind and knowing the next step, every "
     "learner and baseline walked none of 10 held-out courses); the stairs down with the "
     "learner's state blind. Which courses the tick can walk at all, by rise and tread: "
-    "docs/learning.md.",
+    "docs/learning.md. The variant learning until 3 in a row was added later, on the code of "
+    "commit 85d564c.",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
