@@ -546,8 +546,9 @@ def _m2_terrain_verdicts(runs: Path) -> list[str]:
         lines.append(f"| {bar}: *random slopes* | not run | - |")
     lines.append(
         f"| {bar}: *3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm / "
-        "0.3 m stairs up 85 s of 100 and down 100 s since the stair path of s22, but 52.4 s up "
-        "on 0.25 m treads and under 19 s on 5 and 8 cm rises; docs/turkey-walking-3d.md) | - |"
+        "0.3 m stairs up 85 s of 100 and down 100 s with its stair footholds, but 52.4 s up "
+        "on 0.25 m treads, 2 of 10 drawn 3 cm courses up, and under 19 s on 5 and 8 cm rises; "
+        "docs/turkey-walking-3d.md) | - |"
     )
     return lines
 

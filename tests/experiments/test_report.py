@@ -223,7 +223,7 @@ def test_report_keeps_m2s_terrain_courses_apart_from_its_flat_episodes(tmp_path)
         "courses: *random slopes, from zero knowledge* | median 0.90 over 3 seeds on 20 held-out "
         "courses, evaluation seed 1000 (`capture-point` 0.60) | yes |" in page
     )
-    assert "*3 cm stairs* | not run: M2's Raibert placement falls on 3 cm stairs up" in page
+    assert "*3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm" in page
     # Issue 10's bar: the flat agents against the flat baseline alone; no terrain row there.
     assert "(best baseline `raibert` 0.95 of 1 walked)" in page
     assert "as the best baseline: *m2-terrain-slopes" not in page
