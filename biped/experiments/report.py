@@ -794,6 +794,16 @@ RUN_NOTES = {
     "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
     "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
     "screened) is in docs/learning.md.",
+    "strict-validation-slopes": "Run over seeds 0..6 (seeds 7..9 not run: CPU was scarce, "
+    "not the issue's ten; seed 7's run was cut at trial 15), learning only, one run at a time "
+    "on the shared machine (`biped sweep --protocol strict-validation-slopes --seeds 10 "
+    "--no-evaluation`, stopped after seed 6), at commit e118575. Each frozen agent then walked "
+    "the 20 held-out episodes of evaluation seed 0 one at a time (`biped.experiments.baselines."
+    "run_job` of `agent_job`, what `biped evaluate RUN --batch 1` walks); the baselines are "
+    "*speed-reward-slopes*' (the same task: no baseline reads the stopping rule). Up to its "
+    "first pass each run is *speed-reward-slopes*' of its seed, trial for trial: seeds 2 and 5 "
+    "are the same agents. The variant with 20 courses, 17 needed (seed 0: no pass in 140 "
+    "trials, stopped) is in docs/learning.md.",
     "m2-planes": "Run over seeds 0..9, learning only, one variant at a time (`biped sweep "
     "--protocol m2-planes --no-evaluation` runs all four). *frontal* at commit 17619ca (its "
     "rule part, Raibert's sagittal rule, followed inside the compiled tick since 9271b0d: the "
