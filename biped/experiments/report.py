@@ -305,6 +305,13 @@ def _nine_of_ten(s: dict) -> str:
     return "no"
 
 
+def _held_out_verdict(rate: float, runs: int) -> str:
+    """The slopes' held-out bar: a median of at least 0.80 over the issue's 10 seeds."""
+    if rate < 0.8:
+        return "no"
+    return "yes" if runs >= MIN_SEEDS else f"not shown: {runs} of the {MIN_SEEDS} seeds run"
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -387,7 +394,7 @@ def _verdicts(runs: Path) -> list[str]:
                 f"{held_out[key]['runs']} seeds (Raibert {_rate(held_out[key]['raibert'])}, "
                 f"capture point {_rate(held_out[key]['capture_point'])}, best constant "
                 f"{_rate(held_out[key]['best_constant'])}) "
-                f"| {'yes' if rate >= 0.8 else 'no'} |"
+                f"| {_held_out_verdict(rate, held_out[key]['runs'])} |"
             )
     for key in held_out:
         if key[0] in PUSH_STUDIES:

@@ -326,3 +326,31 @@ def test_report_keeps_another_robots_baselines_apart_from_m2s_on_the_same_episod
     assert "*m2-planes, both* | median 0.90 over 3 seeds" in page
     assert "(best baseline `raibert` 0.70 of 1 walked) | yes |" in page
     assert "(best baseline `capture-point` 1.00 of 1 walked) | no |" in page
+
+
+def test_report_shows_the_slopes_held_out_bar_only_over_ten_seeds(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "strict-validation-slopes").mkdir(parents=True)
+    variant = _variant("speed reward, 10 validation courses, 9 needed", [2, 3, None])
+    variant["held_out"] = {
+        "episodes": 20, "seed": 0, "distinct_episodes": 20,
+        "success_rate": [0.9, 1.0, 0.0], "success_rate_median": 0.9,
+    }  # fmt: skip
+    variant["baselines"] = {
+        "best_constant": {"end_ahead_of_hip_m": 0.23, "swing_time_s": 0.35, "success_rate": 0.2},
+        "constants_walking_every_episode": 0,
+        "n_constants": 9,
+        "constant_dropping": {"statistics": {"trials_median": 2.0, "trials_q1": 1.5,
+                                             "trials_q3": 3.0}},
+        "raibert": {"success_rate": 0.6},
+        "capture_point": {"success_rate": 0.5},
+    }  # fmt: skip
+    summary = {"protocol": "strict-validation-slopes", "seeds": [0, 1, 2], "variants": [variant]}
+    write_json(runs / "strict-validation-slopes" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert (
+        "9 needed* | median 0.90 over 3 seeds (Raibert 0.60, capture point 0.50, best constant "
+        "0.20) | not shown: 3 of the 10 seeds run |" in page
+    )
+    assert "learning ended by 9 of 10 validation courses) | median 3.0, worst never, 2/3 " \
+        "succeeded | not shown: 3 of the 10 seeds run |" in page
