@@ -326,6 +326,10 @@ STUDY_CHANGES = {
     "pushes-10-fast": (
         ("pushes up to 10 N s, 1.0 m/s, window -1..1.8 m/s", {}),
         ("the same, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),
+        (
+            "speed tiles 0.6 m/s, 3 in a row",
+            {"cmac_tile_width": (0.6, 0.5, 0.8), "success_trials": 3},
+        ),
     ),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
     "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),

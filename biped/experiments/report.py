@@ -740,16 +740,17 @@ RUN_NOTES = {
     "walks every one (0.11 m: 0.45, 0.15 m: 0.40); constant dropping finds a constant that "
     "walks 100 s within 200 trials on 1 of 3 seeds, the learner on 3 of 3, and its frozen "
     "agents walk as many episodes as the best constant.",
-    "pushes-10-fast": "Run over seeds 0..9 on the code of commit f173c71 (`biped sweep --protocol "
+    "pushes-10-fast": "Run over seeds 0..9 on the code of commit f173c71 (the third variant at "
+    "8ee103a; `biped sweep --protocol "
     "pushes-10-fast --seeds 10 --workers 1`). Its task is chosen from the physics of "
     "docs/learning.md (Pushes: which level tests the foot placement): at the seed's 0.5 m/s "
     "and window no walk survives both a forward and a backward 10 N s push; with the window "
     "at -1..2 m/s the constant 0.03 m walks every episode and the rules none, at 1.0 m/s the "
     "constant 0.11 m every one; at 1.0 m/s and -1..1.8 m/s no constant walks every episode "
     "and the rules walk half (`docs/results-data/pushes-10-fast/push_levels.json`). The second "
-    "variant's baselines and constant-dropping runs are the first's, copied in the evaluation "
-    "cache rather than walked again: no baseline reads the CMAC's tiles, so they are the same "
-    "walks.",
+    "and third variants' baselines are the first's, copied in the evaluation cache rather than "
+    "walked again (no baseline reads the CMAC's tiles or the stopping rule: the same walks), and "
+    "so is the second's constant dropping; the third's, held to three in a row, is its own.",
     "pushes-5": "Run over seeds 0..9 on the code of commit 0b95807. 5 N s is the largest "
     "push level at which Raibert's rule walks some held-out episodes (`python -m "
     "biped.experiments.push_levels`: 4 N s 0.80, 5 N s 0.30, 6 N s 0.05, batched). The "
