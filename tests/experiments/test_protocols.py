@@ -131,7 +131,7 @@ def test_the_push_and_speed_studies_are_the_defaults_with_the_issues_conditions(
 
 
 def test_the_10_ns_push_study_widens_the_window_and_the_state_to_what_a_push_does():
-    (_, task), (_, tiles) = protocol_variants("pushes-10-fast")
+    (_, task), (_, tiles), (_, tiles_in_a_row) = protocol_variants("pushes-10-fast")
     assert task == TWRLConfig(
         pushes_max_ns=10.0, desired_speed_mps=1.0, speed_window_mps=(-1.0, 1.8),
         state_lower=(-1.0, -0.1, -0.1), state_upper=(1.8, 0.4, 0.7),
@@ -144,6 +144,7 @@ def test_the_10_ns_push_study_widens_the_window_and_the_state_to_what_a_push_doe
     assert task.desired_speed_mps + 10.0 / mass_kg < high
     assert (task.state_lower[0], task.state_upper[0]) == task.speed_window_mps
     assert tiles == task.replace(cmac_tile_width=(0.6, 0.5, 0.8))
+    assert tiles_in_a_row == tiles.replace(success_trials=3)
 
 
 def test_the_pessimistic_speed_study_changes_the_start_and_the_stopping_rule_only():
