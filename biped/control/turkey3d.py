@@ -1265,16 +1265,6 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             return P.stair_support_load_n
         return P.support_load_n
 
-    def _supports(self, left_load_n: float, right_load_n: float) -> tuple[bool, bool]:
-        """Which legs take part in the body wrench (:func:`~biped.control.turkey_laws.
-        leg_supports` with :meth:`_support_load_n`)."""
-        state = self._leg_state
-        unloaded = self._support_load_n()
-        return (
-            bool(law.leg_supports(state[0], left_load_n, unloaded)),
-            bool(law.leg_supports(state[1], right_load_n, unloaded)),
-        )
-
     def _update_swings(self, update, t_s, geo, vx, vy, roll, roll_rate, pitch) -> None:
         """Ask a policy with an ``update`` method again for each leg in the air."""
         for leg in (0, 1):

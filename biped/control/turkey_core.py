@@ -229,11 +229,16 @@ class TurkeyWalkingCore(ABC):
             elif new == LegState.SUPPORT:
                 self.touchdown(leg, t_s, tick)
 
+    def _support_load_n(self) -> float:
+        """The load above which a foot in SUPPORT is one (N): ``params.support_load_n``; a
+        robot may ask less where the ground demands it (M2 on known stairs)."""
+        return self.params.support_load_n
+
     def _supports(self, left_load_n: float, right_load_n: float) -> tuple[bool, bool]:
         """Which legs take part in the body wrench
-        (:func:`~biped.control.turkey_laws.leg_supports`)."""
+        (:func:`~biped.control.turkey_laws.leg_supports` with :meth:`_support_load_n`)."""
         state = self._leg_state
-        unloaded = self.params.support_load_n
+        unloaded = self._support_load_n()
         return (
             bool(law.leg_supports(state[0], left_load_n, unloaded)),
             bool(law.leg_supports(state[1], right_load_n, unloaded)),
