@@ -232,6 +232,16 @@ PUSHES_10_FAST = {
 }
 
 #: The studies of what makes the learner use its state: the base of each.
+#: The task of the slope studies that differ only in their variants (stopping rule, tiles, reward):
+#: random slopes up to 0.1 rad, no ankle control, the tick and the learner knowing the local
+#: slope, end positions 0.15..0.31 m every 0.02 m.
+SLOPES_KNOWING_FINE_ACTIONS = {
+    "ankle_control": False,
+    "terrain": "random-slopes:0.1",
+    "end_range_m": (0.15, 0.31, 0.02),
+    "terrain_knowledge": "local-slope",
+}
+
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
@@ -251,36 +261,11 @@ STUDIES = {
         "reward": "speed",
         "initial_value": -1.0,
     },
-    "stopping-slopes": {
-        "ankle_control": False,
-        "terrain": "random-slopes:0.1",
-        "end_range_m": (0.15, 0.31, 0.02),
-        "terrain_knowledge": "local-slope",
-    },
-    "validation-slopes": {
-        "ankle_control": False,
-        "terrain": "random-slopes:0.1",
-        "end_range_m": (0.15, 0.31, 0.02),
-        "terrain_knowledge": "local-slope",
-    },
-    "speed-tiles-slopes": {
-        "ankle_control": False,
-        "terrain": "random-slopes:0.1",
-        "end_range_m": (0.15, 0.31, 0.02),
-        "terrain_knowledge": "local-slope",
-    },
-    "speed-reward-slopes": {
-        "ankle_control": False,
-        "terrain": "random-slopes:0.1",
-        "end_range_m": (0.15, 0.31, 0.02),
-        "terrain_knowledge": "local-slope",
-    },
-    "strict-validation-slopes": {
-        "ankle_control": False,
-        "terrain": "random-slopes:0.1",
-        "end_range_m": (0.15, 0.31, 0.02),
-        "terrain_knowledge": "local-slope",
-    },
+    "stopping-slopes": SLOPES_KNOWING_FINE_ACTIONS,
+    "validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
+    "speed-tiles-slopes": SLOPES_KNOWING_FINE_ACTIONS,
+    "speed-reward-slopes": SLOPES_KNOWING_FINE_ACTIONS,
+    "strict-validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},

@@ -1,5 +1,7 @@
 """The results page is made from protocol summaries: tables, figures, update costs."""
 
+import statistics
+
 from biped.experiments.files import read_json, write_json
 from biped.experiments.report import write_report
 from biped.tasks.twrl_config import TWRLConfig
@@ -85,24 +87,38 @@ def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
     )
 
 
+def _held_out_beside_baselines(
+    variant: dict, rates: list[float], best_constant: tuple[float, float],
+    walking_every_episode: int, n_constants: int, raibert: float, capture_point: float,
+) -> None:
+    """Give a planar variant of the summary its held-out rates (20 episodes of seed 0) and the
+    baselines' rows as ``biped sweep`` writes them; ``best_constant`` is (end m, success)."""
+    variant["held_out"] = {
+        "episodes": 20, "seed": 0, "distinct_episodes": 20,
+        "success_rate": rates, "success_rate_median": statistics.median(rates),
+    }  # fmt: skip
+    end_m, success = best_constant
+    variant["baselines"] = {
+        "best_constant": {"end_ahead_of_hip_m": end_m, "swing_time_s": 0.35,
+                          "success_rate": success},
+        "constants_walking_every_episode": walking_every_episode,
+        "n_constants": n_constants,
+        "constant_dropping": {"statistics": {"trials_median": 2.0, "trials_q1": 1.5,
+                                             "trials_q3": 3.0}},
+        "raibert": {"success_rate": raibert},
+        "capture_point": {"success_rate": capture_point},
+    }  # fmt: skip
+
+
 def test_report_checks_a_push_study_against_raibert_and_every_seeds_greedy_slope(tmp_path):
     runs = tmp_path / "runs"
     (runs / "pushes-5").mkdir(parents=True)
     variant = _variant("pushes up to 5 N s", [2, 3, None])
     variant["config"] = TWRLConfig(pushes_max_ns=5.0).to_dict()
-    variant["held_out"] = {
-        "episodes": 20, "seed": 0, "distinct_episodes": 20,
-        "success_rate": [0.5, 1.0, 0.25], "success_rate_median": 0.5,
-    }  # fmt: skip
-    variant["baselines"] = {
-        "best_constant": {"end_ahead_of_hip_m": 0.15, "swing_time_s": 0.35, "success_rate": 1.0},
-        "constants_walking_every_episode": 1,
-        "n_constants": 11,
-        "constant_dropping": {"statistics": {"trials_median": 2.0, "trials_q1": 1.5,
-                                             "trials_q3": 3.0}},
-        "raibert": {"success_rate": 0.3},
-        "capture_point": {"success_rate": 0.25},
-    }  # fmt: skip
+    _held_out_beside_baselines(
+        variant, [0.5, 1.0, 0.25], best_constant=(0.15, 1.0), walking_every_episode=1,
+        n_constants=11, raibert=0.3, capture_point=0.25,
+    )  # fmt: skip
     summary = {"protocol": "pushes-5", "seeds": [0, 1, 2], "variants": [variant]}
     write_json(runs / "pushes-5" / "summary.json", summary)
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
@@ -332,19 +348,10 @@ def test_report_shows_the_slopes_held_out_bar_only_over_ten_seeds(tmp_path):
     runs = tmp_path / "runs"
     (runs / "strict-validation-slopes").mkdir(parents=True)
     variant = _variant("speed reward, 10 validation courses, 9 needed", [2, 3, None])
-    variant["held_out"] = {
-        "episodes": 20, "seed": 0, "distinct_episodes": 20,
-        "success_rate": [0.9, 1.0, 0.0], "success_rate_median": 0.9,
-    }  # fmt: skip
-    variant["baselines"] = {
-        "best_constant": {"end_ahead_of_hip_m": 0.23, "swing_time_s": 0.35, "success_rate": 0.2},
-        "constants_walking_every_episode": 0,
-        "n_constants": 9,
-        "constant_dropping": {"statistics": {"trials_median": 2.0, "trials_q1": 1.5,
-                                             "trials_q3": 3.0}},
-        "raibert": {"success_rate": 0.6},
-        "capture_point": {"success_rate": 0.5},
-    }  # fmt: skip
+    _held_out_beside_baselines(
+        variant, [0.9, 1.0, 0.0], best_constant=(0.23, 0.2), walking_every_episode=0,
+        n_constants=9, raibert=0.6, capture_point=0.5,
+    )  # fmt: skip
     summary = {"protocol": "strict-validation-slopes", "seeds": [0, 1, 2], "variants": [variant]}
     write_json(runs / "strict-validation-slopes" / "summary.json", summary)
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
