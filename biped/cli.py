@@ -565,6 +565,7 @@ def _learn_overrides(args: argparse.Namespace) -> dict:
         "init_agent": args.init_agent,
         "learn_planes": args.learn_planes,
         "lateral_pushes_max_ns": args.lateral_pushes,
+        **_action_base_overrides(args),
         "seed": args.seed,
     }
 
@@ -703,6 +704,44 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+ACTION_BASE_HELP = (
+    "what an end-position action is: the end position itself (none, default) or a correction "
+    "added to Raibert's end position for the touchdown state (raibert: the raibert preset's "
+    "rule v T_st / 2 + k (v - v_d), k 0.3 s, T_st 0.2 s, without its summed error), the sum "
+    "clipped to --end-range's low..high (config key action_base)"
+)
+
+
+def _add_action_base_options(parser: argparse.ArgumentParser) -> None:
+    """``--action-base`` and ``--correction-range`` (``biped learn``, ``biped evaluate``)."""
+    parser.add_argument(
+        "--action-base", default=None, choices=("none", "raibert"), help=ACTION_BASE_HELP
+    )
+    parser.add_argument(
+        "--correction-range", default=None, metavar="LOW:HIGH:STEP",
+        help="with --action-base raibert: the corrections, LOW..HIGH every STEP m (default "
+        "-0.08:0.08:0.02; config key correction_range_m)",
+    )  # fmt: skip
+
+
+def parse_grid_range(text: str | None, option: str) -> tuple[float, float, float] | None:
+    """The (low, high, step) of ``option``'s ``LOW:HIGH:STEP``; None if not given."""
+    if text is None:
+        return None
+    try:
+        low, high, step = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ValueError(f"{option} must be LOW:HIGH:STEP in m, got {text!r}") from None
+    return (low, high, step)
+
+
+def _action_base_overrides(args: argparse.Namespace) -> dict:
+    return {
+        "action_base": args.action_base,
+        "correction_range_m": parse_grid_range(args.correction_range, "--correction-range"),
+    }
+
+
 def _evaluate_overrides(args: argparse.Namespace) -> dict:
     """The config keys the options of ``biped evaluate`` change (None: keep the config's)."""
     return {
@@ -716,6 +755,7 @@ def _evaluate_overrides(args: argparse.Namespace) -> dict:
         "speed_command_mps": parse_speed_range(args.speed_command, "--speed-command"),
         "engine": args.engine,
         "controller_terrain_knowledge": args.controller_terrain_knowledge,
+        **_action_base_overrides(args),
     }
 
 
@@ -899,6 +939,7 @@ def build_parser() -> argparse.ArgumentParser:
         "M2 rule), the frontal one (the sagittal by Raibert's rule), both as two agents "
         "(default), or both by one joint agent",
     )  # fmt: skip
+    _add_action_base_options(learn)
     learn.add_argument(
         "--lateral-pushes", type=float, default=None, metavar="MAX_NS",
         help="3D robots: push the trunk sideways during every trial, impulses uniform in "
@@ -1029,6 +1070,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument(
         "--no-ankle-control", action="store_true", help="switch the stance-ankle speed control off"
     )
+    _add_action_base_options(evaluate)
     evaluate.add_argument(
         "--random-start", action="store_true",
         help="start each episode in one of six postures at a random speed",

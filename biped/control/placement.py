@@ -241,6 +241,12 @@ class RaibertPlacement(_FeedbackPlacement):
         x = self._raibert_m(state) + self.integral.gain * self.integral.total
         return SwingParameters(_clip(x, self.min_end_m, self.max_end_m), self.swing_time_s)
 
+    def rule_m(self, state: TouchdownState) -> float:
+        """Raibert's end position for ``state`` alone (m): ``v T_st / 2 + k (v - v_d)``, without
+        the summed step error and unclipped (what a residual action set corrects,
+        :class:`~biped.tasks.actions.ActionSet`)."""
+        return self._raibert_m(state)
+
     def _raibert_m(self, state: TouchdownState) -> float:
         t_st = self.stance_time_s if self.stance_time_s > 0.0 else state.last_stance_time_s
         v = state.hip_speed_mps

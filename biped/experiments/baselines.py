@@ -34,6 +34,7 @@ import numpy as np
 from biped.control.placement import FixedPlacement, FootPlacementPolicy
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json, write_json
+from biped.tasks.actions import ConstantAction
 from biped.tasks.evaluate import evaluate
 from biped.tasks.frontal import OutwardLateral
 from biped.tasks.planes import PlanePlacement
@@ -108,6 +109,8 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
 def _constants(task: WalkingTask) -> list[tuple[FootPlacementPolicy, dict]]:
     """Constant dropping's constants, by action index: each a policy and what it holds."""
     actions = task.actions
+    if actions.residual:  # a constant correction of the base (planar only)
+        return [(ConstantAction(actions, a), {}) for a in range(actions.n_actions)]
     sagittal = [actions.swing(a) for a in range(actions.n_actions)]
     if not task.spatial:
         return [(FixedPlacement(s.end_ahead_of_hip_m, s.swing_time_s), {}) for s in sagittal]
@@ -317,12 +320,17 @@ def baseline_summary(config: TWRLConfig, named: dict, drops: Sequence[dict]) -> 
     for name, result in named.items():
         if not name.startswith("action:"):
             continue
-        swing = actions.swing(int(name.partition(":")[2]))
+        a = int(name.partition(":")[2])
+        held = (
+            {"correction_m": actions.value_m(a), "base": actions.base}
+            if actions.residual
+            else {"end_ahead_of_hip_m": actions.swing(a).end_ahead_of_hip_m}
+        )
         constants.append(
             {
-                "action": int(name.partition(":")[2]),
-                "end_ahead_of_hip_m": swing.end_ahead_of_hip_m,
-                "swing_time_s": swing.swing_time_s,
+                "action": a,
+                **held,
+                "swing_time_s": actions.swing_times_s[a % len(actions.swing_times_s)],
                 **{k: result[k] for k in ("success_rate", "mean_walk_s", "mean_speed_mps")},
             }
         )

@@ -130,12 +130,15 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
     for name, learner in zip(agent_names(config), saved.progress.learners, strict=True):
         if name == "sagittal":
             actions = action_set(config)
-            ends = [actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)]
+            # A residual set's map is of its corrections, and so is the visited states' fit.
+            ends = [actions.value_m(a) for a in range(actions.n_actions)]
             lower, upper = state_box(config)
             states = saved.progress.visited_states()
-            fit = placement_slope(learner.values, actions, states)
-            greedy = greedy_end_positions(learner.values, actions, states)
+            part = actions.residual
+            fit = placement_slope(learner.values, actions, states, correction_only=part)
+            greedy = greedy_end_positions(learner.values, actions, states, correction_only=part)
             visited = (states[:, HIP_SPEED_INDEX], greedy, fit.slope_s, fit.intercept_m)
+            label = {"action_label": "correction of Raibert's end position (m)"} if part else {}
             written.append(
                 plot_value_map(
                     learner.values,
@@ -146,6 +149,7 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
                     out / "value_map.png",
                     title=title,
                     visited=visited,
+                    **label,
                 )
             )
         elif name == "frontal":

@@ -242,6 +242,19 @@ SLOPES_KNOWING_FINE_ACTIONS = {
     "terrain_knowledge": "local-slope",
 }
 
+#: ``residual-slopes``' task: that of the slope studies with the actions corrections of
+#: Raibert's end position (``action_base`` "raibert", the ``raibert`` preset with its summed
+#: speed error; -0.08..0.08 m every 0.02 m), the end position clipped to the preset's own reach
+#: -0.05..0.25 m, so that the zero correction is the Raibert baseline itself. The reach
+#: matters: on 10 courses of evaluation seed 0 the zero correction walked 9 with 0.25 m, 0 with
+#: 0.29 m (at 1 m/s Raibert's rule asks for 0.3 m, which there brakes the robot backwards).
+RESIDUAL_SLOPES = {
+    **SLOPES_KNOWING_FINE_ACTIONS,
+    "end_range_m": (-0.05, 0.25, 0.04),
+    "action_base": "raibert",
+    "correction_range_m": (-0.08, 0.08, 0.02),
+}
+
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
@@ -266,6 +279,7 @@ STUDIES = {
     "speed-tiles-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "speed-reward-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "strict-validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
+    "residual-slopes": RESIDUAL_SLOPES,
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -342,6 +356,12 @@ STUDY_CHANGES = {
     "strict-validation-slopes": (
         (
             "speed reward, 10 validation courses, 9 needed",
+            {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9},
+        ),
+    ),
+    "residual-slopes": (
+        (
+            "Raibert + correction, speed reward, 10 validation courses, 9 needed",
             {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9},
         ),
     ),
@@ -529,6 +549,11 @@ def variant_summary(
         "walk_s_per_trial": [s["walk_s_per_trial"] for s in summaries],
         "wall_s": [s["wall_s"] for s in summaries],
         "greedy_slope_s": [s.get("greedy_slope_s") for s in summaries],
+        **(
+            {"greedy_correction_slope_s": [s.get("greedy_correction_slope_s") for s in summaries]}
+            if config.action_base != "none"
+            else {}
+        ),
         "q_max_visited": [s.get("q_max_visited") for s in summaries],
     }
     if evaluation is not None:

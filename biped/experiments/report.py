@@ -83,6 +83,13 @@ TITLES = {
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m, CMAC tiles 0.6 m/s wide along the hip speed, the "
     "speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3",
+    "residual-slopes": "Learning a correction of Raibert's rule: strict-validation-slopes with "
+    "each action a correction of -0.08..0.08 m every 0.02 m added to the `raibert` preset's end "
+    "position at the touchdown (its summed speed error included; `action_base = \"raibert\"`), "
+    "clipped to the preset's reach -0.05..0.25 m; random slopes up to 0.1 rad, no ankle "
+    "control, the slope under the landed foot known, CMAC tiles 0.6 m/s wide along the hip "
+    "speed, the speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when "
+    "the frozen policy walks 9 of 10 validation courses",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -195,6 +202,8 @@ def _rate(x: float | None) -> str:
 
 
 def _swing_label(constant: dict, learn: str) -> str:
+    if "correction_m" in constant:  # a residual set's constant: a correction of its base
+        return f"{constant['base'].capitalize()} {constant['correction_m']:+g} m"
     end = f"{constant['end_ahead_of_hip_m']:g} m"
     time = f"{constant['swing_time_s']:g} s"
     return {"end-position": end, "swing-time": time}.get(learn, f"{end}, {time}")
@@ -245,7 +254,7 @@ def _evaluation_table(summary: dict) -> list[str]:
 #: held-out bar.
 SLOPE_STUDIES = (
     "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
-    "speed-reward-slopes", "strict-validation-slopes",
+    "speed-reward-slopes", "strict-validation-slopes", "residual-slopes",
 )
 
 
@@ -287,13 +296,34 @@ def _slope_verdicts(runs: Path) -> list[str]:
             rising = sum(1 for x in slopes if x is not None and x > FLAT_SLOPE_S)
             learned = sum(1 for t in v["trials_to_success"] if t is not None)
             met = rising == len(slopes) == learned and len(slopes) >= MIN_SEEDS
+            residual = _correction_slopes(summary["seeds"], v)
             lines.append(
                 "| the learned greedy end position rises with the hip speed over the visited "
                 f"states (a fitted slope > 0 on every seed; {MIN_SEEDS} seeds, each learned): "
-                f"*{protocol}, {v['label']}* | {rising} of {len(slopes)} > 0, {learned} of "
-                f"{len(slopes)} learned (s, per seed {per_seed}) | {'yes' if met else 'no'} |"
+                f"*{protocol}, {v['label']}*{residual[0]} | {rising} of {len(slopes)} > 0, "
+                f"{learned} of {len(slopes)} learned (s, per seed {per_seed}){residual[1]} "
+                f"| {'yes' if met else 'no'} |"
             )
     return lines
+
+
+def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
+    """A residual variant's (``greedy_correction_slope_s``) words for its slope row: what the
+    row's slope is, and the correction's own slopes; ("", "") for any other."""
+    parts = variant.get("greedy_correction_slope_s")
+    if not parts:
+        return "", ""
+    per_seed = ", ".join(
+        f"{seed}: " + ("-" if x is None else f"{x:+.3f}")
+        for seed, x in zip(seeds, parts, strict=True)
+    )
+    rising = sum(1 for x in parts if x is not None and x > FLAT_SLOPE_S)
+    return (
+        " (the row's slope is the total end position's, Raibert's rule plus the correction: "
+        "the rule alone supplies T_st / 2 + k = 0.4 s where the reach does not clip it; the "
+        "summed speed error, a history, is left out of the fit)",
+        f"; the correction alone: {rising} of {len(parts)} > 0 ({per_seed})",
+    )
 
 
 def _nine_of_ten(s: dict) -> str:
@@ -369,6 +399,14 @@ def _verdicts(runs: Path) -> list[str]:
             "validation courses)",
             _nine_of_ten,
         ),
+        (
+            ("residual-slopes",
+             "Raibert + correction, speed reward, 10 validation courses, 9 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*residual-slopes*, a learned correction of Raibert's end position, the speed "
+            "reward, learning ended by 9 of 10 validation courses)",
+            _nine_of_ten,
+        ),  # fmt: skip
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
     for key, text, test in bars:
@@ -659,6 +697,12 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
                 f"| {protocol} | {v['label']} | {_slope_text(v['greedy_slope_s'])} "
                 f"| {_number(max(q_max, default=None), 3)} |"
             )
+            if v.get("greedy_correction_slope_s"):
+                rows.append(
+                    f"| {protocol} | {v['label']}: the correction alone (the row above: "
+                    f"Raibert's rule plus it) | {_slope_text(v['greedy_correction_slope_s'])} "
+                    "| |"
+                )
     if not rows:
         return []
     return [

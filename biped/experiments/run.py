@@ -32,7 +32,7 @@ from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
 from biped.experiments.init_agent import start_progress
 from biped.experiments.run_dir import check_physics, claim_run_dir
-from biped.experiments.state_use import placement_slope
+from biped.experiments.state_use import desired_speeds, placement_slope
 from biped.tasks.twrl import (
     Progress,
     TrialRecord,
@@ -61,12 +61,20 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
     if agent_names(config)[0] != "sagittal":
         # A 3D robot's frontal or joint agent: no end position against the hip speed to fit.
         return {"touchdowns": len(visited), "q_max_visited": q_max, "greedy_slope_s": None}
-    fit = placement_slope(learner.values, action_set(config), visited)
-    return {
+    actions = action_set(config)
+    desired = desired_speeds(config, visited)
+    fit = placement_slope(learner.values, actions, visited, desired)
+    out = {
         "touchdowns": len(visited),
         "q_max_visited": q_max,
         "greedy_slope_s": None if math.isnan(fit.slope_s) else fit.slope_s,
     }
+    if actions.residual:
+        # The slope of the correction alone: the end position's slope above includes the
+        # base's (Raibert's T_st / 2 + k = 0.4 s, less where the reach clips it).
+        part = placement_slope(learner.values, actions, visited, correction_only=True)
+        out["greedy_correction_slope_s"] = None if math.isnan(part.slope_s) else part.slope_s
+    return out
 
 
 def summarise(progress: Progress, config: TWRLConfig, seed: int, wall_s: float) -> dict:

@@ -63,7 +63,7 @@ def _constants(config: TWRLConfig, command_mps: float, episodes: int, seed: int)
     rows = []
     for i in range(actions.n_actions):
         walk = _walk(config, f"action:{i}", command_mps, episodes, seed)
-        rows.append({"end_m": actions.swing(i).end_ahead_of_hip_m, **walk})
+        rows.append({"end_m": actions.value_m(i), **walk})
     return rows
 
 

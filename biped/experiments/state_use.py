@@ -56,7 +56,11 @@ class PlacementSlope:
 
 
 def greedy_end_positions(
-    values: Callable[[np.ndarray], np.ndarray], actions: ActionSet, states: ArrayLike
+    values: Callable[[np.ndarray], np.ndarray],
+    actions: ActionSet,
+    states: ArrayLike,
+    desired_speed_mps: float | ArrayLike | None = None,
+    correction_only: bool = False,
 ) -> np.ndarray:
     """The greedy end position (m) at each state, ties averaged (see the module).
 
@@ -68,26 +72,53 @@ def greedy_end_positions(
         What each action index means.
     states
         Shape (n, dim).
+    desired_speed_mps
+        With a residual action set (a base, :attr:`ActionSet.residual`): the desired speed
+        of the base's rule, one for all states or one per state (m/s).
+    correction_only
+        With a residual action set: the greedy correction alone, not the end position (the
+        base's plus the correction, clipped to the reach).
     """
-    ends = np.array([actions.swing(a).end_ahead_of_hip_m for a in range(actions.n_actions)])
+    states = np.asarray(states, dtype=np.float64)
+    n = actions.n_actions
+    ends = np.array([actions.value_m(a) for a in range(n)])
+    total = actions.residual and not correction_only
+    if total:
+        if desired_speed_mps is None:
+            raise ValueError(
+                "greedy_end_positions: a residual action set's end position needs "
+                "desired_speed_mps"
+            )
+        desired = np.broadcast_to(np.asarray(desired_speed_mps, dtype=np.float64), len(states))
     out = np.empty(len(states))
-    for i, state in enumerate(np.asarray(states, dtype=np.float64)):
+    for i, state in enumerate(states):
         q = np.asarray(values(state))
-        out[i] = ends[q >= q.max() - TIE_TOLERANCE].mean()
+        tied = q >= q.max() - TIE_TOLERANCE
+        if total:
+            v, vd = float(state[HIP_SPEED_INDEX]), float(desired[i])
+            out[i] = np.mean([actions.end_m(a, v, vd) for a in range(n) if tied[a]])
+        else:
+            out[i] = ends[tied].mean()
     return out
 
 
 def placement_slope(
-    values: Callable[[np.ndarray], np.ndarray], actions: ActionSet, states: ArrayLike
+    values: Callable[[np.ndarray], np.ndarray],
+    actions: ActionSet,
+    states: ArrayLike,
+    desired_speed_mps: float | ArrayLike | None = None,
+    correction_only: bool = False,
 ) -> PlacementSlope:
-    """Fit the greedy end position against the hip speed over ``states`` (shape (n, dim))."""
+    """Fit the greedy end position against the hip speed over ``states`` (shape (n, dim));
+    ``desired_speed_mps`` and ``correction_only`` as in :func:`greedy_end_positions` (a
+    residual action set's: its end position, the base's term included, or the correction)."""
     states = np.asarray(states, dtype=np.float64)
     if states.ndim != 2:
         raise ValueError(f"states must have shape (n, dim), got {states.shape}")
     if states.shape[0] == 0:
         return PlacementSlope(np.nan, np.nan, 0, (np.nan, np.nan))
     speed = states[:, HIP_SPEED_INDEX]
-    end = greedy_end_positions(values, actions, states)
+    end = greedy_end_positions(values, actions, states, desired_speed_mps, correction_only)
     span = (float(speed.min()), float(speed.max()))
     if span[1] - span[0] <= 0.0:
         return PlacementSlope(np.nan, float(end.mean()), len(end), span)
@@ -109,8 +140,11 @@ def greedy_by_speed_and_slope(
     states: ArrayLike,
     speed_edges_mps: Sequence[float],
     slope_bands_rad: Sequence[tuple[float, float]] = SLOPE_BANDS_RAD,
+    desired_speed_mps: float | ArrayLike | None = None,
+    correction_only: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The mean greedy end position (m) over ``states`` in each (slope band, speed band).
+    """The mean greedy end position (m) over ``states`` in each (slope band, speed band)
+    (``desired_speed_mps``, ``correction_only``: :func:`greedy_end_positions`'s).
 
     The ground slope is the states' last component (an agent of the terrain knowledge
     ``"local-slope"``); a band ``[low, high)`` of each; speed band ``j`` is
@@ -128,7 +162,7 @@ def greedy_by_speed_and_slope(
     edges = np.asarray(speed_edges_mps, dtype=np.float64)
     if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0.0):
         raise ValueError(f"speed_edges_mps must be at least 2 increasing numbers, got {edges}")
-    ends = greedy_end_positions(values, actions, states)
+    ends = greedy_end_positions(values, actions, states, desired_speed_mps, correction_only)
     speed, slope = states[:, HIP_SPEED_INDEX], states[:, -1]
     means = np.full((len(slope_bands_rad), edges.size - 1), np.nan)
     counts = np.zeros(means.shape, dtype=np.int64)
@@ -156,15 +190,32 @@ def run_greedy_map(
     config = TWRLConfig.from_dict(read_json(Path(run_dir) / "config.json")["config"])
     progress = load_checkpoint(Path(run_dir) / "checkpoint.npz").progress
     states = np.asarray(progress.visited_states())
+    actions = action_set(config)
+    desired = desired_speeds(config, states)
     means, counts = greedy_by_speed_and_slope(
-        progress.learner.values, action_set(config), states, speed_edges_mps
+        progress.learner.values, actions, states, speed_edges_mps, desired_speed_mps=desired
     )
-    return {
+    out = {
         "speed_edges_mps": list(speed_edges_mps),
         "slope_bands_rad": [list(b) for b in SLOPE_BANDS_RAD],
         "greedy_end_m": means.tolist(),
         "touchdowns": counts.tolist(),
     }
+    if actions.residual:
+        corrections, _ = greedy_by_speed_and_slope(
+            progress.learner.values, actions, states, speed_edges_mps, correction_only=True
+        )
+        out["greedy_correction_m"] = corrections.tolist()
+    return out
+
+
+def desired_speeds(config, states: ArrayLike) -> np.ndarray | float:
+    """The desired speed at each of ``states`` of a run of ``config`` (m/s): the commanded
+    speed, the state's fourth component, with speed commands; else the config's one."""
+    states = np.asarray(states, dtype=np.float64)
+    if config.speed_command_mps and states.ndim == 2 and states.shape[0]:
+        return states[:, 3]
+    return float(config.desired_speed_mps)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -4,6 +4,18 @@ An action index picks one :class:`~biped.control.placement.SwingParameters`. Wha
 one of :data:`LEARN_MODES`: ``"end-position"`` (the swing time fixed), ``"swing-time"`` (the end
 position fixed) or ``"both"`` (the product set, end position major: index
 ``i_end * n_times + i_time``).
+
+An action set's *base* (:data:`ACTION_BASES`) says what an end-position action means:
+``"none"`` (the default, every run before it existed), the end position itself; ``"raibert"``,
+a correction added to the end position of the ``raibert`` preset of ``biped walk`` at the
+touchdown: Raibert's rule ``v T_st / 2 + k (v - v_d)`` (k = 0.3 s, T_st = 0.2 s,
+:meth:`~biped.control.placement.RaibertPlacement.rule_m`) plus the preset's summed step speed
+error ``k_i sum(v_step - v_d)`` (k_i = 0.05 m per m/s), the sum clipped to the reach. Without the
+summed error the rule alone does not walk these robots: on random slopes up to 0.1 rad without
+the ankle control it walked 0 of 10 courses of evaluation seed 0 (2.4 s on average), the preset
+9 of 10. The summed error is a history, not a function of the touchdown state: each walk's
+policy holds its own (:meth:`ActionSet.new_base`, reset at every walk's first decision), and
+:meth:`ActionSet.swing` needs the state and that base.
 """
 
 from __future__ import annotations
@@ -11,9 +23,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from biped.control.placement import SwingParameters
+from biped.control.placement import RaibertPlacement, SwingParameters, TouchdownState
+from biped.control.presets import PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
 
 LEARN_MODES = ("end-position", "swing-time", "both")
+#: What an end-position action is added to: nothing (the end position itself) or Raibert's end
+#: position for the touchdown state (the action a correction).
+ACTION_BASES = ("none", "raibert")
 
 #: The most values one action grid may have: the seed's grids have 6 and 11, and a learner
 #: visits each action at least once, so a thousand is already far beyond any useful run.
@@ -50,13 +66,21 @@ class ActionSet:
     Attributes
     ----------
     end_positions_m : tuple of float
-        Swing ankle end positions ahead of the hip (m).
+        Swing ankle end positions ahead of the hip (m); with the base ``"raibert"``, the
+        corrections added to Raibert's end position (m).
     swing_times_s : tuple of float
         Swing times (s).
+    base : str
+        One of :data:`ACTION_BASES` (see the module).
+    reach_m : tuple of float
+        With the base ``"raibert"``: the (low, high) the end position (Raibert's plus the
+        correction) is clipped to (m); unused without a base.
     """
 
     end_positions_m: tuple[float, ...]
     swing_times_s: tuple[float, ...]
+    base: str = "none"
+    reach_m: tuple[float, float] = (-math.inf, math.inf)
 
     def __post_init__(self) -> None:
         if not self.end_positions_m or not self.swing_times_s:
@@ -64,16 +88,125 @@ class ActionSet:
         for t in self.swing_times_s:
             if not t > 0.0:
                 raise ValueError(f"ActionSet.swing_times_s must be positive, got {t!r}")
+        if self.base not in ACTION_BASES:
+            raise ValueError(
+                f"ActionSet.base must be one of {', '.join(ACTION_BASES)}, got {self.base!r}"
+            )
+        low, high = self.reach_m
+        if self.base != "none" and not (math.isfinite(low) and math.isfinite(high) and low < high):
+            raise ValueError(f"ActionSet.reach_m must be finite (low, high), low < high, got "
+                             f"{self.reach_m!r}")  # fmt: skip
+        # Raibert's rule of the ``raibert`` preset (the gains' defaults), for the stateless
+        # questions (base_end_m); the walks' own bases are new_base()'s.
+        object.__setattr__(self, "_rule", RaibertPlacement())
+
+    def new_base(self) -> RaibertPlacement | None:
+        """A walk's own base placement (it sums the step speed errors; ``reset()`` forgets
+        them): the ``raibert`` preset, clipped to this set's reach; None without a base."""
+        if not self.residual:
+            return None
+        low, high = self.reach_m
+        return RaibertPlacement(
+            swing_time_s=self.swing_times_s[0],
+            integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
+            min_end_m=low,
+            max_end_m=high,
+        )
+
+    @property
+    def residual(self) -> bool:
+        """Whether an action is a correction added to a base placement."""
+        return self.base != "none"
+
+    def value_m(self, action: int) -> float:
+        """The number action ``action`` holds: its end position, or its correction (m)."""
+        return self.end_positions_m[int(action) // len(self.swing_times_s)]
+
+    def base_end_m(self, hip_speed_mps: float, desired_speed_mps: float) -> float:
+        """The base's end position (m) at a touchdown with these speeds, unclipped and
+        without the summed speed error (a history, not a function of the state): Raibert's rule
+        with the base ``"raibert"``, 0 without a base."""
+        if not self.residual:
+            return 0.0
+        state = TouchdownState(0.0, float(hip_speed_mps), 0.0, 0.0, 0.0, 0.0,
+                               float(desired_speed_mps))  # fmt: skip
+        return self._rule.rule_m(state)
+
+    def end_m(self, action: int, hip_speed_mps: float, desired_speed_mps: float) -> float:
+        """The end position (m) action ``action`` places the foot at, with these speeds at the
+        touchdown (its own without a base; with one, :meth:`base_end_m` plus the correction,
+        clipped: the summed speed error left out)."""
+        value = self.value_m(action)
+        if not self.residual:
+            return value
+        return self._clip(self.base_end_m(hip_speed_mps, desired_speed_mps) + value)
 
     @property
     def n_actions(self) -> int:
         """The number of actions."""
         return len(self.end_positions_m) * len(self.swing_times_s)
 
-    def swing(self, action: int) -> SwingParameters:
-        """The swing of action ``action``."""
+    def swing(
+        self,
+        action: int,
+        state: TouchdownState | None = None,
+        base: RaibertPlacement | None = None,
+    ) -> SwingParameters:
+        """The swing of action ``action`` at the touchdown ``state``, with the walk's ``base``
+        (:meth:`new_base`); only a residual set reads them, and needs them. Called once per
+        touchdown: the base adds the step's speed error to its sum.
+
+        Raises
+        ------
+        ValueError
+            With a base and no ``state`` or ``base``.
+        """
         i_end, i_time = divmod(int(action), len(self.swing_times_s))
-        return SwingParameters(self.end_positions_m[i_end], self.swing_times_s[i_time])
+        if not self.residual:
+            return SwingParameters(self.end_positions_m[i_end], self.swing_times_s[i_time])
+        if state is None or base is None:
+            raise ValueError(
+                f"ActionSet.swing: with the action base {self.base!r} an action's end position "
+                "depends on the touchdown state and the walk's summed speed error; pass the "
+                "state and the walk's base (ActionSet.new_base())"
+            )
+        x = base.rule_m(state) + base.integral.update(state) + self.end_positions_m[i_end]
+        return SwingParameters(self._clip(x), self.swing_times_s[i_time])
+
+    def _clip(self, x_m: float) -> float:
+        low, high = self.reach_m
+        return low if x_m < low else high if x_m > high else x_m
+
+
+class ConstantAction:
+    """A placement policy that takes action ``action`` of ``actions`` at every touchdown: a
+    constant end position, or with a base (a residual set) a constant correction of it.
+
+    Parameters
+    ----------
+    actions : ActionSet
+        The action set.
+    action : int
+        The index held.
+    """
+
+    def __init__(self, actions: ActionSet, action: int) -> None:
+        if isinstance(action, bool) or not 0 <= int(action) < actions.n_actions:
+            raise ValueError(
+                f"ConstantAction.action must be in 0..{actions.n_actions - 1}, got {action!r}"
+            )
+        self.actions = actions
+        self.action = int(action)
+        self.base = actions.new_base()
+
+    def reset(self) -> None:
+        """A new walk: the base forgets its summed speed error."""
+        if self.base is not None:
+            self.base.reset()
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """The action's swing at this touchdown."""
+        return self.actions.swing(self.action, state, self.base)
 
 
 def make_action_set(
@@ -82,6 +215,8 @@ def make_action_set(
     swing_time_range_s: tuple[float, float, float],
     fixed_end_m: float,
     fixed_swing_time_s: float,
+    base: str = "none",
+    correction_range_m: tuple[float, float, float] | None = None,
 ) -> ActionSet:
     """The action set of learn mode ``mode``.
 
@@ -93,9 +228,27 @@ def make_action_set(
         (low, high, step) of the learned end positions (m) and swing times (s).
     fixed_end_m, fixed_swing_time_s : float
         The value held when that parameter is not learned.
+    base : str
+        One of :data:`ACTION_BASES`. With ``"raibert"`` (learn mode ``"end-position"`` only)
+        the actions are the corrections of ``correction_range_m`` (low, high, step; m), and
+        ``end_range_m``'s low and high are the reach the end position is clipped to.
     """
     if mode not in LEARN_MODES:
         raise ValueError(f"learn must be one of {', '.join(LEARN_MODES)}; got {mode!r}")
+    if base not in ACTION_BASES:
+        raise ValueError(f"action_base must be one of {', '.join(ACTION_BASES)}; got {base!r}")
+    if base != "none":
+        if mode != "end-position":
+            raise ValueError(
+                f"action_base {base!r} corrects the end position: learn must be 'end-position', "
+                f"got {mode!r}"
+            )
+        if correction_range_m is None:
+            raise ValueError(f"action_base {base!r} needs correction_range_m")
+        corrections = grid("correction_range_m", *correction_range_m)
+        return ActionSet(
+            corrections, (fixed_swing_time_s,), base, (end_range_m[0], end_range_m[1])
+        )
     ends = grid("end_range_m", *end_range_m) if mode != "swing-time" else (fixed_end_m,)
     times = (
         grid("swing_time_range_s", *swing_time_range_s)

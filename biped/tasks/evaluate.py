@@ -33,6 +33,7 @@ import numpy as np
 from biped.control.placement import FixedPlacement, FootPlacementPolicy
 from biped.control.presets import placement_policy, placement_policy_3d
 from biped.learning import QLearner
+from biped.tasks.actions import ConstantAction
 from biped.tasks.batch_walk import EpisodeJob, batch_physics_available, run_batched
 from biped.tasks.frontal import OutwardLateral
 from biped.tasks.frozen import FrozenPolicy
@@ -126,6 +127,8 @@ def baseline_policy(name: str, config: TWRLConfig) -> FootPlacementPolicy:
             raise ValueError(
                 f"policy action:I needs I in 0..{actions.n_actions - 1}, got {value!r}"
             )
+        if actions.residual:
+            return ConstantAction(actions, int(value))
         swing = actions.swing(int(value))
         return FixedPlacement(swing.end_ahead_of_hip_m, swing.swing_time_s)
     raise ValueError(f"policy must be one of {', '.join(BASELINES)}; got {name!r}")

@@ -86,6 +86,9 @@ class FrozenPolicy:
         self.actions = actions
         self.observe = observe
         self.swing_of = swing_of
+        # A residual action set's base, this policy's own (its summed speed error).
+        new_base = getattr(actions, "new_base", None)
+        self._base = new_base() if new_base is not None else None
         self.decisions = 0
         self._start: np.ndarray | None = None
         self.ground_slope = bool(ground_slope)
@@ -111,6 +114,12 @@ class FrozenPolicy:
         """:meth:`start_trial` with the learner's state vector ``s`` itself."""
         self._start = np.asarray(s, dtype=np.float64)
 
+    def reset(self) -> None:
+        """A new walk: a residual action set's base forgets its summed speed error (nothing
+        else of a frozen policy changes)."""
+        if self._base is not None:
+            self._base.reset()
+
     def choose(self, state: TouchdownState) -> SwingParameters:
         """The greedy swing at this touchdown."""
         if self._start is not None:
@@ -123,4 +132,4 @@ class FrozenPolicy:
         action = frozen_action(self.learner.values(s))
         if self.swing_of is not None:
             return self.swing_of(action, state)
-        return self.actions.swing(action)
+        return self.actions.swing(action, state, self._base)

@@ -90,6 +90,9 @@ class LearnedPlacement:
         self.visited = visited
         self.observe = observe
         self.swing_of = swing_of
+        # A residual action set's base, this policy's own (its summed speed error).
+        new_base = getattr(actions, "new_base", None)
+        self._base = new_base() if new_base is not None else None
         self._previous: tuple[np.ndarray, int] | None = None
         self._start: np.ndarray | None = None
         self._landed = False
@@ -105,8 +108,11 @@ class LearnedPlacement:
         self.learner.end_episode()
 
     def reset(self) -> None:
-        """A new walk: no step is waiting for its update."""
+        """A new walk: no step is waiting for its update (and a residual action set's base
+        forgets its summed speed error)."""
         self._previous = None
+        if self._base is not None:
+            self._base.reset()
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         """Learn from the step that ended here, then pick the next swing."""
@@ -131,7 +137,7 @@ class LearnedPlacement:
         self.decisions += 1
         if self.swing_of is not None:
             return self.swing_of(action, state)
-        return self.actions.swing(action)
+        return self.actions.swing(action, state, self._base)
 
     def step_reward(self, state: TouchdownState) -> tuple[float, dict[str, float]]:
         """The reward of the step that ended at the touchdown ``state``, and its terms."""

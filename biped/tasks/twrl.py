@@ -206,6 +206,8 @@ def action_set(config: TWRLConfig) -> ActionSet:
         config.swing_time_range_s,
         config.fixed_end_m,
         config.fixed_swing_time_s,
+        config.action_base,
+        config.correction_range_m,
     )
 
 

@@ -18,7 +18,7 @@ from biped.learning import APPROXIMATORS
 from biped.learning.approximator import check_weight_count
 from biped.robots.registry import SPECS
 from biped.robots.specs import M2Spec
-from biped.tasks.actions import LEARN_MODES, grid, make_action_set
+from biped.tasks.actions import ACTION_BASES, LEARN_MODES, grid, make_action_set
 from biped.tasks.conditions import MAX_PUSH_NS
 from biped.tasks.failure import SPEED_WINDOW_MPS
 from biped.tasks.observation import REWARDS, TERRAIN_KNOWLEDGE
@@ -38,6 +38,7 @@ _TUPLE_LENGTHS = {
     "push_interval_s": 2,
     "speed_command_interval_s": 2,
     "end_range_m": 3,
+    "correction_range_m": 3,
     "swing_time_range_s": 3,
     "state_lower": 3,
     "state_upper": 3,
@@ -116,7 +117,17 @@ class TWRLConfig:
     random_speed_range_mps : tuple of float
         (low, high) of the random start's uniform speed (m/s).
     end_range_m : tuple of float
-        (low, high, step) of the learned swing end positions ahead of the hip (m).
+        (low, high, step) of the learned swing end positions ahead of the hip (m); with
+        ``action_base`` "raibert" only its low and high are read: the reach the end position
+        is clipped to.
+    action_base : str
+        What an end-position action is (:data:`~biped.tasks.actions.ACTION_BASES`): "none"
+        (the default), the end position itself; "raibert", a correction of
+        ``correction_range_m`` added to Raibert's end position for the touchdown state (the
+        ``raibert`` preset's rule, k = 0.3 s, T_st = 0.2 s, without its summed speed error),
+        clipped to ``end_range_m``'s low..high. Planar robots, learn "end-position" only.
+    correction_range_m : tuple of float
+        (low, high, step) of the corrections with ``action_base`` "raibert" (m).
     swing_time_range_s : tuple of float
         (low, high, step) of the learned swing times (s).
     fixed_end_m, fixed_swing_time_s : float
@@ -293,6 +304,8 @@ class TWRLConfig:
     start_speed_mps: float = 0.4
     random_speed_range_mps: tuple[float, float] = (0.2, 0.6)
     end_range_m: tuple[float, float, float] = (-0.05, 0.35, 0.04)
+    action_base: str = "none"
+    correction_range_m: tuple[float, float, float] = (-0.08, 0.08, 0.02)
     swing_time_range_s: tuple[float, float, float] = (0.25, 0.45, 0.04)
     fixed_end_m: float = 0.12
     fixed_swing_time_s: float = 0.35
@@ -359,8 +372,10 @@ class TWRLConfig:
     def to_dict(self) -> dict:
         """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`; without
         ``init_agent`` when it is "" (a run from zero knowledge records what it always did); without
-        ``speed_window_mps`` when it is the seed's."""
+        ``speed_window_mps`` when it is the seed's; without ``action_base`` and
+        ``correction_range_m`` when the base is "none"."""
         skip = () if is_3d(self.robot) else FIELDS_3D
+        skip += () if self.action_base != "none" else ("action_base", "correction_range_m")
         skip += () if self.init_agent else ("init_agent",)
         skip += () if self.speed_window_mps != SPEED_WINDOW_MPS else ("speed_window_mps",)
         return {
@@ -449,6 +464,14 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("engine", f"must be one of {', '.join(ENGINES)}", c.engine)
     if c.learn not in LEARN_MODES:
         _fail("learn", f"must be one of {', '.join(LEARN_MODES)}", c.learn)
+    if c.action_base not in ACTION_BASES:
+        _fail("action_base", f"must be one of {', '.join(ACTION_BASES)}", c.action_base)
+    if c.action_base != "none":
+        if c.learn != "end-position":
+            _fail("action_base", f"corrects the end position: needs learn 'end-position', not "
+                  f"{c.learn!r}", c.action_base)  # fmt: skip
+        if isinstance(c.robot, str) and is_3d(c.robot):
+            _fail("action_base", "must be 'none' for a 3D robot", c.action_base)
     if c.learn_planes not in LEARN_PLANES:
         _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
     if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
@@ -610,6 +633,10 @@ def _check_ranges(c: TWRLConfig) -> None:
             (low, high),
         )
     grid("TWRLConfig.end_range_m", *c.end_range_m)
+    grid("TWRLConfig.correction_range_m", *c.correction_range_m)
+    if c.action_base != "none" and not c.end_range_m[0] < c.end_range_m[1]:
+        _fail("end_range_m", "must have low < high (the reach of the end position, with "
+              f"action_base {c.action_base!r})", c.end_range_m)  # fmt: skip
     grid("TWRLConfig.swing_time_range_s", *c.swing_time_range_s)
     if not c.swing_time_range_s[0] > 0.0:
         _fail("swing_time_range_s", "must start above 0 s", c.swing_time_range_s)
@@ -618,8 +645,9 @@ def _check_ranges(c: TWRLConfig) -> None:
 def _check_size(c: TWRLConfig) -> None:
     """Refuse an approximator too large to allocate (memory bound), before anything runs."""
     actions = make_action_set(
-        c.learn, c.end_range_m, c.swing_time_range_s, c.fixed_end_m, c.fixed_swing_time_s
-    )
+        c.learn, c.end_range_m, c.swing_time_range_s, c.fixed_end_m, c.fixed_swing_time_s,
+        c.action_base, c.correction_range_m,
+    )  # fmt: skip
     if c.approximator == "table":
         what, n_features, remedy = "table_cells", math.prod(c.table_cells), "use fewer cells"
     elif c.approximator == "grbf":

@@ -1,0 +1,156 @@
+"""A residual action set (``action_base = "raibert"``): each action a correction added to the
+``raibert`` preset's end position at the touchdown; the zero correction is that preset itself,
+in a walk and touchdown by touchdown; learning with it is deterministic and resumes exactly."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from biped.control.placement import RaibertPlacement, TouchdownState
+from biped.control.presets import PLACEMENT_INTEGRAL_GAIN_M_PER_MPS, placement_policy
+from biped.experiments.checkpoint import load_checkpoint
+from biped.experiments.run import run_learning
+from biped.experiments.state_use import greedy_end_positions, placement_slope
+from biped.tasks.actions import ConstantAction
+from biped.tasks.evaluate import baseline_policy, evaluate
+from biped.tasks.frozen import FrozenPolicy
+from biped.tasks.twrl import WalkingTask, action_set, new_learner
+from biped.tasks.twrl_config import TWRLConfig
+
+#: Random slopes without the ankle control, the slope known, Raibert's reach, the speed reward
+#: (its Q moves at every step); 10 s walks, 3 in a row (seed 3: 3 trials, measured).
+RESIDUAL = TWRLConfig(
+    ankle_control=False,
+    terrain="random-slopes:0.1",
+    terrain_knowledge="local-slope",
+    end_range_m=(-0.05, 0.25, 0.04),
+    action_base="raibert",
+    correction_range_m=(-0.08, 0.08, 0.02),
+    reward="speed",
+    speed_error_weight_per_mps=0.1,
+    initial_value=-0.3,
+    success_walk_s=10.0,
+    success_trials=3,
+    max_trials=5,
+)
+
+
+def _states() -> list[TouchdownState]:
+    """A walk's touchdowns by hand: the first (no step yet), then steps fast and slow."""
+    speeds = (0.4, 0.9, 1.3, 0.2, 0.7, -0.05, 1.1)
+    means = (0.4, 0.8, 1.2, 0.3, 0.6, 0.1, 1.0)
+    return [
+        TouchdownState(0.3 * i, v, 0.8, 0.05, 0.0 if i == 0 else 0.3, 0.3, 0.5,
+                       step_mean_speed_mps=m)
+        for i, (v, m) in enumerate(zip(speeds, means, strict=True))
+    ]  # fmt: skip
+
+
+def _by_hand(states: list[TouchdownState], correction_m: float) -> list[float]:
+    """Raibert's preset by its formula, x = v T/2 + k (v - v_d) + k_i sum(v_step - v_d) + c,
+    clipped to -0.05..0.25 m (T = 0.2 s, k = 0.3 s, k_i = 0.05 m per m/s, the sum kept within
+    +-5 m/s and not counting the first touchdown)."""
+    total, out = 0.0, []
+    for i, s in enumerate(states):
+        if i > 0:
+            total = min(max(total + s.step_mean_speed_mps - s.desired_speed_mps, -5.0), 5.0)
+        v, vd = s.hip_speed_mps, s.desired_speed_mps
+        x = v * 0.2 / 2.0 + 0.3 * (v - vd) + 0.05 * total + correction_m
+        out.append(min(max(x, -0.05), 0.25))
+    return out
+
+
+def test_the_zero_correction_is_raiberts_preset_touchdown_by_touchdown():
+    actions = action_set(RESIDUAL)
+    assert actions.value_m(4) == 0.0 and actions.n_actions == 9
+    states = _states()
+    zero, raibert = ConstantAction(actions, 4), baseline_policy("raibert", RESIDUAL)
+    plus = ConstantAction(actions, 5)
+    for policy in (zero, raibert, plus):
+        policy.reset()
+    got = [zero.choose(s).end_ahead_of_hip_m for s in states]
+    want = [raibert.choose(s).end_ahead_of_hip_m for s in states]
+    assert got == want  # bit for bit: the same rule
+    assert np.allclose(got, _by_hand(states, 0.0), rtol=0.0, atol=1e-12)
+    assert np.allclose([plus.choose(s).end_ahead_of_hip_m for s in states],
+                       _by_hand(states, 0.02), rtol=0.0, atol=1e-12)  # fmt: skip
+    # Clipped to the reach: 1.3 m/s asks for 0.37 m plus the sum, the reach is 0.25 m.
+    assert got[2] == 0.25
+    # A new walk forgets the summed error.
+    zero.reset()
+    assert zero.choose(states[0]).end_ahead_of_hip_m == got[0]
+
+
+def _walk(episode) -> tuple:
+    return episode.walk_s, episode.failure, episode.steps, episode.distance_m
+
+
+def test_the_zero_correction_walks_as_the_raibert_baseline():
+    config = RESIDUAL.replace(success_walk_s=6.0)
+    task = WalkingTask(config)
+    zero = task.run_episode(ConstantAction(task.actions, 4), np.random.default_rng(3))
+    rule = replace(placement_policy("raibert"), swing_time_s=0.35)
+    raibert = task.run_episode(rule, np.random.default_rng(3))
+    assert _walk(zero) == _walk(raibert) and raibert.steps > 5
+    # And so does a frozen agent that has learned nothing (all Q tied: the middle action).
+    frozen = FrozenPolicy(new_learner(config), task.actions, ground_slope=True)
+    assert _walk(task.run_episode(frozen, np.random.default_rng(3))) == _walk(raibert)
+    # biped evaluate's constant (action:I) of a residual set is the same correction.
+    a = evaluate(config, "action:4", episodes=2, seed=0, batch=1)
+    b = evaluate(config, "raibert", episodes=2, seed=0, batch=1)
+    assert a["walk_s_per_episode"] == b["walk_s_per_episode"]
+
+
+def test_a_residual_run_is_deterministic_and_resumes_exactly(tmp_path):
+    first = run_learning(RESIDUAL, 3)
+    again = run_learning(RESIDUAL, 3)
+    cut = run_learning(RESIDUAL, 3, tmp_path / "run", stop_after_trials=2)
+    assert cut["interrupted"] and cut["trials"] == 2
+    resumed = run_learning(RESIDUAL, 3, tmp_path / "run")
+    for key in ("trials", "walk_s_per_trial", "failures", "q_updates", "greedy_slope_s",
+                "greedy_correction_slope_s"):  # fmt: skip
+        assert again[key] == first[key]
+        assert resumed[key] == first[key]
+    saved = load_checkpoint(tmp_path / "run" / "checkpoint.npz")
+    assert saved.config == RESIDUAL
+    # The greedy end position's slope is the correction's plus Raibert's rule's, where the
+    # reach does not clip (T/2 + k = 0.4 s): checked on the visited states below the clip.
+    learner, actions = saved.progress.learner, action_set(RESIDUAL)
+    states = saved.progress.visited_states()
+    low = states[states[:, 0] * 0.4 - 0.15 + 0.08 < 0.25]
+    low = low[low[:, 0] * 0.4 - 0.15 - 0.08 > -0.05]
+    assert len(low) > 10
+    total = placement_slope(learner.values, actions, low, 0.5).slope_s
+    part = placement_slope(learner.values, actions, low, correction_only=True).slope_s
+    assert total == pytest.approx(part + 0.4, abs=1e-9)
+    ends = greedy_end_positions(learner.values, actions, low, 0.5)
+    corrections = greedy_end_positions(learner.values, actions, low, correction_only=True)
+    assert np.allclose(ends - corrections, 0.4 * low[:, 0] - 0.15, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [({"action_base": "capture"}, "action_base"),
+     ({"action_base": "raibert", "learn": "swing-time"}, "action_base"),
+     ({"action_base": "raibert", "robot": "m2"}, "action_base"),
+     ({"action_base": "raibert", "correction_range_m": (0.1, -0.1, 0.02)}, "correction_range_m"),
+     ({"action_base": "raibert", "correction_range_m": (-0.1, 0.1, 0.0)}, "correction_range_m"),
+     ({"action_base": "raibert", "correction_range_m": (-0.1, 0.1)}, "correction_range_m"),
+     ({"action_base": "raibert", "end_range_m": (0.2, 0.2, 0.04)}, "end_range_m")],
+)  # fmt: skip
+def test_bad_action_base_settings_are_refused_by_name(changes, field):
+    with pytest.raises(ValueError, match=field):
+        TWRLConfig(**changes)
+
+
+def test_a_residual_action_needs_its_touchdown_and_the_default_record_is_unchanged():
+    with pytest.raises(ValueError, match="touchdown state"):
+        action_set(RESIDUAL).swing(4)
+    assert "action_base" not in TWRLConfig().to_dict()
+    assert "correction_range_m" not in TWRLConfig().to_dict()
+    assert TWRLConfig.from_dict(RESIDUAL.to_dict()) == RESIDUAL
+    assert action_set(TWRLConfig()).swing(3, _states()[1]) == action_set(TWRLConfig()).swing(3)
+    base = action_set(RESIDUAL).new_base()
+    assert isinstance(base, RaibertPlacement) and base.max_end_m == 0.25
+    assert base.integral_gain_m_per_mps == PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
