@@ -706,9 +706,10 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 ACTION_BASE_HELP = (
     "what an end-position action is: the end position itself (none, default) or a correction "
-    "added to Raibert's end position for the touchdown state (raibert: the raibert preset's "
-    "rule v T_st / 2 + k (v - v_d), k 0.3 s, T_st 0.2 s, without its summed error), the sum "
-    "clipped to --end-range's low..high (config key action_base)"
+    "added to the raibert preset's end position at the touchdown (raibert: v T_st / 2 + k (v - "
+    "v_d) + k_i sum(v_step - v_d), k 0.3 s, T_st 0.2 s, k_i 0.05 m per m/s), the sum clipped "
+    "to the config's end_range_m low..high (config key action_base; the preset's own reach is "
+    "-0.05..0.25 m)"
 )
 
 

@@ -154,3 +154,21 @@ def test_a_residual_action_needs_its_touchdown_and_the_default_record_is_unchang
     base = action_set(RESIDUAL).new_base()
     assert isinstance(base, RaibertPlacement) and base.max_end_m == 0.25
     assert base.integral_gain_m_per_mps == PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
+
+
+def test_the_command_line_evaluates_a_constant_correction_and_refuses_bad_ones(capsys, tmp_path):
+    import json
+
+    from biped.cli import main, parse_grid_range
+
+    args = ["evaluate", "--policy", "action:1", "spring-flamingo", "--action-base", "raibert",
+            "--correction-range=-0.02:0.02:0.02", "--episodes", "1", "--success-s", "2",
+            "--batch", "1", "--json"]  # fmt: skip
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["config"]["action_base"] == "raibert"
+    assert report["config"]["correction_range_m"] == [-0.02, 0.02, 0.02]
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", "raibert", "spring-flamingo", "--action-base", "capture"])
+    with pytest.raises(ValueError, match="--correction-range must be LOW:HIGH:STEP"):
+        parse_grid_range("0.02", "--correction-range")
