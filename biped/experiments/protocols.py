@@ -280,6 +280,7 @@ STUDIES = {
     "speed-reward-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "strict-validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "residual-slopes": RESIDUAL_SLOPES,
+    "residual-strict-slopes": RESIDUAL_SLOPES,
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -360,11 +361,13 @@ STUDY_CHANGES = {
         ),
     ),
     "residual-slopes": (
-        (
-            "Raibert + correction, speed reward, 10 validation courses, 9 needed",
-            {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9},
-        ),
+        ("Raibert + correction, speed reward, 5 validation courses, 4 needed",
+         SPEED_REWARD_SLOPES),
     ),
+    "residual-strict-slopes": (
+        ("Raibert + correction, speed reward, 10 validation courses, 9 needed",
+         {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9}),
+    ),  # fmt: skip
     "terrain-slopes": (
         ("blind", {}),
         ("the tick knows the slope", {"controller_terrain_knowledge": "local-slope"}),

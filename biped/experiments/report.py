@@ -83,13 +83,16 @@ TITLES = {
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m, CMAC tiles 0.6 m/s wide along the hip speed, the "
     "speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3",
-    "residual-slopes": "Learning a correction of Raibert's rule: strict-validation-slopes with "
-    "each action a correction of -0.08..0.08 m every 0.02 m added to the `raibert` preset's end "
+    "residual-slopes": "Learning a correction of Raibert's rule: speed-reward-slopes with each "
+    "action a correction of -0.08..0.08 m every 0.02 m added to the `raibert` preset's end "
     "position at the touchdown (its summed speed error included; `action_base = \"raibert\"`), "
     "clipped to the preset's reach -0.05..0.25 m; random slopes up to 0.1 rad, no ankle "
     "control, the slope under the landed foot known, CMAC tiles 0.6 m/s wide along the hip "
     "speed, the speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when "
-    "the frozen policy walks 9 of 10 validation courses",
+    "the frozen policy walks 4 of 5 validation courses",
+    "residual-strict-slopes": "A correction of Raibert's rule, stricter validation: "
+    "residual-slopes with learning ended only when the frozen policy walks 9 of 10 validation "
+    "courses (strict-validation-slopes' rule)",
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
@@ -254,7 +257,7 @@ def _evaluation_table(summary: dict) -> list[str]:
 #: held-out bar.
 SLOPE_STUDIES = (
     "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
-    "speed-reward-slopes", "strict-validation-slopes", "residual-slopes",
+    "speed-reward-slopes", "strict-validation-slopes", "residual-slopes", "residual-strict-slopes",
 )
 
 
@@ -401,10 +404,18 @@ def _verdicts(runs: Path) -> list[str]:
         ),
         (
             ("residual-slopes",
-             "Raibert + correction, speed reward, 10 validation courses, 9 needed"),
+             "Raibert + correction, speed reward, 5 validation courses, 4 needed"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*residual-slopes*, a learned correction of Raibert's end position, the speed "
-            "reward, learning ended by 9 of 10 validation courses)",
+            "reward, learning ended by 4 of 5 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("residual-strict-slopes",
+             "Raibert + correction, speed reward, 10 validation courses, 9 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*residual-strict-slopes*, a learned correction of Raibert's end position, the "
+            "speed reward, learning ended by 9 of 10 validation courses)",
             _nine_of_ten,
         ),  # fmt: skip
     ]
