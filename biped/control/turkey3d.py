@@ -71,6 +71,7 @@ from biped.control.terrain_sense import GROUND_WINDOW_M
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey3d_kernel import (
     base_motion_into,
+    inertia_feedforward,
     predicted_rotation_into,
     swing_targets_into,
     yaw_friction_cap_nm,
@@ -177,6 +178,27 @@ class SwingGains3D:
                 raise ValueError(f"SwingGains3D.{name} must be non-negative, got {value!r}")
 
 
+#: The posture the swing leg's joint inertia is taken at (rad): hip pitch, knee, ankle pitch
+#: of M2's standing start, the knee bent as through most of a swing.
+NOMINAL_SWING_POSTURE_RAD = (-0.33, 0.65, -0.33)
+
+
+def leg_joint_inertia(robot: Robot, side: str) -> np.ndarray:
+    """The joint-space inertia (6, 6) of the ``side`` leg's joints (hip yaw, hip roll, hip
+    pitch, knee, ankle pitch, ankle roll; kg m^2): their block of the mass matrix (Pinocchio's
+    CRBA) at :data:`NOMINAL_SWING_POSTURE_RAD`, the body held still."""
+    import pinocchio as pin
+
+    model = robot.model
+    q = pin.neutral(model)
+    joints = ("hip_pitch", "knee", "ankle_pitch")
+    for name, angle in zip(joints, NOMINAL_SWING_POSTURE_RAD, strict=True):
+        q[robot.joint_q_index(f"{side}_{name}")] = angle
+    M = pin.crba(model, model.createData(), q)
+    i = robot.joint_v_index(f"{side}_hip_yaw")
+    return np.array(M[i : i + 6, i : i + 6])
+
+
 @dataclass(frozen=True)
 class Turkey3DParameters:
     """Gains and set points of 3D Turkey Walking.
@@ -241,8 +263,9 @@ class Turkey3DParameters:
         corner of the sole lands within ``stair_margin_m`` of a riser (m; a riser may pass under
         the sole's middle, the sole then pitched to the chord from tread to tread); the
         foothold's interval and the landing itself are kept from ``stair_keep_phase`` of the
-        swing on; the swing's end is aimed ``stair_aim_back_m`` short of the landing (m, the
-        swing's overshoot: measured, it landed 2-7 cm past its place).
+        swing on; the swing's end is aimed ``stair_aim_back_m`` short of the landing (m; 0
+        since the leg's inertia is fed forward, ``stair_feedforward``: before, the swing
+        landed 2-7 cm past its place and was aimed 3 cm short).
     stair_lift_m, stair_lift_phase : float
         There, the swing's floor keeps the sole at least ``stair_lift_m`` above every edge under
         and ahead of it (m) until ``stair_lift_phase`` of the swing, then reaches down to the
@@ -251,6 +274,14 @@ class Turkey3DParameters:
         On a terrain with risers known with ``"next-step"``, ``support_load_n`` is this (N): a
         foot landed on one edge carries a few newtons, and must take part in the wrench (and
         let the other leg leave) rather than hang under joint damping.
+    stair_feedforward : float
+        On stairs going up, the swing's joint PD is given this times the leg's joint inertia
+        (:func:`leg_joint_inertia`) times its targets' acceleration over the phase (0: none;
+        :func:`~biped.control.turkey3d_kernel.inertia_feedforward`): the PD alone, with only
+        the targets' rate fed forward, lagged the swing by 4-5 cm at mid-swing and landed the
+        ankle 2.5-5.6 cm past its target; with 0.7 of the inertia, 0.5-2.4 cm (measured, 3 cm
+        / 0.3 m stairs up; 0.7 walks more drawn courses than 0.5, 0.6, 0.8 or 1: the body is
+        not held still, and with it free the hip pitch's inertia is 0.54 of the block).
     """
 
     desired_speed_mps: float = 0.5
@@ -283,10 +314,11 @@ class Turkey3DParameters:
     slope_crouch_run_m: float = 0.25
     stair_margin_m: float = 0.03
     stair_keep_phase: float = 0.5
-    stair_aim_back_m: float = 0.03
+    stair_aim_back_m: float = 0.0
     stair_lift_m: float = 0.015
     stair_lift_phase: float = 0.85
     stair_support_load_n: float = 1.0
+    stair_feedforward: float = 0.7
 
     def __post_init__(self) -> None:
         for name in (
@@ -312,6 +344,7 @@ class Turkey3DParameters:
             "stair_aim_back_m",
             "stair_lift_m",
             "stair_support_load_n",
+            "stair_feedforward",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -443,6 +476,10 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self._t6 = np.zeros(6)
         self._hip = np.zeros(3)
         self._sole = SoleRectangle.from_spec(spec).array
+        #: Each leg's joint inertia (2, 6, 6), fed forward in the swing on stairs.
+        self._leg_inertia = np.stack([leg_joint_inertia(robot, side) for side in SIDES])
+        self._ik2 = np.zeros(6)
+        self._R_next2 = np.zeros((3, 3))
         self._toe_m, self._heel_m = float(self._sole[0]), float(self._sole[1])
         self._bounds = np.zeros(4)
         self.params = params if params is not None else Turkey3DParameters()
@@ -520,6 +557,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             "stair_lift_m": P.stair_lift_m,
             "stair_lift_phase": P.stair_lift_phase,
             "stair_support_load_n": P.stair_support_load_n,
+            "stair_feedforward": P.stair_feedforward,
         }
         for name in ("pitch", "roll", "yaw"):
             component = getattr(P, name)
@@ -574,6 +612,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         p["heel_points"] = sensing.heel_points
         p["point_xy_m"] = np.stack(self._point_xy)
         p["sole"] = self._sole
+        p["leg_inertia"] = self._leg_inertia
 
     # -- episode ---------------------------------------------------------------------------------
 
@@ -1003,6 +1042,27 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             )
         return out
 
+    def _swing_target_two_ticks_ahead(
+        self, leg: int, tick: SpatialTick, ankle_m: np.ndarray
+    ) -> np.ndarray:
+        """Joint targets (6,) as :meth:`swing_joint_targets`' for the ankle at ``ankle_m`` two
+        ticks ahead, the body's rotation and yaw predicted from its angular velocity."""
+        P = self.params
+        R, omega, yaw = tick.rotation, tick.omega_radps, tick.yaw_rad
+        predicted_rotation_into(R, omega, 2.0 * self.dt_s, self._R_next2)
+        y2 = yaw + omega[2] * (2.0 * self.dt_s)
+        swing_targets_into(
+            ankle_m,
+            y2,
+            self._R_next2,
+            P.yaw_desired_rad - y2,
+            self.sensing.geometry[leg],
+            self.sensing.legs[leg].lengths_m,
+            self._hip,
+            self._ik2,
+        )
+        return self._ik2
+
     def ankle_torque_bounds(self, leg: int, tick: SpatialTick, load_n: float) -> np.ndarray:
         """(pitch low, pitch high, roll low, roll high) ankle torques, N m, that keep the
         centre of pressure on the sole rectangle with the margin
@@ -1162,9 +1222,13 @@ class TurkeyWalking3D(TurkeyWalkingCore):
                 if on_stairs:  # aimed short by the swing's overshoot
                     end_x -= P.stair_aim_back_m
         yaw_joint = P.yaw_desired_rad - tick.yaw_rad
-        traj = (np.empty(3), np.empty(3))
-        pitches = [0.0, 0.0]
-        for k, tk in enumerate((t, t + dt)):
+        # On stairs the leg's inertia is fed forward: the targets' acceleration over the phase
+        # (a third target two ticks ahead).
+        feed = on_stairs and P.stair_feedforward > 0.0 and t + 2.0 * dt <= T
+        times = (t, t + dt, t + 2.0 * dt) if feed else (t, t + dt)
+        traj = (np.empty(3), np.empty(3), np.empty(3))
+        pitches = [0.0, 0.0, 0.0]
+        for k, tk in enumerate(times):
             xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, G.clearance_m, G.extend_rate_mps)
             if pitch_end != 0.0:
                 pitches[k] = pitch_end * minimum_jerk(tk / T if tk < T else 1.0)
@@ -1186,7 +1250,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             traj[k][1] = y0 + (sp.end_left_of_hip_m - y0) * minimum_jerk(tk / T)
             traj[k][2] = za
         out = self.swing_joint_targets(leg, tick, traj[0], traj[1])
-        for k in (0, 1):
+        if feed:
+            out = (*out, self._swing_target_two_ticks_ahead(leg, tick, traj[2]))
+        for k in range(len(out)):
             if pitches[k] != 0.0:
                 out[k][4] -= pitches[k]  # (a positive ankle pitch turns the toe down)
         i = self._q_leg[leg]
@@ -1202,6 +1268,8 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             t6[j] = law.joint_pd_nm(
                 kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j]
             )
+        if feed:
+            inertia_feedforward(self._leg_inertia[leg], np.stack(out), dt, P.stair_feedforward, t6)
         if self.leg_state[leg] == LegState.TOE_OFF:
             b = self.ankle_torque_bounds(leg, tick, g["foot_load_n"])
             t6[4] = law.clip_to(P.toe_off_ankle_torque_nm, b[0], b[1])

@@ -154,6 +154,7 @@ _SCALARS = (
     "stair_lift_m",
     "stair_lift_phase",
     "stair_support_load_n",
+    "stair_feedforward",
 )
 #: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral, or the
 #: lateral end of the policy's last decision held (``next_end_y_m``: a learned frontal part of
@@ -228,6 +229,7 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
         ("heel_points", np.int64, (2, n_heel_points)),
         ("point_xy_m", np.float64, (2, n_foot_points, 2)),
         ("sole", np.float64, (5,)),
+        ("leg_inertia", np.float64, (2, 6, 6)),
     ]
     return np.dtype(fields, align=True)
 
@@ -292,8 +294,8 @@ def _state_dtype(n_actuated: int) -> np.dtype:
         ("rotation", np.float64, (3, 3)),
         ("omega_radps", np.float64, (3,)),
         # Scratch space of the tick, so that it allocates nothing.
-        ("work_rotation", np.float64, (2, 3, 3)),
-        ("work_ik", np.float64, (2, 6)),
+        ("work_rotation", np.float64, (3, 3, 3)),
+        ("work_ik", np.float64, (3, 6)),
         ("work_traj", np.float64, (3,)),
         ("work_hip", np.float64, (3,)),
         ("work_moment", np.float64, (3,)),
@@ -814,6 +816,31 @@ def _stair_lift_m(p, phase: float, lift_m: float) -> float:
     return held if lift_m < held else lift_m
 
 
+#: The joint acceleration fed forward is bounded by this (rad/s^2): a swing's targets
+#: accelerate at up to about 25 rad/s^2; a kink of the swing's floor would give one tick more.
+FEEDFORWARD_MAX_ACCEL_RADPS2 = 60.0
+
+
+@numba.njit(cache=True)
+def inertia_feedforward(
+    inertia: np.ndarray, ik: np.ndarray, dt: float, scale: float, out: np.ndarray
+) -> None:
+    """Add to the swing torques ``out`` (6,) ``scale`` times the leg's joint inertia
+    ``inertia`` (6, 6) times the targets' acceleration: the second difference of the joint
+    targets ``ik`` (3, 6) a tick apart, each bounded by :data:`FEEDFORWARD_MAX_ACCEL_RADPS2`
+    (the hip yaw, held at its set point, is left out)."""
+    acc = np.zeros(6)
+    for j in range(1, 6):
+        a = (ik[2, j] - 2.0 * ik[1, j] + ik[0, j]) / (dt * dt)
+        bound = FEEDFORWARD_MAX_ACCEL_RADPS2
+        acc[j] = bound if a > bound else -bound if a < -bound else a
+    for j in range(1, 6):
+        tau = 0.0
+        for i in range(1, 6):
+            tau += inertia[j, i] * acc[i]
+        out[j] += scale * tau
+
+
 @numba.njit(cache=True)
 def swing_torques(
     p, s, leg: int, t_s: float, q: np.ndarray, v: np.ndarray, out: np.ndarray, ground: np.ndarray
@@ -860,11 +887,16 @@ def swing_torques(
     R_next = s.work_rotation[1]
     R_now[:, :] = s.rotation
     predicted_rotation_into(R_now, s.omega_radps, dt, R_next)
+    # On stairs the leg's inertia is fed forward: the joint targets' acceleration over the
+    # phase (a third target two ticks ahead, the body's rotation predicted to first order).
+    feed = on_stairs and p.stair_feedforward > 0.0 and t + 2.0 * dt <= T
+    if feed:
+        predicted_rotation_into(R_now, s.omega_radps, 2.0 * dt, s.work_rotation[2])
     traj = s.work_traj
     ik = s.work_ik
-    for k in range(2):
-        tk = t if k == 0 else t + dt
-        yk = yaw if k == 0 else yaw + s.omega_radps[2] * dt
+    for k in range(3 if feed else 2):
+        tk = t + k * dt
+        yk = yaw + s.omega_radps[2] * (k * dt)
         xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, p.clearance_m, p.extend_rate_mps)
         pitch = pitch_end * minimum_jerk(tk / T if tk < T else 1.0) if pitch_end != 0.0 else 0.0
         if know == 2 and tk < T:
@@ -891,7 +923,7 @@ def swing_torques(
         swing_targets_into(
             traj,
             yk,
-            R_now if k == 0 else R_next,
+            s.work_rotation[k],
             p.yaw_desired_rad - yk,
             p.geometry[leg],
             p.lengths_m[leg],
@@ -911,6 +943,8 @@ def swing_torques(
             out[0] = law.joint_pd_nm(kp, kd, yaw_joint, 0.0, qj, vj)
         else:
             out[j] = law.joint_pd_nm(kp, kd, ik0[j], (ik1[j] - ik0[j]) / dt, qj, vj)
+    if feed:
+        inertia_feedforward(p.leg_inertia[leg], ik, dt, p.stair_feedforward, out)
     if s.leg_state[leg] == TOE_OFF:
         bounds = s.work_bounds
         _sole_bounds(p, g, g.foot_load_n, bounds)

@@ -601,10 +601,10 @@ def _m2_terrain_verdicts(runs: Path) -> list[str]:
     if not lines:
         lines.append(f"| {bar}: *random slopes* | not run | - |")
     lines.append(
-        f"| {bar}: *3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm / "
-        "0.3 m stairs up 85 s of 100 and down 100 s with its stair footholds, but 52.4 s up "
-        "on 0.25 m treads, 2 of 10 drawn 3 cm courses up, and under 19 s on 5 and 8 cm rises; "
-        "docs/turkey-walking-3d.md) | - |"
+        f"| {bar}: *3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm "
+        "stairs with its stair footholds and the swing leg's inertia fed forward: 5 and 7 of "
+        "two sets of 10 drawn courses up (treads 0.25-0.4 m) and 8 of 10 down for 100 s, and "
+        "under 19 s on 5 and 8 cm rises; docs/turkey-walking-3d.md) | - |"
     )
     return lines
 

@@ -251,3 +251,35 @@ def test_kernel_following_placement_equals_the_policy(m2):
     # A lateral rule the kernel does not know: asked from Python.
     controller.placement = FollowingPlacement(RaibertPlacement(0.15, 0.4), RaibertLateral())
     assert not controller._P[0]["following"] and controller._python_update is not None
+
+
+def test_the_leg_inertia_fed_forward_is_the_mass_matrix_block_times_the_targets_acceleration(m2):
+    """On stairs the swing adds M a: M the leg's block of Pinocchio's mass matrix (symmetric,
+    positive definite, the hip pitch carrying the whole leg), a the second difference of
+    targets a tick apart; the hip yaw left out, each acceleration bounded."""
+    from biped.control.turkey3d import leg_joint_inertia
+
+    M = leg_joint_inertia(m2, "left")
+    np.testing.assert_allclose(M, M.T, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(M) > 0.0)
+    # The hip pitch moves the thigh, shin and foot (6.4 kg, about 0.4 m below): over 1 kg m^2;
+    # the knee only the shin and foot.
+    assert M[2, 2] > 1.0 and 0.1 < M[3, 3] < 0.5 * M[2, 2]
+    dt = 1e-3
+    accel = np.array([3.0, 5.0, -20.0, 12.0, 40.0, -7.0])  # rad/s^2, within the bound
+    q0 = np.array([0.1, -0.02, -0.3, 0.6, -0.3, 0.01])
+    rate = np.array([0.5, 0.1, -2.0, 3.0, 1.0, 0.2])
+    ik = np.array([q0 + rate * k * dt + 0.5 * accel * (k * dt) ** 2 for k in range(3)])
+    out = np.zeros(6)
+    kernel.inertia_feedforward(M, ik, dt, 0.7, out)
+    a = accel.copy()
+    a[0] = 0.0
+    expected = 0.7 * (M @ a)
+    expected[0] = 0.0
+    np.testing.assert_allclose(out, expected, rtol=1e-6, atol=1e-6)
+    # A kink of the targets (one tick's jump in rate) is bounded.
+    ik[2, 2] += 0.01
+    out[:] = 0.0
+    kernel.inertia_feedforward(M, ik, dt, 1.0, out)
+    a[2] = kernel.FEEDFORWARD_MAX_ACCEL_RADPS2
+    np.testing.assert_allclose(out[1:], (M @ a)[1:], rtol=1e-6, atol=1e-6)
