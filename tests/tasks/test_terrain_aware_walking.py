@@ -103,13 +103,28 @@ def test_knowing_the_next_step_brakes_down_0_15_rad_nearer_the_speed_asked(sprin
     assert result.mean_speed_last_half_mps < 1.0
 
 
+@pytest.mark.parametrize(
+    ("spec", "speed_range_mps"), [("slope:0.15", (0.5, 0.7)), ("slope:-0.15", (0.8, 1.05))]
+)
+def test_raibert_walks_100_s_up_and_down_0_15_rad_knowing_the_slope(
+    spring_flamingo, spec, speed_range_mps
+):
+    # Issue 12's bar, in the default suite (8 s of wall time each, measured at load 5 on 2 cores).
+    # Measured: up 0.59 m/s over the second half (59 m), down 0.93 m/s (90 m: not braked to
+    # the 0.5 asked, the ankle at its sole's bound and the step at its reach); blind, the
+    # robot falls down the slope at 7.0 s.
+    ground, result = _walk(spring_flamingo, spec, "local-slope", 100.0)
+    assert not result.fell, result.fall_reason
+    assert result.walked_s == pytest.approx(100.0)
+    assert abs(ground.height_m(result.distance_m)) > 7.5  # 100 s along the slope, not stalled
+    low, high = speed_range_mps
+    assert low < result.mean_speed_last_half_mps < high
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("spec", ["slope:0.15", "slope:-0.15"])
-@pytest.mark.parametrize("knowledge", ["local-slope", "next-step"])
-def test_raibert_walks_100_s_up_and_down_0_15_rad_knowing_the_terrain(
-    spring_flamingo, spec, knowledge
-):
-    ground, result = _walk(spring_flamingo, spec, knowledge, 100.0)
+def test_raibert_walks_100_s_up_and_down_0_15_rad_knowing_the_next_step(spring_flamingo, spec):
+    ground, result = _walk(spring_flamingo, spec, "next-step", 100.0)
     assert not result.fell, result.fall_reason
     assert abs(ground.height_m(result.distance_m)) > 5.0  # 100 s along the slope, not stalled
 
