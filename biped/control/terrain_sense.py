@@ -273,7 +273,10 @@ def next_tread_foothold(
     if i < 0:
         i = 0
     lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
-    while lo <= stance_x_m:
+    # The stance tread is the one under the ankle: a riser counts as behind it once the riser
+    # starts at or behind the ankle (``lo + toe``), not once the stance toe nears it (a foot
+    # rolled 1 mm into the riser's interval would otherwise skip a tread).
+    while lo + toe <= stance_x_m:
         lo, hi, i = _next_forbidden(xk, zk, i, heel, toe)
     if lo == math.inf:
         return math.inf
@@ -431,12 +434,48 @@ def swing_floor_m(
     """The lowest the swing ankle may go (world height, m): a sole tilted by ``sole_slope``
     (rad) ``lift_m`` above the ground all along it and :data:`SWING_LOOKAHEAD_M` ahead of its
     toe (the profile and the sole are straight between knots: the ends and the knots between
-    decide), plus the ankle's height above its sole."""
+    decide), plus the ankle's height above its sole (:func:`swing_floor_ahead_m`)."""
+    return swing_floor_ahead_m(
+        ground,
+        ankle_x_m,
+        heel_behind_ankle_m,
+        toe_ahead_of_ankle_m,
+        ankle_above_sole_m,
+        sole_slope,
+        lift_m,
+        0.08,  # SWING_LOOKAHEAD_M
+    )
+
+
+@numba.njit(cache=True)
+def tread_lookahead_m(foot_x_m: float, ankle_x_m: float) -> float:
+    """How far ahead of its toe a swing to a tread foothold at world ``foot_x_m`` looks for a
+    rise, its ankle at world ``ankle_x_m`` (m): :data:`SWING_LOOKAHEAD_M`, but no further than
+    the toe will land. A foot over its foothold at a tread's far end does not see the next
+    riser, whose floor would hold it hovering above its own tread until the swing ends."""
+    ahead = foot_x_m - ankle_x_m
+    if ahead < 0.0:
+        return 0.0
+    return 0.08 if ahead > 0.08 else ahead  # SWING_LOOKAHEAD_M
+
+
+@numba.njit(cache=True)
+def swing_floor_ahead_m(
+    ground: np.ndarray,
+    ankle_x_m: float,
+    heel_behind_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
+    ankle_above_sole_m: float,
+    sole_slope: float,
+    lift_m: float,
+    lookahead_m: float,
+) -> float:
+    """:func:`swing_floor_m` looking ``lookahead_m`` ahead of the toe (m)."""
     xk = ground[0]
     zk = ground[1]
     t = math.tan(sole_slope)
     x0 = ankle_x_m - heel_behind_ankle_m
-    x1 = ankle_x_m + toe_ahead_of_ankle_m + 0.08  # SWING_LOOKAHEAD_M
+    x1 = ankle_x_m + toe_ahead_of_ankle_m + lookahead_m
     top = terrain_height_normal(xk, zk, x0)[0] - t * (x0 - ankle_x_m)
     end = terrain_height_normal(xk, zk, x1)[0] - t * (x1 - ankle_x_m)
     if end > top:
@@ -496,6 +535,8 @@ python = SimpleNamespace(
     slope_rise_m=slope_rise_m.py_func,
     slope_frame_forces=slope_frame_forces.py_func,
     swing_floor_m=swing_floor_m.py_func,
+    swing_floor_ahead_m=swing_floor_ahead_m.py_func,
+    tread_lookahead_m=tread_lookahead_m.py_func,
     tread_footholds=tread_footholds.py_func,
     tread_step=tread_step.py_func,
     next_tread_foothold=next_tread_foothold.py_func,
@@ -522,6 +563,8 @@ __all__ = [
     "slope_frame_forces",
     "slope_rise_m",
     "swing_floor_m",
+    "swing_floor_ahead_m",
+    "tread_lookahead_m",
     "tread_footholds",
     "tread_step",
     "next_tread_foothold",

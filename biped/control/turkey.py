@@ -39,6 +39,7 @@ from biped.control import turkey_kernel as kernel
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench
+from biped.control.footholds import has_risers
 from biped.control.gait import GaitParameters, LegState
 from biped.control.placement import (
     FixedPlacement,
@@ -48,7 +49,7 @@ from biped.control.placement import (
 )
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import SwingGains, ankle_target, clearance_bump, swing_end_height_m
-from biped.control.terrain_sense import GROUND_WINDOW_M, TREAD_X_LEAD
+from biped.control.terrain_sense import GROUND_WINDOW_M, SWING_LOOKAHEAD_M, TREAD_X_LEAD
 from biped.control.terrain_sense import python as sense
 from biped.control.turkey_core import GaitSignals, TurkeyWalkingCore
 from biped.control.turkey_laws import python as law
@@ -193,6 +194,11 @@ class TurkeyParameters:
         With terrain knowledge, on a slope ``s`` the hip is held ``|tan s|`` times this lower
         (m; :func:`~biped.control.terrain_sense.slope_crouch_m`): a foot this far from the hip
         on the slope's lower side is then as far below it as on level ground, within reach.
+    stair_support_load_n : float
+        On stairs known with ``"next-step"`` (a terrain with risers), ``support_load_n`` is
+        this instead (N): a foot just landed on the higher tread that carries a few newtons
+        still takes part in the wrench and presses on its tread, instead of being held still
+        and carried up off it as the trailing leg lifts the body.
     """
 
     desired_speed_mps: float = 0.5
@@ -215,6 +221,7 @@ class TurkeyParameters:
     split_eps_m2: float = 1e-4
     support_load_n: float = 5.0
     slope_crouch_run_m: float = 0.25
+    stair_support_load_n: float = 1.0
 
     def __post_init__(self) -> None:
         if self.speed_mode not in SPEED_MODES:
@@ -340,6 +347,16 @@ class TurkeyWalking(TurkeyWalkingCore):
         self.reset()
 
     # -- episode ----------------------------------------------------------------------------------
+
+    def _set_ground(self, terrain, terrain_knowledge: str) -> None:
+        super()._set_ground(terrain, terrain_knowledge)
+        self._stairs = self._know == 2 and has_risers(self._ground)
+
+    def _support_load_n(self) -> float:
+        """The load above which a foot in SUPPORT is one (N): ``stair_support_load_n`` on a
+        terrain with risers known with ``"next-step"``, else ``support_load_n``."""
+        P = self.params
+        return P.stair_support_load_n if self._stairs else P.support_load_n
 
     def reset(
         self, t_s: float = 0.0, first_swing: str = "right", q: np.ndarray | None = None
@@ -818,11 +835,18 @@ class TurkeyWalking(TurkeyWalkingCore):
             end_b = self._foot_x[leg] - (tick.x_m + tick.vx_mps * (dt + left_b))
             xb = ankle_target(t + dt, lead_s, x0, z0, end_b, z_end, 0.0, 0.0)[0]
         if self._know == 2 and t < sp.swing_time_s:
-            # Above the highest ground under and ahead of the sole, by the clearance bump.
-            za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s, foot)
+            # Above the highest ground under and ahead of the sole, by the clearance bump
+            # (to a tread, looking no further ahead than its toe will land).
+            look_a = look_b = SWING_LOOKAHEAD_M
+            if on_tread:
+                look_a = sense.tread_lookahead_m(self._foot_x[leg], tick.x_m + xa)
+                look_b = sense.tread_lookahead_m(
+                    self._foot_x[leg], tick.x_m + tick.vx_mps * dt + xb
+                )
+            za = self._above_floor(tick.x_m + xa, tick.z_m, za, t, sp.swing_time_s, foot, look_a)
             zb = self._above_floor(
                 tick.x_m + tick.vx_mps * dt + xb, tick.z_m + tick.vz_mps * dt, zb, t + dt,
-                sp.swing_time_s, foot,
+                sp.swing_time_s, foot, look_b,
             )  # fmt: skip
         (h0, k0, a0), (h1, k1, a1) = self.swing_joint_targets(leg, tick, (xa, za), (xb, zb))
         a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)
@@ -863,15 +887,18 @@ class TurkeyWalking(TurkeyWalkingCore):
         t_s: float,
         swing_time_s: float,
         sole_slope: float,
+        lookahead_m: float = SWING_LOOKAHEAD_M,
     ) -> float:
         """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised
-        to :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the
-        floor's lift the clearance bump at ``t_s`` into the swing."""
+        to :func:`~biped.control.terrain_sense.swing_floor_ahead_m` at world ``ankle_x_m``,
+        the floor's lift the clearance bump at ``t_s`` into the swing, looking
+        ``lookahead_m`` ahead of the toe."""
         G = self.params.swing
         lift = G.clearance_m * clearance_bump.py_func(t_s / swing_time_s) - G.end_below_sole_m
-        floor = sense.swing_floor_m(
-            self._ground, ankle_x_m, self.heel_m, self.toe_m, self.sole_m, sole_slope, lift
-        )
+        floor = sense.swing_floor_ahead_m(
+            self._ground, ankle_x_m, self.heel_m, self.toe_m, self.sole_m, sole_slope, lift,
+            lookahead_m,
+        )  # fmt: skip
         low = floor - hip_z_m
         return low if z_m < low else z_m
 
@@ -984,7 +1011,7 @@ class TurkeyWalking(TurkeyWalkingCore):
             a.gain_nms_per_m,
         )
         fp[kernel.F_TOE_OFF_TAU], fp[kernel.F_EPS] = P.toe_off_ankle_torque_nm, P.split_eps_m2
-        fp[kernel.F_SUPPORT_LOAD] = P.support_load_n
+        fp[kernel.F_SUPPORT_LOAD] = self._support_load_n()
         fp[kernel.F_DS_DAMPER] = 1.0 if P.speed_mode == SPEED_MODES[0] else 0.0
         fp[kernel.F_COMPENSATE] = 1.0 if P.compensate_swing_hip else 0.0
         fp[kernel.F_MIN_SUPPORT], fp[kernel.F_TOE_OFF_HEEL], fp[kernel.F_BEHIND] = (

@@ -116,13 +116,15 @@ def _above_floor(
     t_s: float,
     swing_time_s: float,
     sole_slope: float,
+    lookahead_m: float,
 ) -> float:
     """The swing ankle's target ``z_m`` (below the hip at world height ``hip_z_m``) raised to
-    :func:`~biped.control.terrain_sense.swing_floor_m` at world ``ankle_x_m``, the floor's lift
-    the clearance bump at ``t_s`` into the swing, the sole tilted by ``sole_slope``."""
+    :func:`~biped.control.terrain_sense.swing_floor_ahead_m` at world ``ankle_x_m``, the
+    floor's lift the clearance bump at ``t_s`` into the swing, the sole tilted by
+    ``sole_slope``, looking ``lookahead_m`` ahead of the toe."""
     lift = fp[F_CLEARANCE] * clearance_bump(t_s / swing_time_s) - fp[F_END_BELOW]
-    floor = sense.swing_floor_m(
-        ground, ankle_x_m, fp[F_HEEL], fp[F_TOE], fp[F_SOLE], sole_slope, lift
+    floor = sense.swing_floor_ahead_m(
+        ground, ankle_x_m, fp[F_HEEL], fp[F_TOE], fp[F_SOLE], sole_slope, lift, lookahead_m
     )
     low = floor - hip_z_m
     return low if z_m < low else z_m
@@ -354,8 +356,15 @@ def turkey_tick(
                 end_b = st[S_FOOT_X + leg] - (q[0] + vx * (dt + left_b))
                 xb = ankle_target(ts + dt, lead_s, x0, z0, end_b, z_end, 0.0, 0.0)[0]
             if know == 2 and ts < st[S_SWING_T + leg]:
-                # Above the highest ground under and ahead of the sole, by the clearance bump.
-                za = _above_floor(fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg], foot)
+                # Above the highest ground under and ahead of the sole, by the clearance bump
+                # (to a tread, looking no further ahead than its toe will land).
+                look_a = look_b = sense.SWING_LOOKAHEAD_M
+                if on_tread:
+                    look_a = sense.tread_lookahead_m(st[S_FOOT_X + leg], q[0] + xa)
+                    look_b = sense.tread_lookahead_m(st[S_FOOT_X + leg], q[0] + vx * dt + xb)
+                za = _above_floor(
+                    fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg], foot, look_a
+                )
                 zb = _above_floor(
                     fp,
                     ground,
@@ -365,6 +374,7 @@ def turkey_tick(
                     ts + dt,
                     st[S_SWING_T + leg],
                     foot,
+                    look_b,
                 )
             h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
             h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)

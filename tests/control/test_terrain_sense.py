@@ -63,6 +63,17 @@ def test_the_swing_floor_clears_the_highest_ground_under_and_ahead_of_the_sole()
     assert sense.swing_floor_m(ground, x, HEEL_M, TOE_M, SOLE_M, 0.0, lift) == pytest.approx(
         SOLE_M + lift
     )
+    # Looking no further ahead (a swing to a foothold at a tread's far end, over it): the
+    # next riser 0.05 m ahead of the toe leaves the floor on the sole's own tread.
+    x = 1.0 - TOE_M - 0.05
+    assert sense.tread_lookahead_m(x, x) == 0.0
+    assert sense.tread_lookahead_m(x + 0.03, x) == pytest.approx(0.03)
+    assert sense.tread_lookahead_m(x + 0.5, x) == sense.SWING_LOOKAHEAD_M
+    assert sense.tread_lookahead_m(x - 0.1, x) == 0.0
+    floor = sense.swing_floor_ahead_m(ground, x, HEEL_M, TOE_M, SOLE_M, 0.0, lift, 0.0)
+    assert floor == pytest.approx(SOLE_M + lift)
+    ahead = sense.swing_floor_ahead_m(ground, x, HEEL_M, TOE_M, SOLE_M, 0.0, lift, 0.08)
+    assert ahead == sense.swing_floor_m(ground, x, HEEL_M, TOE_M, SOLE_M, 0.0, lift)
     # A sole tilted with a slope rides the slope at `lift`.
     down = _knots(slope(-0.15))
     x = 3.0
@@ -140,6 +151,12 @@ def test_on_stairs_the_footholds_put_the_whole_sole_on_one_tread_nearest_the_wis
     assert sense.next_tread_foothold(ground, 1.4, HEEL_M, TOE_M, pad) == pytest.approx(
         1.9 - TOE_M - pad
     )
+    # The stance tread is the one under the ankle: a stance foot whose toe has rolled 1 mm
+    # past the riser ahead (into its interval) still steps to the next tread, not beyond.
+    rolled = 1.6 - TOE_M + 0.001
+    assert sense.next_tread_foothold(ground, rolled, HEEL_M, TOE_M, pad) == pytest.approx(
+        1.9 - TOE_M - pad
+    )
     # No riser near: no staircase, the wish unchanged; slopes have none.
     assert sense.tread_footholds(ground, 5.0, HEEL_M, TOE_M, pad, 0.45) == (5.0, 5.0, False)
     down = _knots(slope(-0.15, start_m=1.0))
@@ -183,6 +200,8 @@ def test_each_law_compiled_is_its_python_source(terrain):
             ("sole_chord", (ground, x, HEEL_M, TOE_M)),
             ("ground_mean_m", (ground, x - 0.1, x + 0.25)),
             ("swing_floor_m", (ground, x, HEEL_M, TOE_M, SOLE_M, 0.05, 0.03)),
+            ("swing_floor_ahead_m", (ground, x, HEEL_M, TOE_M, SOLE_M, 0.05, 0.03, 0.04)),
+            ("tread_lookahead_m", (x + 0.05 * math.sin(7.0 * x), x)),
             ("downhill_reach_m", (0.3 * math.sin(x),)),
             ("landing_end_m", (0.1 * x, SOLE_M, 0.01, 0.9 + 0.05 * x)),
             ("tread_footholds", (ground, x, HEEL_M, TOE_M, 0.02, 0.45)),

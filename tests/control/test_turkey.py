@@ -59,6 +59,34 @@ def test_double_support_shares_sum_to_the_wrench(robot, fast):
 
 
 @pytest.mark.parametrize("fast", [False, True])
+def test_on_known_stairs_a_lightly_loaded_support_foot_still_takes_part_in_the_wrench(robot, fast):
+    """A foot in SUPPORT carrying 3 N (just landed on the higher tread): on flat ground it is
+    below ``support_load_n`` and holds still, the other leg alone makes the wrench; on stairs
+    known with next-step it is above ``stair_support_load_n`` and both legs make it."""
+    from biped.dynamics.terrain import parse_terrain_spec
+
+    q, v = start_state(robot, speed_mps=0.3)
+    i = robot.joint_q_index("left_hip")
+    q[i : i + 3] += [-0.2, 0.1, 0.1]  # legs apart
+    q[i + 3 : i + 6] += [0.2, 0.05, -0.25]
+    params = TurkeyParameters(desired_speed_mps=0.5)
+    assert params.stair_support_load_n < 3.0 < params.support_load_n
+    forces = _forces(robot, 3.0, 150.0)
+    for terrain, both in ((None, False), ("slope:0.1", False), ("stairs:0.05:0.3", True)):
+        c = TurkeyWalking(robot, params, fast=fast)
+        if terrain is not None:
+            c.set_terrain(parse_terrain_spec(terrain).make(), "next-step")
+        c.leg_state = [LegState.SUPPORT, LegState.SUPPORT]
+        tau = c.control(0.01, q, v, forces).copy()
+        right = _leg_wrench(robot, q, tau, "right")
+        if both:
+            total = _leg_wrench(robot, q, tau, "left") + right
+            np.testing.assert_allclose(total, c.wrench, atol=1e-9)
+        else:  # single support on the right leg: its wrench is the body's
+            np.testing.assert_allclose(right, c.wrench, atol=1e-9)
+
+
+@pytest.mark.parametrize("fast", [False, True])
 def test_single_support_stance_leg_makes_the_wrench_and_the_ankle_its_local_torque(robot, fast):
     q, v = start_state(robot, speed_mps=0.7)
     c = TurkeyWalking(robot, TurkeyParameters(desired_speed_mps=0.5), fast=fast)
@@ -121,6 +149,7 @@ def test_numba_tick_is_the_python_tick(robot, name, speed, pitch_feedforward_nm)
         ("slope:0.15", "next-step"),
         ("stairs:0.05:0.3", "next-step"),
         ("stairs:-0.05:0.3", "next-step"),
+        ("stairs:0.08:0.27", "next-step"),
     ],
 )
 def test_numba_tick_is_the_python_tick_knowing_the_terrain(robot, terrain, knowledge):
