@@ -125,7 +125,7 @@ def test_both_robots_are_one_skeleton_with_their_own_leg(robot_name, cls):
     for shared in (
         "_step_states",
         "decide",
-        "_supports",  # M2 asks a lighter support load on known stairs: _support_load_n
+        "_supports",  # both ask a lighter support load on known stairs: _support_load_n
         "_reset_gait",
         "_step_means",
     ):
