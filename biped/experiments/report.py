@@ -576,9 +576,18 @@ TERRAIN_BARS = {
 }
 
 
+#: Issue 12's studies that learn from zero knowledge and from a flat-ground agent, each with
+#: its ground: does the flat agent save trials there.
+INIT_AGENT_BARS = {
+    "init-agent-slopes": "0.15 rad slopes",
+    "m2-terrain-slopes": "M2's random slopes up to 0.1 rad (the tick knowing the local slope)",
+}
+
+
 def _m2_terrain_verdicts(runs: Path) -> list[str]:
     """Issue 12's bar for M2: the frozen agents of ``m2-terrain-slopes`` on held-out random
-    slopes (median over seeds) beside the baselines on the same courses; the stairs not run."""
+    slopes (median over the issue's 10 seeds) beside the baselines on the same courses; the
+    stairs not run."""
     bar = (
         "M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
         "on at least 80 % of held-out courses"
@@ -595,7 +604,7 @@ def _m2_terrain_verdicts(runs: Path) -> list[str]:
         lines.append(
             f"| {bar}: *random slopes, {label}* | median {_rate(rate)} over {len(h['agents'])} "
             f"seeds on {h['episodes']} held-out courses, evaluation seed {h['seed']} "
-            f"({rates or 'no baseline walked'}) | {'yes' if rate >= 0.8 else 'no'}"
+            f"({rates or 'no baseline walked'}) | {_held_out_verdict(rate, len(h['agents']))}"
             f"{'' if rate >= best else ', below a baseline'} |"
         )
     if not lines:
@@ -629,12 +638,13 @@ def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
                 f"{'' if h['median'] >= best else ', below a baseline'} |"
             )
     lines += _m2_terrain_verdicts(runs)
-    zero = found.get(("init-agent-slopes", "from zero knowledge"))
-    flat = found.get(("init-agent-slopes", "from the flat agent"))
-    bar = "learning from the flat agent (`--init-agent`) needs fewer trials on 0.15 rad slopes"
-    if zero is None or flat is None:
-        lines.append(f"| {bar} | not run | - |")
-    else:
+    for study, ground in INIT_AGENT_BARS.items():
+        zero = found.get((study, "from zero knowledge"))
+        flat = found.get((study, "from the flat agent"))
+        bar = f"learning from the flat agent (`--init-agent`) needs fewer trials on {ground}"
+        if zero is None or flat is None:
+            lines.append(f"| {bar} | not run | - |")
+            continue
         saved = flat["trials_median"] < zero["trials_median"]
         lines.append(
             f"| {bar} | median {_number(flat['trials_median'], 1)} trials (worst "

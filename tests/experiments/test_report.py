@@ -234,11 +234,20 @@ def test_report_keeps_m2s_terrain_courses_apart_from_its_flat_episodes(tmp_path)
         }  # fmt: skip
         write_json(runs / study / variant["dir"] / "held-out.json", held_out)
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
-    assert (
+    bar = (
         "and on 3 cm stairs: the learned policies walk 100 s on at least 80 % of held-out "
-        "courses: *random slopes, from zero knowledge* | median 0.90 over 3 seeds on 20 held-out "
-        "courses, evaluation seed 1000 (`capture-point` 0.60) | yes |" in page
+        "courses: *random slopes, from zero knowledge* | median 0.90 over {} seeds on 20 held-out "
+        "courses, evaluation seed 1000 (`capture-point` 0.60) | {} |"
     )
+    # The issue asks for 10 seeds: a median over 3 clears 80 % but does not show the bar.
+    assert bar.format(3, "not shown: 3 of the 10 seeds run") in page
+    study = runs / "m2-terrain-slopes"
+    summary = read_json(study / "summary.json")
+    write_json(study / "summary.json", {**summary, "seeds": list(range(10))})
+    terrain = study / "from zero knowledge" / "held-out.json"
+    write_json(terrain, {**read_json(terrain), "agents": [row] * 10})
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert bar.format(10, "yes") in page
     assert "*3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm" in page
     # Issue 10's bar: the flat agents against the flat baseline alone; no terrain row there.
     assert "(best baseline `raibert` 0.95 of 1 walked)" in page
