@@ -86,6 +86,11 @@ study                  variants
                        from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`;
                        and from zero knowledge with the tick knowing the next step (the
                        swing ending on the ground where the foot lands)
+``m2-terrain-stairs``  issue 12: 3 cm stairs up and down (a tread of 0.25 to 0.4 m drawn
+                       per course), the tick knowing the next step (its stair path), from
+                       zero knowledge or from the flat agent; the learner's state blind to
+                       the ground (M2's 3D learner has no terrain component: TWRLConfig
+                       refuses ``terrain_knowledge`` for a 3D robot)
 =====================  ==================================================================
 
 Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
@@ -212,6 +217,9 @@ FLAT_AGENT = "docs/results-data/agents/spring-flamingo-flat-seed0/checkpoint.npz
 M2_TASK = {"robot": "m2", **TASK_DEFAULTS_3D, "max_trials": 150}
 #: Issue 12's random slopes for M2 (rad).
 M2_TERRAIN_MAX_SLOPE_RAD = 0.1
+#: Issue 12's stairs for M2: 3 cm rises up or down, a tread of 0.25 to 0.4 m drawn per course.
+M2_STAIRS_UP = "stairs:0.03:0.25..0.4"
+M2_STAIRS_DOWN = "stairs:-0.03:0.25..0.4"
 #: The flat-ground agent ``m2-terrain-slopes`` starts from, relative to the repository: seed 0
 #: of M2's task on flat ground (:data:`M2_TASK`), what ``biped learn m2 --max-trials 150 --out
 #: DIR`` writes.
@@ -293,6 +301,11 @@ STUDIES = {
         **M2_TASK,
         "terrain": f"random-slopes:{M2_TERRAIN_MAX_SLOPE_RAD}",
         "controller_terrain_knowledge": "local-slope",
+    },
+    "m2-terrain-stairs": {
+        **M2_TASK,
+        "terrain": M2_STAIRS_UP,
+        "controller_terrain_knowledge": "next-step",
     },
 }
 
@@ -406,6 +419,12 @@ STUDY_CHANGES = {
             "from zero knowledge, the tick knowing the next step",
             {"controller_terrain_knowledge": "next-step"},
         ),
+    ),
+    "m2-terrain-stairs": (
+        ("up, from zero knowledge", {}),
+        ("up, from the flat agent", {"init_agent": M2_FLAT_AGENT}),
+        ("down, from zero knowledge", {"terrain": M2_STAIRS_DOWN}),
+        ("down, from the flat agent", {"terrain": M2_STAIRS_DOWN, "init_agent": M2_FLAT_AGENT}),
     ),
     "m2-generality": (
         ("m2", {}),

@@ -118,6 +118,9 @@ TITLES = {
     "m2-terrain-slopes": "M2 in 3D, both planes, on random slopes up to 0.1 rad, the tick knowing "
     "the slope under each foot: from zero knowledge and from the flat agent; and from zero "
     "knowledge with the tick knowing the next step",
+    "m2-terrain-stairs": "M2 in 3D, both planes, on 3 cm stairs up and down (a tread of 0.25 to "
+    "0.4 m drawn per course), the tick knowing the next step: from zero knowledge and from the "
+    "flat agent",
 }
 
 
@@ -505,7 +508,7 @@ _M2_EPISODE_FIELDS = (
     "controller_terrain_knowledge",
 )
 #: M2's studies on terrain (issue 12), whose held-out courses are not issue 10's episodes.
-M2_TERRAIN_STUDIES = ("m2-terrain-slopes",)
+M2_TERRAIN_STUDIES = ("m2-terrain-slopes", "m2-terrain-stairs")
 
 
 def _same_episodes(a: dict, b: dict) -> bool:
@@ -586,14 +589,16 @@ INIT_AGENT_BARS = {
 
 def _m2_terrain_verdicts(runs: Path) -> list[str]:
     """Issue 12's bar for M2: the frozen agents of ``m2-terrain-slopes`` on held-out random
-    slopes (median over the issue's 10 seeds) beside the baselines on the same courses; the
-    stairs not run."""
+    slopes and of ``m2-terrain-stairs`` on held-out 3 cm stairs (median over the seeds)
+    beside the baselines on the same courses; each not run where its study's files are
+    missing."""
     bar = (
         "M2 on random slopes up to 0.1 rad and on 3 cm stairs: the learned policies walk 100 s "
         "on at least 80 % of held-out courses"
     )
     files = _m2_variant_files(runs, HELD_OUT_FILE)
     lines = []
+    terrains = {"m2-terrain-slopes": "random slopes", "m2-terrain-stairs": "3 cm stairs"}
     for (protocol, label), h in files.items():
         if protocol not in M2_TERRAIN_STUDIES:
             continue
@@ -602,13 +607,16 @@ def _m2_terrain_verdicts(runs: Path) -> list[str]:
         best = max((b["success_rate"] for b in pooled.values()), default=0.0)
         rate = h["success_rate_median"]
         lines.append(
-            f"| {bar}: *random slopes, {label}* | median {_rate(rate)} over {len(h['agents'])} "
+            f"| {bar}: *{terrains[protocol]}, {label}* | median {_rate(rate)} over "
+            f"{len(h['agents'])} "
             f"seeds on {h['episodes']} held-out courses, evaluation seed {h['seed']} "
             f"({rates or 'no baseline walked'}) | {_held_out_verdict(rate, len(h['agents']))}"
             f"{'' if rate >= best else ', below a baseline'} |"
         )
-    if not lines:
+    if not any(p == "m2-terrain-slopes" for p, _ in files):
         lines.append(f"| {bar}: *random slopes* | not run | - |")
+    if any(p == "m2-terrain-stairs" for p, _ in files):
+        return lines
     lines.append(
         f"| {bar}: *3 cm stairs* | not run (M2's Raibert placement, `next-step`, walks 3 cm "
         "stairs with its stair footholds and the swing leg's inertia fed forward: 5 and 7 of "
@@ -997,6 +1005,17 @@ RUN_NOTES = {
     "0.00 (mean walk 11.2 s), the capture point 0.05 (25.4 s), the reference rule 0.00 "
     "(7.7 s), the constant 0.08 m ahead 0.00 (1.0 s), nearly every failure a speed window's: "
     "without the ankle's controls the rules too fail this task, the learner only sooner.",
+    "m2-terrain-stairs": "Run over seeds 0..4 (not the issue's ten: the session's CPU was "
+    "shared by five helpers) at commit 7ac629e (the swing leg's inertia fed forward on stairs "
+    "going up) with the study added, M2's task (alpha 0.25, sideways pushes up to 5 N s, at "
+    "most 150 trials), the tick knowing the next step, the learner's state blind to the "
+    "ground (M2's 3D learner has no terrain component), learned in lockstep on the batch "
+    "simulator (`biped sweep --protocol m2-terrain-stairs --seeds 5 --workers 1 --lockstep 5 "
+    "--lockstep-physics batch --no-evaluation`). Held out by `python -m "
+    "biped.experiments.m2_evaluation RUNS/m2-terrain-stairs/VARIANT --episodes 20 --success-s "
+    "100 --seed 1000 --batch 32`, the baselines (`raibert`, `capture-point`, `m2-reference`, "
+    "`constant:0.08`) walked with each direction's *from zero knowledge* variant (the same "
+    "courses as its *from the flat agent*).",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "

@@ -198,7 +198,7 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     m2 = task_defaults("m2").replace(max_trials=150)  # the bar: every seed within 150
     assert set(M2_STUDIES) == {
         "m2-planes", "m2-random-start", "m2-approximators", "m2-ankle", "m2-generality",
-        "m2-terrain-slopes",
+        "m2-terrain-slopes", "m2-terrain-stairs",
     }  # fmt: skip
     from biped.experiments.protocols import M2_FLAT_AGENT, M2_TERRAIN_MAX_SLOPE_RAD
 
@@ -209,6 +209,16 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     )
     assert terrain["from the flat agent"] == terrain["from zero knowledge"].replace(
         init_agent=M2_FLAT_AGENT
+    )
+    from biped.experiments.protocols import M2_STAIRS_DOWN, M2_STAIRS_UP
+
+    stairs = dict(protocol_variants("m2-terrain-stairs"))
+    up = m2.replace(terrain=M2_STAIRS_UP, controller_terrain_knowledge="next-step")
+    assert stairs["up, from zero knowledge"] == up
+    assert stairs["up, from the flat agent"] == up.replace(init_agent=M2_FLAT_AGENT)
+    assert stairs["down, from zero knowledge"] == up.replace(terrain=M2_STAIRS_DOWN)
+    assert stairs["down, from the flat agent"] == up.replace(
+        terrain=M2_STAIRS_DOWN, init_agent=M2_FLAT_AGENT
     )
     planes = dict(protocol_variants("m2-planes"))
     assert planes["both"] == m2

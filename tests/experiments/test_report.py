@@ -370,3 +370,51 @@ def test_report_shows_the_slopes_held_out_bar_only_over_ten_seeds(tmp_path):
     )
     assert "learning ended by 9 of 10 validation courses) | median 3.0, worst never, 2/3 " \
         "succeeded | not shown: 3 of the 10 seeds run |" in page
+
+
+def test_report_shows_m2s_stairs_up_and_down_each_against_its_own_courses_baselines(tmp_path):
+    """M2's agents on held-out 3 cm stairs (issue 12): a row per variant in place of the
+    stairs' 'not run', each beside the baselines walked on its own direction's courses."""
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    row = {
+        "success_rate": 0.9, "mean_walk_s": 95.0, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.3, "mean_roll_rms_rad": 0.02, "failures": {},
+    }  # fmt: skip
+    study = "m2-terrain-stairs"
+    variants, held = [], []
+    for label, terrain, median, baselines in (
+        ("up, from zero knowledge", "stairs:0.03:0.25..0.4", 0.1,
+         {"raibert": {**row, "success_rate": 0.5}}),
+        ("down, from zero knowledge", "stairs:-0.03:0.25..0.4", 0.85,
+         {"raibert": {**row, "success_rate": 0.6}}),
+    ):  # fmt: skip
+        variant = _variant(label, [12, 20, 30])
+        ground = {"terrain": terrain, "controller_terrain_knowledge": "next-step"}
+        variant["config"] = task_defaults("m2").replace(**ground).to_dict()
+        variants.append(variant)
+        config = task_defaults("m2").replace(success_walk_s=100.0, **ground).to_dict()
+        held.append(
+            {
+                "episodes": 20, "seed": 1000, "config": config,
+                "agents": [row, row, row], "success_rate_median": median,
+                "baselines": baselines, "best_baseline": "raibert",
+            }  # fmt: skip
+        )
+    for variant, h in zip(variants, held, strict=True):
+        (runs / study / variant["dir"]).mkdir(parents=True)
+        write_json(runs / study / variant["dir"] / "held-out.json", h)
+    summary = {"protocol": study, "seeds": [0, 1, 2], "variants": variants}
+    write_json(runs / study / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "*3 cm stairs* | not run" not in page
+    assert (
+        "*3 cm stairs, up, from zero knowledge* | median 0.10 over 3 seeds on 20 held-out "
+        "courses, evaluation seed 1000 (`raibert` 0.50) | no, below a baseline |" in page
+    )
+    assert (
+        "*3 cm stairs, down, from zero knowledge* | median 0.85 over 3 seeds on 20 held-out "
+        "courses, evaluation seed 1000 (`raibert` 0.60) | not shown: 3 of the 10 seeds run |"
+        in page
+    )
