@@ -364,6 +364,8 @@ def _verdicts(runs: Path) -> list[str]:
                         "raibert": v["baselines"]["raibert"]["success_rate"],
                         "capture_point": v["baselines"]["capture_point"]["success_rate"],
                         "best_constant": v["baselines"]["best_constant"]["success_rate"],
+                        "episodes": v["held_out"]["episodes"],
+                        "seed": v["held_out"]["seed"],
                     }
     bars = [
         (
@@ -640,7 +642,8 @@ def _terrain_verdicts(runs: Path, found: dict, held_out: dict) -> list[str]:
             h = held_out[key]
             best = max(h["raibert"], h["capture_point"], h["best_constant"])
             lines.append(
-                f"| {bar}: *{key[1]}* | median {_rate(h['median'])} over {h['runs']} seeds "
+                f"| {bar}: *{key[1]}* | median {_rate(h['median'])} over {h['runs']} seeds on "
+                f"{h['episodes']} held-out courses, evaluation seed {h['seed']} "
                 f"(Raibert {_rate(h['raibert'])}, capture point {_rate(h['capture_point'])}, best "
                 f"constant {_rate(h['best_constant'])}) | {'yes' if h['median'] >= 0.8 else 'no'}"
                 f"{'' if h['median'] >= best else ', below a baseline'} |"
@@ -836,12 +839,16 @@ RUN_NOTES = {
     "median of 3 + 1 trials, as many as from zero knowledge; what it saves is the trials on the "
     "slopes, for every run that follows it. With the ankle control the flat agent already walks "
     "these slopes (by hand: 10 of 10 held-out courses of evaluation seed 1000).",
-    "terrain-slopes": "Run over seeds 0..2 (not the issue's ten: CPU was scarce), 10 held-out "
-    "episodes of evaluation seed 1, at commit 90d7656. The variant whose tick knows the slope "
-    "walked on Turkey Walking's terrain sensing before commit caadf87 (the terrain-aware tick's "
-    "later changes): `biped sweep --protocol terrain-slopes` reruns it on today's. Raibert, the "
-    "capture point and the constants are the task's placements (placement mode, swing time "
-    "0.35 s), blind in the blind variant, knowing the slope in the other.",
+    "terrain-slopes": "Run over seeds 0..9, learning, the held-out evaluation and the baselines "
+    "all afresh, one run at a time (`biped sweep --protocol terrain-slopes --seeds 10 --episodes "
+    "20 --evaluation-seed 1 --workers 1`), on the code of commit f95977b. The 20 held-out "
+    "episodes of evaluation seed 1 begin with the 10 of the earlier run over seeds 0..2 (commit "
+    "90d7656, the tick before caadf87), whose blind learning runs these repeat trial for trial; "
+    "there the agents knowing the slope walked 0.80, 0.90, 1.00 of those 10 and Raibert and the "
+    "capture point none, where today's tick gives those seeds 0.55, 0.55, 0.80 of the 20 and the "
+    "rules 0.25 each. Raibert, the capture point and the constants are the task's placements "
+    "(placement mode, swing time 0.35 s), blind in the blind variant, knowing the slope in the "
+    "other.",
     "terrain-stairs": "Run over seeds 0..9, 10 held-out courses of evaluation seed 1 walked in "
     "lockstep on the batch simulator (`run_protocol('terrain-stairs', ..., max_workers=1, "
     "episodes=10, evaluation_seed=1, batch=32)`, four of the study's variants, one run after "

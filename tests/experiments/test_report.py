@@ -418,3 +418,31 @@ def test_report_shows_m2s_stairs_up_and_down_each_against_its_own_courses_baseli
         "courses, evaluation seed 1000 (`raibert` 0.60) | not shown: 3 of the 10 seeds run |"
         in page
     )
+
+
+def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "terrain-slopes").mkdir(parents=True)
+    blind = _variant("blind", [4, 3, 4])
+    _held_out_beside_baselines(
+        blind, [1.0, 0.95, 0.9], best_constant=(0.07, 1.0), walking_every_episode=2,
+        n_constants=11, raibert=0.0, capture_point=0.05,
+    )  # fmt: skip
+    knowing = _variant("the tick knows the slope", [26, 7, 36])
+    _held_out_beside_baselines(
+        knowing, [0.55, 0.8, 0.2], best_constant=(0.15, 0.55), walking_every_episode=0,
+        n_constants=11, raibert=0.25, capture_point=0.25,
+    )  # fmt: skip
+    summary = {"protocol": "terrain-slopes", "seeds": [0, 1, 2], "variants": [blind, knowing]}
+    write_json(runs / "terrain-slopes" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    bar = "Spring Flamingo on random slopes up to 0.15 rad: the learned policies walk 100 s"
+    assert (
+        f"{bar} on at least 80 % of held-out courses: *blind* | median 0.95 over 3 seeds on 20 "
+        "held-out courses, evaluation seed 0 (Raibert 0.00, capture point 0.05, best constant "
+        "1.00) | yes, below a baseline |" in page
+    )
+    assert (
+        "*the tick knows the slope* | median 0.55 over 3 seeds on 20 held-out courses, "
+        "evaluation seed 0 (Raibert 0.25, capture point 0.25, best constant 0.55) | no |" in page
+    )
