@@ -21,6 +21,10 @@ from biped.tasks.twrl_config import FIELDS_3D, TWRLConfig
 ONE_TRIAL = TWRLConfig(max_trials=1, success_walk_s=2.0)
 
 
+#: Fields that act (and so name a run) only beside another field's non-default value.
+ONLY_WITH = {"correction_range_m": {"action_base": "raibert"}}
+
+
 def _a_different_value(name: str, value):
     """A valid value of field ``name`` other than its default."""
     special = {
@@ -58,6 +62,8 @@ def _a_different_value(name: str, value):
         "lateral_speed_window_mps": (-0.5, 0.5),
         "random_sway_range_mps": (0.0, 0.2),
         "lateral_pushes_max_ns": 3.0,
+        "action_base": "raibert",
+        "correction_range_m": (-0.06, 0.06, 0.02),
     }
     if name in special:
         return special[name]
@@ -77,7 +83,8 @@ def test_the_all_defaults_name_is_the_readmes_and_any_change_gets_its_own_name()
     names = {default_run_dir(TWRLConfig(), 0)}
     planar = [f for f in dataclasses.fields(TWRLConfig) if f.name not in FIELDS_3D]
     for f in planar:
-        config = TWRLConfig().replace(**{f.name: _a_different_value(f.name, f.default)})
+        change = {f.name: _a_different_value(f.name, f.default)}
+        config = TWRLConfig().replace(**ONLY_WITH.get(f.name, {}), **change)
         names.add(default_run_dir(config, 0))
     names.add(default_run_dir(TWRLConfig(), 1))
     assert len(names) == len(planar) + 2  # every change, a new name
