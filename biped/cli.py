@@ -709,7 +709,8 @@ ACTION_BASE_HELP = (
     "added to the raibert preset's end position at the touchdown (raibert: v T_st / 2 + k (v - "
     "v_d) + k_i sum(v_step - v_d), k 0.3 s, T_st 0.2 s, k_i 0.05 m per m/s), the sum clipped "
     "to the config's end_range_m low..high (config key action_base; the preset's own reach is "
-    "-0.05..0.25 m)"
+    "-0.05..0.25 m); for m2 (learn-planes sagittal or both) the correction is added to the 3D "
+    "raibert preset's sagittal end followed through the swing, clipped to its reach -0.1..0.4 m"
 )
 
 
@@ -722,6 +723,18 @@ def _add_action_base_options(parser: argparse.ArgumentParser) -> None:
         "--correction-range", default=None, metavar="LOW:HIGH:STEP",
         help="with --action-base raibert: the corrections, LOW..HIGH every STEP m (default "
         "-0.08:0.08:0.02; config key correction_range_m)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--lateral-action-base", default=None, choices=("none", "m2-reference"),
+        help="m2: what a frontal action is: the lateral end position (none, default) or an "
+        "outward correction added to the m2-reference preset's lateral end, followed through "
+        "the swing and kept 0.03..0.35 m outward (m2-reference; learn-planes frontal or both; "
+        "config key lateral_action_base)",
+    )
+    parser.add_argument(
+        "--lateral-correction-range", default=None, metavar="LOW:HIGH:STEP",
+        help="with --lateral-action-base m2-reference: the outward corrections, LOW..HIGH every "
+        "STEP m (default -0.06:0.06:0.02; config key lateral_correction_range_m)",
     )  # fmt: skip
 
 
@@ -740,6 +753,10 @@ def _action_base_overrides(args: argparse.Namespace) -> dict:
     return {
         "action_base": args.action_base,
         "correction_range_m": parse_grid_range(args.correction_range, "--correction-range"),
+        "lateral_action_base": args.lateral_action_base,
+        "lateral_correction_range_m": parse_grid_range(
+            args.lateral_correction_range, "--lateral-correction-range"
+        ),
     }
 
 

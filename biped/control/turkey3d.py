@@ -574,7 +574,10 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self._kernel_follows = icp is not None or following
         #: ... holding a part of the policy's decision, which a decision in the tick changes.
         self._kernel_holds = following and (
-            bool(p["sagittal_held"]) or int(p["lateral_kind"]) == kernel.LATERAL_HELD
+            bool(p["sagittal_held"])
+            or int(p["lateral_kind"]) == kernel.LATERAL_HELD
+            or bool(p["sagittal_correction"])
+            or bool(p["lateral_correction"])
         )
         update = getattr(self.placement, "update", None)
         self._python_update = None if self._kernel_follows else update
@@ -673,6 +676,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         (:meth:`biped.tasks.planes.FollowingPlanePlacement.followed_rules`)."""
         policy = self.placement
         p["sagittal_held"] = False
+        corrected_planes = getattr(policy, "corrected_planes", None)
+        corrected = corrected_planes() if corrected_planes is not None else (False, False)
+        p["sagittal_correction"], p["lateral_correction"] = corrected
         if type(policy) is FollowingPlacement:
             sagittal, lateral = policy.sagittal, policy.lateral
         else:
@@ -728,8 +734,15 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         st["next_swing_time_s"] = swing.swing_time_s
         # The summed step errors of the policy the kernel follows with (its sagittal rule's).
         policy = self.placement
+        # A learned part's corrections of the rules the kernel follows (outward, lateral).
+        corrections = getattr(policy, "corrections", (0.0, 0.0))
+        st["correction_x_m"], st["correction_y_m"] = corrections
         if self._P[0]["following"]:
-            policy = None if self._P[0]["sagittal_held"] else policy.sagittal
+            base = getattr(policy, "sagittal_base", None)
+            if base is not None:
+                policy = base
+            else:
+                policy = None if self._P[0]["sagittal_held"] else policy.sagittal
         integral = getattr(policy, "integral", None)
         summed = integral.gain * integral.total if integral is not None else 0.0
         st["icp_summed_m"] = summed if self._kernel_follows else 0.0

@@ -194,8 +194,10 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
     Besides the scalars (:data:`_SCALARS`, named as in
     :class:`~biped.control.turkey3d.Turkey3DParameters`): the flags ``compensate_swing_hip``,
     ``ground_speed_matching``, ``capture_point``, ``following`` (with ``sagittal_held``: the
-    sagittal end and swing time of the last decision held, not Raibert's) and its
-    ``lateral_kind``; the state machine's ``gait_thresholds`` (7,)
+    sagittal end and swing time of the last decision held, not Raibert's; with
+    ``sagittal_correction`` Raibert's end plus the held ``correction_x_m``, with
+    ``lateral_correction`` the lateral rule's end plus the held outward ``correction_y_m``) and
+    its ``lateral_kind``; the state machine's ``gait_thresholds`` (7,)
     (:attr:`~biped.control.gait.GaitParameters.thresholds`); the swing PD gains ``kp``,
     ``kd`` (6,); the
     torque limits ``limit_nm`` (n_actuated,); per leg (first index 0 left, 1 right) the
@@ -213,6 +215,8 @@ def _params_dtype(n_actuated: int, n_foot_points: int, n_heel_points: int) -> np
         ("capture_point", np.bool_),
         ("following", np.bool_),
         ("sagittal_held", np.bool_),
+        ("sagittal_correction", np.bool_),
+        ("lateral_correction", np.bool_),
         ("lateral_kind", np.int64),
         ("gait_thresholds", np.float64, (7,)),
         ("kp", np.float64, (6,)),
@@ -249,7 +253,9 @@ def _state_dtype(n_actuated: int) -> np.dtype:
     ``last_td_x_m``, ``last_td_y_m`` (``has_last_td``); the filtered velocity ``v_filt_mps``
     (2,) (``has_v_filt``), the walking line's ``line_origin_m`` (2,) (``has_line``) and
     ``lateral_offset_m``; the capture point's summed step errors ``icp_summed_m`` (m, written
-    by Python after each decision); ``steps``; the outputs ``tau_nm`` (n_actuated,),
+    by Python after each decision); a learned part's corrections of the followed rules,
+    ``correction_x_m`` (ahead) and ``correction_y_m`` (outward), written by Python after each
+    decision; ``steps``; the outputs ``tau_nm`` (n_actuated,),
     ``wrench`` (6,),
     ``cop_m`` (2, 2); the sensing ``body`` (1,), ``legs`` (2,) and ``rows`` (2, 6, 6) of
     :func:`~biped.control.spatial_leg.sense_into`, the body ``rotation`` (3, 3) and world
@@ -284,6 +290,8 @@ def _state_dtype(n_actuated: int) -> np.dtype:
         ("has_line", np.bool_),
         ("lateral_offset_m", np.float64),
         ("icp_summed_m", np.float64),
+        ("correction_x_m", np.float64),
+        ("correction_y_m", np.float64),
         ("steps", np.int64),
         ("tau_nm", np.float64, (n_actuated,)),
         ("wrench", np.float64, (6,)),
@@ -621,7 +629,9 @@ def _update_swings(p, s) -> None:
     _policy_view) when ``p.capture_point`` is set, else the following rule's
     (:func:`following_update`; with ``p.sagittal_held`` the sagittal end and swing time, with
     ``p.lateral_kind`` :data:`LATERAL_HELD` the lateral end, of the policy's last decision,
-    ``next_*``, held as :class:`~biped.tasks.planes.FollowingPlanePlacement` holds its agent's)."""
+    ``next_*``, held as :class:`~biped.tasks.planes.FollowingPlanePlacement` holds its agent's;
+    with ``p.sagittal_correction`` / ``p.lateral_correction`` the rule's end plus the held
+    correction, clipped to the rule's reach / width band)."""
     vfx, vfy = s.v_filt_mps[0], s.v_filt_mps[1]
     for leg in range(2):
         if s.leg_state[leg] == SUPPORT:
@@ -654,8 +664,18 @@ def _update_swings(p, s) -> None:
             swing_time_s = p.raibert_swing_time_s
             if p.sagittal_held:  # a learned sagittal part: its decision holds
                 x, swing_time_s = s.next_end_x_m, s.next_swing_time_s
+            if p.sagittal_correction:  # a learned correction of Raibert's end, held
+                x += s.correction_x_m
+                low, high = p.raibert_min_end_m, p.raibert_max_end_m
+                x = low if x < low else high if x > high else x
             if p.lateral_kind == LATERAL_HELD:  # a learned frontal part: its decision holds
                 y = s.next_end_y_m
+            elif p.lateral_correction:  # a learned outward correction of the rule's end, held
+                side = 1.0 if swing_hip_left_m >= 0.0 else -1.0
+                outward = side * y + s.correction_y_m
+                low, high = p.lateral_min_outward_m, p.lateral_max_outward_m
+                outward = low if outward < low else high if outward > high else outward
+                y = side * outward
         s.swing_end_x_m[leg] = x
         s.swing_end_y_m[leg] = y
         s.swing_time_s[leg] = swing_time_s

@@ -71,12 +71,17 @@ def evaluate_target(
         config = task_defaults(robot)
         source = name = policy
     if run_dir is not None:
-        for key in ("action_base", "correction_range_m"):
+        for key in (
+            "action_base",
+            "correction_range_m",
+            "lateral_action_base",
+            "lateral_correction_range_m",
+        ):
             if key in changes and changes[key] != getattr(config, key):
                 raise ValueError(
                     f"{run_dir}: an agent's actions are its run's ({key} "
-                    f"{getattr(config, key)!r}); --action-base and --correction-range go with "
-                    "--policy"
+                    f"{getattr(config, key)!r}); --action-base, --correction-range and their "
+                    "lateral ones go with --policy"
                 )
     params = changes.pop("robot_params", ())
     # The options' parameters override the run's by name (a run's robot, varied).

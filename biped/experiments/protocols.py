@@ -85,7 +85,8 @@ study                  variants
                        under each foot (``controller_terrain_knowledge = "local-slope"``),
                        from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`;
                        and from zero knowledge with the tick knowing the next step (the
-                       swing ending on the ground where the foot lands)
+                       swing ending on the ground where the foot lands), with end
+                       positions or as corrections of the reference rules
 ``m2-terrain-stairs``  issue 12: 3 cm stairs up and down (a tread of 0.25 to 0.4 m drawn
                        per course), the tick knowing the next step (its stair path), from
                        zero knowledge or from the flat agent; the learner's state blind to
@@ -220,6 +221,12 @@ M2_TERRAIN_MAX_SLOPE_RAD = 0.1
 #: Issue 12's stairs for M2: 3 cm rises up or down, a tread of 0.25 to 0.4 m drawn per course.
 M2_STAIRS_UP = "stairs:0.03:0.25..0.4"
 M2_STAIRS_DOWN = "stairs:-0.03:0.25..0.4"
+#: ``m2-terrain-slopes``' corrections variant: each sagittal action a correction
+#: (-0.08..0.08 m every 0.02) of the 3D ``raibert`` preset's end position, each frontal action
+#: an outward correction (-0.06..0.06 m every 0.02) of the ``m2-reference`` preset's lateral
+#: end, both rules followed through the swing (a zero correction is the ``m2-reference``
+#: preset itself: :class:`~biped.tasks.planes.FollowingPlanePlacement`).
+M2_RULE_CORRECTIONS = {"action_base": "raibert", "lateral_action_base": "m2-reference"}
 #: The flat-ground agent ``m2-terrain-slopes`` starts from, relative to the repository: seed 0
 #: of M2's task on flat ground (:data:`M2_TASK`), what ``biped learn m2 --max-trials 150 --out
 #: DIR`` writes.
@@ -418,6 +425,10 @@ STUDY_CHANGES = {
         (
             "from zero knowledge, the tick knowing the next step",
             {"controller_terrain_knowledge": "next-step"},
+        ),
+        (
+            "corrections of the rules, the tick knowing the next step",
+            {"controller_terrain_knowledge": "next-step", **M2_RULE_CORRECTIONS},
         ),
     ),
     "m2-terrain-stairs": (

@@ -117,7 +117,8 @@ TITLES = {
     "legs twice as heavy",
     "m2-terrain-slopes": "M2 in 3D, both planes, on random slopes up to 0.1 rad, the tick knowing "
     "the slope under each foot: from zero knowledge and from the flat agent; and from zero "
-    "knowledge with the tick knowing the next step",
+    "knowledge with the tick knowing the next step, the actions end positions or corrections "
+    "of the reference rules",
     "m2-terrain-stairs": "M2 in 3D, both planes, on 3 cm stairs up and down (a tread of 0.25 to "
     "0.4 m drawn per course), the tick knowing the next step: from zero knowledge and from the "
     "flat agent",
@@ -1262,7 +1263,9 @@ _M2_BASELINE_LINES = [
     "again at every tick of a swing; `constant:END_M`, the swing end held END_M ahead of the "
     "hip with the reference lateral rule; `lateral:OUT_M`, the lateral end held OUT_M outward "
     "of the body with Raibert's sagittal rule; `constant:END_M:OUT_M`, both held. An agent "
-    "decides once per touchdown in both planes.",
+    "decides once per touchdown in both planes (an agent of corrections, `action_base` "
+    "`raibert` and `lateral_action_base` `m2-reference`, decides its corrections there, added "
+    "to the rules of `m2-reference` followed through the swing).",
     "",
 ]
 

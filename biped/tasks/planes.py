@@ -33,10 +33,15 @@ from dataclasses import replace
 import numpy as np
 
 from biped.control.lateral_placement import LateralRule
-from biped.control.placement import FootPlacementPolicy, SwingParameters, TouchdownState
+from biped.control.placement import (
+    FootPlacementPolicy,
+    RaibertPlacement,
+    SwingParameters,
+    TouchdownState,
+)
 from biped.control.presets import placement_policy_3d
 from biped.tasks.actions import ActionSet
-from biped.tasks.frontal import LateralActions, frontal_vector
+from biped.tasks.frontal import LateralActions, frontal_vector, swing_side
 from biped.tasks.observation import Observation
 
 #: The agents each ``learn_planes`` learns, in the order of a run's learners.
@@ -201,28 +206,108 @@ class FollowingPlanePlacement(PlanePlacement):
     sagittal rule, the lateral rule for the frontal one. A
     :class:`~biped.control.turkey3d.TurkeyWalking3D` runs the rules it knows inside its compiled
     tick instead (:meth:`followed_rules`), with the same arithmetic.
+
+    With a ``sagittal_base`` (a :class:`~biped.control.placement.RaibertPlacement`:
+    ``TWRLConfig.action_base`` "raibert") the sagittal agent's end position is a correction
+    ``c_x``: the foot lands at the base's end, followed through the swing (its summed step error
+    added at each touchdown, as the ``raibert`` preset's), plus ``c_x``, clipped to the base's
+    reach, with the base's swing time. With a ``lateral_base`` (a lateral rule:
+    ``TWRLConfig.lateral_action_base`` "m2-reference") the frontal agent's lateral end is an
+    outward correction ``c_y`` (``side * end_left_of_hip_m``): the rule's end, followed, plus
+    ``c_y`` outward, kept in the rule's width band. A zero correction is the base rule itself.
     """
+
+    def __init__(
+        self,
+        sagittal: FootPlacementPolicy,
+        frontal: FootPlacementPolicy | None = None,
+        lateral_rule: LateralRule | None = None,
+        blame_by_plane: bool = False,
+        sagittal_learns_frontal_failures: bool = False,
+        sagittal_base: RaibertPlacement | None = None,
+        lateral_base: LateralRule | None = None,
+    ) -> None:
+        super().__init__(
+            sagittal, frontal, lateral_rule, blame_by_plane, sagittal_learns_frontal_failures
+        )
+        if sagittal_base is not None and type(sagittal_base) is not RaibertPlacement:
+            raise ValueError(
+                "FollowingPlanePlacement.sagittal_base must be a RaibertPlacement, got "
+                f"{type(sagittal_base).__name__}"
+            )
+        if lateral_base is not None and (frontal is None or lateral_rule is not None):
+            raise ValueError(
+                "FollowingPlanePlacement.lateral_base corrects a frontal agent's lateral end: "
+                "it needs a frontal agent and no lateral rule"
+            )
+        self.sagittal_base = sagittal_base
+        self.lateral_base = lateral_base
+        #: The last decision's corrections (ahead, outward; m), 0 for a plane without a base.
+        self.corrections = (0.0, 0.0)
+
+    def corrected_planes(self) -> tuple[bool, bool]:
+        """Whether the (sagittal, frontal) agent's decision is a correction of a base rule."""
+        return self.sagittal_base is not None, self.lateral_base is not None
+
+    def reset(self) -> None:
+        """A new walk: every part forgets its pending step, the sagittal base its summed
+        speed error."""
+        super().reset()
+        if self.sagittal_base is not None:
+            self.sagittal_base.reset()
+        self.corrections = (0.0, 0.0)
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """The next swing; with a base, the agents' corrections held and the base's end plus
+        them returned (the sagittal base sums this step's speed error)."""
+        swing = super().choose(state)
+        if self.sagittal_base is None and self.lateral_base is None:
+            return swing
+        c_x = swing.end_ahead_of_hip_m if self.sagittal_base is not None else 0.0
+        c_y = swing_side(state) * swing.end_left_of_hip_m if self.lateral_base is not None else 0.0
+        self.corrections = (c_x, c_y)
+        if self.sagittal_base is not None:
+            self.sagittal_base.integral.update(state)
+        return self.update(state)
 
     def followed_rules(self) -> tuple[FootPlacementPolicy | None, LateralRule | None] | None:
         """The rules :meth:`update` follows, (sagittal, lateral), None for a plane whose part
         of the last decision it holds (an agent's), for a controller that follows them itself
-        and holds the rest of its last decision (the swing it was handed by :meth:`choose`);
-        None when :meth:`update` is not this class's own (a subclass's)."""
+        and holds the rest of its last decision (the swing it was handed by :meth:`choose`, and
+        with a base the :attr:`corrections`); None when :meth:`update` is not this class's
+        own (a subclass's)."""
         if type(self).update is not FollowingPlanePlacement.update:
             return None
         sagittal = self.sagittal if getattr(self.sagittal, "follow", None) is not None else None
-        return sagittal, self.lateral_rule
+        if self.sagittal_base is not None:
+            sagittal = self.sagittal_base
+        lateral = self.lateral_base if self.lateral_base is not None else self.lateral_rule
+        return sagittal, lateral
 
     def update(self, state: TouchdownState) -> SwingParameters:
-        """The swing for the state now: the agent's part held, the rule's part followed."""
+        """The swing for the state now: the agent's part held, the rule's part followed (with
+        a base, the rule's part plus the agent's held correction)."""
         swing = self._held if self._held is not None else self.choose(state)
         follow = getattr(self.sagittal, "follow", None)
-        if follow is not None:
+        if self.sagittal_base is not None:
+            base = self.sagittal_base
+            x = base.follow(state).end_ahead_of_hip_m + self.corrections[0]
+            low, high = base.min_end_m, base.max_end_m
+            x = low if x < low else high if x > high else x
+            swing = replace(swing, end_ahead_of_hip_m=x, swing_time_s=base.swing_time_s)
+        elif follow is not None:
             x = follow(state)
             swing = replace(
                 swing, end_ahead_of_hip_m=x.end_ahead_of_hip_m, swing_time_s=x.swing_time_s
             )
-        if self.lateral_rule is not None:
+        if self.lateral_base is not None:
+            rule = self.lateral_base
+            side = swing_side(state)
+            out = side * rule.end_left_of_hip_m(state) + self.corrections[1]
+            low, high = rule.min_outward_m, rule.max_outward_m
+            out = low if out < low else high if out > high else out
+            swing = replace(swing, end_left_of_hip_m=side * out)
+        elif self.lateral_rule is not None:
             swing = replace(swing, end_left_of_hip_m=self.lateral_rule.end_left_of_hip_m(state))
         return swing
 
@@ -232,10 +317,15 @@ def plane_placement(
     parts: Sequence[FootPlacementPolicy],
     blame_by_plane: bool = False,
     sagittal_learns_frontal_failures: bool = False,
+    action_base: str = "none",
+    lateral_action_base: str = "none",
 ) -> PlanePlacement:
     """The placement of ``learn_planes`` from its agents' policies ``parts`` (learning or
     frozen, in the order of :data:`PLANE_AGENTS`), with the rules it needs; ``blame_by_plane``
-    and ``sagittal_learns_frontal_failures`` as :class:`PlanePlacement`'s."""
+    and ``sagittal_learns_frontal_failures`` as :class:`PlanePlacement`'s. With
+    ``action_base`` "raibert" the sagittal agent's actions correct :func:`sagittal_rule`, with
+    ``lateral_action_base`` "m2-reference" the frontal agent's correct :func:`lateral_rule`
+    (:class:`FollowingPlanePlacement`)."""
     names = PLANE_AGENTS.get(learn_planes)
     if names is None:
         raise ValueError(
@@ -247,6 +337,28 @@ def plane_placement(
         "blame_by_plane": blame_by_plane,
         "sagittal_learns_frontal_failures": sagittal_learns_frontal_failures,
     }
+    sagittal_agent = learn_planes in ("sagittal", "both")
+    frontal_agent = learn_planes in ("frontal", "both")
+    if action_base not in ("none", "raibert") or (action_base != "none" and not sagittal_agent):
+        raise ValueError(
+            f"action_base {action_base!r} with learn_planes {learn_planes!r}: a sagittal agent's "
+            "actions correct Raibert's rule ('raibert', learn_planes 'sagittal' or 'both') or "
+            "are end positions ('none')"
+        )
+    if lateral_action_base not in ("none", "m2-reference") or (
+        lateral_action_base != "none" and not frontal_agent
+    ):
+        raise ValueError(
+            f"lateral_action_base {lateral_action_base!r} with learn_planes {learn_planes!r}: a "
+            "frontal agent's actions correct the reference rule ('m2-reference', learn_planes "
+            "'frontal' or 'both') or are lateral end positions ('none')"
+        )
+    if action_base != "none":
+        blame["sagittal_base"] = sagittal_rule()
+    if lateral_action_base != "none":
+        blame["lateral_base"] = lateral_rule()
+    if learn_planes == "both" and (action_base != "none" or lateral_action_base != "none"):
+        return FollowingPlanePlacement(parts[0], frontal=parts[1], **blame)
     if learn_planes == "sagittal":
         return FollowingPlanePlacement(parts[0], lateral_rule=lateral_rule(), **blame)
     if learn_planes == "frontal":

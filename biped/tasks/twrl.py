@@ -33,7 +33,7 @@ from biped.dynamics.terrain import Terrain, parse_terrain_spec
 from biped.learning import QLearner, QLearningConfig, make_approximator
 from biped.robots import make_robot
 from biped.robots.robot import Robot
-from biped.tasks.actions import ActionSet, make_action_set
+from biped.tasks.actions import ActionSet, grid, make_action_set
 from biped.tasks.conditions import TrialConditions, draw_pushes, draw_speed_commands
 from biped.tasks.failure import Failure, FailureCheck, FailureCheck3D, MeanSpeed
 from biped.tasks.frontal import (
@@ -199,7 +199,12 @@ def controller_parameters(
 
 
 def action_set(config: TWRLConfig) -> ActionSet:
-    """The discrete actions of ``config``."""
+    """The discrete actions of ``config``: for a 3D robot with ``action_base`` "raibert", the
+    corrections of ``correction_range_m`` as plain values (the placement adds them to the
+    followed base rule: :func:`~biped.tasks.planes.plane_placement`)."""
+    if config.action_base != "none" and is_3d(config.robot):
+        corrections = grid("TWRLConfig.correction_range_m", *config.correction_range_m)
+        return ActionSet(corrections, (config.fixed_swing_time_s,))
     return make_action_set(
         config.learn,
         config.end_range_m,
@@ -294,7 +299,10 @@ def agent_names(config: TWRLConfig) -> tuple[str, ...]:
 
 
 def frontal_action_set(config: TWRLConfig) -> LateralActions:
-    """The frontal agent's lateral end positions."""
+    """The frontal agent's lateral end positions (with ``lateral_action_base``, its outward
+    corrections of the base rule's: :func:`~biped.tasks.planes.plane_placement`)."""
+    if config.lateral_action_base != "none":
+        return lateral_actions(config.lateral_correction_range_m, config.fixed_swing_time_s)
     return lateral_actions(config.lateral_range_m, config.fixed_swing_time_s)
 
 
@@ -825,6 +833,8 @@ def plane_policy(
         parts,
         config.blame_by_plane,
         config.sagittal_learns_frontal_failures,
+        config.action_base,
+        config.lateral_action_base,
     )
 
 

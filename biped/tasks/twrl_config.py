@@ -46,6 +46,7 @@ _TUPLE_LENGTHS = {
     "cmac_tile_width": 3,
     "grbf_centres": 3,
     "lateral_range_m": 3,
+    "lateral_correction_range_m": 3,
     "frontal_state_lower": 2,
     "frontal_state_upper": 2,
     "frontal_table_cells": 2,
@@ -78,7 +79,12 @@ FIELDS_3D = (
     "random_sway_range_mps",
     "blame_by_plane",
     "sagittal_learns_frontal_failures",
+    "lateral_action_base",
+    "lateral_correction_range_m",
 )
+#: What a 3D robot's frontal actions are (``TWRLConfig.lateral_action_base``): lateral end
+#: positions, or outward corrections of the reference M2 lateral rule.
+LATERAL_ACTION_BASES = ("none", "m2-reference")
 
 
 def is_3d(robot: str) -> bool:
@@ -291,6 +297,19 @@ class TWRLConfig:
         placements that walk the fixed start and fail elsewhere by the lateral speed window
         (docs/learning.md). False (the class's default, every run before it existed); the 3D
         task's default is True (:data:`TASK_DEFAULTS_3D`).
+    lateral_action_base : str
+        What a frontal action is (:data:`LATERAL_ACTION_BASES`): "none" (the default), the
+        lateral end position of ``lateral_range_m``; "m2-reference", an outward correction of
+        ``lateral_correction_range_m`` added to the end of the ``m2-reference`` preset's
+        lateral rule, followed through the swing and kept in its width band
+        (:class:`~biped.tasks.planes.FollowingPlanePlacement`; ``learn_planes`` "frontal" or
+        "both"). For a 3D robot ``action_base`` "raibert" likewise makes a sagittal action a
+        correction of ``correction_range_m`` added to the 3D ``raibert`` preset's sagittal end
+        (followed, its summed step error included, clipped to its reach -0.1..0.4 m, with its
+        swing time; ``end_range_m`` unread; ``learn_planes`` "sagittal" or "both").
+    lateral_correction_range_m : tuple of float
+        (low, high, step) of the outward corrections with ``lateral_action_base``
+        "m2-reference" (m).
     """
 
     robot: str = "spring-flamingo"
@@ -356,6 +375,8 @@ class TWRLConfig:
     random_sway_range_mps: tuple[float, float] = (0.0, 0.3)
     blame_by_plane: bool = False
     sagittal_learns_frontal_failures: bool = False
+    lateral_action_base: str = "none"
+    lateral_correction_range_m: tuple[float, float, float] = (-0.06, 0.06, 0.02)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -373,9 +394,15 @@ class TWRLConfig:
         """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`; without
         ``init_agent`` when it is "" (a run from zero knowledge records what it always did); without
         ``speed_window_mps`` when it is the seed's; without ``action_base`` and
-        ``correction_range_m`` when the base is "none"."""
+        ``correction_range_m`` when the base is "none" (``lateral_action_base`` and
+        ``lateral_correction_range_m`` likewise)."""
         skip = () if is_3d(self.robot) else FIELDS_3D
         skip += () if self.action_base != "none" else ("action_base", "correction_range_m")
+        skip += (
+            ()
+            if self.lateral_action_base != "none"
+            else ("lateral_action_base", "lateral_correction_range_m")
+        )
         skip += () if self.init_agent else ("init_agent",)
         skip += () if self.speed_window_mps != SPEED_WINDOW_MPS else ("speed_window_mps",)
         return {
@@ -470,8 +497,24 @@ def _check_choices(c: TWRLConfig) -> None:
         if c.learn != "end-position":
             _fail("action_base", f"corrects the end position: needs learn 'end-position', not "
                   f"{c.learn!r}", c.action_base)  # fmt: skip
-        if isinstance(c.robot, str) and is_3d(c.robot):
-            _fail("action_base", "must be 'none' for a 3D robot", c.action_base)
+        if isinstance(c.robot, str) and is_3d(c.robot) and c.learn_planes not in (
+            "sagittal",
+            "both",
+        ):
+            _fail("action_base", "corrects a sagittal agent's end position: a 3D robot needs "
+                  f"learn_planes 'sagittal' or 'both', not {c.learn_planes!r}",
+                  c.action_base)  # fmt: skip
+    if c.lateral_action_base not in LATERAL_ACTION_BASES:
+        _fail("lateral_action_base", f"must be one of {', '.join(LATERAL_ACTION_BASES)}",
+              c.lateral_action_base)  # fmt: skip
+    if c.lateral_action_base != "none":
+        if isinstance(c.robot, str) and not is_3d(c.robot):
+            _fail("lateral_action_base", "must be 'none' for a planar robot",
+                  c.lateral_action_base)  # fmt: skip
+        if c.learn_planes not in ("frontal", "both"):
+            _fail("lateral_action_base", "corrects a frontal agent's lateral end: needs "
+                  f"learn_planes 'frontal' or 'both', not {c.learn_planes!r}",
+                  c.lateral_action_base)  # fmt: skip
     if c.learn_planes not in LEARN_PLANES:
         _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
     if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
@@ -621,6 +664,7 @@ def _check_ranges(c: TWRLConfig) -> None:
     if not c.max_tilt_rad < math.pi / 2.0:
         _fail("max_tilt_rad", "must be in (0, pi/2) rad", c.max_tilt_rad)
     grid("TWRLConfig.lateral_range_m", *c.lateral_range_m)
+    grid("TWRLConfig.lateral_correction_range_m", *c.lateral_correction_range_m)
     for name in ("push_interval_s", "speed_command_interval_s"):
         low, high = getattr(c, name)
         if not 0.0 < low <= high:
@@ -662,7 +706,12 @@ def _check_size(c: TWRLConfig) -> None:
     try:
         check_weight_count(what, n_features, actions.n_actions, remedy)
         if is_3d(c.robot) and c.learn_planes != "sagittal":
-            n_lateral = len(grid("lateral_range_m", *c.lateral_range_m))
+            lateral = (
+                c.lateral_correction_range_m
+                if c.lateral_action_base != "none"
+                else c.lateral_range_m
+            )
+            n_lateral = len(grid("lateral_range_m", *lateral))
             if c.approximator == "table":
                 what, frontal = "frontal_table_cells", math.prod(c.frontal_table_cells)
             elif c.approximator == "grbf":

@@ -210,6 +210,13 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     assert terrain["from the flat agent"] == terrain["from zero knowledge"].replace(
         init_agent=M2_FLAT_AGENT
     )
+    next_step = terrain["from zero knowledge, the tick knowing the next step"]
+    assert next_step == terrain["from zero knowledge"].replace(
+        controller_terrain_knowledge="next-step"
+    )
+    assert terrain["corrections of the rules, the tick knowing the next step"] == next_step.replace(
+        action_base="raibert", lateral_action_base="m2-reference"
+    )
     from biped.experiments.protocols import M2_STAIRS_DOWN, M2_STAIRS_UP
 
     stairs = dict(protocol_variants("m2-terrain-stairs"))
