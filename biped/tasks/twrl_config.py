@@ -79,8 +79,6 @@ FIELDS_3D = (
     "random_sway_range_mps",
     "blame_by_plane",
     "sagittal_learns_frontal_failures",
-    "lateral_action_base",
-    "lateral_correction_range_m",
 )
 #: What a 3D robot's frontal actions are (``TWRLConfig.lateral_action_base``): lateral end
 #: positions, or outward corrections of the reference M2 lateral rule.

@@ -133,7 +133,7 @@ def test_a_residual_run_is_deterministic_and_resumes_exactly(tmp_path):
     ("changes", "field"),
     [({"action_base": "capture"}, "action_base"),
      ({"action_base": "raibert", "learn": "swing-time"}, "action_base"),
-     ({"action_base": "raibert", "robot": "m2"}, "action_base"),
+     ({"action_base": "raibert", "robot": "m2", "learn_planes": "frontal"}, "action_base"),
      ({"action_base": "raibert", "correction_range_m": (0.1, -0.1, 0.02)}, "correction_range_m"),
      ({"action_base": "raibert", "correction_range_m": (-0.1, 0.1, 0.0)}, "correction_range_m"),
      ({"action_base": "raibert", "correction_range_m": (-0.1, 0.1)}, "correction_range_m"),
