@@ -1042,7 +1042,16 @@ RUN_NOTES = {
     "0..4 knowing the next step hold out 0.00, 0.30, 1.00, 0.95, 0.95, median 0.95 again, "
     "seeds 5..9 0.50, 0.90, 0.70, 0.30, 0.00: the ten's median is 0.60. Seeds 5..9 at 0.5 (not "
     "stored): 30, 29, 4, -, - trials, held out 0.95, 0.80, 0.70, 0.00, 0.00, a median of 0.75 "
-    "over the ten at 0.5.",
+    "over the ten at 0.5. *corrections of the rules, the tick knowing the next step* (session "
+    "s23, commit 2174569, the same way: seeds 0..4 then 5..9 in lockstep, 173 s and 27 s of "
+    "wall): each sagittal action a correction (-0.08..0.08 m) of the 3D `raibert` preset's "
+    "end, each frontal one an outward correction (-0.06..0.06 m) of the `m2-reference` "
+    "preset's lateral end, the rules followed through the swing, so that the zero correction "
+    "is `m2-reference` itself (bit for bit: tests/tasks/test_m2_residual_actions.py); held out "
+    "with `--baselines m2-reference`, which walks its 1.00 again (the other baselines are the "
+    "next-step variant's, on the same courses). Learning subtracts from the base: a median of "
+    "0.80 against the zero correction's 1.00 (and Raibert's 0.95), every failure but one a "
+    "speed window's.",
     "m2-generality": "Run over seeds 0..9 on main after b7eddec (M2's default: alpha 0.25, "
     "the frontal agent told its own plane's failures, the sagittal agent every failure), the "
     "config untouched, learning only (`biped sweep --protocol m2-generality --no-evaluation`); "
