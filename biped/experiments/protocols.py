@@ -110,7 +110,7 @@ from biped.experiments.baselines import variant_baselines
 from biped.experiments.files import write_json
 from biped.experiments.seeds import run_seeds, seed_dir
 from biped.robots.specs import M2Spec, SpringFlamingoSpec
-from biped.tasks.twrl_config import TASK_DEFAULTS_3D, TWRLConfig
+from biped.tasks.twrl_config import TASK_DEFAULTS_3D, TWRLConfig, is_3d
 
 
 def heavy_legged_params() -> tuple[str, ...]:
@@ -584,7 +584,7 @@ def variant_summary(
         "greedy_slope_s": [s.get("greedy_slope_s") for s in summaries],
         **(
             {"greedy_correction_slope_s": [s.get("greedy_correction_slope_s") for s in summaries]}
-            if config.action_base != "none"
+            if config.action_base != "none" and not is_3d(config.robot)
             else {}
         ),
         "q_max_visited": [s.get("q_max_visited") for s in summaries],

@@ -318,7 +318,7 @@ def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
     """A residual variant's (``greedy_correction_slope_s``) words for its slope row: what the
     row's slope is, and the correction's own slopes; ("", "") for any other."""
     parts = variant.get("greedy_correction_slope_s")
-    if not parts:
+    if not parts or all(x is None for x in parts):
         return "", ""
     per_seed = ", ".join(
         f"{seed}: " + ("-" if x is None else f"{x:+.3f}")
@@ -726,11 +726,19 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
             if "greedy_slope_s" not in v:
                 continue
             q_max = [x for x in v["q_max_visited"] if x is not None]
+            c = v.get("config", {})
+            # A 3D robot's corrections are the agent's actions themselves: its slope is theirs.
+            what = (
+                " (the sagittal correction's slope: the rule under it, followed through the "
+                "swing, is not in the fit)"
+                if c.get("action_base", "none") != "none" and "learn_planes" in c
+                else ""
+            )
             rows.append(
-                f"| {protocol} | {v['label']} | {_slope_text(v['greedy_slope_s'])} "
+                f"| {protocol} | {v['label']}{what} | {_slope_text(v['greedy_slope_s'])} "
                 f"| {_number(max(q_max, default=None), 3)} |"
             )
-            if v.get("greedy_correction_slope_s"):
+            if any(x is not None for x in v.get("greedy_correction_slope_s") or ()):
                 rows.append(
                     f"| {protocol} | {v['label']}: the correction alone (the row above: "
                     f"Raibert's rule plus it) | {_slope_text(v['greedy_correction_slope_s'])} "
