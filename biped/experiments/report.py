@@ -1051,7 +1051,7 @@ RUN_NOTES = {
     "seeds 5..9 0.50, 0.90, 0.70, 0.30, 0.00: the ten's median is 0.60. Seeds 5..9 at 0.5 (not "
     "stored): 30, 29, 4, -, - trials, held out 0.95, 0.80, 0.70, 0.00, 0.00, a median of 0.75 "
     "over the ten at 0.5. *corrections of the rules, the tick knowing the next step* (session "
-    "s23, commit 2174569, the same way: seeds 0..4 then 5..9 in lockstep, 173 s and 27 s of "
+    "s23, commit cd71365, the same way: seeds 0..4 then 5..9 in lockstep, 173 s and 27 s of "
     "wall): each sagittal action a correction (-0.08..0.08 m) of the 3D `raibert` preset's "
     "end, each frontal one an outward correction (-0.06..0.06 m) of the `m2-reference` "
     "preset's lateral end, the rules followed through the swing, so that the zero correction "

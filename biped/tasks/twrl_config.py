@@ -79,7 +79,12 @@ FIELDS_3D = (
     "random_sway_range_mps",
     "blame_by_plane",
     "sagittal_learns_frontal_failures",
+    "lateral_action_base",
+    "lateral_correction_range_m",
 )
+#: The 3D fields a 3D record leaves out at their defaults (the lateral base "none"), as
+#: ``action_base``: every run before them records what it always did.
+FIELDS_3D_AT_A_BASE = ("lateral_action_base", "lateral_correction_range_m")
 #: What a 3D robot's frontal actions are (``TWRLConfig.lateral_action_base``): lateral end
 #: positions, or outward corrections of the reference M2 lateral rule.
 LATERAL_ACTION_BASES = ("none", "m2-reference")

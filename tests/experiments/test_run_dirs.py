@@ -23,6 +23,11 @@ ONE_TRIAL = TWRLConfig(max_trials=1, success_walk_s=2.0)
 
 #: Fields that act (and so name a run) only beside another field's non-default value.
 ONLY_WITH = {"correction_range_m": {"action_base": "raibert"}}
+#: M2's fields that act only beside another (the lateral base needs a frontal agent).
+ONLY_WITH_3D = {
+    "lateral_action_base": {"learn_planes": "both"},
+    "lateral_correction_range_m": {"learn_planes": "both", "lateral_action_base": "m2-reference"},
+}
 
 
 def _a_different_value(name: str, value):
@@ -64,6 +69,8 @@ def _a_different_value(name: str, value):
         "lateral_pushes_max_ns": 3.0,
         "action_base": "raibert",
         "correction_range_m": (-0.06, 0.06, 0.02),
+        "lateral_action_base": "m2-reference",
+        "lateral_correction_range_m": (-0.04, 0.04, 0.02),
     }
     if name in special:
         return special[name]
@@ -94,9 +101,8 @@ def test_every_3d_field_changes_a_3d_run_s_name_and_no_planar_one():
     m2 = TWRLConfig(robot="m2")
     names = {default_run_dir(m2, 0)}
     for name in FIELDS_3D:
-        names.add(
-            default_run_dir(m2.replace(**{name: _a_different_value(name, getattr(m2, name))}), 0)
-        )
+        change = {name: _a_different_value(name, getattr(m2, name))}
+        names.add(default_run_dir(m2.replace(**ONLY_WITH_3D.get(name, {}), **change), 0))
     assert len(names) == len(FIELDS_3D) + 1
     # A planar robot ignores them: its record, and so its name, leaves them out.
     quiet = TWRLConfig(lateral_range_m=(0.06, 0.16, 0.02), max_tilt_rad=0.4)

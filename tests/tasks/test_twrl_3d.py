@@ -20,7 +20,7 @@ from biped.tasks.twrl import (
     new_progress,
     plane_policy,
 )
-from biped.tasks.twrl_config import FIELDS_3D, TWRLConfig, task_defaults
+from biped.tasks.twrl_config import FIELDS_3D, FIELDS_3D_AT_A_BASE, TWRLConfig, task_defaults
 
 
 def _touchdown(side: float, vy: float, stance_y: float, roll: float = 0.0) -> TouchdownState:
@@ -127,8 +127,12 @@ def test_a_planar_record_has_no_3d_fields_and_a_3d_one_round_trips():
     assert not set(FIELDS_3D) & set(planar)
     assert TWRLConfig.from_dict(planar) == TWRLConfig()
     m2 = task_defaults("m2").replace(learn_planes="joint", frontal_roll_state=True)
-    assert set(FIELDS_3D) <= set(m2.to_dict())
+    assert set(FIELDS_3D) - set(FIELDS_3D_AT_A_BASE) <= set(m2.to_dict())
+    assert not set(FIELDS_3D_AT_A_BASE) & set(m2.to_dict())  # the lateral base "none"
     assert TWRLConfig.from_dict(m2.to_dict()) == m2
+    based = task_defaults("m2").replace(lateral_action_base="m2-reference")
+    assert set(FIELDS_3D) <= set(based.to_dict())
+    assert TWRLConfig.from_dict(based.to_dict()) == based
 
 
 def test_the_3d_failure_checks(m2):
