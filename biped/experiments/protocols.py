@@ -296,6 +296,12 @@ STUDIES = {
     "strict-validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "residual-slopes": RESIDUAL_SLOPES,
     "residual-strict-slopes": RESIDUAL_SLOPES,
+    "residual-pushes-10-fast": {
+        **PUSHES_10_FAST,
+        "end_range_m": (-0.05, 0.25, 0.04),
+        "action_base": "raibert",
+        "correction_range_m": (-0.08, 0.08, 0.02),
+    },
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
@@ -388,6 +394,9 @@ STUDY_CHANGES = {
         ("Raibert + correction, speed reward, 10 validation courses, 9 needed",
          {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9}),
     ),  # fmt: skip
+    "residual-pushes-10-fast": (
+        ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),
+    ),
     "terrain-slopes": (
         ("blind", {}),
         ("the tick knows the slope", {"controller_terrain_knowledge": "local-slope"}),

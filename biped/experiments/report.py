@@ -62,6 +62,11 @@ TITLES = {
     "pushes-10-fast": "Pushes on the trunk up to 10 N s, forward or backward, every 2 to 6 s, "
     "on a walk commanded at 1.0 m/s, failing outside -1..1.8 m/s (the hip-speed state over the "
     "same range); fixed start, ankle control",
+    "residual-pushes-10-fast": "A correction of Raibert's rule under pushes: pushes-10-fast "
+    "(pushes up to 10 N s on a walk commanded at 1.0 m/s, failing outside -1..1.8 m/s; fixed "
+    "start, ankle control) with speed tiles 0.6 m/s and each action a correction of "
+    "-0.08..0.08 m every 0.02 m added to the `raibert` preset's end position (its summed speed "
+    "error included), clipped to the preset's reach -0.05..0.25 m",
     "speed-commands": "Speed commands: a command drawn per trial from 0.3..0.9 m/s (changed every "
     "20 to 40 s), the speed reward; fixed start, ankle control",
     "validation-slopes": "Stopping on validation courses: learning ends when, after a trial "
@@ -266,7 +271,7 @@ SLOPE_STUDIES = (
 
 
 #: The push studies, checked against the bar "the held-out success at least Raibert's".
-PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8", "pushes-10-fast")
+PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8", "pushes-10-fast", "residual-pushes-10-fast")
 #: Issue 8's tasks (random slopes, pushes, speed commands), checked against the bar "the learned
 #: greedy end position rises with the hip speed over the visited states".
 TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0")
@@ -893,6 +898,21 @@ RUN_NOTES = {
     "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
     "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
     "screened) is in docs/learning.md.",
+    "residual-slopes": "Run over seeds 0..9, learning one run at a time on the shared machine "
+    "(`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
+    "`run_protocol('residual-slopes', ..., episodes=20, evaluation_seed=0, batch=1)`: each "
+    "frozen agent and every baseline walked the 20 held-out episodes of evaluation seed 0 one "
+    "at a time, the episodes of *strict-validation-slopes* (its Raibert row is the same 0.60), on "
+    "the code of commit f95977b. The constants are the 9 corrections held every step on top of "
+    "the preset (the best constant is a correction, the zero correction is Raibert's row "
+    "itself); constant dropping drops corrections. The same evaluation in lockstep on the batch "
+    "simulator (`batch=20`) gave other numbers, on the agents and on the baselines alike "
+    "(Raibert 0.80, the zero correction 0.80, capture point 0.40, the agents' median 0.575): on "
+    "these slopes without the ankle control the batch is not the one-at-a-time walk episode for "
+    "episode (Raibert's 100 s walks on 16 courses batched, 12 one at a time), so this page keeps "
+    "the one-at-a-time walks, as *strict-validation-slopes*' evaluation did. Chosen over 9 of 10 "
+    "validation courses by a pilot: with 9 of 10 seed 0 walked 100 s on 33 of its first 62 "
+    "trials without passing (13 min of wall time); ten such seeds did not fit the session.",
     "strict-validation-slopes": "Run over seeds 0..9, learning one run at a time on the shared "
     "machine (`biped sweep --protocol strict-validation-slopes --seeds 10 --workers 1`): seeds "
     "0..6 at commit e118575 and seed 9 at fe11184; seeds 7 and 8, cut short at trials 29 and 8, "
