@@ -314,9 +314,19 @@ def _slope_verdicts(runs: Path) -> list[str]:
                 f"states (a fitted slope > 0 on every seed; {MIN_SEEDS} seeds, each learned): "
                 f"*{protocol}, {v['label']}*{residual[0]} | {rising} of {len(slopes)} > 0, "
                 f"{learned} of {len(slopes)} learned (s, per seed {per_seed}){residual[1]} "
-                f"| {'yes' if met else 'no'} |"
+                f"| {_slope_met(met, v)} |"
             )
     return lines
+
+
+def _slope_met(met: bool, variant: dict) -> str:
+    """The slope bar's verdict; a residual variant's says whether its correction rises too."""
+    parts = variant.get("greedy_correction_slope_s")
+    if not met or not parts:
+        return "yes" if met else "no"
+    if all(x is not None and x > FLAT_SLOPE_S for x in parts):
+        return "yes (the correction alone too)"
+    return "yes by Raibert's term; the correction alone: no"
 
 
 def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
