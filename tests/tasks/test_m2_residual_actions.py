@@ -2,8 +2,8 @@
 ``lateral_action_base = "m2-reference"``): each sagittal action added to the 3D ``raibert``
 preset's end, each frontal one added outward to the reference lateral rule's, both followed
 through the swing. A zero correction is the ``m2-reference`` preset itself, by formula at a
-touchdown and bit for bit in a walk; the config refuses what it cannot mean; learning with it is
-deterministic."""
+touchdown and bit for bit in a walk; nonzero corrections in the compiled tick are the Python
+tick's; the config refuses what it cannot mean; learning with it is deterministic."""
 
 import math
 from dataclasses import replace
@@ -159,3 +159,39 @@ def test_planar_robot_refuses_a_lateral_base_and_defaults_record_nothing_new():
     record = TWRLConfig(robot="m2", **TASK_DEFAULTS_3D).to_dict()
     assert "lateral_action_base" not in record and "action_base" not in record
     assert TWRLConfig.from_dict(M2_CORRECTED.to_dict()) == M2_CORRECTED
+
+
+def test_the_compiled_tick_adds_the_corrections_as_the_python_tick_does():
+    """Nonzero corrections in both planes: the kernel (``fast``) equals the readable Python tick,
+    which asks :meth:`FollowingPlanePlacement.update` at every tick, on every tick of a walk."""
+    from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
+    from biped.robots import make_robot
+    from tests.control.test_turkey3d_kernel import _record, _replay_both
+
+    m2 = make_robot("m2")
+
+    def controller() -> TurkeyWalking3D:
+        placement = FollowingPlanePlacement(
+            FixedPlacement(0.03, 0.35), frontal=_Corrected(0.02), sagittal_base=sagittal_rule(),
+            lateral_base=lateral_rule(),
+        )  # fmt: skip
+        return TurkeyWalking3D(m2, replace(Turkey3DParameters(), desired_speed_mps=0.5), placement)
+
+    slow = controller()
+    slow.fast = False
+    readings = _record(m2, slow, 2.0)
+    fast = controller()
+    assert fast.fast and fast.ticks_in_one_call  # the kernel follows the rules itself
+    assert _replay_both(slow, fast, readings) > 1500
+    assert fast.steps >= 3
+
+
+class _Corrected:
+    """A frontal agent that asks for ``outward_m`` outward of the rule at every touchdown."""
+
+    def __init__(self, outward_m: float) -> None:
+        self.outward_m = outward_m
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        side = 1.0 if state.swing_hip_left_of_hip_m >= 0.0 else -1.0
+        return SwingParameters(0.0, 0.35, side * self.outward_m)
