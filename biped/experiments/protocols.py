@@ -35,7 +35,10 @@ each foot (``controller_terrain_knowledge``); ``terrain-stairs`` with the tick k
 step, on stairs up and on stairs down (a rise of 3 to 8 cm and a tread of 0.25 to 0.4 m drawn
 per course), each with the learner's state blind to the ground or knowing the next step's grade
 too (``terrain_knowledge``), down knowing it and learning until three trials in a row walk
-100 s, and on courses of flights up and down (drawn per flight);
+100 s, and on courses of flights up and down (drawn per flight); ``terrain-stairs-q0`` its
+stairs up and down, the tick and the learner knowing the next step, from a pessimistic start
+(``initial_value = -0.5``, :data:`STAIRS_Q0`: the frozen agent no longer picks actions that
+learning never tried);
 ``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from the flat-ground agent
 :data:`FLAT_AGENT` (``init_agent``).
 
@@ -208,6 +211,12 @@ STAIRS_UP = "stairs:0.03..0.08:0.25..0.4"
 STAIRS_DOWN = "stairs:-0.08..-0.03:0.25..0.4"
 #: The next step as Turkey Walking's tick and the learner's state both know it.
 KNOWS_NEXT_STEP = {"controller_terrain_knowledge": "next-step", "terrain_knowledge": "next-step"}
+#: ``terrain-stairs-q0``'s change of ``terrain-stairs``: a pessimistic start, Q0 = -0.5 with the
+#: seed's 0/-1 reward: an untried action looks worse than one that survived (whose value the
+#: 0 rewards pull up towards 0) and better than one that failed (pulled down to -1). At Q0 = -1,
+#: the failure's own value, a failed action is no worse than an untried one and the greedy
+#: choice never moves off its first tie.
+STAIRS_Q0 = {"initial_value": -0.5}
 #: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
 #: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
@@ -304,6 +313,7 @@ STUDIES = {
     },
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
+    "terrain-stairs-q0": {"terrain": STAIRS_UP_AND_DOWN, **STAIRS_Q0},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "m2-planes": M2_TASK,
     "m2-random-start": {**M2_TASK, "random_start": True, "max_trials": 200},  # its bar: 200
@@ -415,6 +425,10 @@ STUDY_CHANGES = {
         ("up and down, the tick knows the next step",
          {"controller_terrain_knowledge": "next-step"}),
     ),  # fmt: skip
+    "terrain-stairs-q0": (
+        ("up, Q0 -0.5", {"terrain": STAIRS_UP, **KNOWS_NEXT_STEP}),
+        ("down, Q0 -0.5", {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP}),
+    ),
     "init-agent-slopes": (
         ("from zero knowledge", {}),
         ("from the flat agent", {"init_agent": FLAT_AGENT}),

@@ -110,6 +110,10 @@ TITLES = {
     "a step): stairs up and stairs down (a rise of 3 to 8 cm and a tread of 0.25 to 0.4 m drawn "
     "per course), the learner's state blind to the ground or knowing the next step's grade; "
     "fixed start, ankle control",
+    "terrain-stairs-q0": "Stairs with a pessimistic start (issue 12): Q0 = -0.5 (an untried "
+    "action looks worse than one that survived, better than one that failed); otherwise "
+    "terrain-stairs' variants with the tick and the learner knowing the next step, up and down; "
+    "fixed start, ankle control",
     "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
     "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
     "m2-planes": "M2 in 3D: what is learned (frontal, sagittal, both planes as two agents, one "
@@ -259,6 +263,28 @@ def _evaluation_table(summary: dict) -> list[str]:
             "From the fixed start nothing is random: every held-out episode is the same walk, so "
             "each agent's and each constant's success is 0 or 1.",
         ]
+    return [*lines, ""]
+
+
+def _per_seed_lines(summary: dict) -> list[str]:
+    """Each variant's trials to 100 s and its frozen agent's held-out success, seed by seed."""
+    variants = [v for v in summary["variants"] if "held_out" in v]
+    if not variants:
+        return []
+    seeds = summary["seeds"]
+    lines = [
+        "Seed by seed: trials to 100 s (never: not within the trial limit) / held-out success "
+        "of the frozen agent.",
+        "",
+        "| variant | " + " | ".join(f"seed {s}" for s in seeds) + " |",
+        "|---|" + "---|" * len(seeds),
+    ]
+    for v in variants:
+        cells = [
+            f"{'never' if t is None else t} / {_rate(r)}"
+            for t, r in zip(v["trials_to_success"], v["held_out"]["success_rate"], strict=True)
+        ]
+        lines.append(f"| {v['label']} | " + " | ".join(cells) + " |")
     return [*lines, ""]
 
 
@@ -594,7 +620,11 @@ def _m2_verdicts(runs: Path, found: dict) -> list[str]:
 TERRAIN_BARS = {
     "terrain-slopes": "Spring Flamingo on random slopes up to 0.15 rad",
     "terrain-stairs": "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)",
+    "terrain-stairs-q0": "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)",
 }
+
+#: Studies whose held-out success the page also gives seed by seed.
+PER_SEED_STUDIES = ("terrain-stairs", "terrain-stairs-q0")
 
 
 #: Issue 12's studies that learn from zero knowledge and from a flat-ground agent, each with
@@ -1436,6 +1466,7 @@ def write_report(
             lines += _m2_held_out_lines(runs, protocol, summary)
         else:
             lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
+            lines += _per_seed_lines(summary) if protocol in PER_SEED_STUDIES else []
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]

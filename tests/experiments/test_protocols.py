@@ -273,3 +273,13 @@ def test_a_rule_walks_the_wide_footed_m2_from_the_learning_tasks_start():
     episode = task.run_episode(baseline_policy("raibert", config), np.random.default_rng(0))
     assert episode.failure is None and episode.walk_s == pytest.approx(5.0)
     assert episode.steps >= 10
+
+
+def test_the_pessimistic_stairs_study_changes_only_the_initial_value_of_terrain_stairs():
+    stairs = dict(protocol_variants("terrain-stairs"))
+    pessimistic = dict(protocol_variants("terrain-stairs-q0"))
+    assert list(pessimistic) == ["up, Q0 -0.5", "down, Q0 -0.5"]
+    for way in ("up", "down"):
+        knowing = stairs[f"{way}, the tick and the learner know the next step"]
+        assert knowing.initial_value == 0.0
+        assert pessimistic[f"{way}, Q0 -0.5"] == knowing.replace(initial_value=-0.5)

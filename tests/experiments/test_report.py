@@ -446,3 +446,20 @@ def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses
         "*the tick knows the slope* | median 0.55 over 3 seeds on 20 held-out courses, "
         "evaluation seed 0 (Raibert 0.25, capture point 0.25, best constant 0.55) | no |" in page
     )
+
+
+def test_report_gives_the_stairs_studies_seed_by_seed_and_against_their_bar(tmp_path):
+    runs = tmp_path / "runs"
+    (runs / "terrain-stairs-q0").mkdir(parents=True)
+    variant = _variant("down, Q0 -0.5", [2, None, 4])
+    _held_out_beside_baselines(variant, [0.8, 0.0, 1.0], (-0.01, 1.0), 1, 11, 0.9, 0.2)
+    summary = {"protocol": "terrain-stairs-q0", "seeds": [0, 1, 2], "variants": [variant]}
+    write_json(runs / "terrain-stairs-q0" / "summary.json", summary)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "| variant | seed 0 | seed 1 | seed 2 |" in page
+    assert "| down, Q0 -0.5 | 2 / 0.80 | never / 0.00 | 4 / 1.00 |" in page
+    assert (
+        "walk 100 s on at least 80 % of held-out courses: *down, Q0 -0.5* | median 0.80 over 3 "
+        "seeds on 20 held-out courses, evaluation seed 0 (Raibert 0.90, capture point 0.20, best "
+        "constant 1.00) | yes, below a baseline |"
+    ) in page
