@@ -427,8 +427,12 @@ STUDY_CHANGES = {
     ),  # fmt: skip
     "terrain-stairs-q0": (
         ("up, Q0 -0.5", {"terrain": STAIRS_UP, **KNOWS_NEXT_STEP}),
+        ("up, the learner blind, Q0 -0.5",
+         {"terrain": STAIRS_UP, "controller_terrain_knowledge": "next-step"}),
         ("down, Q0 -0.5", {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP}),
-    ),
+        ("down, Q0 -0.5, 3 in a row",
+         {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, "success_trials": 3}),
+    ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),
         ("from the flat agent", {"init_agent": FLAT_AGENT}),

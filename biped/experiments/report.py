@@ -112,7 +112,7 @@ TITLES = {
     "fixed start, ankle control",
     "terrain-stairs-q0": "Stairs with a pessimistic start (issue 12): Q0 = -0.5 (an untried "
     "action looks worse than one that survived, better than one that failed); otherwise "
-    "terrain-stairs' variants with the tick and the learner knowing the next step, up and down; "
+    "terrain-stairs' variants up (the learner knowing the next step's grade or blind) and down; "
     "fixed start, ankle control",
     "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
     "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
@@ -916,6 +916,20 @@ RUN_NOTES = {
     "every learner and baseline walked none of 10 held-out courses); the stairs down with the "
     "learner's state blind. Which courses the tick can walk at all, by rise and tread, and "
     "why the learners fall short of the best constant: docs/learning.md.",
+    "terrain-stairs-q0": "Run over seeds 0..9, the same 10 held-out courses of evaluation seed "
+    "1 in lockstep on the batch simulator (`run_protocol('terrain-stairs-q0', ..., "
+    "max_workers=1, episodes=10, evaluation_seed=1, batch=32)`, 14 min, seeds 0..2 of the first "
+    "and third variants from the pilot), on the code of commit ed1ffb0 (the tick of 5a5f216); the "
+    "baselines' walks are terrain-stairs' (its evaluation cache copied: no baseline reads Q0), "
+    "constant dropping rerun. At Q0 = 0 (*terrain-stairs*) the medians were 0.60 and 0.45 up "
+    "(knowing, blind) and 0.50 and 0.70 down: the pessimistic start lifts stairs down to 0.80 "
+    "(no seed walks none; three did), still below Raibert (0.90) and the best constant (1.00); "
+    "up it does not help, and the best constant (0.27 m, 0.80) beats every learner. Q0 = -1 "
+    "(the failure's own value) never learned: a failed action no worse than an untried one. "
+    "Piloted over seeds 0..2 and not run on ten: up, three in a row (held out 0.1, 0.5, 0.5); up, "
+    "residual actions (`action_base = \"raibert\"`, corrections -0.08..0.08 m: 0.5, 0.3, 0.5, "
+    "its best constant correction 0.6); up, 5 validation courses, 4 needed (seed 0 not passed "
+    "after 29 trials). docs/learning.md.",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "

@@ -278,8 +278,18 @@ def test_a_rule_walks_the_wide_footed_m2_from_the_learning_tasks_start():
 def test_the_pessimistic_stairs_study_changes_only_the_initial_value_of_terrain_stairs():
     stairs = dict(protocol_variants("terrain-stairs"))
     pessimistic = dict(protocol_variants("terrain-stairs-q0"))
-    assert list(pessimistic) == ["up, Q0 -0.5", "down, Q0 -0.5"]
-    for way in ("up", "down"):
-        knowing = stairs[f"{way}, the tick and the learner know the next step"]
-        assert knowing.initial_value == 0.0
-        assert pessimistic[f"{way}, Q0 -0.5"] == knowing.replace(initial_value=-0.5)
+    assert list(pessimistic) == [
+        "up, Q0 -0.5", "up, the learner blind, Q0 -0.5", "down, Q0 -0.5",
+        "down, Q0 -0.5, 3 in a row",
+    ]  # fmt: skip
+    pairs = {
+        "up, Q0 -0.5": "up, the tick and the learner know the next step",
+        "up, the learner blind, Q0 -0.5": "up, the tick knows the next step",
+        "down, Q0 -0.5": "down, the tick and the learner know the next step",
+        "down, Q0 -0.5, 3 in a row": (
+            "down, the tick and the learner know the next step, 3 in a row"
+        ),
+    }
+    for label, before in pairs.items():
+        assert stairs[before].initial_value == 0.0
+        assert pessimistic[label] == stairs[before].replace(initial_value=-0.5)
