@@ -217,6 +217,9 @@ KNOWS_NEXT_STEP = {"controller_terrain_knowledge": "next-step", "terrain_knowled
 #: the failure's own value, a failed action is no worse than an untried one and the greedy
 #: choice never moves off its first tie.
 STAIRS_Q0 = {"initial_value": -0.5}
+#: ``terrain-stairs-q0``'s residual actions: corrections -0.08..0.08 m every 0.02 m added to
+#: the ``raibert`` preset's end position, clipped to the default reach -0.05..0.35 m.
+STAIRS_RESIDUAL = {"action_base": "raibert", "correction_range_m": (-0.08, 0.08, 0.02)}
 #: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
 #: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
@@ -432,6 +435,8 @@ STUDY_CHANGES = {
         ("down, Q0 -0.5", {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP}),
         ("down, Q0 -0.5, 3 in a row",
          {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, "success_trials": 3}),
+        ("down, Raibert + correction, Q0 -0.5",
+         {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, **STAIRS_RESIDUAL}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

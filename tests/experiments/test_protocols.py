@@ -280,7 +280,7 @@ def test_the_pessimistic_stairs_study_changes_only_the_initial_value_of_terrain_
     pessimistic = dict(protocol_variants("terrain-stairs-q0"))
     assert list(pessimistic) == [
         "up, Q0 -0.5", "up, the learner blind, Q0 -0.5", "down, Q0 -0.5",
-        "down, Q0 -0.5, 3 in a row",
+        "down, Q0 -0.5, 3 in a row", "down, Raibert + correction, Q0 -0.5",
     ]  # fmt: skip
     pairs = {
         "up, Q0 -0.5": "up, the tick and the learner know the next step",
@@ -293,3 +293,7 @@ def test_the_pessimistic_stairs_study_changes_only_the_initial_value_of_terrain_
     for label, before in pairs.items():
         assert stairs[before].initial_value == 0.0
         assert pessimistic[label] == stairs[before].replace(initial_value=-0.5)
+    residual = pessimistic["down, Raibert + correction, Q0 -0.5"]
+    assert residual == pessimistic["down, Q0 -0.5"].replace(
+        action_base="raibert", correction_range_m=(-0.08, 0.08, 0.02)
+    )
