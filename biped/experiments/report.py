@@ -956,6 +956,16 @@ RUN_NOTES = {
     "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
     "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
     "screened) is in docs/learning.md.",
+    "residual-pushes-10-fast": "Run over seeds 0..9 on the code of commit ce8a1f7, learning one "
+    "run at a time and each frozen agent and every baseline on the 20 held-out episodes of "
+    "evaluation seed 0 one at a time (`run_protocol('residual-pushes-10-fast', ..., "
+    "episodes=20, evaluation_seed=0, batch=1)`). Its counterpart without the base is "
+    "*pushes-10-fast*'s *the same, speed tiles 0.6 m/s* (held out 0.45; its first variant "
+    "0.80, its best constant, 0.19 m, 0.90). Five of the ten runs walked 100 s at their first "
+    "trial and were never corrected: their agents are the zero correction everywhere (every Q "
+    "tied, the middle action), Raibert's rule itself (0.55); the greedy correction's slope is 0 "
+    "on those five. The constants are the corrections held every step (-0.08..0.08 m: 0.35, "
+    "0.65, 0.55, 0.70, 0.55, 0.55, 0.45, 0.60, 0.50).",
     "residual-slopes": "Run over seeds 0..9, learning one run at a time on the shared machine "
     "(`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-slopes', ..., episodes=20, evaluation_seed=0, batch=1)`: each "
