@@ -443,7 +443,7 @@ def swing_floor_m(
         ankle_above_sole_m,
         sole_slope,
         lift_m,
-        0.08,  # SWING_LOOKAHEAD_M
+        SWING_LOOKAHEAD_M,
     )
 
 
@@ -456,7 +456,7 @@ def tread_lookahead_m(foot_x_m: float, ankle_x_m: float) -> float:
     ahead = foot_x_m - ankle_x_m
     if ahead < 0.0:
         return 0.0
-    return 0.08 if ahead > 0.08 else ahead  # SWING_LOOKAHEAD_M
+    return SWING_LOOKAHEAD_M if ahead > SWING_LOOKAHEAD_M else ahead
 
 
 @numba.njit(cache=True)
