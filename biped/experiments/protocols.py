@@ -462,6 +462,15 @@ STUDY_CHANGES = {
             "corrections of the rules, the tick knowing the next step",
             {"controller_terrain_knowledge": "next-step", **M2_RULE_CORRECTIONS},
         ),
+        (
+            "corrections of the rules, 5 validation courses, 4 needed",
+            {
+                "controller_terrain_knowledge": "next-step",
+                **M2_RULE_CORRECTIONS,
+                "validation_courses": 5,
+                "validation_min_success": 0.8,
+            },
+        ),
     ),
     "m2-terrain-stairs": (
         ("up, from zero knowledge", {}),

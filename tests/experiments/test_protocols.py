@@ -217,6 +217,9 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     assert terrain["corrections of the rules, the tick knowing the next step"] == next_step.replace(
         action_base="raibert", lateral_action_base="m2-reference"
     )
+    assert terrain["corrections of the rules, 5 validation courses, 4 needed"] == terrain[
+        "corrections of the rules, the tick knowing the next step"
+    ].replace(validation_courses=5, validation_min_success=0.8)
     from biped.experiments.protocols import M2_STAIRS_DOWN, M2_STAIRS_UP
 
     stairs = dict(protocol_variants("m2-terrain-stairs"))
