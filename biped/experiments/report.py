@@ -127,7 +127,8 @@ TITLES = {
     "m2-terrain-slopes": "M2 in 3D, both planes, on random slopes up to 0.1 rad, the tick knowing "
     "the slope under each foot: from zero knowledge and from the flat agent; and from zero "
     "knowledge with the tick knowing the next step, the actions end positions or corrections "
-    "of the reference rules",
+    "of the reference rules (learning ended at the first 100 s trial or only once the frozen "
+    "policy also walks 4 of 5 validation courses)",
     "m2-terrain-stairs": "M2 in 3D, both planes, on 3 cm stairs up and down (a tread of 0.25 to "
     "0.4 m drawn per course), the tick knowing the next step: from zero knowledge and from the "
     "flat agent",
@@ -896,7 +897,7 @@ RUN_NOTES = {
     "terrain-slopes": "Run over seeds 0..9, learning, the held-out evaluation and the baselines "
     "all afresh, one run at a time (`biped sweep --protocol terrain-slopes --seeds 10 --episodes "
     "20 --evaluation-seed 1 --workers 1`), on the code of commit f95977b. The 20 held-out "
-    "episodes of evaluation seed 1 begin with the 10 of the earlier run over seeds 0..2 (commit "
+    "episodes of evaluation seed 1 begin with the 10 of the earlier run over seeds 0..2 (session "
     "90d7656, the tick before caadf87), whose blind learning runs these repeat trial for trial; "
     "there the agents knowing the slope walked 0.80, 0.90, 1.00 of those 10 and Raibert and the "
     "capture point none, where today's tick gives those seeds 0.55, 0.55, 0.80 of the 20 and the "
@@ -1147,7 +1148,13 @@ RUN_NOTES = {
     "with `--baselines m2-reference`, which walks its 1.00 again (the other baselines are the "
     "next-step variant's, on the same courses). Learning subtracts from the base: a median of "
     "0.80 against the zero correction's 1.00 (and Raibert's 0.95), every failure but one a "
-    "speed window's.",
+    "speed window's. *corrections of the rules, 5 validation courses, 4 needed* (session "
+    "s23, the same way: seeds 0, 1 in lockstep then 2..9 in one lockstep of 8, 471 s and "
+    "609 s of wall; held out with `--no-baselines` on the same courses): learning ends "
+    "only when the frozen policy also walks 4 of 5 validation courses. Seeds 0 and 3..9 pass "
+    "them at their first 100 s trial, the same agents as the corrections variant's (the same "
+    "weights); seed 1 goes on to 72 trials (0.35 -> 0.80), seed 2 to 89 (0.00 -> 0.90): the "
+    "median stays 0.80, below the zero correction's 1.00.",
     "m2-generality": "Run over seeds 0..9 on main after b7eddec (M2's default: alpha 0.25, "
     "the frontal agent told its own plane's failures, the sagittal agent every failure), the "
     "config untouched, learning only (`biped sweep --protocol m2-generality --no-evaluation`); "
