@@ -39,7 +39,6 @@ from biped.control import turkey_kernel as kernel
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
 from biped.control.double_support import split_wrench
-from biped.control.footholds import has_risers
 from biped.control.gait import GaitParameters, LegState
 from biped.control.placement import (
     FixedPlacement,
@@ -347,16 +346,6 @@ class TurkeyWalking(TurkeyWalkingCore):
         self.reset()
 
     # -- episode ----------------------------------------------------------------------------------
-
-    def _set_ground(self, terrain, terrain_knowledge: str) -> None:
-        super()._set_ground(terrain, terrain_knowledge)
-        self._stairs = self._know == 2 and has_risers(self._ground)
-
-    def _support_load_n(self) -> float:
-        """The load above which a foot in SUPPORT is one (N): ``stair_support_load_n`` on a
-        terrain with risers known with ``"next-step"``, else ``support_load_n``."""
-        P = self.params
-        return P.stair_support_load_n if self._stairs else P.support_load_n
 
     def reset(
         self, t_s: float = 0.0, first_swing: str = "right", q: np.ndarray | None = None

@@ -1338,14 +1338,6 @@ class TurkeyWalking3D(TurkeyWalkingCore):
     def _has_risers(self) -> bool:
         return bool(self._P[0]["has_risers"] > 0.0)
 
-    def _support_load_n(self) -> float:
-        """The load above which a foot in SUPPORT is one (N): ``stair_support_load_n`` on a
-        terrain with risers known with ``"next-step"``, else ``support_load_n``."""
-        P = self.params
-        if self._know == 2 and self._has_risers:
-            return P.stair_support_load_n
-        return P.support_load_n
-
     def _update_swings(self, update, t_s, geo, vx, vy, roll, roll_rate, pitch) -> None:
         """Ask a policy with an ``update`` method again for each leg in the air."""
         for leg in (0, 1):

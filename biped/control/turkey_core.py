@@ -26,6 +26,7 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
+from biped.control.footholds import has_risers
 from biped.control.gait import LegState, enter_leg_state, next_leg_state
 from biped.control.placement import SwingParameters, TouchdownState
 from biped.control.terrain_sense import GROUND_WINDOW_M, ground_knots, knowledge_code
@@ -142,7 +143,8 @@ class TurkeyWalkingCore(ABC):
 
     def _set_ground(self, terrain, terrain_knowledge: str) -> None:
         """Remember ``terrain`` and what the tick knows of it (:mod:`biped.control.terrain_sense`):
-        its knots for the kernel, the knowledge's code."""
+        its knots for the kernel, the knowledge's code, and whether it knows stairs (a terrain
+        with risers, known with ``"next-step"``)."""
         code = knowledge_code(terrain_knowledge)
         if code > 0 and terrain is None:
             raise ValueError(
@@ -152,6 +154,7 @@ class TurkeyWalkingCore(ABC):
         self.terrain_knowledge = terrain_knowledge
         self._know = code
         self._ground = ground_knots(terrain)
+        self._knows_stairs = code == 2 and has_risers(self._ground)
         notify = self.on_ground_change
         if notify is not None:
             notify(self._ground)
@@ -230,9 +233,11 @@ class TurkeyWalkingCore(ABC):
                 self.touchdown(leg, t_s, tick)
 
     def _support_load_n(self) -> float:
-        """The load above which a foot in SUPPORT is one (N): ``params.support_load_n``; a
-        robot may ask less where the ground demands it (M2 on known stairs)."""
-        return self.params.support_load_n
+        """The load above which a foot in SUPPORT is one (N): ``params.stair_support_load_n``
+        on stairs the tick knows (a foot just landed on the higher tread carries a few N while
+        the trailing leg still lifts the body), else ``params.support_load_n``."""
+        P = self.params
+        return P.stair_support_load_n if self._knows_stairs else P.support_load_n
 
     def _supports(self, left_load_n: float, right_load_n: float) -> tuple[bool, bool]:
         """Which legs take part in the body wrench

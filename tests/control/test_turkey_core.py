@@ -125,7 +125,8 @@ def test_both_robots_are_one_skeleton_with_their_own_leg(robot_name, cls):
     for shared in (
         "_step_states",
         "decide",
-        "_supports",  # both ask a lighter support load on known stairs: _support_load_n
+        "_supports",
+        "_support_load_n",  # the lighter support load on known stairs, for both robots
         "_reset_gait",
         "_step_means",
     ):

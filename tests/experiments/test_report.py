@@ -33,10 +33,7 @@ def _variant(label, trials):
 
 def test_report_has_tables_figures_and_update_costs(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "ankle").mkdir(parents=True)
-    summary = {"protocol": "ankle", "seeds": [0, 1, 2], "variants": []}
-    summary["variants"] = [_variant("ankle control", [2, 3, None])]
-    write_json(runs / "ankle" / "summary.json", summary)
+    _write_summary(runs, "ankle", [_variant("ankle control", [2, 3, None])])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "| ankle control | 3 | 2 | 3.0 [2.0, never] | 2 | never |" in page
     assert "100 s in fewer than 30 trials" in page
@@ -60,7 +57,6 @@ def test_report_flags_runs_made_before_the_honest_learning_fixes(tmp_path):
 
 def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "random-start").mkdir(parents=True)
     variant = _variant("random start", [2, 3, None])
     constant = {"end_ahead_of_hip_m": 0.11, "swing_time_s": 0.35, "success_rate": 0.9}
     variant["held_out"] = {
@@ -77,8 +73,7 @@ def test_report_puts_the_frozen_agents_beside_the_baselines(tmp_path):
         "raibert": {"success_rate": 0.95},
         "capture_point": {"success_rate": 0.8},
     }
-    summary = {"protocol": "random-start", "seeds": [0, 1, 2], "variants": [variant]}
-    write_json(runs / "random-start" / "summary.json", summary)
+    _write_summary(runs, "random-start", [variant])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "the same 20 episodes of evaluation seed 0" in page
     assert (
@@ -110,17 +105,22 @@ def _held_out_beside_baselines(
     }  # fmt: skip
 
 
+def _write_summary(runs, study, variants):
+    """Write study ``study``'s summary of ``variants`` over seeds 0..2 under ``runs``."""
+    (runs / study).mkdir(parents=True, exist_ok=True)
+    summary = {"protocol": study, "seeds": [0, 1, 2], "variants": variants}
+    write_json(runs / study / "summary.json", summary)
+
+
 def test_report_checks_a_push_study_against_raibert_and_every_seeds_greedy_slope(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "pushes-5").mkdir(parents=True)
     variant = _variant("pushes up to 5 N s", [2, 3, None])
     variant["config"] = TWRLConfig(pushes_max_ns=5.0).to_dict()
     _held_out_beside_baselines(
         variant, [0.5, 1.0, 0.25], best_constant=(0.15, 1.0), walking_every_episode=1,
         n_constants=11, raibert=0.3, capture_point=0.25,
     )  # fmt: skip
-    summary = {"protocol": "pushes-5", "seeds": [0, 1, 2], "variants": [variant]}
-    write_json(runs / "pushes-5" / "summary.json", summary)
+    _write_summary(runs, "pushes-5", [variant])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert (
         "| pushes up to 5 N s, ankle control: the frozen policies' held-out success (median over "
@@ -184,9 +184,8 @@ def test_report_checks_m2s_held_out_bar_against_every_baseline_on_the_same_episo
         variant = _variant(label, [12, 20, 30])
         variant["config"] = task_defaults("m2").to_dict()
         variant["statistics"] = {**variant["statistics"], "trials_median": 20.0, "trials_max": 30}
-        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        _write_summary(runs, study, [variant])
         (runs / study / label).mkdir(parents=True)
-        write_json(runs / study / "summary.json", summary)
         held_out = {
             "episodes": 20, "seed": 1000, "config": config,
             "agents": [row, row, row], "success_rate_median": median,
@@ -223,9 +222,8 @@ def test_report_keeps_m2s_terrain_courses_apart_from_its_flat_episodes(tmp_path)
     for study, label, ground, median, baselines in studies:
         variant = _variant(label, [12, 20, 30])
         variant["config"] = task_defaults("m2").replace(**ground).to_dict()
-        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        _write_summary(runs, study, [variant])
         (runs / study / variant["dir"]).mkdir(parents=True)
-        write_json(runs / study / "summary.json", summary)
         config = task_defaults("m2").replace(success_walk_s=100.0, **ground).to_dict()
         held_out = {
             "episodes": 20, "seed": 1000, "config": config,
@@ -337,9 +335,8 @@ def test_report_keeps_another_robots_baselines_apart_from_m2s_on_the_same_episod
     for study, label, robot, baselines in studies:
         variant = _variant(label, [12, 20, 30])
         variant["config"] = task_defaults("m2").replace(**robot).to_dict()
-        summary = {"protocol": study, "seeds": [0, 1, 2], "variants": [variant]}
+        _write_summary(runs, study, [variant])
         (runs / study / variant["dir"]).mkdir(parents=True)
-        write_json(runs / study / "summary.json", summary)
         config = task_defaults("m2").replace(success_walk_s=100.0, random_start=True, **robot)
         held_out = {
             "episodes": 20, "seed": 1000, "config": config.to_dict(),
@@ -355,14 +352,12 @@ def test_report_keeps_another_robots_baselines_apart_from_m2s_on_the_same_episod
 
 def test_report_shows_the_slopes_held_out_bar_only_over_ten_seeds(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "strict-validation-slopes").mkdir(parents=True)
     variant = _variant("speed reward, 10 validation courses, 9 needed", [2, 3, None])
     _held_out_beside_baselines(
         variant, [0.9, 1.0, 0.0], best_constant=(0.23, 0.2), walking_every_episode=0,
         n_constants=9, raibert=0.6, capture_point=0.5,
     )  # fmt: skip
-    summary = {"protocol": "strict-validation-slopes", "seeds": [0, 1, 2], "variants": [variant]}
-    write_json(runs / "strict-validation-slopes" / "summary.json", summary)
+    _write_summary(runs, "strict-validation-slopes", [variant])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert (
         "9 needed* | median 0.90 over 3 seeds (Raibert 0.60, capture point 0.50, best constant "
@@ -422,7 +417,6 @@ def test_report_shows_m2s_stairs_up_and_down_each_against_its_own_courses_baseli
 
 def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "terrain-slopes").mkdir(parents=True)
     blind = _variant("blind", [4, 3, 4])
     _held_out_beside_baselines(
         blind, [1.0, 0.95, 0.9], best_constant=(0.07, 1.0), walking_every_episode=2,
@@ -433,8 +427,7 @@ def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses
         knowing, [0.55, 0.8, 0.2], best_constant=(0.15, 0.55), walking_every_episode=0,
         n_constants=11, raibert=0.25, capture_point=0.25,
     )  # fmt: skip
-    summary = {"protocol": "terrain-slopes", "seeds": [0, 1, 2], "variants": [blind, knowing]}
-    write_json(runs / "terrain-slopes" / "summary.json", summary)
+    _write_summary(runs, "terrain-slopes", [blind, knowing])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     bar = "Spring Flamingo on random slopes up to 0.15 rad: the learned policies walk 100 s"
     assert (
@@ -450,11 +443,9 @@ def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses
 
 def test_report_gives_the_stairs_studies_seed_by_seed_and_against_their_bar(tmp_path):
     runs = tmp_path / "runs"
-    (runs / "terrain-stairs-q0").mkdir(parents=True)
     variant = _variant("down, Q0 -0.5", [2, None, 4])
     _held_out_beside_baselines(variant, [0.8, 0.0, 1.0], (-0.01, 1.0), 1, 11, 0.9, 0.2)
-    summary = {"protocol": "terrain-stairs-q0", "seeds": [0, 1, 2], "variants": [variant]}
-    write_json(runs / "terrain-stairs-q0" / "summary.json", summary)
+    _write_summary(runs, "terrain-stairs-q0", [variant])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "| variant | seed 0 | seed 1 | seed 2 |" in page
     assert "| down, Q0 -0.5 | 2 / 0.80 | never / 0.00 | 4 / 1.00 |" in page
