@@ -34,7 +34,8 @@ The same design as the planar :mod:`biped.control.turkey`, with the frontal plan
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -392,6 +393,13 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         (:mod:`biped.control.terrain_sense`) for the height spring, the swing's end and its
         floor; the sole stays level in the swing (its centre-of-pressure bound is the foot's
         frame's already).
+    known_ground_rad : callable, optional
+        What a placement policy is told of the ground: at each decision the
+        :class:`~biped.control.placement.TouchdownState`'s ``ground_slope_rad`` is
+        ``known_ground_rad(x_m)``, ``x_m`` the world x of the stance foot's ankle pitch axis
+        (the learner's terrain knowledge: :func:`biped.tasks.twrl.known_ground_rad`). None (the
+        default): 0, the policy told nothing. The tick itself does not read it
+        (``terrain_knowledge`` is the tick's); an attribute, so a walk may set its own.
 
     Attributes
     ----------
@@ -423,10 +431,12 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         fast: bool = True,
         terrain: Terrain | None = None,
         terrain_knowledge: str = "none",
+        known_ground_rad: Callable[[float], float] | None = None,
     ) -> None:
         if robot.planar or not isinstance(robot.spec, M2Spec):
             raise ValueError(f"TurkeyWalking3D needs a 3D M2-like robot, got {robot.name!r}")
         self._set_ground(terrain, terrain_knowledge)
+        self.known_ground_rad = known_ground_rad
         spec = robot.spec
         self.robot = robot
         self.dt_s = float(control_period_s)
@@ -901,7 +911,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         P, S = self._P_bytes, self._S_bytes
         event = kernel.tick_begin(t_s, q, v, point_force_n, P, S, self._ground)
         if event >= 0:
-            self._touchdown_fast(event)
+            self._touchdown_fast(event, q)
         self._update_swings_fast(t_s)
         kernel.tick_end(t_s, q, v, P, S, self._ground)
         return self.tau_nm
@@ -917,7 +927,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         """The Python half of a one-call tick that reported ``event`` (>= 0): the policy's
         decision, and the torques again when the swing changed after them (a batch of
         controllers calls it for the robots with an event)."""
-        self._touchdown_fast(event)
+        self._touchdown_fast(event, q)
         if event >= kernel.REDECIDE and not self._kernel_follows:
             # The swing changed after the tick's torques: the torques again.
             kernel.tick_end(t_s, q, v, self._P_bytes, self._S_bytes, self._ground)
@@ -945,12 +955,15 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         self.wrench = state["wrench"][0]
         self.cop_m = state["cop_m"][0]
 
-    def _touchdown_fast(self, event: int) -> None:
+    def _touchdown_fast(self, event: int, q: np.ndarray) -> None:
         """The policy's decision at the touchdown the kernel reported (its ``td_*`` fields),
         or for the leg it reported leaving support on a stale one (``event`` is
-        :data:`~biped.control.turkey3d_kernel.REDECIDE` plus the leg)."""
+        :data:`~biped.control.turkey3d_kernel.REDECIDE` plus the leg); ``q`` the tick's
+        configuration."""
         st = self._S[0]
         td = TouchdownState(**{name: float(st[f"td_{name}"]) for name in kernel.TOUCHDOWN_FIELDS})
+        if self.known_ground_rad is not None:
+            td = self._told_ground(td, float(q[0]), float(st["body"][0]["yaw_rad"]))
         if event < kernel.REDECIDE:
             self.touchdowns.append(td)
         self.swing_params = self.placement.choose(td)
@@ -1419,7 +1432,7 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         R = self._R
         other_side = -1.0 if stance == 0 else 1.0
         step_length = g["pitch_axis_ahead_of_body_m"] - other["pitch_axis_ahead_of_body_m"]
-        return TouchdownState(
+        td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
             step_mean_speed_mps=step_speed,
@@ -1438,6 +1451,18 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             body_roll_rate_radps=roll_rate,
             lateral_offset_m=self._lateral_offset_m,
         )
+        if self.known_ground_rad is None:
+            return td
+        return self._told_ground(td, x_m, float(tick.yaw_rad))
+
+    def _told_ground(self, td: TouchdownState, x_m: float, yaw_rad: float) -> TouchdownState:
+        """``td`` with the ground a policy is told of (:attr:`known_ground_rad`) at the stance
+        ankle's pitch axis: its world x is the body origin's ``x_m`` plus the axis's heading
+        frame offset (``landed_ankle_ahead_of_hip_m``, ``landed_ankle_left_of_hip_m``) turned
+        by the body's yaw ``yaw_rad``."""
+        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        x = x_m + c * td.landed_ankle_ahead_of_hip_m - s * td.landed_ankle_left_of_hip_m
+        return replace(td, ground_slope_rad=float(self.known_ground_rad(x)))
 
 
 __all__ = [

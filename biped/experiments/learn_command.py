@@ -94,16 +94,17 @@ def learned_controller(
     """
     saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
-    if not robot.planar:
-        # A 3D robot's agents, frozen, each in its plane (biped.tasks.planes).
-        placement = plane_policy(saved.config, saved.progress.learners)
-        return TurkeyWalking3D(robot, params, placement)
     slope = knows_slope(saved.config)
     if slope and known_slope_rad is None:
         raise ValueError(
             f"the agent learned with terrain_knowledge {saved.config.terrain_knowledge!r}: give "
             "what it knows of the ground (known_ground_rad)"
         )
+    if not robot.planar:
+        # A 3D robot's agents, frozen, each in its plane (biped.tasks.planes).
+        placement = plane_policy(saved.config, saved.progress.learners)
+        known = known_slope_rad if slope else None
+        return TurkeyWalking3D(robot, params, placement, known_ground_rad=known)
     placement = learned_placement(saved.progress.learner, action_set(saved.config), slope)
     return TurkeyWalking(
         robot, params, placement, known_slope_rad=known_slope_rad if slope else None

@@ -89,12 +89,15 @@ study                  variants
                        from zero knowledge or from the flat agent :data:`M2_FLAT_AGENT`;
                        and from zero knowledge with the tick knowing the next step (the
                        swing ending on the ground where the foot lands), with end
-                       positions or as corrections of the reference rules
+                       positions or as corrections of the reference rules; and with the
+                       sagittal agent told the ground (``terrain_knowledge``: the next
+                       step's grade or the local slope), with end positions or corrections
 ``m2-terrain-stairs``  issue 12: 3 cm stairs up and down (a tread of 0.25 to 0.4 m drawn
                        per course), the tick knowing the next step (its stair path), from
-                       zero knowledge or from the flat agent; the learner's state blind to
-                       the ground (M2's 3D learner has no terrain component: TWRLConfig
-                       refuses ``terrain_knowledge`` for a 3D robot)
+                       zero knowledge or from the flat agent, the learner's state blind to
+                       the ground; and from zero knowledge with the sagittal agent knowing
+                       the next step (``terrain_knowledge``), as corrections of the rules
+                       (:data:`M2_RULE_CORRECTIONS`), and both
 =====================  ==================================================================
 
 Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
@@ -471,12 +474,44 @@ STUDY_CHANGES = {
                 "validation_min_success": 0.8,
             },
         ),
+        (
+            "the tick and the learner knowing the next step",
+            {"controller_terrain_knowledge": "next-step", "terrain_knowledge": "next-step"},
+        ),
+        ("the learner knowing the local slope", {"terrain_knowledge": "local-slope"}),
+        (
+            "corrections of the rules, the tick and the learner knowing the next step",
+            {
+                "controller_terrain_knowledge": "next-step",
+                **M2_RULE_CORRECTIONS,
+                "terrain_knowledge": "next-step",
+            },
+        ),
+        (
+            "corrections of the rules, the learner knowing the local slope",
+            {**M2_RULE_CORRECTIONS, "terrain_knowledge": "local-slope"},
+        ),
     ),
     "m2-terrain-stairs": (
         ("up, from zero knowledge", {}),
         ("up, from the flat agent", {"init_agent": M2_FLAT_AGENT}),
         ("down, from zero knowledge", {"terrain": M2_STAIRS_DOWN}),
         ("down, from the flat agent", {"terrain": M2_STAIRS_DOWN, "init_agent": M2_FLAT_AGENT}),
+        ("up, the learner knowing the next step", {"terrain_knowledge": "next-step"}),
+        ("up, corrections of the rules", M2_RULE_CORRECTIONS),
+        (
+            "up, corrections of the rules, the learner knowing the next step",
+            {**M2_RULE_CORRECTIONS, "terrain_knowledge": "next-step"},
+        ),
+        (
+            "down, the learner knowing the next step",
+            {"terrain": M2_STAIRS_DOWN, "terrain_knowledge": "next-step"},
+        ),
+        ("down, corrections of the rules", {"terrain": M2_STAIRS_DOWN, **M2_RULE_CORRECTIONS}),
+        (
+            "down, corrections of the rules, the learner knowing the next step",
+            {"terrain": M2_STAIRS_DOWN, **M2_RULE_CORRECTIONS, "terrain_knowledge": "next-step"},
+        ),
     ),
     "m2-generality": (
         ("m2", {}),

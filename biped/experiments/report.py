@@ -1115,7 +1115,7 @@ RUN_NOTES = {
     "shared by five helpers) at commit 7ac629e (the swing leg's inertia fed forward on stairs "
     "going up) with the study added, M2's task (alpha 0.25, sideways pushes up to 5 N s, at "
     "most 150 trials), the tick knowing the next step, the learner's state blind to the "
-    "ground (M2's 3D learner has no terrain component), learned in lockstep on the batch "
+    "ground, learned in lockstep on the batch "
     "simulator (`biped sweep --protocol m2-terrain-stairs --seeds 5 --workers 1 --lockstep 5 "
     "--lockstep-physics batch --no-evaluation`). Held out by `python -m "
     "biped.experiments.m2_evaluation RUNS/m2-terrain-stairs/VARIANT --episodes 20 --success-s "

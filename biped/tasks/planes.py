@@ -63,16 +63,28 @@ def lateral_rule() -> LateralRule:
     return placement_policy_3d("m2-reference").lateral
 
 
-def sagittal_vector(state: TouchdownState) -> np.ndarray:
-    """The sagittal agent's state: the seed's three numbers (:class:`Observation`)."""
-    return Observation.from_touchdown(state).vector()
+def sagittal_vector(state: TouchdownState, ground: bool = False) -> np.ndarray:
+    """The sagittal agent's state: the seed's three numbers (:class:`Observation`); with
+    ``ground``, then the ground the robot is told of (the touchdown's ``ground_slope_rad``:
+    ``TWRLConfig.terrain_knowledge``, as the planar robot's state)."""
+    return Observation.from_touchdown(state, ground_slope=ground).vector()
 
 
-def joint_observer(roll: bool) -> Callable[[TouchdownState], np.ndarray]:
-    """The joint agent's state: the sagittal three numbers, then the frontal ones."""
+def sagittal_observer(ground: bool) -> Callable[[TouchdownState], np.ndarray]:
+    """The sagittal agent's state (:func:`sagittal_vector`), with the ground or without."""
 
     def observe(state: TouchdownState) -> np.ndarray:
-        return np.concatenate((sagittal_vector(state), frontal_vector(state, roll)))
+        return sagittal_vector(state, ground)
+
+    return observe
+
+
+def joint_observer(roll: bool, ground: bool = False) -> Callable[[TouchdownState], np.ndarray]:
+    """The joint agent's state: the sagittal numbers (with ``ground``, the ground's last of
+    them), then the frontal ones."""
+
+    def observe(state: TouchdownState) -> np.ndarray:
+        return np.concatenate((sagittal_vector(state, ground), frontal_vector(state, roll)))
 
     return observe
 

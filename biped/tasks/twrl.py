@@ -54,6 +54,7 @@ from biped.tasks.planes import (
     joint_observer,
     joint_swing,
     plane_placement,
+    sagittal_observer,
 )
 from biped.tasks.scaling import scaled_turkey_parameters
 from biped.tasks.starts import (
@@ -488,11 +489,6 @@ class WalkingTask:
         #: The mean lateral speed (3D robots only; None for a planar one).
         self.mean_lateral_speed: MeanSpeed | None = None
         if self.spatial:
-            if knows_slope(config):
-                raise ValueError(
-                    "TWRLConfig.terrain_knowledge must be 'none' for a 3D robot, "
-                    f"got {config.terrain_knowledge!r}"
-                )
             self.frontal_actions = frontal_action_set(config)
             self.check = self.new_check(self.sim.terrain)
             self.mean_lateral_speed = MeanSpeed(config.speed_averaging_s, self.sim.control_period_s)
@@ -706,8 +702,13 @@ class WalkingTask:
             controller.placement = policy
             if self.config.controller_terrain_knowledge != "none":
                 controller.set_terrain(conditions.terrain, self.config.controller_terrain_knowledge)
+            known = known_ground_rad(self.config, conditions.terrain)
+            controller.known_ground_rad = known
             if start_trial is not None:
-                start_trial(self.start_touchdown(start, params))
+                touchdown = self.start_touchdown(start, params)
+                if known is not None:  # the start's stance foot is under the hip
+                    touchdown = replace(touchdown, ground_slope_rad=known(float(start.q[0])))
+                start_trial(touchdown)
             return EpisodePlan(conditions, controller)
         known_slope = known_ground_rad(self.config, conditions.terrain)
         if known_slope is not None:
@@ -810,16 +811,18 @@ def plane_policy(
     if len(learners) != len(names):
         raise ValueError(f"learn_planes {config.learn_planes!r} needs {len(names)} learners")
     sagittal_actions, lateral = action_set(config), frontal_action_set(config)
-    roll = config.frontal_roll_state
+    roll, slope = config.frontal_roll_state, knows_slope(config)
     parts = []
     for i, (name, learner) in enumerate(zip(names, learners, strict=True)):
         if name == "sagittal":
-            actions, observe, swing_of = sagittal_actions, None, None
+            observe = sagittal_observer(slope) if slope else None
+            actions, swing_of = sagittal_actions, None
         elif name == "frontal":
             actions, observe, swing_of = lateral, frontal_observer(roll), lateral.swing
         else:
             actions = _JointActions(sagittal_actions.n_actions * lateral.n_actions)
-            observe, swing_of = joint_observer(roll), joint_swing(sagittal_actions, lateral)
+            observe = joint_observer(roll, slope)
+            swing_of = joint_swing(sagittal_actions, lateral)
         if rng is None:
             part = FrozenPolicy(learner, actions, observe=observe, swing_of=swing_of)
         else:

@@ -232,7 +232,10 @@ class TWRLConfig:
         component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres); or
         "next-step": in that component, the grade of the ground from the landed ankle to 0.3 m
         ahead (a step's rise over its run; :func:`~biped.tasks.twrl.known_ground_rad`). The
-        learner's knowledge; the controller's tick is ``controller_terrain_knowledge``.
+        learner's knowledge; the controller's tick is ``controller_terrain_knowledge``. A 3D
+        robot's sagittal agent (and a joint agent, after its sagittal numbers) sees it at the
+        stance foot's ankle pitch axis; its frontal agent does not (the ground is a profile in
+        x, level sideways), and ``learn_planes`` "frontal" refuses it.
     controller_terrain_knowledge : str
         What Turkey Walking's tick knows of the ground of every trial
         (:data:`~biped.control.terrain_sense.TERRAIN_KNOWLEDGE`): "none" (the default, the
@@ -522,6 +525,16 @@ def _check_choices(c: TWRLConfig) -> None:
         _fail("learn_planes", f"must be one of {', '.join(LEARN_PLANES)}", c.learn_planes)
     if c.learn_planes != "sagittal" and isinstance(c.robot, str) and not is_3d(c.robot):
         _fail("learn_planes", "must be 'sagittal' for a planar robot", c.learn_planes)
+    if (
+        c.terrain_knowledge != "none"
+        and c.learn_planes == "frontal"
+        and isinstance(c.robot, str)
+        and is_3d(c.robot)
+    ):
+        _fail("terrain_knowledge", "is a state component of a 3D robot's sagittal or joint "
+              "agent (the ground is a profile in x: sideways it is level); learn_planes "
+              "'frontal' learns neither: give terrain_knowledge 'none'",
+              c.terrain_knowledge)  # fmt: skip
     for name in (
         "ankle_control",
         "random_start",

@@ -230,6 +230,29 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
     assert stairs["down, from the flat agent"] == up.replace(
         terrain=M2_STAIRS_DOWN, init_agent=M2_FLAT_AGENT
     )
+    # The learner told the ground (its sagittal agent), and the rules' corrections.
+    rules = {"action_base": "raibert", "lateral_action_base": "m2-reference"}
+    for way, base in (("up", up), ("down", up.replace(terrain=M2_STAIRS_DOWN))):
+        assert stairs[f"{way}, the learner knowing the next step"] == base.replace(
+            terrain_knowledge="next-step"
+        )
+        assert stairs[f"{way}, corrections of the rules"] == base.replace(**rules)
+        assert stairs[
+            f"{way}, corrections of the rules, the learner knowing the next step"
+        ] == base.replace(**rules, terrain_knowledge="next-step")
+    zero = terrain["from zero knowledge"]
+    assert terrain["the tick and the learner knowing the next step"] == next_step.replace(
+        terrain_knowledge="next-step"
+    )
+    assert terrain["the learner knowing the local slope"] == zero.replace(
+        terrain_knowledge="local-slope"
+    )
+    assert terrain[
+        "corrections of the rules, the tick and the learner knowing the next step"
+    ] == next_step.replace(**rules, terrain_knowledge="next-step")
+    assert terrain[
+        "corrections of the rules, the learner knowing the local slope"
+    ] == zero.replace(**rules, terrain_knowledge="local-slope")
     planes = dict(protocol_variants("m2-planes"))
     assert planes["both"] == m2
     assert {c.learn_planes for c in planes.values()} == {"frontal", "sagittal", "both", "joint"}
