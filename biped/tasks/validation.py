@@ -77,6 +77,18 @@ def successes_needed(courses: int, min_success: float) -> int:
     return max(1, math.ceil(round(min_success * courses, 9)))
 
 
+def validation_policy(task, learners: list[QLearner]):
+    """The frozen greedy policy :func:`validate` walks: what ``biped evaluate`` walks for
+    ``learners`` (:func:`biped.tasks.evaluate.policy_maker`), its state ending with what the
+    learner knows of the ground whenever it knows some ("local-slope" or "next-step": the
+    same last component; a "next-step" learner's state read as one with a speed command
+    would take the command for the grade)."""
+    if task.spatial:
+        return task.plane_policy(learners)
+    knows_ground = task.config.terrain_knowledge != "none"
+    return FrozenPolicy(learners[0], task.actions, ground_slope=knows_ground)
+
+
 def validate(task, learners: list[QLearner]) -> Validation:
     """Walk the frozen greedy policy of ``learners`` on ``task``'s validation courses.
 
@@ -88,11 +100,7 @@ def validate(task, learners: list[QLearner]) -> Validation:
     courses = config.validation_courses
     if courses < 1:
         raise ValueError(f"validation_courses must be at least 1, got {courses!r}")
-    if task.spatial:
-        policy = task.plane_policy(learners)
-    else:
-        slope = config.terrain_knowledge == "local-slope"
-        policy = FrozenPolicy(learners[0], task.actions, ground_slope=slope)
+    policy = validation_policy(task, learners)
     needed = successes_needed(courses, config.validation_min_success)
     successes, walk_s = 0, 0.0
     for course in range(courses):

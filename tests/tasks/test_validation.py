@@ -5,13 +5,20 @@ that no learning run or evaluation draws; the run is the seed's up to the seed's
 import numpy as np
 import pytest
 
+from biped.control.placement import TouchdownState
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.run import run_learning
-from biped.tasks.evaluate import episode_generator
-from biped.tasks.frozen import FrozenPolicy
-from biped.tasks.twrl import WalkingTask
+from biped.learning import QLearner
+from biped.tasks.evaluate import episode_generator, policy_maker
+from biped.tasks.frozen import FrozenPolicy, frozen_action
+from biped.tasks.twrl import WalkingTask, new_learner
 from biped.tasks.twrl_config import TWRLConfig
-from biped.tasks.validation import course_generator, successes_needed, validate
+from biped.tasks.validation import (
+    course_generator,
+    successes_needed,
+    validate,
+    validation_policy,
+)
 
 #: Random slopes without the ankle control, the slope known, 10 s walks: with seed 1 the seed's
 #: rule stops at trial 6 (a lucky course), and the frozen policy of then fails a validation
@@ -87,3 +94,37 @@ def test_a_validated_run_resumes_exactly_and_its_final_agent_walks_the_courses(t
     policy = FrozenPolicy(learner, task.actions, ground_slope=True)
     for course in range(5):
         assert task.run_episode(policy, course_generator(course)).failure is None
+
+
+def test_a_learner_knowing_the_next_step_is_validated_as_it_is_evaluated():
+    # The validation policy of a "next-step" learner reads the grade ahead as its last state
+    # component, as `biped evaluate` does, not the commanded speed (the 4th component of a
+    # speed-command learner's state).
+    config = TWRLConfig(
+        terrain="stairs:0.05:0.3",
+        terrain_knowledge="next-step",
+        controller_terrain_knowledge="next-step",
+        validation_courses=1,
+    )
+    task = WalkingTask(config)
+    state = new_learner(config).state_dict()
+    rng = np.random.default_rng(0)
+    for name in state:
+        if name.endswith("weights"):
+            state[name] = rng.normal(0.0, 1.0, state[name].shape)
+    learner = QLearner.from_state_dict(state)
+    validating = validation_policy(task, [learner])
+    evaluating = policy_maker(state, task)()
+    chosen = []
+    for grade_rad in np.linspace(-0.2, 0.2, 9):
+        td = TouchdownState(
+            t_s=1.0, hip_speed_mps=0.5, hip_height_m=0.8, landed_ankle_ahead_of_hip_m=0.1,
+            step_length_m=0.3, last_stance_time_s=0.6, desired_speed_mps=0.5,
+            ground_slope_rad=float(grade_rad),
+        )  # fmt: skip
+        s = np.array([0.5, 0.1, 0.3, grade_rad])
+        swing = validating.choose(td)
+        assert swing == evaluating.choose(td)
+        assert swing == task.actions.swing(frozen_action(learner.values(s)))
+        chosen.append(swing.end_ahead_of_hip_m)
+    assert len(set(chosen)) > 1  # the grade decides: a policy blind to it would not pass
