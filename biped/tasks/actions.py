@@ -162,16 +162,35 @@ class ActionSet:
             With a base and no ``state`` or ``base``.
         """
         i_end, i_time = divmod(int(action), len(self.swing_times_s))
+        return self.swing_for(self.end_positions_m[i_end], self.swing_times_s[i_time], state, base)
+
+    def swing_for(
+        self,
+        value_m: float,
+        swing_time_s: float,
+        state: TouchdownState | None = None,
+        base: RaibertPlacement | None = None,
+    ) -> SwingParameters:
+        """:meth:`swing` of the numbers an action holds, its end position or correction
+        ``value_m`` (m) and its swing time (s), which need not be on the set's grid (a
+        continuous agent's: :mod:`biped.tasks.gym_env`). Called once per touchdown, as
+        :meth:`swing`.
+
+        Raises
+        ------
+        ValueError
+            With a base and no ``state`` or ``base``.
+        """
         if not self.residual:
-            return SwingParameters(self.end_positions_m[i_end], self.swing_times_s[i_time])
+            return SwingParameters(value_m, swing_time_s)
         if state is None or base is None:
             raise ValueError(
                 f"ActionSet.swing: with the action base {self.base!r} an action's end position "
                 "depends on the touchdown state and the walk's summed speed error; pass the "
                 "state and the walk's base (ActionSet.new_base())"
             )
-        x = base.rule_m(state) + base.integral.update(state) + self.end_positions_m[i_end]
-        return SwingParameters(self._clip(x), self.swing_times_s[i_time])
+        x = base.rule_m(state) + base.integral.update(state) + value_m
+        return SwingParameters(self._clip(x), swing_time_s)
 
     def _clip(self, x_m: float) -> float:
         low, high = self.reach_m

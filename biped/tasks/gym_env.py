@@ -44,7 +44,34 @@ action         the sagittal part as above, then the swing ankle's lateral end   
 Its failures add the 3D robot's: the body rolled or pitched past ``max_tilt_rad``, the mean
 lateral speed out of ``lateral_speed_window_mps``. One step is one touchdown as the learning
 task counts them; when a leg leaves support without a step of the other (the controller decides
-again, for the other leg), the agent's last action holds, on that leg's side.
+again, for the other leg), the agent's last action holds, on that leg's side. A 3D robot's
+``learn_planes`` must be "both" or "joint" (the agent places the foot in both planes; "sagittal"
+and "frontal", which leave a plane to a rule, are refused).
+
+Residual actions are honoured as learning honours them. With ``action_base = "raibert"`` the
+end-position component is a correction (``correction_range_m``'s low..high, m) added to the
+``raibert`` preset's end at the touchdown, its summed speed error included and the sum clipped
+to ``end_range_m``'s low..high: on Spring Flamingo by
+:meth:`~biped.tasks.actions.ActionSet.swing_for` with the walk's own base
+(:meth:`~biped.tasks.actions.ActionSet.new_base`, reset at every walk's first decision), the
+path :meth:`~biped.tasks.actions.ActionSet.swing` of a learned action takes; on M2, added to the
+3D preset's sagittal end followed through the swing. With ``lateral_action_base =
+"m2-reference"`` (M2) the lateral component is an outward correction
+(``lateral_correction_range_m``) of the reference rule's end, followed. M2's corrections go
+through the learning task's own placement (:func:`~biped.tasks.planes.plane_placement` of
+"both"). A zero correction at every step walks the base preset's walk, touchdown for touchdown
+to the bit (``biped evaluate --policy raibert``'s; M2's ``m2-reference``). The controller is
+built as learning builds it (:meth:`~biped.tasks.twrl.WalkingTask.plan_episode`), so
+``controller_terrain_knowledge`` reaches its tick too.
+
+Every field of :class:`~biped.tasks.twrl_config.TWRLConfig` is in one of three lists:
+:data:`HONOURED_FIELDS` (the robot, engine, controller, starts, ground, pushes, failure checks,
+episode length and the action's ranges and bases), :data:`REFUSED_FIELDS` (refused by name
+unless at the value the env can honour: no speed commands, the "seed" reward, no terrain
+knowledge in the state, a 3D robot's ``learn_planes`` "both" or "joint"; with them the fields
+only they read) and :data:`LEARNER_FIELDS` (the learner's and the run's settings, the outside
+agent's business: not read). A grid's step is not read either: the action is continuous,
+within the grid's low..high.
 """
 
 from __future__ import annotations
@@ -59,16 +86,52 @@ from gymnasium import spaces
 
 from biped.control.placement import SwingParameters, TouchdownState
 from biped.control.turkey import TurkeyWalking
+from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
+from biped.tasks.actions import ActionSet
+from biped.tasks.conditions import TrialConditions
 from biped.tasks.failure import Failure
 from biped.tasks.frontal import swing_side
 from biped.tasks.observation import Observation, reward
-from biped.tasks.planes import joint_observer
+from biped.tasks.planes import FollowingPlanePlacement, joint_observer, plane_placement
 from biped.tasks.starts import Start
 from biped.tasks.twrl import CHECK_EVERY_TICKS, WalkingTask
-from biped.tasks.twrl_config import TWRLConfig, task_defaults
+from biped.tasks.twrl_config import TWRLConfig, is_3d, task_defaults
 
 ENV_ID = "biped/FootPlacement-v0"
+
+#: The TWRLConfig fields the env honours as learning does.
+HONOURED_FIELDS = (
+    "robot", "robot_params", "engine",
+    # the controller's
+    "ankle_control", "ankle_gain_nms_per_m", "desired_speed_mps", "controller_terrain_knowledge",
+    # the starts, the ground, the pushes
+    "random_start", "start_speed_mps", "random_speed_range_mps", "start_sway_mps",
+    "random_sway_range_mps", "terrain", "pushes_max_ns", "push_interval_s",
+    "lateral_pushes_max_ns",
+    # the failure checks and the episode's length
+    "max_step_interval_s", "min_hip_height_m", "speed_window_mps", "speed_averaging_s",
+    "lateral_speed_window_mps", "max_tilt_rad", "success_walk_s",
+    # the action and the observation
+    "learn", "end_range_m", "swing_time_range_s", "fixed_end_m", "fixed_swing_time_s",
+    "action_base", "correction_range_m", "lateral_range_m", "lateral_action_base",
+    "lateral_correction_range_m", "frontal_roll_state",
+)  # fmt: skip
+#: The fields the env refuses by name unless at a value it can honour (see the module), and
+#: those only a refused value reads (the commands' interval, the speed reward's weight).
+REFUSED_FIELDS = (
+    "speed_command_mps", "speed_command_interval_s", "reward", "speed_error_weight_per_mps",
+    "terrain_knowledge", "learn_planes",
+)  # fmt: skip
+#: The learner's and the run's settings: an outside agent's business, not read by the env.
+LEARNER_FIELDS = (
+    "approximator", "state_lower", "state_upper", "table_cells", "cmac_tile_width",
+    "cmac_tilings", "grbf_centres", "slope_tile_width_rad", "frontal_state_lower",
+    "frontal_state_upper", "frontal_table_cells", "frontal_cmac_tile_width",
+    "frontal_grbf_centres", "alpha", "gamma", "epsilon", "trace_decay", "initial_value",
+    "init_agent", "max_trials", "success_trials", "validation_courses", "validation_min_success",
+    "blame_by_plane", "sagittal_learns_frontal_failures",
+)  # fmt: skip
 
 #: Bound of the observed hip speed (m/s): far outside the failure window of -0.1..1.3 m/s.
 MAX_SPEED_MPS = 10.0
@@ -78,26 +141,94 @@ class AgentPlacement:
     """A placement policy whose choices come from outside: it records each touchdown.
 
     The controller asks at a touchdown; the swing it returns is latched only at the next
-    toe-off, so the environment can hand the agent's choice over right after the touchdown.
+    toe-off, so the environment hands the agent's choice over right after the touchdown
+    (:meth:`act`); the first action is there before the walk's first decision. With a residual
+    action set (``TWRLConfig.action_base`` "raibert") the agent's end position is a correction,
+    turned into the swing as learning turns its actions into swings: by
+    :meth:`~biped.tasks.actions.ActionSet.swing_for` at the touchdown with this walk's own base
+    (:meth:`~biped.tasks.actions.ActionSet.new_base`, its summed speed error forgotten at the
+    walk's first decision), once per touchdown.
+
+    Parameters
+    ----------
+    first : SwingParameters
+        The agent's first action: the end position (or with a base its correction, m) and the
+        swing time.
+    actions : ActionSet, optional
+        The task's action set (only a residual one is read).
     """
 
-    def __init__(self, first: SwingParameters) -> None:
-        self.swing = first
+    def __init__(self, first: SwingParameters, actions: ActionSet | None = None) -> None:
+        self.actions = actions if actions is not None and actions.residual else None
+        self.base = self.actions.new_base() if self.actions is not None else None
+        self.action = first
+        #: The swing of the last decision (None until the walk's first).
+        self.swing: SwingParameters | None = None
         self.touchdown: TouchdownState | None = None
+
+    @property
+    def placement(self) -> AgentPlacement:
+        """What the controller is given: this policy."""
+        return self
+
+    def reset(self) -> None:
+        """A new walk (the controller's first decision): the base forgets its summed error."""
+        if self.base is not None:
+            self.base.reset()
 
     def choose(self, state: TouchdownState) -> SwingParameters:
         self.touchdown = state
+        if self.swing is None:  # the walk's first decision: the first action was waiting
+            self.swing = self._swing_at(state)
         return self.swing
+
+    def act(self, action: SwingParameters, outward_m: float, controller: TurkeyWalking) -> None:
+        """The agent's ``action`` at the last touchdown, made ``controller``'s next swing
+        (``outward_m`` is a 3D robot's, unused)."""
+        self.action = action
+        self.swing = self._swing_at(self.touchdown)
+        controller.swing_params = self.swing
+
+    def _swing_at(self, state: TouchdownState) -> SwingParameters:
+        if self.actions is None:
+            return self.action
+        a = self.action
+        return self.actions.swing_for(a.end_ahead_of_hip_m, a.swing_time_s, state, self.base)
 
 
 class AgentPlacement3D:
     """:class:`AgentPlacement` of a 3D robot: the agent's lateral end is outward of the body
-    origin, turned into the world's frame on the side of the leg about to swing."""
+    origin, turned into the world's frame on the side of the leg about to swing.
 
-    def __init__(self, first: SwingParameters, outward_m: float) -> None:
+    With an action base in either plane (``TWRLConfig.action_base`` "raibert",
+    ``lateral_action_base`` "m2-reference") the controller is given instead the learning
+    task's own placement of two agents (:func:`~biped.tasks.planes.plane_placement` of
+    ``learn_planes`` "both", a :class:`~biped.tasks.planes.FollowingPlanePlacement` with the
+    bases), whose two agents hand out this agent's last action: its corrections are added to
+    the base rules' ends, followed through the swing, exactly as a learned agent's are; after a
+    touchdown the agent's new action is the placement's decision there once more
+    (:meth:`~biped.tasks.planes.FollowingPlanePlacement.revise`).
+    """
+
+    def __init__(
+        self, first: SwingParameters, outward_m: float, config: TWRLConfig | None = None
+    ) -> None:
         self.sagittal = first
         self.outward_m = outward_m
         self.touchdown: TouchdownState | None = None
+        bases = (
+            ("none", "none") if config is None else (config.action_base, config.lateral_action_base)
+        )
+        if bases != ("none", "none"):
+            parts = (_HeldPart(self, sagittal=True), _HeldPart(self, sagittal=False))
+            self.placement: AgentPlacement3D | FollowingPlanePlacement = plane_placement(
+                "both",
+                parts,
+                action_base=bases[0],
+                lateral_action_base=bases[1],
+            )
+        else:
+            self.placement = self
 
     def swing_for(self, state: TouchdownState) -> SwingParameters:
         """The held action as the swing of the leg that swings next after ``state``."""
@@ -106,6 +237,30 @@ class AgentPlacement3D:
     def choose(self, state: TouchdownState) -> SwingParameters:
         self.touchdown = state
         return self.swing_for(state)
+
+    def act(self, action: SwingParameters, outward_m: float, controller: TurkeyWalking3D) -> None:
+        """The agent's ``action`` and lateral end (or outward correction) ``outward_m`` at
+        the last touchdown, made ``controller``'s next swing."""
+        self.sagittal, self.outward_m = action, outward_m
+        if self.placement is self:
+            controller.swing_params = self.swing_for(self.touchdown)
+        else:
+            controller.swing_params = self.placement.revise(self.touchdown)
+
+
+class _HeldPart:
+    """One plane's agent of :class:`AgentPlacement3D`'s placement with bases: the outside
+    agent's last action in its plane (the sagittal part records the decision's state)."""
+
+    def __init__(self, owner: AgentPlacement3D, sagittal: bool) -> None:
+        self.owner = owner
+        self.sagittal = sagittal
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        if self.sagittal:
+            self.owner.touchdown = state
+            return self.owner.sagittal
+        return self.owner.swing_for(state)
 
 
 class FootPlacementEnv(gymnasium.Env):
@@ -132,11 +287,26 @@ class FootPlacementEnv(gymnasium.Env):
             base = config
         self.config = base.replace(**changes) if changes else base
         c = self.config
-        if c.speed_command_mps or c.reward != "seed" or c.terrain_knowledge != "none":
+        refused = [
+            f"TWRLConfig.{name} = {getattr(c, name)!r}"
+            for name, fine in (
+                ("speed_command_mps", not c.speed_command_mps),
+                ("reward", c.reward == "seed"),
+                ("terrain_knowledge", c.terrain_knowledge == "none"),
+            )
+            if not fine
+        ]
+        if refused:
             raise ValueError(
-                "FootPlacementEnv observes the seed's three state numbers and returns the seed's "
-                "reward: give it no speed_command_mps, reward = 'seed' and terrain_knowledge = "
-                "'none' (terrain and pushes are fine)"
+                f"FootPlacementEnv refuses {', '.join(refused)}: it observes the seed's three "
+                "state numbers and returns the seed's reward: give it no speed_command_mps, "
+                "reward = 'seed' and terrain_knowledge = 'none' (terrain and pushes are fine)"
+            )
+        if is_3d(c.robot) and c.learn_planes not in ("both", "joint"):
+            raise ValueError(
+                f"FootPlacementEnv refuses TWRLConfig.learn_planes = {c.learn_planes!r}: a 3D "
+                "robot's agent places the foot in both planes at every step (learn_planes "
+                "'both' or 'joint'), none of them is left to a rule"
             )
         self.task = WalkingTask(self.config)
         actions = self.task.actions
@@ -179,6 +349,7 @@ class FootPlacementEnv(gymnasium.Env):
         """A new walk from the task's start; the first action sets the first swing."""
         super().reset(seed=seed)
         conditions = self.task.conditions(self.np_random)  # start, ground, pushes
+        self._conditions = conditions
         self._start = conditions.start
         self._sensors = self.task.begin(conditions)
         self._controller = None
@@ -204,20 +375,18 @@ class FootPlacementEnv(gymnasium.Env):
                 "call reset() before step(): no episode is running (not started, or ended)"
             )
         swing, outward_m = self.swing_of(action)
-        if self.spatial:
-            self._place_3d(swing, outward_m)
-        elif self._controller is None:
-            self._policy = AgentPlacement(swing)
-            self._controller = TurkeyWalking(
-                self.task.robot,
-                self.task.params,
+        if self._controller is None:
+            self._policy = self.new_policy(swing, outward_m)
+            self._controller = self.start_walk(
                 self._policy,
-                control_period_s=self.task.sim.control_period_s,
+                self._conditions,
+                self.np_random,
+                self.task.controller_3d if self.spatial else None,
             )
-            self._controller.reset(0.0, first_swing=self._start.first_swing)
+            if self.spatial:
+                self.task.check.reset_measures()
         else:
-            self._policy.swing = swing
-            self._controller.swing_params = swing
+            self._policy.act(swing, outward_m, self._controller)
         failure, truncated = self._walk_to_touchdown()
         obs, r, info = self.outcome(
             self._policy.touchdown, self._start, failure, self._tick, self._controller.steps
@@ -283,20 +452,31 @@ class FootPlacementEnv(gymnasium.Env):
         }
         return obs, r, info
 
-    def _place_3d(self, swing: SwingParameters, outward_m: float) -> None:
-        """The agent's swing for a 3D robot: the task's one controller, started at the first
-        step of an episode, its next swing set at every later one."""
-        if self._controller is None:
-            self._policy = AgentPlacement3D(swing, outward_m)
-            controller = self.task.controller_3d
-            controller.params = self.task.params
-            controller.placement = self._policy
-            controller.reset(0.0, first_swing=self._start.first_swing)
-            self.task.check.reset_measures()
-            self._controller = controller
-        else:
-            self._policy.sagittal, self._policy.outward_m = swing, outward_m
-            self._controller.swing_params = self._policy.swing_for(self._policy.touchdown)
+    def new_policy(
+        self, swing: SwingParameters, outward_m: float
+    ) -> AgentPlacement | AgentPlacement3D:
+        """A walk's agent placement, its first action ``swing`` (and a 3D robot's lateral end
+        ``outward_m``), with its own base when the config's actions are corrections."""
+        if self.spatial:
+            return AgentPlacement3D(swing, outward_m, self.config)
+        return AgentPlacement(swing, self.task.actions)
+
+    def start_walk(
+        self,
+        policy: AgentPlacement | AgentPlacement3D,
+        conditions: TrialConditions,
+        rng: np.random.Generator,
+        controller_3d: TurkeyWalking3D | None,
+    ) -> TurkeyWalking | TurkeyWalking3D:
+        """The controller of a walk in ``conditions`` by ``policy``, built as learning builds
+        it (:meth:`~biped.tasks.twrl.WalkingTask.plan_episode`: the task's parameters, the
+        controller's terrain knowledge; a 3D robot's is ``controller_3d``) and reset at the
+        start: its first decision takes the policy's first action."""
+        plan = self.task.plan_episode(
+            policy.placement, rng, controller_3d=controller_3d, conditions=conditions
+        )
+        plan.controller.reset(0.0, first_swing=conditions.start.first_swing)
+        return plan.controller
 
     def _walk_to_touchdown(self) -> tuple[Failure | None, bool]:
         """Tick until the next touchdown, a failure, or the end of the episode's time."""

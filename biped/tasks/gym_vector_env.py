@@ -47,6 +47,7 @@ from biped.control.turkey3d import TurkeyWalking3D
 from biped.dynamics.simulator import SimulationDiverged
 from biped.dynamics.simulator_stack import SimulatorStack
 from biped.tasks.batch_walk import PHYSICS, SlotPushes, slot_reason
+from biped.tasks.conditions import TrialConditions
 from biped.tasks.failure import Failure, MeanSpeed
 from biped.tasks.gym_env import AgentPlacement, AgentPlacement3D, FootPlacementEnv
 from biped.tasks.starts import Start
@@ -72,6 +73,7 @@ class _Walk:
         self.controller: TurkeyWalking | TurkeyWalking3D | None = None
         self.policy: AgentPlacement | AgentPlacement3D | None = None
         self.start: Start | None = None
+        self.conditions: TrialConditions | None = None
         self.tick = 0
         self.last_touchdown_s = 0.0
         self.steps_before = 0
@@ -214,6 +216,7 @@ class FootPlacementVectorEnv(VectorEnv):
         self.sim.pause(slot)
         self.controllers.detach(slot)
         walk.start = start
+        walk.conditions = conditions
         walk.controller = walk.policy = None
         walk.tick = 0
         walk.last_touchdown_s = 0.0
@@ -272,31 +275,18 @@ class FootPlacementVectorEnv(VectorEnv):
 
     def _place(self, slot: int, swing: SwingParameters, outward_m: float) -> None:
         """Env ``slot``'s swing, as :meth:`FootPlacementEnv.step` sets it: at its first step
-        its controller built (a 3D robot's: its own, given the task's parameters), reset and
-        put in the batch; at a later one its next swing set."""
+        its policy made and its controller built (a 3D robot's: its own), reset and put in the
+        batch; at a later one the policy's next swing set."""
         walk = self._walks[slot]
-        task = self.env.task
         if walk.controller is not None:
-            if self.env.spatial:
-                walk.policy.sagittal, walk.policy.outward_m = swing, outward_m
-                walk.controller.swing_params = walk.policy.swing_for(walk.policy.touchdown)
-            else:
-                walk.policy.swing = swing
-                walk.controller.swing_params = swing
+            walk.policy.act(swing, outward_m, walk.controller)
             return
+        walk.policy = self.env.new_policy(swing, outward_m)
+        controller = self.env.start_walk(
+            walk.policy, walk.conditions, walk.np_random, walk.controller_3d
+        )
         if self.env.spatial:
-            walk.policy = AgentPlacement3D(swing, outward_m)
-            controller = walk.controller_3d
-            controller.params = task.params
-            controller.placement = walk.policy
-            controller.reset(0.0, first_swing=walk.start.first_swing)
             walk.check.reset_measures()
-        else:
-            walk.policy = AgentPlacement(swing)
-            controller = TurkeyWalking(
-                task.robot, task.params, walk.policy, control_period_s=self._period_s
-            )
-            controller.reset(0.0, first_swing=walk.start.first_swing)
         walk.controller = controller
         self.controllers.attach(slot, controller)
         self.controllers.pause(slot)

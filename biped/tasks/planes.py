@@ -275,12 +275,26 @@ class FollowingPlanePlacement(PlanePlacement):
         swing = super().choose(state)
         if self.sagittal_base is None and self.lateral_base is None:
             return swing
-        c_x = swing.end_ahead_of_hip_m if self.sagittal_base is not None else 0.0
-        c_y = swing_side(state) * swing.end_left_of_hip_m if self.lateral_base is not None else 0.0
-        self.corrections = (c_x, c_y)
+        self._hold_corrections(swing, state)
         if self.sagittal_base is not None:
             self.sagittal_base.integral.update(state)
         return self.update(state)
+
+    def revise(self, state: TouchdownState) -> SwingParameters:
+        """:meth:`choose` at the same ``state`` once more, the agents' answers changed (an agent
+        outside that acts only after it has seen the touchdown: :mod:`biped.tasks.gym_env`);
+        the sagittal base's summed step error is not added again."""
+        swing = PlanePlacement.choose(self, state)
+        if self.sagittal_base is None and self.lateral_base is None:
+            return swing
+        self._hold_corrections(swing, state)
+        return self.update(state)
+
+    def _hold_corrections(self, swing: SwingParameters, state: TouchdownState) -> None:
+        """The agents' corrections in ``swing`` (their decision at ``state``), held."""
+        c_x = swing.end_ahead_of_hip_m if self.sagittal_base is not None else 0.0
+        c_y = swing_side(state) * swing.end_left_of_hip_m if self.lateral_base is not None else 0.0
+        self.corrections = (c_x, c_y)
 
     def followed_rules(self) -> tuple[FootPlacementPolicy | None, LateralRule | None] | None:
         """The rules :meth:`update` follows, (sagittal, lateral), None for a plane whose part
