@@ -101,7 +101,8 @@ def _walk(env: FootPlacementEnv, actions) -> dict:
 
 def test_a_zero_correction_walks_biped_evaluate_raibert_touchdown_for_touchdown():
     """Episodes 0 and 1 of evaluation seed 0: the env's touchdowns are those the ``raibert``
-    baseline meets in ``biped evaluate``'s walk, bit for bit, and its walk times evaluate's."""
+    baseline meets in ``biped evaluate``'s walk, bit for bit, and its walk times evaluate's
+    (10 s; 7.677 s, a speed failure)."""
     env = FootPlacementEnv(PLANAR)
     task = WalkingTask(PLANAR)
     walks = []
