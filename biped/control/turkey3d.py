@@ -270,7 +270,8 @@ class Turkey3DParameters:
     stair_lift_m, stair_lift_phase : float
         There, the swing's floor keeps the sole at least ``stair_lift_m`` above every edge under
         and ahead of it (m) until ``stair_lift_phase`` of the swing, then reaches down to the
-        swing's end.
+        swing's end. Not in TOE_OFF: the trailing foot pushes off its tread first (the edge
+        ahead of its toe would lift it by the rise at once; since s24).
     stair_support_load_n : float
         On a terrain with risers known with ``"next-step"``, ``support_load_n`` is this (N): a
         foot landed on one edge carries a few newtons, and must take part in the wrench (and
@@ -1258,7 +1259,10 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, G.clearance_m, G.extend_rate_mps)
             if pitch_end != 0.0:
                 pitches[k] = pitch_end * minimum_jerk(tk / T if tk < T else 1.0)
-            if self._know == 2 and tk < T:
+            # On stairs going up a foot in TOE_OFF pushes off its tread: no floor lifts it yet
+            # (the edge ahead would lift it by the rise at once, the other leg carry the body).
+            toe_off_on_stairs = on_stairs and self.leg_state[leg] == LegState.TOE_OFF
+            if self._know == 2 and tk < T and not toe_off_on_stairs:
                 # The sole above the ground under and ahead of it, by the clearance bump.
                 lift = G.clearance_m * clearance_bump.py_func(tk / T) - G.end_below_sole_m
                 if on_stairs:

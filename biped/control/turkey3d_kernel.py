@@ -919,7 +919,10 @@ def swing_torques(
         yk = yaw + s.omega_radps[2] * (k * dt)
         xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, p.clearance_m, p.extend_rate_mps)
         pitch = pitch_end * minimum_jerk(tk / T if tk < T else 1.0) if pitch_end != 0.0 else 0.0
-        if know == 2 and tk < T:
+        # On stairs going up a foot in TOE_OFF pushes off its tread: no floor lifts it yet (the
+        # edge ahead would lift it by the rise at once, and the other leg carry the body alone).
+        toe_off_on_stairs = on_stairs and s.leg_state[leg] == TOE_OFF
+        if know == 2 and tk < T and not toe_off_on_stairs:
             # The sole above the ground under and ahead of it, by the clearance bump.
             lift = p.clearance_m * clearance_bump(tk / T) - p.end_below_sole_m
             if on_stairs:

@@ -223,6 +223,51 @@ def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(m2):
     assert toe_at_riser <= 0.15 * len(on_stairs)
 
 
+def _toe_off_impulses_ns(result, from_x_m: float) -> list[float]:
+    """The normal impulse (N s) each foot takes from the ground through each of its TOE_OFF
+    phases that begin with the hip beyond ``from_x_m`` (a recorded walk, every tick)."""
+    rec = result.record
+    dt = float(np.mean(np.diff(rec.t_s)))
+    load = rec.heel_force_n + rec.toe_force_n
+    out = []
+    for leg in (0, 1):
+        toe_off = rec.leg_state[:, leg] == 1
+        i = 1
+        while i < len(toe_off):
+            if toe_off[i] and not toe_off[i - 1] and rec.q[i, 0] > from_x_m:
+                j = i
+                while j < len(toe_off) and toe_off[j]:
+                    j += 1
+                if j < len(toe_off):  # a whole phase
+                    out.append(float(load[i:j, leg].sum() * dt))
+                i = j
+            i += 1
+    return out
+
+
+def test_m2_pushes_off_going_up_3_cm_stairs_as_on_flat_ground(m2):
+    # Going up, the trailing foot in TOE_OFF stands on the lower tread with the riser's edge
+    # under or just ahead of its toe: the swing's floor (the sole above every edge under and
+    # 0.08 m ahead of it) lifted it by the rise at once, so it left the ground within 1-8 ms
+    # carrying ~0.2 N s, the double support all but vanished and the leading leg, landed on
+    # the higher tread, lifted and carried the body alone. The floor now waits for the swing:
+    # measured 3.3 N s a toe-off on 3 cm / 0.3 m stairs, 3.6 on flat ground (0.23 before).
+    from biped.control.presets import make_controller_3d
+
+    impulses = {}
+    for spec in ("flat", "stairs:0.03:0.3"):
+        ground = parse_terrain_spec(spec).make()
+        controller = make_controller_3d(m2, "raibert", 0.5)
+        controller.set_terrain(ground, "next-step")
+        result = walk(m2, controller, 6.0, terrain=ground, record=True, record_every=1)
+        assert not result.fell, result.fall_reason
+        impulses[spec] = _toe_off_impulses_ns(result, 1.3)  # from the second riser on
+    assert len(impulses["stairs:0.03:0.3"]) >= 8
+    flat = float(np.median(impulses["flat"]))
+    assert flat > 2.0  # the push flat ground walks with (3.6 N s)
+    assert float(np.median(impulses["stairs:0.03:0.3"])) > 0.75 * flat
+
+
 @pytest.mark.slow
 def test_m2_raibert_walks_60_s_of_3_cm_stairs_down_knowing_the_next_step(m2):
     _, result = _walk_m2(m2, "stairs:-0.03:0.3", "next-step", 60.0)
@@ -234,7 +279,8 @@ def test_m2_raibert_walks_60_s_of_3_cm_stairs_down_knowing_the_next_step(m2):
 def test_m2_raibert_walks_most_drawn_3_cm_courses_up_knowing_the_next_step(m2):
     # Ten courses of 3 cm rises, a tread drawn in 0.25..0.4 m per course (generators 2000 to
     # 2009, not the ten the swing's inertia feed-forward was scaled on): measured 7 of 10
-    # walk 100 s (1 of 10 with the swing aimed 3 cm short instead, s22's tick).
+    # walk 100 s (1 of 10 with the swing aimed 3 cm short instead, s22's tick), 7 with the
+    # trailing foot's push-off too (s24).
     from biped.control.presets import make_controller_3d
 
     spec = parse_terrain_spec("stairs:0.03:0.25..0.4")
