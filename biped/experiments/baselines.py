@@ -36,8 +36,8 @@ from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import read_json, write_json
 from biped.tasks.actions import ConstantAction
 from biped.tasks.evaluate import evaluate
-from biped.tasks.frontal import OutwardLateral
-from biped.tasks.planes import PlanePlacement
+from biped.tasks.frontal import ConstantLateralAction, OutwardLateral
+from biped.tasks.planes import PlanePlacement, plane_placement
 from biped.tasks.twrl import WalkingTask
 from biped.tasks.twrl_config import TWRLConfig
 
@@ -69,7 +69,9 @@ def constant_dropping(config: TWRLConfig, seed: int) -> dict:
         ``success``, ``trials_to_success`` (None if every constant failed), ``trials``,
         ``order`` (action indices in the order tried), ``final_action`` (the one that walked,
         or None), ``walk_s_per_trial`` and ``sim_s``; for a 3D robot also ``n_constants`` and
-        ``final_constant`` (its ``end_ahead_of_hip_m`` and ``outward_m``, or None).
+        ``final_constant`` (its ``end_ahead_of_hip_m`` and ``outward_m``, or None; with an
+        action base, ``correction_ahead_m`` or ``correction_outward_m`` in that plane: the
+        constants are then corrections of the rules, held as learning holds an action).
     """
     task = WalkingTask(config)
     constants = _constants(task)
@@ -114,6 +116,9 @@ def _constants(task: WalkingTask) -> list[tuple[FootPlacementPolicy, dict]]:
     sagittal = [actions.swing(a) for a in range(actions.n_actions)]
     if not task.spatial:
         return [(FixedPlacement(s.end_ahead_of_hip_m, s.swing_time_s), {}) for s in sagittal]
+    c = task.config
+    if (c.action_base, c.lateral_action_base) != ("none", "none"):
+        return _corrections_3d(task)
     constants = []
     for s in sagittal:
         for outward_m in task.frontal_actions.outward_m:
@@ -122,6 +127,31 @@ def _constants(task: WalkingTask) -> list[tuple[FootPlacementPolicy, dict]]:
                 lateral_rule=OutwardLateral(outward_m),
             )
             held = {"end_ahead_of_hip_m": s.end_ahead_of_hip_m, "outward_m": outward_m}
+            constants.append((policy, held))
+    return constants
+
+
+def _corrections_3d(task: WalkingTask) -> list[tuple[FootPlacementPolicy, dict]]:
+    """A 3D robot's constants when its actions are corrections of the rules (an action base in
+    either plane): every pair of a sagittal and a frontal action held every step, made swings
+    as learning makes them (:func:`~biped.tasks.planes.plane_placement` of "both", each part a
+    constant action), so that a correction is added to its rule's end, followed through the
+    swing; what a pair holds is named by what its numbers are."""
+    c = task.config
+    lateral = task.frontal_actions
+    x_name = "correction_ahead_m" if c.action_base != "none" else "end_ahead_of_hip_m"
+    y_name = "correction_outward_m" if c.lateral_action_base != "none" else "outward_m"
+    constants = []
+    for i in range(task.actions.n_actions):
+        for j in range(lateral.n_actions):
+            parts = (ConstantAction(task.actions, i), ConstantLateralAction(lateral, j))
+            policy = plane_placement(
+                "both",
+                parts,
+                action_base=c.action_base,
+                lateral_action_base=c.lateral_action_base,
+            )
+            held = {x_name: task.actions.value_m(i), y_name: lateral.outward_m[j]}
             constants.append((policy, held))
     return constants
 

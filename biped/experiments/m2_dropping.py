@@ -61,6 +61,12 @@ DROPPING_TASK_FIELDS = (
     "speed_command_mps",
     "speed_command_interval_s",
     "controller_terrain_knowledge",
+    # With an action base the constants are corrections of the rules (held as learning holds
+    # an action), not ends: a task of its own.
+    "action_base",
+    "correction_range_m",
+    "lateral_action_base",
+    "lateral_correction_range_m",
 )
 
 

@@ -108,6 +108,34 @@ class LateralActions:
         return SwingParameters(0.0, self.swing_time_s, self.end_left_of_hip_m(action, state))
 
 
+class ConstantLateralAction:
+    """A frontal agent that takes action ``action`` of ``actions`` at every touchdown, as a
+    learned frontal agent's action becomes a swing (:meth:`LateralActions.swing`): a constant
+    lateral end outward of the body, or (``TWRLConfig.lateral_action_base``) a constant
+    outward correction of the rule it is added to.
+
+    Parameters
+    ----------
+    actions : LateralActions
+        The frontal actions.
+    action : int
+        The index held.
+    """
+
+    def __init__(self, actions: LateralActions, action: int) -> None:
+        if isinstance(action, bool) or not 0 <= int(action) < actions.n_actions:
+            raise ValueError(
+                f"ConstantLateralAction.action must be in 0..{actions.n_actions - 1}, got "
+                f"{action!r}"
+            )
+        self.actions = actions
+        self.action = int(action)
+
+    def choose(self, state: TouchdownState) -> SwingParameters:
+        """The action's swing at this touchdown (only its lateral end is the agent's)."""
+        return self.actions.swing(self.action, state)
+
+
 def lateral_actions(
     lateral_range_m: tuple[float, float, float], swing_time_s: float
 ) -> LateralActions:

@@ -103,3 +103,40 @@ def test_a_batched_evaluation_is_its_own_cache_entry_and_walks_the_same_fixed_st
     a, b = run_job(one), run_job(batched)
     assert a["successes"] == b["successes"] and a["distinct_episodes"] == 3
     np.testing.assert_allclose(a["walk_s_per_episode"], b["walk_s_per_episode"], atol=1e-9)
+
+
+def test_m2s_constant_dropping_with_bases_holds_corrections_of_the_rules():
+    """M2's actions as corrections of the rules: the constants are the 9 x 7 pairs of
+    corrections, held as learning holds them; with no pushes every trial is the gym env's walk
+    holding the same corrections at every step, and the zero pair walks the ``m2-reference``
+    preset to the bit (as ends, the pair 0 m ahead, 0 m outward would cross the feet)."""
+    from biped.control.presets import placement_policy_3d
+    from biped.experiments.baselines import _constants
+    from biped.tasks.gym_env import FootPlacementEnv
+    from biped.tasks.twrl import WalkingTask, action_set, frontal_action_set
+    from biped.tasks.twrl_config import task_defaults
+
+    config = task_defaults("m2").replace(
+        success_walk_s=3.0, max_trials=4, lateral_pushes_max_ns=0.0, action_base="raibert",
+        lateral_action_base="m2-reference",
+    )  # fmt: skip
+    run = constant_dropping(config, 1)
+    xs, ys = action_set(config).end_positions_m, frontal_action_set(config).outward_m
+    assert run["n_constants"] == len(xs) * len(ys) == 63
+    env = FootPlacementEnv(config)
+    for action, walk_s in zip(run["order"], run["walk_s_per_trial"], strict=False):
+        i, j = divmod(action, len(ys))
+        env.reset(seed=0)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            *_, terminated, truncated, info = env.step(np.array([xs[i], ys[j]]))
+        assert info["walk_s"] == walk_s
+    if run["final_constant"] is not None:
+        i, j = divmod(run["final_action"], len(ys))
+        assert run["final_constant"] == {"correction_ahead_m": xs[i], "correction_outward_m": ys[j]}
+    task = WalkingTask(config)
+    zero = _constants(task)[xs.index(0.0) * len(ys) + ys.index(0.0)][0]
+    task.run_episode(zero, np.random.default_rng(0))
+    q_zero = task.sim.sensors.q.copy()
+    task.run_episode(placement_policy_3d("m2-reference"), np.random.default_rng(0))
+    assert np.array_equal(q_zero, task.sim.sensors.q)
