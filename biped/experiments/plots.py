@@ -138,7 +138,11 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
             fit = placement_slope(learner.values, actions, states, correction_only=part)
             greedy = greedy_end_positions(learner.values, actions, states, correction_only=part)
             visited = (states[:, HIP_SPEED_INDEX], greedy, fit.slope_s, fit.intercept_m)
-            label = {"action_label": "correction of Raibert's end position (m)"} if part else {}
+            # M2's corrections are its action values themselves (the rule followed under them).
+            corrected = part or config.action_base != "none"
+            label = (
+                {"action_label": "correction of Raibert's end position (m)"} if corrected else {}
+            )
             written.append(
                 plot_value_map(
                     learner.values,
@@ -163,7 +167,11 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
                     frontal_action_set(config).outward_m,
                     out / "value_map_frontal.png",
                     title=f"frontal agent: {title}",
-                    action_label="swing end outward of the hip (m)",
+                    action_label=(
+                        "outward correction of the rule's end (m)"
+                        if config.lateral_action_base != "none"
+                        else "swing end outward of the hip (m)"
+                    ),
                 )
             )
         else:
