@@ -10,7 +10,9 @@ run bit for bit as long as the initial agent is the same.
 The initial agent must fit this run: the same robot, the same agents (a 3D robot's
 ``learn_planes``), and per agent the same approximator over the same state box (the state's
 components: ``terrain_knowledge``, ``speed_command_mps``, ``frontal_roll_state``), of the same
-resolution and the same action set. Anything else is a ``ValueError`` that names what differs.
+resolution and the same action set, its actions of the same base (``action_base``,
+``lateral_action_base``: the same grid may be ends or corrections of a rule). Anything else is
+a ``ValueError`` that names what differs.
 
 The initial agent is read when the run starts, once: :func:`start_progress` is what a fresh run
 starts from, and a resumed run continues from its own checkpoint without reading it again.
@@ -98,6 +100,14 @@ def initial_learners(config: TWRLConfig, saved: Checkpoint, source: str) -> list
 
 
 def _check_actions(config: TWRLConfig, theirs: TWRLConfig, where: str) -> None:
+    names = agent_names(config)
+    for field, planes in (("action_base", ("sagittal",)), ("lateral_action_base", ("frontal",))):
+        a, b = getattr(theirs, field), getattr(config, field)
+        if a != b and any(name in names for name in planes):
+            # The same grid of values means other placements: ends, or corrections of a rule.
+            raise ValueError(
+                f"{where}: its actions are of TWRLConfig.{field} {a!r}, this run's of {b!r}"
+            )
     mine, other = action_set(config), action_set(theirs)
     if mine != other:
         raise ValueError(

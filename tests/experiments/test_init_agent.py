@@ -83,6 +83,13 @@ def test_every_agent_starts_from_the_saved_weights_with_this_runs_settings(tmp_p
          r"lateral end positions"),
         (task_defaults("m2"), task_defaults("m2").replace(frontal_roll_state=True),
          "agent frontal: its state box"),
+        # The same grid of values, corrections of the rule in one run and ends in the other.
+        (task_defaults("m2").replace(end_range_m=(-0.08, 0.08, 0.02)),
+         task_defaults("m2").replace(action_base="raibert"), r"TWRLConfig.action_base 'none'"),
+        (task_defaults("m2").replace(lateral_range_m=(-0.06, 0.06, 0.02)),
+         task_defaults("m2").replace(lateral_action_base="m2-reference"),
+         r"TWRLConfig.lateral_action_base 'none', this run's of 'm2-reference'"),
+        (TWRLConfig(action_base="raibert"), TWRLConfig(), "TWRLConfig.action_base 'raibert'"),
     ],
 )  # fmt: skip
 def test_an_agent_that_does_not_fit_is_refused_naming_what_differs(theirs, mine, match):
