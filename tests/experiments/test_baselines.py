@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from biped.experiments.baselines import constant_dropping
 from biped.experiments.files import read_json
@@ -110,6 +111,7 @@ def test_m2s_constant_dropping_with_bases_holds_corrections_of_the_rules():
     corrections, held as learning holds them; with no pushes every trial is the gym env's walk
     holding the same corrections at every step, and the zero pair walks the ``m2-reference``
     preset to the bit (as ends, the pair 0 m ahead, 0 m outward would cross the feet)."""
+    pytest.importorskip("gymnasium")
     from biped.control.presets import placement_policy_3d
     from biped.experiments.baselines import _constants
     from biped.tasks.gym_env import FootPlacementEnv
