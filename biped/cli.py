@@ -709,15 +709,19 @@ ACTION_BASE_HELP = (
     "added to the raibert preset's end position at the touchdown (raibert: v T_st / 2 + k (v - "
     "v_d) + k_i sum(v_step - v_d), k 0.3 s, T_st 0.2 s, k_i 0.05 m per m/s), the sum clipped "
     "to the config's end_range_m low..high (config key action_base; the preset's own reach is "
-    "-0.05..0.25 m); for m2 (learn-planes sagittal or both) the correction is added to the 3D "
-    "raibert preset's sagittal end followed through the swing, clipped to its reach -0.1..0.4 m"
+    "-0.05..0.25 m); raibert-clipped: the correction added to the preset's end position "
+    "already clipped to that reach (so that it moves the foot at every speed), the sum clipped "
+    "to end_range_m; for m2 (learn-planes sagittal or both, raibert only) the correction is added "
+    "to the 3D raibert preset's sagittal end followed through the swing, clipped to its reach "
+    "-0.1..0.4 m"
 )
 
 
 def _add_action_base_options(parser: argparse.ArgumentParser) -> None:
     """``--action-base`` and ``--correction-range`` (``biped learn``, ``biped evaluate``)."""
     parser.add_argument(
-        "--action-base", default=None, choices=("none", "raibert"), help=ACTION_BASE_HELP
+        "--action-base", default=None, choices=("none", "raibert", "raibert-clipped"),
+        help=ACTION_BASE_HELP,
     )
     parser.add_argument(
         "--correction-range", default=None, metavar="LOW:HIGH:STEP",

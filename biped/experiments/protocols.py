@@ -285,6 +285,20 @@ RESIDUAL_SLOPES = {
     "correction_range_m": (-0.08, 0.08, 0.02),
 }
 
+#: ``residual-clipped-slopes``' task: ``residual-slopes``' with each correction added to the
+#: preset's end position *after* the preset's own clip to -0.05..0.25 m (``action_base``
+#: "raibert-clipped"), the sum clipped to -0.05..0.29 m. Why, measured (20 held-out terrains of
+#: evaluation seed 0, one at a time, docs/learning.md): from about 0.8 m/s Raibert's rule with
+#: its summed error asks for more than 0.25 m, so with the base "raibert" every correction of
+#: -0.08..0.08 m ends at 0.25 m there (no action differs where the walks fail); the preset with
+#: its reach cut to 0.23 m below 1.1 m/s walks 18 of 20 terrains (16 with the rule shifted by
+#: 1e-4 m), the preset 12.
+RESIDUAL_CLIPPED_SLOPES = {
+    **RESIDUAL_SLOPES,
+    "action_base": "raibert-clipped",
+    "end_range_m": (-0.05, 0.29, 0.04),
+}
+
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
@@ -311,6 +325,7 @@ STUDIES = {
     "strict-validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "residual-slopes": RESIDUAL_SLOPES,
     "residual-strict-slopes": RESIDUAL_SLOPES,
+    "residual-clipped-slopes": RESIDUAL_CLIPPED_SLOPES,
     "residual-pushes-10-fast": {
         **PUSHES_10_FAST,
         "end_range_m": (-0.05, 0.25, 0.04),
@@ -409,6 +424,10 @@ STUDY_CHANGES = {
     "residual-strict-slopes": (
         ("Raibert + correction, speed reward, 10 validation courses, 9 needed",
          {**SPEED_REWARD_SLOPES, "validation_courses": 10, "validation_min_success": 0.9}),
+    ),  # fmt: skip
+    "residual-clipped-slopes": (
+        ("clipped Raibert + correction, speed reward, 5 validation courses, 4 needed",
+         SPEED_REWARD_SLOPES),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

@@ -95,6 +95,14 @@ TITLES = {
     "control, the slope under the landed foot known, CMAC tiles 0.6 m/s wide along the hip "
     "speed, the speed reward (w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when "
     "the frozen policy walks 4 of 5 validation courses",
+    "residual-clipped-slopes": "A correction of Raibert's clipped end position: residual-slopes "
+    "with each correction added to the `raibert` preset's end position after the preset's own "
+    "clip to -0.05..0.25 m (`action_base = \"raibert-clipped\"`), so that it moves the foot at "
+    "every speed (with `raibert` every correction ends at 0.25 m from about 0.8 m/s), the sum "
+    "clipped to -0.05..0.29 m; random slopes up to 0.1 rad, no ankle control, the slope under "
+    "the landed foot known, CMAC tiles 0.6 m/s wide along the hip speed, the speed reward "
+    "(w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when the frozen policy walks 4 "
+    "of 5 validation courses",
     "residual-strict-slopes": "A correction of Raibert's rule, stricter validation: "
     "residual-slopes with learning ended only when the frozen policy walks 9 of 10 validation "
     "courses (strict-validation-slopes' rule)",
@@ -294,6 +302,7 @@ def _per_seed_lines(summary: dict) -> list[str]:
 SLOPE_STUDIES = (
     "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
     "speed-reward-slopes", "strict-validation-slopes", "residual-slopes", "residual-strict-slopes",
+    "residual-clipped-slopes",
 )
 
 
@@ -464,6 +473,14 @@ def _verdicts(runs: Path) -> list[str]:
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*residual-strict-slopes*, a learned correction of Raibert's end position, the "
             "speed reward, learning ended by 9 of 10 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("residual-clipped-slopes",
+             "clipped Raibert + correction, speed reward, 5 validation courses, 4 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*residual-clipped-slopes*, a learned correction of Raibert's end position after "
+            "the preset's clip, the speed reward, learning ended by 4 of 5 validation courses)",
             _nine_of_ten,
         ),  # fmt: skip
     ]

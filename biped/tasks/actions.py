@@ -10,7 +10,14 @@ An action set's *base* (:data:`ACTION_BASES`) says what an end-position action m
 a correction added to the end position of the ``raibert`` preset of ``biped walk`` at the
 touchdown: Raibert's rule ``v T_st / 2 + k (v - v_d)`` (k = 0.3 s, T_st = 0.2 s,
 :meth:`~biped.control.placement.RaibertPlacement.rule_m`) plus the preset's summed step speed
-error ``k_i sum(v_step - v_d)`` (k_i = 0.05 m per m/s), the sum clipped to the reach. Without the
+error ``k_i sum(v_step - v_d)`` (k_i = 0.05 m per m/s), the sum clipped to the reach;
+``"raibert-clipped"``, a correction added to that end position as the preset walks it, already
+clipped to the preset's own reach (:data:`PRESET_REACH_M`, -0.05..0.25 m), the sum then clipped
+to the set's reach. With ``"raibert"`` every correction of a touchdown whose rule asks for more
+than the reach ends at the reach (on the no-ankle slopes, from about 0.8 m/s: the corrections
+have no authority there); with ``"raibert-clipped"`` the correction moves the foot at every
+speed, and the zero correction is still the preset wherever the set's reach holds the
+preset's. Without the
 summed error the rule alone does not walk these robots: on random slopes up to 0.1 rad without
 the ankle control it walked 0 of 10 courses of evaluation seed 0 (2.4 s on average), the preset
 9 of 10. The summed error is a history, not a function of the touchdown state: each walk's
@@ -29,7 +36,10 @@ from biped.control.presets import PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
 LEARN_MODES = ("end-position", "swing-time", "both")
 #: What an end-position action is added to: nothing (the end position itself) or Raibert's end
 #: position for the touchdown state (the action a correction).
-ACTION_BASES = ("none", "raibert")
+ACTION_BASES = ("none", "raibert", "raibert-clipped")
+#: The ``raibert`` preset's own reach (m): the end positions its walks are clipped to, and what
+#: the base ``"raibert-clipped"`` clips Raibert's end position to before the correction.
+PRESET_REACH_M = (RaibertPlacement.min_end_m, RaibertPlacement.max_end_m)
 
 #: The most values one action grid may have: the seed's grids have 6 and 11, and a learner
 #: visits each action at least once, so a thousand is already far beyond any useful run.
@@ -73,8 +83,8 @@ class ActionSet:
     base : str
         One of :data:`ACTION_BASES` (see the module).
     reach_m : tuple of float
-        With the base ``"raibert"``: the (low, high) the end position (Raibert's plus the
-        correction) is clipped to (m); unused without a base.
+        With a base: the (low, high) the end position (the base's plus the correction) is
+        clipped to (m); unused without a base.
     """
 
     end_positions_m: tuple[float, ...]
@@ -102,10 +112,11 @@ class ActionSet:
 
     def new_base(self) -> RaibertPlacement | None:
         """A walk's own base placement (it sums the step speed errors; ``reset()`` forgets
-        them): the ``raibert`` preset, clipped to this set's reach; None without a base."""
+        them): the ``raibert`` preset, clipped to this set's reach (``"raibert"``) or to its
+        own (``"raibert-clipped"``); None without a base."""
         if not self.residual:
             return None
-        low, high = self.reach_m
+        low, high = self.reach_m if self.base == "raibert" else PRESET_REACH_M
         return RaibertPlacement(
             swing_time_s=self.swing_times_s[0],
             integral_gain_m_per_mps=PLACEMENT_INTEGRAL_GAIN_M_PER_MPS,
@@ -123,14 +134,18 @@ class ActionSet:
         return self.end_positions_m[int(action) // len(self.swing_times_s)]
 
     def base_end_m(self, hip_speed_mps: float, desired_speed_mps: float) -> float:
-        """The base's end position (m) at a touchdown with these speeds, unclipped and
-        without the summed speed error (a history, not a function of the state): Raibert's rule
-        with the base ``"raibert"``, 0 without a base."""
+        """The base's end position (m) at a touchdown with these speeds, without the summed
+        speed error (a history, not a function of the state): Raibert's rule, unclipped with
+        the base ``"raibert"``, clipped to :data:`PRESET_REACH_M` with ``"raibert-clipped"``;
+        0 without a base."""
         if not self.residual:
             return 0.0
         state = TouchdownState(0.0, float(hip_speed_mps), 0.0, 0.0, 0.0, 0.0,
                                float(desired_speed_mps))  # fmt: skip
-        return self._rule.rule_m(state)
+        x = self._rule.rule_m(state)
+        if self.base == "raibert-clipped":
+            x = _clip(x, *PRESET_REACH_M)
+        return x
 
     def end_m(self, action: int, hip_speed_mps: float, desired_speed_mps: float) -> float:
         """The end position (m) action ``action`` places the foot at, with these speeds at the
@@ -189,12 +204,18 @@ class ActionSet:
                 "depends on the touchdown state and the walk's summed speed error; pass the "
                 "state and the walk's base (ActionSet.new_base())"
             )
-        x = base.rule_m(state) + base.integral.update(state) + value_m
+        x = base.rule_m(state) + base.integral.update(state)
+        if self.base == "raibert-clipped":
+            x = _clip(x, base.min_end_m, base.max_end_m)
+        x += value_m
         return SwingParameters(self._clip(x), swing_time_s)
 
     def _clip(self, x_m: float) -> float:
-        low, high = self.reach_m
-        return low if x_m < low else high if x_m > high else x_m
+        return _clip(x_m, *self.reach_m)
+
+
+def _clip(x_m: float, low: float, high: float) -> float:
+    return low if x_m < low else high if x_m > high else x_m
 
 
 class ConstantAction:
@@ -248,26 +269,31 @@ def make_action_set(
     fixed_end_m, fixed_swing_time_s : float
         The value held when that parameter is not learned.
     base : str
-        One of :data:`ACTION_BASES`. With ``"raibert"`` (learn mode ``"end-position"`` only)
-        the actions are the corrections of ``correction_range_m`` (low, high, step; m), and
-        ``end_range_m``'s low and high are the reach the end position is clipped to.
+        One of :data:`ACTION_BASES`. With ``"raibert"`` (learn mode ``"end-position"`` or
+        ``"both"``) the end-position actions are the corrections of ``correction_range_m``
+        (low, high, step; m), and ``end_range_m``'s low and high are the reach the end position
+        is clipped to; with ``"both"`` each correction is paired with every swing time of
+        ``swing_time_range_s`` (correction major), the base's rule unchanged by the swing time.
     """
     if mode not in LEARN_MODES:
         raise ValueError(f"learn must be one of {', '.join(LEARN_MODES)}; got {mode!r}")
     if base not in ACTION_BASES:
         raise ValueError(f"action_base must be one of {', '.join(ACTION_BASES)}; got {base!r}")
     if base != "none":
-        if mode != "end-position":
+        if mode == "swing-time":
             raise ValueError(
-                f"action_base {base!r} corrects the end position: learn must be 'end-position', "
-                f"got {mode!r}"
+                f"action_base {base!r} corrects the end position: learn must be 'end-position' "
+                f"or 'both', got {mode!r}"
             )
         if correction_range_m is None:
             raise ValueError(f"action_base {base!r} needs correction_range_m")
         corrections = grid("correction_range_m", *correction_range_m)
-        return ActionSet(
-            corrections, (fixed_swing_time_s,), base, (end_range_m[0], end_range_m[1])
+        times = (
+            grid("swing_time_range_s", *swing_time_range_s)
+            if mode == "both"
+            else (fixed_swing_time_s,)
         )
+        return ActionSet(corrections, times, base, (end_range_m[0], end_range_m[1]))
     ends = grid("end_range_m", *end_range_m) if mode != "swing-time" else (fixed_end_m,)
     times = (
         grid("swing_time_range_s", *swing_time_range_s)

@@ -134,7 +134,12 @@ class TWRLConfig:
         (the default), the end position itself; "raibert", a correction of
         ``correction_range_m`` added to Raibert's end position for the touchdown state (the
         ``raibert`` preset's rule, k = 0.3 s, T_st = 0.2 s, without its summed speed error),
-        clipped to ``end_range_m``'s low..high. Planar robots, learn "end-position" only.
+        clipped to ``end_range_m``'s low..high; "raibert-clipped" (planar robots), the
+        correction added to that end position (its summed speed error included) clipped to the
+        preset's own reach -0.05..0.25 m first, so that it moves the foot at every speed, the
+        sum then clipped to ``end_range_m``'s low..high. Planar robots learn "end-position"
+        or "both" (each correction paired with every swing time of ``swing_time_range_s``);
+        3D robots "end-position" only, and the base "raibert" only.
     correction_range_m : tuple of float
         (low, high, step) of the corrections with ``action_base`` "raibert" (m).
     swing_time_range_s : tuple of float
@@ -500,9 +505,14 @@ def _check_choices(c: TWRLConfig) -> None:
     if c.action_base not in ACTION_BASES:
         _fail("action_base", f"must be one of {', '.join(ACTION_BASES)}", c.action_base)
     if c.action_base != "none":
-        if c.learn != "end-position":
-            _fail("action_base", f"corrects the end position: needs learn 'end-position', not "
-                  f"{c.learn!r}", c.action_base)  # fmt: skip
+        planar = not (isinstance(c.robot, str) and is_3d(c.robot))
+        if not planar and c.action_base != "raibert":
+            _fail("action_base", "must be 'none' or 'raibert' for a 3D robot", c.action_base)
+        allowed = ("end-position", "both") if planar else ("end-position",)
+        if c.learn not in allowed:
+            _fail("action_base", "corrects the end position: needs learn "
+                  f"{' or '.join(repr(a) for a in allowed)}, not {c.learn!r}",
+                  c.action_base)  # fmt: skip
         if isinstance(c.robot, str) and is_3d(c.robot) and c.learn_planes not in (
             "sagittal",
             "both",

@@ -133,6 +133,7 @@ def test_a_residual_run_is_deterministic_and_resumes_exactly(tmp_path):
     ("changes", "field"),
     [({"action_base": "capture"}, "action_base"),
      ({"action_base": "raibert", "learn": "swing-time"}, "action_base"),
+     ({"action_base": "raibert", "robot": "m2", "learn": "both"}, "action_base"),
      ({"action_base": "raibert", "robot": "m2", "learn_planes": "frontal"}, "action_base"),
      ({"action_base": "raibert", "correction_range_m": (0.1, -0.1, 0.02)}, "correction_range_m"),
      ({"action_base": "raibert", "correction_range_m": (-0.1, 0.1, 0.0)}, "correction_range_m"),
@@ -172,3 +173,97 @@ def test_the_command_line_evaluates_a_constant_correction_and_refuses_bad_ones(c
         main(["evaluate", "--policy", "raibert", "spring-flamingo", "--action-base", "capture"])
     with pytest.raises(ValueError, match="--correction-range must be LOW:HIGH:STEP"):
         parse_grid_range("0.02", "--correction-range")
+
+
+#: ``RESIDUAL`` learning the swing time too: 9 corrections x 3 swing times centred on the
+#: preset's 0.35 s (correction major; the middle action, 13, is the zero correction at 0.35 s).
+RESIDUAL_BOTH = RESIDUAL.replace(learn="both", swing_time_range_s=(0.31, 0.39, 0.04))
+
+
+def test_learning_the_swing_time_too_keeps_the_preset_at_the_middle_action():
+    actions = action_set(RESIDUAL_BOTH)
+    assert actions.n_actions == 27 and actions.swing_times_s == (0.31, 0.35, 0.39)
+    states = _states()
+    middle = ConstantAction(actions, 13)
+    raibert = baseline_policy("raibert", RESIDUAL_BOTH)
+    for policy in (middle, raibert):
+        policy.reset()
+    got = [middle.choose(s) for s in states]
+    assert got == [raibert.choose(s) for s in states]  # end and swing time, bit for bit
+    # Action i_end * 3 + i_time: the correction of i_end at the swing time of i_time, the
+    # base's rule the same whatever the swing time.
+    for action, correction, swing_s in ((12, 0.0, 0.31), (14, 0.0, 0.39), (17, 0.02, 0.39)):
+        policy = ConstantAction(actions, action)
+        swings = [policy.choose(s) for s in states]
+        assert [s.swing_time_s for s in swings] == [swing_s] * len(states)
+        assert np.allclose([s.end_ahead_of_hip_m for s in swings],
+                           _by_hand(states, correction), rtol=0.0, atol=1e-12)  # fmt: skip
+    # A walk: a frozen agent that learned nothing (every Q tied) is the Raibert baseline.
+    config = RESIDUAL_BOTH.replace(success_walk_s=6.0)
+    task = WalkingTask(config)
+    rule = replace(placement_policy("raibert"), swing_time_s=0.35)
+    want = _walk(task.run_episode(rule, np.random.default_rng(3)))
+    frozen = FrozenPolicy(new_learner(config), task.actions, ground_slope=True)
+    assert _walk(task.run_episode(frozen, np.random.default_rng(3))) == want
+    # A longer swing is another walk.
+    longer = _walk(task.run_episode(ConstantAction(task.actions, 14), np.random.default_rng(3)))
+    assert longer != want
+
+
+def test_a_residual_run_learning_both_is_deterministic_and_resumes_exactly(tmp_path):
+    first = run_learning(RESIDUAL_BOTH, 3)
+    again = run_learning(RESIDUAL_BOTH, 3)
+    cut = run_learning(RESIDUAL_BOTH, 3, tmp_path / "run", stop_after_trials=2)
+    assert cut["interrupted"] and cut["trials"] == 2
+    resumed = run_learning(RESIDUAL_BOTH, 3, tmp_path / "run")
+    for key in ("trials", "walk_s_per_trial", "failures", "q_updates", "greedy_slope_s",
+                "greedy_correction_slope_s"):  # fmt: skip
+        assert again[key] == first[key]
+        assert resumed[key] == first[key]
+    assert load_checkpoint(tmp_path / "run" / "checkpoint.npz").config == RESIDUAL_BOTH
+    assert TWRLConfig.from_dict(RESIDUAL_BOTH.to_dict()) == RESIDUAL_BOTH
+
+
+#: ``RESIDUAL`` with the correction added to the preset's end position already clipped to its
+#: reach (-0.05..0.25 m), the sum clipped to -0.05..0.29 m.
+CLIPPED = RESIDUAL.replace(action_base="raibert-clipped", end_range_m=(-0.05, 0.29, 0.04))
+
+
+def test_a_correction_of_the_clipped_preset_moves_the_foot_at_every_speed():
+    actions = action_set(CLIPPED)
+    states = _states()
+    zero, raibert = ConstantAction(actions, 4), baseline_policy("raibert", CLIPPED)
+    for policy in (zero, raibert):
+        policy.reset()
+    assert [zero.choose(s) for s in states] == [raibert.choose(s) for s in states]
+    # By hand: the preset's end position (clipped to its reach), plus the correction, clipped
+    # to -0.05..0.29 m. At 1.3 m/s (states[2]) the preset is at its reach 0.25 m: the
+    # corrections -0.02 and +0.02 give 0.23 and 0.27 m, where the base "raibert" gives 0.25 m
+    # for both.
+    preset = _by_hand(states, 0.0)
+    assert preset[2] == 0.25
+    for action, correction in ((3, -0.02), (5, 0.02), (8, 0.08), (0, -0.08)):
+        policy = ConstantAction(actions, action)
+        got = [policy.choose(s).end_ahead_of_hip_m for s in states]
+        want = [min(max(x + correction, -0.05), 0.29) for x in preset]
+        assert np.allclose(got, want, rtol=0.0, atol=1e-12)
+    old = action_set(RESIDUAL)
+    for action in (3, 5):
+        policy = ConstantAction(old, action)
+        assert [policy.choose(s).end_ahead_of_hip_m for s in states[:3]][2] == 0.25
+    # The stateless end position (state_use's) is the clipped rule plus the correction.
+    assert actions.end_m(3, 1.3, 0.5) == pytest.approx(0.23, abs=1e-12)
+    assert actions.end_m(8, 1.3, 0.5) == 0.29
+    assert old.end_m(3, 1.3, 0.5) == 0.25
+    # A walk of the zero correction is the Raibert baseline's; a frozen agent that learned
+    # nothing too; a 3D robot is refused the base by name.
+    config = CLIPPED.replace(success_walk_s=6.0)
+    task = WalkingTask(config)
+    rule = replace(placement_policy("raibert"), swing_time_s=0.35)
+    want = _walk(task.run_episode(rule, np.random.default_rng(3)))
+    zero_walk = task.run_episode(ConstantAction(task.actions, 4), np.random.default_rng(3))
+    assert _walk(zero_walk) == want
+    frozen = FrozenPolicy(new_learner(config), task.actions, ground_slope=True)
+    assert _walk(task.run_episode(frozen, np.random.default_rng(3))) == want
+    with pytest.raises(ValueError, match="action_base"):
+        TWRLConfig(robot="m2", action_base="raibert-clipped")
