@@ -428,6 +428,11 @@ STUDY_CHANGES = {
     "residual-clipped-slopes": (
         ("clipped Raibert + correction, speed reward, 5 validation courses, 4 needed",
          SPEED_REWARD_SLOPES),
+        # Q0 -1: an untried correction looks no better than a failure, so the learner keeps
+        # the zero correction (the middle action, tried first) wherever it has not failed, and
+        # the frozen policy does not pick untried corrections.
+        ("clipped Raibert + correction, speed reward, Q0 -1, 5 validation courses, 4 needed",
+         {**SPEED_REWARD_SLOPES, "initial_value": -1.0}),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),
