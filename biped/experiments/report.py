@@ -1138,7 +1138,16 @@ RUN_NOTES = {
     "biped.experiments.m2_evaluation RUNS/m2-terrain-stairs/VARIANT --episodes 20 --success-s "
     "100 --seed 1000 --batch 32`, the baselines (`raibert`, `capture-point`, `m2-reference`, "
     "`constant:0.08`) walked with each direction's *from zero knowledge* variant (the same "
-    "courses as its *from the flat agent*).",
+    "courses as its *from the flat agent*). Session s24: the variants with M2's sagittal agent "
+    "knowing the next step's grade (`terrain_knowledge`), as corrections of the rules "
+    "(`action_base` raibert, `lateral_action_base` m2-reference) and both, from zero knowledge, "
+    "learned the same way over seeds 0..4 (*down, corrections of the rules* 0..9), down on "
+    "00532c5, up on 829fca3 (after e657350, the trailing foot's push-off going up, which "
+    "changes every walk up: the up baselines were walked again there with *up, corrections of "
+    "the rules*, `--baselines raibert,m2-reference,capture-point`, and the s23 up rows of the "
+    "other variants are of the tick before it); held out the same way on the same courses "
+    "(`--no-baselines`, *down, corrections of the rules, the learner knowing the next step* "
+    "with `--baselines raibert,m2-reference`: 0.60 and 0.45 again).",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
