@@ -1180,7 +1180,12 @@ RUN_NOTES = {
     "only when the frozen policy also walks 4 of 5 validation courses. Seeds 0 and 3..9 pass "
     "them at their first 100 s trial, the same agents as the corrections variant's (the same "
     "weights); seed 1 goes on to 72 trials (0.35 -> 0.80), seed 2 to 89 (0.00 -> 0.90): the "
-    "median stays 0.80, below the zero correction's 1.00.",
+    "median stays 0.80, below the zero correction's 1.00. *corrections of the rules, the tick "
+    "and the learner knowing the next step* (session s24, "
+    "main at 829fca3, seeds 0..9 in one lockstep of 10, 184 s of wall; held out with "
+    "`--baselines m2-reference`, 1.00 again): the sagittal agent's state ends with the grade of "
+    "the 0.3 m ahead of its stance ankle (`terrain_knowledge` next-step); a median of 0.775 "
+    "against 0.80 blind.",
     "m2-generality": "Run over seeds 0..9 on main after b7eddec (M2's default: alpha 0.25, "
     "the frontal agent told its own plane's failures, the sagittal agent every failure), the "
     "config untouched, learning only (`biped sweep --protocol m2-generality --no-evaluation`); "
