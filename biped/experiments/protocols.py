@@ -687,6 +687,11 @@ def variant_summary(
             if config.action_base != "none" and not is_3d(config.robot)
             else {}
         ),
+        **(
+            {"greedy_partial_slope_s": [s.get("greedy_partial_slope_s") for s in summaries]}
+            if config.speed_command_mps and not is_3d(config.robot)
+            else {}
+        ),
         "q_max_visited": [s.get("q_max_visited") for s in summaries],
     }
     if evaluation is not None:

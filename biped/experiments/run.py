@@ -32,7 +32,11 @@ from biped.experiments.checkpoint import load_checkpoint, save_checkpoint
 from biped.experiments.files import write_csv, write_json
 from biped.experiments.init_agent import start_progress
 from biped.experiments.run_dir import check_physics, claim_run_dir
-from biped.experiments.state_use import desired_speeds, placement_slope
+from biped.experiments.state_use import (
+    desired_speeds,
+    partial_placement_slope,
+    placement_slope,
+)
 from biped.tasks.twrl import (
     Progress,
     TrialRecord,
@@ -54,7 +58,9 @@ class Interrupted(Exception):
 def state_use(progress: Progress, config: TWRLConfig) -> dict:
     """Does the final agent use its state? Over the touchdown states the run visited: the
     highest value (no return exceeds 0) and the slope of the greedy end position against the
-    hip speed (:func:`~biped.experiments.state_use.placement_slope`; NaN as None)."""
+    hip speed (:func:`~biped.experiments.state_use.placement_slope`; NaN as None); with speed
+    commands also its partial slope at a fixed command
+    (:func:`~biped.experiments.state_use.partial_placement_slope`)."""
     visited = progress.visited_states()
     learner = progress.learner
     q_max = max((float(learner.values(s).max()) for s in visited), default=None)
@@ -69,6 +75,10 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
         "q_max_visited": q_max,
         "greedy_slope_s": None if math.isnan(fit.slope_s) else fit.slope_s,
     }
+    if config.speed_command_mps:
+        # The command is in the state and the speed follows it: the pooled slope mixes them.
+        partial = partial_placement_slope(learner.values, actions, visited).slope_s
+        out["greedy_partial_slope_s"] = None if math.isnan(partial) else partial
     if actions.residual:
         # The slope of the correction alone: the end position's slope above includes the
         # base's (Raibert's T_st / 2 + k = 0.4 s, less where the reach clips it).

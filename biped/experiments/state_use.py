@@ -7,6 +7,14 @@ over the touchdown states an agent visited, the least-squares slope of its greed
 against the hip speed ``v_hip_x+`` (state component 0), in metres of end position per m/s of
 speed, that is seconds. A positive slope is the physically sensible direction.
 
+With a speed command in the state (``TWRLConfig.speed_command_mps``) that pooled slope mixes
+two things: the hip speed follows the command across trials, and a sensible placement falls
+with the command at a given speed (Raibert's rule ``(T_st / 2 + k) v - k v_d``). Its pooled
+slope is ``T_st / 2 + k`` less ``k`` times the regression of the command on the speed, and can
+be negative. :func:`partial_placement_slope` fits ``end = a + b v + c v_d`` instead: ``b`` is
+d(end)/d(v) at a fixed command, what rises for Raibert's rule (``b = T_st / 2 + k = 0.4 s``)
+whatever the commands the speeds came with.
+
 The greedy end position at a state is the mean of the end positions of the actions tied for the
 best value there (within :data:`TIE_TOLERANCE`): the expected end position under the uniform
 tie-break that learning uses, and a deterministic number.
@@ -127,6 +135,139 @@ def placement_slope(
     centred = speed - speed.mean()
     slope = float(centred @ (end - end.mean()) / (centred @ centred))
     return PlacementSlope(slope, float(end.mean() - slope * speed.mean()), len(end), span)
+
+
+#: The state component that is the commanded speed, with speed commands (m/s).
+COMMAND_INDEX = 3
+
+#: Speeds and commands whose centred cross-product matrix has a determinant below this fraction
+#: of the product of its diagonal are collinear: the fit cannot tell the speed from the command.
+COLLINEAR_RTOL = 1e-12
+
+
+@dataclass(frozen=True)
+class PartialSlope:
+    """The fitted plane ``end = intercept + slope * v_hip + command_slope * v_d``.
+
+    Attributes
+    ----------
+    slope_s : float
+        d(greedy end position) / d(hip speed) at a fixed command, m per m/s = s. With one
+        command value among the states it is the pooled slope (the fit at that command); NaN
+        with fewer states than the fit's parameters, fewer than two distinct speeds, or speeds
+        that are an exact linear function of the commands.
+    command_slope_s : float
+        d(greedy end position) / d(command) at a fixed hip speed (s); NaN with one command
+        value (nothing to fit it from) and wherever ``slope_s`` is NaN.
+    intercept_m : float
+        The fitted end position at zero speed and zero command (m); with one command value,
+        at zero speed.
+    n_states : int
+        States fitted.
+    n_commands : int
+        Distinct command values among them.
+    speed_range_mps, command_range_mps : tuple of float
+        The lowest and highest hip speed and command among them (m/s).
+    """
+
+    slope_s: float
+    command_slope_s: float
+    intercept_m: float
+    n_states: int
+    n_commands: int
+    speed_range_mps: tuple[float, float]
+    command_range_mps: tuple[float, float]
+
+
+def partial_placement_slope(
+    values: Callable[[np.ndarray], np.ndarray],
+    actions: ActionSet,
+    states: ArrayLike,
+    command_mps: ArrayLike | None = None,
+    correction_only: bool = False,
+) -> PartialSlope:
+    """Fit the greedy end position against the hip speed and the command over ``states``.
+
+    The least-squares plane ``end = a + b v + c v_d`` (:class:`PartialSlope`); ``b`` is the
+    partial slope, the end position's rise with the hip speed at a fixed command.
+
+    Parameters
+    ----------
+    values, actions
+        As in :func:`greedy_end_positions`.
+    states
+        Shape (n, dim).
+    command_mps
+        The commanded speed at each state, shape (n,) (m/s); by default the states' component
+        :data:`COMMAND_INDEX` (a speed-command agent's). A residual action set's base is
+        evaluated at this command (its desired speed).
+    correction_only
+        As in :func:`greedy_end_positions`.
+
+    Returns
+    -------
+    PartialSlope
+        Degenerate inputs give NaN where nothing can be fitted (see its attributes), never an
+        arbitrary number.
+
+    Raises
+    ------
+    ValueError
+        If ``states`` is not 2-D, has no command component and no ``command_mps`` is given,
+        or ``command_mps`` does not have one finite value per state.
+    """
+    states = np.asarray(states, dtype=np.float64)
+    if states.ndim != 2:
+        raise ValueError(f"states must have shape (n, dim), got {states.shape}")
+    if command_mps is None:
+        if states.shape[1] <= COMMAND_INDEX:
+            raise ValueError(
+                f"partial_placement_slope: states of dim {states.shape[1]} have no command "
+                f"(component {COMMAND_INDEX}); pass command_mps"
+            )
+        command = states[:, COMMAND_INDEX].copy()
+    else:
+        command = np.asarray(command_mps, dtype=np.float64)
+        if command.shape != (states.shape[0],) or not np.all(np.isfinite(command)):
+            raise ValueError(
+                f"command_mps must hold one finite command per state ({states.shape[0]}), got "
+                f"shape {command.shape}"
+            )
+    n = states.shape[0]
+    nan2 = (np.nan, np.nan)
+    if n == 0:
+        return PartialSlope(np.nan, np.nan, np.nan, 0, 0, nan2, nan2)
+    speed = states[:, HIP_SPEED_INDEX]
+    end = greedy_end_positions(values, actions, states, command, correction_only)
+    span = (float(speed.min()), float(speed.max()))
+    command_span = (float(command.min()), float(command.max()))
+    n_commands = int(np.unique(command).size)
+
+    def result(b: float, c: float, a: float) -> PartialSlope:
+        return PartialSlope(b, c, a, n, n_commands, span, command_span)
+
+    if span[1] - span[0] <= 0.0:
+        return result(np.nan, np.nan, float(end.mean()))
+    if n_commands == 1:
+        # One command: the plane is the line at that command; b is the pooled slope.
+        if np.all(end == end[0]):
+            return result(0.0, np.nan, float(end[0]))
+        dv = speed - speed.mean()
+        b = float(dv @ (end - end.mean()) / (dv @ dv))
+        return result(b, np.nan, float(end.mean() - b * speed.mean()))
+    if n < 3:  # a, b and c from fewer than three states
+        return result(np.nan, np.nan, np.nan)
+    dv, dc, de = speed - speed.mean(), command - command.mean(), end - end.mean()
+    svv, scc, svc = float(dv @ dv), float(dc @ dc), float(dv @ dc)
+    det = svv * scc - svc * svc
+    if det <= COLLINEAR_RTOL * svv * scc:
+        return result(np.nan, np.nan, np.nan)
+    if np.all(end == end[0]):  # a constant: exactly 0, not the round-off of the fit
+        return result(0.0, 0.0, float(end[0]))
+    sve, sce = float(dv @ de), float(dc @ de)
+    b = (scc * sve - svc * sce) / det
+    c = (svv * sce - svc * sve) / det
+    return result(b, c, float(end.mean() - b * speed.mean() - c * command.mean()))
 
 
 #: The ground-slope bands of :func:`greedy_by_speed_and_slope` (rad, positive uphill): down,

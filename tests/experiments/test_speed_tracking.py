@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import pytest
 
+from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.run import run_learning
 from biped.experiments.speed_tracking import TOLERANCE_MPS, speed_tracking
+from biped.experiments.state_use import partial_placement_slope
+from biped.tasks.twrl import action_set
 from biped.tasks.twrl_config import TWRLConfig
 
 #: Speed commands from 0.3..0.9 m/s, 10 s to succeed: a run that learns in a few trials.
@@ -26,6 +29,12 @@ def test_each_agent_and_baseline_walks_at_each_command_and_raibert_follows_it(tm
     # The ankle control tracks the set point it is given: faster at 0.9 than at 0.3 m/s.
     assert fast["raibert"]["mean_speed_mps"] > slow["raibert"]["mean_speed_mps"] + 0.1
     assert summary["trials"] >= 1
+    # The command is in the state: the run records the partial slope at a fixed command too.
+    progress = load_checkpoint(run / "checkpoint.npz").progress
+    partial = partial_placement_slope(progress.learner.values, action_set(SHORT),
+                                      progress.visited_states())  # fmt: skip
+    assert summary["greedy_partial_slope_s"] == partial.slope_s
+    assert summary["greedy_slope_s"] is not None
     # The agents alone: the same walk, no baselines.
     alone = speed_tracking(SHORT, [run], commands_mps=(0.3,), baselines=False)["by_command"]
     assert alone["0.3"]["agents"] == slow["agents"] and "raibert" not in alone["0.3"]

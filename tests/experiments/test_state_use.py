@@ -68,3 +68,89 @@ def test_the_greedy_map_bins_a_known_agent_by_speed_and_slope():
     assert means[2, 1] == pytest.approx(0.35) and np.isnan(means[0, 1])
     with pytest.raises(ValueError, match="speed_edges_mps"):
         greedy_by_speed_and_slope(agent, ACTIONS, states, (1.0, 0.5))
+
+
+def test_the_partial_slope_of_raiberts_rule_is_its_gain_at_a_fixed_command():
+    """Raibert's rule as an agent, end = (T_st / 2 + k) v - k v_d, over states whose speed
+    follows the command: the partial slope is T_st / 2 + k, the command's -k; the pooled slope
+    mixes the commands in and is far lower."""
+    from biped.control.placement import RaibertPlacement
+    from biped.experiments.state_use import partial_placement_slope
+
+    rule = RaibertPlacement()
+    k, rise = rule.gain_s, rule.stance_time_s / 2.0 + rule.gain_s
+    assert rise == pytest.approx(0.4)
+
+    def agent(state):
+        return -np.abs(ENDS - (rise * state[0] - k * state[3]))
+
+    # At each command, speeds whose wanted end is on the action grid (greedy = it, exactly):
+    # v = (end + k v_d) / rise, higher at higher commands, as a learner's visits are.
+    rows = []
+    for command, grid_ends in ((0.3, ENDS[1:5]), (0.6, ENDS[2:7]), (0.9, ENDS[3:9])):
+        rows += [[(e + k * command) / rise, 0.0, 0.3, command] for e in grid_ends]
+    states = np.array(rows)
+    fit = partial_placement_slope(agent, ACTIONS, states)
+    assert fit.slope_s == pytest.approx(rise, abs=1e-12)
+    assert fit.command_slope_s == pytest.approx(-k, abs=1e-12)
+    assert fit.intercept_m == pytest.approx(0.0, abs=1e-12)
+    assert (fit.n_states, fit.n_commands, fit.command_range_mps) == (15, 3, (0.3, 0.9))
+    # The same plane from numpy's least squares, independently.
+    design = np.stack([np.ones(len(states)), states[:, 0], states[:, 3]], axis=1)
+    ends = greedy_end_positions(agent, ACTIONS, states)
+    np.testing.assert_allclose(
+        np.linalg.lstsq(design, ends, rcond=None)[0], [0.0, rise, -k], atol=1e-12
+    )
+    pooled = placement_slope(agent, ACTIONS, states).slope_s
+    assert pooled == pytest.approx(np.polyfit(states[:, 0], ends, 1)[0], abs=1e-12)
+    assert pooled < rise - 0.1  # the commands pull it down
+    # A residual agent of the base "raibert" that never corrects walks the project's own rule
+    # (clipped to the reach -0.05..0.35 m, which these states stay inside): the same slopes.
+    residual = make_action_set(
+        "end-position", (-0.05, 0.35, 0.04), (0.35, 0.35, 0.1), 0.12, 0.35, base="raibert",
+        correction_range_m=(-0.1, 0.1, 0.05),
+    )
+    zero = residual.end_positions_m.index(0.0)
+
+    def correct_nothing(state):
+        q = np.full(residual.n_actions, -1.0)
+        q[zero] = 0.0
+        return q
+
+    total = partial_placement_slope(correct_nothing, residual, states)
+    assert total.slope_s == pytest.approx(rise, abs=1e-12)
+    assert total.command_slope_s == pytest.approx(-k, abs=1e-12)
+    alone = partial_placement_slope(correct_nothing, residual, states, correction_only=True)
+    assert alone.slope_s == 0.0
+
+
+def test_the_partial_slope_of_a_constant_is_0_and_degenerate_states_give_none():
+    from biped.experiments.state_use import partial_placement_slope
+
+    states = np.array([[0.2, 0, 0.3, 0.3], [0.5, 0, 0.3, 0.3], [0.7, 0, 0.3, 0.9],
+                       [1.0, 0, 0.3, 0.9]])  # fmt: skip
+    untrained = QLearner(make_approximator("cmac", [-0.1] * 4, [1.3, 0.4, 0.7, 1.0], 11))
+    fit = partial_placement_slope(untrained.values, ACTIONS, states)
+    assert fit.slope_s == 0.0 and fit.command_slope_s == 0.0
+    assert fit.intercept_m == pytest.approx(ENDS.mean())
+    # One command: the command's slope cannot be fitted; at that command, the pooled slope.
+    agent = raibert_like(0.2, 0.03)
+    one = states.copy()
+    one[:, 3] = 0.6
+    fit = partial_placement_slope(agent, ACTIONS, one)
+    assert fit.n_commands == 1 and np.isnan(fit.command_slope_s)
+    assert fit.slope_s == pytest.approx(placement_slope(agent, ACTIONS, one).slope_s, abs=1e-15)
+    # Fewer states than a, b and c; speeds that are a linear function of the commands; one
+    # speed; no states: nothing to fit.
+    assert np.isnan(partial_placement_slope(agent, ACTIONS, states[1:3]).slope_s)
+    collinear = np.array([[0.2, 0, 0.3, 0.3], [0.5, 0, 0.3, 0.6], [0.8, 0, 0.3, 0.9]])
+    assert np.isnan(partial_placement_slope(agent, ACTIONS, collinear).slope_s)
+    same_speed = np.array([[0.5, 0, 0.3, 0.3], [0.5, 0, 0.3, 0.6], [0.5, 0, 0.3, 0.9]])
+    assert np.isnan(partial_placement_slope(agent, ACTIONS, same_speed).slope_s)
+    none = partial_placement_slope(agent, ACTIONS, np.zeros((0, 4)))
+    assert none.n_states == 0 and np.isnan(none.slope_s)
+    # No command to fit against: a clear error.
+    with pytest.raises(ValueError, match="no command"):
+        partial_placement_slope(agent, ACTIONS, states[:, :3])
+    with pytest.raises(ValueError, match="command_mps"):
+        partial_placement_slope(agent, ACTIONS, states[:, :3], command_mps=[0.3, 0.6])
