@@ -345,14 +345,74 @@ def _slope_verdicts(runs: Path) -> list[str]:
             learned = sum(1 for t in v["trials_to_success"] if t is not None)
             met = rising == len(slopes) == learned and len(slopes) >= MIN_SEEDS
             residual = _correction_slopes(summary["seeds"], v)
+            partial = _partial_slopes(summary["seeds"], v)
+            verdict = _slope_met(met, v)
+            if partial is not None:
+                verdict = _partial_met(summary["seeds"], v, learned)
             lines.append(
                 "| the learned greedy end position rises with the hip speed over the visited "
                 f"states (a fitted slope > 0 on every seed; {MIN_SEEDS} seeds, each learned): "
-                f"*{protocol}, {v['label']}*{residual[0]} | {rising} of {len(slopes)} > 0, "
-                f"{learned} of {len(slopes)} learned (s, per seed {per_seed}){residual[1]} "
-                f"| {_slope_met(met, v)} |"
+                f"*{protocol}, {v['label']}*{residual[0]}{partial[0] if partial else ''} "
+                f"| {rising} of {len(slopes)} > 0, "
+                f"{learned} of {len(slopes)} learned (s, per seed {per_seed}){residual[1]}"
+                f"{partial[1] if partial else ''} | {verdict} |"
             )
     return lines
+
+
+#: Why a speed-command study's slope bar judges the partial slope (one sentence).
+PARTIAL_SLOPE_REASON = (
+    "with the command in the state the bar judges the partial slope b of the fit "
+    "end = a + b v + c v_d, the rise with the hip speed at a fixed command, because the hip "
+    "speed follows the command across trials and a sensible placement falls with the command "
+    "(Raibert's rule: b = T_st / 2 + k = 0.4 s, c = -k), and the pooled slope is b plus c "
+    "times the regression of the command on the speed"
+)
+
+
+def _partial_slopes(seeds: list, variant: dict) -> tuple[str, str] | None:
+    """A speed-command variant's (``greedy_partial_slope_s``) words for its slope row: why the
+    partial slope is judged, and its slopes per seed (n/a where the seed's agent was not kept,
+    ``greedy_partial_slope_unavailable_seeds``); None for any other variant."""
+    parts = variant.get("greedy_partial_slope_s")
+    if parts is None:
+        return None
+    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
+    cells = [
+        f"{seed}: " + ("n/a" if seed in missing else "-" if x is None else f"{x:+.3f}")
+        for seed, x in zip(seeds, parts, strict=True)
+    ]
+    measured = [x for seed, x in zip(seeds, parts, strict=True) if seed not in missing]
+    rising = sum(1 for x in measured if x is not None and x > FLAT_SLOPE_S)
+    not_kept = (
+        "; n/a: the seed's agent was not kept, so its partial slope cannot be computed "
+        "(`biped sweep` records it in new runs)"
+        if missing
+        else ""
+    )
+    counted = f"{rising} of {len(measured)} computed > 0" if measured else "none computed"
+    return (
+        f" ({PARTIAL_SLOPE_REASON}; the pooled slope is shown first)",
+        f"; the partial slope at a fixed command (judged): {counted} "
+        f"(s, per seed {', '.join(cells)}{not_kept})",
+    )
+
+
+def _partial_met(seeds: list, variant: dict, learned: int) -> str:
+    """The slope bar judged by the partial slope: > 0 on every one of at least the issue's 10
+    seeds, each learned; "not shown" while seeds lack it and none that has it fails."""
+    parts = variant["greedy_partial_slope_s"]
+    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
+    measured = [x for seed, x in zip(seeds, parts, strict=True) if seed not in missing]
+    rising = sum(1 for x in measured if x is not None and x > FLAT_SLOPE_S)
+    if learned < len(parts) or rising < len(measured) or len(parts) < MIN_SEEDS:
+        return "no"
+    if missing:
+        return (
+            f"not shown: the partial slope of {len(measured)} of {len(parts)} seeds (the "
+            "others' agents not kept)"
+        )
+    return "yes"
 
 
 def _slope_met(met: bool, variant: dict) -> str:
@@ -807,6 +867,8 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
                     f"Raibert's rule plus it) | {_slope_text(v['greedy_correction_slope_s'])} "
                     "| |"
                 )
+            if v.get("greedy_partial_slope_s") is not None:
+                rows.append(_partial_state_use_row(protocol, summary, v))
     if not rows:
         return []
     return [
@@ -824,6 +886,21 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
         *rows,
         "",
     ]
+
+
+def _partial_state_use_row(protocol: str, summary: dict, variant: dict) -> str:
+    """A speed-command variant's partial slope (at a fixed command) in the state-use table."""
+    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
+    seeds = summary.get("seeds", range(len(variant["greedy_partial_slope_s"])))
+    measured = [
+        x for seed, x in zip(seeds, variant["greedy_partial_slope_s"], strict=True)
+        if seed not in missing
+    ]  # fmt: skip
+    kept = f"; {len(missing)} seeds' agents not kept" if missing else ""
+    return (
+        f"| {protocol} | {variant['label']}: the partial slope at a fixed command (b of "
+        f"end = a + b v + c v_d{kept}) | {_slope_text(measured)} | |"
+    )
 
 
 #: A config key the runs made since issue 8's honest-learning fixes record (and older runs lack).

@@ -454,3 +454,45 @@ def test_report_gives_the_stairs_studies_seed_by_seed_and_against_their_bar(tmp_
         "seeds on 20 held-out courses, evaluation seed 0 (Raibert 0.90, capture point 0.20, best "
         "constant 1.00) | yes, below a baseline |"
     ) in page
+
+
+def test_report_judges_a_speed_command_studys_slope_by_the_partial_slope(tmp_path):
+    """With the command in the state the bar judges the slope at a fixed command; the pooled
+    slopes stay on the row, and seeds without an agent are n/a, not a number."""
+    runs = tmp_path / "runs"
+    seeds = list(range(10))
+    variant = _variant("commands", [5] * 10)
+    variant.update(
+        config=TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed").to_dict(),
+        walk_s_per_trial=[[1.0, 100.0]] * 10, wall_s=[1.0] * 10, q_max_visited=[-0.1] * 10,
+        greedy_slope_s=[-0.2, *[0.05] * 9], greedy_partial_slope_s=[0.04, *[0.1] * 9],
+    )  # fmt: skip
+    variant["statistics"] = {**variant["statistics"], "runs": 10, "successes": 10}
+    (runs / "speed-commands").mkdir(parents=True)
+
+    def page_with(partial, missing):
+        variant.update(
+            greedy_partial_slope_s=partial, greedy_partial_slope_unavailable_seeds=missing
+        )
+        summary = {"protocol": "speed-commands", "seeds": seeds, "variants": [variant]}
+        write_json(runs / "speed-commands" / "summary.json", summary)
+        page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+        (row,) = [x for x in page.splitlines() if "*speed-commands, commands*" in x]
+        return page, row
+
+    page, row = page_with([0.04, *[0.1] * 9], [])
+    assert "the bar judges the partial slope b of the fit end = a + b v + c v_d" in row
+    assert "| 9 of 10 > 0, 10 of 10 learned (s, per seed 0: -0.200, 1: +0.050," in row
+    assert "(judged): 10 of 10 computed > 0 (s, per seed 0: +0.040, 1: +0.100," in row
+    assert row.endswith("| yes |")
+    assert "| speed-commands | commands: the partial slope at a fixed command (b of " in page
+    # One seed's partial slope at or below 0: not met, whatever the pooled ones.
+    _, row = page_with([0.04, -0.01, *[0.1] * 8], [])
+    assert "9 of 10 computed > 0" in row and row.endswith("| no |")
+    # Seeds whose agents were not kept are n/a and leave the bar not shown.
+    page, row = page_with([0.04, *[None] * 9], seeds[1:])
+    assert "1 of 1 computed > 0 (s, per seed 0: +0.040, 1: n/a, 2: n/a," in row
+    assert "n/a: the seed's agent was not kept" in row
+    assert row.endswith("| not shown: the partial slope of 1 of 10 seeds (the others' agents "
+                        "not kept) |")  # fmt: skip
+    assert "(b of end = a + b v + c v_d; 9 seeds' agents not kept) | +0.040 (1 of 1 > 0) |" in page
