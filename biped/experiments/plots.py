@@ -21,7 +21,12 @@ from pathlib import Path
 from biped.console import note
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.replay import record_trial, run_config
-from biped.experiments.state_use import HIP_SPEED_INDEX, greedy_end_positions, placement_slope
+from biped.experiments.state_use import (
+    HIP_SPEED_INDEX,
+    greedy_end_positions,
+    partial_placement_slope,
+    placement_slope,
+)
 from biped.tasks.twrl import (
     action_set,
     agent_box,
@@ -138,6 +143,13 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
             fit = placement_slope(learner.values, actions, states, correction_only=part)
             greedy = greedy_end_positions(learner.values, actions, states, correction_only=part)
             visited = (states[:, HIP_SPEED_INDEX], greedy, fit.slope_s, fit.intercept_m)
+            partial = None
+            if config.speed_command_mps and len(states):
+                # The command is in the state: the slope at a fixed one, drawn at the middle.
+                plane = partial_placement_slope(learner.values, actions, states,
+                                                correction_only=part)  # fmt: skip
+                middle = sum(config.speed_command_mps) / 2.0
+                partial = (plane.slope_s, plane.command_slope_s, plane.intercept_m, middle)
             # M2's corrections are its action values themselves (the rule followed under them).
             corrected = part or config.action_base != "none"
             label = (
@@ -153,6 +165,7 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
                     out / "value_map.png",
                     title=title,
                     visited=visited,
+                    partial=partial,
                     **label,
                 )
             )

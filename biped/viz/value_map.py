@@ -8,6 +8,9 @@ Given the touchdown states a run visited, a third panel plots the greedy end pos
 of them against its hip speed, with the least-squares line of
 :func:`~biped.experiments.state_use.placement_slope` and its slope: whether the agent puts the
 foot further ahead the faster it goes, over the states it met rather than a slice of the box.
+With speed commands it also draws the slope at a fixed command
+(:func:`~biped.experiments.state_use.partial_placement_slope`), the line of the fitted plane at
+the middle command.
 """
 
 from __future__ import annotations
@@ -62,6 +65,7 @@ def plot_value_map(
     title: str = "",
     action_label: str = "swing end ahead of the hip (m)",
     visited: tuple[np.ndarray, np.ndarray, float, float] | None = None,
+    partial: tuple[float, float, float, float] | None = None,
 ) -> Path:
     """Write the value map of a Q function (see the module docstring) to a PNG file.
 
@@ -90,6 +94,11 @@ def plot_value_map(
         ``(hip_speed_mps, greedy_end_m, slope_s, intercept_m)``: the visited touchdown states'
         hip speeds and greedy end positions (arrays of one length) and the fitted line; draws
         the third panel.
+    partial : tuple, optional
+        ``(slope_s, command_slope_s, intercept_m, command_mps)``: with speed commands, the
+        fitted plane ``end = intercept + slope * v + command_slope * v_d``
+        (:func:`~biped.experiments.state_use.partial_placement_slope`), drawn in the third
+        panel as its line at the command ``command_mps`` (command_slope NaN: the line itself).
     """
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
     fixed = (lower + upper) / 2 if fixed is None else np.asarray(fixed, float)
@@ -123,6 +132,12 @@ def plot_value_map(
             line = np.array([speed.min(), speed.max()])
             ax3.plot(line, intercept_m + slope_s * line, "-", color="tab:red",
                      label=f"fit: slope {slope_s:+.3f} s")  # fmt: skip
+        if len(speed) and partial is not None and np.isfinite(partial[0]):
+            b, c, a, command = partial
+            at = a + (0.0 if np.isnan(c) else c * command)
+            line = np.array([speed.min(), speed.max()])
+            fixed_label = f"fit at a fixed command ({command:.2f} m/s): slope {b:+.3f} s"
+            ax3.plot(line, at + b * line, "--", color="tab:green", label=fixed_label)
         ax3.set_xlabel("hip speed at the touchdown (m/s)")
         ax3.set_ylabel(f"greedy {action_label}")
         ax3.set_title(f"greedy placement at the {len(speed)} visited states", fontsize=10)

@@ -154,3 +154,26 @@ def test_the_partial_slope_of_a_constant_is_0_and_degenerate_states_give_none():
         partial_placement_slope(agent, ACTIONS, states[:, :3])
     with pytest.raises(ValueError, match="command_mps"):
         partial_placement_slope(agent, ACTIONS, states[:, :3], command_mps=[0.3, 0.6])
+
+
+def test_the_value_map_draws_the_slope_at_a_fixed_command(tmp_path):
+    """The third panel's dashed line of the partial fit (tab:green) is drawn when given."""
+    from PIL import Image
+
+    from biped.viz.value_map import plot_value_map
+
+    agent = raibert_like(0.2, 0.03)
+    speeds = np.linspace(0.2, 1.0, 9)
+    visited = (speeds, 0.03 + 0.2 * speeds, 0.2, 0.03)
+    box = ([-0.1, -0.1, -0.1, 0.3], [1.3, 0.4, 0.7, 0.9])
+    names = ["v", "d", "s", "v_d"]
+
+    def greens(**partial):
+        path = plot_value_map(agent, *box, names, ENDS, tmp_path / "map.png", visited=visited,
+                              **partial)  # fmt: skip
+        with Image.open(path) as image:
+            rgb = np.asarray(image.convert("RGB")).astype(int)
+        return int(np.sum(np.abs(rgb - [0x2C, 0xA0, 0x2C]).sum(axis=2) < 30))
+
+    assert greens() == 0
+    assert greens(partial=(0.4, -0.3, 0.0, 0.6)) > 100
