@@ -1061,6 +1061,18 @@ RUN_NOTES = {
     "tied, the middle action), Raibert's rule itself (0.55); the greedy correction's slope is 0 "
     "on those five. The constants are the corrections held every step (-0.08..0.08 m: 0.35, "
     "0.65, 0.55, 0.70, 0.55, 0.55, 0.45, 0.60, 0.50).",
+    "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
+    "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
+    "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "
+    "variants=[its first])`: each frozen agent and every baseline walked the 20 held-out "
+    "episodes of evaluation seed 0 one at a time, the episodes of *residual-slopes*. The "
+    "constants are the 9 corrections of the clipped preset held every step (the zero "
+    "correction is Raibert's row itself). Its second variant, Q0 = -1, was run on seed 0 only "
+    "(never within 200 trials, held out 0.00) and is not in this summary. Why the base: a "
+    "ceiling of hand policies on the same terrains (`ceiling.json` beside this summary, "
+    "docs/learning.md): the preset with its reach cut to 0.23 m below 1.1 m/s walks 0.90 "
+    "(0.80 and 0.85 with its rule shifted by +-1e-4 m, the preset 0.40 to 0.70), and with the "
+    "base `raibert` no correction can express it (all end at 0.25 m from about 0.8 m/s).",
     "residual-slopes": "Run over seeds 0..9, learning one run at a time on the shared machine "
     "(`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-slopes', ..., episodes=20, evaluation_seed=0, batch=1)`: each "
