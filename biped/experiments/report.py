@@ -1071,10 +1071,10 @@ RUN_NOTES = {
     "(never within 200 trials, held out 0.00) and is not in this summary. Why the base: a "
     "ceiling of hand policies on the same terrains (`ceiling.json` beside this summary, "
     "docs/learning.md): the preset with its reach cut to 0.23 m below 1.1 m/s walks 0.90 "
-    "(0.80, 0.85 and 0.60 with its rule shifted by +1e-4, -1e-4 and +1e-7 m: 0.79 on average; "
-    "the preset 0.60, 0.40, 0.70, 0.45), and with the base `raibert` no correction can express "
-    "it (all end at 0.25 m from about 0.8 m/s); this base expresses it only roughly (-0.02 m "
-    "after the clip at 0.8..1.1 m/s walks 0.50).",
+    "(0.80, 0.85, 0.60 and 0.75 with its rule shifted by +1e-4, -1e-4, +1e-7 and -1e-7 m: 0.78 "
+    "on average; the preset 0.60, 0.40, 0.70, 0.45, 0.40), and with the base `raibert` no "
+    "correction can express it (all end at 0.25 m from about 0.8 m/s); this base expresses it "
+    "only roughly (-0.02 m after the clip at 0.8..1.1 m/s walks 0.50).",
     "residual-slopes": "Run over seeds 0..9, learning one run at a time on the shared machine "
     "(`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-slopes', ..., episodes=20, evaluation_seed=0, batch=1)`: each "
