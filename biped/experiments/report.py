@@ -1232,7 +1232,7 @@ RUN_NOTES = {
     "courses as its *from the flat agent*). Session s24: the variants with M2's sagittal agent "
     "knowing the next step's grade (`terrain_knowledge`), as corrections of the rules "
     "(`action_base` raibert, `lateral_action_base` m2-reference) and both, from zero knowledge, "
-    "learned the same way over seeds 0..4 (*down, corrections of the rules* 0..9), down on "
+    "learned the same way over seeds 0..4 (both corrections variants down 0..9), down on "
     "00532c5, up on 829fca3 (after e657350, the trailing foot's push-off going up, which "
     "changes every walk up: the up baselines were walked again there with *up, corrections of "
     "the rules*, `--baselines raibert,m2-reference,capture-point`, and the s23 up rows of the "
