@@ -38,7 +38,12 @@ too (``terrain_knowledge``), down knowing it and learning until three trials in 
 100 s, and on courses of flights up and down (drawn per flight); ``terrain-stairs-q0`` its
 stairs up and down, the tick and the learner knowing the next step, from a pessimistic start
 (``initial_value = -0.5``, :data:`STAIRS_Q0`: the frozen agent no longer picks actions that
-learning never tried);
+learning never tried); ``terrain-stairs-validation`` its stairs up and down, the tick and the
+learner knowing the next step, with ``speed-reward-slopes``' recipe (the speed reward from
+Q0 = -0.3, speed tiles 0.6 m/s, learning ended only when the frozen policy also walks 4 of 5
+validation staircases), and the pilots that lost to it (Q0 -0.5 with the seed's reward and
+4 of 5 or 9 of 10 validation courses down; Q0 -0.6 and -1 with the speed reward up; the
+learner blind up);
 ``init-agent-slopes`` on the 0.15 rad slopes from zero knowledge or from the flat-ground agent
 :data:`FLAT_AGENT` (``init_agent``).
 
@@ -223,6 +228,11 @@ STAIRS_Q0 = {"initial_value": -0.5}
 #: ``terrain-stairs-q0``'s residual actions: corrections -0.08..0.08 m every 0.02 m added to
 #: the ``raibert`` preset's end position, clipped to the default reach -0.05..0.35 m.
 STAIRS_RESIDUAL = {"action_base": "raibert", "correction_range_m": (-0.08, 0.08, 0.02)}
+#: ``terrain-stairs-validation``'s stopping rule: learning ends when, after a trial that walks
+#: 100 s, the frozen policy also walks 4 of 5 validation courses (each a staircase of its own).
+STAIRS_VALIDATION = {"validation_courses": 5, "validation_min_success": 0.8}
+#: Its stricter rule: 9 of 10 validation courses.
+STAIRS_STRICT_VALIDATION = {"validation_courses": 10, "validation_min_success": 0.9}
 #: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
 #: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
@@ -335,6 +345,7 @@ STUDIES = {
     "terrain-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "terrain-stairs": {"terrain": STAIRS_UP_AND_DOWN},
     "terrain-stairs-q0": {"terrain": STAIRS_UP_AND_DOWN, **STAIRS_Q0},
+    "terrain-stairs-validation": {"terrain": STAIRS_UP, **KNOWS_NEXT_STEP},
     "init-agent-slopes": {"terrain": f"random-slopes:{TERRAIN_MAX_SLOPE_RAD}"},
     "m2-planes": M2_TASK,
     "m2-random-start": {**M2_TASK, "random_start": True, "max_trials": 200},  # its bar: 200
@@ -464,6 +475,19 @@ STUDY_CHANGES = {
          {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, "success_trials": 3}),
         ("down, Raibert + correction, Q0 -0.5",
          {"terrain": STAIRS_DOWN, **KNOWS_NEXT_STEP, **STAIRS_RESIDUAL}),
+    ),  # fmt: skip
+    "terrain-stairs-validation": (
+        ("up, speed reward, 5 validation courses, 4 needed", SPEED_REWARD_SLOPES),
+        ("down, speed reward, 5 validation courses, 4 needed",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES}),
+        ("down, Q0 -0.5, 5 validation courses, 4 needed",
+         {"terrain": STAIRS_DOWN, **STAIRS_Q0, **STAIRS_VALIDATION}),
+        ("down, Q0 -0.5, 10 validation courses, 9 needed",
+         {"terrain": STAIRS_DOWN, **STAIRS_Q0, **STAIRS_STRICT_VALIDATION}),
+        ("up, speed reward, Q0 -0.6, 4 of 5", {**SPEED_REWARD_SLOPES, "initial_value": -0.6}),
+        ("up, speed reward, Q0 -1, 4 of 5", {**SPEED_REWARD_SLOPES, "initial_value": -1.0}),
+        ("up, the learner blind, speed reward, 4 of 5",
+         {**SPEED_REWARD_SLOPES, "terrain_knowledge": "none"}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

@@ -122,6 +122,10 @@ TITLES = {
     "action looks worse than one that survived, better than one that failed); otherwise "
     "terrain-stairs' variants up (the learner knowing the next step's grade or blind) and down; "
     "fixed start, ankle control",
+    "terrain-stairs-validation": "Stairs with speed-reward-slopes' recipe (issue 12): the "
+    "speed reward (w 0.1) from Q0 = -0.3, speed tiles 0.6 m/s, learning ended only when the "
+    "frozen policy also walks 4 of 5 validation staircases; otherwise terrain-stairs' stairs up "
+    "and down, the tick and the learner knowing the next step; fixed start, ankle control",
     "init-agent-slopes": "Learning from a flat-ground agent (`--init-agent`) or from zero "
     "knowledge, random slopes up to 0.15 rad; fixed start, ankle control",
     "m2-planes": "M2 in 3D: what is learned (frontal, sagittal, both planes as two agents, one "
@@ -699,10 +703,13 @@ TERRAIN_BARS = {
     "terrain-slopes": "Spring Flamingo on random slopes up to 0.15 rad",
     "terrain-stairs": "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)",
     "terrain-stairs-q0": "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)",
+    "terrain-stairs-validation": (
+        "Spring Flamingo on stairs (rises 3 to 8 cm, treads 0.25 to 0.4 m)"
+    ),
 }
 
 #: Studies whose held-out success the page also gives seed by seed.
-PER_SEED_STUDIES = ("terrain-stairs", "terrain-stairs-q0")
+PER_SEED_STUDIES = ("terrain-stairs", "terrain-stairs-q0", "terrain-stairs-validation")
 
 
 #: Issue 12's studies that learn from zero knowledge and from a flat-ground agent, each with

@@ -323,3 +323,32 @@ def test_the_pessimistic_stairs_study_changes_only_the_initial_value_of_terrain_
     assert residual == pessimistic["down, Q0 -0.5"].replace(
         action_base="raibert", correction_range_m=(-0.08, 0.08, 0.02)
     )
+
+
+def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_stairs():
+    knowing = dict(protocol_variants("terrain-stairs"))
+    pessimistic = dict(protocol_variants("terrain-stairs-q0"))
+    study = dict(protocol_variants("terrain-stairs-validation"))
+    up = knowing["up, the tick and the learner know the next step"]
+    down = knowing["down, the tick and the learner know the next step"]
+    recipe = {
+        "validation_courses": 5, "validation_min_success": 0.8,
+        "cmac_tile_width": (0.6, 0.5, 0.8), "reward": "speed",
+        "speed_error_weight_per_mps": 0.1, "initial_value": -0.3,
+    }  # fmt: skip
+    assert study["up, speed reward, 5 validation courses, 4 needed"] == up.replace(**recipe)
+    assert study["down, speed reward, 5 validation courses, 4 needed"] == down.replace(**recipe)
+    assert study["down, Q0 -0.5, 5 validation courses, 4 needed"] == pessimistic[
+        "down, Q0 -0.5"
+    ].replace(validation_courses=5, validation_min_success=0.8)
+    assert study["down, Q0 -0.5, 10 validation courses, 9 needed"] == pessimistic[
+        "down, Q0 -0.5"
+    ].replace(validation_courses=10, validation_min_success=0.9)
+    for q0 in (-0.6, -1):
+        assert study[f"up, speed reward, Q0 {q0}, 4 of 5"] == up.replace(
+            **{**recipe, "initial_value": float(q0)}
+        )
+    assert study["up, the learner blind, speed reward, 4 of 5"] == up.replace(
+        **recipe, terrain_knowledge="none"
+    )
+    assert len(study) == 7

@@ -2,6 +2,8 @@
 
 import statistics
 
+import pytest
+
 from biped.experiments.files import read_json, write_json
 from biped.experiments.report import write_report
 from biped.tasks.twrl_config import TWRLConfig
@@ -441,11 +443,12 @@ def test_report_checks_the_terrain_bar_beside_every_baseline_on_the_same_courses
     )
 
 
-def test_report_gives_the_stairs_studies_seed_by_seed_and_against_their_bar(tmp_path):
+@pytest.mark.parametrize("study", ["terrain-stairs-q0", "terrain-stairs-validation"])
+def test_report_gives_the_stairs_studies_seed_by_seed_and_against_their_bar(tmp_path, study):
     runs = tmp_path / "runs"
     variant = _variant("down, Q0 -0.5", [2, None, 4])
     _held_out_beside_baselines(variant, [0.8, 0.0, 1.0], (-0.01, 1.0), 1, 11, 0.9, 0.2)
-    _write_summary(runs, "terrain-stairs-q0", [variant])
+    _write_summary(runs, study, [variant])
     page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
     assert "| variant | seed 0 | seed 1 | seed 2 |" in page
     assert "| down, Q0 -0.5 | 2 / 0.80 | never / 0.00 | 4 / 1.00 |" in page
