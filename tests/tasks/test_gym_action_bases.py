@@ -28,7 +28,7 @@ from biped.tasks.gym_vector_env import FootPlacementVectorEnv  # noqa: E402
 from biped.tasks.planes import plane_placement  # noqa: E402
 from biped.tasks.twrl import WalkingTask  # noqa: E402
 from biped.tasks.twrl_config import TASK_DEFAULTS_3D, TWRLConfig  # noqa: E402
-from tests.tasks.test_gym_vector_env import _actions, _run  # noqa: E402
+from tests.tasks.test_gym_vector_env import _vector_equals_sync  # noqa: E402
 
 #: Spring Flamingo on random slopes without the ankle control, its actions corrections of the
 #: ``raibert`` preset (its reach -0.05..0.25 m), 10 s walks.
@@ -206,14 +206,7 @@ def test_the_vector_env_with_bases_is_the_single_env_bit_for_bit(config, steps, 
     config = config.replace(success_walk_s=2.0)
     vector = FootPlacementVectorEnv(2, config, physics="stack")
     sync = gymnasium.vector.SyncVectorEnv([lambda: FootPlacementEnv(config) for _ in range(2)])
-    actions = _actions(vector.action_space, np.random.default_rng(0), steps)
-    got, got_info = _run(vector, seed, actions)
-    want, want_info = _run(sync, seed, actions)
-    for mine, theirs in zip(got, want, strict=True):
-        assert all(np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True))
-    for key in got_info:
-        for a, b in zip(got_info[key], want_info[key], strict=True):
-            assert (a is None and b is None) or np.array_equal(a, b), key
+    got = _vector_equals_sync(vector, sync, seed, steps)
     assert any(s[2].any() or s[3].any() for s in got[1:])  # episodes ended, and were reset
 
 

@@ -38,6 +38,21 @@ def _run(envs, seed, actions) -> tuple[list, dict]:
     return out, infos
 
 
+def _vector_equals_sync(vector, sync, seed: int, steps: int) -> list:
+    """Step ``vector`` and ``sync`` (a SyncVectorEnv of single envs) with the same random
+    actions; assert every step's outputs and info entries equal to the last bit, and return
+    the vector's steps."""
+    actions = _actions(vector.action_space, np.random.default_rng(0), steps)
+    got, got_info = _run(vector, seed, actions)
+    want, want_info = _run(sync, seed, actions)
+    for mine, theirs in zip(got, want, strict=True):
+        assert all(np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True))
+    for key in got_info:
+        for a, b in zip(got_info[key], want_info[key], strict=True):
+            assert (a is None and b is None) or np.array_equal(a, b), key
+    return got
+
+
 @pytest.mark.parametrize("robot, steps, seed", [("spring-flamingo", 14, 5), ("m2", 8, 4)])
 def test_each_env_is_the_single_env_bit_for_bit_autoresets_included(robot, steps, seed):
     """Two envs, a few steps of random swings: observations, rewards, terminations,
@@ -47,14 +62,7 @@ def test_each_env_is_the_single_env_bit_for_bit_autoresets_included(robot, steps
     task = TASK if robot == "spring-flamingo" else {"robot": robot, "success_walk_s": 2.0}
     vector = FootPlacementVectorEnv(n, physics="stack", **task)
     sync = gymnasium.vector.SyncVectorEnv([lambda: FootPlacementEnv(**task) for _ in range(n)])
-    actions = _actions(vector.action_space, np.random.default_rng(0), steps)
-    got, got_info = _run(vector, seed, actions)
-    want, want_info = _run(sync, seed, actions)
-    for mine, theirs in zip(got, want, strict=True):
-        assert all(np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True))
-    for key in got_info:
-        for a, b in zip(got_info[key], want_info[key], strict=True):
-            assert (a is None and b is None) or np.array_equal(a, b), key
+    got = _vector_equals_sync(vector, sync, seed, steps)
     terminated = np.array([s[2] for s in got[1:]])
     truncated = np.array([s[3] for s in got[1:]])
     assert terminated.any() or truncated.any()  # episodes ended, and were reset

@@ -102,18 +102,25 @@ def test_the_zero_correction_walks_as_the_raibert_baseline():
     assert a["walk_s_per_episode"] == b["walk_s_per_episode"]
 
 
-def test_a_residual_run_is_deterministic_and_resumes_exactly(tmp_path):
-    first = run_learning(RESIDUAL, 3)
-    again = run_learning(RESIDUAL, 3)
-    cut = run_learning(RESIDUAL, 3, tmp_path / "run", stop_after_trials=2)
+def _reruns_and_resumes_exactly(config: TWRLConfig, run_dir):
+    """Learn 3 trials twice, and once cut after 2 and resumed in ``run_dir``: the same records
+    each time. Returns the resumed run's checkpoint."""
+    first = run_learning(config, 3)
+    again = run_learning(config, 3)
+    cut = run_learning(config, 3, run_dir, stop_after_trials=2)
     assert cut["interrupted"] and cut["trials"] == 2
-    resumed = run_learning(RESIDUAL, 3, tmp_path / "run")
+    resumed = run_learning(config, 3, run_dir)
     for key in ("trials", "walk_s_per_trial", "failures", "q_updates", "greedy_slope_s",
                 "greedy_correction_slope_s"):  # fmt: skip
         assert again[key] == first[key]
         assert resumed[key] == first[key]
-    saved = load_checkpoint(tmp_path / "run" / "checkpoint.npz")
-    assert saved.config == RESIDUAL
+    saved = load_checkpoint(run_dir / "checkpoint.npz")
+    assert saved.config == config
+    return saved
+
+
+def test_a_residual_run_is_deterministic_and_resumes_exactly(tmp_path):
+    saved = _reruns_and_resumes_exactly(RESIDUAL, tmp_path / "run")
     # The greedy end position's slope is the correction's plus Raibert's rule's, where the
     # reach does not clip (T/2 + k = 0.4 s): checked on the visited states below the clip.
     learner, actions = saved.progress.learner, action_set(RESIDUAL)
@@ -211,16 +218,7 @@ def test_learning_the_swing_time_too_keeps_the_preset_at_the_middle_action():
 
 
 def test_a_residual_run_learning_both_is_deterministic_and_resumes_exactly(tmp_path):
-    first = run_learning(RESIDUAL_BOTH, 3)
-    again = run_learning(RESIDUAL_BOTH, 3)
-    cut = run_learning(RESIDUAL_BOTH, 3, tmp_path / "run", stop_after_trials=2)
-    assert cut["interrupted"] and cut["trials"] == 2
-    resumed = run_learning(RESIDUAL_BOTH, 3, tmp_path / "run")
-    for key in ("trials", "walk_s_per_trial", "failures", "q_updates", "greedy_slope_s",
-                "greedy_correction_slope_s"):  # fmt: skip
-        assert again[key] == first[key]
-        assert resumed[key] == first[key]
-    assert load_checkpoint(tmp_path / "run" / "checkpoint.npz").config == RESIDUAL_BOTH
+    _reruns_and_resumes_exactly(RESIDUAL_BOTH, tmp_path / "run")
     assert TWRLConfig.from_dict(RESIDUAL_BOTH.to_dict()) == RESIDUAL_BOTH
 
 
