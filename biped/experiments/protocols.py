@@ -486,6 +486,8 @@ STUDY_CHANGES = {
          {"terrain": STAIRS_DOWN, **STAIRS_Q0, **STAIRS_STRICT_VALIDATION}),
         ("up, speed reward, Q0 -0.6, 4 of 5", {**SPEED_REWARD_SLOPES, "initial_value": -0.6}),
         ("up, speed reward, Q0 -1, 4 of 5", {**SPEED_REWARD_SLOPES, "initial_value": -1.0}),
+        ("up, speed reward, 10 validation courses, 9 needed",
+         {**SPEED_REWARD_SLOPES, **STAIRS_STRICT_VALIDATION}),
         ("up, the learner blind, speed reward, 4 of 5",
          {**SPEED_REWARD_SLOPES, "terrain_knowledge": "none"}),
     ),  # fmt: skip

@@ -351,4 +351,7 @@ def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_s
     assert study["up, the learner blind, speed reward, 4 of 5"] == up.replace(
         **recipe, terrain_knowledge="none"
     )
-    assert len(study) == 7
+    assert study["up, speed reward, 10 validation courses, 9 needed"] == up.replace(
+        **{**recipe, "validation_courses": 10, "validation_min_success": 0.9}
+    )
+    assert len(study) == 8
