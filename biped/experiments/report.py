@@ -1051,7 +1051,9 @@ RUN_NOTES = {
     "Q0 -0.5 and 4 of 5 validation courses (held out 0.70, 0.75: the speed-reward variant's "
     "walks); down, Q0 -0.5 and 9 of 10 (seed 0 not passed after 28 trials); up, the speed "
     "reward from Q0 -0.6 (seed 0 not passed after 17 trials) and -1 (seed 0 not within 200 "
-    "trials, held out 0.05); up, the learner blind (seed 0 not passed after 78 trials).",
+    "trials, held out 0.05); up, the learner blind (seed 0 not passed after 78 trials); up, "
+    "10 validation courses and 9 needed (seeds 2 and 3 only: seed 2 stops at trial 2 with the "
+    "agent of 4 of 5, held out 0.55; seed 3 not passed after 86 trials).",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
