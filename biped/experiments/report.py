@@ -1303,7 +1303,9 @@ RUN_NOTES = {
     "the 0.3 m ahead of its stance ankle (`terrain_knowledge` next-step); a median of 0.775 "
     "against 0.80 blind. *the tick and the learner knowing the next step* (the same way, 290 s "
     "of wall, `--no-baselines`): end positions with that component, a median of 0.30 against "
-    "0.60 blind.",
+    "0.60 blind. *the learner knowing the local slope* (the same way, 188 s of wall, "
+    "`--no-baselines`, the courses and tick of *from zero knowledge*): a median of 0.325 "
+    "against 0.475 blind.",
     "m2-generality": "Run over seeds 0..9 on main after b7eddec (M2's default: alpha 0.25, "
     "the frontal agent told its own plane's failures, the sagittal agent every failure), the "
     "config untouched, learning only (`biped sweep --protocol m2-generality --no-evaluation`); "
