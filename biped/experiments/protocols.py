@@ -490,6 +490,11 @@ STUDY_CHANGES = {
          {**SPEED_REWARD_SLOPES, **STAIRS_STRICT_VALIDATION}),
         ("up, the learner blind, speed reward, 4 of 5",
          {**SPEED_REWARD_SLOPES, "terrain_knowledge": "none"}),
+        # Residual actions: corrections of the raibert preset's end position (STAIRS_RESIDUAL).
+        ("up, Raibert + correction, speed reward, 4 of 5",
+         {**SPEED_REWARD_SLOPES, **STAIRS_RESIDUAL}),
+        ("down, Raibert + correction, speed reward, 4 of 5",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **STAIRS_RESIDUAL}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

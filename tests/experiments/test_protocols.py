@@ -354,4 +354,11 @@ def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_s
     assert study["up, speed reward, 10 validation courses, 9 needed"] == up.replace(
         **{**recipe, "validation_courses": 10, "validation_min_success": 0.9}
     )
-    assert len(study) == 8
+    residual = {"action_base": "raibert", "correction_range_m": (-0.08, 0.08, 0.02)}
+    assert study["up, Raibert + correction, speed reward, 4 of 5"] == up.replace(
+        **recipe, **residual
+    )
+    assert study["down, Raibert + correction, speed reward, 4 of 5"] == down.replace(
+        **recipe, **residual
+    )
+    assert len(study) == 10
