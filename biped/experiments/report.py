@@ -1053,7 +1053,10 @@ RUN_NOTES = {
     "reward from Q0 -0.6 (seed 0 not passed after 17 trials) and -1 (seed 0 not within 200 "
     "trials, held out 0.05); up, the learner blind (seed 0 not passed after 78 trials); up, "
     "10 validation courses and 9 needed (seeds 2 and 3 only: seed 2 stops at trial 2 with the "
-    "agent of 4 of 5, held out 0.55; seed 3 not passed after 86 trials).",
+    "agent of 4 of 5, held out 0.55; seed 3 not passed after 86 trials). The variant *up, "
+    "Raibert + correction, speed reward, 4 of 5* (residual actions, seeds 0..9) ran the same "
+    "way on the code of commit 8ecabf9 with the variant added, its baselines those of its own "
+    "action set (the best constant is a constant correction).",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
