@@ -1056,7 +1056,8 @@ RUN_NOTES = {
     "agent of 4 of 5, held out 0.55; seed 3 not passed after 86 trials). The variant *up, "
     "Raibert + correction, speed reward, 4 of 5* (residual actions, seeds 0..9) ran the same "
     "way on the code of commit 8ecabf9 with the variant added, its baselines those of its own "
-    "action set (the best constant is a constant correction).",
+    "action set (the best constant is a constant correction); its down twin ran over seeds "
+    "0..4 only (median 0.60; residual-down-seeds-0-4.json beside the summary, docs/learning.md).",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
