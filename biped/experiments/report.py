@@ -381,13 +381,11 @@ def _partial_slopes(seeds: list, variant: dict) -> tuple[str, str] | None:
     parts = variant.get("greedy_partial_slope_s")
     if parts is None:
         return None
-    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
+    missing, measured, rising = _partial_counts(seeds, variant)
     cells = [
         f"{seed}: " + ("n/a" if seed in missing else "-" if x is None else f"{x:+.3f}")
         for seed, x in zip(seeds, parts, strict=True)
     ]
-    measured = [x for seed, x in zip(seeds, parts, strict=True) if seed not in missing]
-    rising = sum(1 for x in measured if x is not None and x > FLAT_SLOPE_S)
     not_kept = (
         "; n/a: the seed's agent was not kept, so its partial slope cannot be computed "
         "(`biped sweep` records it in new runs)"
@@ -402,13 +400,20 @@ def _partial_slopes(seeds: list, variant: dict) -> tuple[str, str] | None:
     )
 
 
+def _partial_counts(seeds: list, variant: dict) -> tuple[set, list, int]:
+    """A speed-command variant's seeds whose agent was not kept, the partial slopes of the
+    others (None where a fit had none), and how many of those rise (> 0)."""
+    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
+    parts = variant["greedy_partial_slope_s"]
+    measured = [x for seed, x in zip(seeds, parts, strict=True) if seed not in missing]
+    return missing, measured, sum(1 for x in measured if x is not None and x > FLAT_SLOPE_S)
+
+
 def _partial_met(seeds: list, variant: dict, learned: int) -> str:
     """The slope bar judged by the partial slope: > 0 on every one of at least the issue's 10
     seeds, each learned; "not shown" while seeds lack it and none that has it fails."""
     parts = variant["greedy_partial_slope_s"]
-    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
-    measured = [x for seed, x in zip(seeds, parts, strict=True) if seed not in missing]
-    rising = sum(1 for x in measured if x is not None and x > FLAT_SLOPE_S)
+    missing, measured, rising = _partial_counts(seeds, variant)
     if learned < len(parts) or rising < len(measured) or len(parts) < MIN_SEEDS:
         return "no"
     if missing:
@@ -897,12 +902,8 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
 
 def _partial_state_use_row(protocol: str, summary: dict, variant: dict) -> str:
     """A speed-command variant's partial slope (at a fixed command) in the state-use table."""
-    missing = set(variant.get("greedy_partial_slope_unavailable_seeds") or ())
     seeds = summary.get("seeds", range(len(variant["greedy_partial_slope_s"])))
-    measured = [
-        x for seed, x in zip(seeds, variant["greedy_partial_slope_s"], strict=True)
-        if seed not in missing
-    ]  # fmt: skip
+    missing, measured, _ = _partial_counts(seeds, variant)
     kept = f"; {len(missing)} seeds' agents not kept" if missing else ""
     return (
         f"| {protocol} | {variant['label']}: the partial slope at a fixed command (b of "

@@ -36,10 +36,9 @@ from biped.learning import QLearner
 from biped.tasks.actions import ConstantAction
 from biped.tasks.batch_walk import EpisodeJob, batch_physics_available, run_batched
 from biped.tasks.frontal import OutwardLateral
-from biped.tasks.frozen import FrozenPolicy
 from biped.tasks.observation import FAILURE_KINDS
 from biped.tasks.planes import FollowingPlanePlacement, PlanePlacement, lateral_rule, sagittal_rule
-from biped.tasks.twrl import Episode, WalkingTask, action_set, knows_slope
+from biped.tasks.twrl import Episode, WalkingTask, action_set
 from biped.tasks.twrl_config import TWRLConfig, is_3d
 
 #: The first word of every evaluation episode's spawn key (see the module).
@@ -149,10 +148,9 @@ def policy_maker(
         return lambda: baseline_policy(source, task.config)
     if isinstance(source, list):
         learners = [QLearner.from_state_dict(d) for d in source]
-        return lambda: task.plane_policy(learners)
-    learner = QLearner.from_state_dict(source)
-    slope = knows_slope(task.config)
-    return lambda: FrozenPolicy(learner, task.actions, ground_slope=slope)
+    else:
+        learners = [QLearner.from_state_dict(source)]
+    return lambda: task.frozen_policy(learners)
 
 
 def _episode_row(index: int, episode: Episode) -> dict:

@@ -626,6 +626,15 @@ class WalkingTask:
         """:func:`plane_policy` of this task's config."""
         return plane_policy(self.config, learners, rng, visited)
 
+    def frozen_policy(self, learners: list[QLearner]) -> FootPlacementPolicy:
+        """The frozen greedy policy of ``learners``, as validation and ``biped evaluate`` both
+        walk it: a 3D robot's :meth:`plane_policy`; a planar robot's
+        :class:`~biped.tasks.frozen.FrozenPolicy` of its one learner, its state ending with the
+        ground whenever the learner knows some (:func:`knows_slope`)."""
+        if self.spatial:
+            return self.plane_policy(learners)
+        return FrozenPolicy(learners[0], self.actions, ground_slope=knows_slope(self.config))
+
     def start_touchdown(self, start: Start, params) -> TouchdownState:
         """A 3D start as the touchdown its first decision sees: the stance foot under its hip,
         the body moving at the start's speed and sway."""

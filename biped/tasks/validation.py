@@ -30,7 +30,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from biped.learning import QLearner
-from biped.tasks.frozen import FrozenPolicy
 
 #: The first word of every validation course's spawn key (see the module).
 VALIDATION_STREAM = 0x7A1D
@@ -79,14 +78,10 @@ def successes_needed(courses: int, min_success: float) -> int:
 
 def validation_policy(task, learners: list[QLearner]):
     """The frozen greedy policy :func:`validate` walks: what ``biped evaluate`` walks for
-    ``learners`` (:func:`biped.tasks.evaluate.policy_maker`), its state ending with what the
-    learner knows of the ground whenever it knows some ("local-slope" or "next-step": the
-    same last component; a "next-step" learner's state read as one with a speed command
-    would take the command for the grade)."""
-    if task.spatial:
-        return task.plane_policy(learners)
-    knows_ground = task.config.terrain_knowledge != "none"
-    return FrozenPolicy(learners[0], task.actions, ground_slope=knows_ground)
+    ``learners``, one construction for both
+    (:meth:`~biped.tasks.twrl.WalkingTask.frozen_policy`); once they were built apart, and a
+    "next-step" learner's state was validated as one with a speed command."""
+    return task.frozen_policy(learners)
 
 
 def validate(task, learners: list[QLearner]) -> Validation:
