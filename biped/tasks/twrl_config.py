@@ -513,10 +513,7 @@ def _check_choices(c: TWRLConfig) -> None:
             _fail("action_base", "corrects the end position: needs learn "
                   f"{' or '.join(repr(a) for a in allowed)}, not {c.learn!r}",
                   c.action_base)  # fmt: skip
-        if isinstance(c.robot, str) and is_3d(c.robot) and c.learn_planes not in (
-            "sagittal",
-            "both",
-        ):
+        if not planar and c.learn_planes not in ("sagittal", "both"):
             _fail("action_base", "corrects a sagittal agent's end position: a 3D robot needs "
                   f"learn_planes 'sagittal' or 'both', not {c.learn_planes!r}",
                   c.action_base)  # fmt: skip
