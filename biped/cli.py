@@ -711,7 +711,9 @@ ACTION_BASE_HELP = (
     "to the config's end_range_m low..high (config key action_base; the preset's own reach is "
     "-0.05..0.25 m); raibert-clipped: the correction added to the preset's end position "
     "already clipped to that reach (so that it moves the foot at every speed), the sum clipped "
-    "to end_range_m; for m2 (learn-planes sagittal or both, raibert only) the correction is added "
+    "to end_range_m; raibert-capped: each action a reach cap of end_range_m's grid, the "
+    "preset's end position clipped to -0.05 m..the cap (the cap 0.25 m is the preset); for m2 "
+    "(learn-planes sagittal or both, raibert only) the correction is added "
     "to the 3D raibert preset's sagittal end followed through the swing, clipped to its reach "
     "-0.1..0.4 m"
 )
@@ -720,7 +722,8 @@ ACTION_BASE_HELP = (
 def _add_action_base_options(parser: argparse.ArgumentParser) -> None:
     """``--action-base`` and ``--correction-range`` (``biped learn``, ``biped evaluate``)."""
     parser.add_argument(
-        "--action-base", default=None, choices=("none", "raibert", "raibert-clipped"),
+        "--action-base", default=None,
+        choices=("none", "raibert", "raibert-clipped", "raibert-capped"),
         help=ACTION_BASE_HELP,
     )
     parser.add_argument(

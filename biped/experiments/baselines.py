@@ -352,7 +352,9 @@ def baseline_summary(config: TWRLConfig, named: dict, drops: Sequence[dict]) -> 
             continue
         a = int(name.partition(":")[2])
         held = (
-            {"correction_m": actions.value_m(a), "base": actions.base}
+            {"cap_m": actions.value_m(a), "base": actions.base}
+            if actions.base == "raibert-capped"
+            else {"correction_m": actions.value_m(a), "base": actions.base}
             if actions.residual
             else {"end_ahead_of_hip_m": actions.swing(a).end_ahead_of_hip_m}
         )

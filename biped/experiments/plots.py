@@ -135,7 +135,8 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
     for name, learner in zip(agent_names(config), saved.progress.learners, strict=True):
         if name == "sagittal":
             actions = action_set(config)
-            # A residual set's map is of its corrections, and so is the visited states' fit.
+            # A residual set's map is of its corrections (or caps), and so is the visited
+            # states' fit.
             ends = [actions.value_m(a) for a in range(actions.n_actions)]
             lower, upper = state_box(config)
             states = saved.progress.visited_states()
@@ -153,7 +154,11 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
             # M2's corrections are its action values themselves (the rule followed under them).
             corrected = part or config.action_base != "none"
             label = (
-                {"action_label": "correction of Raibert's end position (m)"} if corrected else {}
+                {"action_label": "reach cap on Raibert's end position (m)"}
+                if config.action_base == "raibert-capped"
+                else {"action_label": "correction of Raibert's end position (m)"}
+                if corrected
+                else {}
             )
             written.append(
                 plot_value_map(

@@ -231,6 +231,8 @@ def _rate(x: float | None) -> str:
 
 
 def _swing_label(constant: dict, learn: str) -> str:
+    if "cap_m" in constant:  # a reach cap on the raibert preset's end position
+        return f"{constant['base'].capitalize()}, cap {constant['cap_m']:g} m"
     if "correction_m" in constant:  # a residual set's constant: a correction of its base
         return f"{constant['base'].capitalize()} {constant['correction_m']:+g} m"
     end = f"{constant['end_ahead_of_hip_m']:g} m"

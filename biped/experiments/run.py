@@ -80,8 +80,9 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
         partial = partial_placement_slope(learner.values, actions, visited).slope_s
         out["greedy_partial_slope_s"] = None if math.isnan(partial) else partial
     if actions.residual:
-        # The slope of the correction alone: the end position's slope above includes the
-        # base's (Raibert's T_st / 2 + k = 0.4 s, less where the reach clips it).
+        # The slope of the correction alone (with "raibert-capped", of the cap): the end
+        # position's slope above includes the base's (Raibert's T_st / 2 + k = 0.4 s, less
+        # where the reach clips it).
         part = placement_slope(learner.values, actions, visited, correction_only=True)
         out["greedy_correction_slope_s"] = None if math.isnan(part.slope_s) else part.slope_s
     return out

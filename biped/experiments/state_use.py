@@ -84,8 +84,9 @@ def greedy_end_positions(
         With a residual action set (a base, :attr:`ActionSet.residual`): the desired speed
         of the base's rule, one for all states or one per state (m/s).
     correction_only
-        With a residual action set: the greedy correction alone, not the end position (the
-        base's plus the correction, clipped to the reach).
+        With a residual action set: the greedy correction alone (with the base
+        "raibert-capped", the greedy cap), not the end position (the base's plus the
+        correction, clipped to the reach).
     """
     states = np.asarray(states, dtype=np.float64)
     n = actions.n_actions

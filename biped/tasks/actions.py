@@ -17,7 +17,11 @@ to the set's reach. With ``"raibert"`` every correction of a touchdown whose rul
 than the reach ends at the reach (on the no-ankle slopes, from about 0.8 m/s: the corrections
 have no authority there); with ``"raibert-clipped"`` the correction moves the foot at every
 speed, and the zero correction is still the preset wherever the set's reach holds the
-preset's. Without the
+preset's; ``"raibert-capped"``, a reach cap: the action is the most the end position may be
+ahead of the hip (m), and the foot goes to the preset's end position (Raibert's rule plus the
+summed speed error) clipped to ``-0.05 .. cap`` (the preset's own low reach, the action's high),
+so that the cap 0.25 m is the preset itself and a smaller cap moves the foot back only where
+the preset reaches past it. Without the
 summed error the rule alone does not walk these robots: on random slopes up to 0.1 rad without
 the ankle control it walked 0 of 10 courses of evaluation seed 0 (2.4 s on average), the preset
 9 of 10. The summed error is a history, not a function of the touchdown state: each walk's
@@ -36,7 +40,7 @@ from biped.control.presets import PLACEMENT_INTEGRAL_GAIN_M_PER_MPS
 LEARN_MODES = ("end-position", "swing-time", "both")
 #: What an end-position action is added to: nothing (the end position itself) or Raibert's end
 #: position for the touchdown state (the action a correction).
-ACTION_BASES = ("none", "raibert", "raibert-clipped")
+ACTION_BASES = ("none", "raibert", "raibert-clipped", "raibert-capped")
 #: The ``raibert`` preset's own reach (m): the end positions its walks are clipped to, and what
 #: the base ``"raibert-clipped"`` clips Raibert's end position to before the correction.
 PRESET_REACH_M = (RaibertPlacement.min_end_m, RaibertPlacement.max_end_m)
@@ -76,15 +80,17 @@ class ActionSet:
     Attributes
     ----------
     end_positions_m : tuple of float
-        Swing ankle end positions ahead of the hip (m); with the base ``"raibert"``, the
-        corrections added to Raibert's end position (m).
+        Swing ankle end positions ahead of the hip (m); with the bases ``"raibert"`` and
+        ``"raibert-clipped"``, the corrections added to Raibert's end position (m); with
+        ``"raibert-capped"``, the caps on the preset's end position (m).
     swing_times_s : tuple of float
         Swing times (s).
     base : str
         One of :data:`ACTION_BASES` (see the module).
     reach_m : tuple of float
         With a base: the (low, high) the end position (the base's plus the correction) is
-        clipped to (m); unused without a base.
+        clipped to (m); with ``"raibert-capped"``, the preset's low reach and the largest cap;
+        unused without a base.
     """
 
     end_positions_m: tuple[float, ...]
@@ -106,6 +112,13 @@ class ActionSet:
         if self.base != "none" and not (math.isfinite(low) and math.isfinite(high) and low < high):
             raise ValueError(f"ActionSet.reach_m must be finite (low, high), low < high, got "
                              f"{self.reach_m!r}")  # fmt: skip
+        if self.base == "raibert-capped":
+            for cap in self.end_positions_m:
+                if not (math.isfinite(cap) and PRESET_REACH_M[0] < cap):
+                    raise ValueError(
+                        f"ActionSet: a reach cap of the base 'raibert-capped' must be above the "
+                        f"preset's low reach {PRESET_REACH_M[0]:g} m, got {cap!r}"
+                    )
         # Raibert's rule of the ``raibert`` preset (the gains' defaults), for the stateless
         # questions (base_end_m); the walks' own bases are new_base()'s.
         object.__setattr__(self, "_rule", RaibertPlacement())
@@ -113,7 +126,8 @@ class ActionSet:
     def new_base(self) -> RaibertPlacement | None:
         """A walk's own base placement (it sums the step speed errors; ``reset()`` forgets
         them): the ``raibert`` preset, clipped to this set's reach (``"raibert"``) or to its
-        own (``"raibert-clipped"``); None without a base."""
+        own (``"raibert-clipped"``, ``"raibert-capped"``: there each action's cap clips it
+        again); None without a base."""
         if not self.residual:
             return None
         low, high = self.reach_m if self.base == "raibert" else PRESET_REACH_M
@@ -130,30 +144,36 @@ class ActionSet:
         return self.base != "none"
 
     def value_m(self, action: int) -> float:
-        """The number action ``action`` holds: its end position, or its correction (m)."""
+        """The number action ``action`` holds: its end position, its correction, or its cap
+        (m)."""
         return self.end_positions_m[int(action) // len(self.swing_times_s)]
 
     def base_end_m(self, hip_speed_mps: float, desired_speed_mps: float) -> float:
         """The base's end position (m) at a touchdown with these speeds, without the summed
         speed error (a history, not a function of the state): Raibert's rule, unclipped with
-        the base ``"raibert"``, clipped to :data:`PRESET_REACH_M` with ``"raibert-clipped"``;
-        0 without a base."""
+        the base ``"raibert"``, clipped to :data:`PRESET_REACH_M` with ``"raibert-clipped"``
+        and ``"raibert-capped"`` (the preset's: the cap 0.25 m); 0 without a base."""
         if not self.residual:
             return 0.0
         state = TouchdownState(0.0, float(hip_speed_mps), 0.0, 0.0, 0.0, 0.0,
                                float(desired_speed_mps))  # fmt: skip
         x = self._rule.rule_m(state)
-        if self.base == "raibert-clipped":
+        if self.base != "raibert":
             x = _clip(x, *PRESET_REACH_M)
         return x
 
     def end_m(self, action: int, hip_speed_mps: float, desired_speed_mps: float) -> float:
         """The end position (m) action ``action`` places the foot at, with these speeds at the
         touchdown (its own without a base; with one, :meth:`base_end_m` plus the correction,
-        clipped: the summed speed error left out)."""
+        clipped; with ``"raibert-capped"``, Raibert's rule clipped to -0.05 m .. the cap: the
+        summed speed error left out)."""
         value = self.value_m(action)
         if not self.residual:
             return value
+        if self.base == "raibert-capped":
+            state = TouchdownState(0.0, float(hip_speed_mps), 0.0, 0.0, 0.0, 0.0,
+                                   float(desired_speed_mps))  # fmt: skip
+            return _clip(self._rule.rule_m(state), PRESET_REACH_M[0], value)
         return self._clip(self.base_end_m(hip_speed_mps, desired_speed_mps) + value)
 
     @property
@@ -186,7 +206,7 @@ class ActionSet:
         state: TouchdownState | None = None,
         base: RaibertPlacement | None = None,
     ) -> SwingParameters:
-        """:meth:`swing` of the numbers an action holds, its end position or correction
+        """:meth:`swing` of the numbers an action holds, its end position, correction or cap
         ``value_m`` (m) and its swing time (s), which need not be on the set's grid (a
         continuous agent's: :mod:`biped.tasks.gym_env`). Called once per touchdown, as
         :meth:`swing`.
@@ -194,7 +214,8 @@ class ActionSet:
         Raises
         ------
         ValueError
-            With a base and no ``state`` or ``base``.
+            With a base and no ``state`` or ``base``; with ``"raibert-capped"``, a cap not
+            above the preset's low reach.
         """
         if not self.residual:
             return SwingParameters(value_m, swing_time_s)
@@ -205,6 +226,14 @@ class ActionSet:
                 "state and the walk's base (ActionSet.new_base())"
             )
         x = base.rule_m(state) + base.integral.update(state)
+        if self.base == "raibert-capped":
+            # The preset's own sum, clipped as the preset clips it, the cap for its high.
+            if not PRESET_REACH_M[0] < value_m:
+                raise ValueError(
+                    f"ActionSet.swing: a reach cap must be above {PRESET_REACH_M[0]:g} m, "
+                    f"got {value_m!r}"
+                )
+            return SwingParameters(_clip(x, PRESET_REACH_M[0], value_m), swing_time_s)
         if self.base == "raibert-clipped":
             x = _clip(x, base.min_end_m, base.max_end_m)
         x += value_m
@@ -274,6 +303,9 @@ def make_action_set(
         (low, high, step; m), and ``end_range_m``'s low and high are the reach the end position
         is clipped to; with ``"both"`` each correction is paired with every swing time of
         ``swing_time_range_s`` (correction major), the base's rule unchanged by the swing time.
+        With ``"raibert-capped"`` the end-position actions are the caps of ``end_range_m``'s
+        grid (low, high, step; m, each above the preset's low reach -0.05 m), and
+        ``correction_range_m`` is not read.
     """
     if mode not in LEARN_MODES:
         raise ValueError(f"learn must be one of {', '.join(LEARN_MODES)}; got {mode!r}")
@@ -285,14 +317,23 @@ def make_action_set(
                 f"action_base {base!r} corrects the end position: learn must be 'end-position' "
                 f"or 'both', got {mode!r}"
             )
-        if correction_range_m is None:
-            raise ValueError(f"action_base {base!r} needs correction_range_m")
-        corrections = grid("correction_range_m", *correction_range_m)
         times = (
             grid("swing_time_range_s", *swing_time_range_s)
             if mode == "both"
             else (fixed_swing_time_s,)
         )
+        if base == "raibert-capped":
+            caps = grid("end_range_m", *end_range_m)
+            if not caps[0] > PRESET_REACH_M[0]:
+                raise ValueError(
+                    f"end_range_m: with action_base 'raibert-capped' its grid is the reach caps, "
+                    f"each above the preset's low reach {PRESET_REACH_M[0]:g} m; got "
+                    f"{end_range_m!r}"
+                )
+            return ActionSet(caps, times, base, (PRESET_REACH_M[0], caps[-1]))
+        if correction_range_m is None:
+            raise ValueError(f"action_base {base!r} needs correction_range_m")
+        corrections = grid("correction_range_m", *correction_range_m)
         return ActionSet(corrections, times, base, (end_range_m[0], end_range_m[1]))
     ends = grid("end_range_m", *end_range_m) if mode != "swing-time" else (fixed_end_m,)
     times = (

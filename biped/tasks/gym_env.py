@@ -55,8 +55,11 @@ to ``end_range_m``'s low..high: on Spring Flamingo by
 :meth:`~biped.tasks.actions.ActionSet.swing_for` with the walk's own base
 (:meth:`~biped.tasks.actions.ActionSet.new_base`, reset at every walk's first decision), the
 path :meth:`~biped.tasks.actions.ActionSet.swing` of a learned action takes; on M2, added to the
-3D preset's sagittal end followed through the swing. With ``lateral_action_base =
-"m2-reference"`` (M2) the lateral component is an outward correction
+3D preset's sagittal end followed through the swing. With ``action_base =
+"raibert-clipped"`` the correction is added after the preset's own clip; with
+``"raibert-capped"`` (Spring Flamingo) the end-position component is a reach cap (within
+``end_range_m``'s low..high, m) on the preset's end, by the same path. With
+``lateral_action_base = "m2-reference"`` (M2) the lateral component is an outward correction
 (``lateral_correction_range_m``) of the reference rule's end, followed. M2's corrections go
 through the learning task's own placement (:func:`~biped.tasks.planes.plane_placement` of
 "both"). A zero correction at every step walks the base preset's walk, touchdown for touchdown

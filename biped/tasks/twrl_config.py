@@ -18,7 +18,7 @@ from biped.learning import APPROXIMATORS
 from biped.learning.approximator import check_weight_count
 from biped.robots.registry import SPECS
 from biped.robots.specs import M2Spec
-from biped.tasks.actions import ACTION_BASES, LEARN_MODES, grid, make_action_set
+from biped.tasks.actions import ACTION_BASES, LEARN_MODES, PRESET_REACH_M, grid, make_action_set
 from biped.tasks.conditions import MAX_PUSH_NS
 from biped.tasks.failure import SPEED_WINDOW_MPS
 from biped.tasks.observation import REWARDS, TERRAIN_KNOWLEDGE
@@ -127,8 +127,9 @@ class TWRLConfig:
         (low, high) of the random start's uniform speed (m/s).
     end_range_m : tuple of float
         (low, high, step) of the learned swing end positions ahead of the hip (m); with
-        ``action_base`` "raibert" only its low and high are read: the reach the end position
-        is clipped to.
+        ``action_base`` "raibert" or "raibert-clipped" only its low and high are read: the
+        reach the end position is clipped to; with "raibert-capped" its grid is the reach
+        caps (each above -0.05 m).
     action_base : str
         What an end-position action is (:data:`~biped.tasks.actions.ACTION_BASES`): "none"
         (the default), the end position itself; "raibert", a correction of
@@ -137,11 +138,16 @@ class TWRLConfig:
         clipped to ``end_range_m``'s low..high; "raibert-clipped" (planar robots), the
         correction added to that end position (its summed speed error included) clipped to the
         preset's own reach -0.05..0.25 m first, so that it moves the foot at every speed, the
-        sum then clipped to ``end_range_m``'s low..high. Planar robots learn "end-position"
+        sum then clipped to ``end_range_m``'s low..high; "raibert-capped" (planar robots),
+        each action a reach cap of ``end_range_m``'s grid: the preset's end position (its
+        summed speed error included) clipped to -0.05 m .. the cap (the cap 0.25 m is the
+        preset itself; ``correction_range_m`` unused, left at its default and not recorded).
+        Planar robots learn "end-position"
         or "both" (each correction paired with every swing time of ``swing_time_range_s``);
         3D robots "end-position" only, and the base "raibert" only.
     correction_range_m : tuple of float
-        (low, high, step) of the corrections with ``action_base`` "raibert" (m).
+        (low, high, step) of the corrections with ``action_base`` "raibert" or
+        "raibert-clipped" (m).
     swing_time_range_s : tuple of float
         (low, high, step) of the learned swing times (s).
     fixed_end_m, fixed_swing_time_s : float
@@ -405,10 +411,12 @@ class TWRLConfig:
         """JSON-ready: tuples as lists; a planar robot's without :data:`FIELDS_3D`; without
         ``init_agent`` when it is "" (a run from zero knowledge records what it always did); without
         ``speed_window_mps`` when it is the seed's; without ``action_base`` and
-        ``correction_range_m`` when the base is "none" (``lateral_action_base`` and
+        ``correction_range_m`` when the base is "none" (without ``correction_range_m`` when
+        it is "raibert-capped", which does not read it; ``lateral_action_base`` and
         ``lateral_correction_range_m`` likewise)."""
         skip = () if is_3d(self.robot) else FIELDS_3D
         skip += () if self.action_base != "none" else ("action_base", "correction_range_m")
+        skip += ("correction_range_m",) if self.action_base == "raibert-capped" else ()
         skip += (
             ()
             if self.lateral_action_base != "none"
@@ -513,6 +521,12 @@ def _check_choices(c: TWRLConfig) -> None:
             _fail("action_base", "corrects the end position: needs learn "
                   f"{' or '.join(repr(a) for a in allowed)}, not {c.learn!r}",
                   c.action_base)  # fmt: skip
+        if c.action_base == "raibert-capped":
+            default = TWRLConfig.__dataclass_fields__["correction_range_m"].default
+            if tuple(c.correction_range_m) != default:
+                _fail("correction_range_m", "is not read with action_base 'raibert-capped' "
+                      f"(its actions are end_range_m's caps): leave it at {default}",
+                      c.correction_range_m)  # fmt: skip
         if not planar and c.learn_planes not in ("sagittal", "both"):
             _fail("action_base", "corrects a sagittal agent's end position: a 3D robot needs "
                   f"learn_planes 'sagittal' or 'both', not {c.learn_planes!r}",
@@ -701,7 +715,12 @@ def _check_ranges(c: TWRLConfig) -> None:
         )
     grid("TWRLConfig.end_range_m", *c.end_range_m)
     grid("TWRLConfig.correction_range_m", *c.correction_range_m)
-    if c.action_base != "none" and not c.end_range_m[0] < c.end_range_m[1]:
+    if c.action_base == "raibert-capped":
+        if not (c.end_range_m[0] < c.end_range_m[1] and c.end_range_m[0] > PRESET_REACH_M[0]):
+            _fail("end_range_m", "must have low < high and low above the preset's low reach "
+                  f"{PRESET_REACH_M[0]:g} m (its grid the reach caps, with action_base "
+                  "'raibert-capped')", c.end_range_m)  # fmt: skip
+    elif c.action_base != "none" and not c.end_range_m[0] < c.end_range_m[1]:
         _fail("end_range_m", "must have low < high (the reach of the end position, with "
               f"action_base {c.action_base!r})", c.end_range_m)  # fmt: skip
     grid("TWRLConfig.swing_time_range_s", *c.swing_time_range_s)
