@@ -16,7 +16,9 @@ reward         0 while the walk goes on, -1 on a failure, with its named terms i
 =============  ==================================================================  ==========
 
 An episode terminates on a failure (fall, speed out of -0.1..1.3 m/s, a body part on the
-ground, a stall) and is truncated after ``success_walk_s`` of walking. ``gymnasium`` is an
+ground, a stall) and is truncated after ``success_walk_s`` of walking. The failures are checked
+on learning's ticks (the speeds after every tick, the rest after the ticks of index 0, 10,
+20...), so a walk fails at the tick learning and ``biped evaluate`` fail it. ``gymnasium`` is an
 optional dependency (the ``gym`` extra)::
 
     import gymnasium
@@ -357,7 +359,7 @@ class FootPlacementEnv(gymnasium.Env):
         self._sensors = self.task.begin(conditions)
         self._controller = None
         self._tick = 0
-        self._last_touchdown_s = 0.0
+        self._steps_seen, self._last_touchdown_s = 0, 0.0
         self._needs_reset = False
         info = {"posture": self._start.posture, "start_speed_mps": self._start.speed_mps}
         return self.start_observation(self._start), info
@@ -482,7 +484,12 @@ class FootPlacementEnv(gymnasium.Env):
         return plan.controller
 
     def _walk_to_touchdown(self) -> tuple[Failure | None, bool]:
-        """Tick until the next touchdown, a failure, or the end of the episode's time."""
+        """Tick until the next touchdown, a failure, or the end of the episode's time: the
+        speeds checked after every tick, the periodic checks (body contact, posture, stall)
+        after the ticks of index 0, 10, 20... of the walk (its times 1, 11, 21... control
+        periods), those of learning's walk (:meth:`~biped.tasks.twrl.WalkingTask.run_episode`)
+        and ``biped evaluate``'s, so a walk fails at the same tick; on a touchdown tick the
+        checks run before the step ends."""
         period = self.task.sim.control_period_s
         n_ticks = int(round(self.config.success_walk_s / period))
         check = self.task.check
@@ -492,6 +499,7 @@ class FootPlacementEnv(gymnasium.Env):
         lateral = self.task.mean_lateral_speed
         while self._tick < n_ticks:
             tau = control(self._tick * period, sensors.q, sensors.v, sensors.point_force_n)
+            due = self._tick % CHECK_EVERY_TICKS == 0  # the learning walk's ticks 0, 10, 20...
             self._tick += 1
             t = self._tick * period
             try:
@@ -506,14 +514,20 @@ class FootPlacementEnv(gymnasium.Env):
                 vy = lateral.update(sensors.q[1])
                 if not check.lateral_low_mps < vy < check.lateral_high_mps:
                     return check.lateral_speed(vy), False
-            if self._controller.steps != steps_before:
-                self._last_touchdown_s = t
-                return None, False
-            if self._tick % CHECK_EVERY_TICKS == 0:
-                failure = check.periodic(sensors, t, self._last_touchdown_s)
+            if due:
+                failure = self._periodic(sensors, t)
                 if failure is not None:
                     return failure, False
+            if self._controller.steps != steps_before:
+                return None, False
         return None, True
+
+    def _periodic(self, sensors, t_s: float) -> Failure | None:
+        """The periodic checks at a due tick ending at ``t_s``, the last touchdown's time kept
+        as the learning walk keeps it (that of the first due tick at or after it)."""
+        if self._controller.steps != self._steps_seen:
+            self._steps_seen, self._last_touchdown_s = self._controller.steps, t_s
+        return self.task.check.periodic(sensors, t_s, self._last_touchdown_s)
 
 
 def register() -> None:

@@ -75,7 +75,7 @@ class _Walk:
         self.start: Start | None = None
         self.conditions: TrialConditions | None = None
         self.tick = 0
-        self.last_touchdown_s = 0.0
+        self.steps_seen, self.last_touchdown_s = 0, 0.0
         self.steps_before = 0
 
 
@@ -219,7 +219,7 @@ class FootPlacementVectorEnv(VectorEnv):
         walk.conditions = conditions
         walk.controller = walk.policy = None
         walk.tick = 0
-        walk.last_touchdown_s = 0.0
+        walk.steps_seen, walk.last_touchdown_s = 0, 0.0
         info = {"posture": start.posture, "start_speed_mps": start.speed_mps}
         return self.env.start_observation(start), info
 
@@ -345,7 +345,9 @@ class FootPlacementVectorEnv(VectorEnv):
         self, slot: int, walk: _Walk, q: np.ndarray, period_s: float, n_ticks: int
     ) -> tuple[Failure | None, bool] | None:
         """The single env's checks after a tick of env ``slot``, in its order: the mean speed,
-        the lateral one, the touchdown, the periodic checks, the walk's time; None: walk on."""
+        the lateral one, the periodic checks (when due: after the tick of index 0, 10, 20...,
+        the last touchdown's time kept as learning's walk keeps it), the touchdown, the walk's
+        time; None: walk on."""
         check = walk.check
         t = walk.tick * period_s
         speed = walk.mean_speed.update(q[slot, 0])
@@ -355,13 +357,14 @@ class FootPlacementVectorEnv(VectorEnv):
             vy = walk.lateral.update(q[slot, 1])
             if not check.lateral_low_mps < vy < check.lateral_high_mps:
                 return check.lateral_speed(vy), False
-        if walk.controller.steps != walk.steps_before:
-            walk.last_touchdown_s = t
-            return None, False
-        if walk.tick % CHECK_EVERY_TICKS == 0:
+        if (walk.tick - 1) % CHECK_EVERY_TICKS == 0:  # the tick just walked, by its index
+            if walk.controller.steps != walk.steps_seen:
+                walk.steps_seen, walk.last_touchdown_s = walk.controller.steps, t
             failure = check.periodic(self.sim.sensors(slot), t, walk.last_touchdown_s)
             if failure is not None:
                 return failure, False
+        if walk.controller.steps != walk.steps_before:
+            return None, False
         if walk.tick >= n_ticks:
             return None, True
         return None

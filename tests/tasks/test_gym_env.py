@@ -5,7 +5,10 @@ import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
 
+from biped.tasks.evaluate import evaluate  # noqa: E402
 from biped.tasks.gym_env import ENV_ID, FootPlacementEnv  # noqa: E402
+from biped.tasks.gym_vector_env import FootPlacementVectorEnv  # noqa: E402
+from biped.tasks.twrl_config import TWRLConfig  # noqa: E402
 
 
 def test_check_env_passes():
@@ -149,3 +152,37 @@ def test_m2_lateral_end_lands_the_foot_on_its_side_and_a_crossing_one_falls():
         if terminated:
             break
     assert terminated and info["failure"]
+
+
+@pytest.mark.parametrize(
+    ("changes", "end_m", "failure", "walk_s"),
+    [
+        ({"speed_window_mps": (-2.0, 2.0)}, 0.35, "hip height 0.486 m below 0.5 m", 1.191),
+        ({"max_step_interval_s": 0.45}, 0.12, "no step for 0.45 s", 1.241),
+    ],
+)
+def test_a_failing_episode_ends_at_the_tick_of_biped_evaluate_and_the_vector_env(
+    changes, end_m, failure, walk_s
+):
+    """A constant end position that falls (the far end of the range, the speed window wide
+    enough for the fall to come first) or stalls (a short step interval): the env's episode
+    fails as ``biped evaluate --policy constant:END`` walks (learning's walk) does, at the same
+    tick, with the same reason; so does the vector env's. The periodic checks run after the
+    ticks of index 0, 10, 20... and the stall counts from the first of those after a touchdown,
+    in all three (the env checked after ticks 9, 19, 29... and counted from the touchdown's own
+    tick: 1.19 s for the fall, 0.78 s for the stall)."""
+    config = TWRLConfig(success_walk_s=10.0, **changes)
+    row = evaluate(config, f"constant:{end_m}", episodes=1, seed=0, batch=1)["rows"][0]
+    assert (row["walk_s"], row["reason"]) == (walk_s, failure)
+    env = FootPlacementEnv(config)
+    env.reset(seed=0)  # the default start is fixed, on flat ground, without pushes
+    vector = FootPlacementVectorEnv(1, config)
+    vector.reset(seed=0)
+    for _ in range(row["steps"] + 1):
+        *_, terminated, truncated, info = env.step(np.array([end_m]))
+        *_, v_terminated, _, v_info = vector.step(np.array([[end_m]]))
+        if terminated or truncated:
+            break
+    assert terminated and v_terminated[0]
+    assert (info["walk_s"], info["steps"], info["failure"]) == (walk_s, row["steps"], failure)
+    assert (v_info["walk_s"][0], v_info["failure"][0]) == (walk_s, failure)
