@@ -1474,6 +1474,21 @@ _M2_PUSH_LINES = [
 ]
 
 
+def _dropping_constants(config: dict) -> str:
+    """What M2's constant dropping holds in each plane on the task of ``config``
+    (``to_dict()``): the ends themselves, or with an action base in a plane, corrections of
+    that plane's rule (:func:`~biped.experiments.baselines.constant_dropping`)."""
+    if config.get("action_base", "none") == "none":
+        sagittal = "a sagittal end of M2's action set"
+    else:
+        sagittal = "a sagittal correction of M2's action set added to Raibert's end"
+    if config.get("lateral_action_base", "none") == "none":
+        lateral = "a lateral end outward of the body"
+    else:
+        lateral = "an outward correction of its lateral actions added to the m2-reference end"
+    return f"{sagittal} and {lateral}"
+
+
 def _m2_dropping_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     """Each seed's trials to 100 s: TW-RL's per variant, and constant dropping's
     (:mod:`biped.experiments.m2_dropping`) on each variant's task where it was run."""
@@ -1494,12 +1509,16 @@ def _m2_dropping_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
     if not tasks:
         return []
     header = "| trials to 100 s | " + " | ".join(f"seed {s}" for s in seeds) + " |"
+    held = [(label, _dropping_constants(data["config"])) for label, data in tasks]
+    if len({text for _, text in held}) == 1:
+        what = held[0][1]
+    else:
+        what = "; ".join(f"on *{label}*'s task {text}" for label, text in held)
     lines = [
         "Trials to 100 s, seed by seed, and constant dropping's on the same task and seeds "
         "(`python -m biped.experiments.m2_dropping RUNS/STUDY/VARIANT`: one constant in both "
-        "planes per trial, a sagittal end of M2's action set and a lateral end outward of the "
-        "body, held every step, in the seed's order of all of them, dropped when its trial "
-        "fails; never = not within the trial limit):",
+        f"planes per trial, {what}, held every step, in the seed's order of all of them, "
+        "dropped when its trial fails; never = not within the trial limit):",
         "",
         header,
         "|---|" + "---|" * len(seeds),

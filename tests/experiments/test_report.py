@@ -317,6 +317,47 @@ def test_report_puts_m2s_push_searches_and_constant_dropping_beside_the_agents(t
     assert "| `raibert` | - | - | - | - | <1 [<1, 2] |" in page
 
 
+def test_report_says_m2s_constant_dropping_holds_corrections_on_a_task_with_bases(tmp_path):
+    """M2's constant dropping with action bases holds corrections of the rules, without them
+    the ends (:func:`~biped.experiments.baselines.constant_dropping`): the text says which,
+    for one task and for two tasks that differ."""
+    from biped.tasks.twrl_config import task_defaults
+
+    bases = {"action_base": "raibert", "lateral_action_base": "m2-reference"}
+    corrections = (
+        "a sagittal correction of M2's action set added to Raibert's end and an outward "
+        "correction of its lateral actions added to the m2-reference end"
+    )
+    ends = "a sagittal end of M2's action set and a lateral end outward of the body"
+    stats = {"runs": 1, "successes": 1, "trials_median": 4.0, "trials_q1": 4.0,
+             "trials_q3": 4.0, "trials_min": 4, "trials_max": 4}  # fmt: skip
+    pages = []
+    for labels in (["corrections"], ["corrections", "ends"]):
+        runs = tmp_path / "-".join(labels)
+        variants = [_variant(label, [5, 6, 7]) for label in labels]
+        for v in variants:
+            changes = bases if v["label"] == "corrections" else {}
+            v["config"] = task_defaults("m2").replace(**changes).to_dict()
+            (runs / "m2-planes" / v["dir"]).mkdir(parents=True)
+            write_json(
+                runs / "m2-planes" / v["dir"] / "constant-dropping.json",
+                {
+                    "config": v["config"],
+                    "runs": [{"seed": 0, "trials_to_success": 4, "n_constants": 63}],
+                    "statistics": stats,
+                },
+            )
+        summary = {"protocol": "m2-planes", "seeds": [0, 1, 2], "variants": variants}
+        write_json(runs / "m2-planes" / "summary.json", summary)
+        pages.append(write_report(runs, runs / "docs", n_updates=200).read_text())
+    assert f"one constant in both planes per trial, {corrections}, held every step" in pages[0]
+    assert ends not in pages[0]
+    assert (
+        f"per trial, on *corrections*'s task {corrections}; on *ends*'s task {ends}, held "
+        "every step" in pages[1]
+    )
+
+
 def test_report_keeps_another_robots_baselines_apart_from_m2s_on_the_same_episodes(tmp_path):
     """M2's agents and the generality study's wide-footed M2's walked the same 20 random starts
     (the same seed, count, start and pushes) on two robots: each is compared with its own
