@@ -863,7 +863,9 @@ def _report(args: argparse.Namespace) -> int:
 
     if not Path(args.runs_dir).is_dir():
         raise ValueError(f"{args.runs_dir} is not a directory of runs (`biped sweep --out DIR`)")
-    print(f"wrote {write_report(args.runs_dir, args.docs)}")
+    if args.time_q_updates is not None and args.time_q_updates < 1:
+        raise ValueError(f"--time-q-updates must be at least 1 update, got {args.time_q_updates}")
+    print(f"wrote {write_report(args.runs_dir, args.docs, n_updates=args.time_q_updates)}")
     return 0
 
 
@@ -1221,6 +1223,12 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("runs_dir", metavar="DIR", help="a `biped sweep --out DIR` directory")
     report.add_argument(
         "--docs", default="docs", help="where results.md and figures/ go (default docs)"
+    )
+    report.add_argument(
+        "--time-q-updates", type=int, nargs="?", const=20000, default=None, metavar="N",
+        help="first time N Q updates per approximator (default 20000), one after the other in "
+        "this process, and store them in DIR/q-update-cost.json; without it the page shows the "
+        "stored timings, so the same DIR gives the same page",
     )
     report.set_defaults(func=_report)
 

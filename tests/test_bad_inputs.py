@@ -268,6 +268,7 @@ TABLE = [
       "--out", "{tmp}/sweep"], 2, ["--workers", "--scheduler"]),
     # -- report
     (["report", "{tmp}/nowhere"], 2, ["nowhere", "not a directory of runs"]),
+    (["report", "{tmp}", "--time-q-updates", "0"], 2, ["--time-q-updates", "at least 1"]),
     # -- no command at all
     ([], 2, ["COMMAND"]),
     (["fly"], 2, ["'fly'"]),

@@ -2,8 +2,12 @@
 
 Reads the protocol summaries that ``biped sweep --protocol`` (:mod:`biped.experiments.sweep`)
 or :func:`biped.experiments.protocols.run_protocol` wrote under ``RUNS_DIR``, draws one
-learning-curve figure per protocol (``DOCS/figures/learning-*.png``), measures the cost of a Q
-update of each approximator, and writes ``DOCS/results.md``.
+learning-curve figure per protocol (``DOCS/figures/learning-*.png``), and writes
+``DOCS/results.md``. The page is made from stored data only, so the same ``RUNS_DIR`` gives the
+same page to the byte: the cost of a Q update of each approximator is read from
+``RUNS_DIR/q-update-cost.json``, which ``biped report RUNS_DIR --time-q-updates`` (or
+:func:`time_q_updates`) measures and writes (the updates timed one approximator after the other
+in one process, each also as a ratio to the table's).
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ import platform
 import statistics
 from pathlib import Path
 
-from biped.experiments.files import read_json, same_config_fields, write_text
+from biped.experiments.files import read_json, same_config_fields, write_json, write_text
 from biped.experiments.m2_dropping import FILE_NAME as DROPPING_FILE
 from biped.experiments.m2_dropping import same_dropping_task
 from biped.experiments.m2_evaluation import FILE_NAME as HELD_OUT_FILE
@@ -181,7 +185,7 @@ _REGENERATE_LINES = [
     "",
     "```bash",
     "biped sweep --protocol all --out runs/results    # seeds 0..9; --seeds N for more",
-    "biped report runs/results --docs docs",
+    "biped report runs/results --docs docs --time-q-updates   # times the Q updates once",
     "```",
     "",
     "Each (variant, seed) is a task in its own run directory, on a local Dask cluster of one",
@@ -192,9 +196,11 @@ _REGENERATE_LINES = [
     "are skipped, runs cut short continue from their checkpoints, finished evaluations are read",
     "from their cache, and the summaries come out bit for bit as from an uninterrupted serial",
     "run, wall times apart. `python -m biped.experiments.protocols DIR` is the older spelling",
-    "of the first command. The page is made from the summaries alone: those in",
-    "`docs/results-data` are each `runs/results/NAME/summary.json`, copied to",
-    "`docs/results-data/NAME/`, and `biped report docs/results-data --docs docs` wrote it.",
+    "of the first command. The page is made from stored files alone (the same directory gives",
+    "the same page to the byte): the summaries in `docs/results-data` are each",
+    "`runs/results/NAME/summary.json`, copied to `docs/results-data/NAME/`, the cost of a Q",
+    "update is what `--time-q-updates` stored in `q-update-cost.json` (the option times them",
+    "anew), and `biped report docs/results-data --docs docs` wrote it.",
     "",
     "With `--lockstep N` (a sweep file's `lockstep = N`) each variant's seeds learn N at a time",
     "in one task, their trials walked together in N slots, each seed's next trial started as",
@@ -1577,10 +1583,70 @@ def _figure(protocol: str, summary: dict, docs: Path) -> str:
     return name
 
 
-def _update_cost_lines(costs: dict[str, float]) -> list[str]:
-    lines = ["| approximator | us per Q update |", "|---|---|"]
-    lines += [f"| {kind} | {us:.2f} |" for kind, us in costs.items()]
-    return lines
+#: The stored cost of a Q update under ``RUNS_DIR`` (:func:`time_q_updates`).
+Q_UPDATE_COST_FILE = "q-update-cost.json"
+
+
+def time_q_updates(runs_dir: str | os.PathLike[str], n_updates: int = 20000) -> Path:
+    """Time ``n_updates`` Q updates of each approximator now and store them in
+    ``runs_dir/``:data:`Q_UPDATE_COST_FILE`, for the page's table.
+
+    The approximators are timed one after the other in this process
+    (:func:`~biped.experiments.timing.q_update_us_by_approximator`: process CPU time, best of
+    three batches), each also as its ratio to the table's, the baseline of the same process;
+    the machine, Python, load average and cores are stored beside them. Returns the file.
+
+    Raises
+    ------
+    ValueError
+        If ``n_updates`` is not a positive integer.
+    """
+    if isinstance(n_updates, bool) or not isinstance(n_updates, int) or n_updates < 1:
+        raise ValueError(f"n_updates must be a positive integer, got {n_updates!r}")
+    costs = q_update_us_by_approximator(n_updates=n_updates)
+    load = round(os.getloadavg()[0], 1) if hasattr(os, "getloadavg") else None
+    data = {
+        "n_updates": n_updates,
+        "q_update_us": costs,
+        "over_table": {kind: round(us / costs["table"], 3) for kind, us in costs.items()},
+        "machine": platform.machine(),
+        "python": platform.python_version(),
+        "load_average": load,
+        "cores": os.cpu_count(),
+    }
+    return write_json(Path(runs_dir) / Q_UPDATE_COST_FILE, data)
+
+
+def _update_cost_lines(runs: Path) -> list[str]:
+    """The section of the stored cost of a Q update (:func:`time_q_updates`), if stored."""
+    lines = ["## Cost of one Q update", ""]
+    path = runs / Q_UPDATE_COST_FILE
+    if not path.exists():
+        return [
+            *lines,
+            f"Not measured: `biped report {runs.as_posix()} --time-q-updates` times the updates "
+            f"and stores them in `{Q_UPDATE_COST_FILE}` there.",
+            "",
+        ]
+    data = read_json(path)
+    lines += ["| approximator | us per Q update | ratio to the table |", "|---|---|---|"]
+    lines += [
+        f"| {kind} | {us:.2f} | {data['over_table'][kind]:.2f} |"
+        for kind, us in data["q_update_us"].items()
+    ]
+    load = data.get("load_average")
+    where = f"{data['machine']}, Python {data['python']}"
+    if load is not None:
+        where += f", load average {load:.1f} on {data['cores']} cores"
+    return [
+        *lines,
+        "",
+        f"Stored in `{Q_UPDATE_COST_FILE}` by `biped report RUNS_DIR --time-q-updates`: "
+        f"{data['n_updates']} updates of each approximator, best of three batches of process "
+        f"CPU time, one approximator after the other in one process (the ratios are to the "
+        f"table's of that process), on {where}.",
+        "",
+    ]
 
 
 def _config_lines() -> list[str]:
@@ -1631,13 +1697,20 @@ def _bench_lines(runs: Path) -> list[str]:
 
 
 def write_report(
-    runs_dir: str | os.PathLike[str], docs_dir: str | os.PathLike[str], n_updates: int = 20000
+    runs_dir: str | os.PathLike[str],
+    docs_dir: str | os.PathLike[str],
+    n_updates: int | None = None,
 ) -> Path:
     """Write ``docs_dir/results.md`` and its figures from the runs under ``runs_dir``.
 
-    ``n_updates`` Q updates per approximator are timed for the table of their cost.
+    The page is made from what is stored there only: the same ``runs_dir`` gives the same page.
+    With ``n_updates``, that many Q updates per approximator are timed first and stored for the
+    table of their cost (:func:`time_q_updates`, replacing the stored timings); without, the
+    stored ones are shown.
     """
     runs, docs = Path(runs_dir), Path(docs_dir)
+    if n_updates is not None:
+        time_q_updates(runs, n_updates)
     (docs / "figures").mkdir(parents=True, exist_ok=True)
     lines = [
         "# Results: TW-RL learns foot placement from zero knowledge",
@@ -1688,21 +1761,7 @@ def write_report(
             "",
         ]
     lines += _state_use(summaries) + _verdicts(runs) + _config_lines() + _bench_lines(runs)
-    lines += [
-        "## Cost of one Q update",
-        "",
-        *_update_cost_lines(q_update_us_by_approximator(n_updates=n_updates)),
-    ]
-    load = (
-        f", load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
-        if hasattr(os, "getloadavg")
-        else ""
-    )
-    lines += [
-        "",
-        f"Measured on {platform.machine()}, Python {platform.python_version()}{load}.",
-        "",
-    ]
+    lines += _update_cost_lines(runs)
     return write_text(docs / "results.md", "\n".join(lines))
 
 
@@ -1711,8 +1770,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs_dir", help="where the protocols' runs are")
     parser.add_argument("--docs", default="docs", help="where results.md and figures/ go")
+    parser.add_argument(
+        "--time-q-updates", type=int, nargs="?", const=20000, default=None, metavar="N",
+        help="time N Q updates per approximator first (default 20000) and store them in "
+        f"DIR/{Q_UPDATE_COST_FILE}; without, the page shows the stored timings",
+    )
     args = parser.parse_args(argv)
-    print(write_report(args.runs_dir, args.docs))
+    print(write_report(args.runs_dir, args.docs, n_updates=args.time_q_updates))
     return 0
 
 

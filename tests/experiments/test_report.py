@@ -46,6 +46,34 @@ def test_report_has_tables_figures_and_update_costs(tmp_path):
     assert "Stale" not in page
 
 
+def test_the_same_runs_give_the_same_page_with_the_stored_q_update_costs(tmp_path):
+    """The Q updates are timed only when asked (``n_updates``, ``--time-q-updates``) and stored
+    beside the runs; regenerating from the same directory then gives the same page to the byte,
+    the stored figures shown with their ratios to the table's (an altered file shows altered
+    figures: the page reads it, it does not time again)."""
+    from biped.experiments.report import Q_UPDATE_COST_FILE, main
+
+    runs = tmp_path / "runs"
+    _write_summary(runs, "ankle", [_variant("ankle control", [2, 3, None])])
+    page = write_report(runs, tmp_path / "docs").read_text()
+    assert f"Not measured: `biped report {runs.as_posix()} --time-q-updates`" in page
+    assert not (runs / Q_UPDATE_COST_FILE).exists()
+    assert main([str(runs), "--docs", str(tmp_path / "docs"), "--time-q-updates", "200"]) == 0
+    stored = read_json(runs / Q_UPDATE_COST_FILE)
+    assert stored["n_updates"] == 200 and stored["over_table"]["table"] == 1.0
+    costs = stored["q_update_us"]
+    assert stored["over_table"]["grbf"] == round(costs["grbf"] / costs["table"], 3)
+    first = (tmp_path / "docs" / "results.md").read_bytes()
+    again = write_report(runs, tmp_path / "docs-again").read_bytes()
+    assert again == first
+    stored["q_update_us"]["cmac"], stored["over_table"]["cmac"] = 123.456, 7.891
+    write_json(runs / Q_UPDATE_COST_FILE, stored)
+    page = write_report(runs, tmp_path / "docs").read_text()
+    assert "| cmac | 123.46 | 7.89 |" in page
+    assert f"| table | {costs['table']:.2f} | 1.00 |" in page
+    assert "200 updates of each approximator" in page
+
+
 def test_report_flags_runs_made_before_the_honest_learning_fixes(tmp_path):
     runs = tmp_path / "runs"
     (runs / "learn").mkdir(parents=True)
