@@ -309,6 +309,19 @@ RESIDUAL_CLIPPED_SLOPES = {
     "end_range_m": (-0.05, 0.29, 0.04),
 }
 
+#: ``capped-slopes``' task: ``residual-slopes``' with each action a reach cap on the ``raibert``
+#: preset's end position (``action_base`` "raibert-capped": the preset's rule with its summed
+#: speed error, clipped to -0.05 m .. the cap), the caps 0.19..0.31 m every 0.02 m: the middle
+#: one, 0.25 m, is the preset (what a frozen agent that learned nothing walks), and 0.23 m the
+#: cap of the hand rule s24 measured best (the reach 0.23 m below 1.1 m/s, 0.25 m above: 0.90 of
+#: the 20 held-out terrains, 0.78 on average over five round-off shifts, the preset 0.60 and
+#: 0.51), which no correction could express.
+CAPPED_SLOPES = {
+    **{k: v for k, v in RESIDUAL_SLOPES.items() if k != "correction_range_m"},
+    "action_base": "raibert-capped",
+    "end_range_m": (0.19, 0.31, 0.02),
+}
+
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
@@ -336,6 +349,7 @@ STUDIES = {
     "residual-slopes": RESIDUAL_SLOPES,
     "residual-strict-slopes": RESIDUAL_SLOPES,
     "residual-clipped-slopes": RESIDUAL_CLIPPED_SLOPES,
+    "capped-slopes": CAPPED_SLOPES,
     "residual-pushes-10-fast": {
         **PUSHES_10_FAST,
         "end_range_m": (-0.05, 0.25, 0.04),
@@ -444,6 +458,10 @@ STUDY_CHANGES = {
         # the frozen policy does not pick untried corrections.
         ("clipped Raibert + correction, speed reward, Q0 -1, 5 validation courses, 4 needed",
          {**SPEED_REWARD_SLOPES, "initial_value": -1.0}),
+    ),  # fmt: skip
+    "capped-slopes": (
+        ("Raibert with a learned reach cap, speed reward, 5 validation courses, 4 needed",
+         SPEED_REWARD_SLOPES),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

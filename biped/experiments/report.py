@@ -107,6 +107,14 @@ TITLES = {
     "the landed foot known, CMAC tiles 0.6 m/s wide along the hip speed, the speed reward "
     "(w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when the frozen policy walks 4 "
     "of 5 validation courses",
+    "capped-slopes": "A learned reach cap on Raibert's end position: residual-slopes with "
+    "each action the most the `raibert` preset's end position may be ahead of the hip "
+    "(`action_base = \"raibert-capped\"`: the preset's rule with its summed speed error clipped "
+    "to -0.05 m..the cap), the caps 0.19..0.31 m every 0.02 m (0.25 m is the preset, 0.23 m the "
+    "cap of the best hand rule); random slopes up to 0.1 rad, no ankle control, the slope under "
+    "the landed foot known, CMAC tiles 0.6 m/s wide along the hip speed, the speed reward "
+    "(w = 0.1 per m/s, v_d = 0.5 m/s), Q0 = -0.3, learning ended when the frozen policy walks 4 "
+    "of 5 validation courses",
     "residual-strict-slopes": "A correction of Raibert's rule, stricter validation: "
     "residual-slopes with learning ended only when the frozen policy walks 9 of 10 validation "
     "courses (strict-validation-slopes' rule)",
@@ -314,7 +322,7 @@ def _per_seed_lines(summary: dict) -> list[str]:
 SLOPE_STUDIES = (
     "terrain-knowledge-slopes", "stopping-slopes", "validation-slopes", "speed-tiles-slopes",
     "speed-reward-slopes", "strict-validation-slopes", "residual-slopes", "residual-strict-slopes",
-    "residual-clipped-slopes",
+    "residual-clipped-slopes", "capped-slopes",
 )
 
 
@@ -558,6 +566,14 @@ def _verdicts(runs: Path) -> list[str]:
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*residual-clipped-slopes*, a learned correction of Raibert's end position after "
             "the preset's clip, the speed reward, learning ended by 4 of 5 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 5 validation courses, 4 needed"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "learning ended by 4 of 5 validation courses)",
             _nine_of_ten,
         ),  # fmt: skip
     ]

@@ -171,3 +171,15 @@ def test_the_gym_env_honours_the_caps_on_learnings_path():
     episode = task.run_episode(script, np.random.default_rng(1))
     assert env._controller.touchdowns == script.states[1:]
     assert (info["walk_s"], info["steps"]) == (episode.walk_s, episode.steps)
+
+
+def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
+    from biped.experiments.protocols import protocol_variants
+    from biped.experiments.report import SLOPE_STUDIES, TITLES
+
+    ((_, capped),) = protocol_variants("capped-slopes")
+    ((_, residual),) = protocol_variants("residual-slopes")
+    assert capped == residual.replace(action_base="raibert-capped", end_range_m=(0.19, 0.31, 0.02))
+    caps = action_set(capped).end_positions_m
+    assert caps[3] == 0.25 and caps[2] == 0.23
+    assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
