@@ -375,11 +375,12 @@ def _learned_walker(args: argparse.Namespace, robot: Robot):
         )
     # An agent that knows the slope under its feet is told that of the ground it walks on
     # (the one run_walk_command builds from the same --terrain and --seed).
-    from biped.tasks.twrl import known_ground_rad
+    from biped.tasks.twrl import known_ground_rad, known_riser
 
     ground = _terrain_of(args.terrain, args.seed)
     known = known_ground_rad(learned, ground)
-    return robot, learned_controller(robot, saved, args.speed, known)
+    riser = known_riser(learned, ground)
+    return robot, learned_controller(robot, saved, args.speed, known, riser)
 
 
 def _check_seed(seed: int) -> None:
@@ -1036,10 +1037,13 @@ def build_parser() -> argparse.ArgumentParser:
         "within e m/s to an untried one",
     )  # fmt: skip
     learn.add_argument(
-        "--terrain-knowledge", default=None, choices=("none", "local-slope", "next-step"),
+        "--terrain-knowledge", default=None,
+        choices=("none", "local-slope", "next-step", "next-riser"),
         help="what the learner knows of the ground: nothing (default), the slope under the "
         "landed foot at every touchdown, a last state component, or in it the grade of the "
-        "ground from the landed foot to 0.3 m ahead (next-step: the next step's rise)",
+        "ground from the landed foot to 0.3 m ahead (next-step: the next step's rise), or in "
+        "two last components the first riser ahead of the landed foot, its rise and its "
+        "distance (next-riser; planar robots)",
     )  # fmt: skip
     learn.add_argument(
         "--controller-terrain-knowledge", default=None, choices=CONTROLLER_KNOWLEDGE_CHOICES,

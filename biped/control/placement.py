@@ -61,6 +61,10 @@ class TouchdownState:
         The slope of the ground under the landed ankle, as the robot knows it (rad, positive
         uphill): 0 unless the controller is given the ground (``TurkeyWalking(...,
         known_terrain=...)``); the controller knows nothing of the ground by default.
+    next_rise_m, next_riser_ahead_m : float
+        The first riser ahead of the landed ankle, as the robot knows it: its rise (m,
+        negative down) and how far ahead of the ankle it starts (m); 0 and 0 unless the
+        controller is told them (``TurkeyWalking(..., known_riser=...)``).
     """
 
     t_s: float
@@ -81,6 +85,8 @@ class TouchdownState:
     body_roll_rate_radps: float = 0.0
     lateral_offset_m: float = 0.0
     ground_slope_rad: float = 0.0
+    next_rise_m: float = 0.0
+    next_riser_ahead_m: float = 0.0
 
 
 @dataclass(frozen=True)

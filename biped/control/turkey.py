@@ -272,6 +272,10 @@ class TurkeyWalking(TurkeyWalkingCore):
         :class:`~biped.control.placement.TouchdownState` carries the slope under the landed
         ankle (``ground_slope_rad``) for a placement policy to use. The tick itself does not
         use it (``terrain_knowledge`` is the tick's).
+    known_riser : callable, optional
+        The first riser ahead of a horizontal position x (m): ``(rise_m, ahead_m)``
+        (:func:`biped.tasks.twrl.known_riser`); every ``TouchdownState`` then carries it at
+        the landed ankle (``next_rise_m``, ``next_riser_ahead_m``). The tick does not use it.
     terrain : Terrain, optional
         The ground the robot walks on, as far as ``terrain_knowledge`` lets the tick read it.
     terrain_knowledge : str
@@ -299,6 +303,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         known_slope_rad: Callable[[float], float] | None = None,
         terrain: Terrain | None = None,
         terrain_knowledge: str = "none",
+        known_riser: Callable[[float], tuple[float, float]] | None = None,
     ) -> None:
         if not (robot.planar and isinstance(robot.spec, SpringFlamingoSpec)):
             raise ValueError(
@@ -308,6 +313,7 @@ class TurkeyWalking(TurkeyWalkingCore):
         self._params = params if params is not None else TurkeyParameters()
         self.placement = placement if placement is not None else FixedPlacement()
         self.known_slope_rad = known_slope_rad
+        self.known_riser = known_riser
         self.dt_s = float(control_period_s)
         spec = robot.spec
         self.l1 = spec.thigh_length_m
@@ -911,6 +917,7 @@ class TurkeyWalking(TurkeyWalkingCore):
             slope = float(known(x_m + landed_x))
         else:
             slope = self._known_slope_at(x_m + landed_x)
+        rise, ahead = (0.0, 0.0) if self.known_riser is None else self.known_riser(x_m + landed_x)
         td = TouchdownState(
             t_s=t_s,
             hip_speed_mps=vx,
@@ -922,6 +929,8 @@ class TurkeyWalking(TurkeyWalkingCore):
             desired_speed_mps=self.params.desired_speed_mps,
             com_ahead_of_hip_m=com,
             ground_slope_rad=slope,
+            next_rise_m=float(rise),
+            next_riser_ahead_m=float(ahead),
         )
         self.decide(td, x_m)
 

@@ -178,6 +178,8 @@ def _cache_dict(config: TWRLConfig, learning: bool = True) -> dict:
     for name, default in _LATER_FIELDS.items():
         if data[name] == default or not learning:
             del data[name]
+    if not learning:
+        data.pop("validation_terrains", None)
     return data
 
 

@@ -18,6 +18,7 @@ from biped.robots.robot import Robot
 from biped.tasks.twrl import (
     action_set,
     controller_parameters,
+    knows_riser,
     knows_slope,
     learned_placement,
     plane_policy,
@@ -75,6 +76,7 @@ def learned_controller(
     agent: str | os.PathLike[str] | Checkpoint,
     speed_mps: float,
     known_slope_rad: Callable[[float], float] | None = None,
+    known_riser: Callable[[float], tuple[float, float]] | None = None,
 ) -> TurkeyWalking | TurkeyWalking3D:
     """Turkey Walking whose feet go where the saved agent says, greedily, without learning.
 
@@ -91,6 +93,9 @@ def learned_controller(
         knowledge "local-slope" or "next-step" (required for one:
         :func:`~biped.tasks.twrl.known_ground_rad` of that ground; ignored by the others, which
         know nothing of it).
+    known_riser : callable, optional
+        The next riser of the ground walked on, for an agent of the terrain knowledge
+        "next-riser" (required for one: :func:`~biped.tasks.twrl.known_riser` of that ground).
     """
     saved = agent if isinstance(agent, Checkpoint) else load_checkpoint(agent)
     params = with_speed(controller_parameters(saved.config, robot), speed_mps)
@@ -100,12 +105,22 @@ def learned_controller(
             f"the agent learned with terrain_knowledge {saved.config.terrain_knowledge!r}: give "
             "what it knows of the ground (known_ground_rad)"
         )
+    riser = knows_riser(saved.config)
+    if riser and known_riser is None:
+        raise ValueError(
+            "the agent learned with terrain_knowledge 'next-riser': give what it knows of the "
+            "ground (known_riser)"
+        )
     if not robot.planar:
         # A 3D robot's agents, frozen, each in its plane (biped.tasks.planes).
         placement = plane_policy(saved.config, saved.progress.learners)
         known = known_slope_rad if slope else None
         return TurkeyWalking3D(robot, params, placement, known_ground_rad=known)
-    placement = learned_placement(saved.progress.learner, action_set(saved.config), slope)
+    placement = learned_placement(saved.progress.learner, action_set(saved.config), slope, riser)
     return TurkeyWalking(
-        robot, params, placement, known_slope_rad=known_slope_rad if slope else None
+        robot,
+        params,
+        placement,
+        known_slope_rad=known_slope_rad if slope else None,
+        known_riser=known_riser if riser else None,
     )

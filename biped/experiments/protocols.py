@@ -233,6 +233,30 @@ STAIRS_RESIDUAL = {"action_base": "raibert", "correction_range_m": (-0.08, 0.08,
 STAIRS_VALIDATION = {"validation_courses": 5, "validation_min_success": 0.8}
 #: Its stricter rule: 9 of 10 validation courses.
 STAIRS_STRICT_VALIDATION = {"validation_courses": 10, "validation_min_success": 0.9}
+#: Nine validation staircases that stratify the range (session s25): the rise and the tread each
+#: at the middles of the thirds of 0.03..0.08 m and 0.25..0.4 m, every pair, 8 of 9 needed. The
+#: range's own corners are out of reach: on (0.08 m, 0.25 m) none of s24's ten frozen agents up
+#: nor the best constant walks 100 s, on (0.03 m, 0.4 m) two agents do (docs/learning.md).
+STRATIFIED_RISES_M = (0.0383, 0.055, 0.0717)
+STRATIFIED_TREADS_M = (0.275, 0.325, 0.375)
+
+
+def stratified_validation(sign: float) -> dict:
+    """The stopping rule on the nine stratified staircases, up (``sign`` 1) or down (-1)."""
+    terrains = tuple(
+        f"stairs:{sign * rise!r}:{tread!r}"
+        for rise in STRATIFIED_RISES_M
+        for tread in STRATIFIED_TREADS_M
+    )
+    return {
+        "validation_courses": len(terrains),
+        "validation_min_success": 0.85,
+        "validation_terrains": terrains,
+    }
+
+
+#: The learner told the next riser's rise and distance instead of the next step's grade.
+KNOWS_NEXT_RISER = {"terrain_knowledge": "next-riser"}
 #: The flat-ground agent ``init-agent-slopes`` starts from, relative to the repository (where
 #: ``biped sweep`` runs): seed 0 of the defaults on flat ground, what ``biped learn
 #: spring-flamingo --out DIR`` writes (a test checks that it still does).
@@ -513,6 +537,16 @@ STUDY_CHANGES = {
          {**SPEED_REWARD_SLOPES, **STAIRS_RESIDUAL}),
         ("down, Raibert + correction, speed reward, 4 of 5",
          {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **STAIRS_RESIDUAL}),
+        # Session s25: the validation set stratified over the range, and the learner told the
+        # next riser's rise and distance (terrain knowledge "next-riser").
+        ("up, speed reward, 9 stratified validation staircases, 8 needed",
+         {**SPEED_REWARD_SLOPES, **stratified_validation(1.0)}),
+        ("down, speed reward, 9 stratified validation staircases, 8 needed",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **stratified_validation(-1.0)}),
+        ("up, the learner knowing the next riser, speed reward, 4 of 5",
+         {**SPEED_REWARD_SLOPES, **KNOWS_NEXT_RISER}),
+        ("down, the learner knowing the next riser, speed reward, 4 of 5",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **KNOWS_NEXT_RISER}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

@@ -58,6 +58,9 @@ class FrozenPolicy:
     ground_slope : bool
         The state holds the slope under the landed ankle as its last component (an agent of
         the terrain knowledge "local-slope"; the controller must be given the ground).
+    next_riser : bool
+        The state ends with the next riser's rise and distance (an agent of the terrain
+        knowledge "next-riser"; the controller must be given ``known_riser``).
     observe, swing_of : callable, optional
         As in :class:`~biped.tasks.learned.LearnedPlacement`: the state of a touchdown and the
         swing of an action (a 3D robot's frontal or joint agent); with ``observe`` the state's
@@ -77,6 +80,7 @@ class FrozenPolicy:
         ground_slope: bool = False,
         observe: Callable[[TouchdownState], np.ndarray] | None = None,
         swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
+        next_riser: bool = False,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -92,17 +96,20 @@ class FrozenPolicy:
         self.decisions = 0
         self._start: np.ndarray | None = None
         self.ground_slope = bool(ground_slope)
+        self.next_riser = bool(next_riser)
         if observe is not None:
             self.speed_command = False
             return
         if speed_command is None:
-            speed_command = learner.approximator.dim == len(STATE_NAMES) + 1 + self.ground_slope
+            ground = self.ground_slope + 2 * self.next_riser
+            speed_command = learner.approximator.dim == len(STATE_NAMES) + 1 + ground
         self.speed_command = bool(speed_command)
-        expected = len(STATE_NAMES) + self.speed_command + self.ground_slope
+        expected = len(STATE_NAMES) + self.speed_command + self.ground_slope + 2 * self.next_riser
         if learner.approximator.dim != expected:
             raise ValueError(
                 f"the learner's states have {learner.approximator.dim} components; with "
-                f"speed_command={self.speed_command} and ground_slope={self.ground_slope} "
+                f"speed_command={self.speed_command}, ground_slope={self.ground_slope} and "
+                f"next_riser={self.next_riser} "
                 f"they would have {expected}"
             )
 
@@ -127,7 +134,9 @@ class FrozenPolicy:
         elif self.observe is not None:
             s = self.observe(state)
         else:
-            s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
+            s = Observation.from_touchdown(
+                state, self.speed_command, self.ground_slope, self.next_riser
+            ).vector()
         self.decisions += 1
         action = frozen_action(self.learner.values(s))
         if self.swing_of is not None:

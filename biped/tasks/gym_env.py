@@ -135,7 +135,7 @@ LEARNER_FIELDS = (
     "frontal_state_upper", "frontal_table_cells", "frontal_cmac_tile_width",
     "frontal_grbf_centres", "alpha", "gamma", "epsilon", "trace_decay", "initial_value",
     "init_agent", "max_trials", "success_trials", "validation_courses", "validation_min_success",
-    "blame_by_plane", "sagittal_learns_frontal_failures",
+    "validation_terrains", "blame_by_plane", "sagittal_learns_frontal_failures",
 )  # fmt: skip
 
 #: Bound of the observed hip speed (m/s): far outside the failure window of -0.1..1.3 m/s.

@@ -46,6 +46,11 @@ class LearnedPlacement:
     speed_error_weight_per_mps : float, optional
         Learn from the ``"speed"`` reward with this weight of its speed-error term; None (the
         default) for the seed's 0 / -1 reward (:func:`~biped.tasks.observation.reward`).
+    ground_slope : bool
+        The state holds the ground slope (or the next step's grade) as a last component.
+    next_riser : bool
+        The state ends with the next riser's rise and distance (terrain knowledge
+        "next-riser").
     visited : list, optional
         The state of every touchdown is appended to it (not the start's synthetic state).
     observe : callable, optional
@@ -74,6 +79,7 @@ class LearnedPlacement:
         visited: list[np.ndarray] | None = None,
         observe: Callable[[TouchdownState], np.ndarray] | None = None,
         swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
+        next_riser: bool = False,
     ) -> None:
         if learner.n_actions != actions.n_actions:
             raise ValueError(
@@ -85,6 +91,7 @@ class LearnedPlacement:
         self.learning = bool(learning)
         self.speed_command = bool(speed_command)
         self.ground_slope = bool(ground_slope)
+        self.next_riser = bool(next_riser)
         self.speed_error_weight_per_mps = speed_error_weight_per_mps
         self.decisions = 0
         self.visited = visited
@@ -124,7 +131,9 @@ class LearnedPlacement:
             if self.visited is not None:
                 self.visited.append(s)
         else:
-            s = Observation.from_touchdown(state, self.speed_command, self.ground_slope).vector()
+            s = Observation.from_touchdown(
+                state, self.speed_command, self.ground_slope, self.next_riser
+            ).vector()
             self._landed = True
             if self.visited is not None:
                 self.visited.append(s)

@@ -30,6 +30,21 @@ same component the grade of the ground from the landed ankle to 0.3 m ahead,
 ``atan((h(x + 0.3) - h(x)) / 0.3)`` (the next step's rise over its run: a stair's riser shows
 here, where the slope under the foot is a tread's 0; :func:`biped.tasks.twrl.known_ground_rad`).
 
+With ``"next-riser"`` the state has two ground components instead, last (indices 3 and 4, or 4
+and 5 with speed commands), what the grade lumps together told apart
+(:func:`biped.tasks.twrl.known_riser`):
+
+=====  ================================  ===========================================  ======
+3/4    ``next_rise_m``                   rise of the first riser ahead of the landed  m
+                                         ankle (negative down), 0 if none within
+                                         0.5 m
+4/5    ``next_riser_ahead_m``            how far ahead of the landed ankle that       m
+                                         riser starts, 0.5 m if none
+=====  ================================  ===========================================  ======
+
+The grade over 0.3 m is 0 both on flat ground and on a tread longer than 0.3 m whose riser
+lies beyond 0.3 m, and it mixes the rise with the riser's distance; these two components do not.
+
 The reward is the seed's: 0 while the walk goes on (which means -0.1 < v_x < 1.3 m/s and nothing
 but a foot on the ground), -1 on a failure. It is returned with its named terms, one per kind of
 failure, which sum to it. Its variant ``"speed"`` (``TWRLConfig.reward``) adds the named term
@@ -53,8 +68,11 @@ STATE_NAMES = ("hip_speed_mps", "landed_ankle_ahead_of_hip_m", "step_length_m")
 COMMAND_STATE_NAME = "desired_speed_mps"
 #: The name of the last component, with the terrain knowledge "local-slope".
 SLOPE_STATE_NAME = "ground_slope_rad"
-#: What the robot may know of the terrain: nothing, or the slope under the landed foot.
-TERRAIN_KNOWLEDGE = ("none", "local-slope", "next-step")
+#: The names of the two ground components with the terrain knowledge "next-riser".
+RISER_STATE_NAMES = ("next_rise_m", "next_riser_ahead_m")
+#: What the robot may know of the terrain: nothing, the slope under the landed foot, the
+#: grade of the next step, or the next riser's rise and distance.
+TERRAIN_KNOWLEDGE = ("none", "local-slope", "next-step", "next-riser")
 #: The rewards a run may learn from: the seed's 0 / -1, or with the speed-error term.
 REWARDS = ("seed", "speed")
 
@@ -82,6 +100,9 @@ class Observation:
     ground_slope_rad : float or None
         The slope under the landed ankle (rad, positive uphill) when the learner knows it
         (terrain knowledge ``"local-slope"``); None otherwise.
+    next_riser : tuple of float or None
+        (``next_rise_m``, ``next_riser_ahead_m``) with the terrain knowledge ``"next-riser"``
+        (m); None otherwise.
     """
 
     hip_speed_mps: float
@@ -89,27 +110,36 @@ class Observation:
     step_length_m: float
     desired_speed_mps: float | None = None
     ground_slope_rad: float | None = None
+    next_riser: tuple[float, float] | None = None
 
     @classmethod
     def from_touchdown(
-        cls, td: TouchdownState, speed_command: bool = False, ground_slope: bool = False
+        cls,
+        td: TouchdownState,
+        speed_command: bool = False,
+        ground_slope: bool = False,
+        next_riser: bool = False,
     ) -> Observation:
-        """The state of a touchdown the controller reports (with its command and the slope
-        under the landed ankle if asked)."""
+        """The state of a touchdown the controller reports (with its command, the slope
+        under the landed ankle and the next riser, each if asked)."""
         command = td.desired_speed_mps if speed_command else None
         slope = td.ground_slope_rad if ground_slope else None
+        riser = (td.next_rise_m, td.next_riser_ahead_m) if next_riser else None
         return cls(
-            td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m, command, slope
-        )
+            td.hip_speed_mps, td.landed_ankle_ahead_of_hip_m, td.step_length_m, command, slope,
+            riser,
+        )  # fmt: skip
 
     def vector(self) -> np.ndarray:
-        """Shape (3,), components in :data:`STATE_NAMES` order; then the command and the
-        ground slope, each when present."""
+        """Shape (3,), components in :data:`STATE_NAMES` order; then the command, the
+        ground slope and the next riser's two numbers, each when present."""
         values = [self.hip_speed_mps, self.landed_ankle_ahead_of_hip_m, self.step_length_m]
         if self.desired_speed_mps is not None:
             values.append(self.desired_speed_mps)
         if self.ground_slope_rad is not None:
             values.append(self.ground_slope_rad)
+        if self.next_riser is not None:
+            values.extend(self.next_riser)
         return np.array(values)
 
 

@@ -64,7 +64,14 @@ from biped.tasks.starts import (
     random_start_3d,
     start_3d,
 )
-from biped.tasks.twrl_config import SLOPE_STATE_MAX_RAD, TWRLConfig, is_3d
+from biped.tasks.twrl_config import (
+    NEXT_RISER_HORIZON_M,
+    RISE_STATE_MAX_M,
+    RISER_TILE_WIDTH_M,
+    SLOPE_STATE_MAX_RAD,
+    TWRLConfig,
+    is_3d,
+)
 from biped.tasks.validation import Validation, validate
 
 #: How often (control ticks) the posture and stall checks run; the speed is checked every tick.
@@ -233,9 +240,55 @@ NEXT_STEP_AHEAD_M = 0.3
 
 
 def knows_slope(config: TWRLConfig) -> bool:
-    """Whether the learner of ``config`` sees the ground (a last state component: the slope
-    under its landed foot, or the grade of the next step)."""
-    return config.terrain_knowledge != "none"
+    """Whether the learner of ``config`` sees the ground in one last state component (the
+    slope under its landed foot, or the grade of the next step)."""
+    return config.terrain_knowledge in ("local-slope", "next-step")
+
+
+def knows_riser(config: TWRLConfig) -> bool:
+    """Whether the learner of ``config`` sees the next riser (two last state components:
+    its rise and its distance ahead of the landed ankle, terrain knowledge "next-riser")."""
+    return config.terrain_knowledge == "next-riser"
+
+
+#: A segment of a terrain's profile steeper than this is a riser (rad; the controller's
+#: :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`, no sole stands on it).
+RISER_MIN_SLOPE_RAD = 0.5
+
+
+def next_riser(terrain: Terrain, x_m: float, horizon_m: float = NEXT_RISER_HORIZON_M):
+    """The first riser of ``terrain`` that starts ahead of ``x_m``: ``(rise_m, ahead_m)``,
+    its rise (m, the height change over its segments, negative down) and how far ahead of
+    ``x_m`` it starts (m); ``(0.0, horizon_m)`` if none starts within ``horizon_m``.
+
+    A riser is a run of consecutive knot segments each steeper than
+    :data:`RISER_MIN_SLOPE_RAD`; slopes, however long, are none.
+    """
+    x, z = terrain.x_m, terrain.z_m
+    dx, dz = np.diff(x), np.diff(z)
+    steep = np.abs(dz) > math.tan(RISER_MIN_SLOPE_RAD) * dx
+    i = int(np.searchsorted(x, x_m, side="right"))  # the first knot strictly ahead of x_m
+    n = dx.size
+    while i < n and not steep[i]:
+        i += 1
+    if i >= n or x[i] - x_m > horizon_m:
+        return 0.0, float(horizon_m)
+    j = i
+    while j < n and steep[j]:
+        j += 1
+    return float(z[j] - z[i]), float(x[i] - x_m)
+
+
+def known_riser(config: TWRLConfig, terrain: Terrain):
+    """What the learner of ``config`` is told of the next riser of ``terrain`` at a landed
+    ankle's x: :func:`next_riser` there ("next-riser"); None for any other knowledge."""
+    if not knows_riser(config):
+        return None
+
+    def riser_ahead(x_m: float) -> tuple[float, float]:
+        return next_riser(terrain, x_m)
+
+    return riser_ahead
 
 
 def known_ground_rad(config: TWRLConfig, terrain: Terrain) -> Callable[[float], float] | None:
@@ -258,7 +311,9 @@ def known_ground_rad(config: TWRLConfig, terrain: Terrain) -> Callable[[float], 
 
 def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
     """The approximators' state box: the config's, then the command's range with commands,
-    then +-``SLOPE_STATE_MAX_RAD`` with the terrain knowledge "local-slope" or "next-step"."""
+    then +-``SLOPE_STATE_MAX_RAD`` with the terrain knowledge "local-slope" or "next-step", or
+    the rise's +-``RISE_STATE_MAX_M`` and the distance's 0..``NEXT_RISER_HORIZON_M`` with
+    "next-riser"."""
     lower, upper = list(config.state_lower), list(config.state_upper)
     if config.speed_command_mps:
         low, high = config.speed_command_mps
@@ -269,6 +324,9 @@ def state_box(config: TWRLConfig) -> tuple[list[float], list[float]]:
     if knows_slope(config):
         lower.append(-SLOPE_STATE_MAX_RAD)
         upper.append(SLOPE_STATE_MAX_RAD)
+    if knows_riser(config):
+        lower += [-RISE_STATE_MAX_M, 0.0]
+        upper += [RISE_STATE_MAX_M, NEXT_RISER_HORIZON_M]
     return lower, upper
 
 
@@ -276,8 +334,9 @@ def approximator_options(config: TWRLConfig) -> dict:
     """The keyword options of ``config.approximator``'s constructor."""
     command = bool(config.speed_command_mps)
     slope = knows_slope(config)
+    riser = 2 * knows_riser(config)
     if config.approximator == "table":
-        cells = [COMMAND_TABLE_CELLS] * command + [SLOPE_TABLE_CELLS] * slope
+        cells = [COMMAND_TABLE_CELLS] * command + [SLOPE_TABLE_CELLS] * (slope + riser)
         return {"n_cells": list(config.table_cells) + cells}
     if config.approximator == "cmac":
         widths = list(config.cmac_tile_width)
@@ -288,8 +347,10 @@ def approximator_options(config: TWRLConfig) -> dict:
             widths.append(max((high - low) / 2.0, MIN_COMMAND_WIDTH_MPS))
         if slope:
             widths.append(config.slope_tile_width_rad)
+        if riser:
+            widths += list(RISER_TILE_WIDTH_M)
         return {"tile_width": widths, "n_tilings": config.cmac_tilings}
-    centres = [COMMAND_GRBF_CENTRES] * command + [SLOPE_GRBF_CENTRES] * slope
+    centres = [COMMAND_GRBF_CENTRES] * command + [SLOPE_GRBF_CENTRES] * (slope + riser)
     return {"n_centres": list(config.grbf_centres) + centres}
 
 
@@ -590,6 +651,7 @@ class WalkingTask:
             ground_slope=knows_slope(c),
             speed_error_weight_per_mps=weight,
             visited=progress.touchdown_states,
+            next_riser=knows_riser(c),
         )
 
     def record_trial(
@@ -633,7 +695,12 @@ class WalkingTask:
         ground whenever the learner knows some (:func:`knows_slope`)."""
         if self.spatial:
             return self.plane_policy(learners)
-        return FrozenPolicy(learners[0], self.actions, ground_slope=knows_slope(self.config))
+        return FrozenPolicy(
+            learners[0],
+            self.actions,
+            ground_slope=knows_slope(self.config),
+            next_riser=knows_riser(self.config),
+        )
 
     def start_touchdown(self, start: Start, params) -> TouchdownState:
         """A 3D start as the touchdown its first decision sees: the stance foot under its hip,
@@ -723,6 +790,10 @@ class WalkingTask:
         if known_slope is not None:
             stance_x_m = float(start.q[0]) + observation.landed_ankle_ahead_of_hip_m
             observation = replace(observation, ground_slope_rad=known_slope(stance_x_m))
+        riser = known_riser(self.config, conditions.terrain)
+        if riser is not None:
+            stance_x_m = float(start.q[0]) + observation.landed_ankle_ahead_of_hip_m
+            observation = replace(observation, next_riser=riser(stance_x_m))
         tick_knows = self.config.controller_terrain_knowledge
         controller = TurkeyWalking(
             self.robot,
@@ -732,6 +803,7 @@ class WalkingTask:
             known_slope_rad=known_slope,
             terrain=conditions.terrain if tick_knows != "none" else None,
             terrain_knowledge=tick_knows,
+            known_riser=riser,
         )
         if start_trial is not None:
             start_trial(observation)
@@ -859,11 +931,12 @@ class _JointActions:
 
 
 def learned_placement(
-    learner: QLearner, actions: ActionSet, ground_slope: bool = False
+    learner: QLearner, actions: ActionSet, ground_slope: bool = False, next_riser: bool = False
 ) -> FrozenPolicy:
     """The frozen greedy policy of ``learner``: no learning, ties broken deterministically;
-    ``ground_slope``: its state ends with the slope under the landed ankle."""
-    return FrozenPolicy(learner, actions, ground_slope=ground_slope)
+    ``ground_slope``: its state ends with the slope under the landed ankle; ``next_riser``:
+    with the next riser's rise and distance."""
+    return FrozenPolicy(learner, actions, ground_slope=ground_slope, next_riser=next_riser)
 
 
 def with_speed(params: TurkeyParameters, speed_mps: float) -> TurkeyParameters:

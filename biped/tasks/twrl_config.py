@@ -27,6 +27,13 @@ from biped.validation import MAX_DURATION_S
 #: With the terrain knowledge "local-slope", the state box along the slope is +- this (rad):
 #: twice the steepest random slopes learned on here (0.1 rad); steeper slopes are clipped to it.
 SLOPE_STATE_MAX_RAD = 0.2
+#: With the terrain knowledge "next-riser": how far ahead of the landed ankle a riser is looked
+#: for (m; more than the longest tread learned on, 0.4 m), the distance's state box 0..this;
+#: the rise's box +- :data:`RISE_STATE_MAX_M` (m, beyond the tallest rise, 0.08 m); the CMAC's
+#: tile widths along the two (m); 3 table cells and 3 GRBF centres along each.
+NEXT_RISER_HORIZON_M = 0.5
+RISE_STATE_MAX_M = 0.1
+RISER_TILE_WIDTH_M = (0.08, 0.2)
 #: ``initial_value`` is at least minus this: ten times the failure's return, -1.
 MAX_INITIAL_DEPTH = 10.0
 #: The most validation courses a run may ask for.
@@ -194,6 +201,14 @@ class TWRLConfig:
         learning goes on. At most :data:`MAX_VALIDATION_COURSES`.
     validation_min_success : float
         The fraction of the validation courses the frozen policy must walk, in (0, 1].
+    validation_terrains : tuple of str
+        () (the default: every validation course draws its ground from ``terrain``), or one
+        terrain spec per validation course (``validation_courses`` of them, each a fixed
+        ground: ``stairs:RISE_M:TREAD_M`` with numbers, not ranges), so that the validation
+        set covers chosen corners of a drawn range rather than a few draws of it. The rest of
+        a course (its start, pushes, commands) is drawn from its stream as without it.
+        Left out of :meth:`to_dict` when () (a run's record is what it was before the field
+        existed).
     max_step_interval_s : float
         No touchdown for this long is a failure ("stall"): standing still is not walking (s).
     min_hip_height_m : float
@@ -242,7 +257,11 @@ class TWRLConfig:
         "local-slope": the slope under the landed ankle at every touchdown, a last state
         component (box +-:data:`SLOPE_STATE_MAX_RAD`; 3 table cells; 3 GRBF centres); or
         "next-step": in that component, the grade of the ground from the landed ankle to 0.3 m
-        ahead (a step's rise over its run; :func:`~biped.tasks.twrl.known_ground_rad`). The
+        ahead (a step's rise over its run; :func:`~biped.tasks.twrl.known_ground_rad`); or
+        "next-riser": two last components instead, the rise of the first riser ahead of the
+        landed ankle and how far ahead it starts (:func:`~biped.tasks.twrl.known_riser`;
+        boxes +-:data:`RISE_STATE_MAX_M` and 0..:data:`NEXT_RISER_HORIZON_M`, CMAC tiles
+        :data:`RISER_TILE_WIDTH_M`; planar robots only). The
         learner's knowledge; the controller's tick is ``controller_terrain_knowledge``. A 3D
         robot's sagittal agent (and a joint agent, after its sagittal numbers) sees it at the
         stance foot's ankle pitch axis; its frontal agent does not (the ground is a profile in
@@ -361,6 +380,7 @@ class TWRLConfig:
     success_trials: int = 1
     validation_courses: int = 0
     validation_min_success: float = 1.0
+    validation_terrains: tuple[str, ...] = ()
     max_step_interval_s: float = 2.0
     min_hip_height_m: float = 0.5
     speed_window_mps: tuple[float, float] = SPEED_WINDOW_MPS
@@ -423,6 +443,7 @@ class TWRLConfig:
             else ("lateral_action_base", "lateral_correction_range_m")
         )
         skip += () if self.init_agent else ("init_agent",)
+        skip += () if self.validation_terrains else ("validation_terrains",)
         skip += () if self.speed_window_mps != SPEED_WINDOW_MPS else ("speed_window_mps",)
         return {
             f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v
@@ -556,6 +577,9 @@ def _check_choices(c: TWRLConfig) -> None:
               "agent (the ground is a profile in x: sideways it is level); learn_planes "
               "'frontal' learns neither: give terrain_knowledge 'none'",
               c.terrain_knowledge)  # fmt: skip
+    if c.terrain_knowledge == "next-riser" and isinstance(c.robot, str) and is_3d(c.robot):
+        _fail("terrain_knowledge", "'next-riser' is a planar robot's state (a 3D robot's "
+              "agents know 'none', 'local-slope' or 'next-step')", c.terrain_knowledge)  # fmt: skip
     for name in (
         "ankle_control",
         "random_start",
@@ -654,6 +678,17 @@ def _check_ranges(c: TWRLConfig) -> None:
     rate = c.validation_min_success
     if not (_is_number(rate) and 0.0 < rate <= 1.0):
         _fail("validation_min_success", "must be in (0, 1]", rate)
+    terrains = c.validation_terrains
+    if not isinstance(terrains, tuple) or not all(isinstance(t, str) for t in terrains):
+        _fail("validation_terrains", "must be terrain specs (strings)", terrains)
+    if terrains:
+        if len(terrains) != courses:
+            _fail("validation_terrains", f"must name one terrain per validation course "
+                  f"(validation_courses = {courses}), got {len(terrains)}", terrains)  # fmt: skip
+        for text in terrains:
+            if parse_terrain_spec(text, "TWRLConfig.validation_terrains").random:
+                _fail("validation_terrains", "must each be a fixed ground (numbers, not "
+                      f"ranges LO..HI, nor a random kind); got {text!r}", terrains)  # fmt: skip
     if c.success_trials > c.max_trials:
         _fail("success_trials", f"must be at most max_trials ({c.max_trials})", c.success_trials)
     for name in ("table_cells", "grbf_centres"):
@@ -741,9 +776,14 @@ def _check_size(c: TWRLConfig) -> None:
     else:
         box = zip(c.state_lower, c.state_upper, c.cmac_tile_width, strict=True)
         tiles = math.prod(math.ceil(min((hi - lo) / w, 2.0**62)) + 1 for lo, hi, w in box)
-        if c.terrain_knowledge != "none":
+        if c.terrain_knowledge in ("local-slope", "next-step"):
             extent = 2.0 * SLOPE_STATE_MAX_RAD / c.slope_tile_width_rad
             tiles *= math.ceil(min(extent, 2.0**62)) + 1
+        elif c.terrain_knowledge == "next-riser":
+            extents = (2.0 * RISE_STATE_MAX_M, NEXT_RISER_HORIZON_M)
+            tiles *= math.prod(
+                math.ceil(e / w) + 1 for e, w in zip(extents, RISER_TILE_WIDTH_M, strict=True)
+            )
         what, n_features, remedy = "cmac_tile_width", c.cmac_tilings * tiles, "widen the tiles"
     try:
         check_weight_count(what, n_features, actions.n_actions, remedy)

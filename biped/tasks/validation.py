@@ -16,6 +16,11 @@ evaluation's :data:`~biped.tasks.evaluate.EVALUATION_STREAM`, and learning's key
 disjoint from the courses of every learning run and of every held-out evaluation, whatever
 the seeds (see :mod:`biped.tasks.evaluate` for why NumPy keeps such sequences apart).
 
+With ``TWRLConfig.validation_terrains``, course ``c`` walks the fixed ground
+``validation_terrains[c]`` instead of the one its stream would draw; the rest of the course
+(start, pushes, commands) is still drawn from its stream. A few drawn staircases may all miss
+the ends of a range of rises and treads; named ones can sit on its corners.
+
 The check is a pure function of the learners' weights: a run resumed from a checkpoint walks
 the same courses with the same agent and comes to the same decision, so resuming stays exact.
 The validation walks are not trials: they are not in the trial records, the trial count or
@@ -25,10 +30,11 @@ the run's ``sim_s``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from biped.dynamics.terrain import parse_terrain_spec
 from biped.learning import QLearner
 
 #: The first word of every validation course's spawn key (see the module).
@@ -97,9 +103,30 @@ def validate(task, learners: list[QLearner]) -> Validation:
         raise ValueError(f"validation_courses must be at least 1, got {courses!r}")
     policy = validation_policy(task, learners)
     needed = successes_needed(courses, config.validation_min_success)
+    terrains = [
+        parse_terrain_spec(text, "TWRLConfig.validation_terrains").make()
+        for text in config.validation_terrains
+    ]
+    ground = task.sim.terrain
+    try:
+        return _walk_courses(task, policy, courses, needed, terrains)
+    finally:
+        # A fixed learning ground is the simulator's own (WalkingTask.conditions): put it back.
+        if terrains and task.sim.terrain is not ground:
+            task.sim.set_terrain(ground)
+            task.check.terrain = ground
+
+
+def _walk_courses(task, policy, courses: int, needed: int, terrains: list) -> Validation:
+    """The walks of :func:`validate`, course by course until the outcome is decided."""
     successes, walk_s = 0, 0.0
     for course in range(courses):
-        episode = task.run_episode(policy, course_generator(course))
+        rng = course_generator(course)
+        if terrains:
+            conditions = replace(task.conditions(rng), terrain=terrains[course])
+            episode = task.run_episode(policy, rng, conditions=conditions)
+        else:
+            episode = task.run_episode(policy, rng)
         walk_s += episode.walk_s
         successes += episode.failure is None
         if successes >= needed or successes + (courses - course - 1) < needed:

@@ -361,4 +361,21 @@ def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_s
     assert study["down, Raibert + correction, speed reward, 4 of 5"] == down.replace(
         **recipe, **residual
     )
-    assert len(study) == 10
+    # Session s25: nine stratified validation staircases (every pair of three rises and three
+    # treads inside the range, 8 needed), and the learner told the next riser.
+    for label, base, sign in (("up", up, ""), ("down", down, "-")):
+        stratified = study[f"{label}, speed reward, 9 stratified validation staircases, 8 needed"]
+        terrains = stratified.validation_terrains
+        assert stratified == base.replace(
+            **{**recipe, "validation_courses": 9, "validation_min_success": 0.85},
+            validation_terrains=terrains,
+        )
+        assert len(set(terrains)) == 9
+        for text in terrains:
+            kind, rise, tread = text.split(":")
+            assert kind == "stairs" and rise.startswith(sign)
+            assert 0.03 < abs(float(rise)) < 0.08 and 0.25 < float(tread) < 0.4
+        assert study[f"{label}, the learner knowing the next riser, speed reward, 4 of 5"] == (
+            base.replace(**recipe, terrain_knowledge="next-riser")
+        )
+    assert len(study) == 14

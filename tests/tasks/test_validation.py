@@ -128,3 +128,56 @@ def test_a_learner_knowing_the_next_step_is_validated_as_it_is_evaluated():
         assert swing == task.actions.swing(frozen_action(learner.values(s)))
         chosen.append(swing.end_ahead_of_hip_m)
     assert len(set(chosen)) > 1  # the grade decides: a policy blind to it would not pass
+
+
+@pytest.mark.parametrize(
+    ("terrains", "match"),
+    [(("stairs:0.03:0.25",), "one terrain per validation course"),
+     (("stairs:0.03:0.25", "stairs:0.03..0.08:0.4"), "fixed ground"),
+     (("stairs:0.03:0.25", "random-slopes:0.1"), "fixed ground"),
+     (("stairs:0.03:0.25", "steps"), "validation_terrains")],
+)  # fmt: skip
+def test_bad_validation_terrains_are_refused_by_name(terrains, match):
+    with pytest.raises(ValueError, match=match):
+        TWRLConfig(validation_courses=2, validation_terrains=terrains)
+
+
+def test_named_validation_terrains_are_walked_course_by_course_the_rest_drawn_as_before():
+    corners = ("stairs:0.03:0.4", "stairs:0.08:0.25", "flat")
+    config = TWRLConfig(
+        terrain="stairs:0.05:0.3",
+        terrain_knowledge="next-step",
+        controller_terrain_knowledge="next-step",
+        success_walk_s=2.0,
+        validation_courses=3,
+        validation_min_success=1.0,
+        validation_terrains=corners,
+    )
+    assert config.to_dict()["validation_terrains"] == list(corners)
+    assert "validation_terrains" not in TWRLConfig().to_dict()
+    assert TWRLConfig.from_dict(config.to_dict()) == config
+    task = WalkingTask(config)
+    learning_ground = task.sim.terrain  # a fixed ground: the simulator's own
+    walked = []
+    run_episode = task.run_episode
+
+    def recording(policy, rng, conditions=None):
+        walked.append(conditions)
+        return run_episode(policy, rng, conditions=conditions)
+
+    task.run_episode = recording
+    outcome = validate(task, [new_learner(config)])
+    assert outcome.walked == len(walked) >= 1
+    plain = WalkingTask(config.replace(validation_terrains=()))
+    for course, conditions in enumerate(walked):
+        rise, tread = (
+            (0.0, None) if corners[course] == "flat" else map(float, corners[course].split(":")[1:])
+        )
+        # Risers every tread from x = 1 m, of the named rise.
+        if tread is not None:
+            assert conditions.terrain.height_m(1.0 + 2.5 * tread) == pytest.approx(3 * rise)
+        # The start is the course's own draw, as without named terrains.
+        drawn = plain.conditions(course_generator(course))
+        assert np.array_equal(conditions.start.q, drawn.start.q)
+    # The learning ground is back in the simulator and the failure checks.
+    assert task.sim.terrain is learning_ground and task.check.terrain is learning_ground
