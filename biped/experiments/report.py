@@ -440,14 +440,22 @@ def _partial_met(seeds: list, variant: dict, learned: int) -> str:
     return "yes"
 
 
+def _action_word(variant: dict) -> str:
+    """What a residual variant's action is: "the cap" (``action_base`` "raibert-capped", its
+    greedy cap's slope in ``greedy_correction_slope_s``) or "the correction"."""
+    capped = variant.get("config", {}).get("action_base") == "raibert-capped"
+    return "the cap" if capped else "the correction"
+
+
 def _slope_met(met: bool, variant: dict) -> str:
     """The slope bar's verdict; a residual variant's says whether its correction rises too."""
     parts = variant.get("greedy_correction_slope_s")
     if not met or not parts:
         return "yes" if met else "no"
+    word = _action_word(variant)
     if all(x is not None and x > FLAT_SLOPE_S for x in parts):
-        return "yes (the correction alone too)"
-    return "yes by Raibert's term; the correction alone: no"
+        return f"yes ({word} alone too)"
+    return f"yes by Raibert's term; {word} alone: no"
 
 
 def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
@@ -461,6 +469,13 @@ def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
         for seed, x in zip(seeds, parts, strict=True)
     )
     rising = sum(1 for x in parts if x is not None and x > FLAT_SLOPE_S)
+    if _action_word(variant) == "the cap":
+        return (
+            " (the row's slope is the total end position's, Raibert's rule clipped to the "
+            "greedy cap: the rule alone supplies T_st / 2 + k = 0.4 s where no cap clips it; "
+            "the summed speed error, a history, is left out of the fit)",
+            f"; the cap alone: {rising} of {len(parts)} > 0 ({per_seed})",
+        )
     return (
         " (the row's slope is the total end position's, Raibert's rule plus the correction: "
         "the rule alone supplies T_st / 2 + k = 0.4 s where the reach does not clip it; the "
@@ -898,9 +913,10 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
                 f"| {_number(max(q_max, default=None), 3)} |"
             )
             if any(x is not None for x in v.get("greedy_correction_slope_s") or ()):
+                under = "under" if _action_word(v) == "the cap" else "plus"
                 rows.append(
-                    f"| {protocol} | {v['label']}: the correction alone (the row above: "
-                    f"Raibert's rule plus it) | {_slope_text(v['greedy_correction_slope_s'])} "
+                    f"| {protocol} | {v['label']}: {_action_word(v)} alone (the row above: "
+                    f"Raibert's rule {under} it) | {_slope_text(v['greedy_correction_slope_s'])} "
                     "| |"
                 )
             if v.get("greedy_partial_slope_s") is not None:
@@ -1115,6 +1131,16 @@ RUN_NOTES = {
     "tied, the middle action), Raibert's rule itself (0.55); the greedy correction's slope is 0 "
     "on those five. The constants are the corrections held every step (-0.08..0.08 m: 0.35, "
     "0.65, 0.55, 0.70, 0.55, 0.55, 0.45, 0.60, 0.50).",
+    "capped-slopes": "Run over seeds 0..9 in session s25, learning one run at a time on the "
+    "shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
+    "`run_protocol('capped-slopes', ..., episodes=20, evaluation_seed=0, batch=1)`: each frozen "
+    "agent and every baseline walked the 20 held-out episodes of evaluation seed 0 one at a "
+    "time, the episodes of *residual-slopes*. The constants are the 7 caps 0.19..0.31 m held "
+    "every step (the cap 0.25 m is the preset, Raibert's row itself). The greedy correction's "
+    "slope column is here the greedy cap's. On the same 20 terrains the hand rule of "
+    "*residual-clipped-slopes*' ceiling (the reach 0.23 m below 1.1 m/s, 0.25 m above, a "
+    "policy of this action set) walks 0.90, above every agent but seed 3's (0.95); "
+    "docs/learning.md has these walks on more terrains.",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "

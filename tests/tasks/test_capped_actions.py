@@ -183,3 +183,15 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
+
+
+def test_the_report_names_a_capped_variants_own_slope_the_caps():
+    from biped.experiments.report import _correction_slopes, _slope_met
+
+    capped = {"config": CAPPED.to_dict(), "greedy_correction_slope_s": [0.03, -0.01]}
+    clipped = {**capped, "config": {**CAPPED.to_dict(), "action_base": "raibert-clipped"}}
+    what, slopes = _correction_slopes([0, 1], capped)
+    assert "clipped to the greedy cap" in what and slopes.startswith("; the cap alone: 1 of 2")
+    assert _slope_met(True, capped) == "yes by Raibert's term; the cap alone: no"
+    assert _slope_met(True, clipped) == "yes by Raibert's term; the correction alone: no"
+    assert _correction_slopes([0, 1], clipped)[1].startswith("; the correction alone")
