@@ -33,6 +33,8 @@ from biped.tasks.twrl import (
     agent_names,
     frontal_action_set,
     frontal_box,
+    knows_riser,
+    knows_slope,
     state_box,
 )
 from biped.viz.learning_curves import plot_learning_curves
@@ -45,6 +47,18 @@ STATE_LABELS = (
     "step length d_step+ (m)",
     "commanded speed v_d (m/s)",  # with speed commands
 )
+
+
+def state_labels(config) -> tuple[str, ...]:
+    """The axis labels of ``config``'s sagittal state, in :func:`~biped.tasks.twrl.state_box`'s
+    order: the seed's three, the command with speed commands, then what the learner knows of
+    the ground (the slope under the landed foot; the next riser's rise and distance)."""
+    labels = STATE_LABELS[:3] + (STATE_LABELS[3:] if config.speed_command_mps else ())
+    if knows_slope(config):
+        labels += ("ground slope under the landed foot (rad)",)
+    if knows_riser(config):
+        labels += ("next riser's rise (m)", "distance to the next riser (m)")
+    return labels
 #: Axis labels of the frontal agent's state, in the order of
 #: :data:`~biped.tasks.frontal.FRONTAL_STATE_NAMES`.
 FRONTAL_STATE_LABELS = (
@@ -165,7 +179,7 @@ def plot_agent_value_maps(run_dir: Path, out: Path) -> list[Path]:
                     learner.values,
                     lower,
                     upper,
-                    STATE_LABELS[: len(lower)],
+                    state_labels(config),
                     ends,
                     out / "value_map.png",
                     title=title,

@@ -89,10 +89,17 @@ def test_a_capped_run_is_deterministic_and_resumes_exactly(tmp_path, monkeypatch
     import biped.experiments.plots as plots
 
     drawn = {}
-    monkeypatch.setattr(plots, "plot_value_map",
-                        lambda *a, **k: drawn.update(ends=a[4], **k) or a[5])  # fmt: skip
+
+    def record(*a, **k):
+        drawn.update(names=a[3], ends=a[4], **k)
+        return a[5]
+
+    monkeypatch.setattr(plots, "plot_value_map", record)
     plots.plot_agent_value_maps(tmp_path / "run", tmp_path)
     assert drawn["action_label"] == "reach cap on Raibert's end position (m)"
+    # The fourth state is the slope the learner knows, named so (it was the command's label).
+    assert drawn["names"][3] == "ground slope under the landed foot (rad)"
+    assert len(drawn["names"]) == 4
     assert tuple(drawn["ends"]) == action_set(CAPPED).end_positions_m
     assert all(0.19 <= g <= 0.31 for g in drawn["visited"][1])
     assert TWRLConfig.from_dict(CAPPED.to_dict()) == CAPPED
