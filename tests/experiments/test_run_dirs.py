@@ -22,7 +22,10 @@ ONE_TRIAL = TWRLConfig(max_trials=1, success_walk_s=2.0)
 
 
 #: Fields that act (and so name a run) only beside another field's non-default value.
-ONLY_WITH = {"correction_range_m": {"action_base": "raibert"}}
+ONLY_WITH = {
+    "correction_range_m": {"action_base": "raibert"},
+    "validation_terrains": {"validation_courses": 1},
+}
 #: M2's fields that act only beside another (the lateral base needs a frontal agent).
 ONLY_WITH_3D = {
     "lateral_action_base": {"learn_planes": "both"},
@@ -71,6 +74,7 @@ def _a_different_value(name: str, value):
         "correction_range_m": (-0.06, 0.06, 0.02),
         "lateral_action_base": "m2-reference",
         "lateral_correction_range_m": (-0.04, 0.04, 0.02),
+        "validation_terrains": ("stairs:0.05:0.3",),
     }
     if name in special:
         return special[name]
