@@ -346,6 +346,22 @@ CAPPED_SLOPES = {
     "end_range_m": (0.19, 0.31, 0.02),
 }
 
+#: ``residual-speed-commands``' task: ``speed-commands-q0``'s (commands drawn per trial from
+#: 0.3..0.9 m/s and changed every 20 to 40 s, the speed reward, Q0 = -1, three successes in a
+#: row) with each action a correction of -0.08..0.08 m every 0.02 m added to the ``raibert``
+#: preset's end position (its summed speed error included), whose v_d is the command, clipped
+#: to the preset's own reach -0.05..0.25 m (the zero correction is the Raibert baseline). The
+#: reach is enough: at 0.9 m/s held the zero correction's end positions stay within 0.07..0.11 m
+#: (docs/learning.md); only the first steps after a command drops by 0.6 m/s ask for more.
+RESIDUAL_SPEED_COMMANDS = {
+    "speed_command_mps": (0.3, 0.9),
+    "reward": "speed",
+    "initial_value": -1.0,
+    "end_range_m": (-0.05, 0.25, 0.04),
+    "action_base": "raibert",
+    "correction_range_m": (-0.08, 0.08, 0.02),
+}
+
 STUDIES = {
     "state-use-no-ankle": {"ankle_control": False},
     "state-use-random": {"random_start": True},
@@ -365,6 +381,7 @@ STUDIES = {
         "reward": "speed",
         "initial_value": -1.0,
     },
+    "residual-speed-commands": RESIDUAL_SPEED_COMMANDS,
     "stopping-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "validation-slopes": SLOPES_KNOWING_FINE_ACTIONS,
     "speed-tiles-slopes": SLOPES_KNOWING_FINE_ACTIONS,
@@ -439,6 +456,9 @@ STUDY_CHANGES = {
     ),
     "speed-commands": (("commands 0.3..0.9 m/s, speed reward", {}),),
     "speed-commands-q0": (("Q0 = -1, 3 in a row", {"success_trials": 3}),),
+    "residual-speed-commands": (
+        ("Raibert + correction, Q0 = -1, 3 in a row", {"success_trials": 3}),
+    ),
     "stopping-slopes": (
         ("first success", {}),
         ("3 in a row", {"success_trials": 3}),
@@ -773,6 +793,16 @@ def variant_summary(
         **(
             {"greedy_partial_slope_s": [s.get("greedy_partial_slope_s") for s in summaries]}
             if config.speed_command_mps and not is_3d(config.robot)
+            else {}
+        ),
+        **(
+            {
+                "greedy_correction_partial_slope_s": [
+                    s.get("greedy_correction_partial_slope_s") for s in summaries
+                ]
+            }
+            if config.speed_command_mps and config.action_base != "none"
+            and not is_3d(config.robot)
             else {}
         ),
         "q_max_visited": [s.get("q_max_visited") for s in summaries],

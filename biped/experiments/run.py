@@ -60,7 +60,8 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
     highest value (no return exceeds 0) and the slope of the greedy end position against the
     hip speed (:func:`~biped.experiments.state_use.placement_slope`; NaN as None); with speed
     commands also its partial slope at a fixed command
-    (:func:`~biped.experiments.state_use.partial_placement_slope`)."""
+    (:func:`~biped.experiments.state_use.partial_placement_slope`); with a residual action set
+    the correction's own slopes too (pooled, and with commands partial)."""
     visited = progress.visited_states()
     learner = progress.learner
     q_max = max((float(learner.values(s).max()) for s in visited), default=None)
@@ -85,6 +86,12 @@ def state_use(progress: Progress, config: TWRLConfig) -> dict:
         # where the reach clips it).
         part = placement_slope(learner.values, actions, visited, correction_only=True)
         out["greedy_correction_slope_s"] = None if math.isnan(part.slope_s) else part.slope_s
+        if config.speed_command_mps:
+            # And the correction's own partial slope at a fixed command.
+            own = partial_placement_slope(
+                learner.values, actions, visited, correction_only=True
+            ).slope_s
+            out["greedy_correction_partial_slope_s"] = None if math.isnan(own) else own
     return out
 
 

@@ -40,7 +40,7 @@ TOLERANCE_MPS = 0.1
 #: The study whose runs are measured by default, and the file the measurement goes to.
 STUDY = "speed-commands"
 #: The studies of one variant each that learn with speed commands (``--study``).
-SPEED_STUDIES = ("speed-commands", "speed-commands-q0")
+SPEED_STUDIES = ("speed-commands", "speed-commands-q0", "residual-speed-commands")
 FILE_NAME = "speed_tracking.json"
 
 
@@ -58,12 +58,14 @@ def _walk(config: TWRLConfig, policy, command_mps: float, episodes: int, seed: i
 
 def _constants(config: TWRLConfig, command_mps: float, episodes: int, seed: int) -> list[dict]:
     """Every action of the action set held every step, at ``command_mps``: its end position
-    (``end_m``, m ahead of the hip) and walk."""
+    (``end_m``, m ahead of the hip), or with a residual set its correction of the base
+    (``correction_m``), and walk."""
     actions = action_set(config)
+    key = "correction_m" if actions.residual else "end_m"
     rows = []
     for i in range(actions.n_actions):
         walk = _walk(config, f"action:{i}", command_mps, episodes, seed)
-        rows.append({"end_m": actions.value_m(i), **walk})
+        rows.append({key: actions.value_m(i), **walk})
     return rows
 
 
@@ -87,7 +89,7 @@ def speed_tracking(
         (per seed: ``mean_speed_mps``, ``success_rate``, ``mean_walk_s``), ``within`` (how many
         agents :func:`tracks` the command), ``median_speed_mps`` and the baselines ``raibert``,
         ``capture_point`` and ``constants`` (every action of the action set held every step,
-        each with its ``end_m``).
+        each with its ``end_m``, or a residual set's ``correction_m``).
     """
     learners = [load_checkpoint(Path(d) / "checkpoint.npz").progress.learner for d in run_dirs]
     by_command = {}

@@ -265,3 +265,53 @@ def test_a_correction_of_the_clipped_preset_moves_the_foot_at_every_speed():
     assert _walk(task.run_episode(frozen, np.random.default_rng(3))) == want
     with pytest.raises(ValueError, match="action_base"):
         TWRLConfig(robot="m2", action_base="raibert-clipped")
+
+
+def test_the_base_reads_the_command_as_the_presets_rule_does():
+    """With speed commands the base's v_d is the command: at a known state, Raibert's rule
+    v T_st / 2 + k (v - v_d) (T_st = 0.2 s, k = 0.3 s) with each command; and in a walk whose
+    command jumps, every touchdown's v_d is the command then in force, and the zero correction
+    is the raibert preset (also fed the command) touchdown by touchdown, its summed error too."""
+    from biped.tasks.conditions import SpeedCommand, TrialConditions
+
+    config = RESIDUAL.replace(
+        ankle_control=True, terrain="flat", terrain_knowledge="none",
+        speed_command_mps=(0.3, 0.9), success_walk_s=12.0, initial_value=-1.0,
+    )  # fmt: skip
+    actions = action_set(config)
+    assert actions.base_end_m(0.6, 0.3) == pytest.approx(0.06 + 0.09, abs=1e-12)
+    assert actions.base_end_m(0.6, 0.9) == pytest.approx(0.06 - 0.09, abs=1e-12)
+    assert actions.end_m(5, 0.6, 0.9) == pytest.approx(-0.03 + 0.02, abs=1e-12)
+    task = WalkingTask(config)
+    commands = (SpeedCommand(0.0, 0.3), SpeedCommand(4.0, 0.9), SpeedCommand(8.0, 0.3))
+    conditions = TrialConditions(task.start(np.random.default_rng(0)), task.sim.terrain, (),
+                                 commands)  # fmt: skip
+
+    class Recording:
+        def __init__(self, inner):
+            self.inner, self.states, self.ends = inner, [], []
+
+        def reset(self):
+            self.inner.reset()
+
+        def choose(self, state):
+            swing = self.inner.choose(state)
+            self.states.append(state)
+            self.ends.append(swing.end_ahead_of_hip_m)
+            return swing
+
+    zero = Recording(ConstantAction(actions, 4))
+    raibert = Recording(baseline_policy("raibert", config))
+    walks = [task.run_episode(p, np.random.default_rng(0), conditions) for p in (zero, raibert)]
+    assert walks[0].walk_s == walks[1].walk_s == 12.0
+    assert zero.ends == raibert.ends and zero.states == raibert.states
+    in_force = [0.3 if s.t_s < 4.0 or s.t_s >= 8.0 else 0.9 for s in zero.states]
+    assert [s.desired_speed_mps for s in zero.states] == in_force
+    assert {0.3, 0.9} <= set(in_force[1:]) and in_force[-1] == 0.3
+    # The end positions by hand from the states, the summed error carried across the jumps.
+    assert np.allclose(zero.ends, _by_hand(zero.states, 0.0), rtol=0.0, atol=1e-12)
+    plus = Recording(ConstantAction(actions, 5))
+    plus.reset()
+    for state in zero.states:
+        plus.choose(state)
+    assert np.allclose(plus.ends, _by_hand(zero.states, 0.02), rtol=0.0, atol=1e-12)
