@@ -60,7 +60,10 @@ the seed's 0.5 m/s and window no walk survives a 10 N s push both ways), by the 
 and by tiles 0.6 m/s wide along the speed;
 :mod:`biped.experiments.speed_tracking` then walks each agent at 0.3, 0.6 and 0.9 m/s.
 ``speed-commands-q0`` is that study with a pessimistic start (``initial_value = -1``: an
-untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row.
+untried action looks worse than one that tracks within 0.1 m/s) and three successes in a row;
+``residual-speed-commands`` is ``speed-commands-q0`` with each action a correction of the
+``raibert`` preset's end position (:data:`RESIDUAL_SPEED_COMMANDS`; the preset's v_d is the
+command).
 ``validation-slopes`` holds ``stopping-slopes``' base and stops learning only when, after a
 trial that walks 100 s, the frozen policy also walks 4 of 5 fixed validation courses
 (:mod:`biped.tasks.validation`). ``speed-tiles-slopes`` is ``validation-slopes`` with CMAC
@@ -351,8 +354,11 @@ CAPPED_SLOPES = {
 #: row) with each action a correction of -0.08..0.08 m every 0.02 m added to the ``raibert``
 #: preset's end position (its summed speed error included), whose v_d is the command, clipped
 #: to the preset's own reach -0.05..0.25 m (the zero correction is the Raibert baseline). The
-#: reach is enough: at 0.9 m/s held the zero correction's end positions stay within 0.07..0.11 m
-#: (docs/learning.md); only the first steps after a command drops by 0.6 m/s ask for more.
+#: reach is enough, measured (docs/learning.md): with 0.3, 0.6 or 0.9 m/s held, the zero
+#: correction asks for more than 0.25 m at 5 of 104, 18 of 167 and 2 of 210 touchdowns, at most
+#: 0.258 m; on 4 walks of changing commands at 7 to 23 of 149 to 188, at most 0.281 m, at the
+#: steps where the speed overshoots a raised command. Held every step, 0.27 m and beyond fall
+#: at 0.6 and 0.9 m/s: a wider reach would let corrections brake into a fall.
 RESIDUAL_SPEED_COMMANDS = {
     "speed_command_mps": (0.3, 0.9),
     "reward": "speed",

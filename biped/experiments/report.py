@@ -121,6 +121,12 @@ TITLES = {
     "speed-commands-q0": "Speed commands with a pessimistic start: Q0 = -1 (an untried action "
     "looks worse than one that tracks within 0.1 m/s), three successes in a row; otherwise as "
     "the study speed-commands",
+    "residual-speed-commands": "A correction of Raibert's rule under speed commands: "
+    "speed-commands-q0 (a command drawn per trial from 0.3..0.9 m/s, changed every 20 to 40 s, "
+    "the speed reward, Q0 = -1, three successes in a row; fixed start, ankle control) with each "
+    "action a correction of -0.08..0.08 m every 0.02 m added to the `raibert` preset's end "
+    "position (its v_d the command, its summed speed error included), clipped to the preset's "
+    "reach -0.05..0.25 m",
     "stopping-slopes": "When learning stops: the first 100 s success, or three in a row; random "
     "slopes up to 0.1 rad, no ankle control, the slope under the landed foot known, end "
     "positions 0.15..0.31 m every 0.02 m",
@@ -330,7 +336,9 @@ SLOPE_STUDIES = (
 PUSH_STUDIES = ("pushes", "pushes-5", "pushes-8", "pushes-10-fast", "residual-pushes-10-fast")
 #: Issue 8's tasks (random slopes, pushes, speed commands), checked against the bar "the learned
 #: greedy end position rises with the hip speed over the visited states".
-TASK_STUDIES = (*SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0")
+TASK_STUDIES = (
+    *SLOPE_STUDIES, *PUSH_STUDIES, "speed-commands", "speed-commands-q0", "residual-speed-commands",
+)  # fmt: skip
 #: The issue's seeds per bar.
 MIN_SEEDS = 10
 
@@ -437,7 +445,12 @@ def _partial_met(seeds: list, variant: dict, learned: int) -> str:
             f"not shown: the partial slope of {len(measured)} of {len(parts)} seeds (the "
             "others' agents not kept)"
         )
-    return "yes"
+    own = variant.get("greedy_correction_partial_slope_s")
+    if not own:
+        return "yes"
+    if all(x is not None and x > FLAT_SLOPE_S for x in own):
+        return "yes (the correction alone too)"
+    return "yes by Raibert's term; the correction alone: no"
 
 
 def _action_word(variant: dict) -> str:
@@ -476,11 +489,23 @@ def _correction_slopes(seeds: list, variant: dict) -> tuple[str, str]:
             "the summed speed error, a history, is left out of the fit)",
             f"; the cap alone: {rising} of {len(parts)} > 0 ({per_seed})",
         )
+    own = variant.get("greedy_correction_partial_slope_s")
+    own_text = ""
+    if own:
+        own_seeds = ", ".join(
+            f"{seed}: " + ("-" if x is None else f"{x:+.3f}")
+            for seed, x in zip(seeds, own, strict=True)
+        )
+        own_rising = sum(1 for x in own if x is not None and x > FLAT_SLOPE_S)
+        own_text = (
+            f"; the correction alone at a fixed command (its partial slope): {own_rising} of "
+            f"{len(own)} > 0 ({own_seeds})"
+        )
     return (
         " (the row's slope is the total end position's, Raibert's rule plus the correction: "
         "the rule alone supplies T_st / 2 + k = 0.4 s where the reach does not clip it; the "
         "summed speed error, a history, is left out of the fit)",
-        f"; the correction alone: {rising} of {len(parts)} > 0 ({per_seed})",
+        f"; the correction alone: {rising} of {len(parts)} > 0 ({per_seed}){own_text}",
     )
 
 
@@ -639,7 +664,13 @@ def _verdicts(runs: Path) -> list[str]:
         for v, row in result["by_command"].items():
             n = len(row["agents"])
             met = met and 2 * row["within"] >= n
-            rows.append(f"{v} m/s: {row['within']}/{n} (median {row['median_speed_mps']:.2f})")
+            raibert = row["raibert"]
+            within = "" if tracks(raibert, float(v)) else ", not within"
+            rule = f"{raibert['mean_speed_mps']:.2f}{within}"
+            rows.append(
+                f"{v} m/s: {row['within']}/{n} (median {row['median_speed_mps']:.2f}; "
+                f"Raibert's rule {rule})"
+            )
         which = "" if study == "speed-commands" else f": *{study}, {result['variant']}*"
         lines.append(
             "| speed commands 0.3..0.9 m/s: the learned policy's mean speed within 0.1 m/s of the "
@@ -849,7 +880,12 @@ def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str
     result = read_json(path)
     option = "" if study == "speed-commands" else f" --study {study}"
     has_constants = all("constants" in row for row in result["by_command"].values())
-    constants_header = " constants walking 100 s within it (end positions) |" * has_constants
+    key = "end_m"
+    if has_constants and all("correction_m" in c for row in result["by_command"].values()
+                             for c in row["constants"]):  # fmt: skip
+        key = "correction_m"
+    what = "corrections of Raibert's end position" if key == "correction_m" else "end positions"
+    constants_header = f" constants walking 100 s within it ({what}) |" * has_constants
     lines = [
         "Each seed's final agent, frozen, and the baselines walk from the fixed start with one "
         "command held for the whole walk (`python -m biped.experiments.speed_tracking "
@@ -874,7 +910,8 @@ def _speed_tracking_lines(runs: Path, study: str = "speed-commands") -> list[str
         constants = ""
         if has_constants:
             tracking = [c for c in row["constants"] if tracks(c, float(v))]
-            ends = ", ".join(f"{c['end_m']:.2f}" for c in tracking) or "none"
+            ends = ", ".join(f"{c[key]:+.2f}" if key == "correction_m" else f"{c[key]:.2f}"
+                             for c in tracking) or "none"  # fmt: skip
             constants = f" {len(tracking)}/{len(row['constants'])} ({ends} m) |"
         lines.append(
             f"| {v} m/s | {row['median_speed_mps']:.2f} [{min(speeds):.2f}, {max(speeds):.2f}] "
@@ -921,6 +958,12 @@ def _state_use(summaries: dict[str, dict]) -> list[str]:
                 )
             if v.get("greedy_partial_slope_s") is not None:
                 rows.append(_partial_state_use_row(protocol, summary, v))
+            if any(x is not None for x in v.get("greedy_correction_partial_slope_s") or ()):
+                rows.append(
+                    f"| {protocol} | {v['label']}: the correction alone at a fixed command (its "
+                    "partial slope; the row above it: Raibert's rule plus it) | "
+                    f"{_slope_text(v['greedy_correction_partial_slope_s'])} | |"
+                )
     if not rows:
         return []
     return [
@@ -1121,6 +1164,19 @@ RUN_NOTES = {
     "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
     "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
     "screened) is in docs/learning.md.",
+    "residual-speed-commands": "Run over seeds 0..9 on the code of commit db31fbb (`biped sweep "
+    "--protocol residual-speed-commands --workers 1`: learning one run at a time, each frozen "
+    "agent and every baseline on the 20 held-out episodes of evaluation seed 0, their commands "
+    "drawn and changed within each walk as in learning, one at a time), then `python -m "
+    "biped.experiments.speed_tracking RUNS_DIR --study residual-speed-commands`. Every run "
+    "learned in 3 trials, the fewest its rule (three 100 s walks in a row) allows: the zero "
+    "correction, Raibert's rule, never fails, and neither does any correction held every step "
+    "(the base's summed speed error takes a constant correction back out). The agents are "
+    "constant corrections or two of them (seed 0: +0.06 m at 143 of its 511 visited states, "
+    "below about 0.8 m/s, 0 elsewhere; seeds 3, 4, 7, 8 one correction everywhere), so the "
+    "total end position's partial slope is Raibert's 0.4 s less a little, and the "
+    "correction's own is at most +0.016 s. Raibert's rule alone tracks every command within "
+    "0.1 m/s (0.33, 0.62, 0.91 m/s).",
     "residual-pushes-10-fast": "Run over seeds 0..9 on the code of commit ce8a1f7, learning one "
     "run at a time and each frozen agent and every baseline on the 20 held-out episodes of "
     "evaluation seed 0 one at a time (`run_protocol('residual-pushes-10-fast', ..., "

@@ -152,6 +152,13 @@ def test_the_pessimistic_speed_study_changes_the_start_and_the_stopping_rule_onl
     (label, pessimistic), = protocol_variants("speed-commands-q0")
     assert pessimistic == commands.replace(initial_value=-1.0, success_trials=3)
     assert label == "Q0 = -1, 3 in a row"
+    # The residual study: that task, each action a correction of the raibert preset's end
+    # position within the preset's own reach.
+    (_, residual), = protocol_variants("residual-speed-commands")
+    assert residual == pessimistic.replace(
+        action_base="raibert", correction_range_m=(-0.08, 0.08, 0.02),
+        end_range_m=(-0.05, 0.25, 0.04),
+    )  # fmt: skip
 
 
 def test_the_validation_study_changes_only_when_learning_stops():

@@ -568,3 +568,58 @@ def test_report_judges_a_speed_command_studys_slope_by_the_partial_slope(tmp_pat
     assert row.endswith("| not shown: the partial slope of 1 of 10 seeds (the others' agents "
                         "not kept) |")  # fmt: skip
     assert "(b of end = a + b v + c v_d; 9 seeds' agents not kept) | +0.040 (1 of 1 > 0) |" in page
+
+
+def test_report_gives_a_residual_speed_studys_correction_slopes_and_raibert_beside_the_bar(
+    tmp_path,
+):
+    """residual-speed-commands: the bar judges the total end position's partial slope and says
+    whether the correction alone rises at a fixed command; the speed rows show Raibert's rule
+    (the zero correction) beside the agents, and the constants are corrections."""
+    from biped.experiments.speed_tracking import FILE_NAME
+
+    runs = tmp_path / "runs"
+    seeds = list(range(10))
+    study = "residual-speed-commands"
+    variant = _variant("Raibert + correction", [3] * 10)
+    variant.update(
+        config=TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed", action_base="raibert",
+                          end_range_m=(-0.05, 0.25, 0.04),
+                          correction_range_m=(-0.08, 0.08, 0.02)).to_dict(),
+        walk_s_per_trial=[[100.0] * 3] * 10, wall_s=[1.0] * 10, q_max_visited=[-0.2] * 10,
+        greedy_slope_s=[0.01] * 10, greedy_partial_slope_s=[0.35] * 10,
+        greedy_correction_slope_s=[-0.1] * 10,
+        greedy_correction_partial_slope_s=[0.02, -0.03, *[0.0] * 8],
+    )  # fmt: skip
+    variant["statistics"] = {**variant["statistics"], "runs": 10, "successes": 10}
+    (runs / study).mkdir(parents=True)
+    write_json(runs / study / "summary.json",
+               {"protocol": study, "seeds": seeds, "variants": [variant]})  # fmt: skip
+    walk = {"success_rate": 1.0, "mean_walk_s": 100.0}
+    tracking = {
+        "commands_mps": [0.3], "tolerance_mps": 0.1, "episodes": 1, "seed": 0,
+        "variant": "Raibert + correction", "seeds": seeds,
+        "by_command": {"0.3": {
+            "agents": [{**walk, "mean_speed_mps": 0.33}] * 10, "within": 10,
+            "median_speed_mps": 0.33, "raibert": {**walk, "mean_speed_mps": 0.329},
+            "capture_point": {**walk, "mean_speed_mps": 0.326},
+            "constants": [{**walk, "correction_m": c, "mean_speed_mps": m}
+                          for c, m in ((-0.02, 0.35), (0.0, 0.329), (0.02, 0.5))],
+        }},
+    }  # fmt: skip
+    write_json(runs / study / FILE_NAME, tracking)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    (row,) = [x for x in page.splitlines() if f"*{study}, Raibert + correction*" in x
+              and "rises with the hip speed" in x]  # fmt: skip
+    assert "the row's slope is the total end position's" in row
+    assert "(judged): 10 of 10 computed > 0" in row
+    assert "the correction alone at a fixed command (its partial slope): 1 of 10 > 0 " in row
+    assert row.endswith("| yes by Raibert's term; the correction alone: no |")
+    assert (f"| {study} | Raibert + correction: the correction alone at a fixed command (its "
+            "partial slope; the row above it: Raibert's rule plus it) | +0.000 (1 of 10 > 0) |"
+            ) in page  # fmt: skip
+    (bar,) = [x for x in page.splitlines() if x.startswith("| speed commands 0.3..0.9 m/s")]
+    assert f"*{study}, Raibert + correction* | 0.3 m/s: 10/10 (median 0.33; Raibert's rule " \
+        "0.33) | yes |" in bar
+    assert "constants walking 100 s within it (corrections of Raibert's end position) |" in page
+    assert "| 0.33 m/s | 0.33 m/s | 2/3 (-0.02, +0.00 m) |" in page
