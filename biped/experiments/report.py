@@ -1176,7 +1176,10 @@ RUN_NOTES = {
     "below about 0.8 m/s, 0 elsewhere; seeds 3, 4, 7, 8 one correction everywhere), so the "
     "total end position's partial slope is Raibert's 0.4 s less a little, and the "
     "correction's own is at most +0.016 s. Raibert's rule alone tracks every command within "
-    "0.1 m/s (0.33, 0.62, 0.91 m/s).",
+    "0.1 m/s (0.33, 0.62, 0.91 m/s). On the held-out episodes the mean per-step speed error "
+    "|v_step - v_d| is Raibert's 0.0385 m/s, the agents' 0.0297 to 0.0482 (median 0.0349), the "
+    "best correction held every step, +0.08 m, 0.0297 "
+    "(`residual-speed-commands/heldout_speed_error.json` in the results data; docs/learning.md).",
     "residual-pushes-10-fast": "Run over seeds 0..9 on the code of commit ce8a1f7, learning one "
     "run at a time and each frozen agent and every baseline on the 20 held-out episodes of "
     "evaluation seed 0 one at a time (`run_protocol('residual-pushes-10-fast', ..., "
