@@ -1164,7 +1164,8 @@ RUN_NOTES = {
     "reads the reward, the start, the tiles or the stopping rule), constant dropping over "
     "its ten seeds and with the seed's stopping rule. The variant from Q0 = 0 (seeds 0..2, "
     "screened) is in docs/learning.md.",
-    "residual-speed-commands": "Run over seeds 0..9 on the code of commit db31fbb (`biped sweep "
+    "residual-speed-commands": "Run over seeds 0..9 on the code of 775f9b8 with the study "
+    "added (9bec368 on main; `biped sweep "
     "--protocol residual-speed-commands --workers 1`: learning one run at a time, each frozen "
     "agent and every baseline on the 20 held-out episodes of evaluation seed 0, their commands "
     "drawn and changed within each walk as in learning, one at a time), then `python -m "
