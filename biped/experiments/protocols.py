@@ -244,8 +244,9 @@ STRATIFIED_RISES_M = (0.0383, 0.055, 0.0717)
 STRATIFIED_TREADS_M = (0.275, 0.325, 0.375)
 
 
-def stratified_validation(sign: float) -> dict:
-    """The stopping rule on the nine stratified staircases, up (``sign`` 1) or down (-1)."""
+def stratified_validation(sign: float, min_success: float = 0.85) -> dict:
+    """The stopping rule on the nine stratified staircases, up (``sign`` 1) or down (-1), 8 of
+    them needed (``min_success`` 0.85; 0.75: 7)."""
     terrains = tuple(
         f"stairs:{sign * rise!r}:{tread!r}"
         for rise in STRATIFIED_RISES_M
@@ -253,7 +254,7 @@ def stratified_validation(sign: float) -> dict:
     )
     return {
         "validation_courses": len(terrains),
-        "validation_min_success": 0.85,
+        "validation_min_success": min_success,
         "validation_terrains": terrains,
     }
 
@@ -573,6 +574,10 @@ STUDY_CHANGES = {
          {**SPEED_REWARD_SLOPES, **KNOWS_NEXT_RISER}),
         ("down, the learner knowing the next riser, speed reward, 4 of 5",
          {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **KNOWS_NEXT_RISER}),
+        ("up, speed reward, 9 stratified validation staircases, 7 needed",
+         {**SPEED_REWARD_SLOPES, **stratified_validation(1.0, 0.75)}),
+        ("down, speed reward, 9 stratified validation staircases, 7 needed",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **stratified_validation(-1.0, 0.75)}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

@@ -15,6 +15,7 @@ from biped.experiments.protocols import (
 from biped.experiments.seeds import run_seeds
 from biped.robots import make_robot
 from biped.tasks.twrl_config import TWRLConfig
+from biped.tasks.validation import successes_needed
 
 
 def test_every_protocol_has_its_variants():
@@ -385,4 +386,7 @@ def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_s
         assert study[f"{label}, the learner knowing the next riser, speed reward, 4 of 5"] == (
             base.replace(**recipe, terrain_knowledge="next-riser")
         )
-    assert len(study) == 14
+        seven = study[f"{label}, speed reward, 9 stratified validation staircases, 7 needed"]
+        assert seven == stratified.replace(validation_min_success=0.75)
+        assert successes_needed(9, 0.75) == 7 and successes_needed(9, 0.85) == 8
+    assert len(study) == 16
