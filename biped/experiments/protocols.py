@@ -578,6 +578,10 @@ STUDY_CHANGES = {
          {**SPEED_REWARD_SLOPES, **stratified_validation(1.0, 0.75)}),
         ("down, speed reward, 9 stratified validation staircases, 7 needed",
          {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, **stratified_validation(-1.0, 0.75)}),
+        # Learning longer: 10 trials in a row that walk 100 s before the validation.
+        ("up, speed reward, 10 in a row, 4 of 5", {**SPEED_REWARD_SLOPES, "success_trials": 10}),
+        ("down, speed reward, 10 in a row, 4 of 5",
+         {"terrain": STAIRS_DOWN, **SPEED_REWARD_SLOPES, "success_trials": 10}),
     ),  # fmt: skip
     "init-agent-slopes": (
         ("from zero knowledge", {}),

@@ -389,4 +389,6 @@ def test_the_stairs_validation_study_is_the_speed_reward_recipe_on_the_knowing_s
         seven = study[f"{label}, speed reward, 9 stratified validation staircases, 7 needed"]
         assert seven == stratified.replace(validation_min_success=0.75)
         assert successes_needed(9, 0.75) == 7 and successes_needed(9, 0.85) == 8
-    assert len(study) == 16
+        in_a_row = study[f"{label}, speed reward, 10 in a row, 4 of 5"]
+        assert in_a_row == base.replace(**recipe, success_trials=10)
+    assert len(study) == 18
