@@ -1141,7 +1141,16 @@ RUN_NOTES = {
     "Raibert + correction, speed reward, 4 of 5* (residual actions, seeds 0..9) ran the same "
     "way on the code of commit 8ecabf9 with the variant added, its baselines those of its own "
     "action set (the best constant is a constant correction); its down twin ran over seeds "
-    "0..4 only (median 0.60; residual-down-seeds-0-4.json beside the summary, docs/learning.md).",
+    "0..4 only (median 0.60; residual-down-seeds-0-4.json beside the summary, docs/learning.md). "
+    "The variant *up, speed reward, 10 in a row, 4 of 5* (session s25: learning on until ten "
+    "trials in a row walk 100 s, then the same validation) ran the same way on the code of "
+    "commit 312cde9, seeds 1..3 from its pilot; its baselines' walks are the s24 up variant's, "
+    "from the evaluation cache (the same key: no baseline reads the stopping rule), constant "
+    "dropping rerun with its rule (ten in a row). Piloted on the weak seeds and not run on ten "
+    "(s25-pilots.json beside the summary, docs/learning.md): the learner told the next riser's "
+    "rise and distance (`terrain_knowledge = \"next-riser\"`; up 0.45, 0.50, 0.55 on seeds "
+    "1..3, down 0.50, 0.70 on seeds 0 and 2); nine stratified validation staircases "
+    "(`validation_terrains`), 8 or 7 needed (up, seeds 2 and 3: 0.60, 0.50 and 0.55, 0.50).",
     "speed-tiles-slopes": "Run over seeds 0..6 (of *validation-slopes*' 0..7, whose agents "
     "they are to be compared with seed for seed; seed 7's run was cut short: CPU was scarce, "
     "not the issue's ten), learning only, one run at a time on the shared machine (each seed's "
