@@ -1387,7 +1387,10 @@ RUN_NOTES = {
     "the rules*, `--baselines raibert,m2-reference,capture-point`, and the s23 up rows of the "
     "other variants are of the tick before it); held out the same way on the same courses "
     "(`--no-baselines`, *down, corrections of the rules, the learner knowing the next step* "
-    "with `--baselines raibert,m2-reference`: 0.60 and 0.45 again).",
+    "with `--baselines raibert,m2-reference`: 0.60 and 0.45 again). Session s25: *up, "
+    "corrections of the rules* over seeds 0..9 (0..4 learned again on 20dd21e with the same "
+    "trials to the digit, 5..9 there too), held out the same way with `--baselines "
+    "raibert,m2-reference,capture-point`; one at a time (`--batch 1`) in docs/learning.md.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
