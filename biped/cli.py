@@ -696,6 +696,12 @@ def _evaluate(args: argparse.Namespace) -> int:
         f"mean {report['mean_walk_s']:.1f} s walked, {report['mean_speed_mps']:.3f} m/s"
     )
     print("walked per episode (s): " + ", ".join(f"{w:.1f}" for w in report["walk_s_per_episode"]))
+    if report["mean_speed_error_mps"] is not None:
+        print(
+            f"speed error against the command: {report['mean_speed_error_mps']:.4f} m/s, the "
+            f"mean over {report['speed_error_steps']} touchdowns of |step mean hip speed - "
+            "command in force|"
+        )
     print("failures: " + ", ".join(f"{k} {n}" for k, n in report["failures"].items()))
     if report["diverged_episodes"]:
         print(

@@ -50,6 +50,8 @@ EVALUATION_KEYS = (
     "walk_s_per_episode",
     "mean_walk_s",
     "mean_speed_mps",
+    "mean_speed_error_mps",
+    "speed_error_steps",
     "failures",
     "distinct_episodes",
 )
@@ -338,8 +340,19 @@ def held_out_summary(agents: Sequence[dict]) -> dict:
         "success_rate_median": _median(rates),
         "mean_walk_s": [a["mean_walk_s"] for a in agents],
         "mean_speed_mps": [a["mean_speed_mps"] for a in agents],
+        **_speed_errors(agents),
         "failures": [a["failures"] for a in agents],
     }
+
+
+def _speed_errors(agents: Sequence[dict]) -> dict:
+    """``mean_speed_error_mps`` per seed (:func:`~biped.tasks.evaluate.evaluate`'s, with speed
+    commands) and its median; nothing when no evaluation measured one."""
+    errors = [a.get("mean_speed_error_mps") for a in agents]
+    if all(e is None for e in errors):
+        return {}
+    known = [e for e in errors if e is not None]
+    return {"mean_speed_error_mps": errors, "mean_speed_error_mps_median": _median(known)}
 
 
 def baseline_summary(config: TWRLConfig, named: dict, drops: Sequence[dict]) -> dict:
@@ -366,6 +379,11 @@ def baseline_summary(config: TWRLConfig, named: dict, drops: Sequence[dict]) -> 
                 **held,
                 "swing_time_s": actions.swing_times_s[a % len(actions.swing_times_s)],
                 **{k: result[k] for k in ("success_rate", "mean_walk_s", "mean_speed_mps")},
+                **(
+                    {"mean_speed_error_mps": result["mean_speed_error_mps"]}
+                    if result.get("mean_speed_error_mps") is not None
+                    else {}
+                ),
             }
         )
     best = max(constants, key=lambda c: (c["success_rate"], c["mean_walk_s"], -c["action"]))

@@ -301,6 +301,91 @@ def _evaluation_table(summary: dict) -> list[str]:
     return [*lines, ""]
 
 
+def _speed_error_lines(summary: dict) -> list[str]:
+    """A speed-command study's per-step speed error on the held-out episodes (``biped
+    evaluate``'s ``mean_speed_error_mps``): the frozen agents seed by seed beside the
+    baselines."""
+    variants = [v for v in summary["variants"] if "mean_speed_error_mps" in v.get("held_out", {})]
+    if not variants:
+        return []
+    seeds = summary["seeds"]
+    lines = [
+        "Speed error on the same held-out episodes (`mean_speed_error_mps` of `biped evaluate`, "
+        "the commands drawn and changed within each walk as in learning): the mean over every "
+        "touchdown of every episode of |v_step - v_d|, v_step the hip's mean forward speed over "
+        "the step that ended there (at a walk's first touchdown, the hip speed there), v_d the "
+        "command in force at the touchdown, the quantity the speed reward weighs; a walk that "
+        "fails counts its touchdowns until it fails. The best constant is the one of the table "
+        "above (the most successful); the best-tracking one has the least error of those walking "
+        "every episode; constant dropping's is the median over its seeds of the error of the "
+        "constant each ended with.",
+        "",
+        "| variant | frozen TW-RL: speed error (m/s), median [min, max] | agents at or below "
+        "Raibert's | Raibert | capture point | best constant | best-tracking constant "
+        "| constant dropping's final constants |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    per_seed = []
+    for v in variants:
+        held, base = v["held_out"], v["baselines"]
+        errors = held["mean_speed_error_mps"]
+        known = [e for e in errors if e is not None]
+        learn = v["config"]["learn"]
+        raibert = base["raibert"].get("mean_speed_error_mps")
+        point = base["capture_point"].get("mean_speed_error_mps")
+        tracked = [c for c in base["constants"] if "mean_speed_error_mps" in c]
+        walking = [c for c in tracked if c["success_rate"] == 1.0]
+        best = base["best_constant"]
+        tracking = min(
+            walking, key=lambda c: (c["mean_speed_error_mps"], c["action"]), default=None
+        )
+        by_action = {c["action"]: c.get("mean_speed_error_mps") for c in base["constants"]}
+        finals = [by_action.get(a) for a in base["constant_dropping"]["final_action"]]
+        finals = [e for e in finals if e is not None]
+        error = _speed_error
+        at_most = "-"
+        if raibert is not None:
+            at_most = f"{sum(1 for e in known if e <= raibert)}/{len(known)}"
+        drop = f"{statistics.median(finals):.4f} ({len(finals)} seeds)" if finals else "-"
+        lines.append(
+            f"| {v['label']} | {error(_median_of(known))} [{error(min(known, default=None))}, "
+            f"{error(max(known, default=None))}] | {at_most} | {error(raibert)} | {error(point)} "
+            f"| {_tracking_constant(best, learn)} | {_tracking_constant(tracking, learn)} "
+            f"| {drop} |"
+        )
+        episodes = held["episodes"]
+        cells = [
+            "-" if e is None else f"{e:.4f} ({round(r * episodes)}/{episodes})"
+            for e, r in zip(errors, held["success_rate"], strict=True)
+        ]
+        per_seed.append(f"| {v['label']} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "Seed by seed: the frozen agent's speed error (m/s) (held-out episodes it walked 100 s).",
+        "",
+        "| variant | " + " | ".join(f"seed {s}" for s in seeds) + " |",
+        "|---|" + "---|" * len(seeds),
+        *per_seed,
+    ]
+    return [*lines, ""]
+
+
+def _speed_error(x: float | None) -> str:
+    return "-" if x is None else f"{x:.4f}"
+
+
+def _tracking_constant(c: dict | None, learn: str) -> str:
+    """A constant's label, speed error (m/s) and held-out success."""
+    if c is None or "mean_speed_error_mps" not in c:
+        return "-"
+    label = _swing_label(c, learn)
+    return f"{label}: {_speed_error(c['mean_speed_error_mps'])} ({_rate(c['success_rate'])})"
+
+
+def _median_of(values: list[float]) -> float | None:
+    return statistics.median(values) if values else None
+
+
 def _per_seed_lines(summary: dict) -> list[str]:
     """Each variant's trials to 100 s and its frozen agent's held-out success, seed by seed."""
     variants = [v for v in summary["variants"] if "held_out" in v]
@@ -1865,6 +1950,7 @@ def write_report(
             lines += _m2_held_out_lines(runs, protocol, summary)
         else:
             lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
+            lines += _speed_error_lines(summary)
             lines += _per_seed_lines(summary) if protocol in PER_SEED_STUDIES else []
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)

@@ -238,9 +238,10 @@ class BatchEpisodes:
         controller = plan.controller
         start_xy_m = tuple(float(x) for x in self._start_xy[slot])
         check = self._checks[slot] if self.task.spatial else None
+        touchdowns = controller.touchdowns if plan.conditions.speed_commands else None
         episode = Episode.ended(
             plan.conditions.start, walk_s, failure, controller.steps, start_xy_m,
-            self.sim.sensors(slot).q, check,
+            self.sim.sensors(slot).q, check, touchdowns,
         )  # fmt: skip
         self.controllers.detach(slot)
         key = self._jobs[slot].key

@@ -158,6 +158,11 @@ def _episode_row(index: int, episode: Episode) -> dict:
     frontal = {}
     if episode.lateral_drift_m is not None:
         frontal = {"lateral_drift_m": episode.lateral_drift_m, "roll_rms_rad": episode.roll_rms_rad}
+    errors = episode.speed_errors_mps
+    if errors is not None:
+        # Summed (not averaged) so that the summary's mean over every step is exact.
+        frontal["speed_error_sum_mps"] = math.fsum(errors)
+        frontal["speed_error_steps"] = len(errors)
     return {
         **frontal,
         "episode": index,
@@ -256,7 +261,12 @@ def evaluate(
         ``walk_s_per_episode``, ``mean_walk_s``, ``mean_speed_mps`` (distance over time, all
         episodes together), ``failures`` (counts by kind), ``diverged_episodes`` (those whose
         simulation diverged, counted as falls), ``distinct_episodes``, ``episodes``,
-        ``seed``, ``success_walk_s`` and ``rows`` (one dict per episode).
+        ``seed``, ``success_walk_s``, ``mean_speed_error_mps`` and ``speed_error_steps``
+        (with speed commands, ``TWRLConfig.speed_command_mps``: the mean over every touchdown
+        of every episode of ``|v_step - v_d|``, the step's mean hip speed against the command
+        in force at the touchdown, the quantity the ``"speed"`` reward weighs
+        (:attr:`~biped.tasks.twrl.Episode.speed_errors_mps`), and how many touchdowns; None
+        and 0 without speed commands) and ``rows`` (one dict per episode).
     """
     for name, value, low in (
         ("episodes", episodes, 1),
@@ -315,6 +325,10 @@ def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> 
             "mean_lateral_drift_m": sum(r["lateral_drift_m"] for r in rows) / len(rows),
             "mean_roll_rms_rad": sum(r["roll_rms_rad"] for r in rows) / len(rows),
         }
+    error_steps = sum(r.get("speed_error_steps", 0) for r in rows)
+    speed_error = None
+    if rows and "speed_error_steps" in rows[0] and error_steps:
+        speed_error = math.fsum(r["speed_error_sum_mps"] for r in rows) / error_steps
     return {
         **frontal,
         "episodes": len(rows),
@@ -325,6 +339,8 @@ def _summary(config: TWRLConfig, seed: int, rows: list[dict], distinct: int) -> 
         "walk_s_per_episode": walk_s,
         "mean_walk_s": total_s / len(rows),
         "mean_speed_mps": sum(r["distance_m"] for r in rows) / total_s if total_s > 0 else 0.0,
+        "mean_speed_error_mps": speed_error,
+        "speed_error_steps": error_steps,
         "failures": {kind: sum(1 for r in rows if r["failure"] == kind) for kind in FAILURE_KINDS},
         "diverged_episodes": [
             r["episode"] for r in rows if r["reason"].startswith("simulation diverged")

@@ -19,7 +19,7 @@ them; learning and the evaluation of a frozen policy share both.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -98,6 +98,13 @@ class Episode:
         A 3D robot's sideways distance of the body origin from its start, at the end (m).
     roll_rms_rad : float or None
         A 3D robot's body roll RMS over the walk's posture checks (rad).
+    speed_errors_mps : tuple of float or None
+        With speed commands (``TWRLConfig.speed_command_mps``): at each touchdown of the walk,
+        in order, ``|v_step - v_d|`` (m/s), the quantity the ``"speed"`` reward weighs
+        (:mod:`biped.tasks.observation`): ``v_step`` the hip's mean forward speed since the
+        previous touchdown (at the walk's first touchdown, the hip speed there), ``v_d`` the
+        command in force at the touchdown. The start's decision is no touchdown and is not in
+        it. None without speed commands.
     """
 
     start: Start
@@ -107,6 +114,7 @@ class Episode:
     distance_m: float
     lateral_drift_m: float | None = None
     roll_rms_rad: float | None = None
+    speed_errors_mps: tuple[float, ...] | None = None
 
     @classmethod
     def ended(
@@ -118,16 +126,24 @@ class Episode:
         start_xy_m: tuple[float, float],
         end_q: np.ndarray,
         check=None,
+        touchdowns: Sequence[TouchdownState] | None = None,
     ) -> Episode:
         """The episode of a walk that began with the base at ``start_xy_m`` (m) and ended at
         the configuration ``end_q``; a 3D robot's ``check`` (its posture check) gives the roll
-        RMS, and the lateral drift is measured, only when it is given."""
+        RMS, and the lateral drift is measured, only when it is given. ``touchdowns`` (the
+        controller's, given only when the walk has speed commands) give ``speed_errors_mps``:
+        those of its last ``steps``, this walk's."""
         x0, y0 = start_xy_m
         distance_m = float(end_q[0]) - x0
+        errors = None
+        if touchdowns is not None:
+            walked = touchdowns[len(touchdowns) - int(steps) :] if steps else ()
+            errors = tuple(abs(td.step_mean_speed_mps - td.desired_speed_mps) for td in walked)
         if check is None:
-            return cls(start, walk_s, failure, int(steps), distance_m)
+            return cls(start, walk_s, failure, int(steps), distance_m, speed_errors_mps=errors)
         drift_m = abs(float(end_q[1]) - y0)
-        return cls(start, walk_s, failure, int(steps), distance_m, drift_m, check.roll_rms_rad())
+        roll = check.roll_rms_rad()
+        return cls(start, walk_s, failure, int(steps), distance_m, drift_m, roll, errors)
 
 
 @dataclass(frozen=True)
@@ -745,9 +761,11 @@ class WalkingTask:
         start_xy_m = float(sensors.q[0]), float(sensors.q[1])
         walk_s, failure = self._walk(controller, sensors)
         check = self.check if self.spatial else None
+        touchdowns = controller.touchdowns if conditions.speed_commands else None
         return Episode.ended(
-            start, walk_s, failure, controller.steps, start_xy_m, self.sim.sensors.q, check
-        )
+            start, walk_s, failure, controller.steps, start_xy_m, self.sim.sensors.q, check,
+            touchdowns,
+        )  # fmt: skip
 
     def plan_episode(
         self,

@@ -623,3 +623,33 @@ def test_report_gives_a_residual_speed_studys_correction_slopes_and_raibert_besi
         "0.33) | yes |" in bar
     assert "constants walking 100 s within it (corrections of Raibert's end position) |" in page
     assert "| 0.33 m/s | 0.33 m/s | 2/3 (-0.02, +0.00 m) |" in page
+
+
+def test_report_shows_a_speed_studys_held_out_speed_error_beside_the_baselines(tmp_path):
+    runs = tmp_path / "runs"
+    variant = _variant("commands", [2, 3, None])
+    variant["config"] = TWRLConfig(speed_command_mps=(0.3, 0.9), reward="speed").to_dict()
+    _held_out_beside_baselines(
+        variant, [1.0, 0.5, 0.9], best_constant=(0.15, 1.0), walking_every_episode=2,
+        n_constants=3, raibert=1.0, capture_point=1.0,
+    )  # fmt: skip
+    held, base = variant["held_out"], variant["baselines"]
+    held["mean_speed_error_mps"] = [0.035, 0.09, 0.04]
+    base["raibert"]["mean_speed_error_mps"] = 0.0385
+    base["capture_point"]["mean_speed_error_mps"] = 0.036
+    base["constants"] = [
+        {"action": a, "end_ahead_of_hip_m": end, "swing_time_s": 0.35, "success_rate": rate,
+         "mean_speed_error_mps": error}
+        for a, (end, rate, error) in enumerate(
+            [(0.11, 1.0, 0.05), (0.15, 1.0, 0.045), (0.19, 0.4, 0.01)]
+        )
+    ]  # fmt: skip
+    base["best_constant"] = base["constants"][1]
+    base["constant_dropping"]["final_action"] = [0, 1, None]
+    _write_summary(runs, "speed-commands", [variant])
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert (
+        "| commands | 0.0400 [0.0350, 0.0900] | 1/3 | 0.0385 | 0.0360 | 0.15 m: 0.0450 (1.00) "
+        "| 0.15 m: 0.0450 (1.00) | 0.0475 (2 seeds) |" in page
+    )  # the constant 0.19 m tracks best but does not walk every episode
+    assert "| commands | 0.0350 (20/20) | 0.0900 (10/20) | 0.0400 (18/20) |" in page

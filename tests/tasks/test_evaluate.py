@@ -178,3 +178,79 @@ def test_bad_policies_are_refused_by_name(name, message):
 def test_bad_evaluation_settings_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
         evaluate(QUICK, "raibert", **kwargs)
+
+
+def test_the_speed_error_is_the_walks_own_step_speeds_against_the_command_in_force():
+    # A short walk whose command changes within it (0.3..0.9 m/s, every 1-2 s).
+    config = TWRLConfig(
+        speed_command_mps=(0.3, 0.9), speed_command_interval_s=(1.0, 2.0), success_walk_s=6.0
+    )
+    result = evaluate(config, "raibert", episodes=1, seed=0)
+    # The same episode walked again, its hip recorded at every control tick by the simulator.
+    task = WalkingTask(config)
+    period = task.sim.control_period_s
+    hip, drawn, touchdowns = {}, [], []
+    reset, step, begin = task.sim.reset, task.sim.step, task.begin
+
+    def record_reset(q, v):
+        sensors = reset(q, v)
+        hip[0] = float(sensors.q[0]), float(sensors.v[0])
+        return sensors
+
+    def record_step(tau):
+        sensors = step(tau)
+        hip[len(hip)] = float(sensors.q[0]), float(sensors.v[0])
+        return sensors
+
+    def record_begin(conditions):
+        drawn.append(conditions)
+        return begin(conditions)
+
+    class Recording:
+        """Raibert's rule, the tick of each of its decisions noted."""
+
+        def __init__(self, inner) -> None:
+            self.inner = inner
+
+        def __getattr__(self, name: str):
+            return getattr(self.inner, name)
+
+        def choose(self, state):
+            touchdowns.append(int(round(state.t_s / period)))
+            return self.inner.choose(state)
+
+    task.sim.reset, task.sim.step, task.begin = record_reset, record_step, record_begin
+    policy = Recording(baseline_policy("raibert", config))
+    episode = task.run_episode(policy, episode_generator(0, 0))
+    assert episode.failure is None
+    assert episode.steps == result["speed_error_steps"] == result["rows"][0]["steps"]
+    commands = [(int(round(c.t_s / period)), c.speed_mps) for c in drawn[0].speed_commands]
+    assert len({v for t, v in commands if t < len(hip)}) >= 3  # it changes within the walk
+    ticks = [t for t in touchdowns if t > 0]  # the choices at t = 0 are the start's
+    errors = []
+    for i, tick in enumerate(ticks):
+        if i == 0:
+            v_step = hip[tick][1]  # the first touchdown has no step before it: its hip speed
+        else:
+            v_step = (hip[tick][0] - hip[ticks[i - 1]][0]) / ((tick - ticks[i - 1]) * period)
+        in_force = [v for t, v in commands if t <= tick][-1]
+        errors.append(abs(v_step - in_force))
+    assert len(errors) == episode.steps > 10
+    assert result["mean_speed_error_mps"] == pytest.approx(np.mean(errors), rel=1e-9)
+    assert 0.0 < result["mean_speed_error_mps"] < 0.3
+
+
+def test_without_a_speed_command_there_is_no_speed_error():
+    result = evaluate(TWRLConfig(success_walk_s=2.0), "raibert", episodes=2)
+    assert result["mean_speed_error_mps"] is None and result["speed_error_steps"] == 0
+    assert "speed_error_sum_mps" not in result["rows"][0]
+
+
+def test_the_speed_error_is_the_same_walked_in_lockstep():
+    config = TWRLConfig(
+        speed_command_mps=(0.3, 0.9), speed_command_interval_s=(1.0, 2.0), success_walk_s=4.0
+    )
+    alone = evaluate(config, "raibert", episodes=2, seed=1)
+    batched = evaluate(config, "raibert", episodes=2, seed=1, batch=2)
+    assert alone["speed_error_steps"] == batched["speed_error_steps"] > 10
+    assert batched["mean_speed_error_mps"] == pytest.approx(alone["mean_speed_error_mps"], rel=1e-6)
