@@ -757,6 +757,7 @@ def _verdicts(runs: Path) -> list[str]:
                 f"Raibert's rule {rule})"
             )
         which = "" if study == "speed-commands" else f": *{study}, {result['variant']}*"
+        rows += _held_out_speed_text(runs, study, result["variant"])
         lines.append(
             "| speed commands 0.3..0.9 m/s: the learned policy's mean speed within 0.1 m/s of the "
             "command at 0.3, 0.6 and 0.9 m/s (seeds whose agent walks 100 s within it; met if "
@@ -764,6 +765,25 @@ def _verdicts(runs: Path) -> list[str]:
             f"| {'; '.join(rows)} | {'yes' if met else 'no'} |"
         )
     return [*lines, ""]
+
+
+def _held_out_speed_text(runs: Path, study: str, label: str) -> list[str]:
+    """The speed bar's note of a study's held-out walks (commands changing within each walk):
+    success and speed error of the frozen agents, medians over seeds, beside Raibert's."""
+    path = runs / study / "summary.json"
+    if not path.exists():
+        return []
+    variant = next((v for v in read_json(path)["variants"] if v["label"] == label), None)
+    if variant is None or "mean_speed_error_mps" not in variant.get("held_out", {}):
+        return []
+    held, raibert = variant["held_out"], variant["baselines"]["raibert"]
+    return [
+        f"held out ({held['episodes']} episodes, commands changing within each walk): success "
+        f"median {_rate(held['success_rate_median'])}, speed error median "
+        f"{_speed_error(held['mean_speed_error_mps_median'])} m/s (Raibert "
+        f"{_rate(raibert['success_rate'])}, {_speed_error(raibert.get('mean_speed_error_mps'))} "
+        "m/s)"
+    ]
 
 
 #: Issue 10's learning bars for M2: (study, variant), the bar, its test on the statistics.
@@ -1273,8 +1293,10 @@ RUN_NOTES = {
     "correction's own is at most +0.016 s. Raibert's rule alone tracks every command within "
     "0.1 m/s (0.33, 0.62, 0.91 m/s). On the held-out episodes the mean per-step speed error "
     "|v_step - v_d| is Raibert's 0.0385 m/s, the agents' 0.0297 to 0.0482 (median 0.0349), the "
-    "best correction held every step, +0.08 m, 0.0297 "
-    "(`residual-speed-commands/heldout_speed_error.json` in the results data; docs/learning.md).",
+    "best correction held every step, +0.08 m, 0.0297 (the speed-error table below; measured "
+    "one at a time on b07d1d7 by a script of the results data, since replaced by `biped "
+    "evaluate`'s `mean_speed_error_mps`, the same quantity: it reproduces the script's value of "
+    "speed-commands-q0's seeds 0 and 1 to 1e-16 m/s walked one at a time; docs/learning.md).",
     "residual-pushes-10-fast": "Run over seeds 0..9 on the code of commit ce8a1f7, learning one "
     "run at a time and each frozen agent and every baseline on the 20 held-out episodes of "
     "evaluation seed 0 one at a time (`run_protocol('residual-pushes-10-fast', ..., "

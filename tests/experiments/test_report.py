@@ -635,6 +635,7 @@ def test_report_shows_a_speed_studys_held_out_speed_error_beside_the_baselines(t
     )  # fmt: skip
     held, base = variant["held_out"], variant["baselines"]
     held["mean_speed_error_mps"] = [0.035, 0.09, 0.04]
+    held["mean_speed_error_mps_median"] = 0.04
     base["raibert"]["mean_speed_error_mps"] = 0.0385
     base["capture_point"]["mean_speed_error_mps"] = 0.036
     base["constants"] = [
@@ -653,3 +654,24 @@ def test_report_shows_a_speed_studys_held_out_speed_error_beside_the_baselines(t
         "| 0.15 m: 0.0450 (1.00) | 0.0475 (2 seeds) |" in page
     )  # the constant 0.19 m tracks best but does not walk every episode
     assert "| commands | 0.0350 (20/20) | 0.0900 (10/20) | 0.0400 (18/20) |" in page
+    # The speed bar's row says it too, beside Raibert's.
+    from biped.experiments.speed_tracking import FILE_NAME
+
+    walk = {"success_rate": 1.0, "mean_walk_s": 100.0}
+    tracking = {
+        "commands_mps": [0.3], "tolerance_mps": 0.1, "episodes": 1, "seed": 0,
+        "variant": "commands", "seeds": [0, 1, 2],
+        "by_command": {"0.3": {
+            "agents": [{**walk, "mean_speed_mps": 0.33}] * 3, "within": 3,
+            "median_speed_mps": 0.33, "raibert": {**walk, "mean_speed_mps": 0.329},
+            "capture_point": {**walk, "mean_speed_mps": 0.326},
+        }},
+    }  # fmt: skip
+    write_json(runs / "speed-commands" / FILE_NAME, tracking)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    (bar,) = [x for x in page.splitlines() if x.startswith("| speed commands 0.3..0.9 m/s")]
+    assert bar.endswith(
+        "0.3 m/s: 3/3 (median 0.33; Raibert's rule 0.33); held out (20 episodes, commands "
+        "changing within each walk): success median 0.90, speed error median 0.0400 m/s "
+        "(Raibert 1.00, 0.0385 m/s) | yes |"
+    )
