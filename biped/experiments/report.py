@@ -1334,8 +1334,13 @@ RUN_NOTES = {
     "every step (the cap 0.25 m is the preset, Raibert's row itself). The greedy correction's "
     "slope column is here the greedy cap's. On the same 20 terrains the hand rule of "
     "*residual-clipped-slopes*' ceiling (the reach 0.23 m below 1.1 m/s, 0.25 m above, a "
-    "policy of this action set) walks 0.90, above every agent but seed 3's (0.95); "
-    "docs/learning.md has these walks on more terrains.",
+    "policy of this action set) walks 0.90, above every agent but seed 3's (0.95). On 100 "
+    "held-out terrains (episodes 0..99 of evaluation seed 0, one at a time; "
+    "`heldout-100.json` beside this summary, a less noisy measure than 20 terrains, where one "
+    "policy's rate spans 0.40..0.70 under round-off) the agents walk 0.66, 0.46, 0.51, 0.87, "
+    "0.59, 0.64, 0.62, 0.85, 0.84, 0.56 (median 0.63), Raibert 0.63, the capture point 0.70, "
+    "the hand rule 0.72: Raibert ties the median agent, the capture point and the hand rule "
+    "beat it.",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "
