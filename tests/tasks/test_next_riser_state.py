@@ -77,13 +77,19 @@ class Recording:
         return getattr(self.inner, name)
 
 
-def test_the_touchdowns_carry_the_riser_ahead_of_the_landed_ankle():
-    config = TWRLConfig(
+def _on_stairs_knowing_the_riser(**more) -> TWRLConfig:
+    """6 s on the test's staircase, the learner knowing the next riser, the tick the next step."""
+    return TWRLConfig(
         terrain=f"stairs:{RISE_M}:{TREAD_M}",
         terrain_knowledge="next-riser",
         controller_terrain_knowledge="next-step",
         success_walk_s=6.0,
+        **more,
     )
+
+
+def test_the_touchdowns_carry_the_riser_ahead_of_the_landed_ankle():
+    config = _on_stairs_knowing_the_riser()
     task = WalkingTask(config)
     progress = new_progress(config, 0)
     policy = Recording(task.frozen_policy(progress.learners), task)
@@ -107,13 +113,7 @@ def test_the_touchdowns_carry_the_riser_ahead_of_the_landed_ankle():
 
 
 def test_a_learning_trial_sees_the_risers():
-    config = TWRLConfig(
-        terrain=f"stairs:{RISE_M}:{TREAD_M}",
-        terrain_knowledge="next-riser",
-        controller_terrain_knowledge="next-step",
-        success_walk_s=6.0,
-        max_trials=1,
-    )
+    config = _on_stairs_knowing_the_riser(max_trials=1)
     task, progress = WalkingTask(config), new_progress(config, 0)
     task.run_trial(progress)
     # The first is the controller's synthetic touchdown at its construction (no ground read).
