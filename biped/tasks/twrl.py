@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from biped.control.placement import FootPlacementPolicy, TouchdownState
+from biped.control.terrain_sense import MAX_KNOWN_SLOPE_RAD
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
 from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
 from biped.dynamics.mujoco_engine import make_simulator
@@ -267,24 +268,31 @@ def knows_riser(config: TWRLConfig) -> bool:
     return config.terrain_knowledge == "next-riser"
 
 
-#: A segment of a terrain's profile steeper than this is a riser (rad; the controller's
-#: :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`, no sole stands on it).
-RISER_MIN_SLOPE_RAD = 0.5
+def _riser_segments(terrain: Terrain) -> np.ndarray:
+    """Which knot segments of ``terrain``'s profile are risers: steeper than the controller's
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD` (no sole stands on them)."""
+    return np.abs(np.diff(terrain.z_m)) > math.tan(MAX_KNOWN_SLOPE_RAD) * np.diff(terrain.x_m)
 
 
-def next_riser(terrain: Terrain, x_m: float, horizon_m: float = NEXT_RISER_HORIZON_M):
+def next_riser(
+    terrain: Terrain,
+    x_m: float,
+    horizon_m: float = NEXT_RISER_HORIZON_M,
+    steep: np.ndarray | None = None,
+):
     """The first riser of ``terrain`` that starts ahead of ``x_m``: ``(rise_m, ahead_m)``,
     its rise (m, the height change over its segments, negative down) and how far ahead of
     ``x_m`` it starts (m); ``(0.0, horizon_m)`` if none starts within ``horizon_m``.
 
     A riser is a run of consecutive knot segments each steeper than
-    :data:`RISER_MIN_SLOPE_RAD`; slopes, however long, are none.
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`; slopes, however long, are none.
+    ``steep``: the terrain's :func:`_riser_segments`, when the caller holds them already.
     """
     x, z = terrain.x_m, terrain.z_m
-    dx, dz = np.diff(x), np.diff(z)
-    steep = np.abs(dz) > math.tan(RISER_MIN_SLOPE_RAD) * dx
+    if steep is None:
+        steep = _riser_segments(terrain)
     i = int(np.searchsorted(x, x_m, side="right"))  # the first knot strictly ahead of x_m
-    n = dx.size
+    n = steep.size
     while i < n and not steep[i]:
         i += 1
     if i >= n or x[i] - x_m > horizon_m:
@@ -300,9 +308,10 @@ def known_riser(config: TWRLConfig, terrain: Terrain):
     ankle's x: :func:`next_riser` there ("next-riser"); None for any other knowledge."""
     if not knows_riser(config):
         return None
+    steep = _riser_segments(terrain)  # once per terrain, not at every touchdown
 
     def riser_ahead(x_m: float) -> tuple[float, float]:
-        return next_riser(terrain, x_m)
+        return next_riser(terrain, x_m, steep=steep)
 
     return riser_ahead
 
