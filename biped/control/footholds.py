@@ -23,23 +23,28 @@ from types import SimpleNamespace
 import numba
 import numpy as np
 
+# The compiled laws take the threshold as a constant when they compile (Numba freezes globals,
+# and a change in another file does not invalidate this file's cache): after changing
+# terrain_sense.MAX_KNOWN_SLOPE_RAD, delete the Numba caches.
+from biped.control.terrain_sense import RISER_RISE_PER_RUN
+
 
 def has_risers(ground: np.ndarray) -> bool:
-    """Whether the (2, n) knots ``ground`` have a riser: a segment steeper than 0.5 rad
-    (:data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`)."""
+    """Whether the (2, n) knots ``ground`` have a riser: a segment steeper than
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`."""
     dx = np.diff(ground[0])
     dz = np.abs(np.diff(ground[1]))
-    return bool(np.any(dz > math.tan(0.5) * dx))
+    return bool(np.any(dz > RISER_RISE_PER_RUN * dx))
 
 
 @numba.njit(cache=True)
 def riser_between(ground: np.ndarray, x0_m: float, x1_m: float) -> bool:
-    """Whether a riser (a segment of the profile steeper than 0.5 rad, the
+    """Whether a riser (a segment of the profile steeper than
     :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`) reaches into ``[x0_m, x1_m]``."""
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    steep = RISER_RISE_PER_RUN
     i = np.searchsorted(xk, x0_m, side="right") - 1
     if i < 0:
         i = 0
@@ -72,7 +77,7 @@ def foothold_window_m(
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    steep = RISER_RISE_PER_RUN
     hb = heel_behind_ankle_m
     ta = toe_ahead_of_ankle_m
     m = margin_m

@@ -42,6 +42,9 @@ TERRAIN_KNOWLEDGE = ("none", "local-slope", "next-step")
 #: The largest slope the controller takes from the ground (rad): a stair's riser is a
 #: near-vertical segment of the profile, whose slope no sole stands on.
 MAX_KNOWN_SLOPE_RAD = 0.5
+#: A segment of the profile rising or falling more than this (m per m of run,
+#: ``tan(MAX_KNOWN_SLOPE_RAD)``) is a riser: the laws here and in :mod:`biped.control.footholds`.
+RISER_RISE_PER_RUN = math.tan(MAX_KNOWN_SLOPE_RAD)
 #: How far ahead of the toe the swing's floor looks for a rise (m): the foot starts to lift
 #: before its toe reaches a riser.
 SWING_LOOKAHEAD_M = 0.08
@@ -100,7 +103,7 @@ def known_slope_rad(ground: np.ndarray, x_m: float) -> float:
     and counts as level."""
     _, nx, nz = terrain_height_normal(ground[0], ground[1], x_m)
     s = math.atan2(-nx, nz)
-    limit = 0.5  # MAX_KNOWN_SLOPE_RAD
+    limit = MAX_KNOWN_SLOPE_RAD
     return 0.0 if s < -limit or s > limit else s
 
 
@@ -173,7 +176,7 @@ def _next_forbidden(
     the risers' (segments steeper than :data:`MAX_KNOWN_SLOPE_RAD`) ``(r0 - toe, r1 + heel)``,
     overlapping ones merged; and the segment to go on from. ``(inf, inf, n)`` if none."""
     n = xk.shape[0]
-    steep = math.tan(0.5)  # MAX_KNOWN_SLOPE_RAD
+    steep = RISER_RISE_PER_RUN
     lo = math.inf
     hi = math.inf
     while i < n - 1:
@@ -544,6 +547,7 @@ python = SimpleNamespace(
 
 __all__ = [
     "MAX_KNOWN_SLOPE_RAD",
+    "RISER_RISE_PER_RUN",
     "GROUND_WINDOW_M",
     "SWING_LOOKAHEAD_M",
     "TERRAIN_KNOWLEDGE",

@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 
+from biped.control import footholds
 from biped.control.footholds import foothold_window_m, has_risers, riser_between
-from biped.control.terrain_sense import ground_knots
+from biped.control.terrain_sense import MAX_KNOWN_SLOPE_RAD, ground_knots, known_slope_rad
 from biped.dynamics.terrain import parse_terrain_spec
 
 HEEL_M = 0.051  # M2's sole behind and ahead of the ankle
@@ -62,3 +63,24 @@ def test_a_landing_moved_into_its_window_keeps_every_corner_off_the_risers():
         assert riser_between(ground, heel, toe) == any(heel < r1 and r0 < toe for r0, r1 in risers)
     # Two bands of 2 x 3 cm (the heel's and the toe's) in each 0.3 m tread: two fifths moved.
     assert 0.35 < moved / 401 < 0.45
+
+
+def test_a_riser_is_steeper_than_the_controllers_known_slope():
+    """The laws' riser is the segment steeper than terrain_sense.MAX_KNOWN_SLOPE_RAD, compiled
+    and in Python: a change of the constant moves them all (with the Numba caches deleted)."""
+    for off_rad, riser in ((-1e-6, False), (1e-6, True)):
+        grade_rad = MAX_KNOWN_SLOPE_RAD + off_rad
+        for sign in (1.0, -1.0):  # up and down
+            rise = sign * 0.1 * math.tan(grade_rad)
+            ground = np.array([[0.0, 1.0, 1.1, 2.0], [0.0, 0.0, rise, rise]])
+            assert has_risers(ground) == riser
+            # A riser is no slope a sole stands on: the known slope is level there.
+            assert (known_slope_rad(ground, 1.05) == 0.0) == riser
+            for between, window in (
+                (riser_between, foothold_window_m),
+                (footholds.python.riser_between, footholds.python.foothold_window_m),
+            ):
+                assert between(ground, 0.9, 1.2) == riser
+                # Without a riser the window is the whole line; a riser bounds it.
+                window_m = window(ground, 1.05, HEEL_M, TOE_M, 0.03, False)
+                assert (window_m != (-math.inf, math.inf)) == riser
