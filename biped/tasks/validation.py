@@ -82,16 +82,12 @@ def successes_needed(courses: int, min_success: float) -> int:
     return max(1, math.ceil(round(min_success * courses, 9)))
 
 
-def validation_policy(task, learners: list[QLearner]):
-    """The frozen greedy policy :func:`validate` walks: what ``biped evaluate`` walks for
-    ``learners``, one construction for both
-    (:meth:`~biped.tasks.twrl.WalkingTask.frozen_policy`); once they were built apart, and a
-    "next-step" learner's state was validated as one with a speed command."""
-    return task.frozen_policy(learners)
-
-
 def validate(task, learners: list[QLearner]) -> Validation:
     """Walk the frozen greedy policy of ``learners`` on ``task``'s validation courses.
+
+    The policy is :meth:`~biped.tasks.twrl.WalkingTask.frozen_policy`, the one construction
+    ``biped evaluate`` walks too (once they were built apart, and a "next-step" learner's
+    state was validated as one with a speed command).
 
     ``task`` is a :class:`~biped.tasks.twrl.WalkingTask` whose config has
     ``validation_courses`` > 0; the walk stops as soon as the outcome is decided (enough
@@ -101,7 +97,7 @@ def validate(task, learners: list[QLearner]) -> Validation:
     courses = config.validation_courses
     if courses < 1:
         raise ValueError(f"validation_courses must be at least 1, got {courses!r}")
-    policy = validation_policy(task, learners)
+    policy = task.frozen_policy(learners)
     needed = successes_needed(courses, config.validation_min_success)
     terrains = [
         parse_terrain_spec(text, "TWRLConfig.validation_terrains").make()

@@ -13,12 +13,7 @@ from biped.tasks.evaluate import episode_generator, policy_maker
 from biped.tasks.frozen import FrozenPolicy, frozen_action
 from biped.tasks.twrl import WalkingTask, new_learner
 from biped.tasks.twrl_config import TWRLConfig
-from biped.tasks.validation import (
-    course_generator,
-    successes_needed,
-    validate,
-    validation_policy,
-)
+from biped.tasks.validation import course_generator, successes_needed, validate
 
 #: Random slopes without the ankle control, the slope known, 10 s walks: with seed 1 the seed's
 #: rule stops at trial 6 (a lucky course), and the frozen policy of then fails a validation
@@ -97,9 +92,9 @@ def test_a_validated_run_resumes_exactly_and_its_final_agent_walks_the_courses(t
 
 
 def test_a_learner_knowing_the_next_step_is_validated_as_it_is_evaluated():
-    # The validation policy of a "next-step" learner reads the grade ahead as its last state
-    # component, as `biped evaluate` does, not the commanded speed (the 4th component of a
-    # speed-command learner's state).
+    # The validation policy (validate walks task.frozen_policy) of a "next-step" learner reads
+    # the grade ahead as its last state component, as `biped evaluate` does, not the commanded
+    # speed (the 4th component of a speed-command learner's state).
     config = TWRLConfig(
         terrain="stairs:0.05:0.3",
         terrain_knowledge="next-step",
@@ -113,7 +108,7 @@ def test_a_learner_knowing_the_next_step_is_validated_as_it_is_evaluated():
         if name.endswith("weights"):
             state[name] = rng.normal(0.0, 1.0, state[name].shape)
     learner = QLearner.from_state_dict(state)
-    validating = validation_policy(task, [learner])
+    validating = task.frozen_policy([learner])
     evaluating = policy_maker(state, task)()
     chosen = []
     for grade_rad in np.linspace(-0.2, 0.2, 9):
