@@ -1888,8 +1888,7 @@ def _update_cost_lines(runs: Path) -> list[str]:
     where = f"{data['machine']}, Python {data['python']}"
     if load is not None:
         where += f", load average {load:.1f} on {data['cores']} cores"
-    return [
-        *lines,
+    lines += [
         "",
         f"Stored in `{Q_UPDATE_COST_FILE}` by `biped report RUNS_DIR --time-q-updates`: "
         f"{data['n_updates']} updates of each approximator, best of three batches of process "
@@ -1897,6 +1896,17 @@ def _update_cost_lines(runs: Path) -> list[str]:
         f"table's of that process), on {where}.",
         "",
     ]
+    bench_us = _bench_q_update_us(runs)
+    if bench_us is not None:
+        timed = ", ".join(f"{kind} {us:.2f}" for kind, us in bench_us.items())
+        lines += [
+            f"These are the page's cost of a Q update. The benchmark above timed the same "
+            f"updates in its own run ({timed} us: `q_update_us` in `{BENCH_FILE}`), a separate "
+            "measurement on the machine as loaded then; it is there for its dense traces' "
+            "ratios.",
+            "",
+        ]
+    return lines
 
 
 def _config_lines() -> list[str]:
@@ -1931,19 +1941,32 @@ def _config_lines() -> list[str]:
     ]
 
 
+#: The stored output of ``python benchmarks/bench_learning.py`` under ``RUNS_DIR``.
+BENCH_FILE = "bench_learning.json"
+
+
+def _bench_q_update_us(runs: Path) -> dict[str, float] | None:
+    """The benchmark's own timing of a Q update per approximator (us), if it stored one."""
+    path = runs / BENCH_FILE
+    return read_json(path).get("q_update_us") if path.exists() else None
+
+
 def _bench_lines(runs: Path) -> list[str]:
-    path = runs / "bench_learning.json"
+    """The section of the stored benchmark (:data:`BENCH_FILE`), shown whole, if stored."""
+    path = runs / BENCH_FILE
     if not path.exists():
         return []
     text = path.read_text(encoding="utf-8").strip()
-    return [
-        "## Benchmark (`python benchmarks/bench_learning.py`)",
-        "",
-        "```json",
-        text,
-        "```",
-        "",
-    ]
+    lines = ["## Benchmark (`python benchmarks/bench_learning.py`)", ""]
+    if _bench_q_update_us(runs) is not None:
+        lines += [
+            "Its `q_update_us` are the benchmark's own timing of the Q updates, in its run, for "
+            "the ratios of the dense traces (`q_update_us_dense`, `q_update_dense_over_sparse`, "
+            f"timed in the same process); the page's cost of a Q update is the next section's "
+            f"(`{Q_UPDATE_COST_FILE}`), timed apart.",
+            "",
+        ]
+    return [*lines, "```json", text, "```", ""]
 
 
 def write_report(

@@ -74,6 +74,37 @@ def test_the_same_runs_give_the_same_page_with_the_stored_q_update_costs(tmp_pat
     assert "200 updates of each approximator" in page
 
 
+def test_the_page_says_which_q_update_cost_is_the_benchmarks(tmp_path):
+    """The benchmark's JSON carries its own Q-update timings beside the stored cost the page's
+    table shows: the page names each, and shows the benchmark's as measured."""
+    from biped.experiments.report import BENCH_FILE, Q_UPDATE_COST_FILE
+
+    runs = tmp_path / "runs"
+    _write_summary(runs, "ankle", [_variant("ankle control", [2, 3, None])])
+    bench = {"q_update_us": {"table": 9.572, "cmac": 9.938, "grbf": 12.29}}
+    write_json(runs / BENCH_FILE, bench)
+    write_json(
+        runs / Q_UPDATE_COST_FILE,
+        {
+            "n_updates": 200, "q_update_us": {"table": 9.332, "cmac": 9.456, "grbf": 11.588},
+            "over_table": {"table": 1.0, "cmac": 1.013, "grbf": 1.242},
+            "machine": "x86_64", "python": "3.11.7", "load_average": 5.4, "cores": 2,
+        },
+    )  # fmt: skip
+    page = write_report(runs, tmp_path / "docs").read_text()
+    bench_at = page.index("## Benchmark")
+    cost_at = page.index("## Cost of one Q update")
+    assert bench_at < page.index("the page's cost of a Q update is the next section's") < cost_at
+    assert "| cmac | 9.46 | 1.01 |" in page[cost_at:]
+    timed = "(table 9.57, cmac 9.94, grbf 12.29 us: `q_update_us` in `bench_learning.json`)"
+    assert timed in page[cost_at:]
+    # Without the benchmark's timings (an older benchmark file), neither note.
+    write_json(runs / BENCH_FILE, {"evaluate_20_episodes_wall_s": 14.85})
+    page = write_report(runs, tmp_path / "docs").read_text()
+    assert "## Benchmark" in page and "timed apart" not in page
+    assert "The benchmark above timed" not in page
+
+
 def test_report_flags_runs_made_before_the_honest_learning_fixes(tmp_path):
     runs = tmp_path / "runs"
     (runs / "learn").mkdir(parents=True)
