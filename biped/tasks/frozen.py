@@ -26,7 +26,8 @@ from biped.control.placement import SwingParameters, TouchdownState
 from biped.learning import QLearner
 from biped.learning.greedy import nearest_best
 from biped.tasks.actions import ActionSet
-from biped.tasks.observation import STATE_NAMES, Observation
+from biped.tasks.learned import AgentPlacement
+from biped.tasks.observation import STATE_NAMES
 
 #: Actions whose Q value is within this of the best count as tied.
 TIE_TOLERANCE = 1e-9
@@ -42,7 +43,7 @@ def frozen_action(values: np.ndarray) -> int:
     return int(nearest_best(q, TIE_TOLERANCE, (q.size - 1) / 2.0))
 
 
-class FrozenPolicy:
+class FrozenPolicy(AgentPlacement):
     """Place each swing by ``learner``'s greedy action, ties broken by :func:`frozen_action`.
 
     Parameters
@@ -82,21 +83,7 @@ class FrozenPolicy:
         swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
         next_riser: bool = False,
     ) -> None:
-        if learner.n_actions != actions.n_actions:
-            raise ValueError(
-                f"the learner has {learner.n_actions} actions, the action set {actions.n_actions}"
-            )
-        self.learner = learner
-        self.actions = actions
-        self.observe = observe
-        self.swing_of = swing_of
-        # A residual action set's base, this policy's own (its summed speed error).
-        new_base = getattr(actions, "new_base", None)
-        self._base = new_base() if new_base is not None else None
-        self.decisions = 0
-        self._start: np.ndarray | None = None
-        self.ground_slope = bool(ground_slope)
-        self.next_riser = bool(next_riser)
+        super().__init__(learner, actions, ground_slope, next_riser, observe, swing_of)
         if observe is not None:
             self.speed_command = False
             return
@@ -113,14 +100,6 @@ class FrozenPolicy:
                 f"they would have {expected}"
             )
 
-    def start_trial(self, observation: Observation) -> None:
-        """The state of the first decision of the next walk (the controller's is synthetic)."""
-        self.start_state(observation.vector())
-
-    def start_state(self, s: np.ndarray) -> None:
-        """:meth:`start_trial` with the learner's state vector ``s`` itself."""
-        self._start = np.asarray(s, dtype=np.float64)
-
     def reset(self) -> None:
         """A new walk: a residual action set's base forgets its summed speed error (nothing
         else of a frozen policy changes)."""
@@ -131,14 +110,7 @@ class FrozenPolicy:
         """The greedy swing at this touchdown."""
         if self._start is not None:
             s, self._start = self._start, None
-        elif self.observe is not None:
-            s = self.observe(state)
         else:
-            s = Observation.from_touchdown(
-                state, self.speed_command, self.ground_slope, self.next_riser
-            ).vector()
+            s = self.touchdown_state(state)
         self.decisions += 1
-        action = frozen_action(self.learner.values(s))
-        if self.swing_of is not None:
-            return self.swing_of(action, state)
-        return self.actions.swing(action, state, self._base)
+        return self.action_swing(frozen_action(self.learner.values(s)), state)

@@ -28,7 +28,67 @@ from biped.tasks.actions import ActionSet
 from biped.tasks.observation import Observation, reward
 
 
-class LearnedPlacement:
+class AgentPlacement:
+    """What a learning agent (:class:`LearnedPlacement`) and the same agent frozen
+    (:class:`~biped.tasks.frozen.FrozenPolicy`) do alike: the state they see at a touchdown and
+    the swing an action means, one code for both, so that a frozen agent is evaluated on the
+    states and swings it learned with. ``learner`` and ``actions`` must have as many actions;
+    the other arguments are those of :class:`LearnedPlacement`. A subclass sets
+    ``speed_command`` (whether the state holds the commanded speed)."""
+
+    speed_command: bool
+
+    def __init__(
+        self,
+        learner: QLearner,
+        actions: ActionSet,
+        ground_slope: bool,
+        next_riser: bool,
+        observe: Callable[[TouchdownState], np.ndarray] | None,
+        swing_of: Callable[[int, TouchdownState], SwingParameters] | None,
+    ) -> None:
+        if learner.n_actions != actions.n_actions:
+            raise ValueError(
+                f"the learner has {learner.n_actions} actions, the action set {actions.n_actions}"
+            )
+        self.learner = learner
+        self.actions = actions
+        self.ground_slope = bool(ground_slope)
+        self.next_riser = bool(next_riser)
+        self.observe = observe
+        self.swing_of = swing_of
+        self.decisions = 0
+        # A residual action set's base, this policy's own (its summed speed error).
+        new_base = getattr(actions, "new_base", None)
+        self._base = new_base() if new_base is not None else None
+        self._start: np.ndarray | None = None
+
+    def start_trial(self, observation: Observation) -> None:
+        """The state of the first decision of the next walk (the controller's is synthetic)."""
+        self.start_state(observation.vector())
+
+    def start_state(self, s: np.ndarray) -> None:
+        """:meth:`start_trial` with the learner's state vector ``s`` itself."""
+        self._start = np.asarray(s, dtype=np.float64)
+
+    def touchdown_state(self, state: TouchdownState) -> np.ndarray:
+        """The learner's state at the touchdown ``state``: ``observe``'s, or the
+        :class:`Observation` with the components this agent's state holds."""
+        if self.observe is not None:
+            return self.observe(state)
+        return Observation.from_touchdown(
+            state, self.speed_command, self.ground_slope, self.next_riser
+        ).vector()
+
+    def action_swing(self, action: int, state: TouchdownState) -> SwingParameters:
+        """The swing of ``action`` at the touchdown ``state`` (``swing_of``'s, or the action
+        set's with this policy's residual base)."""
+        if self.swing_of is not None:
+            return self.swing_of(action, state)
+        return self.actions.swing(action, state, self._base)
+
+
+class LearnedPlacement(AgentPlacement):
     """Choose each swing with a Q-learner; learn from every step unless ``learning`` is off.
 
     Parameters
@@ -81,36 +141,19 @@ class LearnedPlacement:
         swing_of: Callable[[int, TouchdownState], SwingParameters] | None = None,
         next_riser: bool = False,
     ) -> None:
-        if learner.n_actions != actions.n_actions:
-            raise ValueError(
-                f"the learner has {learner.n_actions} actions, the action set {actions.n_actions}"
-            )
-        self.learner = learner
-        self.actions = actions
+        super().__init__(learner, actions, ground_slope, next_riser, observe, swing_of)
         self.rng = rng
         self.learning = bool(learning)
         self.speed_command = bool(speed_command)
-        self.ground_slope = bool(ground_slope)
-        self.next_riser = bool(next_riser)
         self.speed_error_weight_per_mps = speed_error_weight_per_mps
-        self.decisions = 0
         self.visited = visited
-        self.observe = observe
-        self.swing_of = swing_of
-        # A residual action set's base, this policy's own (its summed speed error).
-        new_base = getattr(actions, "new_base", None)
-        self._base = new_base() if new_base is not None else None
         self._previous: tuple[np.ndarray, int] | None = None
-        self._start: np.ndarray | None = None
         self._landed = False
 
-    def start_trial(self, observation: Observation) -> None:
-        """The state of the first decision of the next walk (the controller's is synthetic)."""
-        self.start_state(observation.vector())
-
     def start_state(self, s: np.ndarray) -> None:
-        """:meth:`start_trial` with the learner's state vector ``s`` itself."""
-        self._start = np.asarray(s, dtype=np.float64)
+        """:meth:`start_trial` with the learner's state vector ``s`` itself; the learner's
+        traces end with the last walk."""
+        super().start_state(s)
         self._landed = False
         self.learner.end_episode()
 
@@ -125,15 +168,8 @@ class LearnedPlacement:
         """Learn from the step that ended here, then pick the next swing."""
         if self._start is not None:
             s, self._start = self._start, None
-        elif self.observe is not None:
-            s = self.observe(state)
-            self._landed = True
-            if self.visited is not None:
-                self.visited.append(s)
         else:
-            s = Observation.from_touchdown(
-                state, self.speed_command, self.ground_slope, self.next_riser
-            ).vector()
+            s = self.touchdown_state(state)
             self._landed = True
             if self.visited is not None:
                 self.visited.append(s)
@@ -144,9 +180,7 @@ class LearnedPlacement:
         action = self.learner.act(s, self.rng, epsilon)
         self._previous = (s, action)
         self.decisions += 1
-        if self.swing_of is not None:
-            return self.swing_of(action, state)
-        return self.actions.swing(action, state, self._base)
+        return self.action_swing(action, state)
 
     def step_reward(self, state: TouchdownState) -> tuple[float, dict[str, float]]:
         """The reward of the step that ended at the touchdown ``state``, and its terms."""
