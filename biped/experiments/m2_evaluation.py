@@ -110,6 +110,31 @@ def m2_held_out(
     }
 
 
+def add_baseline_arguments(parser: argparse.ArgumentParser, verb: str, agents_only: str) -> None:
+    """Give ``parser`` the baselines' options of the M2 commands (this one's and
+    :mod:`biped.experiments.m2_pushes`'): ``--no-baselines`` (help ``agents_only``) and
+    ``--baselines NAMES``, those to ``verb`` instead of all of :data:`M2_BASELINES`; read them
+    with :func:`chosen_baselines`."""
+    parser.add_argument("--no-baselines", action="store_true", help=agents_only)
+    parser.add_argument(
+        "--baselines",
+        default=None,
+        metavar="NAMES",
+        help=f"comma-separated baselines to {verb} instead of all of M2_BASELINES",
+    )
+
+
+def chosen_baselines(parser: argparse.ArgumentParser, args: argparse.Namespace) -> tuple[str, ...]:
+    """The baselines the options of :func:`add_baseline_arguments` name: none with
+    ``--no-baselines``, those of ``--baselines``, else :data:`M2_BASELINES`; both options given
+    is a usage error of ``parser``."""
+    if args.baselines is None:
+        return () if args.no_baselines else M2_BASELINES
+    if args.no_baselines:
+        parser.error("--baselines and --no-baselines exclude each other")
+    return tuple(name for name in args.baselines.split(",") if name)
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command of the module's docstring."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -124,26 +149,14 @@ def main(argv: list[str] | None = None) -> int:
         default=1,
         help="episodes walked in lockstep on the batch simulator (default 1: one at a time)",
     )
-    parser.add_argument(
-        "--no-baselines", action="store_true", help="the agents only (the baselines elsewhere)"
-    )
-    parser.add_argument(
-        "--baselines",
-        default=None,
-        metavar="NAMES",
-        help="comma-separated baselines to walk instead of all of M2_BASELINES",
-    )
+    add_baseline_arguments(parser, "walk", "the agents only (the baselines elsewhere)")
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
     run_dirs = seed_run_dirs(root)
     changes: dict = {"random_start": True} if args.random_start else {}
     if args.success_s is not None:
         changes["success_walk_s"] = args.success_s
-    baselines = () if args.no_baselines else M2_BASELINES
-    if args.baselines is not None:
-        if args.no_baselines:
-            raise ValueError("--baselines and --no-baselines exclude each other")
-        baselines = tuple(name for name in args.baselines.split(",") if name)
+    baselines = chosen_baselines(parser, args)
     result = m2_held_out(run_dirs, changes, args.episodes, args.seed, baselines, args.batch)
     write_json(root / FILE_NAME, result)
     print(root / FILE_NAME)

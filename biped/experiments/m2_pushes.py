@@ -22,7 +22,7 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import same_config_fields, write_json
-from biped.experiments.m2_evaluation import M2_BASELINES
+from biped.experiments.m2_evaluation import M2_BASELINES, add_baseline_arguments, chosen_baselines
 from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.push_search import (
     POLICY_DURATION_S,
@@ -131,13 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs_dir", help="a study variant's directory of seed-NNN runs")
     parser.add_argument("--no-agents", action="store_true", help="the baselines only")
-    parser.add_argument("--no-baselines", action="store_true", help="the agents only")
-    parser.add_argument(
-        "--baselines",
-        default=None,
-        metavar="NAMES",
-        help="comma-separated baselines to push instead of all of M2_BASELINES",
-    )
+    add_baseline_arguments(parser, "push", "the agents only")
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
     run_dirs = seed_run_dirs(root)
@@ -146,11 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     config = load_checkpoint(run_dirs[0] / "checkpoint.npz").config
     if args.no_agents:
         run_dirs = []
-    baselines: Sequence[str] = () if args.no_baselines else M2_BASELINES
-    if args.baselines is not None:
-        if args.no_baselines:
-            parser.error("--baselines and --no-baselines exclude each other")
-        baselines = tuple(name for name in args.baselines.split(",") if name)
+    baselines = chosen_baselines(parser, args)
     write_json(root / FILE_NAME, m2_pushes(run_dirs, baselines, config))
     print(root / FILE_NAME)
     return 0

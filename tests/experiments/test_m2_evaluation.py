@@ -31,7 +31,7 @@ def test_m2_agents_and_baselines_walk_the_same_held_out_episodes(tmp_path):
         m2_held_out([tmp_path / "seed-000", tmp_path / "seed-001"], episodes=1)
 
 
-def test_the_command_walks_the_baselines_it_is_given(tmp_path):
+def test_the_command_walks_the_baselines_it_is_given(tmp_path, capsys):
     from biped.experiments.files import read_json
     from biped.experiments.m2_evaluation import main
 
@@ -47,5 +47,6 @@ def test_the_command_walks_the_baselines_it_is_given(tmp_path):
     assert main([*argv, "--episodes", "2", "--batch", "2", "--baselines", "raibert"]) == 0
     batched = read_json(tmp_path / "held-out.json")
     assert batched["batch"] == 2 and batched["baselines"]["raibert"]["success_rate"] == 1.0
-    with pytest.raises(ValueError, match="--no-baselines"):
+    with pytest.raises(SystemExit):  # a usage error, as m2_pushes' (one parsing for both)
         main([*argv, "--baselines", "raibert", "--no-baselines"])
+    assert "--baselines and --no-baselines exclude each other" in capsys.readouterr().err

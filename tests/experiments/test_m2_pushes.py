@@ -53,3 +53,11 @@ def test_constant_dropping_runs_the_seeds_of_the_variants_runs(one_run):
     assert run["trials_to_success"] in (1, None) and len(run["walk_s_per_trial"]) == 1
     assert out["statistics"]["runs"] == 1
     assert out["statistics"]["successes"] == (run["trials_to_success"] == 1)
+
+
+def test_the_push_command_refuses_both_baseline_options(one_run, capsys):
+    from biped.experiments.m2_pushes import main
+
+    with pytest.raises(SystemExit):  # a usage error, as m2_evaluation's (one parsing for both)
+        main([str(one_run), "--baselines", "raibert", "--no-baselines"])
+    assert "--baselines and --no-baselines exclude each other" in capsys.readouterr().err
