@@ -17,10 +17,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from biped.experiments.baselines import constant_dropping
-from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import same_config_fields, write_json
+from biped.experiments.m2_evaluation import variant_runs
 from biped.experiments.protocols import trial_quantiles
-from biped.experiments.run_dir import seed_run_dirs
 from biped.tasks.twrl_config import TWRLConfig
 
 #: The file a variant's runs are written to.
@@ -105,10 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the runs')")
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
-    run_dirs = seed_run_dirs(root)
-    if not run_dirs:
-        parser.error(f"no seed-NNN/checkpoint.npz under {root}")
-    config = load_checkpoint(run_dirs[0] / "checkpoint.npz").config
+    run_dirs, config = variant_runs(parser, root)
     if args.seeds is not None:
         if args.seeds < 1:
             parser.error(f"--seeds must be a positive number of seeds, got {args.seeds}")

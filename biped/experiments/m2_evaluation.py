@@ -110,6 +110,19 @@ def m2_held_out(
     }
 
 
+def variant_runs(
+    parser: argparse.ArgumentParser, runs_dir: str | Path
+) -> tuple[list[Path], TWRLConfig]:
+    """The ``seed-NNN`` runs of one study variant under ``runs_dir``
+    (:func:`~biped.experiments.run_dir.seed_run_dirs`) and their config (the first run's), for
+    the M2 commands that need both (:mod:`biped.experiments.m2_pushes`,
+    :mod:`biped.experiments.m2_dropping`); no run there is a usage error of ``parser``."""
+    run_dirs = seed_run_dirs(runs_dir)
+    if not run_dirs:
+        parser.error(f"no seed-NNN/checkpoint.npz under {Path(runs_dir)}")
+    return run_dirs, load_checkpoint(run_dirs[0] / "checkpoint.npz").config
+
+
 def add_baseline_arguments(parser: argparse.ArgumentParser, verb: str, agents_only: str) -> None:
     """Give ``parser`` the baselines' options of the M2 commands (this one's and
     :mod:`biped.experiments.m2_pushes`'): ``--no-baselines`` (help ``agents_only``) and

@@ -22,8 +22,12 @@ from pathlib import Path
 
 from biped.experiments.checkpoint import load_checkpoint
 from biped.experiments.files import same_config_fields, write_json
-from biped.experiments.m2_evaluation import M2_BASELINES, add_baseline_arguments, chosen_baselines
-from biped.experiments.run_dir import seed_run_dirs
+from biped.experiments.m2_evaluation import (
+    M2_BASELINES,
+    add_baseline_arguments,
+    chosen_baselines,
+    variant_runs,
+)
 from biped.tasks.push_search import (
     POLICY_DURATION_S,
     POLICY_START_NS,
@@ -134,10 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     add_baseline_arguments(parser, "push", "the agents only")
     args = parser.parse_args(argv)
     root = Path(args.runs_dir)
-    run_dirs = seed_run_dirs(root)
-    if not run_dirs:
-        parser.error(f"no seed-NNN/checkpoint.npz under {root}")
-    config = load_checkpoint(run_dirs[0] / "checkpoint.npz").config
+    run_dirs, config = variant_runs(parser, root)
     if args.no_agents:
         run_dirs = []
     baselines = chosen_baselines(parser, args)

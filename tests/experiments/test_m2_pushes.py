@@ -61,3 +61,13 @@ def test_the_push_command_refuses_both_baseline_options(one_run, capsys):
     with pytest.raises(SystemExit):  # a usage error, as m2_evaluation's (one parsing for both)
         main([str(one_run), "--baselines", "raibert", "--no-baselines"])
     assert "--baselines and --no-baselines exclude each other" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["m2_pushes", "m2_dropping"])
+def test_a_directory_without_runs_is_a_usage_error(tmp_path, capsys, command):
+    import importlib
+
+    main = importlib.import_module(f"biped.experiments.{command}").main
+    with pytest.raises(SystemExit):
+        main([str(tmp_path)])
+    assert f"no seed-NNN/checkpoint.npz under {tmp_path}" in capsys.readouterr().err
