@@ -1,7 +1,9 @@
 """The compliant ground contact of ROBOTS.md: one point, one call.
 
 Normal: a unilateral spring-damper on the penetration depth d (measured along the terrain normal)
-and its rate, ``f_n = max(0, k_n d + b_n d_dot)``; the ground never pulls.
+and its rate, ``f_n = max(0, k_n d + b_n d_dot)``; the ground never pulls. The depth and normal
+are :func:`~biped.dynamics.terrain.terrain_depth_normal`'s: the height field's, except near a
+riser, where they are the distance to the nearest surface point and the direction to it.
 
 Tangential: a spring-damper that pulls the point towards its anchor, the place where it touched
 down: ``f_t = -k_t (p - a)_t - b_t v_t``. When ``|f_t| > mu f_n`` the point slips: the force is
@@ -190,7 +192,7 @@ def contact_force(
     vx: float,
     vy: float,
     vz: float,
-    height: float,
+    depth: float,
     nx: float,
     nz: float,
     params: np.ndarray,
@@ -205,8 +207,10 @@ def contact_force(
     ----------
     px, py, pz, vx, vy, vz : float
         World position (m) and velocity (m/s) of the point.
-    height, nx, nz : float
-        Terrain height under the point (m) and unit normal (nx, 0, nz).
+    depth, nx, nz : float
+        Penetration depth of the point (m, > 0 in the ground) and the unit normal (nx, 0, nz)
+        it is pushed out along, as :func:`~biped.dynamics.terrain.terrain_depth_normal` gives
+        them (near a riser: the distance to its face and the face's direction).
     params : numpy.ndarray
         (k_n, b_n, k_t, b_t, mu, max_penetration), see :class:`GroundContact`.
     ax, ay, az : float
@@ -220,7 +224,6 @@ def contact_force(
         Contact flag after this step, penetration depth (m, > 0 in contact), the force on the
         point (N) and the anchor (m).
     """
-    depth = (height - pz) * nz
     if depth <= 0.0:
         return 0, depth, 0.0, 0.0, 0.0, ax, ay, az
     if in_contact == 0:

@@ -91,7 +91,7 @@ from biped.dynamics.simulator import (
     push_force_n,
 )
 from biped.dynamics.step_kernel import BLOW_UP_SPEED
-from biped.dynamics.terrain import Terrain, flat, terrain_height_normal
+from biped.dynamics.terrain import Terrain, flat, terrain_depth_normal
 from biped.robots.mujoco_compat import state_map
 from biped.robots.robot import Robot
 from biped.validation import MAX_DURATION_S, check_whole_number, is_number
@@ -499,16 +499,16 @@ class MujocoSimulator(StateReadout):
         velocity = self._velocity
         for i, s in enumerate(self._site_ids):
             px, py, pz = self._positions[i]
-            h, nx, nz = terrain_height_normal(x_knots, z_knots, px)
-            if (h - pz) * nz <= 0.0:
+            depth, nx, nz = terrain_depth_normal(x_knots, z_knots, px, pz)
+            if depth <= 0.0:
                 self._in_contact[i] = 0
                 self._forces[i] = 0.0
-                self._depths[i] = (h - pz) * nz
+                self._depths[i] = depth
                 continue
             mj.mj_objectVelocity(m, d, mj.mjtObj.mjOBJ_SITE, s, velocity, 0)
             vx, vy, vz = velocity[3:6]
             flag, depth, fx, fy, fz, ax, ay, az = contact_force(
-                px, py, pz, vx, vy, vz, h, nx, nz, params,
+                px, py, pz, vx, vy, vz, depth, nx, nz, params,
                 self._anchors[i, 0], self._anchors[i, 1], self._anchors[i, 2],
                 int(self._in_contact[i]),
             )  # fmt: skip

@@ -15,7 +15,7 @@ import math
 import numba
 import numpy as np
 
-from biped.dynamics.terrain import terrain_height_normal
+from biped.dynamics.terrain import terrain_depth_normal
 
 #: :func:`state_status` codes.
 STATE_OK, STATE_NOT_FINITE, STATE_BLEW_UP = 0, 1, 2
@@ -66,12 +66,12 @@ def soft_stop_forces(
 def ground_depths(
     positions: np.ndarray, x_knots: np.ndarray, z_knots: np.ndarray, depths: np.ndarray
 ) -> float:
-    """Each point's depth under the terrain along its normal, ``(h(x) - z) n_z`` (m, > 0 in
-    the ground), into ``depths`` (n,); return the deepest."""
+    """Each point's depth in the terrain (m, > 0 in the ground), our contact law's
+    (:func:`~biped.dynamics.terrain.terrain_depth_normal`: along the normal, ``(h(x) - z) n_z``,
+    and near a riser the distance to its face), into ``depths`` (n,); return the deepest."""
     deepest = -np.inf
     for i in range(positions.shape[0]):
-        h, _, nz = terrain_height_normal(x_knots, z_knots, positions[i, 0])
-        depths[i] = (h - positions[i, 2]) * nz
+        depths[i] = terrain_depth_normal(x_knots, z_knots, positions[i, 0], positions[i, 2])[0]
         deepest = max(deepest, depths[i])
     return deepest
 

@@ -35,7 +35,7 @@ import numpy as np
 from biped.bare_views import float_pointer, int_pointer
 from biped.dynamics.contact import contact_force
 from biped.dynamics.kinematics import add_point_force, forward_kinematics, integrate, point_velocity
-from biped.dynamics.terrain import terrain_height_normal
+from biped.dynamics.terrain import terrain_depth_normal
 
 INTEGRATE = 1
 PASSIVE = 2
@@ -251,23 +251,23 @@ def physics_kernel(
             px = poses[P + 9] + poses[P] * lx + poses[P + 1] * ly + poses[P + 2] * lz
             py = poses[P + 10] + poses[P + 3] * lx + poses[P + 4] * ly + poses[P + 5] * lz
             pz = poses[P + 11] + poses[P + 6] * lx + poses[P + 7] * ly + poses[P + 8] * lz
-            h, nx, nz = terrain_height_normal(x_knots, z_knots, px)
+            depth, nx, nz = terrain_depth_normal(x_knots, z_knots, px, pz)
             r = POINT_COLUMNS * c
             pts[r + POSITION] = px
             pts[r + POSITION + 1] = py
             pts[r + POSITION + 2] = pz
-            if (h - pz) * nz <= 0.0:
+            if depth <= 0.0:
                 # In the air (most body points, the swing foot): no force, so no need of the
                 # point's velocity, the costly part (a walk up the tree).
                 flags[c] = 0
                 pts[r + FORCE] = 0.0
                 pts[r + FORCE + 1] = 0.0
                 pts[r + FORCE + 2] = 0.0
-                pts[r + DEPTH] = (h - pz) * nz
+                pts[r + DEPTH] = depth
                 continue
             vx, vy, vz = point_velocity(j, px, py, pz, v, joints, poses)
             flag, depth, fx, fy, fz, ax, ay, az = contact_force(
-                px, py, pz, vx, vy, vz, h, nx, nz, contact,
+                px, py, pz, vx, vy, vz, depth, nx, nz, contact,
                 pts[r + ANCHOR], pts[r + ANCHOR + 1], pts[r + ANCHOR + 2], flags[c],
             )  # fmt: skip
             flags[c] = flag

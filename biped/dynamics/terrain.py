@@ -3,7 +3,14 @@
 One representation serves every terrain the package walks on: a list of knots (x_i, z_i) joined by
 straight segments, extended beyond the first and last knot by the end segments' slopes. Flat
 ground, a constant slope, random slopes and stairs are all knot lists. Stairs get risers of a
-small finite run (``riser_run_m``), whose steep normal pushes a toe that hits a riser backwards.
+small finite run (``riser_run_m``, 2 mm): near-vertical faces.
+
+The ground is the region under the profile. The contact law's depth and normal
+(:func:`terrain_depth_normal`) are the height field's, ``(h(x) - z) n_z`` along the normal of the
+segment under the point, except near a riser, where they are the distance to the nearest point of
+the profile and the direction to it: a toe or heel corner that has slid past a riser's face is
+pushed back out through the face (horizontally), by its distance to the face, not up through the
+tread above it.
 
 The height does not depend on y; the normal lies in the x-z plane.
 
@@ -76,6 +83,11 @@ class Terrain:
         """Slope of the profile at ``x_m`` (rad, positive where it rises in +x)."""
         _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))
         return math.atan2(-nx, nz)
+
+    def depth_normal(self, x_m: float, z_m: float) -> tuple[float, float, float]:
+        """The contact law's (depth, nx, nz) of the point (x_m, z_m): depth (m, > 0 in the
+        ground) and the unit normal it is pushed out along (:func:`terrain_depth_normal`)."""
+        return terrain_depth_normal(self.x_m, self.z_m, float(x_m), float(z_m))
 
     def normal(self, x_m: float) -> np.ndarray:
         """Unit outward normal at ``x_m``, shape (3,)."""
@@ -207,11 +219,9 @@ def random_course(
 
 
 @numba.njit(cache=True, inline="always")
-def terrain_height_normal(x_knots: np.ndarray, z_knots: np.ndarray, x: float):
-    """Height and unit normal (nx, nz) of the profile at ``x``.
-
-    The segment is found by bisection; beyond the ends the end segments extend.
-    """
+def _segment_index(x_knots: np.ndarray, x: float) -> int:
+    """The index ``i`` of the segment [x_i, x_i+1] that holds ``x``, by bisection; beyond the
+    ends the end segments (0 and n - 2)."""
     n = x_knots.shape[0]
     lo = 0
     hi = n - 1
@@ -226,12 +236,110 @@ def terrain_height_normal(x_knots: np.ndarray, z_knots: np.ndarray, x: float):
                 lo = mid
             else:
                 hi = mid
-    lo = min(lo, n - 2)
+    return min(lo, n - 2)
+
+
+@numba.njit(cache=True, inline="always")
+def terrain_height_normal(x_knots: np.ndarray, z_knots: np.ndarray, x: float):
+    """Height and unit normal (nx, nz) of the profile at ``x``.
+
+    The segment is found by bisection; beyond the ends the end segments extend.
+    """
+    lo = _segment_index(x_knots, x)
     hi = lo + 1
     dzdx = (z_knots[hi] - z_knots[lo]) / (x_knots[hi] - x_knots[lo])
     h = z_knots[lo] + dzdx * (x - x_knots[lo])
     inv = 1.0 / math.sqrt(1.0 + dzdx * dzdx)
     return h, -dzdx * inv, inv
+
+
+#: A segment of the profile steeper than this (rad) is a riser for the contact law
+#: (:func:`terrain_depth_normal`): near one, the depth is the distance to the profile, not the
+#: height field's. 45 deg: above every slope a spec may name (0.5 rad, 28.6 deg), below a riser
+#: of 2 mm run and any rise over 2 mm. (The controller's own riser threshold,
+#: ``biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD``, is 0.5 rad; both split the same terrains.)
+RISER_MIN_SLOPE_RAD = math.pi / 4
+_RISER_MIN_DZDX = math.tan(RISER_MIN_SLOPE_RAD)
+
+
+@numba.njit(cache=True, inline="always")
+def terrain_depth_normal(x_knots: np.ndarray, z_knots: np.ndarray, px: float, pz: float):
+    """Penetration depth of the point (px, pz) into the ground and the unit normal (nx, nz)
+    along which the ground pushes it out: the contact law's geometry.
+
+    First the height field's answer: ``depth = (h(px) - pz) n_z`` with the normal of the
+    segment under the point, the distance to that segment's line. A point above the profile
+    (depth <= 0) gets it and nothing more is computed, as cheap as :func:`terrain_height_normal`.
+
+    A point in the ground is at most the vertical gap ``g = h(px) - pz`` from the surface, so
+    its nearest surface point lies on a segment overlapping [px - g, px + g]. If one of those
+    segments is a riser (steeper than :data:`RISER_MIN_SLOPE_RAD`), the depth is the distance to
+    the nearest point of those segments (each one's closest point, clamped to its ends; the end
+    segments extend beyond the last knots) and the normal points from the point to it: a foot
+    corner pushed past a riser's face is pushed back out through the face, by its distance to
+    the face, not up by its 3-8 cm under the upper tread.
+
+    Otherwise the height field's answer is returned unchanged, bit for bit, so flat ground,
+    slopes and random slopes keep their results. That is right there: within one segment the
+    height field's depth is the exact distance to the surface (to the segment's line); within
+    ``g`` of a gentle knot of angle change ``a`` (rad) it differs from the distance to the
+    nearest surface point by at most of order ``depth * a``: sub-micrometre at the contact's
+    usual millimetre depths and the 0.1-0.5 rad knots of slopes, against a riser's 3-8 cm.
+
+    Returns
+    -------
+    (depth, nx, nz)
+        Depth (m, > 0 in the ground, <= 0 in the air) and unit normal.
+    """
+    n = x_knots.shape[0]
+    lo = _segment_index(x_knots, px)
+    hi = lo + 1
+    dzdx = (z_knots[hi] - z_knots[lo]) / (x_knots[hi] - x_knots[lo])
+    h = z_knots[lo] + dzdx * (px - x_knots[lo])
+    inv = 1.0 / math.sqrt(1.0 + dzdx * dzdx)
+    nx = -dzdx * inv
+    nz = inv
+    depth = (h - pz) * nz
+    if depth <= 0.0:
+        return depth, nx, nz
+    gap = h - pz
+    first = lo
+    while first > 0 and x_knots[first] >= px - gap:
+        first -= 1
+    last = lo
+    while last < n - 2 and x_knots[last + 1] <= px + gap:
+        last += 1
+    steep = False
+    for k in range(first, last + 1):
+        if abs(z_knots[k + 1] - z_knots[k]) > _RISER_MIN_DZDX * (x_knots[k + 1] - x_knots[k]):
+            steep = True
+            break
+    if not steep:
+        return depth, nx, nz
+    best = math.inf
+    bx = 0.0
+    bz = 0.0
+    for k in range(first, last + 1):
+        x0 = x_knots[k]
+        z0 = z_knots[k]
+        ex = x_knots[k + 1] - x0
+        ez = z_knots[k + 1] - z0
+        t = ((px - x0) * ex + (pz - z0) * ez) / (ex * ex + ez * ez)
+        if t < 0.0 and k > 0:
+            t = 0.0
+        elif t > 1.0 and k < n - 2:
+            t = 1.0
+        dx = x0 + t * ex - px
+        dz = z0 + t * ez - pz
+        d2 = dx * dx + dz * dz
+        if d2 < best:
+            best = d2
+            bx = dx
+            bz = dz
+    distance = math.sqrt(best)
+    if not distance > 0.0:  # on the surface to round-off: the height field's answer
+        return depth, nx, nz
+    return distance, bx / distance, bz / distance
 
 
 #: How far a terrain of a :class:`TerrainSpec` runs beyond its flat start (m): more than a

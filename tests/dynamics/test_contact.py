@@ -7,9 +7,14 @@ import pytest
 
 from biped.dynamics import GroundContact, Terrain, flat, random_slopes, slope, steps
 from biped.dynamics.contact import contact_force
-from biped.dynamics.terrain import terrain_height_normal
+from biped.dynamics.terrain import (
+    parse_terrain_spec,
+    random_course,
+    terrain_depth_normal,
+    terrain_height_normal,
+)
 
-from .twins import contact_twin, terrain_twin
+from .twins import contact_twin, depth_normal_twin, terrain_twin
 
 
 def test_contact_law_matches_twin_sticking_and_slipping():
@@ -24,9 +29,10 @@ def test_contact_law_matches_twin_sticking_and_slipping():
         vel = rng.normal(size=3)
         anchor = p + rng.normal(size=3) * 0.002
         in_contact = int(rng.integers(0, 2))
-        flag1, d1, *rest = contact_force(*p, *vel, 0.0, nx, nz, params, *anchor, in_contact)
+        depth = -p[2] * nz  # under ground of height 0 with this normal
+        flag1, d1, *rest = contact_force(*p, *vel, depth, nx, nz, params, *anchor, in_contact)
         f1, a1 = np.array(rest[:3]), np.array(rest[3:])
-        f2, a2, flag2, d2 = contact_twin(p, vel, 0.0, nx, nz, params, anchor, in_contact)
+        f2, a2, flag2, d2 = contact_twin(p, vel, depth, nx, nz, params, anchor, in_contact)
         assert flag1 == flag2
         np.testing.assert_allclose(f1, f2, atol=1e-9)
         np.testing.assert_allclose(d1, d2, atol=1e-15)
@@ -48,6 +54,112 @@ def test_terrain_matches_twin():
         for x in rng.uniform(terrain.x_m[0] - 2, terrain.x_m[-1] + 2, 500):
             got = terrain_height_normal(terrain.x_m, terrain.z_m, x)
             np.testing.assert_allclose(got, terrain_twin(terrain.x_m, terrain.z_m, x), atol=1e-12)
+
+
+def _riser_face(rise_m: float):
+    """Stairs from x = 1 m with a riser of 2 mm run: (terrain, the riser's bottom knot, its unit
+    direction from its bottom to its top, its outward unit normal), the normal by hand: that
+    direction turned a quarter turn anticlockwise (-x for a step up, +x for a step down)."""
+    terrain = steps(rise_m, 0.3, 3, start_m=1.0)
+    bottom = np.array([1.0, 0.0])
+    edge = np.array([0.002, rise_m])
+    along = edge / np.linalg.norm(edge)
+    outward = np.array([-along[1], along[0]])
+    return terrain, bottom, along, outward
+
+
+@pytest.mark.parametrize("rise_m", [0.05, -0.05])
+def test_a_point_past_a_risers_face_is_pushed_out_through_the_face(rise_m):
+    """1 cm inside the step's block, 4 cm under the upper tread: depth 1 cm to the face, normal
+    the face's (-x going up, +x going down), not the height field's 4 cm straight up."""
+    terrain, bottom, along, outward = _riser_face(rise_m)
+    upper = max(rise_m, 0.0)
+    face = bottom + along * (upper - 0.04 - bottom[1]) / along[1]  # on the face, 4 cm down
+    point = face - 0.01 * outward
+    h, _, nz_field = terrain_height_normal(terrain.x_m, terrain.z_m, point[0])
+    assert (h - point[1]) * nz_field == pytest.approx(0.04, abs=1e-3)  # what the height field said
+    depth, nx, nz = terrain_depth_normal(terrain.x_m, terrain.z_m, point[0], point[1])
+    assert depth == pytest.approx(0.01, abs=1e-12)
+    np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
+    assert nx * np.sign(rise_m) < -0.999
+    # The law then pushes it out through the face with k_n times 1 cm and barely lifts it.
+    params = GroundContact().as_array()
+    _, _, fx, _, fz, *_ = contact_force(
+        point[0], 0.0, point[1], 0.0, 0.0, 0.0, depth, nx, nz, params, 0.0, 0.0, 0.0, 0
+    )
+    assert math.hypot(fx, fz) == pytest.approx(params[0] * 0.01)
+    assert abs(fz) < 0.05 * abs(fx)
+
+
+def test_at_a_risers_foot_the_nearer_surface_pushes():
+    terrain, bottom, along, outward = _riser_face(0.05)
+    x, z = terrain.x_m, terrain.z_m
+    # 0.5 mm before the face, 3 mm under the lower tread: the tread (3 mm) is nearer than the
+    # riser's foot (3.04 mm), straight up.
+    assert terrain_depth_normal(x, z, 0.9995, -0.003) == (0.003, 0.0, 1.0)
+    # Just past the face, 4 mm up it: the face, 1.3 mm away, not the lower tread's end (4.3 mm).
+    point = np.array([1.0015, 0.004])
+    depth, nx, nz = terrain_depth_normal(x, z, *point)
+    assert depth == pytest.approx(abs((point - bottom) @ outward), abs=1e-15)
+    np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
+    # Below both, past the corner: the corner itself, and the direction to it.
+    point = np.array([1.0005, -0.002])
+    depth, nx, nz = terrain_depth_normal(x, z, *point)
+    assert depth == pytest.approx(np.linalg.norm(bottom - point), abs=1e-15)
+    np.testing.assert_allclose([nx, nz], (bottom - point) / depth, atol=1e-12)
+
+
+def test_away_from_risers_the_depth_is_the_height_fields_bit_for_bit():
+    """Flat, slopes and random slopes have no riser: exactly ``(h - z) n_z`` and the segment's
+    normal, so every flat and slope result stands. So on stairs far from a riser."""
+    rng = np.random.default_rng(5)
+    terrains = [
+        flat(0.1),
+        slope(0.3, start_m=1.0),
+        slope(-0.5),
+        random_slopes(rng, 0.5, length_m=30.0),
+        parse_terrain_spec("random-slopes:0.5").make(rng),
+    ]
+    for terrain in terrains:
+        x = rng.uniform(terrain.x_m[0] - 2.0, min(terrain.x_m[-1], 40.0) + 2.0, 3000)
+        for px in x:
+            h, nx, nz = terrain_height_normal(terrain.x_m, terrain.z_m, px)
+            pz = h + rng.uniform(-0.2, 0.05)
+            assert terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz) == ((h - pz) * nz, nx, nz)
+    stairs = steps(0.05, 0.3, 10)
+    risers = stairs.x_m[1:-2:2]
+    x = rng.uniform(0.0, 4.0, 3000)
+    z = rng.uniform(-0.02, 0.6, 3000)
+    h, nx, nz = np.array([terrain_height_normal(stairs.x_m, stairs.z_m, px) for px in x]).T
+    far = np.abs(x[:, None] - risers[None, :]).min(axis=1) > np.abs(h - z) + 0.003
+    assert far.sum() > 1000
+    for px, pz, hi, nxi, nzi in zip(x[far], z[far], h[far], nx[far], nz[far], strict=True):
+        assert terrain_depth_normal(stairs.x_m, stairs.z_m, px, pz) == ((hi - pz) * nzi, nxi, nzi)
+
+
+def test_depth_and_normal_match_a_brute_force_twin_on_stairs_and_courses():
+    """Every point of stairs and mixed courses against the twin that measures the distance to
+    every segment of the profile; in the ground the depth never exceeds the vertical gap."""
+    rng = np.random.default_rng(6)
+    terrains = [
+        steps(0.05, 0.3, 8),
+        steps(-0.1, 0.25, 8),
+        random_course(rng, (0.02, 0.1), (0.2, 0.4), max_angle_rad=0.3, length_m=15.0),
+    ]
+    riser_hits = 0
+    for terrain in terrains:
+        for _ in range(3000):
+            px = rng.uniform(0.0, min(terrain.x_m[-1], 16.0))
+            h = terrain.height_m(px)
+            pz = h + rng.uniform(-0.1, 0.01)
+            got = terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz)
+            twin = depth_normal_twin(terrain.x_m, terrain.z_m, px, pz)
+            np.testing.assert_allclose(got, twin, atol=1e-12)
+            if got[0] > 0.0:
+                assert got[0] <= (h - pz) + 1e-12
+                assert got[1] ** 2 + got[2] ** 2 == pytest.approx(1.0)
+                riser_hits += abs(got[1]) > 0.9
+    assert riser_hits > 300  # the face's law was exercised
 
 
 def test_terrain_shapes():

@@ -16,8 +16,10 @@ from biped.dynamics.mujoco_kernel import (
     soft_stop_forces,
     state_status,
 )
-from biped.dynamics.terrain import random_slopes
+from biped.dynamics.terrain import random_slopes, steps
 from biped.tasks.walking import start_state
+
+from .twins import depth_normal_twin
 
 mujoco = pytest.importorskip("mujoco")
 
@@ -79,6 +81,14 @@ def test_depths_are_our_terrains():
     twin = [(terrain.height_m(x) - z) * terrain.normal(x)[2] for x, _, z in positions]
     np.testing.assert_allclose(depths, twin, rtol=0, atol=1e-14)
     assert deepest == max(twin)
+    # Past a riser's face the depth is the distance to the face (1 cm), not 4 cm under the tread.
+    stairs = steps(0.05, 0.3, 3, start_m=1.0)
+    positions = np.array([[1.0108, 0.0, 0.01], [1.5, 0.0, 0.09], [0.5, 0.0, 0.01]])
+    depths = np.zeros(3)
+    ground_depths(positions, stairs.x_m, stairs.z_m, depths)
+    twin = [depth_normal_twin(stairs.x_m, stairs.z_m, x, z)[0] for x, _, z in positions]
+    np.testing.assert_allclose(depths, twin, rtol=0, atol=1e-14)
+    assert depths[0] == pytest.approx(0.0104, abs=1e-4) and depths[1] == pytest.approx(0.01)
 
 
 def test_foot_events_count_touchdowns_liftoffs_and_body_contacts():

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from biped.dynamics import DEFAULT_DT_S, GroundContact, Simulator, flat, slope
+from biped.dynamics import DEFAULT_DT_S, GroundContact, Simulator, flat, slope, steps
 from biped.robots import GRAVITY_MPS2
 from biped.robots.block import BlockSpec, build_block
 
@@ -298,3 +298,38 @@ def test_a_simulator_refuses_feet_that_the_explicit_contact_damping_would_make_c
     Simulator(make_robot("m2", list(wide_footed_m2_params())))
     soft = GroundContact(normal_damping_ns_per_m=50.0)
     Simulator(narrow_inertia, contact=soft)  # 0.70
+
+
+def test_a_block_that_hits_a_risers_face_bounces_off_it_horizontally_keeping_its_energy():
+    """Issue 12: a corner pushed past a riser's 2 mm run was taken as 2.5 cm under the upper
+    tread and kicked up (750 N here). Now a planar block gliding at 0.5 m/s (no gravity,
+    frictionless, undamped ground) into the face of a 5 cm step, its corners halfway up, goes
+    8 mm into the face, is pushed back along the face's normal (-x, 0.04 up for the 2 mm over
+    5 cm slant) and leaves with the kinetic energy it came with."""
+    spec = BlockSpec(mass_kg=10.0, length_m=0.4, height_m=0.1, planar=True)
+    block = build_block(spec)
+    contact = GroundContact(
+        normal_damping_ns_per_m=0.0, tangential_damping_ns_per_m=0.0, friction_coefficient=0.0
+    )
+    sim = Simulator(
+        block, terrain=steps(0.05, 0.3, 3, start_m=1.0), contact=contact,
+        control_period_s=5e-4, gravity=False,
+    )  # fmt: skip
+    q = np.array([0.79, 0.075, 0.0])  # the front corner at (0.99, 0.025), 1 cm before the face
+    sim.reset(q, np.array([0.5, 0.0, 0.0]))
+    e0 = sim.kinetic_energy_j()
+    forces, corner_x = [], []
+    for _ in range(400):  # until the corner has left the face
+        sensors = sim.step(np.zeros(0))
+        forces.append(sensors.point_force_n[0].copy())
+        corner_x.append(sim.q[0] + 0.2 * math.cos(sim.q[2]) - 0.05 * math.sin(sim.q[2]))
+        if len(forces) > 1 and np.any(forces[-2] != 0.0) and np.all(forces[-1] == 0.0):
+            break
+    forces = np.array(forces)
+    face_x = 1.0 + 0.002 * 0.5  # the face halfway up
+    assert np.all(forces[-1] == 0.0) and sim.v[0] < -0.3  # it left, backwards
+    assert max(corner_x) - face_x > 0.006  # from well past the riser's 2 mm run
+    assert np.abs(forces[:, 0]).max() > 150.0  # pushed back ...
+    assert np.all(forces[:, 0] <= 0.0)
+    assert np.abs(forces[:, 2]).max() < 0.05 * np.abs(forces[:, 0]).max()  # ... not up
+    assert sim.kinetic_energy_j() == pytest.approx(e0, rel=1e-2)

@@ -20,11 +20,39 @@ def terrain_twin(x_knots: np.ndarray, z_knots: np.ndarray, x: float) -> tuple[fl
     return h, n[0], n[1]
 
 
-def contact_twin(p, vel, height, nx, nz, params, anchor, in_contact):
-    """The contact law of ROBOTS.md written with vectors; returns (force, anchor, flag, depth)."""
+def depth_normal_twin(
+    x_knots: np.ndarray, z_knots: np.ndarray, x: float, z: float
+) -> tuple[float, float, float]:
+    """The contact's (depth, nx, nz) by brute force: the height field's ``(h - z) n_z``, unless
+    a segment steeper than 45 deg reaches into [x - g, x + g] (g = h - z > 0), then the distance
+    to the nearest point of the whole profile (every segment, clamped; the end segments
+    extended) and the unit vector to it."""
+    h, nx, nz = terrain_twin(x_knots, z_knots, x)
+    depth = (h - z) * nz
+    if depth <= 0.0:
+        return depth, nx, nz
+    gap = h - z
+    x0, x1 = x_knots[:-1], x_knots[1:]
+    dx, dz = np.diff(x_knots), np.diff(z_knots)
+    left = np.where(np.arange(x0.size) == 0, -np.inf, x0)
+    right = np.where(np.arange(x0.size) == x0.size - 1, np.inf, x1)
+    near = (right >= x - gap) & (left <= x + gap)
+    if not np.any(near & (np.abs(dz) > dx)):
+        return depth, nx, nz
+    t = ((x - x0) * dx + (z - z_knots[:-1]) * dz) / (dx * dx + dz * dz)
+    t[1:] = np.maximum(t[1:], 0.0)
+    t[:-1] = np.minimum(t[:-1], 1.0)
+    qx, qz = x0 + t * dx - x, z_knots[:-1] + t * dz - z
+    i = int(np.argmin(np.hypot(qx, qz)))
+    d = float(np.hypot(qx[i], qz[i]))
+    return d, qx[i] / d, qz[i] / d
+
+
+def contact_twin(p, vel, depth, nx, nz, params, anchor, in_contact):
+    """The contact law of ROBOTS.md written with vectors, at the penetration ``depth`` along
+    the normal (nx, 0, nz); returns (force, anchor, flag, depth)."""
     kn, bn, kt, bt, mu, _ = params
     n = np.array([nx, 0.0, nz])
-    depth = (height - p[2]) * nz
     if depth <= 0.0:
         return np.zeros(3), anchor.copy(), 0, depth
     anchor = anchor.copy() if in_contact else p + depth * n
@@ -78,9 +106,9 @@ class PinocchioStep:
         for i, c in enumerate(self.points):
             p = d.oMf[c.frame_id].translation.copy()
             vel = pin.getFrameVelocity(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED).linear
-            h, nx, nz = terrain_twin(terrain.x_m, terrain.z_m, p[0])
+            depth, nx, nz = depth_normal_twin(terrain.x_m, terrain.z_m, p[0], p[2])
             f, self.anchors[i], self.flags[i], _ = contact_twin(
-                p, vel, h, nx, nz, self.params, self.anchors[i], self.flags[i]
+                p, vel, depth, nx, nz, self.params, self.anchors[i], self.flags[i]
             )
             if self.flags[i]:
                 J = pin.getFrameJacobian(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]

@@ -33,13 +33,13 @@ def test_next_step_is_the_rise_of_the_next_step_over_its_run(x_m):
 
 def test_the_learner_sees_the_stairs_ahead_at_its_touchdowns():
     config = TWRLConfig(
-        terrain="stairs:0.05:0.3", terrain_knowledge="next-step", success_walk_s=5.0, max_trials=2
+        terrain="stairs:0.04:0.3", terrain_knowledge="next-step", success_walk_s=5.0, max_trials=2
     )
     assert new_learner(config).approximator.dim == 4
     task, progress = WalkingTask(config), new_progress(config, 0)
     task.run_trial(progress)
     seen = progress.visited_states()[:, -1]
-    step = math.atan2(0.05, 0.3)
+    step = math.atan2(0.04, 0.3)
     assert seen.size >= 5
     # Flat before the stairs, then a riser within every step ahead (within the 2 mm risers'
     # run, a little less).

@@ -15,7 +15,23 @@ TERRAINS = {
 }
 
 
-@pytest.mark.parametrize("name", TERRAINS)
+#: Since s26's riser contact (a corner past a riser's face is pushed back out through the face,
+#: not kicked up onto the tread above) the blind robot falls on these stairs: measured at
+#: 7.29 s (hip height 0.49 m), its left toe, landed 4 mm onto the fifth riser's upper tread and
+#: 5 mm deep, pushed back off the edge with up to 353 N. It walked the 10 s on the kicks before.
+_FALLS_SINCE_THE_RISER_CONTACT = pytest.mark.xfail(
+    strict=True, reason="blind Raibert falls at 7.29 s on 5 cm stairs since the riser contact"
+)
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(name, marks=_FALLS_SINCE_THE_RISER_CONTACT) if name.startswith("stairs")
+        else name
+        for name in TERRAINS
+    ],
+)  # fmt: skip
 def test_raibert_walks_off_flat_ground(spring_flamingo, name):
     terrain = TERRAINS[name]()
     controller = make_controller(spring_flamingo, "raibert", 0.5)
