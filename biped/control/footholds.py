@@ -138,10 +138,42 @@ def foothold_window_m(
     return low, high
 
 
+@numba.njit(cache=True)
+def toe_riser_cap_m(
+    ground: np.ndarray,
+    toe_x_m: float,
+    toe_z_m: float,
+    land_toe_x_m: float,
+    clearance_m: float,
+    gap_m: float,
+) -> float:
+    """The furthest world x (m) a swing may aim its toe at, the toe at world (``toe_x_m``,
+    ``toe_z_m``) and to land at ``land_toe_x_m``: ``gap_m`` short of the face of the first
+    rising riser (a segment steeper than
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`, its face short of the landing)
+    that the toe is not past (or is in the face of) and not ``clearance_m`` above the top
+    of; ``inf`` if there is none: the toe rises over a riser's top edge before it reaches
+    the riser."""
+    xk = ground[0]
+    zk = ground[1]
+    n = xk.shape[0]
+    steep = RISER_RISE_PER_RUN
+    i = np.searchsorted(xk, toe_x_m, side="right") - 1
+    if i < 0:
+        i = 0
+    while i < n - 1 and xk[i] < land_toe_x_m:
+        if zk[i + 1] - zk[i] > steep * (xk[i + 1] - xk[i]) and xk[i + 1] > toe_x_m:
+            if toe_z_m < zk[i + 1] + clearance_m:
+                return xk[i] - gap_m
+        i += 1
+    return math.inf
+
+
 #: The laws as plain Python (each one's ``py_func``), for the readable Python tick.
 python = SimpleNamespace(
     foothold_window_m=foothold_window_m.py_func,
     riser_between=riser_between.py_func,
+    toe_riser_cap_m=toe_riser_cap_m.py_func,
 )
 
 __all__ = [
@@ -149,4 +181,5 @@ __all__ = [
     "has_risers",
     "python",
     "riser_between",
+    "toe_riser_cap_m",
 ]

@@ -821,6 +821,9 @@ LEG_STATE_DTYPE = np.dtype(
         ("ground_force_y_n", np.float64),
         ("ground_force_normal_n", np.float64),
         ("ankle_roll_rad", np.float64),
+        ("toe_ahead_of_body_m", np.float64),
+        ("toe_left_of_body_m", np.float64),
+        ("toe_above_body_m", np.float64),
     ]
 )
 
@@ -837,6 +840,7 @@ def sense_into(
     foot_points: np.ndarray,
     heel_points: np.ndarray,
     sole_below_ankle_m: float,
+    toe_ahead_of_ankle_m: float,
     body: np.ndarray,
     legs: np.ndarray,
     rows: np.ndarray,
@@ -858,6 +862,9 @@ def sense_into(
         (2, k) and (2, m), int: each foot's contact points, and those of its heel.
     sole_below_ankle_m : float
         The sole below the ankle point (m).
+    toe_ahead_of_ankle_m : float
+        The sole's toe edge ahead of the ankle point along the sole (m): the ``toe_*`` fields
+        are the toe edge's middle, on the sole.
     body : numpy.ndarray
         (1,) of :data:`BODY_STATE_DTYPE`, written.
     legs : numpy.ndarray
@@ -911,6 +918,13 @@ def sense_into(
         s.pitch_axis_left_of_body_m = -sy * pitch_axis[0] + cy * pitch_axis[1]
         s.pitch_axis_above_body_m = pitch_axis[2]
         s.body_above_sole_m = sole_below_ankle_m * R[8] - p[2]
+        # The toe edge's middle: ahead along the foot's x axis, down along its z axis.
+        ta, sb = toe_ahead_of_ankle_m, sole_below_ankle_m
+        tx = p[0] + ta * R[0] - sb * R[2]
+        ty = p[1] + ta * R[3] - sb * R[5]
+        s.toe_ahead_of_body_m = cy * tx + sy * ty
+        s.toe_left_of_body_m = -sy * tx + cy * ty
+        s.toe_above_body_m = p[2] + ta * R[6] - sb * R[8]
         fx = fy = fz = 0.0
         for i in foot_points[leg]:
             fx += point_force_n[i, 0]
@@ -995,6 +1009,7 @@ class LegPairSensing:
         self.foot_points = np.array(feet, dtype=np.int64)
         self.heel_points = np.array(heels, dtype=np.int64)
         self.sole_below_ankle_m = float(robot.spec.sole_below_ankle_m)
+        self.toe_ahead_of_ankle_m = float(robot.spec.toe_ahead_of_ankle_m)
         self.body = np.zeros(1, dtype=BODY_STATE_DTYPE)
         self.leg_state = np.zeros(2, dtype=LEG_STATE_DTYPE)
         self.rows = np.zeros((2, 6, 6))
@@ -1014,6 +1029,7 @@ class LegPairSensing:
             self.foot_points,
             self.heel_points,
             self.sole_below_ankle_m,
+            self.toe_ahead_of_ankle_m,
             self.body,
             self.leg_state,
             self.rows,

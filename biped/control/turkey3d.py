@@ -284,6 +284,15 @@ class Turkey3DParameters:
         ankle 2.5-5.6 cm past its target; with 0.7 of the inertia, 0.5-2.4 cm (measured, 3 cm
         / 0.3 m stairs up; 0.7 walks more drawn courses than 0.5, 0.6, 0.8 or 1: the body is
         not held still, and with it free the hip pitch's inertia is 0.54 of the block).
+    stair_toe_clearance_m, stair_toe_gap_m : float
+        On stairs going up, out of TOE_OFF, while the swing foot's toe (sensed: the toe edge's
+        middle) is less than ``stair_toe_clearance_m`` above the top of a riser between it and
+        where it lands, the ankle's target is held so that the toe's stays ``stair_toe_gap_m``
+        behind that riser's face (m; :func:`~biped.control.footholds.toe_riser_cap_m`): the
+        toe rises past the riser's top edge before it reaches it. Since s26's riser contact (a
+        toe against a face is pushed back through it, not lifted onto the tread): a toe that
+        left its tread 1-3 cm behind the next riser, pitched toe-down by its push-off, reached
+        the face 2 cm below its top, caught there and fell (3 cm / 0.3 m stairs up, 5.6 s).
     """
 
     desired_speed_mps: float = 0.5
@@ -321,6 +330,8 @@ class Turkey3DParameters:
     stair_lift_phase: float = 0.85
     stair_support_load_n: float = 1.0
     stair_feedforward: float = 0.7
+    stair_toe_clearance_m: float = 0.01
+    stair_toe_gap_m: float = 0.01
 
     def __post_init__(self) -> None:
         for name in (
@@ -347,6 +358,8 @@ class Turkey3DParameters:
             "stair_lift_m",
             "stair_support_load_n",
             "stair_feedforward",
+            "stair_toe_clearance_m",
+            "stair_toe_gap_m",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -569,6 +582,8 @@ class TurkeyWalking3D(TurkeyWalkingCore):
             "stair_lift_phase": P.stair_lift_phase,
             "stair_support_load_n": P.stair_support_load_n,
             "stair_feedforward": P.stair_feedforward,
+            "stair_toe_clearance_m": P.stair_toe_clearance_m,
+            "stair_toe_gap_m": P.stair_toe_gap_m,
         }
         for name in ("pitch", "roll", "yaw"):
             component = getattr(P, name)
@@ -1253,10 +1268,26 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         # (a third target two ticks ahead).
         feed = on_stairs and P.stair_feedforward > 0.0 and t + 2.0 * dt <= T
         times = (t, t + dt, t + 2.0 * dt) if feed else (t, t + dt)
+        # On stairs going up, out of TOE_OFF, the toe kept behind a riser until above its top.
+        toe_cap = math.inf
+        if on_stairs and self.leg_state[leg] != LegState.TOE_OFF:
+            cy, sy = math.cos(tick.yaw_rad), math.sin(tick.yaw_rad)
+            hip_end = q[0] + tick.vx_mps * max(T - t, 0.0)
+            toe_cap = foothold.toe_riser_cap_m(
+                self._ground,
+                q[0] + cy * g["toe_ahead_of_body_m"] - sy * g["toe_left_of_body_m"],
+                q[2] + g["toe_above_body_m"],
+                hip_end + end_x + self._toe_m,
+                P.stair_toe_clearance_m,
+                P.stair_toe_gap_m,
+            )
         traj = (np.empty(3), np.empty(3), np.empty(3))
         pitches = [0.0, 0.0, 0.0]
         for k, tk in enumerate(times):
             xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, G.clearance_m, G.extend_rate_mps)
+            if toe_cap < math.inf:
+                cap = toe_cap - self._toe_m - (q[0] + tick.vx_mps * (tk - t))
+                xa = cap if xa > cap else xa
             if pitch_end != 0.0:
                 pitches[k] = pitch_end * minimum_jerk(tk / T if tk < T else 1.0)
             # On stairs going up a foot in TOE_OFF pushes off its tread: no floor lifts it yet

@@ -51,7 +51,7 @@ import numpy as np
 from biped.control import terrain_sense as sense
 from biped.control import turkey_laws as law
 from biped.control.double_support import split_wrench_spatial
-from biped.control.footholds import foothold_window_m, riser_between
+from biped.control.footholds import foothold_window_m, riser_between, toe_riser_cap_m
 from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.spatial_leg import (
     BODY_STATE_DTYPE,
@@ -155,6 +155,8 @@ _SCALARS = (
     "stair_lift_phase",
     "stair_support_load_n",
     "stair_feedforward",
+    "stair_toe_clearance_m",
+    "stair_toe_gap_m",
 )
 #: ``lateral_kind``: FixedLateral, RaibertLateral on the speed now, M2ReferenceLateral, or the
 #: lateral end of the policy's last decision held (``next_end_y_m``: a learned frontal part of
@@ -547,6 +549,7 @@ def tick_begin(
         p.foot_points,
         p.heel_points,
         p.sole_below_ankle_m,
+        p.sole[0],
         s.body,
         s.legs,
         s.rows,
@@ -910,6 +913,20 @@ def swing_torques(
     # On stairs the leg's inertia is fed forward: the joint targets' acceleration over the
     # phase (a third target two ticks ahead, the body's rotation predicted to first order).
     feed = on_stairs and p.stair_feedforward > 0.0 and t + 2.0 * dt <= T
+    # On stairs going up, out of TOE_OFF, the toe kept behind a riser until above its top.
+    toe_cap = math.inf
+    if on_stairs and s.leg_state[leg] != TOE_OFF:
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        left_s = T - t
+        hip_end = q[0] + s.v_filt_mps[0] * (left_s if left_s > 0.0 else 0.0)
+        toe_cap = toe_riser_cap_m(
+            ground,
+            q[0] + cy * g.toe_ahead_of_body_m - sy * g.toe_left_of_body_m,
+            q[2] + g.toe_above_body_m,
+            hip_end + end_x + p.sole[0],
+            p.stair_toe_clearance_m,
+            p.stair_toe_gap_m,
+        )
     if feed:
         predicted_rotation_into(R_now, s.omega_radps, 2.0 * dt, s.work_rotation[2])
     traj = s.work_traj
@@ -918,6 +935,9 @@ def swing_torques(
         tk = t + k * dt
         yk = yaw + s.omega_radps[2] * (k * dt)
         xa, za = ankle_target(tk, T, x0, z0, end_x, z_end, p.clearance_m, p.extend_rate_mps)
+        if toe_cap < math.inf:
+            cap = toe_cap - p.sole[0] - (q[0] + s.v_filt_mps[0] * (tk - t))
+            xa = cap if xa > cap else xa
         pitch = pitch_end * minimum_jerk(tk / T if tk < T else 1.0) if pitch_end != 0.0 else 0.0
         # On stairs going up a foot in TOE_OFF pushes off its tread: no floor lifts it yet (the
         # edge ahead would lift it by the rise at once, and the other leg carry the body alone).

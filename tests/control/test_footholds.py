@@ -5,9 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from biped.control import footholds
-from biped.control.footholds import foothold_window_m, has_risers, riser_between
+from biped.control.footholds import (
+    foothold_window_m,
+    has_risers,
+    riser_between,
+    toe_riser_cap_m,
+)
 from biped.control.terrain_sense import MAX_KNOWN_SLOPE_RAD, ground_knots, known_slope_rad
 from biped.dynamics.terrain import parse_terrain_spec
 
@@ -84,3 +90,29 @@ def test_a_riser_is_steeper_than_the_controllers_known_slope():
                 # Without a riser the window is the whole line; a riser bounds it.
                 window_m = window(ground, 1.05, HEEL_M, TOE_M, 0.03, False)
                 assert (window_m != (-math.inf, math.inf)) == riser
+
+
+def test_a_toe_is_kept_behind_a_riser_until_above_its_top():
+    """toe_riser_cap_m by hand: 3 cm / 0.3 m stairs, the first riser's face at 1.000-1.002 m
+    (top 0.03 m), the next at 1.3 m (top 0.06 m); clearance 1 cm, gap 1 cm."""
+    ground = np.ascontiguousarray(parse_terrain_spec("stairs:0.03:0.3").make().knots)
+    x, z = ground
+    first = int(np.nonzero(np.diff(z) > 0.01)[0][0])
+    assert (x[first], x[first + 1], z[first + 1]) == (1.0, 1.002, 0.03)
+
+    def caps(toe_x, toe_z, land_toe_x, ground=ground):
+        return [
+            law(ground, toe_x, toe_z, land_toe_x, 0.01, 0.01)
+            for law in (toe_riser_cap_m, footholds.python.toe_riser_cap_m)
+        ]
+
+    assert caps(0.975, 0.005, 1.2) == [pytest.approx(0.99)] * 2  # low, behind: 1 cm short
+    assert caps(0.975, 0.039, 1.2) == [pytest.approx(0.99)] * 2  # 9 mm above the top: held
+    assert caps(0.975, 0.041, 1.2) == [math.inf] * 2  # 1.1 cm above the top: free
+    assert caps(0.975, 0.005, 0.99) == [math.inf] * 2  # landing short of the face
+    assert caps(1.001, 0.02, 1.2) == [pytest.approx(0.99)] * 2  # in the face: back out of it
+    assert caps(1.01, 0.02, 1.2) == [math.inf] * 2  # past the face: nothing ahead to land past
+    assert caps(1.01, 0.02, 1.4) == [pytest.approx(1.29)] * 2  # the next riser, 6 cm up
+    assert caps(1.25, 0.075, 1.4) == [math.inf] * 2  # above it
+    down = np.ascontiguousarray(parse_terrain_spec("stairs:-0.03:0.3").make().knots)
+    assert caps(0.975, -0.01, 1.5, down) == [math.inf] * 2  # a riser down is no obstacle

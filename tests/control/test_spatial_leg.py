@@ -489,6 +489,14 @@ def test_sensing_both_legs_in_one_call_equals_pinocchio(m2):
             sole = data.oMf[m2.frame_id(leg.sole_frame)].translation
             assert s["body_above_sole_m"] == pytest.approx(origin[2] - sole[2], abs=1e-12)
             points = list(m2.contact_points_of(side))
+            # The toe: the middle of the sole's two front corners.
+            fronts = [i for i in points if "front" in m2.contact_points[i].name]
+            toe = np.mean([data.oMf[m2.contact_points[i].frame_id].translation for i in fronts], 0)
+            np.testing.assert_allclose(
+                [s["toe_ahead_of_body_m"], s["toe_left_of_body_m"], s["toe_above_body_m"]],
+                heading @ (toe - origin),
+                atol=1e-12,
+            )
             heels = [i for i in points if "back" in m2.contact_points[i].name]
             total = forces[points].sum(axis=0)
             assert s["foot_load_n"] == pytest.approx(total[2], abs=1e-9)

@@ -203,17 +203,6 @@ def _touchdown_corners_x_m(robot, result) -> list[np.ndarray]:
     return out
 
 
-#: Since s26's riser contact (a corner past a riser's face is pushed back out through the face,
-#: not kicked up onto the tread above) M2 falls going up 3 cm / 0.3 m stairs from the standard
-#: start: measured at 5.59 s (hip height 0.49 m), after its toes landed against the risers'
-#: faces at 4.69 s and 5.43 s (pushed back with 270-330 N; the old contact lifted them). The
-#: toe-offs before the fall still push as on flat ground (median 3.57 N s of 6, flat 3.61).
-_M2_FALLS_UP_SINCE_THE_RISER_CONTACT = pytest.mark.xfail(
-    strict=True, reason="M2 falls at 5.59 s up 3 cm stairs since the riser contact (s26)"
-)
-
-
-@_M2_FALLS_UP_SINCE_THE_RISER_CONTACT
 def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(m2):
     # The tick before the stair footholds fell at 8.6 s; at 6 of its 15 stair touchdowns a toe
     # corner was within 5 mm of a riser (stopped at its face), at 2 a heel corner.
@@ -256,7 +245,6 @@ def _toe_off_impulses_ns(result, from_x_m: float) -> list[float]:
     return out
 
 
-@_M2_FALLS_UP_SINCE_THE_RISER_CONTACT
 def test_m2_pushes_off_going_up_3_cm_stairs_as_on_flat_ground(m2):
     # Going up, the trailing foot in TOE_OFF stands on the lower tread with the riser's edge
     # under or just ahead of its toe: the swing's floor (the sole above every edge under and
