@@ -285,14 +285,15 @@ class Turkey3DParameters:
         / 0.3 m stairs up; 0.7 walks more drawn courses than 0.5, 0.6, 0.8 or 1: the body is
         not held still, and with it free the hip pitch's inertia is 0.54 of the block).
     stair_toe_clearance_m, stair_toe_gap_m : float
-        On stairs going up, out of TOE_OFF, while the swing foot's toe (sensed: the toe edge's
-        middle) is less than ``stair_toe_clearance_m`` above the top of a riser between it and
-        where it lands, the ankle's target is held so that the toe's stays ``stair_toe_gap_m``
-        behind that riser's face (m; :func:`~biped.control.footholds.toe_riser_cap_m`): the
-        toe rises past the riser's top edge before it reaches it. Since s26's riser contact (a
-        toe against a face is pushed back through it, not lifted onto the tread): a toe that
-        left its tread 1-3 cm behind the next riser, pitched toe-down by its push-off, reached
-        the face 2 cm below its top, caught there and fell (3 cm / 0.3 m stairs up, 5.6 s).
+        On stairs going up, while the swing foot's toe (sensed: the toe edge's middle) is less
+        than ``stair_toe_clearance_m`` above the top of a riser between it and where it lands,
+        the ankle's target is held so that the toe's stays ``stair_toe_gap_m`` behind that
+        riser's face (m; :func:`~biped.control.footholds.toe_riser_cap_m`), in TOE_OFF too (the
+        target does not run on while the toe pushes off): the toe rises past the riser's top
+        edge before it reaches it. Since s26's riser contact (a toe against a face is pushed
+        back through it, not lifted onto the tread): a toe that left its tread 1-3 cm behind
+        the next riser, pitched toe-down by its push-off, reached the face 2 cm below its top,
+        caught there and fell (3 cm / 0.3 m stairs up, 5.6 s).
     """
 
     desired_speed_mps: float = 0.5
@@ -1268,9 +1269,9 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         # (a third target two ticks ahead).
         feed = on_stairs and P.stair_feedforward > 0.0 and t + 2.0 * dt <= T
         times = (t, t + dt, t + 2.0 * dt) if feed else (t, t + dt)
-        # On stairs going up, out of TOE_OFF, the toe kept behind a riser until above its top.
+        # On stairs going up the toe is kept behind a riser until above its top.
         toe_cap = math.inf
-        if on_stairs and self.leg_state[leg] != LegState.TOE_OFF:
+        if on_stairs:
             cy, sy = math.cos(tick.yaw_rad), math.sin(tick.yaw_rad)
             hip_end = q[0] + tick.vx_mps * max(T - t, 0.0)
             toe_cap = foothold.toe_riser_cap_m(

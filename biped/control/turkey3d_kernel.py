@@ -913,9 +913,9 @@ def swing_torques(
     # On stairs the leg's inertia is fed forward: the joint targets' acceleration over the
     # phase (a third target two ticks ahead, the body's rotation predicted to first order).
     feed = on_stairs and p.stair_feedforward > 0.0 and t + 2.0 * dt <= T
-    # On stairs going up, out of TOE_OFF, the toe kept behind a riser until above its top.
+    # On stairs going up the toe is kept behind a riser until above its top.
     toe_cap = math.inf
-    if on_stairs and s.leg_state[leg] != TOE_OFF:
+    if on_stairs:
         cy, sy = math.cos(yaw), math.sin(yaw)
         left_s = T - t
         hip_end = q[0] + s.v_filt_mps[0] * (left_s if left_s > 0.0 else 0.0)
