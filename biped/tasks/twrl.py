@@ -25,7 +25,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from biped.control.placement import FootPlacementPolicy, TouchdownState
-from biped.control.terrain_sense import MAX_KNOWN_SLOPE_RAD
+from biped.control.terrain_sense import RISER_RISE_PER_RUN
 from biped.control.turkey import TurkeyParameters, TurkeyWalking
 from biped.control.turkey3d import Turkey3DParameters, TurkeyWalking3D
 from biped.dynamics.mujoco_engine import make_simulator
@@ -270,8 +270,9 @@ def knows_riser(config: TWRLConfig) -> bool:
 
 def _riser_segments(terrain: Terrain) -> np.ndarray:
     """Which knot segments of ``terrain``'s profile are risers: steeper than the controller's
-    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD` (no sole stands on them)."""
-    return np.abs(np.diff(terrain.z_m)) > math.tan(MAX_KNOWN_SLOPE_RAD) * np.diff(terrain.x_m)
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD` (no sole stands on them), read as
+    its tangent :data:`~biped.control.terrain_sense.RISER_RISE_PER_RUN`, as the controller does."""
+    return np.abs(np.diff(terrain.z_m)) > RISER_RISE_PER_RUN * np.diff(terrain.x_m)
 
 
 def next_riser(
