@@ -105,7 +105,8 @@ study                  variants
                        zero knowledge or from the flat agent, the learner's state blind to
                        the ground; and from zero knowledge with the sagittal agent knowing
                        the next step (``terrain_knowledge``), as corrections of the rules
-                       (:data:`M2_RULE_CORRECTIONS`), and both
+                       (:data:`M2_RULE_CORRECTIONS`), and both; and the corrections
+                       learned until 10 trials in a row walk 100 s (session s26)
 =====================  ==================================================================
 
 Their held-out evaluation (``biped evaluate``) is 3D: :func:`run_protocol` runs them with
@@ -653,6 +654,11 @@ STUDY_CHANGES = {
         (
             "down, corrections of the rules, the learner knowing the next step",
             {"terrain": M2_STAIRS_DOWN, **M2_RULE_CORRECTIONS, "terrain_knowledge": "next-step"},
+        ),
+        # Learning longer, as Spring Flamingo's stairs did: 10 trials in a row that walk 100 s.
+        (
+            "up, corrections of the rules, 10 in a row",
+            {**M2_RULE_CORRECTIONS, "success_trials": 10},
         ),
     ),
     "m2-generality": (

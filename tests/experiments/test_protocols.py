@@ -248,6 +248,9 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
         assert stairs[
             f"{way}, corrections of the rules, the learner knowing the next step"
         ] == base.replace(**rules, terrain_knowledge="next-step")
+    assert stairs["up, corrections of the rules, 10 in a row"] == up.replace(
+        **rules, success_trials=10
+    )
     zero = terrain["from zero knowledge"]
     assert terrain["the tick and the learner knowing the next step"] == next_step.replace(
         terrain_knowledge="next-step"
