@@ -660,6 +660,10 @@ STUDY_CHANGES = {
             "up, corrections of the rules, 10 in a row",
             {**M2_RULE_CORRECTIONS, "success_trials": 10},
         ),
+        (
+            "down, corrections of the rules, 10 in a row",
+            {"terrain": M2_STAIRS_DOWN, **M2_RULE_CORRECTIONS, "success_trials": 10},
+        ),
     ),
     "m2-generality": (
         ("m2", {}),

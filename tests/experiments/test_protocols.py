@@ -248,9 +248,10 @@ def test_m2_studies_are_m2s_task_with_one_change_each():
         assert stairs[
             f"{way}, corrections of the rules, the learner knowing the next step"
         ] == base.replace(**rules, terrain_knowledge="next-step")
-    assert stairs["up, corrections of the rules, 10 in a row"] == up.replace(
-        **rules, success_trials=10
-    )
+    for way, base in (("up", up), ("down", up.replace(terrain=M2_STAIRS_DOWN))):
+        assert stairs[f"{way}, corrections of the rules, 10 in a row"] == base.replace(
+            **rules, success_trials=10
+        )
     zero = terrain["from zero knowledge"]
     assert terrain["the tick and the learner knowing the next step"] == next_step.replace(
         terrain_knowledge="next-step"
