@@ -1526,7 +1526,15 @@ RUN_NOTES = {
     "with `--baselines raibert,m2-reference`: 0.60 and 0.45 again). Session s25: *up, "
     "corrections of the rules* over seeds 0..9 (0..4 learned again on 20dd21e with the same "
     "trials to the digit, 5..9 there too), held out the same way with `--baselines "
-    "raibert,m2-reference,capture-point`; one at a time (`--batch 1`) in docs/learning.md.",
+    "raibert,m2-reference,capture-point`; one at a time (`--batch 1`) in docs/learning.md. "
+    "Session s26, after the riser contact (51afdaf, which changes every walk on stairs): the "
+    "held-out files of before it are kept beside, renamed `*-before-s26-riser.json`, and are "
+    "not on this page; the table's trials of every variant but *down, corrections of the "
+    "rules* are of before it. *down, corrections of the rules* was learned again over seeds "
+    "0..9 on 51afdaf (stairs down walk the same there and on e7df58c) and held out one at a "
+    "time (`--batch 1 --baselines raibert,m2-reference,capture-point`) on the same 20 "
+    "courses; its run directories were lost with the machine's reset: its row of the summary "
+    "and its held-out file are what is left of them.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
@@ -1668,11 +1676,13 @@ def _m2_held_out_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
             "|---|---|---|---|---|---|",
         ]
         trials = v["trials_to_success"]
+        # A variant run over more seeds than the study's first (0..N-1 each, _notes).
+        seeds = summary["seeds"] if len(trials) <= len(summary["seeds"]) else range(len(trials))
         held_agents = {
-            Path(a["run_dir"]).name if "run_dir" in a else f"seed-{summary['seeds'][i]:03d}": a
+            Path(a["run_dir"]).name if "run_dir" in a else f"seed-{seeds[i]:03d}": a
             for i, a in enumerate(h["agents"] if h else [])
         }
-        for i, seed in enumerate(summary["seeds"][: len(trials)]):
+        for i, seed in enumerate(seeds[: len(trials)]):
             name = f"seed-{seed:03d}"
             if name not in held_agents and name not in pushed_agents:
                 continue

@@ -225,6 +225,37 @@ def test_report_shows_an_m2_study_its_held_out_table_and_what_was_not_run(tmp_pa
     assert "| `raibert` (best) | 1.00 |" in page
 
 
+def test_report_shows_every_seed_of_an_m2_variant_run_over_more_seeds_than_the_study(tmp_path):
+    """A variant run over seeds 0..4 in a study whose first variants ran 0..2 (the summary's
+    ``seeds``): its held-out table has a row for each of its five agents, not the first three."""
+    from biped.tasks.twrl_config import task_defaults
+
+    runs = tmp_path / "runs"
+    variant = _variant("both", [12, None, 30, 4, 5])
+    variant["statistics"] = {**variant["statistics"], "runs": 5, "successes": 4}
+    variant["config"] = task_defaults("m2").to_dict()
+    _write_summary(runs, "m2-planes", [variant])
+    (runs / "m2-planes" / "both").mkdir(parents=True)
+    row = {
+        "success_rate": 0.8, "mean_walk_s": 27.5, "mean_speed_mps": 0.5,
+        "mean_lateral_drift_m": 0.61, "mean_roll_rms_rad": 0.0213, "failures": {},
+    }  # fmt: skip
+    rates = [0.8, 0.4, 0.8, 0.15, 0.25]
+    held_out = {
+        "episodes": 10, "seed": 0, "config": task_defaults("m2").to_dict(),
+        "agents": [
+            {**row, "success_rate": r, "run_dir": f"/x/both/seed-{i:03d}"}
+            for i, r in enumerate(rates)
+        ],
+        "success_rate_median": 0.4, "baselines": {}, "best_baseline": None,
+    }  # fmt: skip
+    write_json(runs / "m2-planes" / "both" / "held-out.json", held_out)
+    page = write_report(runs, tmp_path / "docs", n_updates=200).read_text()
+    assert "| agent, seed 1 (not) | 0.40 |" in page
+    assert "| agent, seed 3 (learned) | 0.15 |" in page
+    assert "| agent, seed 4 (learned) | 0.25 |" in page
+
+
 def test_report_checks_m2s_held_out_bar_against_every_baseline_on_the_same_episodes(tmp_path):
     """Two M2 studies' agents walked the same 20 random starts of 100 s, each table with some
     of the baselines: the bar compares each study's median with the best baseline of both
