@@ -514,6 +514,14 @@ STUDY_CHANGES = {
     "capped-slopes": (
         ("Raibert with a learned reach cap, speed reward, 5 validation courses, 4 needed",
          SPEED_REWARD_SLOPES),
+        # Session s26, learning longer (terrain-stairs-validation's mechanism): N trials in a
+        # row that walk 100 s, then the same validation.
+        ("Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5",
+         {**SPEED_REWARD_SLOPES, "success_trials": 10}),
+        ("Raibert with a learned reach cap, speed reward, 3 in a row, 4 of 5",
+         {**SPEED_REWARD_SLOPES, "success_trials": 3}),
+        ("Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5",
+         {**SPEED_REWARD_SLOPES, "success_trials": 5}),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

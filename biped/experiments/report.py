@@ -603,6 +603,62 @@ def _nine_of_ten(s: dict) -> str:
     return "no"
 
 
+#: Files beside a slope study's summary: its frozen agents and baselines on 100 held-out
+#: terrains, one at a time (session s25 on; ``policies``: name -> ``success_rate``,
+#: ``episodes``, ``rows``; ``variant``: the label of the agents' variant, the study's first
+#: when absent).
+HUNDRED_TERRAIN_FILES = "heldout-100*.json"
+#: What the baselines of those files are.
+HUNDRED_TERRAIN_BASELINES = {
+    "raibert": "Raibert's rule",
+    "capture-point": "the capture point",
+    "hand": "the hand rule (the preset's reach 0.23 m below 1.1 m/s hip speed, 0.25 m above)",
+}
+
+
+def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, dict, set]:
+    """A study's 100-terrain files (:data:`HUNDRED_TERRAIN_FILES`): (variant label, seeds,
+    rates) per file with agents, the baselines' rates by name, and the episode counts."""
+    variants, baselines, episodes = [], {}, set()
+    for path in sorted((runs / protocol).glob(HUNDRED_TERRAIN_FILES)):
+        data = read_json(path)
+        label = data.get("variant", summary["variants"][0]["label"])
+        agents = sorted(
+            (int(name.split(":")[1]), p)
+            for name, p in data["policies"].items()
+            if name.startswith("agent:")
+        )
+        if agents:
+            variants.append((label, [s for s, _ in agents], [p["success_rate"] for _, p in agents]))
+        for name, p in data["policies"].items():
+            episodes.add(p["episodes"])
+            if not name.startswith("agent:"):
+                baselines.setdefault(name, p["success_rate"])
+    return variants, baselines, episodes
+
+
+def _hundred_terrain_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
+    """The frozen agents of each variant and the baselines on the same 100 held-out terrains."""
+    variants, baselines, episodes = _hundred_terrains(runs, protocol, summary)
+    if not variants:
+        return []
+    n = "/".join(str(e) for e in sorted(episodes))
+    lines = [
+        f"On {n} held-out terrains (episodes 0..{max(episodes) - 1} of evaluation seed 0, one at "
+        "a time: a less noisy measure than 20), every agent and baseline on the same terrains:",
+        "",
+        "| policy | success per seed | median |",
+        "|---|---|---|",
+    ]
+    for label, seeds, rates in variants:
+        cells = ", ".join(f"{s}: {_rate(r)}" for s, r in zip(seeds, rates, strict=True))
+        lines.append(f"| frozen agents, *{label}* | {cells} | {_rate(statistics.median(rates))} |")
+    for name, rate in baselines.items():
+        what = HUNDRED_TERRAIN_BASELINES.get(name, f"`{name}`")
+        lines.append(f"| {what} | | {_rate(rate)} |")
+    return [*lines, ""]
+
+
 def _held_out_verdict(rate: float, runs: int) -> str:
     """The slopes' held-out bar: a median of at least 0.80 over the issue's 10 seeds."""
     if rate < 0.8:
@@ -700,6 +756,23 @@ def _verdicts(runs: Path) -> list[str]:
             "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
             "learning ended by 4 of 5 validation courses)",
             _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "learning ended by ten trials in a row that walk 100 s and then 4 of 5 validation "
+            "courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 10 in a row, no validation"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "learning ended by ten trials in a row that walk 100 s)",
+            _nine_of_ten,
         ),  # fmt: skip
     ]
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
@@ -727,6 +800,25 @@ def _verdicts(runs: Path) -> list[str]:
                 f"capture point {_rate(held_out[key]['capture_point'])}, best constant "
                 f"{_rate(held_out[key]['best_constant'])}) "
                 f"| {_held_out_verdict(rate, held_out[key]['runs'])} |"
+            )
+    for protocol in SLOPE_STUDIES:
+        path = runs / protocol / "summary.json"
+        if not path.exists():
+            continue
+        variants, baselines, episodes = _hundred_terrains(runs, protocol, read_json(path))
+        others = ", ".join(
+            f"{HUNDRED_TERRAIN_BASELINES.get(name, name)} {_rate(rate)}"
+            for name, rate in baselines.items()
+        )
+        for label, _, rates in variants:
+            if len(rates) < MIN_SEEDS:  # a pilot: in the study's table, not against the bar
+                continue
+            rate = statistics.median(rates)
+            below = ", below a baseline" if any(r > rate for r in baselines.values()) else ""
+            lines.append(
+                f"| {slope_bar}, on {max(episodes)} held-out terrains: *{protocol}, {label}* "
+                f"| median {_rate(rate)} over {len(rates)} seeds ({others}) "
+                f"| {_held_out_verdict(rate, len(rates))}{below} |"
             )
     for key in held_out:
         if key[0] in PUSH_STUDIES:
@@ -2036,6 +2128,7 @@ def write_report(
             lines += _evaluation_table(summary) or _no_evaluation_note(protocol)
             lines += _speed_error_lines(summary)
             lines += _per_seed_lines(summary) if protocol in PER_SEED_STUDIES else []
+            lines += _hundred_terrain_lines(runs, protocol, summary)
         if protocol in SPEED_STUDIES:
             lines += _speed_tracking_lines(runs, protocol)
         lines += [f"![learning curves, {protocol}]({figure})", ""]

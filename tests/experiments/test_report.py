@@ -737,3 +737,38 @@ def test_report_shows_a_speed_studys_held_out_speed_error_beside_the_baselines(t
         "changing within each walk): success median 0.90, speed error median 0.0400 m/s "
         "(Raibert 1.00, 0.0385 m/s) | yes |"
     )
+
+
+def test_report_shows_a_slope_studys_agents_on_100_terrains_beside_the_baselines(tmp_path):
+    """``heldout-100*.json`` beside a slope study's summary: each file's agents (of the study's
+    first variant unless the file names one) and the baselines on the same terrains, in the
+    study's section; the held-out bar judged on them over ten seeds, not over a pilot's three."""
+    runs = tmp_path / "runs"
+    first, second = "first success, 4 of 5", "3 in a row, 4 of 5"
+    _write_summary(runs, "capped-slopes", [_variant(first, [2, 3, None])])
+
+    def policy(rate):
+        return {"episodes": 100, "success_rate": rate, "rows": {}}
+
+    write_json(
+        runs / "capped-slopes" / "heldout-100.json",
+        {"policies": {"agent:0": policy(0.5), "agent:1": policy(0.7), "agent:2": policy(0.6),
+                      "raibert": policy(0.63), "hand": policy(0.72)}},
+    )  # fmt: skip
+    ten = [0.9, 0.8, 0.85, 0.7, 0.95, 0.8, 0.75, 0.9, 0.85, 0.6]  # median 0.825
+    write_json(
+        runs / "capped-slopes" / "heldout-100-3-in-a-row.json",
+        {"variant": second, "policies": {f"agent:{s}": policy(r) for s, r in enumerate(ten)}},
+    )
+    page = write_report(runs, tmp_path / "docs").read_text()
+    assert f"| frozen agents, *{first}* | 0: 0.50, 1: 0.70, 2: 0.60 | 0.60 |" in page
+    assert f"| frozen agents, *{second}* | 0: 0.90, 1: 0.80, " in page
+    assert "| Raibert's rule | | 0.63 |" in page
+    assert "0.23 m below 1.1 m/s hip speed, 0.25 m above) | | 0.72 |" in page
+    bar = "on 100 held-out terrains: *capped-slopes, "
+    assert (
+        f"{bar}{second}* | median {statistics.median(ten):.2f} over 10 seeds (Raibert's rule "
+        "0.63, the hand rule" in page
+    )
+    assert "| yes |" in page.split(f"{bar}{second}*")[1].split("\n")[0]
+    assert f"{bar}{first}*" not in page  # three seeds: a pilot

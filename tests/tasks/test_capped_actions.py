@@ -184,9 +184,15 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     from biped.experiments.protocols import protocol_variants
     from biped.experiments.report import SLOPE_STUDIES, TITLES
 
-    ((_, capped),) = protocol_variants("capped-slopes")
+    study = dict(protocol_variants("capped-slopes"))
+    capped = study["Raibert with a learned reach cap, speed reward, 5 validation courses, 4 needed"]
     ((_, residual),) = protocol_variants("residual-slopes")
     assert capped == residual.replace(action_base="raibert-capped", end_range_m=(0.19, 0.31, 0.02))
+    # Session s26, learning longer: N trials in a row that walk 100 s before the same validation.
+    for n in (3, 5, 10):
+        label = f"Raibert with a learned reach cap, speed reward, {n} in a row, 4 of 5"
+        assert study[label] == capped.replace(success_trials=n)
+    assert len(study) == 4
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
