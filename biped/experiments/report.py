@@ -618,9 +618,21 @@ HUNDRED_TERRAIN_BASELINES = {
 
 def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, dict, set]:
     """A study's 100-terrain files (:data:`HUNDRED_TERRAIN_FILES`): (variant label, seeds,
-    rates) per file with agents, the baselines' rates by name, and the episode counts."""
+    rates, trials to success) per file with agents, the baselines' rates by name, and the
+    episode counts. An agent's trials are its file's (``trials_to_success``, None: not learned
+    within the trial limit), else its variant's in the summary, else unknown (absent)."""
     variants, baselines, episodes = [], {}, set()
-    for path in sorted((runs / protocol).glob(HUNDRED_TERRAIN_FILES)):
+    summary_trials = {  # an older summary without its seeds: unknown
+        v["label"]: dict(zip(summary["seeds"], v["trials_to_success"], strict=True))
+        for v in summary["variants"]
+        if "seeds" in summary
+    }
+    # The study's own agents' file (``heldout-100.json``) first, then the variants' by name.
+    paths = sorted(
+        (runs / protocol).glob(HUNDRED_TERRAIN_FILES),
+        key=lambda p: (p.stem != "heldout-100", p.name),
+    )
+    for path in paths:
         data = read_json(path)
         label = data.get("variant", summary["variants"][0]["label"])
         agents = sorted(
@@ -629,7 +641,13 @@ def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, d
             if name.startswith("agent:")
         )
         if agents:
-            variants.append((label, [s for s, _ in agents], [p["success_rate"] for _, p in agents]))
+            known = summary_trials.get(label, {})
+            trials = {
+                s: p["trials_to_success"] if "trials_to_success" in p else known.get(s, "?")
+                for s, p in agents
+            }
+            seeds = [s for s, _ in agents]
+            variants.append((label, seeds, [p["success_rate"] for _, p in agents], trials))
         for name, p in data["policies"].items():
             episodes.add(p["episodes"])
             if not name.startswith("agent:"):
@@ -638,21 +656,32 @@ def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, d
 
 
 def _hundred_terrain_lines(runs: Path, protocol: str, summary: dict) -> list[str]:
-    """The frozen agents of each variant and the baselines on the same 100 held-out terrains."""
+    """The frozen agents of each variant and the baselines on the same 100 held-out terrains;
+    a variant of fewer than the issue's seeds is a pilot (no median)."""
     variants, baselines, episodes = _hundred_terrains(runs, protocol, summary)
     if not variants:
         return []
     n = "/".join(str(e) for e in sorted(episodes))
     lines = [
         f"On {n} held-out terrains (episodes 0..{max(episodes) - 1} of evaluation seed 0, one at "
-        "a time: a less noisy measure than 20), every agent and baseline on the same terrains:",
+        "a time: a less noisy measure than 20), every agent and baseline on the same terrains; "
+        "per seed: trials to the stopping rule (never: not within the trial limit) / the frozen "
+        "agent's success:",
         "",
-        "| policy | success per seed | median |",
+        "| policy | per seed | median |",
         "|---|---|---|",
     ]
-    for label, seeds, rates in variants:
-        cells = ", ".join(f"{s}: {_rate(r)}" for s, r in zip(seeds, rates, strict=True))
-        lines.append(f"| frozen agents, *{label}* | {cells} | {_rate(statistics.median(rates))} |")
+    for label, seeds, rates, trials in variants:
+        cells = ", ".join(
+            f"{s}: {'never' if trials[s] is None else trials[s]} / {_rate(r)}"
+            for s, r in zip(seeds, rates, strict=True)
+        )
+        median = (
+            _rate(statistics.median(rates))
+            if len(rates) >= MIN_SEEDS
+            else f"pilot, {len(rates)} seed{'s' if len(rates) > 1 else ''}"
+        )
+        lines.append(f"| frozen agents, *{label}* | {cells} | {median} |")
     for name, rate in baselines.items():
         what = HUNDRED_TERRAIN_BASELINES.get(name, f"`{name}`")
         lines.append(f"| {what} | | {_rate(rate)} |")
@@ -810,7 +839,7 @@ def _verdicts(runs: Path) -> list[str]:
             f"{HUNDRED_TERRAIN_BASELINES.get(name, name)} {_rate(rate)}"
             for name, rate in baselines.items()
         )
-        for label, _, rates in variants:
+        for label, _, rates, _ in variants:
             if len(rates) < MIN_SEEDS:  # a pilot: in the study's table, not against the bar
                 continue
             rate = statistics.median(rates)

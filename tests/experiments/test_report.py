@@ -758,11 +758,17 @@ def test_report_shows_a_slope_studys_agents_on_100_terrains_beside_the_baselines
     ten = [0.9, 0.8, 0.85, 0.7, 0.95, 0.8, 0.75, 0.9, 0.85, 0.6]  # median 0.825
     write_json(
         runs / "capped-slopes" / "heldout-100-3-in-a-row.json",
-        {"variant": second, "policies": {f"agent:{s}": policy(r) for s, r in enumerate(ten)}},
+        {"variant": second, "policies": {f"agent:{s}": policy(r) for s, r in enumerate(ten)}
+         | {"agent:0": {**policy(0.9), "trials_to_success": 7},
+            "agent:1": {**policy(0.8), "trials_to_success": None}}},
     )
     page = write_report(runs, tmp_path / "docs").read_text()
-    assert f"| frozen agents, *{first}* | 0: 0.50, 1: 0.70, 2: 0.60 | 0.60 |" in page
-    assert f"| frozen agents, *{second}* | 0: 0.90, 1: 0.80, " in page
+    # Trials from the summary (the first variant's file has none), or from the file.
+    assert f"| frozen agents, *{first}* | 0: 2 / 0.50, 1: 3 / 0.70, 2: never / 0.60 | pilot, 3 " \
+        "seeds |" in page
+    assert f"| frozen agents, *{second}* | 0: 7 / 0.90, 1: never / 0.80, 2: ? / 0.85, " in page
+    # The study's own agents (heldout-100.json) first, though "-3-..." sorts before ".json".
+    assert page.index(f"| frozen agents, *{first}*") < page.index(f"| frozen agents, *{second}*")
     assert "| Raibert's rule | | 0.63 |" in page
     assert "0.23 m below 1.1 m/s hip speed, 0.25 m above) | | 0.72 |" in page
     bar = "on 100 held-out terrains: *capped-slopes, "
