@@ -169,9 +169,40 @@ def toe_riser_cap_m(
     return math.inf
 
 
+@numba.njit(cache=True)
+def heel_riser_floor_m(
+    ground: np.ndarray,
+    heel_x_m: float,
+    land_heel_x_m: float,
+    clearance_m: float,
+    gap_m: float,
+) -> float:
+    """The lowest world height (m) a swing may aim its heel at, the heel at world x
+    ``heel_x_m`` and to land at ``land_heel_x_m``: ``clearance_m`` above the top of the last
+    rising riser (a segment steeper than
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`, its top short of the landing)
+    whose top edge the heel is not ``gap_m`` past; ``-inf`` if there is none: the heel comes
+    down past a riser's top edge, not onto it or behind it."""
+    xk = ground[0]
+    zk = ground[1]
+    n = xk.shape[0]
+    steep = RISER_RISE_PER_RUN
+    floor = -math.inf
+    i = np.searchsorted(xk, heel_x_m - gap_m, side="right") - 1
+    if i < 0:
+        i = 0
+    while i < n - 1 and xk[i] < land_heel_x_m:
+        if zk[i + 1] - zk[i] > steep * (xk[i + 1] - xk[i]) and heel_x_m < xk[i + 1] + gap_m:
+            if xk[i + 1] <= land_heel_x_m and zk[i + 1] + clearance_m > floor:
+                floor = zk[i + 1] + clearance_m
+        i += 1
+    return floor
+
+
 #: The laws as plain Python (each one's ``py_func``), for the readable Python tick.
 python = SimpleNamespace(
     foothold_window_m=foothold_window_m.py_func,
+    heel_riser_floor_m=heel_riser_floor_m.py_func,
     riser_between=riser_between.py_func,
     toe_riser_cap_m=toe_riser_cap_m.py_func,
 )
@@ -179,6 +210,7 @@ python = SimpleNamespace(
 __all__ = [
     "foothold_window_m",
     "has_risers",
+    "heel_riser_floor_m",
     "python",
     "riser_between",
     "toe_riser_cap_m",

@@ -35,6 +35,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from biped.control import footholds
 from biped.control import turkey_kernel as kernel
 from biped.control.ankle import AnkleControl
 from biped.control.components import LinearDamper, LinearSpringDamper, RotationalSpringDamper
@@ -198,6 +199,17 @@ class TurkeyParameters:
         this instead (N): a foot just landed on the higher tread that carries a few newtons
         still takes part in the wrench and presses on its tread, instead of being held still
         and carried up off it as the trailing leg lifts the body.
+    stair_heel_clearance_m, stair_heel_gap_m : float
+        On stairs going up known with ``"next-step"``, while the swing foot's sensed heel is
+        not ``stair_heel_gap_m`` past the top edge of a riser between it and where it lands,
+        the ankle's target is held so that the sole stays ``stair_heel_clearance_m`` above
+        that riser's top (m; :func:`~biped.control.footholds.heel_riser_floor_m`), through
+        the swing's time: the heel comes down on the tread past the edge. Since s26's riser
+        contact (a corner past a riser's face is pushed back out through it, not lifted onto
+        the tread), a foot still 2 cm short of its foothold as it came down landed with its
+        heel on the nosing or against the face, slid off the edge to the lower tread and
+        stalled the walk (Raibert on 16 of the 20 held-out courses of
+        ``terrain-stairs-validation`` up).
     """
 
     desired_speed_mps: float = 0.5
@@ -221,6 +233,8 @@ class TurkeyParameters:
     support_load_n: float = 5.0
     slope_crouch_run_m: float = 0.25
     stair_support_load_n: float = 1.0
+    stair_heel_clearance_m: float = 0.01
+    stair_heel_gap_m: float = 0.01
 
     def __post_init__(self) -> None:
         if self.speed_mode not in SPEED_MODES:
@@ -242,6 +256,10 @@ class TurkeyParameters:
             raise ValueError(
                 f"TurkeyParameters.hip_height_m must exceed 0.3 m, got {self.hip_height_m}"
             )
+        for name in ("stair_heel_clearance_m", "stair_heel_gap_m"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"TurkeyParameters.{name} must be non-negative, got {value!r}")
 
 
 class TurkeyWalking(TurkeyWalkingCore):
@@ -843,6 +861,15 @@ class TurkeyWalking(TurkeyWalkingCore):
                 tick.x_m + tick.vx_mps * dt + xb, tick.z_m + tick.vz_mps * dt, zb, t + dt,
                 sp.swing_time_s, foot, look_b,
             )  # fmt: skip
+            if on_tread:
+                # Going up: the sole held above a riser's top until the sensed heel is past
+                # its edge (the heel lands on the tread, not on the nosing).
+                heel_floor = self._heel_floor_m(leg, tick, qs)
+                if heel_floor > -math.inf:
+                    low_a = heel_floor + self.sole_m - tick.z_m
+                    za = low_a if za < low_a else za
+                    low_b = heel_floor + self.sole_m - (tick.z_m + tick.vz_mps * dt)
+                    zb = low_b if zb < low_b else zb
         (h0, k0, a0), (h1, k1, a1) = self.swing_joint_targets(leg, tick, (xa, za), (xb, zb))
         a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)
         a1 -= foot
@@ -872,6 +899,25 @@ class TurkeyWalking(TurkeyWalkingCore):
             law.clip_symmetric(th, lim[ia[0]]),
             law.clip_symmetric(tk, lim[ia[1]]),
             law.clip_symmetric(ta, lim[ia[2]]),
+        )
+
+    def _heel_floor_m(self, leg: int, tick: PlanarTick, qs) -> float:
+        """The lowest world height (m) the swing's target sole may take: ``clearance`` above
+        the top of a riser whose edge the sensed heel is not yet past, on the way to the
+        leg's tread foothold (:func:`~biped.control.footholds.heel_riser_floor_m`; ``-inf``
+        if none)."""
+        P = self.params
+        g = tick.geo[leg]
+        i = self._q_leg[leg]
+        phi = tick.pitch_rad + qs[i] + qs[i + 1] + qs[i + 2]
+        heel_x = tick.x_m - (g.hip_ahead_of_knee_m + g.knee_ahead_of_ankle_m)
+        heel_x -= math.cos(phi) * self.heel_m + math.sin(phi) * self.sole_m
+        return footholds.python.heel_riser_floor_m(
+            self._ground,
+            heel_x,
+            self._foot_x[leg] - self.heel_m,
+            P.stair_heel_clearance_m,
+            P.stair_heel_gap_m,
         )
 
     def _above_floor(
@@ -1027,6 +1073,8 @@ class TurkeyWalking(TurkeyWalkingCore):
         fp[kernel.F_LIMIT : kernel.F_LIMIT + len(self._limit)] = self._limit
         fp[kernel.F_KNOWLEDGE] = self._know
         fp[kernel.F_CROUCH_RUN] = P.slope_crouch_run_m
+        fp[kernel.F_HEEL_CLEARANCE] = P.stair_heel_clearance_m
+        fp[kernel.F_HEEL_GAP] = P.stair_heel_gap_m
         ip = np.zeros(kernel.N_INT_PARAMS, dtype=np.int64)
         ip[kernel.I_QHIP : kernel.I_QHIP + 2] = self._q_leg
         ip[kernel.I_HEEL : kernel.I_HEEL + 2] = self._heel

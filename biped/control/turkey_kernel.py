@@ -24,6 +24,7 @@ from biped.control import terrain_sense as sense
 from biped.control import turkey_laws as law
 from biped.control.ankle import sole_interval_nm
 from biped.control.double_support import split_wrench
+from biped.control.footholds import heel_riser_floor_m
 from biped.control.gait import enter_leg_state, leg_state_after
 from biped.control.planar_leg import two_link_ik
 from biped.control.swing import ankle_target, clearance_bump, swing_end_height_m
@@ -40,7 +41,8 @@ F_CLEARANCE, F_END_BELOW, F_EXTEND, F_DT = range(36, 40)
 F_LIMIT = 40  # six torque limits, actuated order
 F_KNOWLEDGE = 46  # the terrain knowledge's code (biped.control.terrain_sense.TERRAIN_KNOWLEDGE)
 F_CROUCH_RUN = 47  # TurkeyParameters.slope_crouch_run_m
-N_FLOAT_PARAMS = 48
+F_HEEL_CLEARANCE, F_HEEL_GAP = 48, 49  # TurkeyParameters.stair_heel_clearance_m, _gap_m
+N_FLOAT_PARAMS = 50
 
 # -- int parameters: q index of each hip, heel and toe point of each foot, actuator indices -------
 I_QHIP, I_HEEL, I_TOE, I_ACT = 0, 2, 4, 6  # I_ACT + 3 * leg + (0 hip, 1 knee, 2 ankle)
@@ -359,12 +361,31 @@ def turkey_tick(
                 # Above the highest ground under and ahead of the sole, by the clearance bump
                 # (to a tread, looking no further ahead than its toe will land).
                 look_a = look_b = sense.SWING_LOOKAHEAD_M
+                heel_floor = -math.inf
                 if on_tread:
                     look_a = sense.tread_lookahead_m(st[S_FOOT_X + leg], q[0] + xa)
                     look_b = sense.tread_lookahead_m(st[S_FOOT_X + leg], q[0] + vx * dt + xb)
                 za = _above_floor(
                     fp, ground, q[0] + xa, q[1], za, ts, st[S_SWING_T + leg], foot, look_a
                 )
+                if on_tread:
+                    # Going up: the sole held above a riser's top until the sensed heel is
+                    # past its edge (the heel lands on the tread, not on the nosing).
+                    phi = pitch + q[i] + q[i + 1] + q[i + 2]
+                    heel_x = q[0] - (
+                        geo[leg, G_HIP_AHEAD_OF_KNEE] + geo[leg, G_KNEE_AHEAD_OF_ANKLE]
+                    )
+                    heel_x -= math.cos(phi) * fp[F_HEEL] + math.sin(phi) * fp[F_SOLE]
+                    heel_floor = heel_riser_floor_m(
+                        ground,
+                        heel_x,
+                        st[S_FOOT_X + leg] - fp[F_HEEL],
+                        fp[F_HEEL_CLEARANCE],
+                        fp[F_HEEL_GAP],
+                    )
+                    if heel_floor > -math.inf:
+                        low_a = heel_floor + fp[F_SOLE] - q[1]
+                        za = low_a if za < low_a else za
                 zb = _above_floor(
                     fp,
                     ground,
@@ -376,6 +397,9 @@ def turkey_tick(
                     foot,
                     look_b,
                 )
+                if heel_floor > -math.inf:
+                    low_b = heel_floor + fp[F_SOLE] - (q[1] + vz * dt)
+                    zb = low_b if zb < low_b else zb
             h0, k0, a0 = two_link_ik(xa, za, pitch, l1, l2)
             h1, k1, a1 = two_link_ik(xb, zb, pitch + rate * dt, l1, l2)
             a0 -= foot  # the sole pitched to the ground it lands on (0 without knowledge)

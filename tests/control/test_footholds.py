@@ -11,6 +11,7 @@ from biped.control import footholds
 from biped.control.footholds import (
     foothold_window_m,
     has_risers,
+    heel_riser_floor_m,
     riser_between,
     toe_riser_cap_m,
 )
@@ -116,3 +117,25 @@ def test_a_toe_is_kept_behind_a_riser_until_above_its_top():
     assert caps(1.25, 0.075, 1.4) == [math.inf] * 2  # above it
     down = np.ascontiguousarray(parse_terrain_spec("stairs:-0.03:0.3").make().knots)
     assert caps(0.975, -0.01, 1.5, down) == [math.inf] * 2  # a riser down is no obstacle
+
+
+def test_a_heel_is_held_above_a_risers_top_until_past_its_edge():
+    """heel_riser_floor_m by hand: 3 cm / 0.3 m stairs, the first riser's face at 1.000-1.002
+    m (top 0.03 m), the next at 1.3 m (top 0.06 m); clearance 1 cm, gap 1 cm."""
+    ground = np.ascontiguousarray(parse_terrain_spec("stairs:0.03:0.3").make().knots)
+
+    def floors(heel_x, land_heel_x, ground=ground):
+        return [
+            law(ground, heel_x, land_heel_x, 0.01, 0.01)
+            for law in (heel_riser_floor_m, footholds.python.heel_riser_floor_m)
+        ]
+
+    assert floors(0.8, 1.03) == [pytest.approx(0.04)] * 2  # behind the riser: 1 cm above its top
+    assert floors(1.0, 1.03) == [pytest.approx(0.04)] * 2  # over its face
+    assert floors(1.011, 1.03) == [pytest.approx(0.04)] * 2  # 9 mm past the edge: held
+    assert floors(1.013, 1.03) == [-math.inf] * 2  # 1.1 cm past: free to come down
+    assert floors(0.8, 0.95) == [-math.inf] * 2  # landing short of the riser
+    assert floors(0.8, 1.35) == [pytest.approx(0.07)] * 2  # two risers ahead: the higher
+    assert floors(1.1, 1.35) == [pytest.approx(0.07)] * 2  # the next riser, 6 cm up
+    down = np.ascontiguousarray(parse_terrain_spec("stairs:-0.03:0.3").make().knots)
+    assert floors(0.8, 1.03, down) == [-math.inf] * 2  # a riser down is no obstacle

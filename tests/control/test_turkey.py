@@ -150,6 +150,7 @@ def test_numba_tick_is_the_python_tick(robot, name, speed, pitch_feedforward_nm)
         ("stairs:0.05:0.3", "next-step"),
         ("stairs:-0.05:0.3", "next-step"),
         ("stairs:0.08:0.27", "next-step"),
+        ("stairs:0.0463:0.3852", "next-step"),  # the sole held above a riser's top going up
     ],
 )
 def test_numba_tick_is_the_python_tick_knowing_the_terrain(robot, terrain, knowledge):
