@@ -3,7 +3,8 @@
 Normal: a unilateral spring-damper on the penetration depth d (measured along the terrain normal)
 and its rate, ``f_n = max(0, k_n d + b_n d_dot)``; the ground never pulls. The depth and normal
 are :func:`~biped.dynamics.terrain.terrain_depth_normal`'s: the height field's, except near a
-riser, where they are the distance to the nearest surface point and the direction to it.
+riser, where a point in contact keeps the surface its anchor lies on (while within its extent)
+and otherwise gets the distance to the nearest surface point and the direction to it.
 
 Tangential: a spring-damper that pulls the point towards its anchor, the place where it touched
 down: ``f_t = -k_t (p - a)_t - b_t v_t``. When ``|f_t| > mu f_n`` the point slips: the force is

@@ -499,7 +499,10 @@ class MujocoSimulator(StateReadout):
         velocity = self._velocity
         for i, s in enumerate(self._site_ids):
             px, py, pz = self._positions[i]
-            depth, nx, nz = terrain_depth_normal(x_knots, z_knots, px, pz)
+            depth, nx, nz = terrain_depth_normal(
+                x_knots, z_knots, px, pz,
+                self._anchors[i, 0], self._anchors[i, 2], int(self._in_contact[i]),
+            )  # fmt: skip
             if depth <= 0.0:
                 self._in_contact[i] = 0
                 self._forces[i] = 0.0

@@ -68,10 +68,14 @@ def ground_depths(
 ) -> float:
     """Each point's depth in the terrain (m, > 0 in the ground), our contact law's
     (:func:`~biped.dynamics.terrain.terrain_depth_normal`: along the normal, ``(h(x) - z) n_z``,
-    and near a riser the distance to its face), into ``depths`` (n,); return the deepest."""
+    and near a riser the distance to the nearest surface), into ``depths`` (n,); return the
+    deepest. MuJoCo's own contact keeps no anchor, so every point is taken as at touchdown
+    (the nearest surface, no tracked one)."""
     deepest = -np.inf
     for i in range(positions.shape[0]):
-        depths[i] = terrain_depth_normal(x_knots, z_knots, positions[i, 0], positions[i, 2])[0]
+        depths[i] = terrain_depth_normal(
+            x_knots, z_knots, positions[i, 0], positions[i, 2], 0.0, 0.0, 0
+        )[0]
         deepest = max(deepest, depths[i])
     return deepest
 

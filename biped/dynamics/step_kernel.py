@@ -251,8 +251,12 @@ def physics_kernel(
             px = poses[P + 9] + poses[P] * lx + poses[P + 1] * ly + poses[P + 2] * lz
             py = poses[P + 10] + poses[P + 3] * lx + poses[P + 4] * ly + poses[P + 5] * lz
             pz = poses[P + 11] + poses[P + 6] * lx + poses[P + 7] * ly + poses[P + 8] * lz
-            depth, nx, nz = terrain_depth_normal(x_knots, z_knots, px, pz)
             r = POINT_COLUMNS * c
+            # The anchor and flag of the previous step: a point in contact keeps the surface
+            # it touched down on (feature tracking near a riser, terrain_depth_normal).
+            depth, nx, nz = terrain_depth_normal(
+                x_knots, z_knots, px, pz, pts[r + ANCHOR], pts[r + ANCHOR + 2], flags[c]
+            )
             pts[r + POSITION] = px
             pts[r + POSITION + 1] = py
             pts[r + POSITION + 2] = pz

@@ -7,10 +7,12 @@ small finite run (``riser_run_m``, 2 mm): near-vertical faces.
 
 The ground is the region under the profile. The contact law's depth and normal
 (:func:`terrain_depth_normal`) are the height field's, ``(h(x) - z) n_z`` along the normal of the
-segment under the point, except near a riser, where they are the distance to the nearest point of
-the profile and the direction to it: a toe or heel corner that has slid past a riser's face is
-pushed back out through the face (horizontally), by its distance to the face, not up through the
-tread above it.
+segment under the point, except near a riser, where a point in contact keeps the surface its
+contact anchor lies on (the one it touched down on) while it stays within that surface's extent,
+and otherwise gets the nearest point of the profile: a toe or heel corner that has slid past a
+riser's face is pushed back out through the face (horizontally), by its distance to the face, not
+up through the tread above it, and a toe standing on a tread near its edge is held up by the
+tread, not pushed off the edge through the face.
 
 The height does not depend on y; the normal lies in the x-z plane.
 
@@ -84,10 +86,21 @@ class Terrain:
         _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))
         return math.atan2(-nx, nz)
 
-    def depth_normal(self, x_m: float, z_m: float) -> tuple[float, float, float]:
+    def depth_normal(
+        self,
+        x_m: float,
+        z_m: float,
+        anchor_x_m: float = 0.0,
+        anchor_z_m: float = 0.0,
+        in_contact: bool = False,
+    ) -> tuple[float, float, float]:
         """The contact law's (depth, nx, nz) of the point (x_m, z_m): depth (m, > 0 in the
-        ground) and the unit normal it is pushed out along (:func:`terrain_depth_normal`)."""
-        return terrain_depth_normal(self.x_m, self.z_m, float(x_m), float(z_m))
+        ground) and the unit normal it is pushed out along (:func:`terrain_depth_normal`); a
+        point in contact keeps the surface its anchor (anchor_x_m, anchor_z_m) lies on."""
+        return terrain_depth_normal(
+            self.x_m, self.z_m, float(x_m), float(z_m),
+            float(anchor_x_m), float(anchor_z_m), int(bool(in_contact)),
+        )  # fmt: skip
 
     def normal(self, x_m: float) -> np.ndarray:
         """Unit outward normal at ``x_m``, shape (3,)."""
@@ -263,28 +276,109 @@ _RISER_MIN_DZDX = math.tan(RISER_MIN_SLOPE_RAD)
 
 
 @numba.njit(cache=True, inline="always")
-def terrain_depth_normal(x_knots: np.ndarray, z_knots: np.ndarray, px: float, pz: float):
+def _is_riser(x_knots: np.ndarray, z_knots: np.ndarray, k: int) -> bool:
+    """Whether segment ``k`` is steeper than :data:`RISER_MIN_SLOPE_RAD`."""
+    return abs(z_knots[k + 1] - z_knots[k]) > _RISER_MIN_DZDX * (x_knots[k + 1] - x_knots[k])
+
+
+@numba.njit(cache=True, inline="always")
+def _segments_within(x_knots: np.ndarray, lo: int, x: float, reach: float):
+    """The first and last segment overlapping [x - reach, x + reach], from ``lo``, the one
+    holding ``x`` (the end segments extend beyond the last knots)."""
+    n = x_knots.shape[0]
+    first = lo
+    while first > 0 and x_knots[first] >= x - reach:
+        first -= 1
+    last = lo
+    while last < n - 2 and x_knots[last + 1] <= x + reach:
+        last += 1
+    return first, last
+
+
+@numba.njit(cache=True, inline="always")
+def _nearest_point(
+    x_knots: np.ndarray, z_knots: np.ndarray, px: float, pz: float, first: int, last: int
+):
+    """The segment among ``first..last`` with the point of the profile nearest (px, pz), and
+    the offset (dx, dz) from (px, pz) to that point and its square length; the first of equals."""
+    n = x_knots.shape[0]
+    best = math.inf
+    bk = first
+    bx = 0.0
+    bz = 0.0
+    for k in range(first, last + 1):
+        x0 = x_knots[k]
+        z0 = z_knots[k]
+        ex = x_knots[k + 1] - x0
+        ez = z_knots[k + 1] - z0
+        t = ((px - x0) * ex + (pz - z0) * ez) / (ex * ex + ez * ez)
+        if t < 0.0 and k > 0:
+            t = 0.0
+        elif t > 1.0 and k < n - 2:
+            t = 1.0
+        dx = x0 + t * ex - px
+        dz = z0 + t * ez - pz
+        d2 = dx * dx + dz * dz
+        if d2 < best:
+            best = d2
+            bk = k
+            bx = dx
+            bz = dz
+    return bk, bx, bz, best
+
+
+@numba.njit(cache=True, inline="always")
+def terrain_depth_normal(
+    x_knots: np.ndarray,
+    z_knots: np.ndarray,
+    px: float,
+    pz: float,
+    ax: float,
+    az: float,
+    in_contact: int,
+):
     """Penetration depth of the point (px, pz) into the ground and the unit normal (nx, nz)
     along which the ground pushes it out: the contact law's geometry.
+
+    ``(ax, az)`` is the point's contact anchor and ``in_contact`` its contact flag (1 if it was
+    on the ground at the previous step), as :func:`~biped.dynamics.contact.contact_force` keeps
+    them; read only near a riser. The anchor lies on the surface the point touched down on
+    (:func:`~biped.dynamics.contact.contact_force` puts it at touchdown where the point met the
+    surface and drags it along that surface when the point slips).
 
     First the height field's answer: ``depth = (h(px) - pz) n_z`` with the normal of the
     segment under the point, the distance to that segment's line. A point above the profile
     (depth <= 0) gets it and nothing more is computed, as cheap as :func:`terrain_height_normal`.
 
     A point in the ground is at most the vertical gap ``g = h(px) - pz`` from the surface, so
-    its nearest surface point lies on a segment overlapping [px - g, px + g]. If one of those
-    segments is a riser (steeper than :data:`RISER_MIN_SLOPE_RAD`), the depth is the distance to
-    the nearest point of those segments (each one's closest point, clamped to its ends; the end
-    segments extend beyond the last knots) and the normal points from the point to it: a foot
-    corner pushed past a riser's face is pushed back out through the face, by its distance to
-    the face, not up by its 3-8 cm under the upper tread.
+    its nearest surface point lies on a segment overlapping [px - g, px + g]. The point is near a
+    riser if one of those segments is a riser (steeper than :data:`RISER_MIN_SLOPE_RAD`), or if
+    it is in contact and the segment under its anchor is one (it came in through a riser's face).
+    Near a riser:
 
-    Otherwise the height field's answer is returned unchanged, bit for bit, so flat ground,
-    slopes and random slopes keep their results. That is right there: within one segment the
-    height field's depth is the exact distance to the surface (to the segment's line); within
-    ``g`` of a gentle knot of angle change ``a`` (rad) it differs from the distance to the
-    nearest surface point by at most of order ``depth * a``: sub-micrometre at the contact's
-    usual millimetre depths and the 0.1-0.5 rad knots of slopes, against a riser's 3-8 cm.
+    - the **tracked surface** (feature tracking): in contact, the segment nearest the anchor is
+      the surface the point came in through. If the point's perpendicular foot on it lies within
+      the segment (the end segments extend beyond the last knots), the depth is the distance to
+      that segment's line and the normal is the segment's (exactly the height field's answer
+      when it is the segment under the point);
+    - otherwise (at touchdown, or the point slid off its surface's extent: round a concave
+      corner, back off an edge), the depth is the distance to the nearest point of the segments
+      within ``g`` (each one's closest point, clamped to its ends) and the normal points from the
+      point to it. At touchdown the point is a fraction of a millimetre deep, so the nearest
+      surface is the one it came in through.
+
+    So a foot corner that came in through a riser's face is pushed back out through the face by
+    its distance to it, not up by its 3-8 cm under the upper tread, and a toe that landed on a
+    tread within its depth of the tread's edge is held up by the tread, not pushed sideways off
+    the edge through the face (the artifact of nearest-surface penalty contact at a convex edge:
+    a point ``d`` deep within ``d`` of an edge is nearer the face).
+
+    Otherwise (no riser near) the height field's answer is returned unchanged, bit for bit, so
+    flat ground, slopes and random slopes keep their results. That is right there: within one
+    segment the height field's depth is the exact distance to the surface (to the segment's
+    line); within ``g`` of a gentle knot of angle change ``a`` (rad) it differs from the distance
+    to the nearest surface point by at most of order ``depth * a``: sub-micrometre at the
+    contact's usual millimetre depths and the 0.1-0.5 rad knots of slopes.
 
     Returns
     -------
@@ -303,39 +397,42 @@ def terrain_depth_normal(x_knots: np.ndarray, z_knots: np.ndarray, px: float, pz
     if depth <= 0.0:
         return depth, nx, nz
     gap = h - pz
-    first = lo
-    while first > 0 and x_knots[first] >= px - gap:
-        first -= 1
-    last = lo
-    while last < n - 2 and x_knots[last + 1] <= px + gap:
-        last += 1
+    first, last = _segments_within(x_knots, lo, px, gap)
     steep = False
     for k in range(first, last + 1):
-        if abs(z_knots[k + 1] - z_knots[k]) > _RISER_MIN_DZDX * (x_knots[k + 1] - x_knots[k]):
+        if _is_riser(x_knots, z_knots, k):
             steep = True
             break
-    if not steep:
+    anchored = -1
+    if in_contact != 0:
+        anchored = _segment_index(x_knots, ax)
+        if not steep:
+            if not _is_riser(x_knots, z_knots, anchored):
+                return depth, nx, nz
+    elif not steep:
         return depth, nx, nz
-    best = math.inf
-    bx = 0.0
-    bz = 0.0
-    for k in range(first, last + 1):
+    if anchored >= 0:
+        # The tracked surface: the segment nearest the anchor, which lies within the anchor's
+        # vertical gap to the profile of it.
+        adz = (z_knots[anchored + 1] - z_knots[anchored]) / (
+            x_knots[anchored + 1] - x_knots[anchored]
+        )
+        agap = abs(z_knots[anchored] + adz * (ax - x_knots[anchored]) - az)
+        afirst, alast = _segments_within(x_knots, anchored, ax, agap)
+        k = _nearest_point(x_knots, z_knots, ax, az, afirst, alast)[0]
         x0 = x_knots[k]
         z0 = z_knots[k]
         ex = x_knots[k + 1] - x0
         ez = z_knots[k + 1] - z0
         t = ((px - x0) * ex + (pz - z0) * ez) / (ex * ex + ez * ez)
-        if t < 0.0 and k > 0:
-            t = 0.0
-        elif t > 1.0 and k < n - 2:
-            t = 1.0
-        dx = x0 + t * ex - px
-        dz = z0 + t * ez - pz
-        d2 = dx * dx + dz * dz
-        if d2 < best:
-            best = d2
-            bx = dx
-            bz = dz
+        if (t >= 0.0 or k == 0) and (t <= 1.0 or k == n - 2):
+            if k == lo:
+                return depth, nx, nz
+            length = math.sqrt(ex * ex + ez * ez)
+            tracked = ((px - x0) * ez - (pz - z0) * ex) / length
+            if tracked > 0.0:
+                return tracked, -ez / length, ex / length
+    _, bx, bz, best = _nearest_point(x_knots, z_knots, px, pz, first, last)
     distance = math.sqrt(best)
     if not distance > 0.0:  # on the surface to round-off: the height field's answer
         return depth, nx, nz

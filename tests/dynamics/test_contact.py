@@ -16,6 +16,10 @@ from biped.dynamics.terrain import (
 
 from .twins import contact_twin, depth_normal_twin, terrain_twin
 
+#: The anchor and contact flag of a point at touchdown (no contact history): the anchor is
+#: not read.
+TOUCHDOWN = (0.0, 0.0, 0)
+
 
 def test_contact_law_matches_twin_sticking_and_slipping():
     rng = np.random.default_rng(3)
@@ -78,7 +82,7 @@ def test_a_point_past_a_risers_face_is_pushed_out_through_the_face(rise_m):
     point = face - 0.01 * outward
     h, _, nz_field = terrain_height_normal(terrain.x_m, terrain.z_m, point[0])
     assert (h - point[1]) * nz_field == pytest.approx(0.04, abs=1e-3)  # what the height field said
-    depth, nx, nz = terrain_depth_normal(terrain.x_m, terrain.z_m, point[0], point[1])
+    depth, nx, nz = terrain_depth_normal(terrain.x_m, terrain.z_m, *point, *TOUCHDOWN)
     assert depth == pytest.approx(0.01, abs=1e-12)
     np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
     assert nx * np.sign(rise_m) < -0.999
@@ -96,22 +100,81 @@ def test_at_a_risers_foot_the_nearer_surface_pushes():
     x, z = terrain.x_m, terrain.z_m
     # 0.5 mm before the face, 3 mm under the lower tread: the tread (3 mm) is nearer than the
     # riser's foot (3.04 mm), straight up.
-    assert terrain_depth_normal(x, z, 0.9995, -0.003) == (0.003, 0.0, 1.0)
+    assert terrain_depth_normal(x, z, 0.9995, -0.003, *TOUCHDOWN) == (0.003, 0.0, 1.0)
     # Just past the face, 4 mm up it: the face, 1.3 mm away, not the lower tread's end (4.3 mm).
     point = np.array([1.0015, 0.004])
-    depth, nx, nz = terrain_depth_normal(x, z, *point)
+    depth, nx, nz = terrain_depth_normal(x, z, *point, *TOUCHDOWN)
     assert depth == pytest.approx(abs((point - bottom) @ outward), abs=1e-15)
     np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
     # Below both, past the corner: the corner itself, and the direction to it.
     point = np.array([1.0005, -0.002])
-    depth, nx, nz = terrain_depth_normal(x, z, *point)
+    depth, nx, nz = terrain_depth_normal(x, z, *point, *TOUCHDOWN)
     assert depth == pytest.approx(np.linalg.norm(bottom - point), abs=1e-15)
     np.testing.assert_allclose([nx, nz], (bottom - point) / depth, atol=1e-12)
 
 
+@pytest.mark.parametrize("rise_m", [0.05, -0.05])
+def test_a_toe_standing_on_a_tread_near_its_edge_is_held_up_by_the_tread(rise_m):
+    """Feature tracking: a point that touched down on the upper tread 4 mm from its edge and is
+    pressed 5 mm deep (Spring Flamingo's blind toe on 5 cm stairs) is nearer the riser's face
+    (4 mm) than the tread (5 mm). In contact, its anchor on the tread, it is pushed straight up
+    by the 5 mm, along the tread's normal; without contact history (at touchdown) the nearest
+    surface, the face, as before."""
+    terrain, bottom, along, outward = _riser_face(rise_m)
+    x, z = terrain.x_m, terrain.z_m
+    edge = bottom + along * abs(rise_m) / along[1] if rise_m > 0 else bottom
+    back = 1.0 if rise_m > 0 else -1.0  # from the edge onto the upper tread
+    px, pz = edge[0] + back * 0.004, edge[1] - 0.005
+    anchor = (px, edge[1])  # where it touched down, straight above on the tread
+    depth, nx, nz = terrain_depth_normal(x, z, px, pz, *anchor, 1)
+    assert depth == pytest.approx(0.005, abs=1e-15) and (nx, nz) == (0.0, 1.0)
+    depth, nx, nz = terrain_depth_normal(x, z, px, pz, *TOUCHDOWN)
+    assert depth == pytest.approx(abs((np.array([px, pz]) - bottom) @ outward), abs=1e-15)
+    assert depth < 0.0045  # nearer than the tread (5 mm): the face pushes at touchdown
+    np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
+    # The law then holds it up with k_n times 5 mm and no sideways push.
+    params = GroundContact().as_array()
+    flag, _, fx, _, fz, *_ = contact_force(
+        px, 0.0, pz, 0.0, 0.0, 0.0, 0.005, 0.0, 1.0, params, anchor[0], 0.0, anchor[1], 1
+    )
+    assert flag == 1 and fz == pytest.approx(params[0] * 0.005) and fx == 0.0
+
+
+@pytest.mark.parametrize("rise_m", [0.05, -0.05])
+def test_a_point_that_came_in_through_a_face_is_pushed_out_through_it(rise_m):
+    """Anchored on the face (it touched down there), 5 mm in and 1 mm under the upper tread:
+    pushed back out through the face by 5 mm, not up through the tread by 1 mm as the nearest
+    surface (and the height field) would; without contact history, the tread."""
+    terrain, bottom, along, outward = _riser_face(rise_m)
+    x, z = terrain.x_m, terrain.z_m
+    upper = max(rise_m, 0.0)
+    face = bottom + along * (upper - 0.001 - bottom[1]) / along[1]  # on the face, 1 mm down
+    anchor = bottom + along * (upper - 0.02 - bottom[1]) / along[1]  # it came in 2 cm down
+    point = face - 0.005 * outward
+    depth, nx, nz = terrain_depth_normal(x, z, *point, *anchor, 1)
+    assert depth == pytest.approx(0.005, abs=1e-12)
+    np.testing.assert_allclose([nx, nz], outward, atol=1e-12)
+    depth, nx, nz = terrain_depth_normal(x, z, *point, *TOUCHDOWN)
+    assert depth == pytest.approx(upper - point[1], abs=1e-15) and (nx, nz) == (0.0, 1.0)
+    assert depth < 0.0013  # 1.2 mm: the tread is nearer than the face
+
+
+def test_a_point_that_slid_off_its_surface_gets_the_nearest_one():
+    """Anchored on the lower tread short of a riser's foot and slid past it, under the upper
+    tread: its foot on the lower tread lies beyond the tread's end, so it gets the nearest
+    surface (the face), as at touchdown."""
+    terrain, bottom, along, outward = _riser_face(0.05)
+    x, z = terrain.x_m, terrain.z_m
+    point = (1.003, 0.01)
+    got = terrain_depth_normal(x, z, *point, 0.99, 0.0, 1)
+    assert got == terrain_depth_normal(x, z, *point, *TOUCHDOWN)
+    assert got[0] == pytest.approx(abs((np.array(point) - bottom) @ outward), abs=1e-15)
+
+
 def test_away_from_risers_the_depth_is_the_height_fields_bit_for_bit():
     """Flat, slopes and random slopes have no riser: exactly ``(h - z) n_z`` and the segment's
-    normal, so every flat and slope result stands. So on stairs far from a riser."""
+    normal, whatever the contact history, so every flat and slope result stands. So on stairs
+    far from a riser, at touchdown and anchored on the tread above the point."""
     rng = np.random.default_rng(5)
     terrains = [
         flat(0.1),
@@ -125,7 +188,10 @@ def test_away_from_risers_the_depth_is_the_height_fields_bit_for_bit():
         for px in x:
             h, nx, nz = terrain_height_normal(terrain.x_m, terrain.z_m, px)
             pz = h + rng.uniform(-0.2, 0.05)
-            assert terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz) == ((h - pz) * nz, nx, nz)
+            ax = px + rng.uniform(-0.05, 0.05)
+            history = (ax, terrain.height_m(ax) + rng.uniform(-0.01, 0.01), int(rng.integers(2)))
+            got = terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz, *history)
+            assert got == ((h - pz) * nz, nx, nz)
     stairs = steps(0.05, 0.3, 10)
     risers = stairs.x_m[1:-2:2]
     x = rng.uniform(0.0, 4.0, 3000)
@@ -134,32 +200,70 @@ def test_away_from_risers_the_depth_is_the_height_fields_bit_for_bit():
     far = np.abs(x[:, None] - risers[None, :]).min(axis=1) > np.abs(h - z) + 0.003
     assert far.sum() > 1000
     for px, pz, hi, nxi, nzi in zip(x[far], z[far], h[far], nx[far], nz[far], strict=True):
-        assert terrain_depth_normal(stairs.x_m, stairs.z_m, px, pz) == ((hi - pz) * nzi, nxi, nzi)
+        for history in (TOUCHDOWN, (px, hi, 1)):
+            got = terrain_depth_normal(stairs.x_m, stairs.z_m, px, pz, *history)
+            assert got == ((hi - pz) * nzi, nxi, nzi)
+
+
+def _contact_history(rng, terrain, px):
+    """A random (anchor x, anchor z, in contact): at touchdown; anchored on the surface near
+    the point (its tread, or a riser's face when that lies under the anchor); or on the face of
+    the riser nearest the point."""
+    kind = rng.integers(3)
+    if kind == 0:
+        return 0.0, 0.0, 0
+    if kind == 1:
+        ax = px + rng.uniform(-0.01, 0.01)
+        return ax, terrain.height_m(ax), 1
+    x, z = terrain.x_m, terrain.z_m
+    risers = np.flatnonzero(np.abs(np.diff(z)) > np.diff(x))
+    k = risers[np.argmin(np.abs(x[risers] - px))]
+    u = rng.uniform(0.0, 1.0)
+    return x[k] + u * (x[k + 1] - x[k]), z[k] + u * (z[k + 1] - z[k]), 1
+
+
+def _distance_to_profile(terrain, px, pz):
+    """The distance from (px, pz) to the nearest point of the profile, by sampling each
+    segment's closest point in closed form (the end segments extended)."""
+    x, z = terrain.x_m, terrain.z_m
+    ex, ez = np.diff(x), np.diff(z)
+    t = ((px - x[:-1]) * ex + (pz - z[:-1]) * ez) / (ex * ex + ez * ez)
+    t[1:] = np.maximum(t[1:], 0.0)
+    t[:-1] = np.minimum(t[:-1], 1.0)
+    return float(np.min(np.hypot(x[:-1] + t * ex - px, z[:-1] + t * ez - pz)))
 
 
 def test_depth_and_normal_match_a_brute_force_twin_on_stairs_and_courses():
-    """Every point of stairs and mixed courses against the twin that measures the distance to
-    every segment of the profile; in the ground the depth never exceeds the vertical gap."""
+    """Every point of stairs and mixed courses, with random contact histories, against the twin
+    that searches every segment of the profile for the anchor's and the point's nearest; at
+    touchdown the depth never exceeds the vertical gap, and a tracked surface's depth is never
+    below the distance to the nearest point of the profile."""
     rng = np.random.default_rng(6)
     terrains = [
         steps(0.05, 0.3, 8),
         steps(-0.1, 0.25, 8),
         random_course(rng, (0.02, 0.1), (0.2, 0.4), max_angle_rad=0.3, length_m=15.0),
     ]
-    riser_hits = 0
+    riser_hits = tracked = 0
     for terrain in terrains:
-        for _ in range(3000):
+        for _ in range(4000):
             px = rng.uniform(0.0, min(terrain.x_m[-1], 16.0))
             h = terrain.height_m(px)
             pz = h + rng.uniform(-0.1, 0.01)
-            got = terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz)
-            twin = depth_normal_twin(terrain.x_m, terrain.z_m, px, pz)
+            history = _contact_history(rng, terrain, px)
+            got = terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz, *history)
+            twin = depth_normal_twin(terrain.x_m, terrain.z_m, px, pz, *history)
             np.testing.assert_allclose(got, twin, atol=1e-12)
             if got[0] > 0.0:
-                assert got[0] <= (h - pz) + 1e-12
+                nearest = terrain_depth_normal(terrain.x_m, terrain.z_m, px, pz, *TOUCHDOWN)
+                assert nearest[0] <= (h - pz) + 1e-12
+                if got != nearest:  # a tracked surface: a true distance to the profile
+                    assert got[0] >= _distance_to_profile(terrain, px, pz) - 1e-12
                 assert got[1] ** 2 + got[2] ** 2 == pytest.approx(1.0)
                 riser_hits += abs(got[1]) > 0.9
+                tracked += got[0] > nearest[0] + 1e-6
     assert riser_hits > 300  # the face's law was exercised
+    assert tracked > 300  # and the tracked surface's
 
 
 def test_terrain_shapes():

@@ -20,13 +20,33 @@ def terrain_twin(x_knots: np.ndarray, z_knots: np.ndarray, x: float) -> tuple[fl
     return h, n[0], n[1]
 
 
+def _closest_points(x_knots, z_knots, x, z):
+    """Each segment's closest point to (x, z) (clamped to its ends, the end segments extended):
+    its parameter t, and the offsets (qx, qz) from (x, z) to it."""
+    x0, dx, dz = x_knots[:-1], np.diff(x_knots), np.diff(z_knots)
+    t = ((x - x0) * dx + (z - z_knots[:-1]) * dz) / (dx * dx + dz * dz)
+    clamped = t.copy()
+    clamped[1:] = np.maximum(clamped[1:], 0.0)
+    clamped[:-1] = np.minimum(clamped[:-1], 1.0)
+    return t, x0 + clamped * dx - x, z_knots[:-1] + clamped * dz - z
+
+
 def depth_normal_twin(
-    x_knots: np.ndarray, z_knots: np.ndarray, x: float, z: float
+    x_knots: np.ndarray,
+    z_knots: np.ndarray,
+    x: float,
+    z: float,
+    anchor_x: float = 0.0,
+    anchor_z: float = 0.0,
+    in_contact: int = 0,
 ) -> tuple[float, float, float]:
     """The contact's (depth, nx, nz) by brute force: the height field's ``(h - z) n_z``, unless
-    a segment steeper than 45 deg reaches into [x - g, x + g] (g = h - z > 0), then the distance
-    to the nearest point of the whole profile (every segment, clamped; the end segments
-    extended) and the unit vector to it."""
+    a riser (a segment steeper than 45 deg) reaches into [x - g, x + g] (g = h - z > 0) or, in
+    contact, lies under the anchor. Then, in contact, the segment of the whole profile nearest
+    the anchor is the tracked surface: if the point's perpendicular foot falls within it, the
+    distance to its line along its outward normal (its direction turned a quarter turn
+    anticlockwise); else (and at touchdown) the distance to the nearest point of the whole
+    profile (every segment, clamped; the end segments extended) and the unit vector to it."""
     h, nx, nz = terrain_twin(x_knots, z_knots, x)
     depth = (h - z) * nz
     if depth <= 0.0:
@@ -34,15 +54,24 @@ def depth_normal_twin(
     gap = h - z
     x0, x1 = x_knots[:-1], x_knots[1:]
     dx, dz = np.diff(x_knots), np.diff(z_knots)
+    riser = np.abs(dz) > dx
     left = np.where(np.arange(x0.size) == 0, -np.inf, x0)
     right = np.where(np.arange(x0.size) == x0.size - 1, np.inf, x1)
     near = (right >= x - gap) & (left <= x + gap)
-    if not np.any(near & (np.abs(dz) > dx)):
+    under_anchor = (left <= anchor_x) & (anchor_x < right)
+    if not np.any(near & riser) and not (in_contact and np.any(under_anchor & riser)):
         return depth, nx, nz
-    t = ((x - x0) * dx + (z - z_knots[:-1]) * dz) / (dx * dx + dz * dz)
-    t[1:] = np.maximum(t[1:], 0.0)
-    t[:-1] = np.minimum(t[:-1], 1.0)
-    qx, qz = x0 + t * dx - x, z_knots[:-1] + t * dz - z
+    if in_contact:
+        _, ax_off, az_off = _closest_points(x_knots, z_knots, anchor_x, anchor_z)
+        k = int(np.argmin(np.hypot(ax_off, az_off)))
+        t, _, _ = _closest_points(x_knots, z_knots, x, z)
+        if (t[k] >= 0.0 or k == 0) and (t[k] <= 1.0 or k == x0.size - 1):
+            e = np.array([dx[k], dz[k]]) / np.hypot(dx[k], dz[k])
+            outward = np.array([-e[1], e[0]])
+            tracked = float((np.array([x0[k], z_knots[k]]) - np.array([x, z])) @ outward)
+            if tracked > 0.0:
+                return tracked, outward[0], outward[1]
+    _, qx, qz = _closest_points(x_knots, z_knots, x, z)
     i = int(np.argmin(np.hypot(qx, qz)))
     d = float(np.hypot(qx[i], qz[i]))
     return d, qx[i] / d, qz[i] / d
@@ -106,7 +135,10 @@ class PinocchioStep:
         for i, c in enumerate(self.points):
             p = d.oMf[c.frame_id].translation.copy()
             vel = pin.getFrameVelocity(m, d, c.frame_id, pin.LOCAL_WORLD_ALIGNED).linear
-            depth, nx, nz = depth_normal_twin(terrain.x_m, terrain.z_m, p[0], p[2])
+            a = self.anchors[i]
+            depth, nx, nz = depth_normal_twin(
+                terrain.x_m, terrain.z_m, p[0], p[2], a[0], a[2], self.flags[i]
+            )
             f, self.anchors[i], self.flags[i], _ = contact_twin(
                 p, vel, depth, nx, nz, self.params, self.anchors[i], self.flags[i]
             )
