@@ -305,8 +305,9 @@ def test_m2_raibert_walks_60_s_of_3_cm_stairs_down_knowing_the_next_step(m2):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="since s26's riser contact 4 of the 10 courses walk 100 s (21-86 s the others) with"
-    " the toe kept behind a riser until over its top, 0 without (4.3-14.2 s; 7 before)",
+    reason="since s26's riser contact 4 of the 10 courses walk 100 s with the toe kept behind a"
+    " riser until over its top (21-86 s the others; on s27's feature-tracking contact 4 too,"
+    " 33-77 s), 0 without (4.3-14.2 s; 7 before)",
 )
 def test_m2_raibert_walks_most_drawn_3_cm_courses_up_knowing_the_next_step(m2):
     # Ten courses of 3 cm rises, a tread drawn in 0.25..0.4 m per course (generators 2000 to

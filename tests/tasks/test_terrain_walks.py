@@ -16,11 +16,16 @@ TERRAINS = {
 
 
 #: Since s26's riser contact (a corner past a riser's face is pushed back out through the face,
-#: not kicked up onto the tread above) the blind robot falls on these stairs: measured at
-#: 7.29 s (hip height 0.49 m), its left toe, landed 4 mm onto the fifth riser's upper tread and
-#: 5 mm deep, pushed back off the edge with up to 353 N. It walked the 10 s on the kicks before.
+#: not kicked up onto the tread above) the blind robot falls on these stairs. On the nearest
+#: surface alone it fell at 7.29 s (hip height 0.49 m), its left toe, landed 4 mm onto the fifth
+#: riser's upper tread and 5 mm deep, pushed back off the edge with up to 353 N. Since the
+#: contact keeps the surface it touched down on (s27, feature tracking) it falls at 3.07 s (hip
+#: height 0.47 m): at 2.1965 s its right toe, swinging forward at 2 m/s and down at 0.3 m/s, touches
+#: the second riser's face 0.56 mm below its edge and is pushed back by the face (304 N), where
+#: the nearest surface, a physics step later the tread 0.66 mm above it, lifted it onto the
+#: tread; it walked the 10 s on the kicks before the riser contact.
 _FALLS_SINCE_THE_RISER_CONTACT = pytest.mark.xfail(
-    strict=True, reason="blind Raibert falls at 7.29 s on 5 cm stairs since the riser contact"
+    strict=True, reason="blind Raibert falls at 3.07 s on 5 cm stairs since the riser contact"
 )
 
 
