@@ -14,7 +14,7 @@ from biped.dynamics.terrain import (
     terrain_height_normal,
 )
 
-from .twins import contact_twin, depth_normal_twin, terrain_twin
+from .twins import closest_points, contact_twin, depth_normal_twin, terrain_twin
 
 #: The anchor and contact flag of a point at touchdown (no contact history): the anchor is
 #: not read.
@@ -223,14 +223,10 @@ def _contact_history(rng, terrain, px):
 
 
 def _distance_to_profile(terrain, px, pz):
-    """The distance from (px, pz) to the nearest point of the profile, by sampling each
-    segment's closest point in closed form (the end segments extended)."""
-    x, z = terrain.x_m, terrain.z_m
-    ex, ez = np.diff(x), np.diff(z)
-    t = ((px - x[:-1]) * ex + (pz - z[:-1]) * ez) / (ex * ex + ez * ez)
-    t[1:] = np.maximum(t[1:], 0.0)
-    t[:-1] = np.minimum(t[:-1], 1.0)
-    return float(np.min(np.hypot(x[:-1] + t * ex - px, z[:-1] + t * ez - pz)))
+    """The distance from (px, pz) to the nearest point of the profile: the nearest of each
+    segment's closest points (the end segments extended), the twin's."""
+    _, qx, qz = closest_points(terrain.x_m, terrain.z_m, px, pz)
+    return float(np.min(np.hypot(qx, qz)))
 
 
 def test_depth_and_normal_match_a_brute_force_twin_on_stairs_and_courses():

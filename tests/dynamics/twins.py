@@ -20,7 +20,7 @@ def terrain_twin(x_knots: np.ndarray, z_knots: np.ndarray, x: float) -> tuple[fl
     return h, n[0], n[1]
 
 
-def _closest_points(x_knots, z_knots, x, z):
+def closest_points(x_knots, z_knots, x, z):
     """Each segment's closest point to (x, z) (clamped to its ends, the end segments extended):
     its parameter t, and the offsets (qx, qz) from (x, z) to it."""
     x0, dx, dz = x_knots[:-1], np.diff(x_knots), np.diff(z_knots)
@@ -62,16 +62,16 @@ def depth_normal_twin(
     if not np.any(near & riser) and not (in_contact and np.any(under_anchor & riser)):
         return depth, nx, nz
     if in_contact:
-        _, ax_off, az_off = _closest_points(x_knots, z_knots, anchor_x, anchor_z)
+        _, ax_off, az_off = closest_points(x_knots, z_knots, anchor_x, anchor_z)
         k = int(np.argmin(np.hypot(ax_off, az_off)))
-        t, _, _ = _closest_points(x_knots, z_knots, x, z)
+        t, _, _ = closest_points(x_knots, z_knots, x, z)
         if (t[k] >= 0.0 or k == 0) and (t[k] <= 1.0 or k == x0.size - 1):
             e = np.array([dx[k], dz[k]]) / np.hypot(dx[k], dz[k])
             outward = np.array([-e[1], e[0]])
             tracked = float((np.array([x0[k], z_knots[k]]) - np.array([x, z])) @ outward)
             if tracked > 0.0:
                 return tracked, outward[0], outward[1]
-    _, qx, qz = _closest_points(x_knots, z_knots, x, z)
+    _, qx, qz = closest_points(x_knots, z_knots, x, z)
     i = int(np.argmin(np.hypot(qx, qz)))
     d = float(np.hypot(qx[i], qz[i]))
     return d, qx[i] / d, qz[i] / d
