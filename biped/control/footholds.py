@@ -23,9 +23,9 @@ from types import SimpleNamespace
 import numba
 import numpy as np
 
-# The compiled laws take the threshold as a constant when they compile (Numba freezes globals,
-# and a change in another file does not invalidate this file's cache): after changing
-# terrain_sense.MAX_KNOWN_SLOPE_RAD, delete the Numba caches.
+# The compiled laws take the threshold as a constant when they compile (Numba freezes globals);
+# a change of terrain_sense.MAX_KNOWN_SLOPE_RAD recompiles them since the cache is keyed by every
+# kernel module's source (biped.numba_cache), not by this file's alone as Numba's own.
 from biped.control.terrain_sense import RISER_RISE_PER_RUN
 
 
