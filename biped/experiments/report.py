@@ -618,9 +618,12 @@ HUNDRED_TERRAIN_BASELINES = {
 
 def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, dict, set]:
     """A study's 100-terrain files (:data:`HUNDRED_TERRAIN_FILES`): (variant label, seeds,
-    rates, trials to success) per file with agents, the baselines' rates by name, and the
-    episode counts. An agent's trials are its file's (``trials_to_success``, None: not learned
-    within the trial limit), else its variant's in the summary, else unknown (absent)."""
+    rates, trials to success, baselines) per file with agents, the baselines' rates by name
+    (the first file's), and the episode counts. An agent's trials are its file's
+    (``trials_to_success``, None: not learned within the trial limit), else its variant's in
+    the summary, else unknown (absent). A variant's baselines are the first file's, each
+    replaced by its own file's where that file walked it again (with the variant's code), and
+    those walked again."""
     variants, baselines, episodes = [], {}, set()
     summary_trials = {  # an older summary without its seeds: unknown
         v["label"]: dict(zip(summary["seeds"], v["trials_to_success"], strict=True))
@@ -647,11 +650,17 @@ def _hundred_terrains(runs: Path, protocol: str, summary: dict) -> tuple[list, d
                 for s, p in agents
             }
             seeds = [s for s, _ in agents]
-            variants.append((label, seeds, [p["success_rate"] for _, p in agents], trials))
+            own = {  # baselines an earlier file walked too: walked again with these agents
+                name: p["success_rate"]
+                for name, p in data["policies"].items()
+                if not name.startswith("agent:") and name in baselines
+            }
+            variants.append((label, seeds, [p["success_rate"] for _, p in agents], trials, own))
         for name, p in data["policies"].items():
             episodes.add(p["episodes"])
             if not name.startswith("agent:"):
                 baselines.setdefault(name, p["success_rate"])
+    variants = [(*v[:4], {**baselines, **v[4]}, v[4]) for v in variants]
     return variants, baselines, episodes
 
 
@@ -671,7 +680,9 @@ def _hundred_terrain_lines(runs: Path, protocol: str, summary: dict) -> list[str
         "| policy | per seed | median |",
         "|---|---|---|",
     ]
-    for label, seeds, rates, trials in variants:
+    again = []
+    for label, seeds, rates, trials, _, own in variants:
+        again += [(label, name, rate) for name, rate in own.items()]
         cells = ", ".join(
             f"{s}: {'never' if trials[s] is None else trials[s]} / {_rate(r)}"
             for s, r in zip(seeds, rates, strict=True)
@@ -685,6 +696,9 @@ def _hundred_terrain_lines(runs: Path, protocol: str, summary: dict) -> list[str
     for name, rate in baselines.items():
         what = HUNDRED_TERRAIN_BASELINES.get(name, f"`{name}`")
         lines.append(f"| {what} | | {_rate(rate)} |")
+    for label, name, rate in again:
+        what = HUNDRED_TERRAIN_BASELINES.get(name, f"`{name}`")
+        lines.append(f"| {what}, walked again with *{label}*'s agents | | {_rate(rate)} |")
     return [*lines, ""]
 
 
@@ -834,14 +848,14 @@ def _verdicts(runs: Path) -> list[str]:
         path = runs / protocol / "summary.json"
         if not path.exists():
             continue
-        variants, baselines, episodes = _hundred_terrains(runs, protocol, read_json(path))
-        others = ", ".join(
-            f"{HUNDRED_TERRAIN_BASELINES.get(name, name)} {_rate(rate)}"
-            for name, rate in baselines.items()
-        )
-        for label, _, rates, _ in variants:
+        variants, _, episodes = _hundred_terrains(runs, protocol, read_json(path))
+        for label, _, rates, _, baselines, _ in variants:
             if len(rates) < MIN_SEEDS:  # a pilot: in the study's table, not against the bar
                 continue
+            others = ", ".join(
+                f"{HUNDRED_TERRAIN_BASELINES.get(name, name)} {_rate(rate)}"
+                for name, rate in baselines.items()
+            )
             rate = statistics.median(rates)
             below = ", below a baseline" if any(r > rate for r in baselines.values()) else ""
             lines.append(
@@ -1466,7 +1480,12 @@ RUN_NOTES = {
     "policy's rate spans 0.40..0.70 under round-off) the agents walk 0.66, 0.46, 0.51, 0.87, "
     "0.59, 0.64, 0.62, 0.85, 0.84, 0.56 (median 0.63), Raibert 0.63, the capture point 0.70, "
     "the hand rule 0.72: Raibert ties the median agent, the capture point and the hand rule "
-    "beat it.",
+    "beat it. The second variant (*10 in a row, 4 of 5*, learning on until ten trials in a row "
+    "walk 100 s, then the same validation) was learned in session s27 on main at 09a0ed8, one "
+    "seed at a time under nice (`/tmp/s27-capped/seed.py`), with no 20-terrain evaluation: "
+    "its frozen agents (a seed that never stops: its agent after 200 trials) walked only the "
+    "100 terrains (`heldout-100-10-in-a-row-4-of-5.json`); s26's pilot of it did not "
+    "reproduce (`s26-pilots.json`, docs/learning.md).",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "

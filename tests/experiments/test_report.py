@@ -760,7 +760,8 @@ def test_report_shows_a_slope_studys_agents_on_100_terrains_beside_the_baselines
         runs / "capped-slopes" / "heldout-100-3-in-a-row.json",
         {"variant": second, "policies": {f"agent:{s}": policy(r) for s, r in enumerate(ten)}
          | {"agent:0": {**policy(0.9), "trials_to_success": 7},
-            "agent:1": {**policy(0.8), "trials_to_success": None}}},
+            "agent:1": {**policy(0.8), "trials_to_success": None},
+            "raibert": policy(0.62)}},  # Raibert walked again with this variant's code
     )
     page = write_report(runs, tmp_path / "docs").read_text()
     # Trials from the summary (the first variant's file has none), or from the file.
@@ -770,11 +771,13 @@ def test_report_shows_a_slope_studys_agents_on_100_terrains_beside_the_baselines
     # The study's own agents (heldout-100.json) first, though "-3-..." sorts before ".json".
     assert page.index(f"| frozen agents, *{first}*") < page.index(f"| frozen agents, *{second}*")
     assert "| Raibert's rule | | 0.63 |" in page
+    assert f"| Raibert's rule, walked again with *{second}*'s agents | | 0.62 |" in page
+    assert f"walked again with *{first}*" not in page  # the first file's are the baselines
     assert "0.23 m below 1.1 m/s hip speed, 0.25 m above) | | 0.72 |" in page
     bar = "on 100 held-out terrains: *capped-slopes, "
     assert (
         f"{bar}{second}* | median {statistics.median(ten):.2f} over 10 seeds (Raibert's rule "
-        "0.63, the hand rule" in page
+        "0.62, the hand rule" in page  # its own file's Raibert, the first file's hand rule
     )
     assert "| yes |" in page.split(f"{bar}{second}*")[1].split("\n")[0]
     assert f"{bar}{first}*" not in page  # three seeds: a pilot
