@@ -192,7 +192,10 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     for n in (3, 5, 10):
         label = f"Raibert with a learned reach cap, speed reward, {n} in a row, 4 of 5"
         assert study[label] == capped.replace(success_trials=n)
-    assert len(study) == 4
+    # Session s27: the same with uniformly random actions on 5 % of steps.
+    label = "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, epsilon 0.05"
+    assert study[label] == capped.replace(success_trials=10, epsilon=0.05)
+    assert len(study) == 5
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
