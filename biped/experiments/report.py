@@ -1649,7 +1649,15 @@ RUN_NOTES = {
     "0..9 on 51afdaf (stairs down walk the same there and on e7df58c) and held out one at a "
     "time (`--batch 1 --baselines raibert,m2-reference,capture-point`) on the same 20 "
     "courses; its run directories were lost with the machine's reset: its row of the summary "
-    "and its held-out file are what is left of them.",
+    "and its held-out file are what is left of them. Session s27, on the feature-tracking "
+    "contact (185496b; main at eec98f3): *up, corrections of the rules, 10 in a row* over "
+    "seeds 0..9, in two lockstep groups of 5 on the batch simulator in one process "
+    "(`run_protocol('m2-terrain-stairs', ..., variants=[LABEL], lockstep=5, "
+    "lockstep_physics='batch')`, `NUMBA_NUM_THREADS=1`): no seed walked 100 s ten trials in a "
+    "row within 150; each seed's agent after its 150th trial held out one at a time (`--batch "
+    "1 --baselines raibert,m2-reference,capture-point`) on the same 20 courses. *down, "
+    "corrections of the rules* (51afdaf's contact) was not learned again on it; the "
+    "baselines down on it are in docs/learning.md.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
