@@ -525,6 +525,9 @@ STUDY_CHANGES = {
         # Session s27: the 10-in-a-row variant with uniformly random actions on 5 % of steps.
         ("Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, epsilon 0.05",
          {**SPEED_REWARD_SLOPES, "success_trials": 10, "epsilon": 0.05}),
+        # Session s27: the 10-in-a-row variant with credit over more steps (lambda 0.9, not 0.5).
+        ("Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, trace decay 0.9",
+         {**SPEED_REWARD_SLOPES, "success_trials": 10, "trace_decay": 0.9}),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

@@ -195,7 +195,11 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     # Session s27: the same with uniformly random actions on 5 % of steps.
     label = "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, epsilon 0.05"
     assert study[label] == capped.replace(success_trials=10, epsilon=0.05)
-    assert len(study) == 5
+    # Session s27: the same with credit over more steps.
+    label = "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, trace decay 0.9"
+    assert capped.trace_decay == 0.5
+    assert study[label] == capped.replace(success_trials=10, trace_decay=0.9)
+    assert len(study) == 6
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
