@@ -1645,7 +1645,7 @@ RUN_NOTES = {
     "Session s26, after the riser contact (51afdaf, which changes every walk on stairs): the "
     "held-out files of before it are kept beside, renamed `*-before-s26-riser.json`, and are "
     "not on this page; the table's trials of every variant but *down, corrections of the "
-    "rules* are of before it. *down, corrections of the rules* was learned again over seeds "
+    "rules* are of before it. *down, corrections of the rules* was learned again (s26) over seeds "
     "0..9 on 51afdaf (stairs down walk the same there and on e7df58c) and held out one at a "
     "time (`--batch 1 --baselines raibert,m2-reference,capture-point`) on the same 20 "
     "courses; its run directories were lost with the machine's reset: its row of the summary "
@@ -1656,8 +1656,10 @@ RUN_NOTES = {
     "lockstep_physics='batch')`, `NUMBA_NUM_THREADS=1`): no seed walked 100 s ten trials in a "
     "row within 150; each seed's agent after its 150th trial held out one at a time (`--batch "
     "1 --baselines raibert,m2-reference,capture-point`) on the same 20 courses. *down, "
-    "corrections of the rules* (51afdaf's contact) was not learned again on it; the "
-    "baselines down on it are in docs/learning.md.",
+    "corrections of the rules* learned again on it over seeds 0..9 (33c36e2, one seed at a "
+    "time, `run_protocol('m2-terrain-stairs', ..., variants=[LABEL])`) and held out the same "
+    "way: its row and table here are s27's; 51afdaf's are kept beside as "
+    "`*-s26-riser-contact.json`.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
