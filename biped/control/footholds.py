@@ -37,6 +37,22 @@ def has_risers(ground: np.ndarray) -> bool:
     return bool(np.any(dz > RISER_RISE_PER_RUN * dx))
 
 
+@numba.njit(cache=True, inline="always")
+def _first_segment(xk: np.ndarray, x_m: float) -> int:
+    """Where a forward scan of the knots ``xk`` from ``x_m`` starts: the segment holding
+    ``x_m``, 0 before the profile (``n - 1``, no segment, beyond its last knot)."""
+    i = np.searchsorted(xk, x_m, side="right") - 1
+    return i if i > 0 else 0
+
+
+@numba.njit(cache=True, inline="always")
+def _riser_rise_m(xk: np.ndarray, zk: np.ndarray, i: int) -> float:
+    """Segment ``i``'s rise (m, < 0 down) if it is a riser, steeper than
+    :data:`~biped.control.terrain_sense.MAX_KNOWN_SLOPE_RAD`; else 0."""
+    dz = zk[i + 1] - zk[i]
+    return dz if abs(dz) > RISER_RISE_PER_RUN * (xk[i + 1] - xk[i]) else 0.0
+
+
 @numba.njit(cache=True)
 def riser_between(ground: np.ndarray, x0_m: float, x1_m: float) -> bool:
     """Whether a riser (a segment of the profile steeper than
@@ -44,12 +60,9 @@ def riser_between(ground: np.ndarray, x0_m: float, x1_m: float) -> bool:
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = RISER_RISE_PER_RUN
-    i = np.searchsorted(xk, x0_m, side="right") - 1
-    if i < 0:
-        i = 0
+    i = _first_segment(xk, x0_m)
     while i < n - 1 and xk[i] < x1_m:
-        if xk[i + 1] > x0_m and abs(zk[i + 1] - zk[i]) > steep * (xk[i + 1] - xk[i]):
+        if xk[i + 1] > x0_m and _riser_rise_m(xk, zk, i) != 0.0:
             return True
         i += 1
     return False
@@ -77,18 +90,15 @@ def foothold_window_m(
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = RISER_RISE_PER_RUN
     hb = heel_behind_ankle_m
     ta = toe_ahead_of_ankle_m
     m = margin_m
     lows = np.empty(2 * n)
     highs = np.empty(2 * n)
     k = 0
-    i = np.searchsorted(xk, ankle_x_m - 1.0, side="right") - 1
-    if i < 0:
-        i = 0
+    i = _first_segment(xk, ankle_x_m - 1.0)
     while i < n - 1 and xk[i] < ankle_x_m + 1.0:
-        if abs(zk[i + 1] - zk[i]) > steep * (xk[i + 1] - xk[i]):
+        if _riser_rise_m(xk, zk, i) != 0.0:
             xs = xk[i]
             xe = xk[i + 1]
             if straddle:
@@ -157,12 +167,9 @@ def toe_riser_cap_m(
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = RISER_RISE_PER_RUN
-    i = np.searchsorted(xk, toe_x_m, side="right") - 1
-    if i < 0:
-        i = 0
+    i = _first_segment(xk, toe_x_m)
     while i < n - 1 and xk[i] < land_toe_x_m:
-        if zk[i + 1] - zk[i] > steep * (xk[i + 1] - xk[i]) and xk[i + 1] > toe_x_m:
+        if _riser_rise_m(xk, zk, i) > 0.0 and xk[i + 1] > toe_x_m:
             if toe_z_m < zk[i + 1] + clearance_m:
                 return xk[i] - gap_m
         i += 1
@@ -186,13 +193,10 @@ def heel_riser_floor_m(
     xk = ground[0]
     zk = ground[1]
     n = xk.shape[0]
-    steep = RISER_RISE_PER_RUN
     floor = -math.inf
-    i = np.searchsorted(xk, heel_x_m - gap_m, side="right") - 1
-    if i < 0:
-        i = 0
+    i = _first_segment(xk, heel_x_m - gap_m)
     while i < n - 1 and xk[i] < land_heel_x_m:
-        if zk[i + 1] - zk[i] > steep * (xk[i + 1] - xk[i]) and heel_x_m < xk[i + 1] + gap_m:
+        if _riser_rise_m(xk, zk, i) > 0.0 and heel_x_m < xk[i + 1] + gap_m:
             if xk[i + 1] <= land_heel_x_m and zk[i + 1] + clearance_m > floor:
                 floor = zk[i + 1] + clearance_m
         i += 1

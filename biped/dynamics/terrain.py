@@ -86,22 +86,6 @@ class Terrain:
         _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))
         return math.atan2(-nx, nz)
 
-    def depth_normal(
-        self,
-        x_m: float,
-        z_m: float,
-        anchor_x_m: float = 0.0,
-        anchor_z_m: float = 0.0,
-        in_contact: bool = False,
-    ) -> tuple[float, float, float]:
-        """The contact law's (depth, nx, nz) of the point (x_m, z_m): depth (m, > 0 in the
-        ground) and the unit normal it is pushed out along (:func:`terrain_depth_normal`); a
-        point in contact keeps the surface its anchor (anchor_x_m, anchor_z_m) lies on."""
-        return terrain_depth_normal(
-            self.x_m, self.z_m, float(x_m), float(z_m),
-            float(anchor_x_m), float(anchor_z_m), int(bool(in_contact)),
-        )  # fmt: skip
-
     def normal(self, x_m: float) -> np.ndarray:
         """Unit outward normal at ``x_m``, shape (3,)."""
         _, nx, nz = terrain_height_normal(self.x_m, self.z_m, float(x_m))
