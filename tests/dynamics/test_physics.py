@@ -333,3 +333,68 @@ def test_a_block_that_hits_a_risers_face_bounces_off_it_horizontally_keeping_its
     assert np.all(forces[:, 0] <= 0.0)
     assert np.abs(forces[:, 2]).max() < 0.05 * np.abs(forces[:, 0]).max()  # ... not up
     assert sim.kinetic_energy_j() == pytest.approx(e0, rel=1e-2)
+
+
+def _land_by_an_edge(v, offset_m: float, pitch_rad: float, dt_s: float):
+    """A planar 10 kg block (0.4 x 0.1 m, corner contact points) on a frictionless, undamped
+    ground, without gravity, its rear corner 0.5 mm over the upper tread of a 5 cm step,
+    ``offset_m`` onto it from its convex edge, moving at ``v`` (vx, vz, pitch rate); 0.6 s.
+    Returns the kinetic energy at the start, the most at any instant without contact force,
+    and at the end (J), and the end velocity."""
+    block = build_block(BlockSpec(mass_kg=10.0, length_m=0.4, height_m=0.1, planar=True))
+    contact = GroundContact(
+        normal_damping_ns_per_m=0.0, tangential_damping_ns_per_m=0.0, friction_coefficient=0.0
+    )
+    sim = Simulator(
+        block, terrain=steps(0.05, 0.3, 1, start_m=1.0), contact=contact, dt_s=dt_s,
+        control_period_s=5e-4, gravity=False,
+    )  # fmt: skip
+    c, s = math.cos(pitch_rad), math.sin(pitch_rad)
+    rear_x, rear_z = -0.2 * c + 0.05 * s, -0.2 * s - 0.05 * c  # the rear corner, from the centre
+    edge_x = 1.002  # the top of the riser (1 m, 2 mm run)
+    q = np.array([edge_x + offset_m - rear_x, 0.0505 + abs(0.4 * s) - rear_z, pitch_rad])
+    sim.reset(q, np.asarray(v, dtype=float))
+    start = most = sim.kinetic_energy_j()
+    for _ in range(int(round(0.6 / dt_s))):
+        if not sim.step(np.zeros(0)).point_force_n.any():
+            most = max(most, sim.kinetic_energy_j())
+    return start, most, sim.kinetic_energy_j(), sim.v.copy()
+
+
+def test_a_block_landing_by_a_convex_edge_never_gains_energy():
+    """Since s27 the contact force depends on the contact's history (a point in the ground keeps
+    the surface it touched down on near a riser), so at a convex edge it is not the gradient of
+    one potential. It is passive: where a point slides off its tread's end while in the ground,
+    its depth drops from the distance to the tread's line to the distance to the nearer face or
+    edge, and the spring's k d^2 / 2 is lost; the depth never jumps up, so no energy is made.
+
+    A corner dropped straight down 1 mm onto the tread from the edge (6 mm deep at the bottom)
+    is held up by the tread (the nearest surface would be the face and push it sideways) and
+    leaves straight up with its energy. Sixteen drawn landings around the edge (-4..8 mm from
+    it, pitched, turning, sliding either way) never leave contact with more energy than they
+    came with beyond the first-order integrator's error, which shrinks with dt (measured 3.7e-4
+    at 0.5 ms, 2.3e-5 at 0.125 ms); those that lose energy (up to 8 % here) lose the same at a
+    quarter of the step: the contact's property, not the integrator's. (On the nearest surface
+    alone, s26's contact, every one of them keeps its energy, but the dropped corner leaves
+    sideways at 0.39 m/s: checked by hand with the anchor ignored.)"""
+    start, most, end, v = _land_by_an_edge([0.0, -0.5, 0.0], 0.001, 0.0, DEFAULT_DT_S)
+    assert v[1] > 0.0 and abs(v[0]) < 1e-9 and abs(v[2]) < 1e-9  # straight back up
+    assert end == pytest.approx(start, rel=5e-4)  # measured 1.5e-4: the integrator's
+
+    rng = np.random.default_rng(0)
+    gain = {DEFAULT_DT_S: 0.0, DEFAULT_DT_S / 4: 0.0}
+    lost = []
+    for _ in range(16):
+        v = [rng.uniform(-0.4, 0.4), rng.uniform(-0.8, -0.2), rng.uniform(-1.0, 1.0)]
+        offset_m, pitch_rad = rng.uniform(-0.004, 0.008), rng.uniform(-0.05, 0.05)
+        ends = {}
+        for dt_s in gain:
+            start, most, ends[dt_s], _ = _land_by_an_edge(v, offset_m, pitch_rad, dt_s)
+            gain[dt_s] = max(gain[dt_s], most / start - 1.0)
+            ends[dt_s] /= start
+        if ends[DEFAULT_DT_S] < 0.99:
+            lost.append(ends[DEFAULT_DT_S])
+            assert ends[DEFAULT_DT_S / 4] == pytest.approx(ends[DEFAULT_DT_S], abs=0.01)
+    assert gain[DEFAULT_DT_S] < 1e-3
+    assert gain[DEFAULT_DT_S / 4] < 0.25 * gain[DEFAULT_DT_S]
+    assert lost  # some landings slid off the edge in the ground
