@@ -6,6 +6,7 @@ Plain data in (lists of per-trial walking times), PNG files out, with Matplotlib
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -33,20 +34,37 @@ def plot_learning_curves(
         The success criterion, drawn as a dashed line (s).
     title : str
         Figure title.
+
+    Titles are wrapped to their width: a panel's label to 52 characters, the figure's title to
+    52 a column (labels of study variants run to 100 characters and more). At most four panels
+    a row.
     """
     n = len(panels)
-    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.2), sharey=True, squeeze=False)
-    for ax, (label, curves) in zip(axes[0], panels, strict=True):
+    cols = min(n, 4)
+    rows = -(-n // cols)
+    labels = [textwrap.fill(label, 52) for label, _ in panels]
+    title = textwrap.fill(title, 52 * cols)
+    label_lines = max(label.count("\n") + 1 for label in labels)
+    title_lines = title.count("\n") + 1 if title else 0
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(4.2 * cols, (3.0 + 0.16 * label_lines) * rows + 0.2 * title_lines),
+        sharey=True, squeeze=False,
+    )  # fmt: skip
+    flat_axes = axes.ravel()
+    for ax, label, (_, curves) in zip(flat_axes, labels, panels, strict=False):
         for curve in curves:
             trials = range(1, len(curve) + 1)
             ax.plot(trials, curve, lw=0.9, marker=".", ms=2.5, alpha=0.8)
         ax.axhline(success_walk_s, color="k", ls="--", lw=0.7)
-        ax.set_title(label, fontsize=10)
+        ax.set_title(label, fontsize=9)
         ax.set_xlabel("trial")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("walking time (s)")
+    for ax in flat_axes[n:]:
+        ax.set_visible(False)
+    for row in axes:
+        row[0].set_ylabel("walking time (s)")
     if title:
-        fig.suptitle(title, fontsize=11)
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
