@@ -528,6 +528,11 @@ STUDY_CHANGES = {
         # Session s27: the 10-in-a-row variant with credit over more steps (lambda 0.9, not 0.5).
         ("Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, trace decay 0.9",
          {**SPEED_REWARD_SLOPES, "success_trials": 10, "trace_decay": 0.9}),
+        # Session s28: the same credit with the validation asked after 5 in a row, not 10 (with
+        # 10, three of the four seeds 0..6 that never stopped had walked ten in a row, and every
+        # validation then failed: more validations, the same 4 of 5 courses as the filter).
+        ("Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, trace decay 0.9",
+         {**SPEED_REWARD_SLOPES, "success_trials": 5, "trace_decay": 0.9}),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

@@ -811,6 +811,26 @@ def _verdicts(runs: Path) -> list[str]:
         ),
         (
             ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, "
+             "trace decay 0.9"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "trace decay 0.9, learning ended by ten trials in a row that walk 100 s and then 4 "
+            "of 5 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, "
+             "trace decay 0.9"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "trace decay 0.9, learning ended by five trials in a row that walk 100 s and then 4 "
+            "of 5 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
              "Raibert with a learned reach cap, speed reward, 10 in a row, no validation"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
@@ -1461,7 +1481,10 @@ RUN_NOTES = {
     "seed at a time under nice (`/tmp/s27-capped/seed.py`), with no 20-terrain evaluation: "
     "its frozen agents (a seed that never stops: its agent after 200 trials) walked only the "
     "100 terrains (`heldout-100-10-in-a-row-4-of-5.json`); s26's pilot of it did not "
-    "reproduce (`s26-pilots.json`, docs/learning.md).",
+    "reproduce (`s26-pilots.json`, docs/learning.md). The third (*..., trace decay 0.9*, the "
+    "second with lambda 0.9) was learned the same way, seeds 0..6 in session s27 on main at "
+    "1b49b7e (the worst seeds of the second variant, 6, 2, 1, first), seeds 7, 8, 9 in s28 on "
+    "main at fc7779a (`heldout-100-10-in-a-row-4-of-5-trace-decay-0-9.json`).",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "

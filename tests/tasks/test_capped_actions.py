@@ -199,7 +199,10 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     label = "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, trace decay 0.9"
     assert capped.trace_decay == 0.5
     assert study[label] == capped.replace(success_trials=10, trace_decay=0.9)
-    assert len(study) == 6
+    # Session s28: that credit with the validation after 5 in a row.
+    label = "Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, trace decay 0.9"
+    assert study[label] == capped.replace(success_trials=5, trace_decay=0.9)
+    assert len(study) == 7
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
