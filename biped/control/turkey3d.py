@@ -1325,7 +1325,17 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         if self.leg_state[leg] == LegState.LANDING:
             kp, kd = kp * G.landing_gain_scale, kd * G.landing_gain_scale
         t6 = self._t6
-        t6[0] = law.joint_pd_nm(kp[0], kd[0], yaw_joint, 0.0, q6[0], v6[0])  # the hip yaw held
+        # The hip yaw is held at its set point (the foot at the world's yaw_desired_rad) and
+        # damped towards rest; on stairs going up towards the set point's own rate, the body's
+        # yaw rate turned back, so that the damping holds the foot's yaw in the world, square to
+        # the risers. Damped towards rest it dragged the foot round with the body, which yaws
+        # there at up to 130 deg/s (the swing's reaction, which a stance foot on a heel corner
+        # across an edge holds only to its friction cap of 3-7 N m): 5.7 N m s/rad of damping
+        # against 9.2 N m/rad of stiffness. Measured (s28, Raibert, 3 cm / 0.3 m stairs, 2-20
+        # s): the feet land 9.6 deg off square (median; 90th percentile 12.1) against 11.9
+        # (16.3) before and 8.7 (8.9) on flat ground, the body's yaw sd 5.0 deg against 5.9.
+        yaw_rate = -tick.omega_radps[2] if on_stairs else 0.0
+        t6[0] = law.joint_pd_nm(kp[0], kd[0], yaw_joint, yaw_rate, q6[0], v6[0])  # the hip yaw held
         for j in range(1, 6):
             t6[j] = law.joint_pd_nm(
                 kp[j], kd[j], out[0][j], (out[1][j] - out[0][j]) / dt, q6[j], v6[j]

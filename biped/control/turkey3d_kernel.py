@@ -906,6 +906,10 @@ def swing_torques(
             if on_stairs:  # aimed short by the swing's overshoot
                 end_x -= p.stair_aim_back_m
     yaw_joint = p.yaw_desired_rad - yaw
+    # The hip yaw's set rate: at rest; on stairs going up the body's yaw rate turned back, so
+    # that its damping holds the foot's yaw in the world, square to the risers, rather than
+    # dragging it round with the body (TurkeyWalking3D._swing_torques).
+    yaw_rate = -s.omega_radps[2] if on_stairs else 0.0
     R_now = s.work_rotation[0]
     R_next = s.work_rotation[1]
     R_now[:, :] = s.rotation
@@ -983,7 +987,7 @@ def swing_torques(
         qj = q[p.q_index[leg, j]]
         vj = v[p.v_index[leg, j]]
         if j == 0:  # the hip yaw held at its set point
-            out[0] = law.joint_pd_nm(kp, kd, yaw_joint, 0.0, qj, vj)
+            out[0] = law.joint_pd_nm(kp, kd, yaw_joint, yaw_rate, qj, vj)
         else:
             out[j] = law.joint_pd_nm(kp, kd, ik0[j], (ik1[j] - ik0[j]) / dt, qj, vj)
     if feed:

@@ -250,6 +250,49 @@ def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(m2):
     assert toe_at_riser <= 0.15 * len(on_stairs)
 
 
+def _touchdown_yaw_deg(robot, result) -> list[float]:
+    """Each foot's yaw in the world (deg, from its toe edge) at every touchdown after 2 s of a
+    recorded 3D walk."""
+    import pinocchio as pin
+
+    rec = result.record
+    data = robot.model.createData()
+    points = robot.contact_points
+    toes = [
+        [
+            next(k for k, c in enumerate(points) if c.name == f"{side}_front_{edge}")
+            for edge in ("left", "right")
+        ]
+        for side in ("left", "right")
+    ]
+    out = []
+    for i in range(1, len(rec.t_s)):
+        for leg in (0, 1):
+            if rec.leg_state[i, leg] == 0 and rec.leg_state[i - 1, leg] != 0 and rec.t_s[i] > 2.0:
+                pin.framesForwardKinematics(robot.model, data, rec.q[i])
+                a, b = (data.oMf[points[k].frame_id].translation for k in toes[leg])
+                out.append(math.degrees(math.atan2(b[0] - a[0], a[1] - b[1])))
+    return out
+
+
+def test_m2_lands_its_feet_near_square_to_the_risers_going_up(m2):
+    # The swing's hip yaw, damped towards rest, dragged the foot round with the body, which
+    # yaws at up to 130 deg/s on 3 cm stairs up: measured (Raibert, 12 s) the feet landed
+    # 11.7 deg off square (median; 90th percentile 17.2) against 8.7 (8.9) on flat ground.
+    # Damped towards the body's yaw rate turned back, the foot's yaw held in the world: 9.9
+    # (12.7).
+    from biped.control.presets import make_controller_3d
+
+    ground = parse_terrain_spec("stairs:0.03:0.3").make()
+    controller = make_controller_3d(m2, "raibert", 0.5)
+    controller.set_terrain(ground, "next-step")
+    result = walk(m2, controller, 12.0, terrain=ground, record=True)
+    assert not result.fell, result.fall_reason
+    off = np.abs(_touchdown_yaw_deg(m2, result))
+    assert len(off) >= 25
+    assert float(np.percentile(off, 90)) < 15.0
+
+
 def _toe_off_impulses_ns(result, from_x_m: float) -> list[float]:
     """The normal impulse (N s) each foot takes from the ground through each of its TOE_OFF
     phases that begin with the hip beyond ``from_x_m`` (a recorded walk, every tick)."""
@@ -303,17 +346,26 @@ def test_m2_raibert_walks_60_s_of_3_cm_stairs_down_knowing_the_next_step(m2):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="since s26's riser contact 4 of the 10 courses walk 100 s with the toe kept behind a"
-    " riser until over its top (21-86 s the others; on s27's feature-tracking contact 4 too,"
-    " 33-77 s), 0 without (4.3-14.2 s; 7 before)",
-)
+def test_m2_raibert_walks_60_s_of_3_cm_stairs_up_knowing_the_next_step(m2):
+    # Fell at 27.7 s on s27's feature-tracking contact: the body yawing at up to 130 deg/s,
+    # the feet landed up to 20 deg off square and the stance foot turned about its heel, a toe
+    # corner swinging back off the nosing against the riser's face. With the swing's hip yaw
+    # damped towards the body's yaw rate turned back (the foot's yaw held in the world) it
+    # walks the 60 s (s28; so do m2-reference and the capture point).
+    _, result = _walk_m2(m2, "stairs:0.03:0.3", "next-step", 60.0)
+    assert not result.fell, result.fall_reason
+    assert result.distance_m > 0.4 * 60.0
+
+
+@pytest.mark.slow
 def test_m2_raibert_walks_most_drawn_3_cm_courses_up_knowing_the_next_step(m2):
     # Ten courses of 3 cm rises, a tread drawn in 0.25..0.4 m per course (generators 2000 to
     # 2009, not the ten the swing's inertia feed-forward was scaled on): measured 7 of 10
     # walk 100 s (1 of 10 with the swing aimed 3 cm short instead, s22's tick), 7 with the
-    # trailing foot's push-off too (s24).
+    # trailing foot's push-off too (s24); since s26's riser contact 4 of 10 with the toe kept
+    # behind a riser until over its top (0 without), 4 on s27's feature-tracking contact
+    # (33-77 s the others), and 10 of 10 with the swing's hip yaw holding the foot's yaw in
+    # the world on stairs going up (s28).
     from biped.control.presets import make_controller_3d
 
     spec = parse_terrain_spec("stairs:0.03:0.25..0.4")
