@@ -1683,7 +1683,13 @@ RUN_NOTES = {
     "corrections of the rules* learned again on it over seeds 0..9 (33c36e2, one seed at a "
     "time, `run_protocol('m2-terrain-stairs', ..., variants=[LABEL])`) and held out the same "
     "way: its row and table here are s27's; 51afdaf's are kept beside as "
-    "`*-s26-riser-contact.json`.",
+    "`*-s26-riser-contact.json`. Session s28, after the swing's hip yaw holds the foot's yaw in "
+    "the world on stairs going up (b14924e, which changes every walk up and none down): *up, "
+    "corrections of the rules, 10 in a row* not learned again; s27's frozen agents (each after "
+    "its 150th trial on s27's tick) and the baselines held out again one at a time on the same "
+    "20 courses (`--batch 1 --baselines raibert,m2-reference,capture-point`): its held-out "
+    "file here is s28's, its trials s27's; s27's held-out file is kept beside as "
+    "`held-out-s27-before-swing-yaw.json`. The down baselines walk the same there to the digit.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
