@@ -533,6 +533,11 @@ STUDY_CHANGES = {
         # validation then failed: more validations, the same 4 of 5 courses as the filter).
         ("Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, trace decay 0.9",
          {**SPEED_REWARD_SLOPES, "success_trials": 5, "trace_decay": 0.9}),
+        # Session s28: that, with a stricter filter: 8 of 10 validation courses (the first five
+        # the same courses; the preset walks 6 of the 10).
+        ("Raibert with a learned reach cap, speed reward, 5 in a row, 8 of 10, trace decay 0.9",
+         {**SPEED_REWARD_SLOPES, "success_trials": 5, "trace_decay": 0.9,
+          "validation_courses": 10}),
     ),  # fmt: skip
     "residual-pushes-10-fast": (
         ("Raibert + correction, speed tiles 0.6 m/s", {"cmac_tile_width": (0.6, 0.5, 0.8)}),

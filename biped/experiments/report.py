@@ -831,6 +831,16 @@ def _verdicts(runs: Path) -> list[str]:
         ),
         (
             ("capped-slopes",
+             "Raibert with a learned reach cap, speed reward, 5 in a row, 8 of 10, "
+             "trace decay 0.9"),
+            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+            "trace decay 0.9, learning ended by five trials in a row that walk 100 s and then 8 "
+            "of 10 validation courses)",
+            _nine_of_ten,
+        ),
+        (
+            ("capped-slopes",
              "Raibert with a learned reach cap, speed reward, 10 in a row, no validation"),
             "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
             "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
@@ -1484,7 +1494,11 @@ RUN_NOTES = {
     "reproduce (`s26-pilots.json`, docs/learning.md). The third (*..., trace decay 0.9*, the "
     "second with lambda 0.9) was learned the same way, seeds 0..6 in session s27 on main at "
     "1b49b7e (the worst seeds of the second variant, 6, 2, 1, first), seeds 7, 8, 9 in s28 on "
-    "main at fc7779a (`heldout-100-10-in-a-row-4-of-5-trace-decay-0-9.json`).",
+    "main at fc7779a (`heldout-100-10-in-a-row-4-of-5-trace-decay-0-9.json`). The fourth "
+    "(*5 in a row, 4 of 5, trace decay 0.9*) in s28 on fc7779a, seeds 0..9 in order; each run "
+    "is a prefix of the third's of its seed (the validation draws nothing from learning), and "
+    "seeds 7 and 9, which stop in neither, have the third's agents bit for bit and its "
+    "held-out rows (`heldout-100-5-in-a-row-4-of-5-trace-decay-0-9.json`).",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "

@@ -202,7 +202,11 @@ def test_the_capped_study_is_residual_slopes_with_the_caps_alone():
     # Session s28: that credit with the validation after 5 in a row.
     label = "Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, trace decay 0.9"
     assert study[label] == capped.replace(success_trials=5, trace_decay=0.9)
-    assert len(study) == 7
+    # Session s28: and with 8 of 10 validation courses.
+    label = "Raibert with a learned reach cap, speed reward, 5 in a row, 8 of 10, trace decay 0.9"
+    assert (capped.validation_courses, capped.validation_min_success) == (5, 0.8)
+    assert study[label] == capped.replace(success_trials=5, trace_decay=0.9, validation_courses=10)
+    assert len(study) == 8
     caps = action_set(capped).end_positions_m
     assert caps[3] == 0.25 and caps[2] == 0.23
     assert "capped-slopes" in SLOPE_STUDIES and "capped-slopes" in TITLES
