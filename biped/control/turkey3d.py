@@ -1274,13 +1274,21 @@ class TurkeyWalking3D(TurkeyWalkingCore):
         if on_stairs:
             cy, sy = math.cos(tick.yaw_rad), math.sin(tick.yaw_rad)
             hip_end = q[0] + tick.vx_mps * max(T - t, 0.0)
-            toe_cap = foothold.toe_riser_cap_m(
-                self._ground,
-                q[0] + cy * g["toe_ahead_of_body_m"] - sy * g["toe_left_of_body_m"],
-                q[2] + g["toe_above_body_m"],
-                hip_end + end_x + self._toe_m,
-                P.stair_toe_clearance_m,
-                P.stair_toe_gap_m,
+            # The toe edge's corners lie either side of its middle (the sensed toe) along x by
+            # half its width times the sine of the foot's yaw (the body's plus the hip yaw's):
+            # the rearmost corner asks the rule, which lets go only once it is past the face
+            # or above the top, and the foremost is held behind the face.
+            spread = self._sole[2] * abs(math.sin(tick.yaw_rad + q[self._q_leg[leg]]))
+            toe_cap = (
+                foothold.toe_riser_cap_m(
+                    self._ground,
+                    q[0] + cy * g["toe_ahead_of_body_m"] - sy * g["toe_left_of_body_m"] - spread,
+                    q[2] + g["toe_above_body_m"],
+                    hip_end + end_x + self._toe_m,
+                    P.stair_toe_clearance_m,
+                    P.stair_toe_gap_m,
+                )
+                - spread
             )
         traj = (np.empty(3), np.empty(3), np.empty(3))
         pitches = [0.0, 0.0, 0.0]

@@ -923,13 +923,19 @@ def swing_torques(
         cy, sy = math.cos(yaw), math.sin(yaw)
         left_s = T - t
         hip_end = q[0] + s.v_filt_mps[0] * (left_s if left_s > 0.0 else 0.0)
-        toe_cap = toe_riser_cap_m(
-            ground,
-            q[0] + cy * g.toe_ahead_of_body_m - sy * g.toe_left_of_body_m,
-            q[2] + g.toe_above_body_m,
-            hip_end + end_x + p.sole[0],
-            p.stair_toe_clearance_m,
-            p.stair_toe_gap_m,
+        # The rearmost toe corner asks the rule, the foremost is held behind the face
+        # (TurkeyWalking3D._swing_torques).
+        spread = p.sole[2] * abs(math.sin(yaw + q[p.q_index[leg, 0]]))
+        toe_cap = (
+            toe_riser_cap_m(
+                ground,
+                q[0] + cy * g.toe_ahead_of_body_m - sy * g.toe_left_of_body_m - spread,
+                q[2] + g.toe_above_body_m,
+                hip_end + end_x + p.sole[0],
+                p.stair_toe_clearance_m,
+                p.stair_toe_gap_m,
+            )
+            - spread
         )
     if feed:
         predicted_rotation_into(R_now, s.omega_radps, 2.0 * dt, s.work_rotation[2])

@@ -278,9 +278,9 @@ def _touchdown_yaw_deg(robot, result) -> list[float]:
 def test_m2_lands_its_feet_near_square_to_the_risers_going_up(m2):
     # The swing's hip yaw, damped towards rest, dragged the foot round with the body, which
     # yaws at up to 130 deg/s on 3 cm stairs up: measured (Raibert, 12 s) the feet landed
-    # 11.7 deg off square (median; 90th percentile 17.2) against 8.7 (8.9) on flat ground.
-    # Damped towards the body's yaw rate turned back, the foot's yaw held in the world: 9.9
-    # (12.7).
+    # 11.9 deg off square (median; 90th percentile 17.7) against 8.5 (9.0) on flat ground.
+    # Damped towards the body's yaw rate turned back, the foot's yaw held in the world: 10.0
+    # (13.6); with rule 6. on the toe's corners too 9.8 (12.3).
     from biped.control.presets import make_controller_3d
 
     ground = parse_terrain_spec("stairs:0.03:0.3").make()
@@ -365,7 +365,7 @@ def test_m2_raibert_walks_most_drawn_3_cm_courses_up_knowing_the_next_step(m2):
     # trailing foot's push-off too (s24); since s26's riser contact 4 of 10 with the toe kept
     # behind a riser until over its top (0 without), 4 on s27's feature-tracking contact
     # (33-77 s the others), and 10 of 10 with the swing's hip yaw holding the foot's yaw in
-    # the world on stairs going up (s28).
+    # the world on stairs going up (s28; 10 with rule 6. on the toe's corners too).
     from biped.control.presets import make_controller_3d
 
     spec = parse_terrain_spec("stairs:0.03:0.25..0.4")
