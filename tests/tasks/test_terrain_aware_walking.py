@@ -230,15 +230,24 @@ def _touchdown_corners_x_m(robot, result) -> list[np.ndarray]:
     return out
 
 
-def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(m2):
-    # The tick before the stair footholds fell at 8.6 s; at 6 of its 15 stair touchdowns a toe
-    # corner was within 5 mm of a riser (stopped at its face), at 2 a heel corner.
+@pytest.fixture(scope="module")
+def m2_12_s_up_3_cm_stairs(m2):
+    """Raibert's 12 s walk (recorded) up ``stairs:0.03:0.3``, the tick knowing the next step:
+    the ground and the walk, shared by the tests that read it."""
     from biped.control.presets import make_controller_3d
 
     ground = parse_terrain_spec("stairs:0.03:0.3").make()
     controller = make_controller_3d(m2, "raibert", 0.5)
     controller.set_terrain(ground, "next-step")
-    result = walk(m2, controller, 12.0, terrain=ground, record=True)
+    return ground, walk(m2, controller, 12.0, terrain=ground, record=True)
+
+
+def test_m2_knowing_the_next_step_climbs_3_cm_stairs_past_the_old_fall(
+    m2, m2_12_s_up_3_cm_stairs
+):
+    # The tick before the stair footholds fell at 8.6 s; at 6 of its 15 stair touchdowns a toe
+    # corner was within 5 mm of a riser (stopped at its face), at 2 a heel corner.
+    ground, result = m2_12_s_up_3_cm_stairs
     assert not result.fell, result.fall_reason
     assert ground.height_m(result.record.q[-1, 0]) >= 0.27  # nine risers and more climbed
     x, z = ground.knots
@@ -275,18 +284,13 @@ def _touchdown_yaw_deg(robot, result) -> list[float]:
     return out
 
 
-def test_m2_lands_its_feet_near_square_to_the_risers_going_up(m2):
+def test_m2_lands_its_feet_near_square_to_the_risers_going_up(m2, m2_12_s_up_3_cm_stairs):
     # The swing's hip yaw, damped towards rest, dragged the foot round with the body, which
     # yaws at up to 130 deg/s on 3 cm stairs up: measured (Raibert, 12 s) the feet landed
     # 11.9 deg off square (median; 90th percentile 17.7) against 8.5 (9.0) on flat ground.
     # Damped towards the body's yaw rate turned back, the foot's yaw held in the world: 10.0
     # (13.6); with rule 6. on the toe's corners too 9.8 (12.3).
-    from biped.control.presets import make_controller_3d
-
-    ground = parse_terrain_spec("stairs:0.03:0.3").make()
-    controller = make_controller_3d(m2, "raibert", 0.5)
-    controller.set_terrain(ground, "next-step")
-    result = walk(m2, controller, 12.0, terrain=ground, record=True)
+    _, result = m2_12_s_up_3_cm_stairs
     assert not result.fell, result.fall_reason
     off = np.abs(_touchdown_yaw_deg(m2, result))
     assert len(off) >= 25
