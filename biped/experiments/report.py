@@ -1705,7 +1705,13 @@ RUN_NOTES = {
     "raibert,m2-reference,capture-point`): its held-out file here is s28's, its trials s27's; "
     "s27's held-out file is kept beside as `held-out-s27-before-swing-yaw.json`, the yaw hold's "
     "alone as `held-out-s28-yaw-hold-alone.json`. The down baselines walk the same there to the "
-    "digit.",
+    "digit. *down, corrections of the rules, 10 in a row* over seeds 0..9 (s28, fc7779a; the "
+    "down walks the same on b14924e and c09c514), one seed at a time "
+    "(`run_protocol('m2-terrain-stairs', ..., variants=[LABEL])`), each seed's agent frozen "
+    "after its stop or its 150th trial and held out one at a time on the same 20 courses with "
+    "the baselines walked again beside it (as `--batch 1 --baselines "
+    "raibert,m2-reference,capture-point`); every course's walk and failure of these "
+    "evaluations in `held-out-episodes.json` beside its held-out file.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
