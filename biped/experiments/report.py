@@ -1719,7 +1719,8 @@ RUN_NOTES = {
     "the baselines walked again beside them (as `--batch 1 --baselines "
     "raibert,m2-reference,capture-point`): its row and held-out file here are s28's; s25's row "
     "(learned before the s26 riser contact) is kept beside as "
-    "`summary-row-s25-before-s26-riser.json`, with its `*-before-s26-riser.json` held-out files.",
+    "`summary-row-s25-before-s26-riser.json`, with its `*-before-s26-riser.json` held-out "
+    "files; every course's walk and failure in its `held-out-episodes.json`.",
     "m2-terrain-slopes": "Run over seeds 0..9 in session s23 (main at 0aa919c) at M2's "
     "defaults (alpha 0.25 since b7eddec), each variant learned in lockstep on the batch "
     "simulator (`run_protocol('m2-terrain-slopes', ..., lockstep=5, lockstep_physics='batch', "
