@@ -1498,7 +1498,10 @@ RUN_NOTES = {
     "(*5 in a row, 4 of 5, trace decay 0.9*) in s28 on fc7779a, seeds 0..9 in order; each run "
     "is a prefix of the third's of its seed (the validation draws nothing from learning), and "
     "seeds 7 and 9, which stop in neither, have the third's agents bit for bit and its "
-    "held-out rows (`heldout-100-5-in-a-row-4-of-5-trace-decay-0-9.json`).",
+    "held-out rows (`heldout-100-5-in-a-row-4-of-5-trace-decay-0-9.json`). The fifth "
+    "(*5 in a row, 8 of 10, trace decay 0.9*, validation courses 0..9) the same way, its "
+    "held-out rows reused where its trials and agent are the third's or fourth's bit for bit "
+    "(`heldout-100-5-in-a-row-8-of-10-trace-decay-0-9.json`).",
     "residual-clipped-slopes": "Run over seeds 0..9 in session s24, learning one run at a time "
     "on the shared machine (`run_seeds(config, [seed], ..., max_workers=1)` seed by seed), then "
     "`run_protocol('residual-clipped-slopes', ..., episodes=20, evaluation_seed=0, batch=1, "
