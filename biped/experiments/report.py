@@ -709,6 +709,19 @@ def _held_out_verdict(rate: float, runs: int) -> str:
     return "yes" if runs >= MIN_SEEDS else f"not shown: {runs} of the {MIN_SEEDS} seeds run"
 
 
+def _capped_slopes_bar(variant: str, how: str) -> tuple:
+    """The learning bar's row of a *capped-slopes* variant: its key (the study and the label
+    ``"Raibert with a learned reach cap, speed reward, " + variant``), its text (the study's
+    words, then ``how`` it differs and learning ended) and its test."""
+    return (
+        ("capped-slopes", f"Raibert with a learned reach cap, speed reward, {variant}"),
+        "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
+        "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
+        f"{how})",
+        _nine_of_ten,
+    )
+
+
 def _verdicts(runs: Path) -> list[str]:
     """The issue's bars, each checked against the runs that exist."""
     found = {}
@@ -792,62 +805,27 @@ def _verdicts(runs: Path) -> list[str]:
             "the preset's clip, the speed reward, learning ended by 4 of 5 validation courses)",
             _nine_of_ten,
         ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 5 validation courses, 4 needed"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "learning ended by 4 of 5 validation courses)",
-            _nine_of_ten,
+        *(
+            _capped_slopes_bar(variant, how)
+            for variant, how in (
+                ("5 validation courses, 4 needed", "learning ended by 4 of 5 validation courses"),
+                ("10 in a row, 4 of 5",
+                 "learning ended by ten trials in a row that walk 100 s and then 4 of 5 "
+                 "validation courses"),
+                ("10 in a row, 4 of 5, trace decay 0.9",
+                 "trace decay 0.9, learning ended by ten trials in a row that walk 100 s and "
+                 "then 4 of 5 validation courses"),
+                ("5 in a row, 4 of 5, trace decay 0.9",
+                 "trace decay 0.9, learning ended by five trials in a row that walk 100 s and "
+                 "then 4 of 5 validation courses"),
+                ("5 in a row, 8 of 10, trace decay 0.9",
+                 "trace decay 0.9, learning ended by five trials in a row that walk 100 s and "
+                 "then 8 of 10 validation courses"),
+                ("10 in a row, no validation",
+                 "learning ended by ten trials in a row that walk 100 s"),
+            )
         ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "learning ended by ten trials in a row that walk 100 s and then 4 of 5 validation "
-            "courses)",
-            _nine_of_ten,
-        ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 10 in a row, 4 of 5, "
-             "trace decay 0.9"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "trace decay 0.9, learning ended by ten trials in a row that walk 100 s and then 4 "
-            "of 5 validation courses)",
-            _nine_of_ten,
-        ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 5 in a row, 4 of 5, "
-             "trace decay 0.9"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "trace decay 0.9, learning ended by five trials in a row that walk 100 s and then 4 "
-            "of 5 validation courses)",
-            _nine_of_ten,
-        ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 5 in a row, 8 of 10, "
-             "trace decay 0.9"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "trace decay 0.9, learning ended by five trials in a row that walk 100 s and then 8 "
-            "of 10 validation courses)",
-            _nine_of_ten,
-        ),
-        (
-            ("capped-slopes",
-             "Raibert with a learned reach cap, speed reward, 10 in a row, no validation"),
-            "random slopes up to 0.1 rad, no ankle control: 9 of 10 seeds within 200 trials "
-            "(*capped-slopes*, a learned reach cap on Raibert's end position, the speed reward, "
-            "learning ended by ten trials in a row that walk 100 s)",
-            _nine_of_ten,
-        ),  # fmt: skip
-    ]
+    ]  # fmt: skip
     lines = ["## Against the bars", "", "| bar | measured | met |", "|---|---|---|"]
     for key, text, test in bars:
         if key in found:
